@@ -1,0 +1,5 @@
+import sys
+
+from targetcurves.cli import main
+
+sys.exit(main())

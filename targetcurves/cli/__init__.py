@@ -1,0 +1,95 @@
+"""The `targetcurves` command: a thin shell over the library.
+
+Each subcommand lives in its own module with `configure(parser)` and `run(args) -> int`; only
+the module of the command being run is imported, so `lint` and `format` start without numpy,
+usd-core or matplotlib. Exit codes follow ESLint and ruff: 0 clean (or warnings only),
+1 findings or a failed check, 2 bad usage, bad configuration, unreadable input, internal error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import sys
+
+#: name -> (module, one-line help)
+COMMANDS = {
+    "lint": ("targetcurves.cli.lint", "check files for problems in their curves"),
+    "format": ("targetcurves.cli.format", "rewrite files in the canonical style"),
+    "convert": ("targetcurves.cli.convert", "convert between Targetware, JSON and USD"),
+    "eval": ("targetcurves.cli.eval", "evaluate a curve at given inputs"),
+    "curves": ("targetcurves.cli.curves", "list the curves of a file"),
+    "plot": ("targetcurves.cli.plot", "draw curves with their knots, handles and behaviours"),
+    "rule": ("targetcurves.cli.rule", "show the documentation of a lint rule"),
+}
+
+EXIT_OK, EXIT_FINDINGS, EXIT_ERROR = 0, 1, 2
+
+
+class UsageError(Exception):
+    """Bad arguments or configuration: printed as `targetcurves: error: ...`, exit 2."""
+
+
+def _version() -> str:
+    from targetcurves import __version__
+
+    return __version__
+
+
+def build_parser(command: str | None) -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="targetcurves",
+        description="Parse, lint, evaluate and convert the curves of Targetware configuration files.",
+    )
+    parser.add_argument("--version", action="version", version=f"targetcurves {_version()}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name, (module_name, help_text) in COMMANDS.items():
+        sub_parser = sub.add_parser(name, help=help_text, description=help_text[0].upper() + help_text[1:] + ".")
+        if name == command:
+            module = importlib.import_module(module_name)
+            module.configure(sub_parser)
+            sub_parser.set_defaults(_run=module.run)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    command = next((a for a in argv if not a.startswith("-")), None)
+    if command not in COMMANDS:
+        command = None
+    try:
+        parser = build_parser(command)
+        args = parser.parse_args(argv)
+        if getattr(args, "_run", None) is None:
+            parser.print_help()
+            return EXIT_ERROR if argv else EXIT_OK
+        return int(args._run(args) or 0)
+    except UsageError as error:
+        print(f"targetcurves: error: {error}", file=sys.stderr)
+        return EXIT_ERROR
+    except KeyboardInterrupt:
+        print("targetcurves: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        # `targetcurves ... | head`: the reader left; say nothing more.
+        try:
+            sys.stdout = open(os.devnull, "w")
+        except OSError:
+            pass
+        return EXIT_OK
+    except SystemExit:
+        raise
+    except Exception as error:  # the last line of defence: never a bare traceback
+        if os.environ.get("TARGETCURVES_DEBUG"):
+            raise
+        print(
+            f"targetcurves: internal error: {type(error).__name__}: {error}\n"
+            "  (set TARGETCURVES_DEBUG=1 for the traceback, and please report it)",
+            file=sys.stderr,
+        )
+        return EXIT_ERROR
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

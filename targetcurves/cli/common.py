@@ -1,0 +1,23 @@
+"""What several commands share: printing diagnostics and writing outputs."""
+
+from __future__ import annotations
+
+import sys
+from typing import Iterable
+
+from ..diagnostics import Diagnostic
+
+
+def print_diagnostics(diagnostics: Iterable[Diagnostic], *, full: bool = True, file=None) -> None:
+    out = file or sys.stderr
+    for diagnostic in diagnostics:
+        print(diagnostic.render() if full else diagnostic.concise(), file=out)
+        if full:
+            print(file=out)
+
+
+def stdout_is_terminal() -> bool:
+    try:
+        return sys.stdout.isatty()
+    except (AttributeError, ValueError):
+        return False

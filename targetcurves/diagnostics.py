@@ -1,0 +1,133 @@
+"""Diagnostics: one problem at one place, and how it is shown to a person.
+
+The parser, the include resolver, the curve reader and the linter all speak in `Diagnostic`s, so
+that every message a user sees has the same shape: file, line, column, code, message, and in the
+full view the source line with a caret under the offending text.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from .source import MAX_SHOWN_LINE, Span
+
+
+@dataclass(frozen=True, slots=True)
+class Edit:
+    """Replace [start, end) of a file's text with `text` (character offsets)."""
+
+    path: str
+    start: int
+    end: int
+    text: str
+
+
+@dataclass(frozen=True, slots=True)
+class Fix:
+    """What a fix does, in words, and the edits that do it."""
+
+    message: str
+    edits: tuple[Edit, ...]
+    applicability: str = "safe"
+
+
+@dataclass(slots=True)
+class Diagnostic:
+    code: str
+    message: str
+    span: Span | None = None
+    severity: str = "error"
+    #: Extra lines shown under the message: the chain of includes, a hint.
+    notes: tuple[str, ...] = ()
+    fix: Fix | None = None
+    #: The file to name when there is no span (an unreadable file, say).
+    path: str | None = None
+    #: 1-based position when there is no span (a decoding error knows only these).
+    position: tuple[int, int] | None = None
+    name: str = field(default="")
+
+    @property
+    def filename(self) -> str:
+        if self.span is not None:
+            return self.span.path
+        return self.path or "<unknown>"
+
+    @property
+    def line(self) -> int:
+        if self.span is not None:
+            return self.span.line
+        return self.position[0] if self.position else 1
+
+    @property
+    def column(self) -> int:
+        if self.span is not None:
+            return self.span.column
+        return self.position[1] if self.position else 1
+
+    @property
+    def end_line(self) -> int:
+        return self.span.end_line if self.span is not None else self.line
+
+    @property
+    def end_column(self) -> int:
+        return self.span.end_column if self.span is not None else self.column
+
+    def concise(self) -> str:
+        """`path:line:col: CODE message`, as ruff's concise output."""
+        return f"{self.filename}:{self.line}:{self.column}: {self.code} {self.message}"
+
+    def render(self) -> str:
+        """The full view: the concise line, the source line with a caret, then the notes."""
+        lines = [self.concise()]
+        if self.span is not None:
+            lines.extend(render_excerpt(self.span))
+        lines.extend(f"  = {note}" for note in self.notes)
+        return "\n".join(lines)
+
+    def sort_key(self) -> tuple:
+        return (self.filename, self.line, self.column, self.code)
+
+
+def render_excerpt(span: Span) -> list[str]:
+    """The source line of a span with `^^^` under it, cut to a window around the caret."""
+    source = span.source
+    line, column = source.line_col(span.start)
+    text = source.line_text(line)
+    end_line, end_column = source.line_col(span.end)
+    width = (end_column - column) if end_line == line else len(text) - column + 1
+    width = max(1, width)
+    start = 0
+    if len(text) > MAX_SHOWN_LINE:
+        # Show a window around the caret, marked with ellipses, instead of the whole line.
+        start = max(0, column - 1 - MAX_SHOWN_LINE // 3)
+        shown = text[start : start + MAX_SHOWN_LINE]
+        prefix = "…" if start > 0 else ""
+        suffix = "…" if start + MAX_SHOWN_LINE < len(text) else ""
+        text = prefix + shown + suffix
+        start -= len(prefix)
+    caret_column = column - 1 - start
+    width = min(width, max(1, len(text) - caret_column))
+    shown_text = text.expandtabs(1)
+    gutter = str(line)
+    pad = " " * len(gutter)
+    return [
+        f"{pad} |",
+        f"{gutter} | {shown_text}",
+        f"{pad} | {' ' * caret_column}{'^' * width}",
+    ]
+
+
+class ParseError(ValueError):
+    """A file that could not be read into the data model: carries every diagnostic found."""
+
+    def __init__(self, diagnostics: list[Diagnostic]):
+        self.diagnostics = list(diagnostics)
+        first = self.diagnostics[0] if self.diagnostics else None
+        summary = first.concise() if first else "parse error"
+        more = len(self.diagnostics) - 1
+        if more > 0:
+            summary += f" (and {more} more)"
+        super().__init__(summary)
+
+    def render(self) -> str:
+        return "\n\n".join(d.render() for d in self.diagnostics)

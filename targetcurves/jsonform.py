@@ -1,0 +1,121 @@
+"""The document JSON form: the data model as JSON, losing nothing but comments and layout.
+
+- A table whose keys are exactly 1..n (an empty one too) is a JSON array; any other an object.
+- In an object, an integer key k is written `"[k]"`; a string key that itself looks like
+  `[...]` is written `[` + its JSON string + `]` (`"[\\"[3]\\"]"`), so every key reads back.
+- A positional nil is `null`; integers stay integers (`5`) and floats floats (`5.0`).
+- A non-finite number has no JSON form: it is refused, naming where it is written.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from typing import Any
+
+from .diagnostics import Diagnostic, ParseError
+from .model import Table
+
+_INT_KEY = re.compile(r"\[(-?[0-9]+)\]\Z")
+
+
+def encode_key(key: int | str) -> str:
+    if type(key) is int:
+        return f"[{key}]"
+    if key.startswith("[") and key.endswith("]"):
+        return "[" + json.dumps(key, ensure_ascii=False) + "]"
+    return key
+
+
+def decode_key(text: str) -> int | str:
+    if text.startswith("[") and text.endswith("]"):
+        match = _INT_KEY.match(text)
+        if match:
+            return int(match.group(1))
+        inner = text[1:-1]
+        try:
+            value = json.loads(inner)
+        except ValueError:
+            value = None
+        if isinstance(value, str):
+            return value
+        raise ValueError(f"object key {text!r} is neither `[integer]` nor `[\"string\"]`")
+    return text
+
+
+class NonFiniteError(ValueError):
+    pass
+
+
+def to_json_value(table: Table) -> Any:
+    """The JSON-ready value of a table (lists, dicts, numbers, strings, bools, None)."""
+    problems: list[Diagnostic] = []
+    value = _encode(table, problems)
+    if problems:
+        raise ParseError(problems)
+    return value
+
+
+def _encode(table: Table, problems: list[Diagnostic]) -> Any:
+    def item(container: Table, key, value):
+        kind = type(value)
+        if kind is Table:
+            return _encode(value, problems)
+        if kind is float and not math.isfinite(value):
+            problems.append(
+                Diagnostic(
+                    "TC004",
+                    f"the number `{container.value_text(key) or value}` is not finite and has no JSON form",
+                    container.value_span(key),
+                )
+            )
+        return value
+
+    if table.is_array:
+        seq = table.array()
+        if table._origins is None and (not seq or type(seq[0]) is not Table):
+            if any(type(v) is float and not math.isfinite(v) for v in seq):
+                return [item(table, i, v) for i, v in enumerate(seq, 1)]
+            return list(seq)
+        return [item(table, i, v) for i, v in enumerate(seq, 1)]
+    return {encode_key(k): item(table, k, v) for k, v in table.items()}
+
+
+def dumps(table: Table, indent: int | None = 2) -> str:
+    return json.dumps(to_json_value(table), indent=indent, ensure_ascii=False, allow_nan=False) + "\n"
+
+
+def from_json_value(value: Any, where: str = "$") -> Table:
+    """The table a document JSON value describes. Raises ValueError naming the JSON path of
+    anything that has no Targetware form."""
+    if not isinstance(value, (list, dict)):
+        raise ValueError(f"{where}: a document is a JSON object or array, not {type(value).__name__}")
+    table = Table()
+    items = enumerate(value, 1) if isinstance(value, list) else value.items()
+    for key, item in items:
+        if isinstance(value, dict):
+            try:
+                key = decode_key(key)
+            except ValueError as error:
+                raise ValueError(f"{where}: {error}") from None
+        path = f"{where}[{key}]" if isinstance(key, int) else f"{where}.{key}"
+        if isinstance(item, (list, dict)):
+            item = from_json_value(item, path)
+        elif item is None:
+            if isinstance(value, dict) and not isinstance(key, int):
+                raise ValueError(f"{path}: null is only allowed for positional entries (integer keys)")
+        elif not isinstance(item, (bool, int, float, str)):
+            raise ValueError(f"{path}: unsupported JSON value")
+        elif isinstance(item, float) and not math.isfinite(item):
+            raise ValueError(f"{path}: the number is not finite")
+        table._set(key, item)
+    return table
+
+
+def loads_json(text: str) -> Table:
+    try:
+        value = json.loads(text)
+    except json.JSONDecodeError as error:
+        raise ValueError(f"line {error.lineno}, column {error.colno}: {error.msg}") from None
+    return from_json_value(value)

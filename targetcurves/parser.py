@@ -1,0 +1,643 @@
+"""Text to syntax tree: the Lark LALR parser over grammar/targetware.lark.
+
+The grammar ships as a real `.lark` file; Lark's analysis of it is cached, and the transformer
+runs inside the LALR parser (no intermediate parse tree). Errors are reported in the user's
+words with their position, and parsing goes on after an error where that can be done reliably,
+so one run reports several mistakes of one file.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+import threading
+from pathlib import Path
+
+from .diagnostics import Diagnostic, ParseError
+from .source import DecodeError, SourceFile, decode
+from .syntax import (
+    Boolean,
+    Comment,
+    Document,
+    Include,
+    Key,
+    Keyed,
+    Nil,
+    Number,
+    NumberTable,
+    Positional,
+    String,
+    TableNode,
+)
+
+#: Tables nested deeper than this are an error (SPEC §1), found while lexing, never by recursion.
+MAX_DEPTH = 256
+#: After this many syntax errors in one file, stop: the rest is noise.
+MAX_ERRORS = 50
+
+SYNTAX_ERROR = "TC001"
+INVALID_NUMBER = "TC004"
+
+
+def grammar_path() -> Path:
+    """The grammar file: inside the installed package, or at the top of a source checkout."""
+    package = Path(__file__).resolve().parent
+    installed = package / "grammar" / "targetware.lark"
+    if installed.is_file():
+        return installed
+    checkout = package.parent
+    if (checkout / "pyproject.toml").is_file():
+        return checkout / "grammar" / "targetware.lark"
+    return installed  # missing: the error names where it was expected
+
+
+# ---- numerals -----------------------------------------------------------------------------
+
+_INT64 = 1 << 63
+
+
+def _wrap_int64(value: int) -> int:
+    return ((value + _INT64) % (1 << 64)) - _INT64
+
+
+def numeral_value(text: str) -> int | float:
+    """The value of a numeral as Lua 5.4 reads it (the leading `-` applied afterwards).
+
+    An integer numeral is an int; a decimal integer that does not fit 64 bits becomes a float,
+    a hexadecimal one wraps around (both as in Lua 5.4). Anything with `.` or an exponent is a
+    float, correctly rounded.
+    """
+    negative = text.startswith("-")
+    body = text[1:] if negative else text
+    if body[:2] in ("0x", "0X"):
+        value: int | float = _wrap_int64(int(body, 16))
+        return _wrap_int64(-value) if negative else value  # type: ignore[arg-type]
+    if "." in body or "e" in body or "E" in body:
+        value = float(body)
+    else:
+        value = int(body)
+        if value >= _INT64:
+            value = float(body)
+    return -value if negative else value
+
+
+_LONG_DIGITS = re.compile(r"[0-9]{19}")
+_MAY_OVERFLOW = re.compile(r"[eE]|[0-9]{309}")
+_TO_JSON = str.maketrans("{};", "[],")
+_TRAILING_COMMA = re.compile(r",(\s*)\]")
+
+
+def _lua_number(value):
+    # json.loads keeps big integers exact; Lua 5.4 reads a decimal integer of 64 bits or more
+    # as a float (-2^63 too: the sign is applied to the float 2^63).
+    if type(value) is int and not -_INT64 < value < _INT64:
+        return -float(-value) if value < 0 else float(value)
+    return value
+
+
+def _number_table_values(text: str):
+    """The numbers of a NUMBER_TABLE / NUMBER_MATRIX token, by the C JSON parser."""
+    json_text = text.translate(_TO_JSON)
+    try:
+        values = json.loads(json_text)
+    except ValueError:  # a trailing separator: JSON has none
+        values = json.loads(_TRAILING_COMMA.sub(r"\1]", json_text))
+    if _LONG_DIGITS.search(text):
+        values = [
+            [_lua_number(v) for v in item] if type(item) is list else _lua_number(item)
+            for item in values
+        ]
+    return values
+
+
+# ---- strings ------------------------------------------------------------------------------
+
+_ESCAPE = re.compile(r"\\(x[0-9A-Fa-f]{2}|u\{[0-9A-Fa-f]{1,8}\}|.)")
+_SIMPLE_ESCAPES = {"t": "\t", "n": "\n", "r": "\r", '"': '"', "\\": "\\"}
+
+
+def _unescape(body: str, at: int, errors: list[tuple[int, int, str]]) -> str:
+    """Resolve escapes of a string body; a bad escape is recorded as (start, end, message)."""
+    if "\\" not in body:
+        return body
+
+    def replace(match: re.Match) -> str:
+        escape = match.group(1)
+        simple = _SIMPLE_ESCAPES.get(escape)
+        if simple is not None:
+            return simple
+        if escape[0] == "x" and len(escape) == 3:
+            return chr(int(escape[1:], 16))
+        if escape[0] == "u" and len(escape) > 1:
+            code = int(escape[2:-1], 16)
+            if code > 0x10FFFF or 0xD800 <= code <= 0xDFFF:
+                errors.append(
+                    (at + match.start(), at + match.end(), f"`{match.group(0)}` is not a Unicode character")
+                )
+                return ""
+            return chr(code)
+        shown = match.group(0)
+        hint = " (`\\x` takes two hex digits)" if escape == "x" else ""
+        if escape == "u":
+            hint = " (write `\\u{XXXX}` with braces)"
+        errors.append(
+            (
+                at + match.start(),
+                at + match.end(),
+                f"unknown escape `{shown}` in a string{hint}; the escapes are "
+                "\\t \\n \\r \\\" \\\\ \\xHH \\u{H...}",
+            )
+        )
+        return escape
+
+    return _ESCAPE.sub(replace, body)
+
+
+# ---- the parse state and the transformer --------------------------------------------------
+
+_DESCRIPTIONS = {
+    "NAME": "a name",
+    "NUMBER": "a number",
+    "STRING": "a string",
+    "EQUAL": "`=`",
+    "LBRACE": "`{`",
+    "RBRACE": "`}`",
+    "LSQB": "`[`",
+    "RSQB": "`]`",
+    "_SEP": "`,` or `;`",
+    "TRUE": "`true`",
+    "FALSE": "`false`",
+    "NIL": "`nil`",
+    "INCLUDE": "`include`",
+    "NUMBER_TABLE": "a table",
+    "NUMBER_MATRIX": "a table",
+    "$END": "end of file",
+}
+_VALUE_START = frozenset(
+    {"NUMBER", "STRING", "LBRACE", "TRUE", "FALSE", "NIL", "NUMBER_TABLE", "NUMBER_MATRIX"}
+)
+_ENTRY_START = _VALUE_START | {"NAME", "LSQB", "INCLUDE"}
+
+
+class _TooDeep(Exception):
+    def __init__(self, start: int, end: int):
+        self.start = start
+        self.end = end
+
+
+class _State:
+    """What one parse collects: diagnostics, comments, open braces, the last two tokens."""
+
+    def __init__(self, source: SourceFile):
+        self.source = source
+        self.errors: list[Diagnostic] = []
+        self.notes: list[Diagnostic] = []
+        self.comments: list[Comment] = []
+        self.open_braces: list[int] = []
+        self.last = None
+        self.prev = None
+        self.error_lines: set[int] = set()
+        self.closed_unopened = False
+        self.popped: int | None = None
+        self.last_error_line = 0
+
+    def error(self, start: int, end: int, message: str, code: str = SYNTAX_ERROR) -> None:
+        line = self.source.line_col(start)[0]
+        self.last_error_line = line
+        if line in self.error_lines:
+            return  # one syntax error a line: the next ones on it are mostly echoes
+        self.error_lines.add(line)
+        self.errors.append(Diagnostic(code, message, self.source.span(start, end)))
+
+    def semantic_error(self, start: int, end: int, message: str) -> None:
+        """An error in a well-formed construct (bad escape, float key): always reported."""
+        self.errors.append(Diagnostic(SYNTAX_ERROR, message, self.source.span(start, end)))
+
+
+class _Tracker:
+    """A post-lexer stage: sees every token the parser gets, in order.
+
+    It keeps the last two tokens (for messages such as "after key `x`") and the stack of open
+    braces, and refuses nesting past MAX_DEPTH while lexing, so that no later stage recurses
+    deeper than that. (Lark's lexer_callbacks cannot do this: they skip keywords and, in Lark
+    1.3, a callback on a terminal with keyword variants such as NAME is never called.)
+    """
+
+    always_accept = ()
+
+    def __init__(self, builder):
+        self.builder = builder
+
+    def process(self, stream):
+        for token in stream:
+            st = self.builder.state
+            st.prev, st.last = st.last, token
+            kind = token.type
+            if kind == "LBRACE":
+                if len(st.open_braces) >= MAX_DEPTH:
+                    raise _TooDeep(token.start_pos, token.end_pos)
+                st.open_braces.append(token.start_pos)
+            elif kind == "RBRACE":
+                st.closed_unopened = not st.open_braces
+                if st.open_braces:
+                    st.popped = st.open_braces.pop()
+            elif kind == "NUMBER_TABLE" or kind == "NUMBER_MATRIX":
+                if len(st.open_braces) + (2 if kind == "NUMBER_MATRIX" else 1) > MAX_DEPTH:
+                    raise _TooDeep(token.start_pos, token.end_pos)
+            yield token
+
+
+class _Builder:
+    """Callbacks of the LALR parser: each reduction builds one syntax node."""
+
+    def __init__(self):
+        self.state: _State | None = None
+
+    # -- values
+    def number(self, children):
+        token = children[0]
+        st = self.state
+        value = numeral_value(token.value)
+        if type(value) is float and math.isinf(value):
+            st.notes.append(
+                Diagnostic(
+                    INVALID_NUMBER,
+                    f"numeral `{token.value}` overflows to infinity",
+                    st.source.span(token.start_pos, token.end_pos),
+                )
+            )
+        return Number(st.source, token.start_pos, token.end_pos, value)
+
+    def _number_table(self, token, nested: bool):
+        st = self.state
+        values = _number_table_values(token.value)
+        node = NumberTable(st.source, token.start_pos, token.end_pos, values, nested)
+        if _MAY_OVERFLOW.search(token.value):
+            self._check_overflow(node)
+        return node
+
+    def number_table(self, children):
+        return self._number_table(children[0], False)
+
+    def number_matrix(self, children):
+        return self._number_table(children[0], True)
+
+    def _check_overflow(self, node: NumberTable) -> None:
+        rows = node.values if node.nested else [node.values]
+        for r, row in enumerate(rows):
+            for i, value in enumerate(row):
+                if type(value) is float and math.isinf(value):
+                    span = node.element_span(i, r if node.nested else None)
+                    self.state.notes.append(
+                        Diagnostic(INVALID_NUMBER, f"numeral `{span.text}` overflows to infinity", span)
+                    )
+
+    def string(self, children):
+        token = children[0]
+        return self._string_node(token)
+
+    def _string_node(self, token) -> String:
+        st = self.state
+        bad: list[tuple[int, int, str]] = []
+        value = _unescape(token.value[1:-1], token.start_pos + 1, bad)
+        for start, end, message in bad:
+            st.semantic_error(start, end, message)
+        return String(st.source, token.start_pos, token.end_pos, value)
+
+    def true(self, children):
+        t = children[0]
+        return Boolean(self.state.source, t.start_pos, t.end_pos, True)
+
+    def false(self, children):
+        t = children[0]
+        return Boolean(self.state.source, t.start_pos, t.end_pos, False)
+
+    def nil(self, children):
+        t = children[0]
+        return Nil(self.state.source, t.start_pos, t.end_pos)
+
+    def table(self, children):
+        open_brace, close_brace = children[0], children[-1]
+        return TableNode(
+            self.state.source, open_brace.start_pos, close_brace.end_pos, children[1:-1]
+        )
+
+    # -- keys
+    def name_key(self, children):
+        t = children[0]
+        return Key(self.state.source, t.start_pos, t.end_pos, t.value, "name")
+
+    def string_key(self, children):
+        t = children[0]
+        node = self._string_node(t)
+        return Key(self.state.source, t.start_pos, t.end_pos, node.value, "string")
+
+    def bracket_string_key(self, children):
+        open_, string, close = children
+        node = self._string_node(string)
+        return Key(self.state.source, open_.start_pos, close.end_pos, node.value, "bracket-string")
+
+    def bracket_number_key(self, children):
+        open_, number, close = children
+        value = numeral_value(number.value)
+        if type(value) is not int:
+            self.state.semantic_error(
+                number.start_pos,
+                number.end_pos,
+                f"a bracket key must be a string or an integer, not `{number.value}`",
+            )
+        return Key(self.state.source, open_.start_pos, close.end_pos, value, "bracket-number")
+
+    # -- entries
+    def keyed(self, children):
+        key, _equal, value = children
+        return Keyed(self.state.source, key.start, value.end, key, value)
+
+    def positional(self, children):
+        value = children[0]
+        return Positional(self.state.source, value.start, value.end, value)
+
+    def include(self, children):
+        keyword, path = children
+        node = self._string_node(path)
+        return Include(self.state.source, keyword.start_pos, path.end_pos, node)
+
+    def start(self, children):
+        return children
+
+
+# ---- Lark, built once per process and reused --------------------------------------------
+
+_lock = threading.Lock()
+_idle: list = []
+
+
+def _new_parser():
+    import lark  # imported here: `import targetcurves` stays cheap
+
+    builder = _Builder()
+
+    def on_comment(token):
+        st = builder.state
+        st.comments.append(Comment(st.source, token.start_pos, token.end_pos))
+        return token
+
+    tracker = _Tracker(builder)
+    callbacks = {"COMMENT": on_comment}
+    path = grammar_path()
+    try:
+        grammar = path.read_text(encoding="utf-8")
+    except OSError as error:
+        raise RuntimeError(
+            f"targetcurves is installed without its grammar file ({path}): {error.strerror}"
+        ) from None
+    parser = lark.Lark(
+        grammar,
+        parser="lalr",
+        lexer="basic",
+        transformer=builder,
+        lexer_callbacks=callbacks,
+        postlex=tracker,
+        maybe_placeholders=False,
+        propagate_positions=False,
+        cache=True,
+    )
+    return parser, builder
+
+
+def _acquire():
+    with _lock:
+        if _idle:
+            return _idle.pop()
+    return _new_parser()
+
+
+def _release(item) -> None:
+    with _lock:
+        _idle.append(item)
+
+
+# ---- errors in the user's words -----------------------------------------------------------
+
+
+def _describe_token(token) -> str:
+    if token.type == "$END":
+        return "end of file"
+    text = token.value
+    if len(text) > 30:
+        text = text[:27] + "..."
+    kind = token.type
+    if kind in ("NUMBER_TABLE", "NUMBER_MATRIX"):
+        return "a table"
+    if kind == "NAME":
+        return f"name `{text}`"
+    if kind == "NUMBER":
+        return f"number `{text}`"
+    if kind == "STRING":
+        return f"string {text}"
+    return f"`{text}`"
+
+
+def _describe_expected(expected) -> str:
+    names = set(expected)
+    parts: list[str] = []
+    if _ENTRY_START <= names:
+        parts.append("an entry")
+        names -= _ENTRY_START
+    elif _VALUE_START <= names:
+        parts.append("a value")
+        names -= _VALUE_START
+    for name in ("EQUAL", "RBRACE", "RSQB", "STRING", "NUMBER", "NAME", "_SEP", "$END"):
+        if name in names:
+            parts.append(_DESCRIPTIONS[name])
+            names.discard(name)
+    parts.extend(sorted(_DESCRIPTIONS.get(n, n) for n in names))
+    if not parts:
+        return "something else"
+    if len(parts) == 1:
+        return parts[0]
+    return ", ".join(parts[:-1]) + " or " + parts[-1]
+
+
+def _token_message(state: _State, token, expected) -> str:
+    prev = state.prev
+    found = _describe_token(token)
+    if token.type == "EQUAL" and prev is not None and prev.type in ("TRUE", "FALSE", "NIL"):
+        word = prev.value
+        return f'`{word}` is a reserved word: quote it to use it as a key (`"{word}" = ...`)'
+    if token.type == "_SEP":
+        if prev is not None and prev.type == "_SEP":
+            return "two separators in a row: write one `,` or `;` between entries"
+        return f"unexpected `{token.value}`: a separator must follow an entry"
+    if token.type == "RBRACE" and state.closed_unopened and "RBRACE" not in expected:
+        return "unexpected `}`: no table is open here"
+    if token.type == "$END" and "RBRACE" in expected and state.open_braces:
+        line, column = state.source.line_col(state.open_braces[-1])
+        return f"expected `}}` to close the table opened at line {line}, column {column}, found end of file"
+    context = ""
+    if prev is not None:
+        if prev.type == "INCLUDE" and "STRING" in expected:
+            return f'expected the file name after `include` (`include "file.graphics"`), found {found}'
+        if "EQUAL" in expected and prev.type in ("NAME", "INCLUDE", "STRING", "RSQB"):
+            key = prev.value if prev.type != "RSQB" else "[...]"
+            if expected == {"EQUAL"} or set(expected) <= {"EQUAL"}:
+                return f"expected `=` after key `{key}`, found {found}"
+            return f"expected `=` or a value after `{key}`, found {found}"
+        if prev.type == "EQUAL":
+            context = " after `=`"
+    return f"expected {_describe_expected(expected)}{context}, found {found}"
+
+
+_MALFORMED_NUMBER = re.compile(r"-?[0-9.][0-9A-Za-z_.]*(?:[eE][-+][0-9A-Za-z_.]*)?(?:-[0-9.][0-9A-Za-z_.]*)*")
+_MALFORMED_NAME = re.compile(r"[^\s{}\[\]=,;\"]+")
+
+
+def _characters_message(text: str, pos: int) -> tuple[str, int]:
+    """The message for text the lexer cannot read at `pos`, and where to go on reading."""
+    char = text[pos]
+    line_end = len(text)
+    for terminator in ("\n", "\r"):
+        found = text.find(terminator, pos)
+        if found >= 0:
+            line_end = min(line_end, found)
+    if char == '"':
+        return "unterminated string: a string must end with `\"` on the line it starts", line_end
+    if char == "'":
+        return "strings use double quotes: `\"...\"`, not `'...'`", pos + 1
+    if text.startswith("--", pos):
+        return "unfinished long comment: it needs its closing `]]` (with as many `=` as it opened with)", len(text)
+    if char == "+":
+        return "a number may not start with `+` (write `1`, not `+1`)", pos + 1
+    if char == "-" and (pos + 1 >= len(text) or not (text[pos + 1].isdigit() or text[pos + 1] == ".")):
+        return "`-` must stand directly before a number", pos + 1
+    if char == "." and not text[pos + 1 : pos + 2].isdigit():
+        if pos > 0 and (text[pos - 1].isalnum() or text[pos - 1] == "_"):
+            return 'a name cannot contain `.`: quote the key (`"a.b" = ...`) or use a nested table', pos + 1
+        return "unexpected character `.`", pos + 1
+    if char.isdigit() or char in ".-":
+        match = _MALFORMED_NUMBER.match(text, pos)
+        end = match.end() if match else pos + 1
+        numeral = text[pos:end]
+        if "-" in numeral.lstrip("-").replace("e-", "").replace("E-", ""):
+            return f"malformed number `{numeral}`: there is no arithmetic here; separate numbers with `,`", end
+        return f"malformed number `{numeral}`", end
+    if char.isprintable() and not char.isspace():
+        return f"unexpected character `{char}`", pos + 1
+    return f"unexpected character U+{ord(char):04X}", pos + 1
+
+
+# ---- error recovery -----------------------------------------------------------------------
+
+
+def _try_feed(interactive, types) -> object | None:
+    import lark
+
+    copy = interactive.copy()
+    try:
+        for type_ in types:
+            copy.feed_token(lark.Token(type_, ""))
+    except lark.exceptions.UnexpectedInput:
+        return None
+    return copy
+
+
+_COMPLETIONS = ((), ("NIL",), ("EQUAL", "NIL"), ("RSQB", "EQUAL", "NIL"))
+
+
+def _recover(state: _State, error, text: str) -> bool:
+    """Called by Lark at a syntax error: record it, then put the parser back on its feet."""
+    import lark
+
+    if len(state.errors) >= MAX_ERRORS:
+        return False
+    if isinstance(error, lark.exceptions.UnexpectedCharacters):
+        pos = error.pos_in_stream
+        message, resume = _characters_message(text, pos)
+        state.error(pos, max(pos + 1, min(resume, len(text))), message)
+        lexer_state = error.interactive_parser.lexer_thread.state
+        lexer_state.line_ctr.feed(text[lexer_state.line_ctr.char_pos : max(resume, pos + 1)])
+        return True
+    token = error.token
+    interactive = error.interactive_parser
+    expected = interactive.accepts()
+    line_of = state.source.line_col
+    if token.type == "$END":
+        state.error(len(text), len(text), _token_message(state, token, expected))
+        # Close whatever is open so that the parse can end with what it has.
+        for prefix in _COMPLETIONS:
+            fixed = _try_feed(interactive, prefix)
+            while fixed is not None and "$END" not in fixed.accepts() and "RBRACE" in fixed.accepts():
+                fixed.feed_token(lark.Token("RBRACE", ""))
+            if fixed is not None and "$END" in fixed.accepts():
+                interactive.parser_state = fixed.parser_state
+                return True
+        return False
+    prev = state.prev
+    report = lambda: state.error(token.start_pos, token.end_pos, _token_message(state, token, expected))
+    if prev is not None and line_of(prev.end_pos)[0] < line_of(token.start_pos)[0]:
+        # An entry left unfinished on its line: complete it and go on with this token. When the
+        # entry is unfinished because of an error already reported on its line, say nothing more.
+        echo = bool(state.errors) and state.last_error_line == line_of(prev.end_pos)[0]
+        for prefix in _COMPLETIONS:
+            fixed = _try_feed(interactive, prefix)
+            if fixed is not None and token.type in fixed.accepts():
+                if not echo:
+                    report()
+                interactive.parser_state = fixed.parser_state
+                interactive.feed_token(token)
+                return True
+    report()
+    return True  # drop the token
+
+
+# ---- the entry point ----------------------------------------------------------------------
+
+
+def parse(text: str | bytes, path: str | Path | None = None) -> Document:
+    """Parse a file's text (or bytes) into a `Document`; raises ParseError with every error."""
+    display_path = str(path) if path is not None else "<string>"
+    has_bom = False
+    if isinstance(text, (bytes, bytearray)):
+        try:
+            text, has_bom = decode(bytes(text))
+        except DecodeError as error:
+            raise ParseError(
+                [Diagnostic(SYNTAX_ERROR, error.message, None, path=display_path, position=(error.line, error.column))]
+            ) from None
+    elif text.startswith("\ufeff"):
+        text, has_bom = text[1:], True
+    source = SourceFile(text, path, has_bom=has_bom)
+    if "\x00" in text:
+        pos = text.index("\x00")
+        raise ParseError(
+            [Diagnostic(SYNTAX_ERROR, "a NUL character: this looks like a binary file, not text", source.span(pos, pos + 1))]
+        )
+    import lark
+
+    parser, builder = _acquire()
+    state = _State(source)
+    builder.state = state
+    entries: list = []
+    try:
+        entries = parser.parse(text, on_error=lambda e: _recover(state, e, text))
+    except _TooDeep as deep:
+        state.errors.append(
+            Diagnostic(
+                SYNTAX_ERROR,
+                f"tables nested deeper than {MAX_DEPTH} levels",
+                source.span(deep.start, deep.end),
+            )
+        )
+    except lark.exceptions.UnexpectedInput as error:
+        # Recovery gave up (too many errors, or nothing left to resume with).
+        if not state.errors:
+            pos = getattr(error, "pos_in_stream", None) or 0
+            state.error(pos, pos + 1, "syntax error")
+    finally:
+        builder.state = None
+        _release((parser, builder))
+    if state.errors:
+        state.errors.sort(key=lambda d: d.span.start if d.span else 0)
+        raise ParseError(state.errors)
+    return Document(source, entries, state.comments, state.notes)

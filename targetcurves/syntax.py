@@ -1,0 +1,213 @@
+"""The syntax tree: what a file says, as written, with the span of every node.
+
+Nodes hold character offsets into their `SourceFile`; `node.span` makes a `Span` on demand.
+Comments are kept on the `Document` in source order (the formatter attaches them to nodes).
+A table of numbers that the lexer read as one token (`NumberTable`) keeps its text; the
+position and spelling of each single number in it are found again only when asked for.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Union
+
+from .source import SourceFile, Span
+
+
+class Node:
+    __slots__ = ("source", "start", "end")
+
+    def __init__(self, source: SourceFile, start: int, end: int):
+        self.source = source
+        self.start = start
+        self.end = end
+
+    @property
+    def span(self) -> Span:
+        return Span(self.source, self.start, self.end)
+
+    @property
+    def text(self) -> str:
+        """The node's source text, exactly as written."""
+        return self.source.text[self.start : self.end]
+
+    def __repr__(self) -> str:
+        return f"<{type(self).__name__} {self.text[:40]!r}>"
+
+
+# ---- values -------------------------------------------------------------------------------
+
+
+class Number(Node):
+    """A numeral: `value` is an int or a float (Lua 5.4 rules); the text is kept as written."""
+
+    __slots__ = ("value",)
+
+    def __init__(self, source, start, end, value: int | float):
+        super().__init__(source, start, end)
+        self.value = value
+
+
+class String(Node):
+    """A double-quoted string; `value` is the text with escapes resolved."""
+
+    __slots__ = ("value",)
+
+    def __init__(self, source, start, end, value: str):
+        super().__init__(source, start, end)
+        self.value = value
+
+
+class Boolean(Node):
+    __slots__ = ("value",)
+
+    def __init__(self, source, start, end, value: bool):
+        super().__init__(source, start, end)
+        self.value = value
+
+
+class Nil(Node):
+    __slots__ = ()
+    value = None
+
+
+class TableNode(Node):
+    """A table constructor `{ ... }` with its entries in source order."""
+
+    __slots__ = ("entries",)
+
+    def __init__(self, source, start, end, entries: list[Entry]):
+        super().__init__(source, start, end)
+        self.entries = entries
+
+
+# One numeral of the JSON-compatible form the NUMBER_TABLE terminal accepts.
+_NUMERAL = re.compile(r"-?(?:0|[1-9][0-9]*)(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?")
+_ROW = re.compile(r"\{[^{}]*\}")
+
+
+class NumberTable(Node):
+    """`{ 1, 2.5, -3 }` (rows = 1) or `{ {0, 1}, {2, 3} }` (rows = 2), read as one token.
+
+    `values` is the list of numbers (or of lists of numbers); spans of single numbers are
+    found again from the text by `element_span`, only when something asks.
+    """
+
+    __slots__ = ("values", "nested", "_offsets", "_row_spans")
+
+    def __init__(self, source, start, end, values: list, nested: bool):
+        super().__init__(source, start, end)
+        self.values = values
+        self.nested = nested
+        self._offsets: list[list[tuple[int, int]]] | list[tuple[int, int]] | None = None
+        self._row_spans: list[tuple[int, int]] | None = None
+
+    def _numeral_offsets(self, start: int, end: int) -> list[tuple[int, int]]:
+        text = self.source.text
+        return [(start + m.start(), start + m.end()) for m in _NUMERAL.finditer(text[start:end])]
+
+    def row_offsets(self) -> list[tuple[int, int]]:
+        """[start, end) of each inner `{...}` of a nested table."""
+        if self._row_spans is None:
+            inner_start = self.start + 1
+            body = self.source.text[inner_start : self.end - 1]
+            self._row_spans = [
+                (inner_start + m.start(), inner_start + m.end()) for m in _ROW.finditer(body)
+            ]
+        return self._row_spans
+
+    def element_offsets(self, row: int | None = None) -> list[tuple[int, int]]:
+        """[start, end) of each numeral: of the table, or of one row (0-based) when nested."""
+        if row is None:
+            if self._offsets is None:
+                self._offsets = self._numeral_offsets(self.start, self.end)
+            return self._offsets  # type: ignore[return-value]
+        start, end = self.row_offsets()[row]
+        return self._numeral_offsets(start, end)
+
+    def element_span(self, index: int, row: int | None = None) -> Span:
+        start, end = self.element_offsets(row)[index]
+        return Span(self.source, start, end)
+
+    def row_span(self, row: int) -> Span:
+        start, end = self.row_offsets()[row]
+        return Span(self.source, start, end)
+
+    def element_text(self, index: int, row: int | None = None) -> str:
+        start, end = self.element_offsets(row)[index]
+        return self.source.text[start:end]
+
+
+Value = Union[Number, String, Boolean, Nil, TableNode, NumberTable]
+
+
+# ---- keys and entries ---------------------------------------------------------------------
+
+
+class Key(Node):
+    """A key as written: `name`, `"quoted"`, `["bracket"]` or `[12]`; `value` is str or int."""
+
+    __slots__ = ("value", "form")
+
+    def __init__(self, source, start, end, value: str | int, form: str):
+        super().__init__(source, start, end)
+        self.value = value
+        #: "name", "string", "bracket-string" or "bracket-number"
+        self.form = form
+
+
+class Keyed(Node):
+    """`key = value`."""
+
+    __slots__ = ("key", "value")
+
+    def __init__(self, source, start, end, key: Key, value: Value):
+        super().__init__(source, start, end)
+        self.key = key
+        self.value = value
+
+
+class Positional(Node):
+    """A bare value, assigned to the next array index."""
+
+    __slots__ = ("value",)
+
+    def __init__(self, source, start, end, value: Value):
+        super().__init__(source, start, end)
+        self.value = value
+
+
+class Include(Node):
+    """`include "path"`."""
+
+    __slots__ = ("path",)
+
+    def __init__(self, source, start, end, path: String):
+        super().__init__(source, start, end)
+        self.path = path
+
+
+Entry = Union[Keyed, Positional, Include]
+
+
+class Comment(Node):
+    """`-- ...` or `--[[ ... ]]`; `text` (inherited) is the comment as written."""
+
+    __slots__ = ()
+
+    @property
+    def is_long(self) -> bool:
+        return self.text.startswith("--[") and bool(re.match(r"--\[=*\[", self.text))
+
+
+class Document(Node):
+    """A whole file: its top-level entries, its comments, and non-fatal problems found."""
+
+    __slots__ = ("entries", "comments", "notes")
+
+    def __init__(self, source: SourceFile, entries: list[Entry], comments: list[Comment], notes):
+        super().__init__(source, 0, len(source.text))
+        self.entries = entries
+        self.comments = comments
+        #: Diagnostics that do not stop reading the file (a numeral that overflows, say).
+        self.notes = notes
