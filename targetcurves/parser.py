@@ -66,14 +66,15 @@ def numeral_value(text: str) -> int | float:
 
     An integer numeral is an int; a decimal integer that does not fit 64 bits becomes a float,
     a hexadecimal one wraps around (both as in Lua 5.4). Anything with `.` or an exponent is a
-    float, correctly rounded.
+    float, correctly rounded; one too large for a float is infinity (reported as TC004).
     """
     negative = text.startswith("-")
     body = text[1:] if negative else text
     if body[:2] in ("0x", "0X"):
-        value: int | float = _wrap_int64(int(body, 16))
+        digits = body[2:].lstrip("0")[-16:] or "0"  # only the low 64 bits survive the wrap
+        value: int | float = _wrap_int64(int(digits, 16))
         return _wrap_int64(-value) if negative else value  # type: ignore[arg-type]
-    if "." in body or "e" in body or "E" in body:
+    if "." in body or "e" in body or "E" in body or len(body.lstrip("0")) > 19:
         value = float(body)
     else:
         value = int(body)
@@ -82,33 +83,35 @@ def numeral_value(text: str) -> int | float:
     return -value if negative else value
 
 
-_LONG_DIGITS = re.compile(r"[0-9]{19}")
-_MAY_OVERFLOW = re.compile(r"[eE]|[0-9]{309}")
+# An integer part of 19 digits or more may not fit 64 bits (or even Python's int-from-text
+# limit): such a table takes the slow path, numeral by numeral.
+_LONG_DIGITS = re.compile(r"(?<![0-9.])[0-9]{19}")
+_NUMERAL_TOKEN = re.compile(r"-?[0-9][0-9.eE+-]*")
 _TO_JSON = str.maketrans("{};", "[],")
 _TRAILING_COMMA = re.compile(r",(\s*)\]")
+_ROW_GAP = re.compile(r"\](?=[ \t\n\r\f\v]*\[)")
+_ROW_TEXT = re.compile(r"\{[^{}]*\}")
+_INF = float("inf")
 
 
-def _lua_number(value):
-    # json.loads keeps big integers exact; Lua 5.4 reads a decimal integer of 64 bits or more
-    # as a float (-2^63 too: the sign is applied to the float 2^63).
-    if type(value) is int and not -_INT64 < value < _INT64:
-        return -float(-value) if value < 0 else float(value)
-    return value
-
-
-def _number_table_values(text: str):
-    """The numbers of a NUMBER_TABLE / NUMBER_MATRIX token, by the C JSON parser."""
-    json_text = text.translate(_TO_JSON)
-    try:
-        values = json.loads(json_text)
-    except ValueError:  # a trailing separator: JSON has none
-        values = json.loads(_TRAILING_COMMA.sub(r"\1]", json_text))
+def _number_table_values(text: str, nested: bool) -> list:
+    """The numbers of a NUMBER_TABLE / NUMBER_MATRIX token, by the C JSON parser (the token
+    holds only JSON-compatible numerals, so json.loads reads them as Lua would)."""
     if _LONG_DIGITS.search(text):
-        values = [
-            [_lua_number(v) for v in item] if type(item) is list else _lua_number(item)
-            for item in values
-        ]
-    return values
+        if nested:
+            return [_numerals(row) for row in _ROW_TEXT.findall(text[1:-1])]
+        return _numerals(text)
+    json_text = text.translate(_TO_JSON)
+    if nested:  # rows may stand apart with no separator: JSON needs a comma there
+        json_text = _ROW_GAP.sub("],", json_text)
+    try:
+        return json.loads(json_text)
+    except ValueError:  # a trailing separator: JSON has none
+        return json.loads(_TRAILING_COMMA.sub(r"\1]", json_text))
+
+
+def _numerals(text: str) -> list:
+    return [numeral_value(m.group()) for m in _NUMERAL_TOKEN.finditer(text)]
 
 
 # ---- strings ------------------------------------------------------------------------------
@@ -271,9 +274,10 @@ class _Builder:
 
     def _number_table(self, token, nested: bool):
         st = self.state
-        values = _number_table_values(token.value)
+        text = token.value
+        values = _number_table_values(text, nested)
         node = NumberTable(st.source, token.start_pos, token.end_pos, values, nested)
-        if _MAY_OVERFLOW.search(token.value):
+        if "e" in text or "E" in text or "9" * 19 in text or len(text) > 300:
             self._check_overflow(node)
         return node
 
@@ -286,6 +290,8 @@ class _Builder:
     def _check_overflow(self, node: NumberTable) -> None:
         rows = node.values if node.nested else [node.values]
         for r, row in enumerate(rows):
+            if _INF not in row and -_INF not in row:
+                continue
             for i, value in enumerate(row):
                 if type(value) is float and math.isinf(value):
                     span = node.element_span(i, r if node.nested else None)
