@@ -1,0 +1,918 @@
+"""The numeric curve model and its exact, vectorised evaluator (SPEC section 3).
+
+A :class:`Curve` validates its points once, corrects regressive Bezier handles with the rule
+OpenUSD's Ts library applies when it evaluates a spline, and precomputes per-segment tables, in
+the manner of ``scipy.interpolate.PPoly``: evaluating is then vectorised numpy.
+
+How evaluation works (see docs/curves.md for the semantics):
+
+* The curve's input range is cut into *cells*: one per step, linear or "hermite-equivalent"
+  segment (a Bezier segment whose input handles sit at 1/3 and 2/3, or whose four control points
+  are collinear: its value is a cubic, or a straight line, in x), several per other Bezier
+  segment, plus one zero-width cell at the last point. A cell is found in O(1) by a uniform
+  bucket table with a few exact corrections (equivalent to ``np.searchsorted(..., "right")``).
+* In a general Bezier cell, t with X(t) = x is found by a polynomial guess of t(x) fitted at
+  construction, then one Newton step. The guess of every cell is certified at construction:
+  its sampled error E must satisfy ``max|X''| E^2 / (2 min X') <= 1e-16`` (the Newton error
+  bound), else the cell is split, and a cell still failing at the depth limit (next to a
+  vertical tangent) is marked *hard*: queries landing in it are solved by a bracketed
+  Newton-bisection iteration to machine precision instead. The answer is exact to ~1e-15 of t.
+* Queries are processed in cache-sized chunks; dimensions share the cell search, and dimensions
+  whose input handles agree share the t solve.
+
+numpy only; no scipy, no usd-core.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any, NamedTuple
+
+import numpy as np
+
+__all__ = ["BEHAVIOURS", "INTERPOLATIONS", "Curve", "HandleCorrection"]
+
+INTERPOLATIONS = ("step", "linear", "bezier")
+BEHAVIOURS = ("constant", "gradient", "cycle", "oscillate", "cycle_relative")
+
+# Anti-regression constants of OpenUSD Ts, pxr/base/ts/regressionPreventer.cpp:
+# kWritePadding, kReadPadding, kContainedMax.
+_TS_WRITE_PADDING = 1e-5
+_TS_READ_PADDING = 1e-6
+_TS_CONTAINED_MAX = 1.0
+
+# A Bezier segment is treated as a polynomial in x when its input handles sit at 1/3 and 2/3
+# of the segment to within this fraction of the segment width (the t error is below it).
+_HERMITE_TOL = 1e-14
+# Collinear control points (the segment is a straight line): allowed deviation of a handle
+# from the chord, relative to the segment's value extent.
+_COLLINEAR_TOL = 1e-14
+
+_CHUNK = 16384  # queries per block: keeps the temporaries in L1/L2
+_GUESS_DEGREE = 5  # quintic Hermite guess of t(x) in a general Bezier cell
+_INITIAL_CELLS = 4  # cells per general Bezier segment before refinement
+_MAX_DEPTH = 8  # bisections of a cell before it is left "hard"
+_SAMPLES = 16  # interior samples that certify a cell's guess
+_NEWTON_TOL = 1e-16  # required bound on the t error after the one Newton step
+
+
+class HandleCorrection(NamedTuple):
+    """A Bezier segment (and output dimension) whose handles were corrected for evaluation.
+
+    ``out_backwards``: the out handle of point ``segment`` lay before its point (collapsed onto
+    it). ``in_backwards``: the in handle of point ``segment + 1`` lay after its point (collapsed).
+    ``overreach``: the handles were shortened by Ts's anti-regression "Keep Ratio" rule.
+    ``out_handle`` / ``in_handle``: the corrected absolute handles (input, output) as used.
+    """
+
+    segment: int
+    dim: int
+    out_backwards: bool
+    in_backwards: bool
+    overreach: bool
+    out_handle: tuple[float, float]
+    in_handle: tuple[float, float]
+
+
+def _float_array(value: Any, what: str) -> np.ndarray:
+    if isinstance(value, (str, bytes)):
+        raise ValueError(f"{what} must be numbers, not a string")
+    try:
+        arr = np.array(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{what} must contain only numbers ({exc})") from None
+    probe = np.asarray(value)
+    if probe.dtype == bool:
+        raise ValueError(f"{what} must contain numbers, not booleans")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{what} must contain only finite numbers")
+    return arr
+
+
+def _readonly(arr: np.ndarray) -> np.ndarray:
+    arr = np.array(arr, dtype=float)
+    arr.flags.writeable = False
+    return arr
+
+
+def _solve_monotone(a, b, c, d, t, lo, hi, max_iter: int = 200):
+    """Solve ((a t + b) t + c) t + d = 0 for t in [lo, hi], the cubic non-decreasing there.
+
+    Vectorised bracketed Newton-bisection: a Newton step that leaves the bracket is replaced by
+    a bisection, and every sixth step bisects anyway, so the bracket always shrinks. Converges
+    to machine precision (the loop runs on the unconverged elements only).
+    """
+    a = np.asarray(a, dtype=float)
+    shape = a.shape
+    a = a.ravel()
+    b = np.broadcast_to(b, shape).ravel()
+    c = np.broadcast_to(c, shape).ravel()
+    d = np.broadcast_to(d, shape).ravel()
+    lo = np.array(np.broadcast_to(lo, shape), dtype=float).ravel()
+    hi = np.array(np.broadcast_to(hi, shape), dtype=float).ravel()
+    t = np.array(np.broadcast_to(t, shape), dtype=float).ravel()
+    bad = ~np.isfinite(t)
+    t[bad] = 0.5 * (lo[bad] + hi[bad])
+    np.clip(t, lo, hi, out=t)
+    result = t.copy()
+    idx = np.arange(t.size)
+    with np.errstate(all="ignore"):
+        for it in range(max_iter):
+            if idx.size == 0:
+                break
+            f = ((a * t + b) * t + c) * t + d
+            fp = (3.0 * a * t + 2.0 * b) * t + c
+            lo = np.where(f < 0, t, lo)
+            hi = np.where(f > 0, t, hi)
+            tn = t - f / fp
+            ok = (tn > lo) & (tn < hi)
+            if it % 6 == 5:
+                ok[:] = False
+            tn = np.where(ok, tn, 0.5 * (lo + hi))
+            done = (f == 0) | (np.abs(tn - t) <= 1e-16 * np.maximum(1.0, np.abs(t))) | (
+                hi - lo <= 2.3e-16 * np.maximum(1.0, np.abs(tn))
+            )
+            final = np.where(f == 0, t, tn)
+            result[idx[done]] = final[done]
+            keep = ~done
+            idx = idx[keep]
+            a, b, c, d, lo, hi, t = a[keep], b[keep], c[keep], d[keep], lo[keep], hi[keep], tn[keep]
+        if idx.size:
+            result[idx] = t
+    return result.reshape(shape)
+
+
+def _hermite_quintic(f0, f1, d0, d1, s0, s1):
+    """Coefficients c0..c5 (last axis) of the quintic on z in [0, 1] with the given values,
+    first and second derivatives at 0 and 1."""
+    c0, c1, c2 = f0, d0, 0.5 * s0
+    A = f1 - c0 - c1 - c2
+    B = d1 - c1 - 2.0 * c2
+    C = s1 - 2.0 * c2
+    c3 = 10.0 * A - 4.0 * B + 0.5 * C
+    c4 = -15.0 * A + 7.0 * B - C
+    c5 = 6.0 * A - 3.0 * B + 0.5 * C
+    return np.stack([c0, c1, c2, c3, c4, c5], axis=-1)
+
+
+def _horner(coefs, z):
+    """Evaluate sum coefs[..., k] z^k (coefs on the last axis)."""
+    r = coefs[..., -1] * np.ones_like(z)
+    for k in range(coefs.shape[-1] - 2, -1, -1):
+        r = r * z + coefs[..., k]
+    return r
+
+
+def _certify(A, B, C, sa, sb):
+    """Fit and certify the guess of t(s) on cells [sa, sb] of normalised segments
+    x(t) = A t^3 + B t^2 + C t (x and s in units of the segment width, x(0)=0, x(1)=1).
+
+    Returns (passed, coefficients in z = (s - sa)/(sb - sa), ta, tb).
+    """
+    grid = np.linspace(0.0, 1.0, _SAMPLES + 2)
+    ds = sb - sa
+    s = sa[:, None] + ds[:, None] * grid[None, :]
+    s[:, -1] = sb
+    A2, B2, C2 = A[:, None], B[:, None], C[:, None]
+    t0 = np.clip(s, 0.0, 1.0)  # initial guess: the linear t
+    t = _solve_monotone(A2 + 0 * s, B2, C2, -s, t0, 0.0, 1.0)
+    t[:, 0] = np.where(sa == 0.0, 0.0, t[:, 0])
+    t[:, -1] = np.where(sb == 1.0, 1.0, t[:, -1])
+    ta, tb = t[:, 0], t[:, -1]
+    with np.errstate(all="ignore"):
+        xpa = (3.0 * A * ta + 2.0 * B) * ta + C
+        xpb = (3.0 * A * tb + 2.0 * B) * tb + C
+        xppa = 6.0 * A * ta + 2.0 * B
+        xppb = 6.0 * A * tb + 2.0 * B
+        # dt/ds = 1/x', d2t/ds2 = -x''/x'^3; in z: times ds, ds^2
+        d0 = ds / xpa
+        d1 = ds / xpb
+        s0 = -xppa / xpa**3 * ds * ds
+        s1 = -xppb / xpb**3 * ds * ds
+        coefs = _hermite_quintic(ta, tb, d0, d1, s0, s1)
+        ends_ok = (xpa > 0) & (xpb > 0) & np.all(np.isfinite(coefs), axis=-1)
+        linear = np.zeros_like(coefs)
+        linear[:, 0] = ta
+        linear[:, 1] = tb - ta
+        coefs = np.where(ends_ok[:, None], coefs, linear)
+        guess = _horner(coefs[:, None, :], grid[None, :])
+        err = np.max(np.abs(guess[:, 1:-1] - t[:, 1:-1]), axis=1)
+        E = 2.0 * err + 4e-16
+        lo, hi = ta - E, tb + E
+        # min of x' = 3A t^2 + 2B t + C over [lo, hi]; max |x''| (linear) at the ends
+        xp_lo = (3.0 * A * lo + 2.0 * B) * lo + C
+        xp_hi = (3.0 * A * hi + 2.0 * B) * hi + C
+        m1 = np.minimum(xp_lo, xp_hi)
+        tv = np.where(A > 0, -B / (3.0 * A), np.nan)
+        inside = (A > 0) & (tv > lo) & (tv < hi)
+        xp_v = (3.0 * A * tv + 2.0 * B) * tv + C
+        m1 = np.where(inside, np.minimum(m1, xp_v), m1)
+        M2 = np.maximum(np.abs(6.0 * A * lo + 2.0 * B), np.abs(6.0 * A * hi + 2.0 * B))
+        bound = M2 * E * E / (2.0 * m1)
+        passed = ends_ok & (m1 > 0) & np.isfinite(err) & (bound <= _NEWTON_TOL)
+    return passed, coefs, ta, tb
+
+
+class _Group:
+    """Dimensions that share X(t) in every cell (and so the t solve)."""
+
+    __slots__ = ("dims", "g", "a", "b", "c", "d", "a3", "b2", "hard", "hard_any")
+
+
+class Curve:
+    """A Targetware curve: points, interpolation, handles and out-of-range behaviours.
+
+    ``input``: n numbers, strictly increasing (n >= 1). ``output``: shape (n,) for a scalar
+    curve or (n, D) for a D-dimensional one. ``in_tangent`` / ``out_tangent``: None or shape
+    (n, 2*D): the absolute handle positions, per dimension d the pair (input, output) at columns
+    2d, 2d+1. ``interpolation``: "step", "linear", "bezier", or a sequence of n of them (point
+    i's method governs segment i). ``pre`` / ``post``: "constant", "gradient", "cycle",
+    "oscillate", "cycle_relative".
+
+    ``curve(x, nu=0)`` evaluates (``nu=1``: the first derivative); see docs/curves.md.
+    Invalid arguments raise ``ValueError``.
+    """
+
+    def __init__(
+        self,
+        input: Any,  # noqa: A002 - the curve key's name
+        output: Any,
+        in_tangent: Any = None,
+        out_tangent: Any = None,
+        interpolation: str | Sequence[str] = "linear",
+        pre: str = "constant",
+        post: str = "constant",
+        *,
+        name: str | None = None,
+    ) -> None:
+        xs = _float_array(input, "input")
+        if xs.ndim != 1:
+            raise ValueError(f"input must be a flat sequence of numbers, got shape {xs.shape}")
+        n = xs.size
+        if n < 1:
+            raise ValueError("a curve needs at least one point (input is empty)")
+        if n > 1:
+            steps = np.diff(xs)
+            if not np.all(steps > 0):
+                i = int(np.flatnonzero(~(steps > 0))[0])
+                raise ValueError(
+                    f"input must be strictly increasing: input[{i + 1}] = {xs[i + 1]!r} "
+                    f"does not exceed input[{i}] = {xs[i]!r}"
+                )
+        ys = _float_array(output, "output")
+        if ys.ndim == 1:
+            scalar = True
+            Y = ys[:, None]
+        elif ys.ndim == 2:
+            scalar = False
+            Y = ys
+            if ys.shape[1] < 1:
+                raise ValueError("output points must have at least one dimension")
+        else:
+            raise ValueError(f"output must have shape (n,) or (n, D), got {ys.shape}")
+        if ys.shape[0] != n:
+            raise ValueError(f"input has {n} points but output has {ys.shape[0]}")
+        D = Y.shape[1]
+
+        if isinstance(interpolation, str):
+            methods = [interpolation] * n
+        else:
+            try:
+                methods = list(interpolation)
+            except TypeError:
+                raise ValueError("interpolation must be a string or a sequence of strings") from None
+            if len(methods) != n:
+                raise ValueError(f"interpolation has {len(methods)} entries but the curve has {n} points")
+        for i, m in enumerate(methods):
+            if not isinstance(m, str) or m not in INTERPOLATIONS:
+                where = "" if isinstance(interpolation, str) else f" at point {i}"
+                raise ValueError(f"unknown interpolation {m!r}{where}; expected one of {', '.join(INTERPOLATIONS)}")
+        for which, b in (("pre", pre), ("post", post)):
+            if not isinstance(b, str) or b not in BEHAVIOURS:
+                raise ValueError(f"unknown {which} behaviour {b!r}; expected one of {', '.join(BEHAVIOURS)}")
+
+        if (in_tangent is None) != (out_tangent is None):
+            raise ValueError("in_tangent and out_tangent must be given together (both or neither)")
+        tin = tout = None
+        if in_tangent is not None:
+            tin = _float_array(in_tangent, "in_tangent")
+            tout = _float_array(out_tangent, "out_tangent")
+            for what, t in (("in_tangent", tin), ("out_tangent", tout)):
+                if t.shape != (n, 2 * D):
+                    raise ValueError(f"{what} must have shape ({n}, {2 * D}) (2 numbers per output dimension per point), got {t.shape}")
+        seg_interp = tuple(methods[: n - 1])
+        if "bezier" in seg_interp and tin is None:
+            raise ValueError("bezier segments need in_tangent and out_tangent")
+
+        self._name = name
+        self._xs = _readonly(xs)
+        self._ys = _readonly(ys)
+        self._Y = np.ascontiguousarray(Y, dtype=float)
+        self._scalar = scalar
+        self._D = D
+        self._n = n
+        self._methods = tuple(methods)
+        self._seg_interp = seg_interp
+        self._pre = pre
+        self._post = post
+        self._tin = None if tin is None else _readonly(tin)
+        self._tout = None if tout is None else _readonly(tout)
+        self._x0 = float(xs[0])
+        self._x1 = float(xs[-1])
+        self._L = self._x1 - self._x0
+        if n > 1:
+            self._slope_pre = (Y[1] - Y[0]) / (xs[1] - xs[0])
+            self._slope_post = (Y[-1] - Y[-2]) / (xs[-1] - xs[-2])
+        else:
+            self._slope_pre = self._slope_post = np.zeros(D)
+        self._delta = Y[-1] - Y[0]
+        self._corrections: tuple[HandleCorrection, ...] = ()
+        self._cin = self._cout = None
+        if n > 1:
+            self._build()
+
+    # ------------------------------------------------------------------ construction
+
+    def _build(self) -> None:
+        xs, Y, D, n = np.asarray(self._xs), self._Y, self._D, self._n
+        S = n - 1
+        h = np.diff(xs)
+        interp = np.array(self._seg_interp)
+        is_bez = interp == "bezier"
+        is_lin = interp == "linear"
+        y0, y1 = Y[:-1], Y[1:]
+        # power-form coefficients of Y(t) per segment and dim: Y = ya t^3 + yb t^2 + yc t + yd
+        ya = np.zeros((S, D))
+        yb = np.zeros((S, D))
+        yc = np.where(is_lin[:, None], y1 - y0, 0.0)
+        yd = y0.copy()
+        # normalised X(t)/h - x_i per segment and dim (linear: t)
+        XA = np.zeros((S, D))
+        XB = np.zeros((S, D))
+        XC = np.ones((S, D))
+        general = np.zeros(S, dtype=bool)
+
+        bi = np.flatnonzero(is_bez)
+        if bi.size:
+            P1x, P1y, P2x, P2y = self._correct_handles(bi)
+            xa_, xb_ = xs[bi][:, None], xs[bi + 1][:, None]
+            hb = h[bi][:, None]
+            ya0, ya1 = Y[bi], Y[bi + 1]
+            # collinear: both handles on the chord -> a straight line in x
+            chord = (ya1 - ya0) / hb
+            dev1 = np.abs(P1y - (ya0 + chord * (P1x - xa_)))
+            dev2 = np.abs(P2y - (ya0 + chord * (P2x - xa_)))
+            extent = np.maximum.reduce([np.abs(ya1 - ya0), np.abs(P1y - ya0), np.abs(P2y - ya0)])
+            scale = extent + 4 * np.finfo(float).eps * np.maximum(np.abs(ya0), np.abs(ya1))
+            line = (dev1 <= _COLLINEAR_TOL * scale) & (dev2 <= _COLLINEAR_TOL * scale)
+            w1 = (P1x - xa_) / hb
+            w2 = (xb_ - P2x) / hb
+            herm = (np.abs(w1 - 1.0 / 3.0) <= _HERMITE_TOL) & (np.abs(w2 - 1.0 / 3.0) <= _HERMITE_TOL)
+            # Bezier power form (as Ts's _Cubic::FromPoints)
+            by_a = -ya0 + 3 * P1y - 3 * P2y + ya1
+            by_b = 3 * ya0 - 6 * P1y + 3 * P2y
+            by_c = -3 * ya0 + 3 * P1y
+            ya[bi] = np.where(line, 0.0, by_a)
+            yb[bi] = np.where(line, 0.0, by_b)
+            yc[bi] = np.where(line, ya1 - ya0, by_c)
+            gen = ~(line | herm)
+            p1n = (P1x - xa_) / hb
+            p2n = (P2x - xa_) / hb
+            XA[bi] = np.where(gen, 3 * p1n - 3 * p2n + 1.0, 0.0)
+            XB[bi] = np.where(gen, -6 * p1n + 3 * p2n, 0.0)
+            XC[bi] = np.where(gen, 3 * p1n, 1.0)
+            general[bi] = np.any(gen, axis=1)
+
+        Yt = [np.stack([yd[:, d], yc[:, d], yb[:, d], ya[:, d]], axis=1) for d in range(D)]  # (S, 4) low..high
+        gs = np.flatnonzero(general)
+        self._poly_only = gs.size == 0
+
+        # groups of dimensions with identical X over the general segments
+        groups: list[list[int]] = []
+        keys: dict[bytes, int] = {}
+        for d in range(D):
+            key = np.stack([XA[gs, d], XB[gs, d], XC[gs, d]]).tobytes()
+            if key in keys:
+                groups[keys[key]].append(d)
+            else:
+                keys[key] = len(groups)
+                groups.append([d])
+
+        # ---- cells: (segment, sa, sb) in normalised segment coordinates
+        cell_seg = [np.flatnonzero(~general)]
+        cell_sa = [np.zeros(cell_seg[0].size)]
+        cell_sb = [np.ones(cell_seg[0].size)]
+        if gs.size:
+            m0 = _INITIAL_CELLS
+            cs = np.repeat(gs, m0)
+            sa = np.tile(np.arange(m0) / m0, gs.size)
+            sb = np.tile(np.arange(1, m0 + 1) / m0, gs.size)
+            budget = 64 * gs.size + 4096
+            for depth in range(_MAX_DEPTH + 1):
+                ok = np.ones(cs.size, dtype=bool)
+                for g in groups:
+                    d = g[0]
+                    p, _, _, _ = _certify(XA[cs, d], XB[cs, d], XC[cs, d], sa, sb)
+                    ok &= p
+                total = sum(x.size for x in cell_seg) + cs.size
+                if depth == _MAX_DEPTH or total + np.count_nonzero(~ok) > budget:
+                    ok[:] = True
+                cell_seg.append(cs[ok])
+                cell_sa.append(sa[ok])
+                cell_sb.append(sb[ok])
+                bad = ~ok
+                if not bad.any():
+                    break
+                mid = 0.5 * (sa[bad] + sb[bad])
+                cs = np.concatenate([cs[bad], cs[bad]])
+                sa, sb = np.concatenate([sa[bad], mid]), np.concatenate([mid, sb[bad]])
+        cseg = np.concatenate(cell_seg)
+        csa = np.concatenate(cell_sa)
+        csb = np.concatenate(cell_sb)
+        order = np.lexsort((csa, cseg))
+        cseg, csa, csb = cseg[order], csa[order], csb[order]
+        bp = xs[cseg] + csa * h[cseg]
+        bp[csa == 0] = xs[cseg[csa == 0]]
+        # cells must start strictly before the next one (rounding on tiny segments)
+        nxt_start = np.append(bp[1:], xs[-1])
+        later_min = np.minimum.accumulate(nxt_start[::-1])[::-1]
+        valid = bp < later_min
+        dropped_segs = np.unique(cseg[~valid])
+        cseg, csa, csb, bp = cseg[valid], csa[valid], csb[valid], bp[valid]
+        # the terminal cell: x == x_{n-1}
+        N = cseg.size + 1
+        self._bp = np.append(bp, xs[-1])
+        self._nxt = np.append(self._bp[1:], np.inf)
+        hc = h[cseg]
+
+        # Y tables per dim, per cell (Y(t) coefficients, low..high); terminal: constant
+        self._Yt = []
+        for d in range(D):
+            T = np.zeros((N, 4))
+            T[:-1] = Yt[d][cseg]
+            T[-1, 0] = Y[-1, d]
+            self._Yt.append(tuple(np.ascontiguousarray(T[:, k]) for k in range(4)))
+
+        if self._poly_only:
+            # polynomial in u = x - cell start: p_k = Yt_k / h^k
+            hh = np.append(hc, 1.0)
+            self._P = [tuple(np.ascontiguousarray(T[k] / hh**k) for k in range(4)) for T in self._Yt]
+            self._groups = []
+        else:
+            self._P = None
+            self._groups = []
+            is_gen_cell = general[cseg]
+            for g in groups:
+                d = g[0]
+                A, B, C = XA[cseg, d], XB[cseg, d], XC[cseg, d]
+                passed, coefs, ta, tb = _certify(A, B, C, csa, csb)
+                hard = ~passed & is_gen_cell
+                if dropped_segs.size:
+                    hard |= np.isin(cseg, dropped_segs) & is_gen_cell
+                du = (csb - csa) * hc
+                grp = _Group()
+                grp.dims = list(g)
+                G = np.zeros((N, _GUESS_DEGREE + 1))
+                G[:-1] = coefs / du[:, None] ** np.arange(_GUESS_DEGREE + 1)
+                G[-1, 1] = 1.0
+                grp.g = tuple(np.ascontiguousarray(G[:, k]) for k in range(_GUESS_DEGREE + 1))
+                a = np.append(A * hc, 0.0)
+                b = np.append(B * hc, 0.0)
+                c = np.append(C * hc, 1.0)
+                dd = np.append(xs[cseg] - bp, 0.0)
+                grp.a, grp.b, grp.c, grp.d = a, b, c, dd
+                grp.a3, grp.b2 = 3.0 * a, 2.0 * b
+                grp.hard = np.append(hard, False)
+                grp.hard_any = bool(hard.any())
+                self._groups.append(grp)
+        self._cell_seg = np.append(cseg, S)  # the terminal cell belongs to no segment (index S)
+        self._bucket = self._make_bucket(self._bp)
+
+    def _correct_handles(self, bi: np.ndarray):
+        """Collapse backwards handles, then Ts's eval-time Keep Ratio de-regression.
+
+        Mirrors Ts_RegressionPreventerBatchAccess::ProcessSegment(..., KeepRatio), called by
+        _EvalBezier in pxr/base/ts/eval.cpp: normalised widths w1 (out handle of the start
+        point) and w2 (in handle of the end point); regressive when not both <= 1 and
+        (w1+r)^2 + (w2+r)^2 - 2(w1+w2+2r) + (w1+r)(w2+r) + 1 > 0 (r = 1e-6); then the widths are
+        moved along the line of constant ratio onto the ellipse, less 1e-5, keeping each
+        handle's slope.
+        """
+        xs, Y, D = np.asarray(self._xs), self._Y, self._D
+        tin, tout = np.asarray(self._tin), np.asarray(self._tout)
+        x0 = xs[bi][:, None]
+        x1 = xs[bi + 1][:, None]
+        h = x1 - x0
+        y0, y1 = Y[bi], Y[bi + 1]
+        ohx, ohy = tout[bi, 0::2].copy(), tout[bi, 1::2].copy()
+        ihx, ihy = tin[bi + 1, 0::2].copy(), tin[bi + 1, 1::2].copy()
+        wout = ohx - x0
+        win = x1 - ihx
+        out_back = wout < 0
+        in_back = win < 0
+        ohx = np.where(out_back, x0, ohx)
+        ohy = np.where(out_back, y0, ohy)
+        ihx = np.where(in_back, x1, ihx)
+        ihy = np.where(in_back, y1, ihy)
+        wout = np.where(out_back, 0.0, wout)
+        win = np.where(in_back, 0.0, win)
+        h2 = np.broadcast_to(h, wout.shape)
+        w1 = wout / h2
+        w2 = win / h2
+        contained = (w1 <= _TS_CONTAINED_MAX) & (w2 <= _TS_CONTAINED_MAX)
+        p1 = w1 + _TS_READ_PADDING
+        p2 = w2 + _TS_READ_PADDING
+        regressive = ~contained & ((p1 * p1) + (p2 * p2) - 2 * (p1 + p2) + (p1 * p2) + 1 > 0.0)
+        nw1, nw2 = w1.copy(), w2.copy()
+        if regressive.any():
+            case_a = regressive & (w1 < _TS_READ_PADDING)
+            case_b = regressive & ~case_a & (w2 < _TS_READ_PADDING)
+            case_c = regressive & ~case_a & ~case_b
+            nw2[case_a] = _TS_CONTAINED_MAX - _TS_WRITE_PADDING
+            nw1[case_b] = _TS_CONTAINED_MAX - _TS_WRITE_PADDING
+            with np.errstate(all="ignore"):
+                ratio = w1 / w2
+                adj = (np.sqrt(ratio) + ratio + 1) / (ratio * ratio + ratio + 1)
+            nw1[case_c] = (ratio * adj - _TS_WRITE_PADDING)[case_c]
+            nw2[case_c] = (adj - _TS_WRITE_PADDING)[case_c]
+            ch1 = regressive & (nw1 != w1)
+            ch2 = regressive & (nw2 != w2)
+            with np.errstate(all="ignore"):
+                s1 = (ohy - y0) / wout
+                s2 = (y1 - ihy) / win
+            W1 = nw1 * h2
+            W2 = nw2 * h2
+            ohx = np.where(ch1, x0 + W1, ohx)
+            ohy = np.where(ch1, y0 + W1 * s1, ohy)
+            ihx = np.where(ch2, x1 - W2, ihx)
+            ihy = np.where(ch2, y1 - W2 * s2, ihy)
+        # record
+        self._corr_arrays = (bi, out_back, in_back, regressive, ohx, ohy, ihx, ihy)
+        cin = tin.copy()
+        cout = tout.copy()
+        cout[bi, 0::2], cout[bi, 1::2] = ohx, ohy
+        cin[bi + 1, 0::2], cin[bi + 1, 1::2] = ihx, ihy
+        self._cin, self._cout = _readonly(cin), _readonly(cout)
+        return ohx, ohy, ihx, ihy
+
+    @staticmethod
+    def _make_bucket(bp: np.ndarray):
+        """A uniform table that finds the cell of x in O(1): cell = table[floor((x-lo)*inv)],
+        then K corrections ``j += x >= next_start[j]``. None when the knots are too clustered
+        for a small K (np.searchsorted is used then)."""
+        N = bp.size
+        span = bp[-1] - bp[0]
+        if N < 2 or not span > 0:
+            return None
+        idx = np.arange
+        for M in (2 * N, 4 * N, 8 * N, 16 * N, 64 * N):
+            if M > 1 << 17:
+                break
+            inv = M / span
+            if not np.isfinite(inv):
+                return None
+            c = idx(M, dtype=float)
+            lo_edge = bp[0] + (c - 1.0) / inv
+            hi_edge = bp[0] + (c + 2.0) / inv
+            table = np.maximum(np.searchsorted(bp, lo_edge, "right") - 1, 0)
+            top = np.minimum(np.searchsorted(bp, hi_edge, "right") - 1, N - 1)
+            K = int(np.max(top - table))
+            if K <= 2 or (K <= 3 and M >= 8 * N):
+                return (float(bp[0]), float(inv), float(M - 1), table.astype(np.intp), K)
+        return None
+
+    # ------------------------------------------------------------------ properties
+
+    @property
+    def name(self) -> str | None:
+        return self._name
+
+    @property
+    def input(self) -> np.ndarray:
+        """The points' inputs, shape (n,) (read-only)."""
+        return self._xs
+
+    @property
+    def output(self) -> np.ndarray:
+        """The points' outputs, shape (n,) or (n, D) (read-only)."""
+        return self._ys
+
+    @property
+    def dim(self) -> int:
+        """D, the number of output dimensions (1 for a scalar curve)."""
+        return self._D
+
+    @property
+    def is_scalar(self) -> bool:
+        return self._scalar
+
+    @property
+    def n_points(self) -> int:
+        return self._n
+
+    @property
+    def interpolation(self) -> tuple[str, ...]:
+        """The per-point methods, n entries (the last one is never used)."""
+        return self._methods
+
+    @property
+    def segment_interpolation(self) -> tuple[str, ...]:
+        """The method of each of the n-1 segments."""
+        return self._seg_interp
+
+    @property
+    def pre(self) -> str:
+        return self._pre
+
+    @property
+    def post(self) -> str:
+        return self._post
+
+    @property
+    def in_tangent(self) -> np.ndarray | None:
+        """The in handles as given, shape (n, 2D), or None (read-only)."""
+        return self._tin
+
+    @property
+    def out_tangent(self) -> np.ndarray | None:
+        """The out handles as given, shape (n, 2D), or None (read-only)."""
+        return self._tout
+
+    @property
+    def domain(self) -> tuple[float, float]:
+        """(x_0, x_{n-1})."""
+        return (self._x0, self._x1)
+
+    def corrected_handles(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """(in_tangent, out_tangent) as used for evaluation, shape (n, 2D) each, or None.
+
+        Handles of Bezier segments are corrected (backwards handles collapsed onto their point,
+        overreaching ones shortened by Ts's Keep Ratio rule); handles no Bezier segment uses
+        are returned as given.
+        """
+        if self._tin is None:
+            return None
+        if self._cin is None:
+            return self._tin, self._tout
+        return self._cin, self._cout
+
+    def regressive_segments(self) -> tuple[HandleCorrection, ...]:
+        """The Bezier segments (per output dimension) whose handles needed correction."""
+        if self._corrections or getattr(self, "_corr_arrays", None) is None:
+            return self._corrections
+        bi, out_back, in_back, regressive, ohx, ohy, ihx, ihy = self._corr_arrays
+        any_ = out_back | in_back | regressive
+        result = []
+        for s, d in zip(*np.nonzero(any_)):
+            result.append(
+                HandleCorrection(
+                    int(bi[s]),
+                    int(d),
+                    bool(out_back[s, d]),
+                    bool(in_back[s, d]),
+                    bool(regressive[s, d]),
+                    (float(ohx[s, d]), float(ohy[s, d])),
+                    (float(ihx[s, d]), float(ihy[s, d])),
+                )
+            )
+        self._corrections = tuple(result)
+        return self._corrections
+
+    def __repr__(self) -> str:
+        interp = self._methods[0] if len(set(self._methods[:-1] or self._methods)) == 1 else "mixed"
+        kind = "scalar" if self._scalar else f"dim={self._D}"
+        nm = f"name={self._name!r}, " if self._name is not None else ""
+        return (
+            f"Curve({nm}n_points={self._n}, {kind}, interpolation={interp!r}, "
+            f"domain=({self._x0!r}, {self._x1!r}), pre={self._pre!r}, post={self._post!r})"
+        )
+
+    # ------------------------------------------------------------------ evaluation
+
+    def __call__(self, x: Any, nu: int = 0):
+        """Evaluate at x (a number or an array of any shape); ``nu=1``: the first derivative.
+
+        A number gives a float (scalar curve) or a length-D array; an array of shape s gives
+        shape s (scalar curve) or s + (D,).
+        """
+        if nu not in (0, 1) or isinstance(nu, bool):
+            raise ValueError(f"nu must be 0 or 1, got {nu!r}")
+        try:
+            xa = np.asarray(x, dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"x must be numbers ({exc})") from None
+        flat = np.ascontiguousarray(xa).ravel()
+        res = self._evaluate(flat, nu)
+        if self._scalar:
+            res = res[:, 0]
+            if xa.ndim == 0:
+                return float(res[0])
+            return res.reshape(xa.shape)
+        if xa.ndim == 0:
+            return res[0]
+        return res.reshape(xa.shape + (self._D,))
+
+    def _evaluate(self, x: np.ndarray, nu: int) -> np.ndarray:
+        m, D = x.size, self._D
+        out = np.empty((m, D))
+        if m == 0:
+            return out
+        if self._n == 1:
+            out[:] = 0.0 if nu else self._Y[0]
+            out[np.isnan(x)] = np.nan
+            return out
+        x0, x1 = self._x0, self._x1
+        xmin, xmax = x.min(), x.max()
+        if xmin >= x0 and (xmax <= x1 if nu == 0 else xmax < x1):
+            self._core(x, out, nu, None)
+            return out
+
+        nan = np.isnan(x)
+        pre = x < x0
+        post = (x > x1) if nu == 0 else (x >= x1)
+        xe = np.where(nan, x0, x)
+        fix = []  # (indices, kind, payload)
+        left = None
+        negate = None
+        L = self._L
+        for is_pre, mask, behaviour in ((True, pre, self._pre), (False, post, self._post)):
+            idx = np.flatnonzero(mask & ~nan)
+            if idx.size == 0:
+                continue
+            xi = x[idx]
+            if behaviour in ("constant", "gradient"):
+                xe[idx] = x0 if is_pre else x1
+                slope = self._slope_pre if is_pre else self._slope_post
+                if behaviour == "constant" or not np.any(slope != 0):
+                    if nu:
+                        fix.append((idx, "set", np.zeros(D)))
+                else:
+                    if nu:
+                        fix.append((idx, "set", slope))
+                    else:
+                        fix.append((idx, "gradient_pre" if is_pre else "gradient_post", (xi, slope)))
+                continue
+            # loops, with Ts's arithmetic (pxr/base/ts/eval.cpp, _LoopResolver::_DoExtrap)
+            with np.errstate(all="ignore"):
+                if is_pre:
+                    q = (x0 - xi) / L
+                    tr = np.trunc(q)
+                    iters = np.where(tr == q, tr, tr + 1.0)
+                    hop = iters
+                else:
+                    q = (xi - x1) / L
+                    tr = np.trunc(q)
+                    iters = tr + 1.0
+                    hop = -iters
+                xm = xi + hop * L
+                if behaviour == "oscillate":
+                    odd = np.fmod(hop, 2.0) != 0
+                    xm = np.where(odd, x0 + (L - (xm - x0)), xm)
+                    if nu:
+                        if left is None:
+                            left = np.zeros(m, dtype=bool)
+                            negate = np.zeros(m, dtype=bool)
+                        left[idx[odd]] = True
+                        negate[idx[odd]] = True
+                elif behaviour == "cycle_relative" and nu == 0:
+                    fix.append((idx, "add", -(hop[:, None] * self._delta[None, :])))
+            badm = ~np.isfinite(xm)
+            if badm.any():
+                nan[idx[badm]] = True
+                xm[badm] = x0
+            xe[idx] = np.clip(xm, x0, x1)
+        self._core(xe, out, nu, left)
+        for idx, kind, payload in fix:
+            if kind == "set":
+                out[idx] = payload
+            elif kind == "add":
+                out[idx] += payload
+            else:
+                xi, slope = payload
+                nz = np.flatnonzero(slope != 0)
+                sub = out[np.ix_(idx, nz)]
+                if kind == "gradient_pre":
+                    # Ts _ExtrapolateLinear: value - slope * (time_knot - time)
+                    sub = sub - slope[nz][None, :] * (x0 - xi)[:, None]
+                else:
+                    sub = sub + slope[nz][None, :] * (xi - x1)[:, None]
+                out[np.ix_(idx, nz)] = sub
+        if negate is not None:
+            out[negate] = -out[negate]
+        if nan.any():
+            out[nan] = np.nan
+        return out
+
+    def _search(self, x: np.ndarray) -> np.ndarray:
+        """Cell index of each x in [x_0, x_{n-1}]: the last cell start <= x."""
+        bk = self._bucket
+        if bk is None:
+            return np.searchsorted(self._bp, x, "right") - 1
+        lo, inv, top, table, K = bk
+        c = x - lo
+        c *= inv
+        np.clip(c, 0.0, top, out=c)
+        j = table.take(c.astype(np.intp))
+        nxt = self._nxt
+        for _ in range(K):
+            j += x >= nxt.take(j)
+        return j
+
+    def _solve_t(self, grp: _Group, j: np.ndarray, u: np.ndarray) -> np.ndarray:
+        g = grp.g
+        t = g[-1].take(j)
+        for k in range(len(g) - 2, -1, -1):
+            t *= u
+            t += g[k].take(j)
+        # one Newton step on X(t) - x
+        cj = grp.c.take(j)
+        f = grp.a.take(j)
+        f *= t
+        f += grp.b.take(j)
+        f *= t
+        f += cj
+        f *= t
+        f += grp.d.take(j)
+        f -= u
+        fp = grp.a3.take(j)
+        fp *= t
+        fp += grp.b2.take(j)
+        fp *= t
+        fp += cj
+        with np.errstate(divide="ignore", invalid="ignore"):
+            f /= fp
+        t -= f
+        np.clip(t, 0.0, 1.0, out=t)
+        if grp.hard_any:
+            hi = np.flatnonzero(grp.hard.take(j))
+            if hi.size:
+                jj = j.take(hi)
+                t[hi] = _solve_monotone(
+                    grp.a.take(jj), grp.b.take(jj), grp.c.take(jj), grp.d.take(jj) - u.take(hi), t.take(hi), 0.0, 1.0
+                )
+        return t
+
+    def _core(self, x: np.ndarray, out: np.ndarray, nu: int, left: np.ndarray | None) -> None:
+        """Evaluate at x in [x_0, x_{n-1}] (finite) into out (m, D)."""
+        m = x.size
+        bp = self._bp
+        for s in range(0, m, _CHUNK):
+            e = min(m, s + _CHUNK)
+            xc = x[s:e]
+            j = self._search(xc)
+            if left is not None:
+                lc = left[s:e]
+                back = lc & (j > 0) & (xc == bp.take(j))
+                j -= back
+            u = xc - bp.take(j)
+            if self._P is not None:
+                for d, P in enumerate(self._P):
+                    if nu == 0:
+                        r = P[3].take(j)
+                        r *= u
+                        r += P[2].take(j)
+                        r *= u
+                        r += P[1].take(j)
+                        r *= u
+                        r += P[0].take(j)
+                    else:
+                        r = 3.0 * P[3].take(j)
+                        r *= u
+                        r += 2.0 * P[2].take(j)
+                        r *= u
+                        r += P[1].take(j)
+                    out[s:e, d] = r
+                continue
+            for grp in self._groups:
+                t = self._solve_t(grp, j, u)
+                if nu:
+                    dxdt = (grp.a3.take(j) * t + grp.b2.take(j)) * t + grp.c.take(j)
+                for d in grp.dims:
+                    Yt = self._Yt[d]
+                    if nu == 0:
+                        r = Yt[3].take(j)
+                        r *= t
+                        r += Yt[2].take(j)
+                        r *= t
+                        r += Yt[1].take(j)
+                        r *= t
+                        r += Yt[0].take(j)
+                    else:
+                        r = self._deriv(grp, Yt, j, t, dxdt)
+                    out[s:e, d] = r
+
+    @staticmethod
+    def _deriv(grp: _Group, Yt, j, t, dxdt):
+        y3, y2, y1 = Yt[3].take(j), Yt[2].take(j), Yt[1].take(j)
+        dydt = (3.0 * y3 * t + 2.0 * y2) * t + y1
+        with np.errstate(divide="ignore", invalid="ignore"):
+            r = dydt / dxdt
+            bad = np.flatnonzero(np.isnan(r))
+            if bad.size:
+                # 0/0 where X'(t) = Y'(t) = 0 (a handle on its point): l'Hopital
+                jb, tb = j[bad], t[bad]
+                a, b = grp.a.take(jb), grp.b.take(jb)
+                r2 = (6.0 * y3[bad] * tb + 2.0 * y2[bad]) / (6.0 * a * tb + 2.0 * b)
+                r3 = y3[bad] / a
+                r[bad] = np.where(np.isnan(r2), r3, r2)
+        return r
