@@ -88,6 +88,9 @@ class Diagnostic:
         return (self.filename, self.line, self.column, self.code)
 
 
+_VISIBLE = {code: 0x2400 + code for code in range(32)} | {9: " ", 0x7F: 0x2421}
+
+
 def render_excerpt(span: Span) -> list[str]:
     """The source line of a span with `^^^` under it, cut to a window around the caret."""
     source = span.source
@@ -107,7 +110,9 @@ def render_excerpt(span: Span) -> list[str]:
         start -= len(prefix)
     caret_column = column - 1 - start
     width = min(width, max(1, len(text) - caret_column))
-    shown_text = text.expandtabs(1)
+    # One character for one: a tab as a space, other control characters as their visible
+    # symbols (a NUL byte must not reach the terminal), so the caret stays in its column.
+    shown_text = text.translate(_VISIBLE)
     gutter = str(line)
     pad = " " * len(gutter)
     return [

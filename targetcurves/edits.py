@@ -8,9 +8,13 @@ edit was meant to change, so that a fix can never silently alter anything else.
 
 from __future__ import annotations
 
-from typing import Iterable
+from pathlib import Path
+from typing import Callable, Iterable, Sequence
 
-from .diagnostics import Edit
+from .diagnostics import Edit, ParseError
+from .loader import Loader, _Job
+from .model import Table, same_value
+from .parser import parse
 
 
 def apply_edits(text: str, edits: Iterable[Edit]) -> tuple[str, list[Edit]]:
@@ -33,3 +37,108 @@ def apply_edits(text: str, edits: Iterable[Edit]) -> tuple[str, list[Edit]]:
         position = edit.end
     pieces.append(text[position:])
     return "".join(pieces), chosen
+
+
+# ---- applying with a check -----------------------------------------------------------------
+
+#: What `apply_and_verify` asks about a change: given the data before and after, the change
+#: nobody meant, in words (None when the change is as meant).
+Expectation = Callable[[Table, Table], "str | None"]
+
+
+class EditError(ValueError):
+    """Edits that would leave a file unparseable or change data they were not meant to;
+    `diagnostics` holds the parse errors of the edited text, if that was the trouble."""
+
+    def __init__(self, message: str, diagnostics=()):
+        super().__init__(message)
+        self.diagnostics = list(diagnostics)
+
+
+def apply_and_verify(
+    text: str, edits: Iterable[Edit], path: str | None = None, expect: Expectation | None = None
+) -> str:
+    """Apply edits to `text` (offsets into it, as the parser's spans give them: a BOM is not
+    part of the text), parse the result, and check that its data model (the file's own
+    entries; includes are compared as written, not followed) changed only as meant.
+
+    `expect` says what was meant: None for an edit that must not change the data at all (a
+    layout change), `only_at(...)` for changes at some key paths, or any callable
+    `(before, after) -> str | None`. Returns the new text; raises EditError when the edits
+    overlap, when the result does not parse, or when the data changed elsewhere.
+    """
+    edits = list(edits)
+    new_text, applied = apply_edits(text, edits)
+    if len(applied) != len(edits):
+        skipped = next(e for e in edits if e not in applied)
+        raise EditError(f"edits overlap (the one at offsets {skipped.start}-{skipped.end} collides with another)")
+    before, before_includes = _own_data(text, path, "the text before the edits")
+    after, after_includes = _own_data(new_text, path, "the edited text")
+    if before_includes != after_includes:
+        raise EditError(f"the edits change the includes of {path or 'the file'}: {before_includes} became {after_includes}")
+    problem = (expect or _unchanged)(before, after)
+    if problem:
+        raise EditError(f"the edits change {problem} in {path or 'the file'}, which they were not meant to")
+    return new_text
+
+
+def only_at(*paths: Sequence) -> Expectation:
+    """An expectation: the data may change at these key paths (and anything below them) and
+    nowhere else. A path is a sequence of keys from the top of the file, e.g.
+    `("lights", "beacon", "intensity", "pre_behaviour")`; a key renamed is two paths (the old
+    key and the new one)."""
+    allowed = {tuple(p) for p in paths}
+
+    def check(before: Table, after: Table) -> str | None:
+        return _difference(before, after, (), allowed)
+
+    return check
+
+
+def _unchanged(before: Table, after: Table) -> str | None:
+    return None if before == after else _difference(before, after, (), set())
+
+
+def _difference(a, b, path: tuple, allowed: set) -> str | None:
+    """The first path (shown dotted, in backticks) where a and b differ outside `allowed`."""
+    if path in allowed:
+        return None
+    if type(a) is not Table or type(b) is not Table:
+        return None if same_value(a, b) else _shown(path)
+    missing = object()
+    for key in [*a.keys(), *(k for k in b.keys() if k not in a)]:
+        inner = path + (key,)
+        x, y = a.get(key, missing), b.get(key, missing)
+        if x is missing or y is missing:
+            if inner not in allowed:
+                return _shown(inner)
+        else:
+            found = _difference(x, y, inner, allowed)
+            if found:
+                return found
+    return None
+
+
+def _shown(path: tuple) -> str:
+    return "`" + ".".join(str(k) for k in path) + "`" if path else "the top of the file"
+
+
+class _OwnEntries(_Job):
+    """A load of one file's own entries: includes are noted, not followed."""
+
+    def __init__(self):
+        super().__init__(Loader(), Path("."))
+        self.includes: list[str] = []
+
+    def include(self, table, entry, folder, counter, depth) -> None:
+        self.includes.append(entry.path.value)
+
+
+def _own_data(text: str, path: str | None, what: str) -> tuple[Table, list[str]]:
+    try:
+        document = parse(text, path)
+    except ParseError as error:
+        raise EditError(f"{what} does not parse:\n{error.render()}", error.diagnostics) from None
+    job = _OwnEntries()
+    job.fill(job.loaded.table, document.entries, Path("."), [0], depth=0)
+    return job.loaded.table, job.includes

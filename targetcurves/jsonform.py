@@ -5,6 +5,9 @@
   `[...]` is written `[` + its JSON string + `]` (`"[\\"[3]\\"]"`), so every key reads back.
 - A positional nil is `null`; integers stay integers (`5`) and floats floats (`5.0`).
 - A non-finite number has no JSON form: it is refused, naming where it is written.
+- The way back (`from_json_value`) refuses what has no Targetware form, naming its JSON path:
+  null under a string key, integers beyond 64 bits, an object key in brackets that is neither
+  `[integer]` nor `["string"]`.
 """
 
 from __future__ import annotations
@@ -18,6 +21,7 @@ from .diagnostics import Diagnostic, ParseError
 from .model import Table
 
 _INT_KEY = re.compile(r"\[(-?[0-9]+)\]\Z")
+_INT64_MIN, _INT64_MAX = -(2**63), 2**63 - 1
 
 
 def encode_key(key: int | str) -> str:
@@ -44,10 +48,6 @@ def decode_key(text: str) -> int | str:
     return text
 
 
-class NonFiniteError(ValueError):
-    pass
-
-
 def to_json_value(table: Table) -> Any:
     """The JSON-ready value of a table (lists, dicts, numbers, strings, bools, None)."""
     problems: list[Diagnostic] = []
@@ -57,29 +57,35 @@ def to_json_value(table: Table) -> Any:
     return value
 
 
-def _encode(table: Table, problems: list[Diagnostic]) -> Any:
-    def item(container: Table, key, value):
+def _encode(table: Table, problems: list[Diagnostic], path: str = "") -> Any:
+    if table._origins is None:
+        # Read as one number token (or a row of one): plain numbers, copied at C speed.
+        value = table.to_python()
+        rows = value if value and type(value[0]) is list else [value]
+        if all(math.isfinite(sum(row)) for row in rows):
+            return value
+
+    def item(key, value):
         kind = type(value)
+        where = f"{path}[{key}]" if type(key) is int else (f"{path}.{key}" if path else key)
         if kind is Table:
-            return _encode(value, problems)
+            return _encode(value, problems, where)
         if kind is float and not math.isfinite(value):
+            span = table.value_span(key)
+            shown = table.value_text(key) or repr(value)
             problems.append(
                 Diagnostic(
                     "TC004",
-                    f"the number `{container.value_text(key) or value}` is not finite and has no JSON form",
-                    container.value_span(key),
+                    f"the number `{shown}` at `{where}` is not finite and has no JSON form",
+                    span,
+                    path=None if span is not None else "<data model>",
                 )
             )
         return value
 
     if table.is_array:
-        seq = table.array()
-        if table._origins is None and (not seq or type(seq[0]) is not Table):
-            if any(type(v) is float and not math.isfinite(v) for v in seq):
-                return [item(table, i, v) for i, v in enumerate(seq, 1)]
-            return list(seq)
-        return [item(table, i, v) for i, v in enumerate(seq, 1)]
-    return {encode_key(k): item(table, k, v) for k, v in table.items()}
+        return [item(i, v) for i, v in enumerate(table.array(), 1)]
+    return {encode_key(k): item(k, v) for k, v in table.items()}
 
 
 def dumps(table: Table, indent: int | None = 2) -> str:
@@ -109,6 +115,10 @@ def from_json_value(value: Any, where: str = "$") -> Table:
             raise ValueError(f"{path}: unsupported JSON value")
         elif isinstance(item, float) and not math.isfinite(item):
             raise ValueError(f"{path}: the number is not finite")
+        elif type(item) is int and not _INT64_MIN <= item <= _INT64_MAX:
+            raise ValueError(f"{path}: the integer {item} does not fit 64 bits")
+        if type(key) is int and not _INT64_MIN <= key <= _INT64_MAX:
+            raise ValueError(f"{where}: the integer key {key} does not fit 64 bits")
         table._set(key, item)
     return table
 

@@ -22,6 +22,8 @@ DUPLICATE_KEY = "TC003"
 #: Includes nested deeper than this are an error (SPEC §1).
 MAX_INCLUDE_DEPTH = 64
 PROJECT_MARKERS = ("targetcurves.toml", "pyproject.toml", ".git")
+#: At most this many lines of an include chain are shown under a message.
+_CHAIN_SHOWN = 8
 
 
 def find_project_root(start: Path) -> Path:
@@ -113,12 +115,16 @@ class _Job:
         self.reported: set[str] = set()
 
     def chain_notes(self) -> tuple[str, ...]:
-        """"in the file included at a.graphics:3:1" for each include on the way here."""
+        """"in the file included at a.graphics:3:1" for each include on the way here, the
+        nearest first; a long chain is shortened in the middle."""
         notes = []
         for _, include in reversed(self.stack):
             if include is not None:
                 span = include.span
                 notes.append(f"in the file included at {span.path}:{span.line}:{span.column}")
+        if len(notes) > _CHAIN_SHOWN:
+            hidden = len(notes) - _CHAIN_SHOWN + 1
+            notes[_CHAIN_SHOWN - 3 : -2] = [f"… {hidden} more includes …"]
         return tuple(notes)
 
     def fill(self, table: Table, entries, folder: Path, counter: list[int], depth: int) -> None:
@@ -151,24 +157,37 @@ class _Job:
         if kind is Nil:
             return None
         if kind is NumberTable:
+            if depth + (2 if node.nested else 1) > MAX_DEPTH:
+                self.error(node, f"tables nested deeper than {MAX_DEPTH} levels (counting included files)", brace=True)
+                return Table()
             if not node.nested:
                 return Table._of_numbers(node.values, node, None)
-            rows = [Table._of_numbers(row, node, r) for r, row in enumerate(node.values)]
-            return Table._of_numbers(rows, node, None)
+            return Table._of_matrix(node.values, node)
         # TableNode: nesting is limited per file by the lexer; across includes, here.
         if depth + 1 > MAX_DEPTH:
-            self.error(node, f"tables nested deeper than {MAX_DEPTH} levels (counting included files)")
+            self.error(node, f"tables nested deeper than {MAX_DEPTH} levels (counting included files)", brace=True)
             return Table()
         table = Table()
         table.node = node
-        self.fill(table, node.entries, folder, [0], depth + 1)
+        head = node.head
+        if head is None:
+            self.fill(table, node.entries, folder, [0], depth + 1)
+        else:  # leading numbers read as one token: keys 1..k at once
+            table._seq = list(head.values)
+            table._head = head
+            self.fill(table, node.entries_after_head, folder, [len(head.values)], depth + 1)
         return table
 
     def _duplicate(self, table: Table, key, entry) -> None:
         first = table.entry(key)
-        if first is None or first.source is not entry.source:
+        if first is None:
+            span = table.value_span(key)  # a number of a table's leading run, if anything
+            if span is None:
+                return
+        elif first.source is not entry.source:
             return  # overriding a key of an included file is what includes are for
-        span = first.span
+        else:
+            span = first.span
         shown = key if isinstance(key, str) else f"[{key}]"
         self.loaded.notes.append(
             Diagnostic(
@@ -180,10 +199,10 @@ class _Job:
             )
         )
 
-    def error(self, node, message: str) -> None:
-        self.loaded.errors.append(
-            Diagnostic(INCLUDE_ERROR, message, node.span, notes=self.chain_notes())
-        )
+    def error(self, node, message: str, brace: bool = False) -> None:
+        """An include error at `node` (with `brace`, at the opening brace of a table)."""
+        span = node.source.span(node.start, node.start + 1) if brace else node.span
+        self.loaded.errors.append(Diagnostic(INCLUDE_ERROR, message, span, notes=self.chain_notes()))
 
     # ---- includes ---------------------------------------------------------------------------
 

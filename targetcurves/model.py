@@ -22,7 +22,7 @@ class Table:
     """An ordered Lua-like table. Keys are int or str; values are None (a positional nil),
     bool, int, float, str or Table."""
 
-    __slots__ = ("_seq", "_hash", "_origins", "node", "_row")
+    __slots__ = ("_seq", "_hash", "_origins", "node", "_row", "_rows", "_head")
 
     def __init__(self, items: dict | list | None = None):
         self._seq: list = []
@@ -32,6 +32,10 @@ class Table:
         #: the TableNode / NumberTable / Document this table was written as (None if made in code)
         self.node = None
         self._row: int | None = None
+        #: the rows of a number matrix whose row Tables are not made yet (see _of_matrix)
+        self._rows: list | None = None
+        #: the NumberTable of the table's leading numbers, when read as one token
+        self._head: NumberTable | None = None
         if isinstance(items, list):
             for index, value in enumerate(items, 1):
                 self._set(index, value)
@@ -47,7 +51,32 @@ class Table:
         table._origins = None
         table.node = node
         table._row = row
+        table._rows = None
+        table._head = None
         return table
+
+    @classmethod
+    def _of_matrix(cls, rows: list, node: NumberTable) -> Table:
+        """A table of rows of numbers. Most such tables (outputs, tangents) are only ever read
+        whole, by to_python or a curve: the row Tables are made on first use of `_seq`."""
+        table = cls.__new__(cls)
+        table._hash = {}
+        table._origins = None
+        table.node = node
+        table._row = None
+        table._rows = rows
+        table._head = None
+        return table
+
+    def __getattr__(self, name: str):
+        # Only reached for a slot never set: `_seq` of a matrix whose rows are not made yet.
+        if name == "_seq" and self._rows is not None:
+            node = self.node
+            seq = [Table._of_numbers(row, node, r) for r, row in enumerate(self._rows)]
+            self._seq = seq
+            self._rows = None
+            return seq
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     # ---- building (used by the loader and by converters) ----------------------------------
 
@@ -122,7 +151,7 @@ class Table:
     @property
     def array_length(self) -> int:
         """n, the length of the array part (keys 1..n)."""
-        return len(self._seq)
+        return len(self._rows) if self._rows is not None else len(self._seq)
 
     @property
     def is_array(self) -> bool:
@@ -164,7 +193,12 @@ class Table:
                 return node.element_span(key - 1, self._row)
             return None
         entry = self._origins.get(key)
-        return entry.value.span if entry is not None else None
+        if entry is not None:
+            return entry.value.span
+        head = self._head
+        if head is not None and type(key) is int and 1 <= key <= len(head.values) and key in self:
+            return head.element_span(key - 1)
+        return None
 
     def key_span(self, key: Key) -> Span | None:
         """Where `key` itself is written (for a positional value: the value)."""
@@ -190,6 +224,8 @@ class Table:
         """Plain Python: a list when the keys are exactly 1..n (an empty table too), else a
         dict with int and str keys (array part first). A positional nil is None."""
         if not self._hash:
+            if self._rows is not None:
+                return [list(row) for row in self._rows]
             if self._origins is None and (not self._seq or type(self._seq[0]) is not Table):
                 return list(self._seq)
             return [v.to_python() if type(v) is Table else v for v in self._seq]

@@ -10,12 +10,14 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import re
 import threading
 from pathlib import Path
 
 from .diagnostics import Diagnostic, ParseError
-from .source import DecodeError, SourceFile, decode
+from .lexer import MAX_DEPTH, MAX_ERRORS, Lexer, TooDeep, TooManyErrors
+from .source import DecodeError, SourceFile, decode, decode_replacing
 from .syntax import (
     Boolean,
     Comment,
@@ -30,11 +32,6 @@ from .syntax import (
     String,
     TableNode,
 )
-
-#: Tables nested deeper than this are an error (SPEC §1), found while lexing, never by recursion.
-MAX_DEPTH = 256
-#: After this many syntax errors in one file, stop: the rest is noise.
-MAX_ERRORS = 50
 
 SYNTAX_ERROR = "TC001"
 INVALID_NUMBER = "TC004"
@@ -83,24 +80,19 @@ def numeral_value(text: str) -> int | float:
     return -value if negative else value
 
 
-# An integer part of 19 digits or more may not fit 64 bits (or even Python's int-from-text
-# limit): such a table takes the slow path, numeral by numeral.
-_LONG_DIGITS = re.compile(r"(?<![0-9.])[0-9]{19}")
-_NUMERAL_TOKEN = re.compile(r"-?[0-9][0-9.eE+-]*")
 _TO_JSON = str.maketrans("{};", "[],")
 _TRAILING_COMMA = re.compile(r",(\s*)\]")
 _ROW_GAP = re.compile(r"\](?=[ \t\n\r\f\v]*\[)")
-_ROW_TEXT = re.compile(r"\{[^{}]*\}")
 _INF = float("inf")
+_SEPARATORS_AND_SPACE = ",; \t\n\r\f\v"
 
 
 def _number_table_values(text: str, nested: bool) -> list:
-    """The numbers of a NUMBER_TABLE / NUMBER_MATRIX token, by the C JSON parser (the token
-    holds only JSON-compatible numerals, so json.loads reads them as Lua would)."""
-    if _LONG_DIGITS.search(text):
-        if nested:
-            return [_numerals(row) for row in _ROW_TEXT.findall(text[1:-1])]
-        return _numerals(text)
+    """The numbers of a NUMBER_TABLE / NUMBER_MATRIX token, read by the C JSON parser.
+
+    The terminals admit only numerals that JSON reads exactly as Lua does: decimal, no leading
+    zeros, at most 18 digits before the point (so every integer fits 64 bits).
+    """
     json_text = text.translate(_TO_JSON)
     if nested:  # rows may stand apart with no separator: JSON needs a comma there
         json_text = _ROW_GAP.sub("],", json_text)
@@ -108,10 +100,6 @@ def _number_table_values(text: str, nested: bool) -> list:
         return json.loads(json_text)
     except ValueError:  # a trailing separator: JSON has none
         return json.loads(_TRAILING_COMMA.sub(r"\1]", json_text))
-
-
-def _numerals(text: str) -> list:
-    return [numeral_value(m.group()) for m in _NUMERAL_TOKEN.finditer(text)]
 
 
 # ---- strings ------------------------------------------------------------------------------
@@ -168,28 +156,23 @@ _DESCRIPTIONS = {
     "RBRACE": "`}`",
     "LSQB": "`[`",
     "RSQB": "`]`",
-    "_SEP": "`,` or `;`",
+    "_SEP": "a separator",
     "TRUE": "`true`",
     "FALSE": "`false`",
     "NIL": "`nil`",
     "INCLUDE": "`include`",
     "NUMBER_TABLE": "a table",
     "NUMBER_MATRIX": "a table",
+    "NUMBER_HEAD": "a table",
     "$END": "end of file",
 }
 _VALUE_START = frozenset(
-    {"NUMBER", "STRING", "LBRACE", "TRUE", "FALSE", "NIL", "NUMBER_TABLE", "NUMBER_MATRIX"}
+    {"NUMBER", "STRING", "LBRACE", "TRUE", "FALSE", "NIL", "NUMBER_TABLE", "NUMBER_MATRIX", "NUMBER_HEAD"}
 )
 _ENTRY_START = _VALUE_START | {"NAME", "LSQB", "INCLUDE"}
 
 
-class _TooDeep(Exception):
-    def __init__(self, start: int, end: int):
-        self.start = start
-        self.end = end
-
-
-class _State:
+class ParseState:
     """What one parse collects: diagnostics, comments, open braces, the last two tokens."""
 
     def __init__(self, source: SourceFile):
@@ -198,11 +181,12 @@ class _State:
         self.notes: list[Diagnostic] = []
         self.comments: list[Comment] = []
         self.open_braces: list[int] = []
+        #: the lexer's token generator (Lark resumes it after an error)
+        self.tokens = None
         self.last = None
         self.prev = None
         self.error_lines: set[int] = set()
         self.closed_unopened = False
-        self.popped: int | None = None
         self.last_error_line = 0
 
     def error(self, start: int, end: int, message: str, code: str = SYNTAX_ERROR) -> None:
@@ -218,44 +202,11 @@ class _State:
         self.errors.append(Diagnostic(SYNTAX_ERROR, message, self.source.span(start, end)))
 
 
-class _Tracker:
-    """A post-lexer stage: sees every token the parser gets, in order.
-
-    It keeps the last two tokens (for messages such as "after key `x`") and the stack of open
-    braces, and refuses nesting past MAX_DEPTH while lexing, so that no later stage recurses
-    deeper than that. (Lark's lexer_callbacks cannot do this: they skip keywords and, in Lark
-    1.3, a callback on a terminal with keyword variants such as NAME is never called.)
-    """
-
-    always_accept = ()
-
-    def __init__(self, builder):
-        self.builder = builder
-
-    def process(self, stream):
-        for token in stream:
-            st = self.builder.state
-            st.prev, st.last = st.last, token
-            kind = token.type
-            if kind == "LBRACE":
-                if len(st.open_braces) >= MAX_DEPTH:
-                    raise _TooDeep(token.start_pos, token.end_pos)
-                st.open_braces.append(token.start_pos)
-            elif kind == "RBRACE":
-                st.closed_unopened = not st.open_braces
-                if st.open_braces:
-                    st.popped = st.open_braces.pop()
-            elif kind == "NUMBER_TABLE" or kind == "NUMBER_MATRIX":
-                if len(st.open_braces) + (2 if kind == "NUMBER_MATRIX" else 1) > MAX_DEPTH:
-                    raise _TooDeep(token.start_pos, token.end_pos)
-            yield token
-
-
 class _Builder:
     """Callbacks of the LALR parser: each reduction builds one syntax node."""
 
     def __init__(self):
-        self.state: _State | None = None
+        self.state: ParseState | None = None
 
     # -- values
     def number(self, children):
@@ -277,8 +228,8 @@ class _Builder:
         text = token.value
         values = _number_table_values(text, nested)
         node = NumberTable(st.source, token.start_pos, token.end_pos, values, nested)
-        if "e" in text or "E" in text or "9" * 19 in text or len(text) > 300:
-            self._check_overflow(node)
+        if "e" in text or "E" in text:  # with at most 18 digits before the point, only an
+            self._check_overflow(node)  # exponent can overflow
         return node
 
     def number_table(self, children):
@@ -325,9 +276,19 @@ class _Builder:
 
     def table(self, children):
         open_brace, close_brace = children[0], children[-1]
+        head = self._head(open_brace) if open_brace.type == "NUMBER_HEAD" else None
         return TableNode(
-            self.state.source, open_brace.start_pos, close_brace.end_pos, children[1:-1]
+            self.state.source, open_brace.start_pos, close_brace.end_pos, children[1:-1], head
         )
+
+    def _head(self, token) -> NumberTable:
+        """The numbers of a NUMBER_HEAD token (`{ 1, 2, 3,`) as a flat NumberTable."""
+        text = token.value
+        values = json.loads("[" + text[1:].rstrip(_SEPARATORS_AND_SPACE).translate(_TO_JSON) + "]")
+        node = NumberTable(self.state.source, token.start_pos, token.end_pos, values, False)
+        if "e" in text or "E" in text:
+            self._check_overflow(node)
+        return node
 
     # -- keys
     def name_key(self, children):
@@ -379,18 +340,45 @@ _lock = threading.Lock()
 _idle: list = []
 
 
+def _cache_path() -> str | None:
+    """Where Lark keeps its analysis of the grammar: the user's cache folder, not the shared
+    temporary folder (a cache file is a pickle: nobody else must be able to write it)."""
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    folder = os.path.join(base, "targetcurves")
+    try:
+        os.makedirs(folder, exist_ok=True)
+    except OSError:
+        return None
+    if not os.access(folder, os.W_OK | os.R_OK):
+        return None
+    import sys
+
+    from lark import __version__ as lark_version
+
+    version = f"lark{lark_version}-py{sys.version_info[0]}.{sys.version_info[1]}"
+    return os.path.join(folder, f"grammar-{version}.cache")
+
+
+def _import_lark():
+    # Lark imports the third-party `regex` module when it is installed (11 ms) but uses it
+    # only with Lark(regex=True), which we never pass: hide it while Lark is imported.
+    import sys
+
+    if "lark" in sys.modules or "regex" in sys.modules:
+        import lark
+
+        return lark
+    sys.modules["regex"] = None  # type: ignore[assignment]
+    try:
+        import lark
+    finally:
+        del sys.modules["regex"]
+    return lark
+
+
 def _new_parser():
-    import lark  # imported here: `import targetcurves` stays cheap
-
+    lark = _import_lark()
     builder = _Builder()
-
-    def on_comment(token):
-        st = builder.state
-        st.comments.append(Comment(st.source, token.start_pos, token.end_pos))
-        return token
-
-    tracker = _Tracker(builder)
-    callbacks = {"COMMENT": on_comment}
     path = grammar_path()
     try:
         grammar = path.read_text(encoding="utf-8")
@@ -398,18 +386,21 @@ def _new_parser():
         raise RuntimeError(
             f"targetcurves is installed without its grammar file ({path}): {error.strerror}"
         ) from None
-    parser = lark.Lark(
-        grammar,
-        parser="lalr",
-        lexer="basic",
-        transformer=builder,
-        lexer_callbacks=callbacks,
-        postlex=tracker,
-        maybe_placeholders=False,
-        propagate_positions=False,
-        cache=True,
-    )
-    return parser, builder
+    options = dict(parser="lalr", lexer="basic", transformer=builder, maybe_placeholders=False)
+    cache = _cache_path()  # after _import_lark: it reads Lark's version
+    parser = None
+    if cache is not None:
+        try:
+            parser = lark.Lark(grammar, cache=cache, **options)
+        except Exception:  # an unreadable or foreign cache file must not stop the parse
+            parser = None
+    if parser is None:
+        parser = lark.Lark(grammar, **options)
+    # Lark's basic lexer is replaced by ours, built from the same terminals (see lexer.py);
+    # done after construction so that Lark's cache still holds only Lark's own objects.
+    lexer = Lexer(parser.lexer_conf.terminals, parser.lexer_conf.ignore)
+    parser.parser.lexer = lexer
+    return parser, builder, lexer
 
 
 def _acquire():
@@ -434,7 +425,7 @@ def _describe_token(token) -> str:
     if len(text) > 30:
         text = text[:27] + "..."
     kind = token.type
-    if kind in ("NUMBER_TABLE", "NUMBER_MATRIX"):
+    if kind in ("NUMBER_TABLE", "NUMBER_MATRIX", "NUMBER_HEAD"):
         return "a table"
     if kind == "NAME":
         return f"name `{text}`"
@@ -466,71 +457,46 @@ def _describe_expected(expected) -> str:
     return ", ".join(parts[:-1]) + " or " + parts[-1]
 
 
-def _token_message(state: _State, token, expected) -> str:
-    prev = state.prev
+def _token_message(state: ParseState, token, expected) -> tuple[str, object]:
+    """The message for an unexpected token, and the token to mark (itself, or the one before
+    when that one is the mistake: a reserved word or a number used as a key)."""
+    # The lexer never sees the end of the file: there, the token before is the last one lexed.
+    prev = state.last if token.type == "$END" else state.prev
     found = _describe_token(token)
     if token.type == "EQUAL" and prev is not None and prev.type in ("TRUE", "FALSE", "NIL"):
         word = prev.value
-        return f'`{word}` is a reserved word: quote it to use it as a key (`"{word}" = ...`)'
+        return f'`{word}` is a reserved word: quote it to use it as a key (`"{word}" = ...`)', prev
+    if token.type == "EQUAL" and prev is not None and prev.type == "NUMBER":
+        before = state.source.text[max(0, prev.start_pos - 100) : prev.start_pos].rstrip()
+        if not before.endswith("="):  # the number stands where a key would
+            return f"a number as a key goes in brackets: `[{prev.value}] = ...`", prev
+    if prev is not None and prev.type == "LSQB" and token.type not in ("STRING", "NUMBER"):
+        return f'a bracket key must be a string or an integer (`["name"]`, `[3]`), found {found}', token
+    if token.type == "LSQB" and prev is not None and prev.type == "EQUAL":
+        return "expected a value after `=`, found `[`: tables are written with braces, `{ 1, 2 }`", token
     if token.type == "_SEP":
-        if prev is not None and prev.type == "_SEP":
-            return "two separators in a row: write one `,` or `;` between entries"
-        return f"unexpected `{token.value}`: a separator must follow an entry"
+        if prev is not None and (
+            prev.type == "_SEP" or (prev.type == "NUMBER_HEAD" and prev.value.rstrip()[-1] in ",;")
+        ):
+            return "two separators in a row: write one `,` or `;` between entries", token
+        return f"unexpected `{token.value}`: a separator must follow an entry", token
     if token.type == "RBRACE" and state.closed_unopened and "RBRACE" not in expected:
-        return "unexpected `}`: no table is open here"
+        return "unexpected `}`: no table is open here", token
     if token.type == "$END" and "RBRACE" in expected and state.open_braces:
         line, column = state.source.line_col(state.open_braces[-1])
-        return f"expected `}}` to close the table opened at line {line}, column {column}, found end of file"
+        return f"expected `}}` to close the table opened at line {line}, column {column}, found end of file", token
     context = ""
     if prev is not None:
         if prev.type == "INCLUDE" and "STRING" in expected:
-            return f'expected the file name after `include` (`include "file.graphics"`), found {found}'
+            return f'expected the file name after `include` (`include "file.graphics"`), found {found}', token
         if "EQUAL" in expected and prev.type in ("NAME", "INCLUDE", "STRING", "RSQB"):
             key = prev.value if prev.type != "RSQB" else "[...]"
             if expected == {"EQUAL"} or set(expected) <= {"EQUAL"}:
-                return f"expected `=` after key `{key}`, found {found}"
-            return f"expected `=` or a value after `{key}`, found {found}"
+                return f"expected `=` after key `{key}`, found {found}", token
+            return f"expected `=` or a value after `{key}`, found {found}", token
         if prev.type == "EQUAL":
             context = " after `=`"
-    return f"expected {_describe_expected(expected)}{context}, found {found}"
-
-
-_MALFORMED_NUMBER = re.compile(r"-?[0-9.][0-9A-Za-z_.]*(?:[eE][-+][0-9A-Za-z_.]*)?(?:-[0-9.][0-9A-Za-z_.]*)*")
-_MALFORMED_NAME = re.compile(r"[^\s{}\[\]=,;\"]+")
-
-
-def _characters_message(text: str, pos: int) -> tuple[str, int]:
-    """The message for text the lexer cannot read at `pos`, and where to go on reading."""
-    char = text[pos]
-    line_end = len(text)
-    for terminator in ("\n", "\r"):
-        found = text.find(terminator, pos)
-        if found >= 0:
-            line_end = min(line_end, found)
-    if char == '"':
-        return "unterminated string: a string must end with `\"` on the line it starts", line_end
-    if char == "'":
-        return "strings use double quotes: `\"...\"`, not `'...'`", pos + 1
-    if text.startswith("--", pos):
-        return "unfinished long comment: it needs its closing `]]` (with as many `=` as it opened with)", len(text)
-    if char == "+":
-        return "a number may not start with `+` (write `1`, not `+1`)", pos + 1
-    if char == "-" and (pos + 1 >= len(text) or not (text[pos + 1].isdigit() or text[pos + 1] == ".")):
-        return "`-` must stand directly before a number", pos + 1
-    if char == "." and not text[pos + 1 : pos + 2].isdigit():
-        if pos > 0 and (text[pos - 1].isalnum() or text[pos - 1] == "_"):
-            return 'a name cannot contain `.`: quote the key (`"a.b" = ...`) or use a nested table', pos + 1
-        return "unexpected character `.`", pos + 1
-    if char.isdigit() or char in ".-":
-        match = _MALFORMED_NUMBER.match(text, pos)
-        end = match.end() if match else pos + 1
-        numeral = text[pos:end]
-        if "-" in numeral.lstrip("-").replace("e-", "").replace("E-", ""):
-            return f"malformed number `{numeral}`: there is no arithmetic here; separate numbers with `,`", end
-        return f"malformed number `{numeral}`", end
-    if char.isprintable() and not char.isspace():
-        return f"unexpected character `{char}`", pos + 1
-    return f"unexpected character U+{ord(char):04X}", pos + 1
+    return f"expected {_describe_expected(expected)}{context}, found {found}", token
 
 
 # ---- error recovery -----------------------------------------------------------------------
@@ -539,7 +505,8 @@ def _characters_message(text: str, pos: int) -> tuple[str, int]:
 def _try_feed(interactive, types) -> object | None:
     import lark
 
-    copy = interactive.copy()
+    # No deep copy of the values built so far: that would cost the size of the file per error.
+    copy = interactive.copy(deepcopy_values=False)
     try:
         for type_ in types:
             copy.feed_token(lark.Token(type_, ""))
@@ -551,25 +518,23 @@ def _try_feed(interactive, types) -> object | None:
 _COMPLETIONS = ((), ("NIL",), ("EQUAL", "NIL"), ("RSQB", "EQUAL", "NIL"))
 
 
-def _recover(state: _State, error, text: str) -> bool:
-    """Called by Lark at a syntax error: record it, then put the parser back on its feet."""
+def _recover(state: ParseState, error, text: str) -> bool:
+    """Called by Lark at a syntax error: record it, then put the parser back on its feet.
+    (Text that is no token at all never gets here: the lexer reports and skips it.)"""
     import lark
 
     if len(state.errors) >= MAX_ERRORS:
         return False
-    if isinstance(error, lark.exceptions.UnexpectedCharacters):
-        pos = error.pos_in_stream
-        message, resume = _characters_message(text, pos)
-        state.error(pos, max(pos + 1, min(resume, len(text))), message)
-        lexer_state = error.interactive_parser.lexer_thread.state
-        lexer_state.line_ctr.feed(text[lexer_state.line_ctr.char_pos : max(resume, pos + 1)])
-        return True
     token = error.token
     interactive = error.interactive_parser
     expected = interactive.accepts()
     line_of = state.source.line_col
     if token.type == "$END":
-        state.error(len(text), len(text), _token_message(state, token, expected))
+        message, _ = _token_message(state, token, expected)
+        if state.open_braces:  # an unclosed table is never an echo of an error on its line
+            state.semantic_error(len(text), len(text), message)
+        else:
+            state.error(len(text), len(text), message)
         # Close whatever is open so that the parse can end with what it has.
         for prefix in _COMPLETIONS:
             fixed = _try_feed(interactive, prefix)
@@ -580,7 +545,8 @@ def _recover(state: _State, error, text: str) -> bool:
                 return True
         return False
     prev = state.prev
-    report = lambda: state.error(token.start_pos, token.end_pos, _token_message(state, token, expected))
+    message, marked = _token_message(state, token, expected)
+    report = lambda: state.error(marked.start_pos, marked.end_pos, message)
     if prev is not None and line_of(prev.end_pos)[0] < line_of(token.start_pos)[0]:
         # An entry left unfinished on its line: complete it and go on with this token. When the
         # entry is unfinished because of an error already reported on its line, say nothing more.
@@ -602,15 +568,17 @@ def _recover(state: _State, error, text: str) -> bool:
 
 def parse(text: str | bytes, path: str | Path | None = None) -> Document:
     """Parse a file's text (or bytes) into a `Document`; raises ParseError with every error."""
-    display_path = str(path) if path is not None else "<string>"
     has_bom = False
     if isinstance(text, (bytes, bytearray)):
+        data = bytes(text)
         try:
-            text, has_bom = decode(bytes(text))
+            text, has_bom = decode(data)
         except DecodeError as error:
-            raise ParseError(
-                [Diagnostic(SYNTAX_ERROR, error.message, None, path=display_path, position=(error.line, error.column))]
-            ) from None
+            # Show the line anyway, undecodable bytes replaced, with the caret on the first one.
+            shown = SourceFile(decode_replacing(data), path)
+            offset = shown.offset(error.line, error.column)
+            span = shown.span(offset, offset + 1)
+            raise ParseError([Diagnostic(SYNTAX_ERROR, error.message, span)]) from None
     elif text.startswith("\ufeff"):
         text, has_bom = text[1:], True
     source = SourceFile(text, path, has_bom=has_bom)
@@ -619,15 +587,16 @@ def parse(text: str | bytes, path: str | Path | None = None) -> Document:
         raise ParseError(
             [Diagnostic(SYNTAX_ERROR, "a NUL character: this looks like a binary file, not text", source.span(pos, pos + 1))]
         )
-    import lark
+    lark = _import_lark()
 
-    parser, builder = _acquire()
-    state = _State(source)
+    parser, builder, lexer = _acquire()
+    state = ParseState(source)
     builder.state = state
+    lexer.state = state
     entries: list = []
     try:
         entries = parser.parse(text, on_error=lambda e: _recover(state, e, text))
-    except _TooDeep as deep:
+    except TooDeep as deep:
         state.errors.append(
             Diagnostic(
                 SYNTAX_ERROR,
@@ -635,6 +604,8 @@ def parse(text: str | bytes, path: str | Path | None = None) -> Document:
                 source.span(deep.start, deep.end),
             )
         )
+    except TooManyErrors:
+        pass
     except lark.exceptions.UnexpectedInput as error:
         # Recovery gave up (too many errors, or nothing left to resume with).
         if not state.errors:
@@ -642,7 +613,8 @@ def parse(text: str | bytes, path: str | Path | None = None) -> Document:
             state.error(pos, pos + 1, "syntax error")
     finally:
         builder.state = None
-        _release((parser, builder))
+        lexer.state = None
+        _release((parser, builder, lexer))
     if state.errors:
         state.errors.sort(key=lambda d: d.span.start if d.span else 0)
         raise ParseError(state.errors)

@@ -127,7 +127,8 @@ def decode(data: bytes) -> tuple[str, bool]:
             raise _nul_error(body, nul, base) from None
         line, column = _byte_line_col(body, error.start)
         raise DecodeError(
-            f"invalid UTF-8 (byte 0x{body[error.start]:02x} at byte offset {error.start + base})",
+            f"invalid UTF-8 (byte 0x{body[error.start]:02x} at byte offset {error.start + base}): "
+            "files are read as UTF-8",
             error.start + base,
             line,
             column,
@@ -135,6 +136,12 @@ def decode(data: bytes) -> tuple[str, bool]:
     if nul >= 0:
         raise _nul_error(body, nul, base)
     return text, has_bom
+
+
+def decode_replacing(data: bytes) -> str:
+    """The text of bytes that are not all UTF-8, for showing a line: bad bytes become U+FFFD."""
+    body = data[3:] if data.startswith(b"\xef\xbb\xbf") else data
+    return body.decode("utf-8", errors="replace")
 
 
 def _nul_error(body: bytes, nul: int, base: int) -> DecodeError:

@@ -72,13 +72,31 @@ class Nil(Node):
 
 
 class TableNode(Node):
-    """A table constructor `{ ... }` with its entries in source order."""
+    """A table constructor `{ ... }` with its entries in source order.
 
-    __slots__ = ("entries",)
+    A long run of numbers at its start may have been read as one token: then `head` is that
+    NumberTable (`{ 1, 2, ...` up to the first other entry) and `entries_after_head` the rest;
+    `entries` still lists every entry (one Positional per number, made when first asked for).
+    """
 
-    def __init__(self, source, start, end, entries: list[Entry]):
+    __slots__ = ("head", "entries_after_head", "_entries")
+
+    def __init__(self, source, start, end, entries: list[Entry], head: NumberTable | None = None):
         super().__init__(source, start, end)
-        self.entries = entries
+        self.head = head
+        self.entries_after_head = entries
+        self._entries = entries if head is None else None
+
+    @property
+    def entries(self) -> list[Entry]:
+        if self._entries is None:
+            head, source = self.head, self.source
+            numbers = [
+                Positional(source, start, end, Number(source, start, end, value))
+                for (start, end), value in zip(head.element_offsets(), head.values)
+            ]
+            self._entries = numbers + self.entries_after_head
+        return self._entries
 
 
 # One numeral of the JSON-compatible form the NUMBER_TABLE terminal accepts.

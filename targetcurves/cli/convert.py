@@ -1,48 +1,273 @@
-"""`targetcurves convert IN --to FORMAT [-o OUT]`.
+"""`targetcurves convert IN... [--to FORMAT] [-o OUT]`: between Targetware, JSON and USD.
 
-This first version converts a Targetware file to the document JSON form; the converter
-registry (USD, curves JSON, the way back) plugs in here.
+Formats come from file names (`--from` / `--to` where they can't); each converter's options
+appear as flags. Several inputs or a folder convert in batch into the folder `-o DIR`, with a
+progress bar on a terminal. Outputs are written atomically, and an existing file only with
+`--force`: every output is checked before anything is written.
 """
 
 from __future__ import annotations
 
+import argparse
+import os
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 from . import EXIT_ERROR, EXIT_OK, UsageError
 from .common import print_diagnostics
 
+STDIN = "-"
+
+
+def _converters():
+    from ..converter import all_converters
+
+    return all_converters()
+
+
+def _checked(convert):
+    """An argparse `type` that shows the converter's own message for a bad value."""
+
+    def parse(text: str):
+        try:
+            return convert(text)
+        except ValueError as error:
+            raise argparse.ArgumentTypeError(str(error)) from None
+
+    parse.__name__ = getattr(convert, "__name__", "value")
+    return parse
+
 
 def configure(parser) -> None:
-    parser.add_argument("input", metavar="IN", help="the file to convert")
-    parser.add_argument("--to", required=True, metavar="FORMAT", help="output format: json")
-    parser.add_argument("-o", "--output", metavar="OUT", help="output file (default: standard output)")
-    parser.add_argument("--force", action="store_true", help="overwrite OUT if it exists")
-    parser.add_argument("--include-root", action="append", default=[], metavar="DIR", help="a folder to resolve includes against (repeatable)")
+    converters = _converters()
+    readers = [c.name for c in converters if c.can_read()]
+    writers = [c.name for c in converters if c.can_write()]
+    parser.add_argument("inputs", nargs="+", metavar="IN", help="files or folders to convert (`-` for standard input, with --from)")
+    parser.add_argument("--to", choices=writers, metavar="FORMAT", help=f"output format: {', '.join(writers)} (default: from the name of OUT)")
+    parser.add_argument("--from", dest="from_format", choices=readers, metavar="FORMAT", help=f"input format: {', '.join(readers)} (default: from each input's name)")
+    parser.add_argument("-o", "--output", metavar="OUT", help="output file, or folder for several inputs (default: standard output)")
+    parser.add_argument("--force", action="store_true", help="overwrite outputs that exist")
+    seen = set()
+    for converter in converters:
+        group = None
+        for option in converter.options:
+            if option.name in seen:
+                continue
+            seen.add(option.name)
+            group = group or parser.add_argument_group(f"{converter.name} options")
+            flag = "--" + option.name.replace("_", "-")
+            if option.flag:
+                group.add_argument(flag, dest=option.name, action="store_true", help=option.help)
+            elif option.repeat:
+                group.add_argument(flag, dest=option.name, action="append", default=[], type=_checked(option.type), metavar=option.metavar, help=option.help)
+            else:
+                group.add_argument(flag, dest=option.name, type=_checked(option.type), nargs=option.nargs, metavar=option.metavar, default=option.default, help=option.help)
+
+
+@dataclass
+class Job:
+    source: Path | None  # None: standard input
+    reader: object
+    target: Path | None  # None: standard output
+
+    @property
+    def name(self) -> str:
+        return str(self.source) if self.source is not None else "<stdin>"
+
+
+def _head(path: Path) -> bytes:
+    try:
+        with open(path, "rb") as handle:
+            return handle.read(512)
+    except OSError:
+        return b""
+
+
+def _reader_for(path: Path, args):
+    from ..converter import converter_for_path, get_converter
+
+    if args.from_format:
+        return get_converter(args.from_format)
+    found = converter_for_path(path, reading=True, head=_head(path))
+    # Targetware files come with many endings: take what no other format claims as Targetware
+    return found or get_converter("targetware")
+
+
+def _folder_files(folder: Path, args) -> list[Path]:
+    """The files in a folder (recursively, hidden ones left out) that some reader claims by
+    their name, or all of them with --from."""
+    from ..converter import converter_for_path
+
+    files = []
+    for root, dirs, names in os.walk(folder):
+        dirs[:] = sorted(d for d in dirs if not d.startswith("."))
+        for name in sorted(names):
+            path = Path(root) / name
+            if name.startswith("."):
+                continue
+            if args.from_format or converter_for_path(path, reading=True) is not None:
+                files.append(path)
+    return files
+
+
+def plan(args) -> tuple[list[Job], object]:
+    """The conversions to make, and the writer; UsageError for anything inconsistent."""
+    from ..converter import converter_for_path, get_converter
+
+    out = Path(args.output) if args.output else None
+    batch = len(args.inputs) > 1 or any(Path(p).is_dir() for p in args.inputs if p != STDIN)
+    if args.to:
+        writer = get_converter(args.to)
+    elif out is not None and not batch and not out.is_dir():
+        writer = converter_for_path(out, reading=False)
+        if writer is None:
+            raise UsageError(f"can't tell the output format from the name {out}; give --to FORMAT")
+    else:
+        raise UsageError("give the output format with --to FORMAT")
+    if batch:
+        if out is None:
+            raise UsageError("several inputs or a folder convert into a folder: give -o DIR")
+        if out.exists() and not out.is_dir():
+            raise UsageError(f"{out} is a file; several inputs or a folder convert into a folder")
+    sources: list[tuple[Path | None, Path | None]] = []  # (file, the folder it was found in)
+    for text in args.inputs:
+        if text == STDIN:
+            if not args.from_format:
+                raise UsageError("reading standard input needs --from FORMAT")
+            if batch:
+                raise UsageError("standard input can't be part of a batch")
+            sources.append((None, None))
+            continue
+        path = Path(text)
+        if path.is_dir():
+            found = _folder_files(path, args)
+            if not found:
+                raise UsageError(f"{path}: no file to convert in this folder")
+            sources.extend((f, path) for f in found)
+        elif not path.exists():
+            raise UsageError(f"{path}: no such file or folder")
+        else:
+            sources.append((path, None))
+    jobs = []
+    for source, folder in sources:
+        reader = get_converter(args.from_format) if source is None else _reader_for(source, args)
+        if not reader.can_read():
+            raise UsageError(f"{reader.name} can't be read")
+        if batch:
+            relative = source.relative_to(folder).parent if folder is not None else Path()
+            target = out / relative / writer.output_name(source, reader)
+        elif out is not None and out.is_dir():
+            name = writer.output_name(source or Path("stdin"), reader)
+            target = out / name
+        else:
+            target = out
+        jobs.append(Job(source, reader, target))
+    if out is None and writer.binary:
+        raise UsageError(f"{writer.name} is binary: give the output file with -o OUT")
+    _check_targets(jobs, args.force)
+    return jobs, writer
+
+
+def _check_targets(jobs: list[Job], force: bool) -> None:
+    targets: dict[Path, Job] = {}
+    existing = []
+    for job in jobs:
+        if job.target is None:
+            continue
+        resolved = job.target.resolve()
+        if job.source is not None and resolved == job.source.resolve():
+            raise UsageError(f"{job.target}: the output would replace its own input")
+        if resolved in targets:
+            raise UsageError(f"{targets[resolved].name} and {job.name} would both be written to {job.target}")
+        targets[resolved] = job
+        if job.target.exists() and not force:
+            existing.append(str(job.target))
+    if existing:
+        shown = ", ".join(existing[:5]) + (f" and {len(existing) - 5} more" if len(existing) > 5 else "")
+        raise UsageError(f"{shown} exist{'s' if len(existing) == 1 else ''}; pass --force to overwrite")
+
+
+class Progress:
+    """`[#####.....] 12/40 name` on the terminal's stderr, redrawn in place; silent elsewhere."""
+
+    WIDTH = 24
+
+    def __init__(self, total: int, stream=None):
+        self.stream = stream or sys.stderr
+        self.total = total
+        try:
+            self.enabled = total > 1 and self.stream.isatty()
+        except (AttributeError, ValueError):
+            self.enabled = False
+        self._shown = 0
+
+    def show(self, done: int, name: str) -> None:
+        if not self.enabled:
+            return
+        filled = self.WIDTH * done // self.total
+        line = f"[{'#' * filled}{'.' * (self.WIDTH - filled)}] {done}/{self.total} {name}"[:100]
+        self.stream.write("\r" + line.ljust(self._shown))
+        self.stream.flush()
+        self._shown = len(line)
+
+    def clear(self) -> None:
+        if self.enabled and self._shown:
+            self.stream.write("\r" + " " * self._shown + "\r")
+            self.stream.flush()
+            self._shown = 0
+
+
+def _option_values(args) -> dict:
+    values = {}
+    for converter in _converters():
+        for option in converter.options:
+            values[option.name] = getattr(args, option.name, option.default)
+    return values
+
+
+def convert_one(job: Job, writer, values: dict):
+    """Convert one file; returns the diagnostics (warnings) it gave. ConversionError on failure."""
+    from ..converter import Options
+
+    options = Options(values, source_name=job.name)
+    source = job.source if job.source is not None else sys.stdin.buffer.read()
+    table = job.reader.read(source, options)
+    write_options = Options(values, source_name=job.name)
+    if job.target is None:
+        text = writer.dumps(table, write_options)
+        if text is None:
+            raise UsageError(f"{writer.name} can't be written to standard output: give -o OUT")
+        sys.stdout.write(text)
+    else:
+        job.target.parent.mkdir(parents=True, exist_ok=True)
+        writer.write(table, job.target, write_options)
+    return options.diagnostics + write_options.diagnostics
 
 
 def run(args) -> int:
-    from ..diagnostics import ParseError
-    from ..fileio import write_atomic
-    from ..jsonform import dumps
-    from ..loader import Loader
+    from ..converter import ConversionError
 
-    if args.to != "json":
-        raise UsageError(f"unknown output format `{args.to}` (known: json)")
-    loaded = Loader(args.include_root).load(args.input)
-    if loaded.errors:
-        print_diagnostics(loaded.errors)
-        return EXIT_ERROR
-    try:
-        text = dumps(loaded.table)
-    except ParseError as error:
-        print_diagnostics(error.diagnostics)
-        return EXIT_ERROR
-    if args.output:
-        out = Path(args.output)
-        if out.exists() and not args.force:
-            raise UsageError(f"{out} exists; pass --force to overwrite it")
-        write_atomic(out, text)
-    else:
-        sys.stdout.write(text)
-    return EXIT_OK
+    jobs, writer = plan(args)
+    values = _option_values(args)
+    progress = Progress(len(jobs))
+    failed = 0
+    for done, job in enumerate(jobs):
+        progress.show(done, job.name)
+        try:
+            diagnostics = convert_one(job, writer, values)
+        except ConversionError as error:
+            progress.clear()
+            print_diagnostics(error.diagnostics)
+            failed += 1
+            continue
+        except ImportError as error:
+            raise UsageError(f"{writer.name}: {error} (install the extra: pip install 'targetcurves[usd]')") from None
+        if diagnostics:
+            progress.clear()
+            print_diagnostics(diagnostics)
+    progress.show(len(jobs), "")
+    progress.clear()
+    if failed and len(jobs) > 1:
+        print(f"targetcurves: {failed} of {len(jobs)} files could not be converted", file=sys.stderr)
+    return EXIT_ERROR if failed else EXIT_OK

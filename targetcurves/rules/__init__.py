@@ -4,8 +4,120 @@ CONTRACT (shared by the linter engine and the curve reader; owned by the rules m
 - `Rule` subclasses set `code` ("TC106"), `name` ("input-order"), `severity` ("error" or
   "warning"), `fixable` (bool), and have a docstring whose sections "**Failing example**" and
   "**Passing example**" hold fenced code blocks; those examples are run as the rule's tests and
-  rendered as docs/rules/<code>.md.
-- `all_rules()` returns the rule classes in code order; `get_rule(code_or_name)` finds one.
-- `check(loaded)` (a `targetcurves.loader.Loaded`) returns every Diagnostic of every rule,
-  each with code, severity, span of the offending value, and `fix` where the rule has one.
+  rendered as docs/rules/<code>.md (`python -m targetcurves.rules.docs`).
+- `all_rules()` returns the rule classes in code order; `get_rule(code_or_name)` finds one
+  (code in any case, or kebab-case name; KeyError with a did-you-mean otherwise).
+- `check(loaded, rules=None)` (a `targetcurves.loader.Loaded`) returns every Diagnostic of every
+  rule (or of the rules named in `rules`), sorted by file and position, each with code, `name`
+  (the rule's name), the rule's default severity, the span of the offending value, and `fix`
+  where the rule has one. The loader's findings (TC001–TC004) are passed through; a file that
+  did not parse has only those.
+- `check_curve(facts)` runs the curve rules over one curve (`targetcurves.curves.CurveFacts`);
+  `targetcurves.curves.read_curve` uses it. Error-level findings make a curve unusable.
+- Pure Python: importing this package or running `check` never imports numpy.
 """
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Iterable
+
+from . import document, names, shape, tangents  # noqa: F401 - importing registers the rules
+from .base import CurveRule, DocumentRule, Rule, RuleDoc, all_rules, get_rule, suggest
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..curves import CurveFacts
+    from ..diagnostics import Diagnostic
+    from ..loader import Loaded
+
+_INSTANCES: dict[str, Rule] = {}
+
+
+def _instance(rule: type[Rule]) -> Rule:
+    instance = _INSTANCES.get(rule.code)
+    if instance is None:
+        instance = _INSTANCES[rule.code] = rule()
+    return instance
+
+
+def _selected(rules: Iterable[str | type[Rule]] | None) -> list[type[Rule]]:
+    if rules is None:
+        return all_rules()
+    chosen = {(r if isinstance(r, type) else get_rule(r)).code for r in rules}
+    return [r for r in all_rules() if r.code in chosen]
+
+
+def _curve_checks(rules: list[type[Rule]]) -> list:
+    """The check of each curve rule (and of document rules that also look at curves)."""
+    checks = []
+    for rule in rules:
+        instance = _instance(rule)
+        if rule.scope == "curve":
+            checks.append(instance.check)
+        elif hasattr(instance, "check_curve"):
+            checks.append(instance.check_curve)
+    return checks
+
+
+_ALL_CURVE_CHECKS: list = []
+
+
+def check_curve(facts: CurveFacts, rules: Iterable[str | type[Rule]] | None = None) -> list[Diagnostic]:
+    """Every finding of the curve rules (or of those named in `rules`) in one curve, in rule
+    order."""
+    if rules is None:
+        if not _ALL_CURVE_CHECKS:
+            _ALL_CURVE_CHECKS.extend(_curve_checks(all_rules()))
+        checks = _ALL_CURVE_CHECKS
+    else:
+        checks = _curve_checks(_selected(rules))
+    found: list[Diagnostic] = []
+    for run in checks:
+        found.extend(run(facts))
+    return found
+
+
+def check(loaded: Loaded, rules: Iterable[str | type[Rule]] | None = None) -> list[Diagnostic]:
+    """Every finding in a loaded document: the loader's, then each curve's, sorted by
+    position. Pure Python."""
+    from ..curves import CurveFacts, find_curve_tables
+
+    selected = _selected(rules)
+    found: list[Diagnostic] = []
+    for rule in selected:
+        if rule.scope == "document":
+            found.extend(_instance(rule).check(loaded))
+    # A number the loader already reported is not reported again from the curve.
+    reported = {(d.code, d.filename, d.span.start) for d in found if d.span is not None}
+    # A curve holding an include that failed lacks what that file holds: checking it would
+    # only report the consequences.
+    failed_includes = [d.span for d in loaded.errors if d.code == "TC002" and d.span is not None]
+    checks = _curve_checks(selected)
+    for path, table in find_curve_tables(loaded.table):
+        if failed_includes and _holds_any(table, failed_includes):
+            continue
+        facts = CurveFacts(table, path)
+        for diagnostic in (d for run in checks for d in run(facts)):
+            if diagnostic.span is None or (diagnostic.code, diagnostic.filename, diagnostic.span.start) not in reported:
+                found.append(diagnostic)
+    found.sort(key=lambda d: (d.filename, d.span.start if d.span is not None else -1, d.code))
+    return found
+
+
+def _holds_any(table, spans) -> bool:
+    where = table.span
+    if where is None:
+        return False
+    return any(s.path == where.path and where.start <= s.start < where.end for s in spans)
+
+
+__all__ = [
+    "CurveRule",
+    "DocumentRule",
+    "Rule",
+    "RuleDoc",
+    "all_rules",
+    "check",
+    "check_curve",
+    "get_rule",
+    "suggest",
+]

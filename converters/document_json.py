@@ -1,0 +1,37 @@
+"""The document JSON form (targetcurves.jsonform): the whole data model, losing nothing but
+comments and layout."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from targetcurves.converter import Converter, Options
+from targetcurves.fileio import write_atomic
+from targetcurves.model import Table
+
+from .jsoninput import read_json_document
+
+
+class DocumentJsonConverter(Converter):
+    name = "json"
+    description = "the document as JSON (targetcurves.jsonform)"
+    extensions = (".json",)
+    default_extension = ".json"
+
+    def read(self, source: Path | bytes, options: Options) -> Table:
+        from targetcurves.jsonform import from_json_value
+
+        return read_json_document(source, options, from_json_value)
+
+    def dumps(self, table: Table, options: Options) -> str:
+        from targetcurves.diagnostics import ParseError
+        from targetcurves.converter import ConversionError
+        from targetcurves.jsonform import dumps
+
+        try:
+            return dumps(table)
+        except ParseError as error:  # a non-finite number, named where it is written
+            raise ConversionError(error.diagnostics) from None
+
+    def write(self, table: Table, target: Path, options: Options) -> None:
+        write_atomic(target, self.dumps(table, options))

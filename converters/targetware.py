@@ -1,0 +1,63 @@
+"""Targetware configuration files: read with the loader (includes spliced), written by the writer."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from targetcurves.converter import ConversionError, Converter, Option, Options
+from targetcurves.diagnostics import Diagnostic
+from targetcurves.fileio import write_atomic
+from targetcurves.model import Table
+
+
+class TargetwareConverter(Converter):
+    name = "targetware"
+    description = "Targetware configuration files (.graphics, .particles and others)"
+    extensions = (".graphics", ".particles", ".targetware")
+    default_extension = ".targetware"
+    keep_name = True
+    options = (
+        Option(
+            "include_root",
+            "a folder to resolve includes against (repeatable)",
+            direction="read",
+            metavar="DIR",
+            repeat=True,
+        ),
+    )
+
+    def read(self, source: Path | bytes, options: Options) -> Table:
+        from targetcurves.loader import Loader
+
+        roots = options.get("include_root", [])
+        loader = Loader(roots if isinstance(roots, (list, tuple)) else [roots])
+        if isinstance(source, bytes):
+            loaded = loader.loads(source, options.source_name)
+        else:
+            loaded = loader.load(source)
+        if loaded.errors:
+            raise ConversionError(loaded.errors)
+        return loaded.table
+
+    def dumps(self, table: Table, options: Options) -> str:
+        return write_text(table, options.source_name)
+
+    def write(self, table: Table, target: Path, options: Options) -> None:
+        write_atomic(target, self.dumps(table, options))
+
+    def output_name(self, source: Path, source_converter: Converter | None) -> str:
+        # `fx.particles.json` becomes `fx.particles` again; a name left without an ending
+        # gets `.targetware`
+        name = super().output_name(source, source_converter)[: -len(self.default_extension)]
+        return name if Path(name).suffix else name + self.default_extension
+
+
+def write_text(table: Table, source_name: str | None = None) -> str:
+    """Canonical Targetware text of a table (targetcurves.writer); ConversionError naming the
+    key path of a value Targetware can't hold."""
+    from targetcurves.writer import WriteError, write_table
+
+    try:
+        return write_table(table)
+    except WriteError as error:
+        raise ConversionError([Diagnostic("TC903", f"cannot be written as Targetware: {error}", path=source_name)]) from None

@@ -1,0 +1,213 @@
+"""`targetcurves format PATH...`: rewrite files in the canonical style (docs/style.md).
+
+Files are found as `lint` finds them (folders searched for *.graphics, *.particles, *.curve,
+*.curves; `exclude` and .gitignore honoured), formatted in parallel processes, and reported in
+the order found. A file is written (atomically) only when it changes, and only after the result
+has been parsed again and found to hold the same data and comments. A file that does not parse
+is reported with its diagnostics and left as it is (exit 2); the others are still formatted.
+`-` (or `--stdin-filename`) formats standard input to standard output.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError
+
+#: Below this much work, starting processes costs more than it saves.
+_PARALLEL_FILES = 16
+_PARALLEL_BYTES = 1_000_000
+
+
+def configure(parser) -> None:
+    parser.add_argument("paths", nargs="*", metavar="PATH", help="files or folders to format; - for standard input")
+    parser.add_argument("--check", action="store_true", help="write nothing; exit 1 if a file would be reformatted")
+    parser.add_argument("--diff", action="store_true", help="write nothing; print a unified diff of the changes, exit 1 if any")
+    parser.add_argument("--stdin-filename", metavar="NAME", help="the name of the file read from standard input (for messages and configuration)")
+    parser.add_argument("--line-length", type=int, metavar="N", help="the line length (default 100, or the configuration's)")
+    parser.add_argument("--indent", metavar="INDENT", help='one level of indentation: "tab" or a number of spaces (default "tab")')
+    parser.add_argument("--config", metavar="PATH", help="use this configuration file for every file")
+    parser.add_argument("--isolated", action="store_true", help="read no configuration file")
+    parser.add_argument("--force-exclude", action="store_true", help="apply `exclude` to files given by name too (for pre-commit)")
+    parser.add_argument("-q", "--quiet", action="store_true", help="print no summary")
+
+
+@dataclass(frozen=True, slots=True)
+class _Outcome:
+    display: str
+    #: "unchanged", "changed" or "error"
+    status: str
+    message: str = ""
+    diff: str = ""
+
+
+def run(args) -> int:
+    from ..format_config import FormatConfig, FormatConfigError
+    from ..lint.config import ConfigError, ConfigResolver
+
+    overrides = {}
+    if args.line_length is not None:
+        overrides["line-length"] = args.line_length
+    if args.indent is not None:
+        overrides["indent"] = int(args.indent) if args.indent.isdigit() else args.indent
+    stdin = args.paths == ["-"] or (args.stdin_filename is not None and not args.paths)
+    if "-" in args.paths and not stdin:
+        raise UsageError("`-` (standard input) cannot be mixed with other paths")
+    if not args.paths and not stdin:
+        raise UsageError("give the files or folders to format (`.` for the current folder), or `-` for standard input")
+    try:
+        formats = FormatConfig(overrides)
+        resolver = ConfigResolver(config=args.config, isolated=args.isolated)
+        if stdin:
+            name = args.stdin_filename or "<stdin>"
+            config = resolver.for_file(args.stdin_filename or "stdin").config
+            return _run_stdin(name, formats.options(config), args)
+        from ..lint.files import discover
+
+        found = discover(args.paths, resolver, force_exclude=args.force_exclude or None)
+        mode = "diff" if args.diff else "check" if args.check else "write"
+        jobs = [
+            (os.path.abspath(display), display, formats.options(settings.config), mode)
+            for display, settings in found.files
+        ]
+    except (ConfigError, FormatConfigError) as error:
+        raise UsageError(str(error)) from None
+    for display, message in found.problems:
+        print(f"error: {display}: {message}", file=sys.stderr)
+    outcomes = _format_all(jobs)
+    return _report(outcomes, mode, args.quiet, bool(found.problems))
+
+
+def _format_all(jobs: list) -> list[_Outcome]:
+    size = 0
+    for path, *_ in jobs:
+        try:
+            size += os.path.getsize(path)
+        except OSError:
+            pass
+    workers = min(os.cpu_count() or 1, len(jobs))
+    if workers > 1 and (len(jobs) >= _PARALLEL_FILES or size >= _PARALLEL_BYTES):
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            # map keeps the order of the jobs: the report reads the same on every run
+            return list(pool.map(_format_file, jobs, chunksize=max(1, len(jobs) // (workers * 4))))
+    return [_format_file(job) for job in jobs]
+
+
+def _format_file(job) -> _Outcome:
+    path, display, options, mode = job
+    try:
+        data = Path(path).read_bytes()
+    except OSError as error:
+        return _Outcome(display, "error", f"error: {display}: cannot read: {error.strerror or error}")
+    outcome = _format_bytes(data, display, options, mode == "diff")
+    if outcome.status == "changed" and mode == "write":
+        from ..fileio import write_atomic
+
+        try:
+            write_atomic(path, outcome.message)
+        except OSError as error:
+            return _Outcome(display, "error", f"error: {display}: cannot write: {error.strerror or error}")
+    if outcome.status == "changed":  # the new text stays here: only the diff travels back
+        return _Outcome(display, "changed", diff=outcome.diff)
+    return outcome
+
+
+def _format_bytes(data: bytes, display: str, options, want_diff: bool) -> _Outcome:
+    """Format one file's bytes. A change carries the new text as `message` (and the diff)."""
+    from ..diagnostics import ParseError
+    from ..format import difference, format_document
+    from ..parser import parse
+
+    try:
+        document = parse(data, display)
+    except ParseError as error:
+        return _Outcome(display, "error", error.render())
+    text = format_document(document, options)
+    if text.encode("utf-8") == data:
+        return _Outcome(display, "unchanged")
+    try:
+        problem = difference(document, parse(text, display))
+    except ParseError as error:
+        problem = f"the result does not parse: {error}"
+    if problem is not None:  # a bug in the formatter: never write what it would lose
+        return _Outcome(
+            display,
+            "error",
+            f"error: {display}: internal error: formatting would change more than the layout "
+            f"({problem}); the file is left as it is. Please report this.",
+        )
+    diff = _unified_diff(data.decode("utf-8", errors="replace"), text, display) if want_diff else ""
+    return _Outcome(display, "changed", text, diff)
+
+
+def _unified_diff(before: str, after: str, name: str) -> str:
+    import difflib
+
+    lines = difflib.unified_diff(
+        before.splitlines(keepends=True), after.splitlines(keepends=True), name, name
+    )
+    out = []
+    for line in lines:
+        out.append(line)
+        if not line.endswith(("\n", "\r")):
+            out.append("\n\\ No newline at end of file\n")
+    return "".join(out)
+
+
+def _run_stdin(name: str, options, args) -> int:
+    data = sys.stdin.buffer.read()
+    outcome = _format_bytes(data, name, options, args.diff)
+    if outcome.status == "error":
+        print(outcome.message, file=sys.stderr)
+        return EXIT_ERROR
+    changed = outcome.status == "changed"
+    if args.diff:
+        sys.stdout.write(outcome.diff)
+    elif args.check:
+        if changed:
+            print(f"Would reformat: {name}")
+    else:
+        sys.stdout.flush()
+        sys.stdout.buffer.write(outcome.message.encode("utf-8") if changed else data)
+    return EXIT_FINDINGS if changed and (args.check or args.diff) else EXIT_OK
+
+
+def _report(outcomes: list[_Outcome], mode: str, quiet: bool, problems: bool) -> int:
+    changed = unchanged = failed = 0
+    for outcome in outcomes:
+        if outcome.status == "error":
+            failed += 1
+            print(outcome.message, file=sys.stderr)
+            print(file=sys.stderr)
+        elif outcome.status == "changed":
+            changed += 1
+            if mode == "check":
+                print(f"Would reformat: {outcome.display}")
+            elif mode == "diff":
+                sys.stdout.write(outcome.diff)
+        else:
+            unchanged += 1
+    if not quiet:
+        parts = []
+        verb = "reformatted" if mode == "write" else "would be reformatted"
+        if changed or not (unchanged or failed):
+            parts.append(f"{_files(changed)} {verb}")
+        if unchanged:
+            parts.append(f"{_files(unchanged)} {'left unchanged' if mode == 'write' else 'already formatted'}")
+        if failed:
+            parts.append(f"{_files(failed)} could not be formatted")
+        # with --diff, standard output is the patch alone
+        print(", ".join(parts), file=sys.stderr if mode == "diff" else sys.stdout)
+    if failed or problems:
+        return EXIT_ERROR
+    if changed and mode != "write":
+        return EXIT_FINDINGS
+    return EXIT_OK
+
+
+def _files(count: int) -> str:
+    return f"{count} file{'s' if count != 1 else ''}"

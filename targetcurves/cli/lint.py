@@ -1,0 +1,211 @@
+"""`targetcurves lint PATH...`: check files for problems in their curves (docs/lint.md).
+
+Exit status: 0 clean or warnings only; 1 an error-level finding, more warnings than
+--max-warnings, or (--diff) fixes to make; 2 bad usage or configuration, a file that could not
+be read, or an internal error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError
+
+FORMATS = ("full", "concise", "json", "sarif", "github")
+
+
+def _codes(text: str) -> list[str]:
+    return [part.strip() for part in text.replace(" ", ",").split(",") if part.strip()]
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("paths", nargs="*", metavar="PATH", help="files and folders to lint (default: the current folder)")
+
+    output = parser.add_argument_group("output")
+    output.add_argument("--output-format", choices=FORMATS, default=None,
+                        help="how findings are shown (default: full, or `output-format` of the configuration)")
+    output.add_argument("-o", "--output-file", metavar="FILE", help="write the findings to FILE instead of standard output")
+    output.add_argument("--statistics", action="store_true", help="show the number of findings per rule instead of the findings")
+    output.add_argument("-q", "--quiet", action="store_true", help="show the findings, nothing else (no summary)")
+    output.add_argument("-s", "--silent", action="store_true", help="show nothing; only the exit status speaks")
+    output.add_argument("--show-files", action="store_true", help="list the files that would be linted, and stop")
+    output.add_argument("--plot", metavar="DIR", help="write a plot of each curve with findings into DIR (needs the plot extra)")
+
+    fixing = parser.add_argument_group("fixes")
+    fixing.add_argument("--fix", action="store_true", help="apply the safe fixes, then report what remains")
+    fixing.add_argument("--unsafe-fixes", action="store_true", help="with --fix or --diff, apply the unsafe fixes too")
+    fixing.add_argument("--diff", action="store_true",
+                        help="show the fixes as a unified diff, change no file (exit 1 if there is a fix to make)")
+    fixing.add_argument("--exit-non-zero-on-fix", action="store_true", help="exit 1 when --fix changed a file, even if nothing remains")
+
+    status = parser.add_argument_group("exit status")
+    status.add_argument("--exit-zero", action="store_true", help="exit 0 even with findings (2 still means trouble)")
+    status.add_argument("--max-warnings", type=int, metavar="N", help="exit 1 when there are more than N warnings (as ESLint)")
+
+    config = parser.add_argument_group("configuration")
+    config.add_argument("--config", metavar="PATH", help="use this pyproject.toml or targetcurves.toml for every file")
+    config.add_argument("--isolated", action="store_true", help="read no configuration file")
+    config.add_argument("--select", action="append", type=_codes, metavar="CODES",
+                        help="the rules to enable, replacing the configuration's (codes, names, prefixes, ALL; comma-separated)")
+    config.add_argument("--extend-select", action="append", type=_codes, metavar="CODES", help="more rules to enable")
+    config.add_argument("--ignore", action="append", type=_codes, metavar="CODES", help="rules to disable")
+    config.add_argument("--exclude", action="append", metavar="GLOB", help="exclude these files and folders, replacing the configuration's")
+    config.add_argument("--extend-exclude", action="append", metavar="GLOB", help="exclude these too")
+    config.add_argument("--include-root", action="append", metavar="DIR", help="a folder to resolve includes against (repeatable)")
+    config.add_argument("--force-exclude", action=argparse.BooleanOptionalAction, default=None,
+                        help="apply the excludes to files named on the command line too (pre-commit passes this)")
+    config.add_argument("--respect-gitignore", action=argparse.BooleanOptionalAction, default=None,
+                        help="skip files that .gitignore ignores when searching folders (default: yes)")
+
+    run = parser.add_argument_group("running")
+    run.add_argument("-j", "--jobs", type=int, metavar="N", help="lint with N processes (default: one per core)")
+    run.add_argument("--no-cache", action="store_true", help="neither read nor write the cache")
+    run.add_argument("--cache-dir", metavar="DIR", help="where the cache lives (default: .targetcurves_cache at the project root)")
+
+
+def _flatten(groups) -> list[str] | None:
+    if groups is None:
+        return None
+    return [code for group in groups for code in group]
+
+
+def _overrides(args) -> dict:
+    overrides: dict = {}
+    for key, value in (
+        ("select", _flatten(args.select)),
+        ("extend-select", _flatten(args.extend_select)),
+        ("ignore", _flatten(args.ignore)),
+        ("exclude", args.exclude),
+        ("extend-exclude", args.extend_exclude),
+        ("include-roots", args.include_root),
+    ):
+        if value is not None:
+            overrides[key] = value
+    return overrides
+
+
+def _colour(stream) -> bool:
+    if os.environ.get("NO_COLOR"):
+        return False
+    if os.environ.get("FORCE_COLOR") or os.environ.get("CLICOLOR_FORCE"):
+        return True
+    try:
+        return stream.isatty() and os.environ.get("TERM") != "dumb"
+    except (AttributeError, ValueError):
+        return False
+
+
+def run(args) -> int:
+    from ..lint import ConfigError, LintOptions, lint_paths
+    from ..lint import output
+
+    if args.jobs is not None and args.jobs < 1:
+        raise UsageError("--jobs must be 1 or more")
+    if args.max_warnings is not None and args.max_warnings < 0:
+        raise UsageError("--max-warnings must be 0 or more")
+    options = LintOptions(
+        fix=args.fix and not args.diff,
+        unsafe_fixes=args.unsafe_fixes,
+        diff=args.diff,
+        jobs=args.jobs,
+        cache=not args.no_cache,
+        cache_dir=args.cache_dir,
+        config=args.config,
+        isolated=args.isolated,
+        overrides=_overrides(args),
+        force_exclude=args.force_exclude,
+        respect_gitignore=args.respect_gitignore,
+    )
+    paths = args.paths or ["."]
+    try:
+        if args.show_files:
+            return _show_files(paths, options)
+        report = lint_paths(paths, options)
+    except ConfigError as error:
+        raise UsageError(str(error)) from None
+
+    fmt = args.output_format or report.resolver.root.output_format or "full"
+    try:
+        stream = open(args.output_file, "w", encoding="utf-8") if args.output_file else sys.stdout
+    except OSError as error:
+        raise UsageError(f"cannot write {args.output_file}: {error.strerror or error}") from None
+    try:
+        _write(report, fmt, stream, args, output)
+    finally:
+        if args.output_file:
+            stream.close()
+
+    for message in report.messages:
+        print(f"targetcurves: warning: {message}", file=sys.stderr)
+    for problem in report.internal_errors:
+        print(f"targetcurves: internal error {problem}\n  (please report it)", file=sys.stderr)
+    if args.plot:
+        _plot(report, args.plot)
+
+    if report.internal_errors or report.unreadable:
+        return EXIT_ERROR
+    if args.diff:
+        return EXIT_FINDINGS if report.diffs else EXIT_OK
+    if args.exit_zero:
+        return EXIT_OK
+    if report.count("error"):
+        return EXIT_FINDINGS
+    warnings = report.count("warning")
+    if args.max_warnings is not None and warnings > args.max_warnings:
+        if not args.silent:
+            print(f"targetcurves: too many warnings ({warnings}; at most {args.max_warnings} allowed)", file=sys.stderr)
+        return EXIT_FINDINGS
+    if args.exit_non_zero_on_fix and report.fixed:
+        return EXIT_FINDINGS
+    return EXIT_OK
+
+
+def _write(report, fmt: str, stream, args, output) -> None:
+    findings = report.findings
+    unsafe = args.unsafe_fixes
+    if args.diff:
+        for diff in report.diffs:
+            stream.write(diff)
+        problems = [f for f in findings if f.code == "TC902"]
+        if problems and not args.silent:
+            sys.stderr.write(output.render_concise(problems))
+        if not (args.quiet or args.silent):
+            would = sum(r.fixed for r in report.results)
+            print(f"Would fix {would} problem{'s' if would != 1 else ''}." if would else "No fixes available.",
+                  file=sys.stderr)
+        return
+    if args.silent:
+        return
+    text_format = fmt in ("full", "concise")
+    if args.statistics:
+        stream.write(output.render_statistics(findings, "json" if fmt == "json" else "text", unsafe=unsafe))
+    else:
+        successful = not (report.internal_errors or report.unreadable)
+        stream.write(output.render(findings, fmt, unsafe=unsafe, color=_colour(stream), successful=successful))
+    if text_format and not args.quiet:
+        stream.write(output.summary(findings, fixed=report.fixed, fixing=args.fix, unsafe=unsafe) + "\n")
+
+
+def _show_files(paths, options) -> int:
+    from ..lint.config import ConfigResolver
+    from ..lint.files import discover
+
+    resolver = ConfigResolver(config=options.config, isolated=options.isolated, overrides=options.overrides)
+    found = discover(paths, resolver, force_exclude=options.force_exclude, respect_gitignore=options.respect_gitignore)
+    for path, _ in sorted(found.files):
+        print(path)
+    for path, message in found.problems:
+        print(f"{path}: {message}", file=sys.stderr)
+    return EXIT_ERROR if found.problems else EXIT_OK
+
+
+def _plot(report, out_dir: str) -> None:
+    from ..lint.plotting import write_plots
+
+    written, messages = write_plots(report.findings, out_dir, report.resolver.for_file)
+    for message in messages:
+        print(f"targetcurves: {message}", file=sys.stderr)
+    if written:
+        print(f"targetcurves: wrote {len(written)} plot{'s' if len(written) != 1 else ''} to {out_dir}", file=sys.stderr)

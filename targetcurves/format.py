@@ -1,0 +1,523 @@
+"""The canonical style (docs/style.md): one layout for every file, whatever its source style.
+
+`format_text` parses a file and prints it in the canonical style, keeping every comment, every
+numeral's text and every blank line between entries (runs collapsed to one). The writer
+(writer.py) lays out a data model the same way. Both describe a file as `Block`s of `Member`s,
+and one printer lays those out, so that what the writer produces is already formatted.
+
+Tables of numbers the lexer read as one token (`NumberTable`) never become one object per
+number: their numerals are copied through as text (untouched when the table is already laid
+out canonically) and wrapped by a regular expression.
+"""
+
+from __future__ import annotations
+
+import functools
+import gc
+import re
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+
+from .cst import Body, concrete
+from .parser import parse
+from .syntax import (
+    Boolean,
+    Comment,
+    Document,
+    Include,
+    Key,
+    Keyed,
+    Nil,
+    Number,
+    NumberTable,
+    Positional,
+    String,
+    TableNode,
+)
+
+#: How many columns a tab counts for when a line is measured (ruff's default indent width).
+TAB_WIDTH = 4
+
+
+@dataclass(frozen=True, slots=True)
+class FormatOptions:
+    """`indent`: one level of indentation, a tab or 1-16 spaces; `line_length`: the width
+    (in characters, a tab counting TAB_WIDTH) that tables are kept within where they can be."""
+
+    indent: str = "\t"
+    line_length: int = 100
+
+    def __post_init__(self) -> None:
+        if self.indent != "\t" and not (1 <= len(self.indent) <= 16 and self.indent.strip(" ") == ""):
+            raise ValueError(f"indent must be a tab or 1 to 16 spaces, not {self.indent!r}")
+        if type(self.line_length) is not int or not 1 <= self.line_length <= 1000:
+            raise ValueError(f"line-length must be an integer from 1 to 1000, not {self.line_length!r}")
+
+
+# ---- the layout every file is described in ------------------------------------------------
+
+
+class Member:
+    """One entry to print: `head` is `key = `, `include "path"` or empty (a positional value);
+    `value` is a scalar's text, a `list` of scalar texts (a table of scalars without comments),
+    a `Block`, a `NumberTable` token, or None (an include). Comments are their texts; `leading`
+    holds (text, blank line before it)."""
+
+    __slots__ = ("head", "value", "leading", "blank_before", "trailing")
+
+    def __init__(self, head: str, value, leading=(), blank_before: bool = False, trailing=()):
+        self.head = head
+        self.value = value
+        self.leading = leading
+        self.blank_before = blank_before
+        self.trailing = trailing
+
+
+class Block:
+    """A table (or a file) to print entry by entry: `open` are the comments after `{`,
+    `dangling` (text, blank line before it) those after the last entry."""
+
+    __slots__ = ("members", "open", "dangling")
+
+    def __init__(self, members: list[Member], open=(), dangling=()):
+        self.members = members
+        self.open = open
+        self.dangling = dangling
+
+
+# ---- scalars, keys and comments as the canonical style writes them -------------------------
+
+_ESCAPES = {'"': '\\"', "\\": "\\\\", "\t": "\\t", "\n": "\\n", "\r": "\\r"}
+
+
+def quote(value: str) -> str:
+    """A string in canonical form: `"` and `\\` escaped, tab and line breaks as `\\t \\n \\r`,
+    other non-printable characters as `\\xhh` (below U+0100) or `\\u{h...}`; all else as is."""
+    if value.isprintable() and '"' not in value and "\\" not in value:
+        return f'"{value}"'
+    out = []
+    for char in value:
+        escape = _ESCAPES.get(char)
+        if escape is not None:
+            out.append(escape)
+        elif char.isprintable():
+            out.append(char)
+        elif ord(char) < 0x100:
+            out.append(f"\\x{ord(char):02x}")
+        else:
+            out.append(f"\\u{{{ord(char):x}}}")
+    return '"' + "".join(out) + '"'
+
+
+def _quoted(raw: str, value: str) -> str:
+    """A string as written (`raw`, with its quotes) when that is already canonical."""
+    body = raw[1:-1]
+    if "\\" not in body and body.isprintable():
+        return raw
+    return quote(value)
+
+
+_LINE_BREAK = re.compile(r"\r\n|\r|\n")
+
+
+def comment_text(comment: Comment) -> str:
+    """A comment as the canonical style prints it: as written, without trailing whitespace on
+    any of its lines (a long comment's lines joined by `\\n`)."""
+    text = comment.text
+    if comment.is_long:
+        return "\n".join(line.rstrip() for line in _LINE_BREAK.split(text))
+    return text.rstrip()
+
+
+def _key_text(key: Key, interior) -> str:
+    form = key.form
+    if form == "name":
+        return key.text
+    if form == "string":
+        return _quoted(key.text, key.value)
+    if form == "bracket-string":
+        return "[" + quote(key.value) + "]"
+    # `[ 12 ]`: the numeral as written, without the spaces (or comments) around it
+    text = key.source.text
+    pieces = []
+    pos = key.start + 1
+    for attached in interior:
+        comment = attached.comment
+        if key.start < comment.start < key.end:
+            pieces.append(text[pos : comment.start])
+            pos = comment.end
+    pieces.append(text[pos : key.end - 1])
+    return "[" + "".join(pieces).strip() + "]"
+
+
+# ---- syntax to layout --------------------------------------------------------------------
+
+
+def _layout(body: Body, top: bool):
+    """The layout of a body: a list of texts for a table of scalars without comments (printed
+    inline or packed), else a Block."""
+    members = []
+    simple = not top and not body.open and not body.dangling
+    for item in body.items:
+        entry = item.entry
+        kind = type(entry)
+        if kind is Keyed:
+            head = _key_text(entry.key, item.interior) + " = "
+            node = entry.value
+        elif kind is Positional:
+            head = ""
+            node = entry.value
+        else:
+            head = "include " + _quoted(entry.path.text, entry.path.value)
+            node = None
+        value_kind = type(node)
+        if value_kind is Number:
+            value = node.text
+        elif value_kind is String:
+            value = _quoted(node.text, node.value)
+        elif value_kind is NumberTable:
+            value = node
+        elif value_kind is TableNode:
+            value = _layout(item.table, False)
+        elif value_kind is Boolean:
+            value = "true" if node.value else "false"
+        elif value_kind is Nil:
+            value = "nil"
+        else:
+            value = None
+        leading = [(comment_text(a.comment), a.blank_before) for a in item.leading]
+        if item.interior:  # a comment inside an entry moves before it, on its own line
+            leading += [(comment_text(a.comment), False) for a in item.interior]
+        trailing = [comment_text(a.comment) for a in item.trailing]
+        if simple and (head or leading or trailing or type(value) is not str):
+            simple = False
+        members.append(Member(head, value, leading, item.blank_before, trailing))
+    if simple:
+        return [member.value for member in members]
+    return Block(
+        members,
+        [comment_text(a.comment) for a in body.open],
+        [(comment_text(a.comment), a.blank_before) for a in body.dangling],
+    )
+
+
+# ---- the printer ---------------------------------------------------------------------------
+
+# A NumberTable token already in canonical inline form: `{ 1, 2.5, -3 }`.
+_INLINE_NUMBERS = re.compile(r"\{ [^\s,;{}]+(?:, [^\s,;{}]+)* \}")
+_ROW = re.compile(r"\{[^{}]*\}")
+# A NUMBER_MATRIX token whose rows are all in canonical inline form.
+_INLINE_MATRIX = re.compile(r"\{\s*+(?:\{ [^\s,;{}]++(?:, [^\s,;{}]++)*+ \}\s*+)++\}")
+# In a NumberTable token: braces and numerals, in order (its fingerprint).
+_BRACE_OR_NUMERAL = re.compile(r"[{}]|-?[0-9][0-9.eE+-]*")
+
+
+def _compact(token: str) -> str:
+    """A NumberTable token without whitespace, `;` or trailing separators: `{1,2}`, `{{1,2}{3,4}}`.
+    (The token holds numerals, separators, braces and whitespace only.)"""
+    return "".join(token.split()).replace(";", ",").replace(",}", "}").replace("},{", "}{")
+
+
+def _inline_numbers(token: str) -> str:
+    """A flat NumberTable token in canonical inline form, `{ 1, 2.5, -3 }`."""
+    if _INLINE_NUMBERS.fullmatch(token):
+        return token  # already canonical: copied through, numerals untouched
+    return "{ " + _compact(token)[1:-1].replace(",", ", ") + " }"
+
+
+def _matrix_rows(token: str) -> list[str]:
+    """The rows of a NUMBER_MATRIX token in canonical inline form: whole-token string
+    operations, never a step per number."""
+    if _INLINE_MATRIX.fullmatch(token):
+        return _ROW.findall(token, 1, len(token) - 1)
+    rows = _compact(token)[2:-2].replace(",", ", ").replace("}{", " }\n{ ")
+    return ("{ " + rows + " }").split("\n")
+
+
+@functools.lru_cache(maxsize=64)
+def _packer(width: int) -> re.Pattern:
+    """Splits `a, b, c, ...` (numerals joined by `, `) into rows of at most `width` characters
+    (a longer numeral stands alone), filling each row before the next: the same rows as
+    `_pack_items` gives, for text that holds no `,` inside items."""
+    return re.compile(r"((?:.{1,%d}(?=, |\Z))|[^,]+)(?:, |\Z)" % width)
+
+
+def _pack_items(items: list[str], width: int) -> list[str]:
+    rows: list[str] = []
+    row: list[str] = []
+    size = -2
+    for item in items:
+        if row and size + 2 + len(item) > width:
+            rows.append(", ".join(row))
+            row = []
+            size = -2
+        row.append(item)
+        size += 2 + len(item)
+    if row:
+        rows.append(", ".join(row))
+    return rows
+
+
+class _Printer:
+    def __init__(self, options: FormatOptions):
+        self.lines: list[str] = []
+        self.unit = options.indent
+        self.unit_columns = TAB_WIDTH if options.indent == "\t" else len(options.indent)
+        self.width = options.line_length
+        self.pads = [""]
+
+    def pad(self, level: int) -> str:
+        pads = self.pads
+        while len(pads) <= level:
+            pads.append(pads[-1] + self.unit)
+        return pads[level]
+
+    def room(self, level: int) -> int:
+        """Columns left on a line indented `level` times."""
+        return self.width - level * self.unit_columns
+
+    # -- blocks
+
+    def block(self, block: Block, level: int) -> None:
+        """The entries of a table or file, at `level`, one per line (scalars: packed rows)."""
+        members = block.members
+        if members and all(not m.head and type(m.value) is str for m in members):
+            self.packed(block, level)
+            return
+        lines = self.lines
+        pad = self.pad(level)
+        printed = False  # no blank line right after `{` or at the top of the file
+        for member in members:
+            printed = self.comments(member.leading, pad, printed)
+            if member.blank_before and printed:
+                lines.append("")
+            value = member.value
+            trail = " " + " ".join(member.trailing) if member.trailing else ""
+            if type(value) is str:
+                lines.append(pad + member.head + value + trail)
+            elif value is None:
+                lines.append(pad + member.head + trail)
+            else:
+                self.table(member.head, value, level, trail)
+            printed = True
+        self.comments(block.dangling, pad, printed)
+
+    def comments(self, comments, pad: str, printed: bool) -> bool:
+        lines = self.lines
+        for text, blank_before in comments:
+            if blank_before and printed:
+                lines.append("")
+            lines.append(pad + text)
+            printed = True
+        return printed
+
+    def packed(self, block: Block, level: int) -> None:
+        """Positional scalars with comments among them: rows filled up to the line length,
+        a row ending where a comment or a blank line stands."""
+        lines = self.lines
+        pad = self.pad(level)
+        width = max(1, self.room(level) - 1)  # the comma that ends a row
+        members = block.members
+        last = len(members) - 1
+        row: list[str] = []
+        size = -2
+        printed = False
+        for index, member in enumerate(members):
+            if row and (member.leading or member.blank_before):
+                lines.append(pad + ", ".join(row) + ",")
+                row, size, printed = [], -2, True
+            printed = self.comments(member.leading, pad, printed)
+            if member.blank_before and printed:
+                lines.append("")
+            text = member.value
+            if row and size + 2 + len(text) > width:
+                lines.append(pad + ", ".join(row) + ",")
+                row, size = [], -2
+            row.append(text)
+            size += 2 + len(text)
+            if member.trailing:
+                comma = "," if index < last else ""
+                lines.append(pad + ", ".join(row) + comma + " " + " ".join(member.trailing))
+                row, size = [], -2
+            printed = True
+        if row:
+            lines.append(pad + ", ".join(row))
+        self.comments(block.dangling, pad, printed)
+
+    # -- tables
+
+    def table(self, head: str, value, level: int, trail: str) -> None:
+        kind = type(value)
+        if kind is NumberTable:
+            if value.nested:
+                self.matrix(head, value.text, level, trail)
+            else:
+                self.numbers(head, value.text, level, trail)
+        elif kind is list:
+            self.scalars(head, value, level, trail)
+        else:
+            self.open(head, level, value.open)
+            self.block(value, level + 1)
+            self.lines.append(self.pad(level) + "}" + trail)
+
+    def open(self, head: str, level: int, comments) -> None:
+        """`key =` and `{` on lines of their own (`{` alone for a positional table)."""
+        pad = self.pad(level)
+        if head:
+            self.lines.append(pad + head.rstrip())
+        self.lines.append(pad + "{" + (" " + " ".join(comments) if comments else ""))
+
+    def numbers(self, head: str, token: str, level: int, trail: str) -> None:
+        """A table of numbers read as one token: its numerals' text is copied, never parsed."""
+        inline = _inline_numbers(token)
+        if len(head) + len(inline) <= self.room(level):
+            self.lines.append(self.pad(level) + head + inline + trail)
+            return
+        self.open(head, level, ())
+        inner = self.pad(level + 1)
+        rows = _packer(max(1, self.room(level + 1) - 1)).findall(inline, 2, len(inline) - 2)
+        self.lines.append(inner + (",\n" + inner).join(rows))
+        self.lines.append(self.pad(level) + "}" + trail)
+
+    def matrix(self, head: str, token: str, level: int, trail: str) -> None:
+        """Rows of numbers read as one token: one row per line, all rows handled at once."""
+        self.open(head, level, ())
+        rows = _matrix_rows(token)
+        inner = self.pad(level + 1)
+        room = self.room(level + 1)
+        if max(map(len, rows)) <= room:
+            self.lines.append(inner + ("\n" + inner).join(rows))
+        else:
+            for row in rows:
+                self.numbers("", row, level + 1, "")
+        self.lines.append(self.pad(level) + "}" + trail)
+
+    def scalars(self, head: str, items: list[str], level: int, trail: str) -> None:
+        inline = "{ " + ", ".join(items) + " }" if items else "{}"
+        if not items or len(head) + len(inline) <= self.room(level):
+            self.lines.append(self.pad(level) + head + inline + trail)
+            return
+        self.open(head, level, ())
+        inner = self.pad(level + 1)
+        rows = _pack_items(items, max(1, self.room(level + 1) - 1))
+        self.lines.append(inner + (",\n" + inner).join(rows))
+        self.lines.append(self.pad(level) + "}" + trail)
+
+
+def render(block: Block, options: FormatOptions, newline: str = "\n", bom: bool = False) -> str:
+    """The text of a file laid out as `block`: lines ending with `newline`, a final newline,
+    U+FEFF first when `bom`. An empty block is an empty file."""
+    printer = _Printer(options)
+    with _gc_paused():
+        printer.block(block, 0)
+    text = "\n".join(printer.lines) + "\n" if printer.lines else ""
+    if newline != "\n":
+        text = text.replace("\n", newline)
+    return "\ufeff" + text if bom else text
+
+
+# ---- the entry points ----------------------------------------------------------------------
+
+
+def line_ending(text: str) -> str:
+    """The file's line ending: the first one in it (LF when it has none)."""
+    lf = text.find("\n")
+    cr = text.find("\r")
+    if cr < 0 or (0 <= lf < cr):
+        return "\n"
+    return "\r\n" if text.startswith("\n", cr + 1) else "\r"
+
+
+def format_document(document: Document, options: FormatOptions = FormatOptions()) -> str:
+    """A parsed file in the canonical style (keeping its BOM and its line ending)."""
+    with _gc_paused():
+        block = _layout(concrete(document), True)
+    source = document.source
+    return render(block, options, line_ending(source.text), source.has_bom)
+
+
+def format_text(
+    text: str | bytes, path: str | Path | None = None, options: FormatOptions = FormatOptions()
+) -> str:
+    """Parse and format; raises ParseError (with every diagnostic) when the text does not parse."""
+    return format_document(parse(text, path), options)
+
+
+def difference(before: Document, after: Document) -> str | None:
+    """What differs between two parses of one file beyond layout, in words; None when they
+    hold the same entries, keys, values (numerals by their text) and comments, in order.
+
+    The formatter's safety check: the canonical style may only change layout (and spell a
+    string's escapes, a long comment's line ends, trailing whitespace in its own way).
+    """
+    with _gc_paused():
+        old, new = _fingerprint(before.entries), _fingerprint(after.entries)
+    if old != new:
+        at = next((i for i, (a, b) in enumerate(zip(old, new)) if a != b), min(len(old), len(new)))
+        shown = lambda items: repr(items[at]) if at < len(items) else "the end of the file"
+        return f"the data differs: {shown(old)} became {shown(new)}"
+    old_comments = [comment_text(c) for c in before.comments]
+    new_comments = [comment_text(c) for c in after.comments]
+    if old_comments != new_comments:
+        lost = next((a for a, b in zip(old_comments, new_comments) if a != b), None)
+        if lost is None:
+            lost = (old_comments + new_comments)[min(len(old_comments), len(new_comments))]
+        return f"the comments differ, from {lost[:60]!r} on"
+    return None
+
+
+def _fingerprint(entries) -> list:
+    """The entries as a flat list: keys, values (numerals as written), table boundaries."""
+    out: list = []
+    _fingerprint_into(entries, out)
+    return out
+
+
+def _fingerprint_into(entries, out: list) -> None:
+    for entry in entries:
+        kind = type(entry)
+        if kind is Include:
+            out.append(("include", entry.path.value))
+            continue
+        if kind is Keyed:
+            out.append(("key", entry.key.value))
+        node = entry.value
+        value_kind = type(node)
+        if value_kind is Number:
+            out.append(node.text)
+        elif value_kind is NumberTable:
+            out.extend(_BRACE_OR_NUMERAL.findall(node.text))
+        elif value_kind is TableNode:
+            out.append("{")
+            _fingerprint_into(node.entries, out)
+            out.append("}")
+        else:  # strings by value, booleans, nil
+            out.append((value_kind.__name__, node.value))
+
+
+@contextmanager
+def _gc_paused():
+    """Pause the cyclic garbage collector: building a layout makes many small objects and no
+    cycles, and the collector's passes over a large file's tree cost more than the work."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
+__all__ = [
+    "Block",
+    "FormatOptions",
+    "Member",
+    "comment_text",
+    "difference",
+    "format_document",
+    "format_text",
+    "line_ending",
+    "quote",
+    "render",
+]

@@ -1,0 +1,223 @@
+"""Text to tokens, for the LALR parser: one regular expression built from the grammar's terminals.
+
+Lark's own lexer counts lines and columns of every token and makes a separate match for every
+run of whitespace; this one skips whitespace inside the same match, keeps only offsets (lines
+and columns are computed when a message needs them), and does in the same loop what the parser
+needs from the token stream: comments are collected, open braces are counted (nesting past
+MAX_DEPTH stops the parse here, so nothing later recurses that deep), and text that is no token
+at all is reported in the user's words and skipped, so that the parse goes on.
+
+The terminals, their priorities and which names are keywords all come from
+grammar/targetware.lark, exactly as Lark's basic lexer would read them.
+"""
+
+from __future__ import annotations
+
+import re
+
+from .syntax import Comment
+
+#: Tables nested deeper than this are an error (SPEC §1): found here, never by recursion.
+MAX_DEPTH = 256
+#: After this many syntax errors in one file, stop: the rest is noise.
+MAX_ERRORS = 50
+#: A table whose leading numbers take at least this many characters (but which is not all
+#: numbers) has them read as one NUMBER_HEAD token: a huge table with one odd entry, or one
+#: mistake, at its end is read in seconds, not minutes.
+HEAD_MIN = 1024
+
+# What the grammar ignores between tokens, besides comments (which are kept).
+_SPACE = "[ \t\n\r\f\v]*+"
+_KEPT_IGNORED = "COMMENT"
+
+
+class TooDeep(Exception):
+    """Nesting past MAX_DEPTH, at [start, end) of the brace that goes too deep."""
+
+    def __init__(self, start: int, end: int):
+        super().__init__(start, end)
+        self.start = start
+        self.end = end
+
+
+class TooManyErrors(Exception):
+    """MAX_ERRORS reached: the parse stops."""
+
+
+def _token_class():
+    from lark import Token
+
+    class _Token(Token):
+        # Lark reads these only to copy them into messages we do not use: positions are
+        # offsets (start_pos, end_pos); lines and columns come from the SourceFile on demand.
+        __slots__ = ()
+        line = column = end_line = end_column = None
+
+    return _Token
+
+
+class Lexer:
+    """Built once per parser from Lark's terminal definitions; `lex` is what Lark calls.
+
+    The parse state (`ParseState` in parser.py) is set on `state` for the duration of a parse.
+    """
+
+    def __init__(self, terminals, ignore):
+        ignore = set(ignore)
+        regex_terminals = [t for t in terminals if t.pattern.type == "re"]
+        self.keywords: dict[str, dict[str, str]] = {}
+        scanned = []
+        self.head = None
+        for terminal in terminals:
+            if terminal.name in ignore and terminal.name != _KEPT_IGNORED:
+                continue  # whitespace: skipped by _SPACE in front of every token
+            if terminal.name == "NUMBER_HEAD":  # tried only after `{`, see _tokens
+                self.head = re.compile(terminal.pattern.to_regexp())
+                continue
+            if terminal.pattern.type == "str":
+                # A literal that a regex terminal of the same priority also matches whole
+                # (`true` and NAME) is a keyword of that terminal, as in Lark's lexer.
+                owner = next(
+                    (
+                        r
+                        for r in regex_terminals
+                        if r.priority == terminal.priority
+                        and re.fullmatch(r.pattern.to_regexp(), terminal.pattern.value)
+                    ),
+                    None,
+                )
+                if owner is not None:
+                    self.keywords.setdefault(owner.name, {})[terminal.pattern.value] = terminal.name
+                    continue
+            scanned.append(terminal)
+        # Lark's order: priority, then the longer possible match first.
+        scanned.sort(key=lambda t: (-t.priority, -t.pattern.max_width, -len(t.pattern.value), t.name))
+        alternatives = "|".join(f"(?P<{t.name}>{t.pattern.to_regexp()})" for t in scanned)
+        self.pattern = re.compile(f"{_SPACE}(?:{alternatives})")
+        self.space = re.compile(_SPACE)
+        self.token_class = _token_class()
+        self.state = None
+
+    def lex(self, lexer_state, parser_state):
+        # Lark calls this again to resume after a syntax error: go on from the same generator,
+        # which stands just after the offending token.
+        state = self.state
+        if state.tokens is None:
+            state.tokens = self._tokens(state)
+        return state.tokens
+
+    def _tokens(self, state):
+        text = state.source.text
+        source = state.source
+        length = len(text)
+        match = self.pattern.match
+        skip_space = self.space.match
+        name_keywords = self.keywords.get("NAME", {})
+        new = str.__new__
+        token_class = self.token_class
+        comments = state.comments
+        open_braces = state.open_braces
+        head_match = self.head.match
+        pos = 0
+        while True:
+            found = match(text, pos)
+            if found is None:
+                pos = skip_space(text, pos).end()
+                if pos >= length:
+                    return
+                message, start, end, resume = character_error(text, pos)
+                if len(state.errors) >= MAX_ERRORS:
+                    raise TooManyErrors()
+                state.error(start, end, message)
+                pos = max(resume, pos + 1)
+                continue
+            kind = found.lastgroup
+            start = found.start(kind)
+            pos = found.end()
+            if kind == "COMMENT":
+                comments.append(Comment(source, start, pos))
+                continue
+            value = found.group(kind)
+            if kind == "NAME":
+                kind = name_keywords.get(value, kind)
+            elif kind == "LBRACE":
+                if len(open_braces) >= MAX_DEPTH:
+                    raise TooDeep(start, pos)
+                open_braces.append(start)
+                # Not a whole table of numbers (NUMBER_TABLE comes first), but maybe one that
+                # starts with very many: take them as one token rather than two per number.
+                head = head_match(text, start)
+                if head is not None and head.end() - start >= HEAD_MIN:
+                    kind = "NUMBER_HEAD"
+                    pos = head.end()
+                    value = head.group()
+            elif kind == "RBRACE":
+                state.closed_unopened = not open_braces
+                if open_braces:
+                    open_braces.pop()
+            elif kind == "NUMBER_TABLE" or kind == "NUMBER_MATRIX":
+                if len(open_braces) + (2 if kind == "NUMBER_MATRIX" else 1) > MAX_DEPTH:
+                    raise TooDeep(start, pos)
+            # The token's own string stays empty: its text is `value` (a large table of numbers
+            # is not copied twice).
+            token = new(token_class, "")
+            token.type = kind
+            token.value = value
+            token.start_pos = start
+            token.end_pos = pos
+            state.prev = state.last
+            state.last = token
+            yield token
+
+
+# What a reader would take for one malformed numeral: `1.5.3`, `12abc`, `1e+`, `1-2`.
+_MALFORMED_NUMBER = re.compile(r"-?[0-9.](?:[eE][-+]?|[0-9A-Za-z_.])*(?:-[0-9.](?:[eE][-+]?|[0-9A-Za-z_.])*)*")
+# The rest of a string up to its closing quote, on one line.
+_STRING_END = re.compile(r'[^"\\\n\r]*+(?:\\[^\n\r][^"\\\n\r]*+)*+"')
+
+
+def character_error(text: str, pos: int) -> tuple[str, int, int, int]:
+    """For text at `pos` that starts no token: (message, start, end, resume) — the message, the
+    span [start, end) to mark, and where to go on reading."""
+    char = text[pos]
+    line_end = len(text)
+    for terminator in ("\n", "\r"):
+        found = text.find(terminator, pos, line_end)
+        if found >= 0:
+            line_end = found
+    if char == '"':
+        # A string that closes on the next line has a line break in it: report the break, and
+        # go on after the closing quote (else that quote would start a string of its own).
+        if line_end < len(text):
+            next_line = line_end + (2 if text.startswith("\r\n", line_end) else 1)
+            closing = _STRING_END.match(text, next_line)
+            if closing is not None:
+                message = "line break inside a string: a string ends on the line it starts (write `\\n` for a line break)"
+                return message, line_end, line_end + 1, closing.end()
+        return 'unterminated string: a string must end with `"` on the line it starts', pos, line_end, line_end
+    if char == "'":
+        return "strings use double quotes: `\"...\"`, not `'...'`", pos, pos + 1, pos + 1
+    if text.startswith("--", pos):
+        message = "unfinished long comment: it needs its closing `]]` (with as many `=` as it opened with)"
+        return message, pos, line_end, len(text)
+    if char == "+":
+        return "a number may not start with `+` (write `1`, not `+1`)", pos, pos + 1, pos + 1
+    if char == "-" and not text[pos + 1 : pos + 2].isdigit() and text[pos + 1 : pos + 2] != ".":
+        return "`-` must stand directly before a number", pos, pos + 1, pos + 1
+    if char == "." and not text[pos + 1 : pos + 2].isdigit():
+        if pos > 0 and (text[pos - 1].isalnum() or text[pos - 1] == "_"):
+            message = 'a name cannot contain `.`: quote the key (`"a.b" = ...`) or use a nested table'
+            return message, pos, pos + 1, pos + 1
+        return "unexpected character `.`", pos, pos + 1, pos + 1
+    if char.isdigit() or char in ".-":
+        match = _MALFORMED_NUMBER.match(text, pos)
+        end = match.end() if match else pos + 1
+        numeral = text[pos:end]
+        shown = numeral if len(numeral) <= 40 else numeral[:37] + "..."
+        if "-" in numeral.lstrip("-").replace("e-", "").replace("E-", ""):
+            message = f"malformed number `{shown}`: there is no arithmetic here; separate numbers with `,`"
+            return message, pos, end, end
+        return f"malformed number `{shown}`", pos, end, end
+    if char.isprintable() and not char.isspace():
+        return f"unexpected character `{char}`", pos, pos + 1, pos + 1
+    return f"unexpected character U+{ord(char):04X}", pos, pos + 1, pos + 1

@@ -1,0 +1,167 @@
+"""The lint cache: `.targetcurves_cache/` at the project root (or `cache-dir`).
+
+A file's findings are reused when its bytes, the bytes of every file it included, its settings
+and the linter itself are all unchanged: an entry is keyed by the file's content hash, its
+settings' fingerprint and the linter's fingerprint (the version, and the size and time of each
+of the package's source files, so that an edited checkout never reads stale results), and it
+records the hash of each included file, checked again on use. Results with an include error
+are not cached (a missing file may appear).
+
+The cache is one JSON file (never pickle: a cache folder may come from anyone), read once and
+written once per run, atomically, merged with what another run wrote meanwhile. A cache that
+is corrupt, unreadable or unwritable is ignored: it never fails a run.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from functools import lru_cache
+from pathlib import Path
+
+from .engine import FileResult, content_hash
+from .findings import Finding
+
+CACHE_DIR_NAME = ".targetcurves_cache"
+_FORMAT = 1
+_FILE = "lint-v1.json"
+
+
+@lru_cache(maxsize=1)
+def linter_fingerprint() -> str:
+    import targetcurves
+
+    package = Path(targetcurves.__file__).resolve().parent
+    parts = [targetcurves.__version__]
+    folders = [package] + [p for p in package.iterdir() if p.is_dir() and not p.name.startswith((".", "_"))]
+    grammar = package.parent / "grammar"
+    if grammar.is_dir():
+        folders.append(grammar)
+    for folder in folders:
+        try:
+            with os.scandir(folder) as entries:
+                for entry in sorted(entries, key=lambda e: e.name):
+                    if entry.name.endswith((".py", ".lark")):
+                        stat = entry.stat()
+                        parts.append(f"{entry.path}:{stat.st_size}:{stat.st_mtime_ns}")
+        except OSError:
+            continue
+    return hashlib.blake2b("\n".join(parts).encode(), digest_size=16).hexdigest()
+
+
+def _unnamed(record: list, top: str) -> list:
+    """A finding's record with its paths stored as None (the linted file) or absolute."""
+    def store(path: str) -> str | None:
+        absolute = os.path.abspath(path)
+        return None if absolute == top else absolute
+
+    record[4] = store(record[4])
+    if record[-1] is not None:
+        for edit in record[-1][2]:
+            edit[0] = store(edit[0])
+    return record
+
+
+def _named(record: list, path: str) -> list:
+    """The reverse of _unnamed, naming the linted file as it is named in this run."""
+    cwd = os.getcwd() + os.sep
+
+    def load(stored: str | None) -> str:
+        if stored is None:
+            return path
+        return stored[len(cwd):] if stored.startswith(cwd) else stored
+
+    record[4] = load(record[4])
+    if record[-1] is not None:
+        for edit in record[-1][2]:
+            edit[0] = load(edit[0])
+    return record
+
+
+class LintCache:
+    def __init__(self, folder: Path):
+        self.folder = Path(folder)
+        self.entries: dict[str, dict] = {}
+        self.changed: dict[str, dict] = {}
+        self._hashes: dict[str, str] = {}
+        self._load()
+
+    def _load(self) -> None:
+        self.entries = self._read()
+
+    def _read(self) -> dict[str, dict]:
+        try:
+            with open(self.folder / _FILE, encoding="utf-8") as handle:
+                data = json.load(handle)
+            if not isinstance(data, dict) or data.get("format") != _FORMAT:
+                return {}
+            entries = data.get("entries")
+            return entries if isinstance(entries, dict) else {}
+        except (OSError, ValueError, UnicodeDecodeError):
+            return {}
+
+    @staticmethod
+    def key(settings_fingerprint: str, data_hash: str) -> str:
+        return f"{linter_fingerprint()}:{settings_fingerprint}:{data_hash}"
+
+    def _hash_of(self, path: str) -> str:
+        found = self._hashes.get(path)
+        if found is None:
+            try:
+                with open(path, "rb") as handle:
+                    found = content_hash(handle.read())
+            except OSError:
+                found = ""
+            self._hashes[path] = found
+        return found
+
+    def lookup(self, path: str, data: bytes, settings_fingerprint: str) -> FileResult | None:
+        """The cached result for a file with these bytes and settings, or None."""
+        entry = self.entries.get(os.path.abspath(path))
+        if not isinstance(entry, dict):
+            return None
+        data_hash = content_hash(data)
+        try:
+            if entry["key"] != self.key(settings_fingerprint, data_hash):
+                return None
+            dependencies = entry["dependencies"]
+            for dependency, expected in dependencies.items():
+                if not expected or self._hash_of(dependency) != expected:
+                    return None
+            findings = [Finding.from_record(_named(record, path)) for record in entry["findings"]]
+        except Exception:  # an entry is data from disk: whatever is wrong with it, it is a miss
+            return None
+        return FileResult(path, findings, data_hash, dict(dependencies), True, from_cache=True)
+
+    def store(self, result: FileResult, settings_fingerprint: str) -> None:
+        if not result.cacheable or result.content_hash is None:
+            return
+        top = os.path.abspath(result.path)
+        self.changed[top] = {
+            "key": self.key(settings_fingerprint, result.content_hash),
+            "dependencies": result.dependencies,
+            "findings": [_unnamed(f.to_record(), top) for f in result.findings],
+        }
+
+    def save(self) -> None:
+        """Write the entries of this run, merged with the file as it is now; errors are ignored."""
+        if not self.changed:
+            return
+        try:
+            self.folder.mkdir(parents=True, exist_ok=True)
+            ignore = self.folder / ".gitignore"
+            if not ignore.exists():
+                ignore.write_text("# Created by targetcurves automatically.\n*\n", encoding="utf-8")
+            tag = self.folder / "CACHEDIR.TAG"
+            if not tag.exists():
+                tag.write_text("Signature: 8a477f597d28d172789f06886806bc55\n# targetcurves lint cache\n", encoding="utf-8")
+            merged = self._read()
+            merged.update(self.changed)
+            for path in [p for p in merged if p not in self.changed and not os.path.exists(p)]:
+                del merged[path]
+            from ..fileio import write_atomic
+
+            write_atomic(self.folder / _FILE, json.dumps({"format": _FORMAT, "entries": merged}, separators=(",", ":")))
+        except (OSError, ValueError):
+            pass

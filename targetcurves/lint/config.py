@@ -1,0 +1,367 @@
+"""Lint configuration: `[tool.targetcurves]` in pyproject.toml, or a targetcurves.toml.
+
+Found like ruff finds its own: for each linted file, the closest configuration file in its
+folder or above wins (in one folder, targetcurves.toml before pyproject.toml; a pyproject.toml
+without `[tool.targetcurves]` does not count). Relative paths and globs in a file are relative
+to its folder. `--config PATH` uses one file for everything, its paths relative to the current
+folder (as ruff does); `--isolated` reads no file. Options given on the command line form a
+second layer over the file's (see registry.resolve_selection).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from . import registry
+from .globs import GlobSet
+
+CONFIG_NAMES = ("targetcurves.toml", "pyproject.toml")
+DEFAULT_INCLUDE = ("*.graphics", "*.particles", "*.curve", "*.curves")
+#: As ruff's: folders of tools and environments, never assets.
+DEFAULT_EXCLUDE = (
+    ".bzr", ".direnv", ".eggs", ".git", ".git-rewrite", ".hg", ".mypy_cache", ".nox", ".pytest_cache",
+    ".ruff_cache", ".svn", ".targetcurves_cache", ".tox", ".venv", ".vscode", "__pycache__",
+    "__pypackages__", "_build", "buck-out", "build", "dist", "node_modules", "site-packages", "venv",
+)
+OUTPUT_FORMATS = ("full", "concise", "json", "sarif", "github")
+
+_LISTS = ("select", "extend-select", "ignore", "include", "extend-include", "exclude", "extend-exclude", "include-roots")
+_TABLES = ("per-file-ignores", "extend-per-file-ignores", "severity")
+_BOOLS = ("allow-outside-roots", "respect-gitignore", "force-exclude")
+_STRINGS = ("output-format", "cache-dir")
+SETTINGS = _LISTS + _TABLES + _BOOLS + _STRINGS
+_SELECTOR_SETTINGS = ("select", "extend-select", "ignore")
+
+
+class ConfigError(Exception):
+    """A configuration that cannot be used; the message names the file and the setting."""
+
+
+@dataclass(frozen=True)
+class Options:
+    """Settings as written (kebab-case keys), checked, from one source."""
+
+    values: dict
+    source: str  # the file, or "the command line"
+
+    def get(self, key, default=None):
+        return self.values.get(key, default)
+
+
+def _close(word: str, choices) -> str:
+    import difflib
+
+    match = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
+    return f" (did you mean `{match[0]}`?)" if match else ""
+
+
+def check_options(values: dict, source: str, section: str) -> Options:
+    """Check names and types of settings; raise ConfigError naming the file and setting."""
+    where = f"{source}: " if source else ""
+    for key, value in values.items():
+        if key == "format" and source and isinstance(value, dict):
+            continue  # the formatter's section: checked by targetcurves.format_config
+        if key not in SETTINGS:
+            hint = _close(key.replace("_", "-"), SETTINGS)
+            raise ConfigError(f"{where}unknown setting `{key}` in {section}{hint}")
+        if key in _LISTS:
+            if not (isinstance(value, list) and all(isinstance(v, str) for v in value)):
+                raise ConfigError(f"{where}`{key}` in {section} must be a list of strings")
+        elif key in _BOOLS:
+            if not isinstance(value, bool):
+                raise ConfigError(f"{where}`{key}` in {section} must be true or false")
+        elif key in _STRINGS:
+            if not isinstance(value, str):
+                raise ConfigError(f"{where}`{key}` in {section} must be a string")
+        elif key == "severity":
+            if not isinstance(value, dict):
+                raise ConfigError(f"{where}`severity` in {section} must be a table of rule = \"error\" or \"warning\"")
+            for rule, level in value.items():
+                if level not in registry.SEVERITIES:
+                    raise ConfigError(
+                        f"{where}severity of `{rule}` in {section} must be \"error\" or \"warning\", not {level!r}"
+                    )
+        else:  # per-file-ignores
+            if not (isinstance(value, dict) and all(
+                isinstance(v, list) and all(isinstance(c, str) for c in v) for v in value.values()
+            )):
+                raise ConfigError(f"{where}`{key}` in {section} must be a table of glob = [codes]")
+    for key in _SELECTOR_SETTINGS:
+        for selector in values.get(key, ()):
+            _check_selector(selector, f"{where}`{key}` in {section}")
+    for key in ("per-file-ignores", "extend-per-file-ignores"):
+        for pattern, codes in values.get(key, {}).items():
+            for selector in codes:
+                _check_selector(selector, f"{where}`{key}` ({pattern!r}) in {section}")
+    for selector in values.get("severity", {}):
+        _check_selector(selector, f"{where}`severity` in {section}")
+    if "output-format" in values and values["output-format"] not in OUTPUT_FORMATS:
+        raise ConfigError(
+            f"{where}`output-format` in {section} must be one of {', '.join(OUTPUT_FORMATS)}, not {values['output-format']!r}"
+        )
+    return Options(dict(values), source)
+
+
+def _check_selector(selector: str, where: str) -> None:
+    try:
+        registry.expand(selector)
+    except KeyError:
+        known = list(registry.rules()) + [r.name for r in registry.rules().values()]
+        raise ConfigError(f"{where}: unknown rule or prefix `{selector}`{_close(selector, known)}") from None
+
+
+def read_config_file(path: Path) -> Options | None:
+    """The settings of a configuration file; None for a pyproject.toml without our section."""
+    import tomllib
+
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except OSError as error:
+        raise ConfigError(f"{path}: cannot read the configuration: {error.strerror or error}") from None
+    except UnicodeDecodeError as error:
+        raise ConfigError(f"{path}: the configuration is not UTF-8 ({error.reason} at byte {error.start})") from None
+    except tomllib.TOMLDecodeError as error:
+        raise ConfigError(f"{path}: invalid TOML: {error}") from None
+    if path.name == "pyproject.toml":
+        tool = data.get("tool", {})
+        if not isinstance(tool, dict) or "targetcurves" not in tool:
+            return None
+        section = tool["targetcurves"]
+        if not isinstance(section, dict):
+            raise ConfigError(f"{path}: `tool.targetcurves` must be a table")
+        return check_options(section, str(path), "[tool.targetcurves]")
+    return check_options(data, str(path), "the file")
+
+
+@dataclass(eq=False)
+class Settings:
+    """What governs the linting of the files under one configuration."""
+
+    config: str | None
+    #: relative paths and globs resolve against this folder
+    base: Path
+    enabled: frozenset[str]
+    severity: dict[str, str]
+    per_file_ignores: tuple[tuple[str, frozenset[str]], ...]
+    include: tuple[str, ...]
+    exclude: tuple[str, ...]
+    include_roots: tuple[str, ...]
+    allow_outside_roots: bool
+    respect_gitignore: bool
+    force_exclude: bool
+    output_format: str | None = None
+    cache_dir: str | None = None
+    _enabled_for: dict = field(default_factory=dict, repr=False)
+    _globs: dict = field(default_factory=dict, repr=False)
+
+    def __getstate__(self):  # compiled globs and memos are rebuilt on the other side
+        state = dict(self.__dict__)
+        state["_enabled_for"] = {}
+        state["_globs"] = {}
+        return state
+
+    def globs(self, which: str) -> GlobSet:
+        found = self._globs.get(which)
+        if found is None:
+            if which == "include":
+                found = GlobSet(self.include)
+            elif which == "exclude":
+                found = GlobSet(self.exclude)
+            else:
+                found = GlobSet([which])
+            self._globs[which] = found
+        return found
+
+    def relative_parts(self, path: str | Path) -> tuple[list[str], bool]:
+        """(names from `base` down to path, True) or (all the names of path, False)."""
+        absolute = os.path.abspath(path)
+        base = str(self.base)
+        relative = os.path.relpath(absolute, base) if absolute.startswith(base) else ""
+        if relative and not relative.startswith(".."):
+            return relative.replace(os.sep, "/").split("/"), True
+        return [p for p in absolute.replace(os.sep, "/").split("/") if p], False
+
+    def enabled_for(self, path: str) -> frozenset[str]:
+        """The codes enabled for a file, after per-file-ignores (matched to its path relative
+        to the configuration's folder, or to its name; `!glob` matches the files that don't)."""
+        found = self._enabled_for.get(path)
+        if found is None:
+            found = self.enabled
+            if self.per_file_ignores:
+                parts, inside = self.relative_parts(path)
+                for pattern, codes in self.per_file_ignores:
+                    negated = pattern.startswith("!")
+                    hit = self.globs(pattern[1:] if negated else pattern).matches_path(parts, inside)
+                    if hit != negated:
+                        found = found - (codes - registry.ALWAYS_ON)
+            self._enabled_for[path] = found
+        return found
+
+    @property
+    def fingerprint(self) -> str:
+        """What a cached result depends on, as a digest."""
+        data = [
+            sorted(self.enabled),
+            sorted(self.severity.items()),
+            [[p, sorted(c)] for p, c in self.per_file_ignores],
+            list(self.include_roots),
+            self.allow_outside_roots,
+            str(self.base),
+        ]
+        return hashlib.blake2b(json.dumps(data).encode(), digest_size=16).hexdigest()
+
+
+def build_settings(layers: list[Options], base: Path, config: str | None, cli_base: Path) -> Settings:
+    """Settings from the file's options (first layer, relative to `base`) and the command
+    line's (second layer, relative to `cli_base`)."""
+    selection = []
+    severity: dict[str, str] = {}
+    per_file: dict[str, list[str]] = {}
+    include = list(DEFAULT_INCLUDE)
+    exclude = list(DEFAULT_EXCLUDE)
+    include_roots: list[str] = []
+    flags = {"allow-outside-roots": False, "respect-gitignore": True, "force-exclude": False}
+    strings: dict[str, str | None] = {"output-format": None, "cache-dir": None}
+    for options, folder in zip(layers, [base, cli_base]):
+        get = options.get
+        selection.append(registry.SelectionLayer(
+            tuple(get("select")) if get("select") is not None else None,
+            tuple(get("extend-select", ())),
+            tuple(get("ignore", ())),
+        ))
+        severity.update(get("severity", {}))
+        if get("per-file-ignores") is not None:
+            per_file = dict(get("per-file-ignores"))
+        for pattern, codes in get("extend-per-file-ignores", {}).items():
+            per_file[pattern] = per_file.get(pattern, []) + list(codes)
+        if get("include") is not None:
+            include = list(get("include"))
+        include += get("extend-include", [])
+        if get("exclude") is not None:
+            exclude = list(get("exclude"))
+        exclude += get("extend-exclude", [])
+        include_roots += [str((folder / root).resolve()) for root in get("include-roots", [])]
+        for key in flags:
+            if get(key) is not None:
+                flags[key] = get(key)
+        for key in strings:
+            if get(key) is not None:
+                strings[key] = get(key) if key != "cache-dir" else str(folder / get(key))
+    pfi = []
+    for pattern, codes in per_file.items():
+        expanded: set[str] = set()
+        for selector in codes:
+            expanded |= registry.expand(selector)[1]
+        pfi.append((pattern, frozenset(expanded)))
+    return Settings(
+        config=config,
+        base=base,
+        enabled=registry.resolve_selection(selection),
+        severity=registry.resolve_severities(severity),
+        per_file_ignores=tuple(pfi),
+        include=tuple(include),
+        exclude=tuple(exclude),
+        include_roots=tuple(include_roots),
+        allow_outside_roots=flags["allow-outside-roots"],
+        respect_gitignore=flags["respect-gitignore"],
+        force_exclude=flags["force-exclude"],
+        output_format=strings["output-format"],
+        cache_dir=strings["cache-dir"],
+    )
+
+
+class ConfigResolver:
+    """Which settings govern which folder: the closest configuration file, found once per
+    folder; or one fixed configuration (`--config`, `--isolated`)."""
+
+    def __init__(self, *, config: str | Path | None = None, isolated: bool = False,
+                 overrides: dict | None = None, cwd: Path | None = None):
+        self.cwd = (cwd or Path.cwd()).resolve()
+        self.overrides = check_options(dict(overrides or {}), "", "the command-line options")
+        self._by_folder: dict[Path, Settings] = {}
+        self._by_file: dict[Path, Settings] = {}
+        self._found: dict[Path, Path | None] = {}
+        self._read: dict[Path, Options | None] = {}
+        self._fixed: Settings | None = None
+        if isolated:
+            self._fixed = self._build(Options({}, ""), self.cwd, None)
+        elif config is not None:
+            path = Path(config)
+            if not path.is_file():
+                raise ConfigError(f"{config}: the configuration file does not exist")
+            options = read_config_file(path)
+            if options is None:  # a pyproject.toml without our section, given on purpose
+                options = Options({}, str(path))
+            self._fixed = self._build(options, self.cwd, str(path))
+
+    def _build(self, options: Options, base: Path, config: str | None) -> Settings:
+        return build_settings([options, self.overrides], base, config, self.cwd)
+
+    def find_config(self, folder: Path) -> Path | None:
+        """The closest configuration file at or above `folder`."""
+        chain = []
+        current = folder
+        result = None
+        while True:
+            if current in self._found:
+                result = self._found[current]
+                break
+            chain.append(current)
+            hit = self._config_in(current)
+            if hit is not None:
+                result = hit
+                break
+            if current.parent == current:
+                break
+            current = current.parent
+        for visited in chain:
+            self._found[visited] = result
+        return result
+
+    def _config_in(self, folder: Path) -> Path | None:
+        for name in CONFIG_NAMES:
+            candidate = folder / name
+            if candidate.is_file():
+                if name == "pyproject.toml" and self.read(candidate) is None:
+                    continue
+                return candidate
+        return None
+
+    def read(self, path: Path) -> Options | None:
+        if path not in self._read:
+            self._read[path] = read_config_file(path)
+        return self._read[path]
+
+    def for_folder(self, folder: str | Path) -> Settings:
+        """The settings for the files in `folder`."""
+        if self._fixed is not None:
+            return self._fixed
+        folder = Path(os.path.abspath(folder))
+        settings = self._by_folder.get(folder)
+        if settings is None:
+            config = self.find_config(folder)
+            if config is None:
+                key = Path("")
+                settings = self._by_file.get(key)
+                if settings is None:
+                    settings = self._by_file[key] = self._build(Options({}, ""), self.cwd, None)
+            else:
+                settings = self._by_file.get(config)
+                if settings is None:
+                    options = self.read(config)
+                    settings = self._by_file[config] = self._build(options, config.parent, str(config))
+            self._by_folder[folder] = settings
+        return settings
+
+    def for_file(self, path: str | Path) -> Settings:
+        return self.for_folder(os.path.dirname(os.path.abspath(path)))
+
+    @property
+    def root(self) -> Settings:
+        """The settings for the current folder: they decide the run's own options (output
+        format, cache folder), as ruff takes them from the configuration of the project root."""
+        return self.for_folder(self.cwd)

@@ -1,0 +1,155 @@
+"""Linting one file: load it with its includes, run the rules, apply the configuration and the
+suppression comments, and (with --fix) apply fixes.
+
+What it returns is plain data (`FileResult`), the same whether the file was linted here, in a
+worker process, or taken from the cache.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import traceback
+from dataclasses import dataclass, field
+
+from ..diagnostics import Diagnostic
+from ..loader import INCLUDE_ERROR, Loaded, Loader
+from . import registry
+from .config import Settings
+from .findings import Finding
+from .noqa import Suppressions
+
+
+def content_hash(data: bytes) -> str:
+    return hashlib.blake2b(data, digest_size=16).hexdigest()
+
+
+@dataclass
+class FileResult:
+    path: str
+    findings: list[Finding] = field(default_factory=list)
+    #: the hash of the bytes linted, and of each included file (by real path)
+    content_hash: str | None = None
+    dependencies: dict[str, str] = field(default_factory=dict)
+    cacheable: bool = False
+    #: --fix / --diff: fixes applied, the diff, and why some fixes were not applied
+    fixed: int = 0
+    diff: str | None = None
+    messages: list[str] = field(default_factory=list)
+    #: a bug of ours (or of a rule) met while linting this file
+    internal_error: str | None = None
+    from_cache: bool = False
+
+    @property
+    def unreadable(self) -> bool:
+        return any(f.code == registry.IO_ERROR for f in self.findings)
+
+
+@dataclass
+class Checked:
+    """One file's text, checked."""
+
+    loaded: Loaded
+    diagnostics: list[Diagnostic]
+    findings: list[Finding]
+
+
+def _rule_check():
+    try:
+        from ..rules import all_rules, check
+    except ImportError:
+        return None, frozenset()
+    return check, frozenset(rule.code for rule in all_rules())
+
+
+def check_text(data: bytes | str, path: str, settings: Settings) -> Checked:
+    """Lint the text of the file at `path` (its includes are read from disk)."""
+    loader = Loader(settings.include_roots, None, settings.allow_outside_roots)
+    loaded = loader.loads(data, path)
+    diagnostics = list(loaded.errors) + list(loaded.notes)
+    check, known = _rule_check()
+    if check is not None:
+        # only the rules that can report here (per-file-ignores only take codes away)
+        diagnostics += check(loaded, sorted(known & settings.enabled))
+    diagnostics = _unique(diagnostics)
+    suppressions = Suppressions(loaded.documents)
+    kept = []
+    for diagnostic in diagnostics:
+        if diagnostic.code not in settings.enabled_for(diagnostic.filename):
+            continue
+        if suppressions.suppresses(diagnostic):
+            continue
+        kept.append(diagnostic)
+    top = next(iter(loaded.documents), None)
+    if top is not None:
+        enabled = settings.enabled_for(path)
+        if registry.UNUSED_NOQA in enabled:
+            kept += suppressions.unused(top, enabled)
+    sources = {real: document.source for real, document in loaded.documents.items()}
+    findings = []
+    for diagnostic in kept:
+        code = diagnostic.code
+        rule = registry.info(code)
+        severity = settings.severity.get(code, diagnostic.severity or rule.severity)
+        findings.append(Finding.from_diagnostic(diagnostic, diagnostic.name or rule.name, severity, sources))
+    findings.sort(key=Finding.sort_key)
+    return Checked(loaded, kept, findings)
+
+
+def _unique(diagnostics: list[Diagnostic]) -> list[Diagnostic]:
+    # The loader's findings may also be returned by the rules (TC001-TC004 are rules too).
+    seen = set()
+    out = []
+    for d in diagnostics:
+        span = d.span
+        key = (d.code, d.message, d.filename, span.start if span else None, span.end if span else None)
+        if key not in seen:
+            seen.add(key)
+            out.append(d)
+    return out
+
+
+def read_error(path: str, error: OSError) -> Finding:
+    reason = error.strerror or str(error)
+    if isinstance(error, IsADirectoryError):
+        reason = "is a folder, not a file"
+    return Finding.for_path(registry.IO_ERROR, "io-error", path, f"cannot read the file: {reason}")
+
+
+def lint_file(path: str, settings: Settings, *, fix: bool = False, unsafe: bool = False,
+              diff: bool = False) -> FileResult:
+    """Lint (and with `fix` or `diff`, fix) one file. Never raises for bad input."""
+    result = FileResult(path)
+    try:
+        with open(path, "rb") as handle:
+            data = handle.read()
+    except OSError as error:
+        result.findings.append(read_error(path, error))
+        return result
+    result.content_hash = content_hash(data)
+    try:
+        checked = check_text(data, path, settings)
+        if fix or diff:
+            from .fixes import fix_file
+
+            checked = fix_file(path, data, checked, settings, result, unsafe=unsafe, write=not diff)
+    except Exception as error:  # a bug: reported with the file's name, the run goes on
+        detail = traceback.format_exc() if os.environ.get("TARGETCURVES_DEBUG") else f"{type(error).__name__}: {error}"
+        result.internal_error = f"while linting {path}: {detail}"
+        return result
+    result.findings = checked.findings
+    result.dependencies = _dependencies(checked.loaded)
+    result.cacheable = not any(d.code == INCLUDE_ERROR for d in checked.loaded.errors) and result.fixed == 0
+    return result
+
+
+def _dependencies(loaded: Loaded) -> dict[str, str]:
+    """The hash of each included file (a missing one makes the result uncacheable)."""
+    found = {}
+    for real in list(loaded.documents)[1:]:
+        try:
+            with open(real, "rb") as handle:
+                found[real] = content_hash(handle.read())
+        except OSError:
+            found[real] = ""
+    return found

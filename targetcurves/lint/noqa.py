@@ -1,0 +1,212 @@
+"""Suppression comments, as ruff's `# noqa`, in the format's comment syntax.
+
+- `-- noqa: TC101, input-order` on the line where a finding starts silences those rules there
+  (codes or kebab-case names, separated by commas and/or spaces; text after the list is free);
+  a bare `-- noqa` silences every rule on that line. It may follow other comment text:
+  `-- handles checked by hand -- noqa: TC114`.
+- `-- targetcurves: noqa: TC113` anywhere in a file silences those rules in the whole file; a
+  bare `-- targetcurves: noqa` silences everything in it.
+- A directive silences findings in the file that holds it, also when that file is included.
+- TC901 (unused-noqa) reports, in each linted file's own comments, a directive that silenced
+  nothing, and codes in it that are unknown, not enabled, given twice or unused; its fix
+  removes them. Not reported: a bare file-wide directive (it is how a generated file opts out).
+- TC001 (syntax-error) and TC902 (io-error) cannot be silenced: without them nothing was linted.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from dataclasses import dataclass, field
+
+from ..diagnostics import Diagnostic, Edit, Fix
+from ..source import SourceFile
+from . import registry
+
+_ANY = re.compile("noqa", re.IGNORECASE)
+_LINE = re.compile(r"(?:^|(?<=\s))--\s*noqa(?![\w-])(?:\s*:)?", re.IGNORECASE)
+_FILE = re.compile(r"(?:^|(?<=\s))--\s*targetcurves\s*:\s*noqa(?![\w-])(?:\s*:)?", re.IGNORECASE)
+# A code (letters then digits) or a kebab-case name (with at least one hyphen): a plain word
+# ends the list, so `-- noqa: TC114 checked by hand` keeps its explanation.
+_TOKEN = re.compile(r"[\s,]*([A-Za-z]+[0-9]+|[a-z0-9]+(?:-[a-z0-9]+)+)(?![\w-])")
+
+
+@dataclass
+class Directive:
+    source: SourceFile
+    comment_start: int
+    comment_end: int
+    #: the directive itself: from its `--` to the end of its code list
+    start: int
+    end: int
+    file_wide: bool
+    #: (text, start, end) of each code; None for a bare directive
+    tokens: list[tuple[str, int, int]] | None
+    used: set[str] = field(default_factory=set)
+
+    @property
+    def line(self) -> int:
+        return self.source.line_col(self.start)[0]
+
+
+def parse_directives(document) -> list[Directive]:
+    """The noqa directives among a document's comments."""
+    source = document.source
+    if not document.comments or not _ANY.search(source.text):
+        return []
+    found = []
+    for comment in document.comments:
+        text = comment.text
+        if "noqa" not in text.lower() or comment.is_long:
+            continue
+        for pattern, file_wide in ((_FILE, True), (_LINE, False)):
+            match = pattern.search(text)
+            if match is None:
+                continue
+            tokens: list[tuple[str, int, int]] | None = None
+            end = match.end()
+            if match.group(0).endswith(":"):
+                tokens = []
+                position = match.end()
+                while True:
+                    token = _TOKEN.match(text, position)
+                    if token is None:
+                        break
+                    tokens.append((token.group(1), comment.start + token.start(1), comment.start + token.end(1)))
+                    position = end = token.end()
+                if not tokens:  # `-- noqa:` with nothing after: a bare directive, as flake8 reads it
+                    tokens = None
+                    end = match.end()
+            found.append(Directive(source, comment.start, comment.end, comment.start + match.start(),
+                                   comment.start + end, file_wide, tokens))
+            break
+    return found
+
+
+class Suppressions:
+    """The directives of every document of one load, and which of them were used."""
+
+    def __init__(self, documents: dict):
+        self._documents = documents  # real path -> Document
+        self._parsed: dict[str, tuple[list[Directive], dict[int, list[Directive]]]] = {}
+        self._real: dict[str, str] = {}
+
+    def directives(self, real: str) -> tuple[list[Directive], dict[int, list[Directive]]]:
+        parsed = self._parsed.get(real)
+        if parsed is None:
+            document = self._documents.get(real)
+            directives = parse_directives(document) if document is not None else []
+            by_line: dict[int, list[Directive]] = {}
+            for directive in directives:
+                if not directive.file_wide:
+                    by_line.setdefault(directive.line, []).append(directive)
+            parsed = self._parsed[real] = (directives, by_line)
+        return parsed
+
+    def suppresses(self, diagnostic: Diagnostic) -> bool:
+        """Is the finding silenced? Records which directive silenced it."""
+        span = diagnostic.span
+        if span is None or diagnostic.code in registry.ALWAYS_ON or diagnostic.code == registry.UNUSED_NOQA:
+            return False
+        real = self._real.get(span.path)
+        if real is None:
+            real = self._real[span.path] = os.path.realpath(span.path)
+        directives, by_line = self.directives(real)
+        if not directives:
+            return False
+        candidates = [d for d in directives if d.file_wide] + by_line.get(span.line, [])
+        for directive in candidates:
+            if directive.tokens is None:
+                directive.used.add(diagnostic.code)
+                return True
+            for text, _, _ in directive.tokens:
+                if registry.code_of(text) == diagnostic.code:
+                    directive.used.add(diagnostic.code)
+                    return True
+        return False
+
+    def unused(self, real: str, enabled: frozenset[str]) -> list[Diagnostic]:
+        """TC901 findings for the directives of one file (the linted file itself)."""
+        findings = []
+        for directive in self.directives(real)[0]:
+            finding = _report(directive, enabled)
+            if finding is not None:
+                findings.append(finding)
+        return findings
+
+
+def _report(directive: Directive, enabled: frozenset[str]) -> Diagnostic | None:
+    kind = "file-wide `noqa` directive" if directive.file_wide else "`noqa` directive"
+    source = directive.source
+    span = source.span(directive.start, directive.end)
+    if directive.tokens is None:
+        if directive.file_wide or directive.used:
+            return None
+        return Diagnostic(
+            registry.UNUSED_NOQA, f"unused blanket {kind}", span, severity="warning",
+            fix=Fix("remove the unused `noqa` directive", (_remove_directive(directive),)),
+        )
+    groups: dict[str, list[str]] = {"unused": [], "non-enabled": [], "unknown": [], "duplicated": []}
+    keep: list[str] = []
+    seen: set[str] = set()
+    for text, _, _ in directive.tokens:
+        code = registry.code_of(text)
+        if code is None:
+            groups["unknown"].append(text)
+        elif code in seen:
+            groups["duplicated"].append(text)
+        elif code not in enabled:
+            groups["non-enabled"].append(text)
+        elif code not in directive.used:
+            groups["unused"].append(text)
+        else:
+            keep.append(text)
+        if code is not None:
+            seen.add(code)
+    if not any(groups.values()):
+        return None
+    detail = "; ".join(f"{label}: {', '.join(f'`{t}`' for t in texts)}" for label, texts in groups.items() if texts)
+    if keep:
+        first, last = directive.tokens[0][1], directive.tokens[-1][2]
+        edit = Edit(source.path, first, last, ", ".join(keep))
+        fix = Fix("remove the unused codes", (edit,))
+    else:
+        fix = Fix("remove the unused `noqa` directive", (_remove_directive(directive),))
+    return Diagnostic(registry.UNUSED_NOQA, f"unused {kind} ({detail})", span, severity="warning", fix=fix)
+
+
+def _remove_directive(directive: Directive) -> Edit:
+    """The edit that takes a directive out, leaving whatever else the comment says."""
+    source = directive.source
+    text = source.text
+    path = source.path
+    rest = text[directive.end : directive.comment_end]
+    if directive.start == directive.comment_start:
+        if rest.strip():
+            # `-- noqa: TC101 because ...`: keep the explanation, as a comment
+            return Edit(path, directive.start, directive.end, "--")
+        line, _ = source.line_col(directive.start)
+        line_start = source.line_starts[line - 1]
+        before = text[line_start : directive.start]
+        if not before.strip():
+            # the comment is alone on its line: remove the line with its line ending
+            starts = source.line_starts
+            line_end = starts[line] if line < len(starts) else len(text)
+            if line_end == len(text) and line_start > 0:
+                return Edit(path, _line_ending_start(text, line_start), directive.comment_end, "")
+            return Edit(path, line_start, line_end, "")
+        start = directive.start
+        while start > line_start and text[start - 1] in " \t":
+            start -= 1
+        return Edit(path, start, directive.comment_end, "")
+    start = directive.start
+    while start > directive.comment_start and text[start - 1] in " \t":
+        start -= 1
+    return Edit(path, start, directive.end, "")
+
+
+def _line_ending_start(text: str, line_start: int) -> int:
+    """Where the line ending before `line_start` begins (for the last line of a file)."""
+    if text[line_start - 1] == "\n" and line_start >= 2 and text[line_start - 2] == "\r":
+        return line_start - 2
+    return line_start - 1

@@ -1,0 +1,66 @@
+"""Linting many files on several cores: worker processes, files handed out in chunks.
+
+Results come back in the order of the tasks, so the output does not depend on the number of
+processes. One file, or `jobs=1`, is linted in this process (no pool to start: the pre-commit
+case). On Linux workers are forked, so they start with the parser and rules already imported.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+from .engine import FileResult, lint_file
+
+_state: dict = {}
+
+
+def default_jobs() -> int:
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
+
+
+def _initialise(settings_table, flags) -> None:
+    _state["settings"] = settings_table
+    _state["flags"] = flags
+
+
+def _lint_task(task) -> FileResult:
+    index, path = task
+    return lint_file(path, _state["settings"][index], **_state["flags"])
+
+
+def lint_files(tasks, *, jobs: int, fix: bool = False, unsafe: bool = False, diff: bool = False) -> list[FileResult]:
+    """Lint (path, settings) tasks; results in the same order."""
+    flags = {"fix": fix, "unsafe": unsafe, "diff": diff}
+    workers = min(jobs, len(tasks))
+    if workers <= 1:
+        return [lint_file(path, settings, **flags) for path, settings in tasks]
+    table: list = []
+    index_of: dict[int, int] = {}
+    numbered = []
+    for path, settings in tasks:
+        index = index_of.get(id(settings))
+        if index is None:
+            index = index_of[id(settings)] = len(table)
+            table.append(settings)
+        numbered.append((index, path))
+    # Chunks big enough to keep the pipes quiet, small enough to balance the load.
+    chunksize = max(1, min(32, len(tasks) // (workers * 8)))
+    import multiprocessing  # here, not at the top: the one-file case never needs it
+    from concurrent.futures import ProcessPoolExecutor
+    from concurrent.futures.process import BrokenProcessPool
+
+    context = multiprocessing.get_context("fork") if sys.platform.startswith("linux") else None
+    results: list[FileResult] = []
+    try:
+        with ProcessPoolExecutor(workers, mp_context=context, initializer=_initialise, initargs=(table, flags)) as pool:
+            for result in pool.map(_lint_task, numbered, chunksize=chunksize):
+                results.append(result)
+    except BrokenProcessPool:
+        # A worker died (out of memory, killed): finish here rather than lose the run.
+        for path, settings in tasks[len(results):]:
+            results.append(lint_file(path, settings, **flags))
+    return results

@@ -1,0 +1,65 @@
+"""`targetcurves lint --plot DIR`: a plot of each curve that has findings.
+
+The drawing is `targetcurves.plot.plot_findings` (matplotlib, the `plot` extra); here the
+findings of each file are handed to it grouped by curve: a finding belongs to the innermost
+curve table whose text holds it. Imported only when --plot is given, so that `lint` itself
+never imports numpy or matplotlib.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+from collections import defaultdict
+
+from .findings import Finding
+
+INSTALL_HINT = "plotting needs matplotlib: pip install 'targetcurves[plot]'"
+
+
+def write_plots(findings: list[Finding], out_dir: str, settings_for) -> tuple[list[str], list[str]]:
+    """(paths written, messages). `settings_for(path)` gives a file's lint settings."""
+    if importlib.util.find_spec("matplotlib") is None or importlib.util.find_spec("targetcurves.plot") is None:
+        return [], [INSTALL_HINT]
+    from .. import plot
+    from ..curves import curve_from_table, find_curve_tables
+    from ..loader import Loader
+
+    by_file: dict[str, list[Finding]] = defaultdict(list)
+    for finding in findings:
+        if finding.start >= 0:
+            by_file[finding.path].append(finding)
+    written: list[str] = []
+    messages: list[str] = []
+    for path, file_findings in sorted(by_file.items()):
+        settings = settings_for(path)
+        loaded = Loader(settings.include_roots, None, settings.allow_outside_roots).load(path)
+        if loaded.errors:
+            continue  # nothing to draw
+        document = loaded.documents.get(os.path.realpath(path))
+        if document is None:
+            continue
+        curves = []
+        for name, table in find_curve_tables(loaded.table):
+            span = table.span
+            if span is not None and os.path.realpath(span.path) == os.path.realpath(path):
+                curves.append((span.end - span.start, name, table, span))
+        records: dict[str, tuple] = {}
+        for finding in file_findings:
+            holders = [c for c in curves if c[3].start <= finding.start and finding.end <= c[3].end]
+            if not holders:
+                continue
+            _, name, table, _ = min(holders, key=lambda c: c[0])
+            if name not in records:
+                try:
+                    curve = curve_from_table(table, name)
+                except Exception:  # an unusable curve is drawn from its raw points
+                    curve = None
+                records[name] = (curve, [])
+            records[name][1].append(finding.to_diagnostic(document.source))
+        if records:
+            try:
+                written += [str(p) for p in plot.plot_findings(path, records, out_dir)]
+            except Exception as error:  # a plot must not fail the lint run
+                messages.append(f"{path}: could not plot its curves: {type(error).__name__}: {error}")
+    return written, messages

@@ -1,0 +1,143 @@
+"""Linting paths: find the files, take what the cache knows, lint the rest (in parallel), and
+put the findings together in one stable order.
+
+A file included by several linted files is reported once: findings with the same code,
+file, place and message are one. With --fix, a fixable finding inside another linted file is
+left to that file's own run (which fixes it, or reports it).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..loader import find_project_root
+from . import registry
+from .config import ConfigResolver
+from .engine import FileResult
+from .files import discover
+from .findings import Finding
+from .parallel import default_jobs, lint_files
+
+
+@dataclass
+class LintOptions:
+    fix: bool = False
+    unsafe_fixes: bool = False
+    diff: bool = False
+    jobs: int | None = None
+    cache: bool = True
+    cache_dir: str | None = None
+    config: str | None = None
+    isolated: bool = False
+    #: settings given on the command line (kebab-case keys, as in a configuration file)
+    overrides: dict = field(default_factory=dict)
+    force_exclude: bool | None = None
+    respect_gitignore: bool | None = None
+
+
+@dataclass
+class LintReport:
+    findings: list[Finding]
+    results: list[FileResult]
+    resolver: ConfigResolver
+    messages: list[str] = field(default_factory=list)
+
+    @property
+    def files(self) -> list[str]:
+        return [r.path for r in self.results]
+
+    @property
+    def fixed(self) -> int:
+        return sum(r.fixed for r in self.results)
+
+    @property
+    def diffs(self) -> list[str]:
+        return [r.diff for r in self.results if r.diff]
+
+    @property
+    def internal_errors(self) -> list[str]:
+        return [r.internal_error for r in self.results if r.internal_error]
+
+    @property
+    def unreadable(self) -> bool:
+        return any(f.code == registry.IO_ERROR for f in self.findings)
+
+    def count(self, severity: str) -> int:
+        return sum(1 for f in self.findings if f.severity == severity)
+
+
+def cache_folder(options: LintOptions, resolver: ConfigResolver) -> Path:
+    chosen = options.cache_dir or os.environ.get("TARGETCURVES_CACHE_DIR") or resolver.root.cache_dir
+    if chosen:
+        return Path(chosen)
+    config = resolver.root.config
+    root = Path(config).resolve().parent if config else find_project_root(resolver.cwd)
+    from .cache import CACHE_DIR_NAME
+
+    return root / CACHE_DIR_NAME
+
+
+def lint_paths(paths, options: LintOptions | None = None, *, cwd: Path | None = None) -> LintReport:
+    """Lint files and folders. Raises ConfigError for a configuration that cannot be used."""
+    options = options or LintOptions()
+    resolver = ConfigResolver(config=options.config, isolated=options.isolated, overrides=options.overrides, cwd=cwd)
+    discovered = discover(paths, resolver, force_exclude=options.force_exclude,
+                          respect_gitignore=options.respect_gitignore)
+    fixing = options.fix or options.diff
+    cache = None
+    if options.cache:
+        from .cache import LintCache
+
+        cache = LintCache(cache_folder(options, resolver))
+    results: list[FileResult | None] = [None] * len(discovered.files)
+    misses = []
+    for index, (path, settings) in enumerate(discovered.files):
+        if cache is not None:
+            try:
+                with open(path, "rb") as handle:
+                    data = handle.read()
+            except OSError:
+                data = None  # the worker reports it
+            if data is not None:
+                hit = cache.lookup(path, data, settings.fingerprint)
+                if hit is not None and not (fixing and any(
+                    f.fix is not None and f.fix.applies(options.unsafe_fixes) for f in hit.findings
+                )):
+                    results[index] = hit
+                    continue
+        misses.append(index)
+    jobs = options.jobs or default_jobs()
+    linted = lint_files([discovered.files[i] for i in misses], jobs=jobs, fix=options.fix,
+                        unsafe=options.unsafe_fixes, diff=options.diff)
+    for index, result in zip(misses, linted):
+        results[index] = result
+        if cache is not None:
+            cache.store(result, discovered.files[index][1].fingerprint)
+    if cache is not None:
+        cache.save()
+    done = [r for r in results if r is not None]
+    findings = [Finding.for_path(registry.IO_ERROR, "io-error", path, message) for path, message in discovered.problems]
+    findings += _merge(done, fixing, options.unsafe_fixes)
+    findings.sort(key=Finding.sort_key)
+    messages = [m for r in done for m in r.messages]
+    return LintReport(findings, done, resolver, messages)
+
+
+def _merge(results: list[FileResult], fixing: bool, unsafe: bool) -> list[Finding]:
+    linted = {os.path.abspath(r.path) for r in results}
+    seen: set[tuple] = set()
+    merged = []
+    for result in results:
+        top = os.path.abspath(result.path)
+        for finding in result.findings:
+            if fixing and finding.fix is not None and finding.fix.applies(unsafe):
+                where = os.path.abspath(finding.path)
+                if where != top and where in linted:
+                    continue
+            identity = finding.identity()
+            if identity not in seen:
+                seen.add(identity)
+                merged.append(finding)
+    return merged

@@ -1,0 +1,137 @@
+"""Regressive Bezier handles and their correction, in pure Python (one segment at a time).
+
+The same correction `targetcurves.Curve` applies, vectorised, when it evaluates (SPEC §3): a
+handle on the wrong side of its point collapses onto the point; then handles that overreach are
+shortened by the rule OpenUSD's Ts library applies when it evaluates a spline, anti-regression
+"Keep Ratio" (pxr/base/ts/regressionPreventer.cpp, `_AreTanWidthsRegressive` and
+`_AdjustWithKeepRatio`), so that a curve and its USD export evaluate identically.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+# The constants of pxr/base/ts/regressionPreventer.cpp.
+WRITE_PADDING = 1e-5  # kWritePadding: corrected handles end this much inside the limit
+READ_PADDING = 1e-6  # kReadPadding: the margin the regression test insists on
+CONTAINED_MAX = 1.0  # kContainedMax: handles within the segment never regress
+
+
+class SegmentCorrection(NamedTuple):
+    """How evaluation corrects the handles of one Bezier segment (one output dimension).
+
+    Handles are absolute (input, output) positions. `out_backwards`: the start point's out
+    handle lay before its point; `in_backwards`: the end point's in handle lay after its point;
+    `overreach`: the handles were shortened by Keep Ratio. `width_out` / `width_in`: the handle
+    widths as given, as fractions of the segment's width.
+    """
+
+    out_handle: tuple[float, float]
+    in_handle: tuple[float, float]
+    out_backwards: bool
+    in_backwards: bool
+    overreach: bool
+    width_out: float
+    width_in: float
+    #: whether Keep Ratio moved each handle
+    out_moved: bool = False
+    in_moved: bool = False
+
+    @property
+    def out_changed(self) -> bool:
+        return self.out_backwards or self.out_moved
+
+    @property
+    def in_changed(self) -> bool:
+        return self.in_backwards or self.in_moved
+
+
+def widths_regressive(width_out: float, width_in: float) -> bool:
+    """Ts's `_AreTanWidthsRegressive`: do normalised handle widths make x(t) run backwards?"""
+    if width_out <= CONTAINED_MAX and width_in <= CONTAINED_MAX:
+        return False
+    w1 = width_out + READ_PADDING
+    w2 = width_in + READ_PADDING
+    return (w1 * w1) + (w2 * w2) - 2 * (w1 + w2) + (w1 * w2) + 1 > 0.0
+
+
+def keep_ratio(width_out: float, width_in: float) -> tuple[float, float]:
+    """Ts's `_AdjustWithKeepRatio` for regressive widths: the corrected normalised widths."""
+    if width_out < READ_PADDING:
+        return width_out, CONTAINED_MAX - WRITE_PADDING
+    if width_in < READ_PADDING:
+        return CONTAINED_MAX - WRITE_PADDING, width_in
+    ratio = width_out / width_in
+    adjusted_in = (math.sqrt(ratio) + ratio + 1) / (ratio * ratio + ratio + 1)
+    return ratio * adjusted_in - WRITE_PADDING, adjusted_in - WRITE_PADDING
+
+
+def correct_segment(
+    start: tuple[float, float],
+    out_handle: tuple[float, float],
+    in_handle: tuple[float, float],
+    end: tuple[float, float],
+) -> SegmentCorrection | None:
+    """The correction of the segment from point `start` to point `end` (x strictly
+    increasing), or None when its handles need none."""
+    x0, y0 = start
+    x1, y1 = end
+    ox, oy = out_handle
+    ix, iy = in_handle
+    out_backwards = ox < x0
+    in_backwards = ix > x1
+    if out_backwards:
+        ox, oy = x0, y0
+    if in_backwards:
+        ix, iy = x1, y1
+    interval = x1 - x0
+    width_out = (ox - x0) / interval
+    width_in = (x1 - ix) / interval
+    overreach = widths_regressive(width_out, width_in)
+    out_moved = in_moved = False
+    if overreach:
+        new_out, new_in = keep_ratio(width_out, width_in)
+        # As Ts's _SetActiveWidth / _SetOppositeWidth: scale the handle vector to the new width.
+        if new_out != width_out:
+            tx, ty = ox - x0, oy - y0
+            scale = 1.0 if tx == 0 else new_out * interval / tx
+            ox, oy = x0 + tx * scale, y0 + ty * scale
+            out_moved = True
+        if new_in != width_in:
+            tx, ty = ix - x1, iy - y1
+            scale = 1.0 if tx == 0 else -new_in * interval / tx
+            ix, iy = x1 + tx * scale, y1 + ty * scale
+            in_moved = True
+    if not (out_backwards or in_backwards or overreach):
+        return None
+    given_out = (out_handle[0] - x0) / interval
+    given_in = (x1 - in_handle[0]) / interval
+    return SegmentCorrection(
+        (ox, oy), (ix, iy), out_backwards, in_backwards, overreach, given_out, given_in, out_moved, in_moved
+    )
+
+
+def settled_handles(
+    start: tuple[float, float], end: tuple[float, float], correction: SegmentCorrection
+) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Handles to write so that evaluation uses them as written: the corrected ones, shortened
+    a little further (about a millionth of their length) where Keep Ratio's own result still
+    fails Ts's regression test. That happens in the "fringe" of Ts's ellipse (one handle much
+    shorter than the other), where its write padding does not cover its read padding; without
+    this, a fixed file would be corrected again, by about 1e-5 of the segment, at each fix."""
+    x0, y0 = start
+    x1, y1 = end
+    (ox, oy), (ix, iy) = correction.out_handle, correction.in_handle
+    interval = x1 - x0
+    shrink = 0.0
+    step = 1e-7
+    for _ in range(64):
+        keep = 1.0 - shrink
+        out_handle = (x0 + (ox - x0) * keep, y0 + (oy - y0) * keep)
+        in_handle = (x1 + (ix - x1) * keep, y1 + (iy - y1) * keep)
+        if not widths_regressive((out_handle[0] - x0) / interval, (x1 - in_handle[0]) / interval):
+            return out_handle, in_handle
+        shrink = step
+        step *= 2
+    return (x0, y0), (x1, y1)  # unreachable in practice: handles on their points never regress

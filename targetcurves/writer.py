@@ -1,0 +1,120 @@
+"""The data model as Targetware text, in the canonical style (for conversions from JSON or USD).
+
+`write_table` lays a `Table` out with the formatter's printer, so that its output is already
+formatted and reads back as the same table: the array part as positional values (a positional
+nil as `nil`), then the other keys in order; integers as integers, floats by `repr` (which reads
+back exactly; `5.0`, never `5`). What Targetware cannot hold is refused with the key path.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+import re
+
+from .format import Block, FormatOptions, Member, quote, render
+from .model import Table
+
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+_RESERVED = frozenset({"nil", "true", "false"})
+_SURROGATE = re.compile(r"[\ud800-\udfff]")
+_INT64 = 1 << 63
+
+
+class WriteError(ValueError):
+    """A value with no Targetware form (inf, NaN, a nil under a key, ...), named by its path."""
+
+
+def write_table(table: Table, indent: str = "\t", line_length: int = 100) -> str:
+    """A file's text holding `table` as its top level, in the canonical style (docs/style.md).
+
+    Raises WriteError for a number that is not finite, an integer beyond 64 bits, a nil value
+    under a key (`key = nil` means no key), a string that is not valid Unicode text, or a value
+    of a type the data model does not have.
+    """
+    options = FormatOptions(indent=indent, line_length=line_length)
+    block = _block(table, "")
+    # At the top, a table stands apart from its neighbours by a blank line, as in real files.
+    previous_is_table = False
+    for index, member in enumerate(block.members):
+        is_table = type(member.value) is Block
+        member.blank_before = index > 0 and (is_table or previous_is_table)
+        previous_is_table = is_table
+    return render(block, options)
+
+
+def key_text(key: int | str, path: str = "") -> str:
+    """A key as written before `=`: a name as is (`speed`), other strings quoted
+    (`"top speed"`, `"nil"`), integers in brackets (`[3]`)."""
+    if type(key) is str:
+        if _NAME.fullmatch(key) and key not in _RESERVED:
+            return key
+        return _string(key, path)
+    if isinstance(key, int) and type(key) is not bool:
+        return f"[{_integer(key, path)}]"
+    raise WriteError(f"{_where(path)}: a key must be a string or an integer, not {type(key).__name__}")
+
+
+def _block(table: Table, path: str) -> Block:
+    members = [Member("", _value(v, _join(path, k), True)) for k, v in enumerate(table.array(), 1)]
+    for key, value in table.hash_items():
+        inner = _join(path, key)
+        members.append(Member(key_text(key, inner) + " = ", _value(value, inner, False)))
+    return Block(members)
+
+
+def _value(value, path: str, positional: bool):
+    if isinstance(value, Table):
+        if value.is_array and not any(isinstance(v, Table) for v in value.array()):
+            return [_scalar(v, _join(path, k), True) for k, v in enumerate(value.array(), 1)]
+        return _block(value, path)
+    return _scalar(value, path, positional)
+
+
+def _scalar(value, path: str, positional: bool) -> str:
+    kind = type(value)
+    if kind is float:
+        if math.isfinite(value):
+            return repr(value)
+    elif kind is int:
+        return _integer(value, path)
+    elif kind is str:
+        return _string(value, path)
+    elif kind is bool:
+        return "true" if value else "false"
+    elif value is None:
+        if positional:
+            return "nil"
+        raise WriteError(f"{_where(path)}: nil under a key cannot be written (`key = nil` means no key)")
+    elif isinstance(value, numbers.Integral):  # numpy integers and the like
+        return _integer(int(value), path)
+    elif isinstance(value, numbers.Real):
+        return _scalar(float(value), path, positional)
+    else:
+        raise WriteError(f"{_where(path)}: a {kind.__name__} has no Targetware form")
+    raise WriteError(f"{_where(path)}: the number {value} is not finite and has no Targetware form")
+
+
+def _integer(value: int, path: str) -> str:
+    if not -_INT64 <= value < _INT64:
+        raise WriteError(f"{_where(path)}: the integer {value} does not fit 64 bits (Targetware reads it as a float)")
+    if value == -_INT64:
+        return "0x8000000000000000"  # `-9223372036854775808` reads as a float, as in Lua
+    return str(value)
+
+
+def _string(value: str, path: str) -> str:
+    if _SURROGATE.search(value):
+        raise WriteError(f"{_where(path)}: the string holds a lone surrogate, which is not Unicode text")
+    return quote(value)
+
+
+def _join(path: str, key) -> str:
+    return f"{path}.{key}" if path else str(key)
+
+
+def _where(path: str) -> str:
+    return f"at `{path}`" if path else "at the top of the file"
+
+
+__all__ = ["WriteError", "key_text", "write_table"]

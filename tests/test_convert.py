@@ -1,0 +1,214 @@
+"""The converter registry and `targetcurves convert`."""
+
+from __future__ import annotations
+
+import io
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import targetcurves.converter as registry
+from targetcurves.cli import main
+from targetcurves.cli.convert import Progress
+from targetcurves.converter import Converter, Options, converter_for_path, get_converter
+from targetcurves.loader import load
+
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLE = ROOT / "examples" / "aircraft.graphics"
+CURVE = "c = { input = { 0, 1 }, output = { 0, 2 } }\n"
+
+
+# ---- the registry ---------------------------------------------------------------------------
+
+
+def test_builtins_are_found_without_installation_metadata():
+    assert {"targetware", "json", "curves-json", "usda", "usdc"} <= set(registry.converter_names())
+    for name in ("targetware", "json", "curves-json", "usda", "usdc"):
+        converter = get_converter(name)
+        assert converter.name == name and converter.can_read() and converter.can_write()
+
+
+def test_unknown_format():
+    with pytest.raises(KeyError, match="unknown format `nope`"):
+        get_converter("nope")
+
+
+@pytest.mark.parametrize(
+    ("name", "head", "expected"),
+    [
+        ("a.graphics", b"", "targetware"),
+        ("a.particles.json", b'{"x": 1}', "json"),
+        ("a.json", b'{\n  "format": "targetcurves-curves",', "curves-json"),
+        ("a.curves.json", b"", "curves-json"),
+        ("a.usda", b"#usda 1.0", "usda"),
+        ("a.USDC", b"PXR-USDC", "usdc"),
+        ("a.unknown", b"", None),
+    ],
+)
+def test_formats_from_file_names(name, head, expected):
+    found = converter_for_path(Path(name), reading=True, head=head)
+    assert (found.name if found else None) == expected
+
+
+class ToyConverter(Converter):
+    """A third-party format: one line per curve path."""
+
+    name = "toy"
+    extensions = (".toy",)
+    default_extension = ".toy"
+
+    def dumps(self, table, options):
+        from targetcurves.curves import find_curve_tables
+
+        return "".join(path + "\n" for path, _ in find_curve_tables(table))
+
+    def write(self, table, target, options):
+        Path(target).write_text(self.dumps(table, options))
+
+
+def test_a_plugin_comes_in_through_its_entry_point(monkeypatch, tmp_path):
+    from importlib.metadata import EntryPoint
+
+    monkeypatch.setitem(sys.modules, "toy_plugin", sys.modules[__name__])
+    entry = EntryPoint("toy", "toy_plugin:ToyConverter", registry.ENTRY_POINT_GROUP)
+    hijack = EntryPoint("json", "toy_plugin:ToyConverter", registry.ENTRY_POINT_GROUP)
+    monkeypatch.setattr("importlib.metadata.entry_points", lambda group: [entry, hijack] if group == registry.ENTRY_POINT_GROUP else [])
+    monkeypatch.setattr(registry, "_specs", None)
+    monkeypatch.setattr(registry, "_loaded", {})
+    assert get_converter("toy").can_write() and not get_converter("toy").can_read()
+    assert get_converter("json").name == "json"  # a plugin can't take over a built-in
+    source = tmp_path / "fx.graphics"
+    source.write_text(CURVE)
+    assert main(["convert", str(source), "-o", str(tmp_path / "fx.toy")]) == 0
+    assert (tmp_path / "fx.toy").read_text() == "c\n"
+
+
+# ---- the command line -----------------------------------------------------------------------
+
+
+def test_convert_to_json_on_stdout(capsys):
+    assert main(["convert", str(EXAMPLE), "--to", "json"]) == 0
+    value = json.loads(capsys.readouterr().out)
+    assert value["parts"][0]["name"] == "propeller"
+
+
+def test_output_format_from_the_output_name(tmp_path):
+    out = tmp_path / "a.usda"
+    assert main(["convert", str(EXAMPLE), "-o", str(out)]) == 0
+    assert out.read_text().startswith("#usda 1.0")
+    back = tmp_path / "back.graphics"
+    assert main(["convert", str(out), "-o", str(back)]) == 0
+    assert load(back) == load(EXAMPLE)
+
+
+def test_nothing_is_overwritten_without_force(tmp_path, capsys):
+    out = tmp_path / "a.json"
+    out.write_text("keep me")
+    assert main(["convert", str(EXAMPLE), "-o", str(out)]) == 2
+    assert "pass --force" in capsys.readouterr().err
+    assert out.read_text() == "keep me"
+    assert main(["convert", str(EXAMPLE), "-o", str(out), "--force"]) == 0
+    assert json.loads(out.read_text())["model"] == "trainer.mesh"
+
+
+def test_binary_output_needs_a_file(capsys):
+    assert main(["convert", str(EXAMPLE), "--to", "usdc"]) == 2
+    assert "binary" in capsys.readouterr().err
+
+
+def test_batch_converts_a_folder_into_a_folder(tmp_path):
+    source = tmp_path / "in"
+    (source / "sub").mkdir(parents=True)
+    (source / "a.graphics").write_text(CURVE)
+    (source / "sub" / "b.particles").write_text(CURVE.replace("c =", "d ="))
+    (source / "notes.txt").write_text("not a Targetware file by its name")
+    (source / ".hidden.graphics").write_text("broken {")
+    out = tmp_path / "out"
+    assert main(["convert", str(source), "--to", "usdc", "-o", str(out)]) == 0
+    assert sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file()) == ["a.graphics.usdc", "sub/b.particles.usdc"]
+    back = tmp_path / "back"
+    assert main(["convert", str(out), "--to", "targetware", "-o", str(back)]) == 0
+    assert load(back / "sub" / "b.particles") == load(source / "sub" / "b.particles")
+    # the same outputs again: refused as a whole, nothing written
+    assert main(["convert", str(source), "--to", "usdc", "-o", str(out)]) == 2
+
+
+def test_batch_goes_on_after_a_bad_file(tmp_path, capsys):
+    (tmp_path / "good.graphics").write_text(CURVE)
+    (tmp_path / "bad.graphics").write_text("c = { input = { 0, 1 }, output = { 0 } }\n")
+    out = tmp_path / "out"
+    code = main(["convert", str(tmp_path / "good.graphics"), str(tmp_path / "bad.graphics"), "--to", "usda", "-o", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert "bad.graphics:1:" in err and "TC101" in err and "1 of 2 files" in err
+    assert (out / "good.graphics.usda").exists() and not (out / "bad.graphics.usda").exists()
+
+
+def test_several_inputs_need_an_output_folder(tmp_path, capsys):
+    (tmp_path / "a.graphics").write_text(CURVE)
+    assert main(["convert", str(tmp_path / "a.graphics"), str(tmp_path / "a.graphics"), "--to", "json"]) == 2
+    assert "-o DIR" in capsys.readouterr().err
+
+
+def test_invalid_json_input_names_the_json_path(tmp_path, capsys):
+    source = tmp_path / "doc.json"
+    source.write_text('{"parts": [{"name": "x", "speed": null}]}')
+    assert main(["convert", str(source), "--to", "targetware"]) == 2
+    err = capsys.readouterr().err
+    assert "doc.json" in err and "$.parts[1].speed" in err and "Traceback" not in err
+
+
+def test_standard_input_with_from(monkeypatch, capsys):
+    monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(CURVE.encode())))
+    assert main(["convert", "-", "--from", "targetware", "--to", "curves-json"]) == 0
+    assert json.loads(capsys.readouterr().out)["curves"][0]["path"] == "c"
+
+
+def test_options_reach_the_converter(tmp_path):
+    from pxr import Usd
+
+    source = tmp_path / "m.graphics"
+    source.write_text("move = { input = { 0, 1 }, output = { { 0, 0 }, { 1, 2 } } }\n")
+    out = tmp_path / "m.usda"
+    assert main(["convert", str(source), "-o", str(out), "--time-scale", "24", "--bake", "0.25", "--root-prim", "Rig"]) == 0
+    stage = Usd.Stage.Open(str(out))
+    assert (stage.GetStartTimeCode(), stage.GetEndTimeCode()) == (0.0, 24.0)
+    attribute = stage.GetPrimAtPath("/Rig").GetAttribute("move")
+    assert attribute.GetTimeSamples() == [0.0, 4.0, 8.0, 12.0, 16.0, 20.0, 24.0]
+    with pytest.raises(SystemExit) as exited:  # argparse's own usage error
+        main(["convert", str(source), "-o", str(tmp_path / "x.usda"), "--time-scale", "-1"])
+    assert exited.value.code == 2
+
+
+def test_progress_bar_only_on_a_terminal():
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    shown = Terminal()
+    progress = Progress(3, shown)
+    progress.show(1, "a.graphics")
+    progress.clear()
+    assert "[########................] 1/3 a.graphics" in shown.getvalue()
+    assert shown.getvalue().endswith("\r")
+    quiet = io.StringIO()
+    Progress(3, quiet).show(1, "a.graphics")
+    assert quiet.getvalue() == ""
+
+
+def test_convert_does_not_import_usd_for_json():
+    code = "import sys; from targetcurves.cli import main; main(['convert', sys.argv[1], '--to', 'json']); print('pxr' in sys.modules)"
+    result = subprocess.run([sys.executable, "-c", code, str(EXAMPLE)], capture_output=True, text=True, cwd=ROOT)
+    assert result.stdout.strip().splitlines()[-1] == "False"
+
+
+def test_options_fall_back_to_defaults_and_collect_reports():
+    from targetcurves.diagnostics import Diagnostic
+
+    options = Options({"time_scale": None, "bake": 2.0}, source_name="x")
+    assert options.get("time_scale", 1.0) == 1.0 and options.get("bake") == 2.0
+    options.report(Diagnostic("TC902", "a note"))
+    assert [d.message for d in options.diagnostics] == ["a note"]

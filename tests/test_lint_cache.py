@@ -1,0 +1,152 @@
+"""The lint cache: hits, misses, invalidation by content, configuration, included files and
+the linter itself; a broken or unwritable cache never fails a run."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from lint_support import BAD_ORDER, GOOD, MISSPELT, lint, write
+from targetcurves.lint import LintOptions, cache, lint_paths
+
+
+@pytest.fixture
+def here(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / ".git").mkdir()  # the project root
+    write(tmp_path, {
+        "a.curve": BAD_ORDER,
+        "b.curve": MISSPELT,
+        "uses.graphics": 'fx = {\n  include "shared.curves"\n}\n',
+        "shared.curves": GOOD,
+    })
+    return tmp_path
+
+
+def run(**options):
+    report = lint_paths(["."], LintOptions(**options))
+    hits = {r.path: r.from_cache for r in report.results}
+    return report, hits
+
+
+def test_second_run_hits_and_gives_the_same_findings(here):
+    first, hits = run()
+    assert not any(hits.values())
+    second, hits = run()
+    assert all(hits.values()) and len(hits) == 4
+    assert second.findings == first.findings
+    folder = here / ".targetcurves_cache"
+    assert (folder / ".gitignore").read_text().strip().endswith("*")
+    assert (folder / "CACHEDIR.TAG").read_text().startswith("Signature: 8a477f597d28d172789f06886806bc55")
+
+
+def test_content_change_misses(here):
+    run()
+    write(here, {"a.curve": GOOD})
+    report, hits = run()
+    assert hits == {"a.curve": False, "b.curve": True, "shared.curves": True, "uses.graphics": True}
+    assert [f.code for f in report.findings] == ["TC111"]
+
+
+def test_included_file_change_misses_for_its_includer(here):
+    run()
+    write(here, {"shared.curves": BAD_ORDER})
+    report, hits = run()
+    assert hits == {"a.curve": True, "b.curve": True, "shared.curves": False, "uses.graphics": False}
+    assert [(f.path, f.code) for f in report.findings] == [("a.curve", "TC106"), ("b.curve", "TC111"), ("shared.curves", "TC106")]
+    # cached again, with the finding inside the included file named after that file
+    again, hits = run()
+    assert all(hits.values()) and again.findings == report.findings
+
+
+def test_configuration_change_misses(here):
+    run()
+    write(here, {"targetcurves.toml": 'ignore = ["TC111"]\n'})
+    report, hits = run()
+    assert not any(hits.values())
+    assert [f.code for f in report.findings] == ["TC106"]
+    # a setting that does not change results (an exclude) keeps the entries
+    write(here, {"targetcurves.toml": 'ignore = ["TC111"]\nextend-exclude = ["nothing"]\n'})
+    assert all(run()[1].values())
+
+
+def test_command_line_selection_is_part_of_the_key(here):
+    run()
+    report, hits = run(overrides={"select": ["TC111"]})
+    assert not any(hits.values()) and [f.code for f in report.findings] == ["TC111"]
+
+
+def test_a_new_linter_misses(here, monkeypatch):
+    run()
+    cache.linter_fingerprint.cache_clear()
+    monkeypatch.setattr("targetcurves.__version__", "999.0")
+    try:
+        assert not any(run()[1].values())
+    finally:
+        monkeypatch.undo()
+        cache.linter_fingerprint.cache_clear()
+
+
+def test_include_errors_are_not_cached(here):
+    write(here, {"uses.graphics": 'include "missing.curves"\n'})
+    run()
+    assert run()[1]["uses.graphics"] is False
+
+
+@pytest.mark.parametrize("content", ["garbage{", "[]", '{"format": 1, "entries": []}', '{"format": 1, "entries": {"x": 1}}',
+                                     '{"format": 0, "entries": {}}'])
+def test_a_corrupt_cache_is_ignored_and_replaced(here, content):
+    run()
+    data_file = here / ".targetcurves_cache" / "lint-v1.json"
+    entries = json.loads(data_file.read_text())["entries"]
+    data_file.write_text(content)
+    report, hits = run()
+    assert not any(hits.values()) and len(report.findings) == 2
+    assert json.loads(data_file.read_text())["entries"].keys() == entries.keys()
+
+
+def test_a_tampered_entry_is_a_miss_not_a_crash(here):
+    run()
+    data_file = here / ".targetcurves_cache" / "lint-v1.json"
+    data = json.loads(data_file.read_text())
+    for entry in data["entries"].values():
+        entry["findings"] = [["not", "a", "record"]]
+    data_file.write_text(json.dumps(data))
+    report, hits = run()
+    assert not any(hits.values()) and len(report.findings) == 2
+
+
+def test_an_unwritable_cache_is_ignored(here, capsys):
+    write(here, {"blocker": "a file where the cache folder should go"})
+    result = lint(capsys, "--cache-dir", "blocker/cache", "--output-format", "concise", ".")
+    assert result.code == 1 and "TC106" in result.out and result.err == ""
+
+
+def test_no_cache_reads_and_writes_nothing(here):
+    run(cache=False)
+    assert not (here / ".targetcurves_cache").exists()
+
+
+def test_cache_dir_option_and_environment(here, monkeypatch):
+    run(cache_dir=str(here / "elsewhere"))
+    assert (here / "elsewhere" / "lint-v1.json").is_file()
+    monkeypatch.setenv("TARGETCURVES_CACHE_DIR", str(here / "fromenv"))
+    run()
+    assert (here / "fromenv" / "lint-v1.json").is_file()
+
+
+def test_fix_relints_a_cached_file_with_fixes(here):
+    run()
+    report, hits = run(fix=True)
+    assert hits["b.curve"] is False and hits["a.curve"] is True
+    assert report.fixed == 1 and "pre_behaviour" in (here / "b.curve").read_text()
+
+
+def test_entries_of_deleted_files_are_dropped(here):
+    run()
+    (here / "b.curve").unlink()
+    write(here, {"a.curve": GOOD})
+    run()
+    entries = json.loads((here / ".targetcurves_cache" / "lint-v1.json").read_text())["entries"]
+    assert {name.rsplit("/", 1)[-1] for name in entries} == {"a.curve", "uses.graphics", "shared.curves"}

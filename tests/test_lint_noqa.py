@@ -1,0 +1,122 @@
+"""Suppression comments: `-- noqa`, `-- noqa: CODES`, file-wide `-- targetcurves: noqa`, and
+TC901 for the ones that suppress nothing."""
+
+from __future__ import annotations
+
+import pytest
+
+from lint_support import lint, write
+
+CURVE = 'input = {{ 0, 1 }}\noutput = {{ 0, 1 }}\ncolour = 1{comment}\nshade = 2\n'
+
+
+@pytest.fixture
+def here(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    return tmp_path
+
+
+def findings(capsys, *args):
+    run = lint(capsys, "--output-format", "json", *args)
+    return [(i["code"], i["location"]["row"], i["message"]) for i in run.json()]
+
+
+@pytest.mark.parametrize(
+    "comment",
+    [" -- noqa", " -- noqa: TC113", " --noqa:TC113", " -- NOQA: unknown-curve-key", " -- noqa: TC113 colour is for the editor",
+     " -- colour is for the editor -- noqa: TC113", " -- noqa: TC106, TC113", " -- noqa: TC113 TC106"],
+)
+def test_line_noqa_suppresses_on_its_line_only(here, capsys, comment):
+    write(here, {"a.curve": CURVE.format(comment=comment)})
+    found = findings(capsys, "--ignore", "TC901", "a.curve")
+    assert found == [("TC113", 4, "a curve does not use the key `shade`")]
+
+
+def test_noqa_for_another_code_does_not_suppress(here, capsys):
+    write(here, {"a.curve": CURVE.format(comment=" -- noqa: TC106")})
+    found = findings(capsys, "a.curve")
+    assert [(c, r) for c, r, _ in found] == [("TC113", 3), ("TC901", 3), ("TC113", 4)]
+    assert found[1][2] == "unused `noqa` directive (unused: `TC106`)"
+
+
+def test_file_wide_noqa(here, capsys):
+    write(here, {"a.curve": "-- targetcurves: noqa: TC113\n" + CURVE.format(comment="")})
+    assert findings(capsys, "a.curve") == []
+    write(here, {"b.curve": CURVE.format(comment="") + "input = { 0, 1 }\n-- targetcurves: noqa\n"})
+    assert findings(capsys, "b.curve") == []
+    # a bare file-wide directive is how a file opts out: never reported as unused
+    write(here, {"c.curve": "-- targetcurves: noqa\ninput = { 0, 1 }\noutput = { 0, 1 }\n"})
+    assert findings(capsys, "c.curve") == []
+
+
+def test_long_comments_are_not_directives(here, capsys):
+    write(here, {"a.curve": CURVE.format(comment=" --[[ noqa ]]")})
+    assert [c for c, _, _ in findings(capsys, "a.curve")] == ["TC113", "TC113"]
+
+
+def test_syntax_errors_cannot_be_silenced(here, capsys):
+    write(here, {"a.curve": "-- targetcurves: noqa\ninput = { 0, 1 -- noqa\n"})
+    assert [c for c, _, _ in findings(capsys, "a.curve")] == ["TC001"]
+
+
+def test_directive_in_an_included_file_silences_findings_there(here, capsys):
+    write(here, {
+        "top.graphics": 'fx = {\n  include "part.curves"\n}\n',
+        "part.curves": "input = { 0, 1 }\noutput = { 0, 1 }\ncolour = 1 -- noqa: TC113\n",
+    })
+    assert findings(capsys, "top.graphics") == []
+    # the included file linted by itself: same directive, used
+    assert findings(capsys, "part.curves") == []
+
+
+def test_unused_directive_reports(here, capsys):
+    text = (
+        "input = { 0, 1 } -- noqa\n"
+        "output = { 0, 1 } -- noqa: TC999, unknown-curve-key, TC113\n"
+        "colour = 1 -- noqa: TC113, TC113, TC106\n"
+        "-- targetcurves: noqa: TC116\n"
+    )
+    write(here, {"a.curve": text})
+    found = findings(capsys, "--ignore", "TC116", "a.curve")
+    messages = [(c, r, m) for c, r, m in found]
+    assert messages == [
+        ("TC901", 1, "unused blanket `noqa` directive"),
+        ("TC901", 2, "unused `noqa` directive (unused: `unknown-curve-key`; unknown: `TC999`; duplicated: `TC113`)"),
+        ("TC901", 3, "unused `noqa` directive (unused: `TC106`; duplicated: `TC113`)"),
+        ("TC901", 4, "unused file-wide `noqa` directive (non-enabled: `TC116`)"),
+    ]
+
+
+def test_unused_noqa_is_a_warning_and_can_be_switched_off(here, capsys):
+    write(here, {"a.curve": "input = { 0, 1 } -- noqa\noutput = { 0, 1 }\n"})
+    run = lint(capsys, "--output-format", "json", "a.curve")
+    assert run.code == 0 and run.json()[0]["severity"] == "warning" and run.json()[0]["name"] == "unused-noqa"
+    assert findings(capsys, "--ignore", "unused-noqa", "a.curve") == []
+
+
+@pytest.mark.parametrize(
+    "before, after",
+    [
+        # alone on its line: the line goes
+        ("input = { 0, 1 }\n-- noqa: TC113\noutput = { 0, 1 }\n", "input = { 0, 1 }\noutput = { 0, 1 }\n"),
+        # at the end of a line: the comment and the blanks before it go
+        ("input = { 0, 1 }   -- noqa\noutput = { 0, 1 }\n", "input = { 0, 1 }\noutput = { 0, 1 }\n"),
+        # after other comment text: only the directive goes
+        ("input = { 0, 1 } -- why -- noqa\noutput = { 0, 1 }\n", "input = { 0, 1 } -- why\noutput = { 0, 1 }\n"),
+        # followed by an explanation: the explanation stays a comment
+        ("input = { 0, 1 } -- noqa: TC113 because\noutput = { 0, 1 }\n", "input = { 0, 1 } -- because\noutput = { 0, 1 }\n"),
+        # only the unused codes go
+        ("input = { 0, 1 }\noutput = { 0, 1 }\ncolour = 1 -- noqa: TC106, TC113\n",
+         "input = { 0, 1 }\noutput = { 0, 1 }\ncolour = 1 -- noqa: TC113\n"),
+        # the last line, without a line ending
+        ("input = { 0, 1 }\noutput = { 0, 1 }\n-- targetcurves: noqa: TC106", "input = { 0, 1 }\noutput = { 0, 1 }"),
+        # CRLF files keep their line endings
+        ("input = { 0, 1 }\r\n-- noqa\r\noutput = { 0, 1 }\r\n", "input = { 0, 1 }\r\noutput = { 0, 1 }\r\n"),
+    ],
+)
+def test_fix_removes_unused_directives(here, capsys, before, after):
+    (here / "a.curve").write_bytes(before.encode())
+    run = lint(capsys, "--fix", "a.curve")
+    assert run.code == 0, run.out + run.err
+    assert (here / "a.curve").read_bytes().decode() == after
+    assert "1 fixed, 0 remaining" in run.out

@@ -1,0 +1,138 @@
+"""Property tests: any document written in any style parses back to the same data model; broken
+input of any kind raises ParseError and nothing else."""
+
+from __future__ import annotations
+
+import json
+
+from hypothesis import assume, example, given, strategies as st
+
+from parse_strategies import documents, documents_with_text, written
+from targetcurves import ParseError, Table, loads
+from targetcurves.jsonform import dumps, from_json_value, loads_json, to_json_value
+
+
+@given(documents_with_text())
+def test_written_documents_parse_back_to_the_same_model(case):
+    document, text = case
+    assert loads(text) == Table.from_python(document), text
+
+
+@given(documents_with_text())
+def test_bytes_and_text_parse_alike(case):
+    _, text = case
+    assert loads(text.encode("utf-8")) == loads(text)
+    assert loads(b"\xef\xbb\xbf" + text.encode("utf-8")) == loads(text)
+
+
+@given(documents_with_text())
+def test_every_value_leads_back_to_its_text(case):
+    document, text = case
+    table = loads(text)
+
+    def walk(table: Table) -> None:
+        for key, value in table.items():
+            span = table.value_span(key)
+            assert span is not None, key
+            if isinstance(value, Table):
+                assert span.text.startswith("{") and span.text.endswith("}")
+                walk(value)
+            elif value is None:
+                assert span.text == "nil"
+            elif type(value) is bool:
+                assert span.text == ("true" if value else "false")
+            elif type(value) is str:
+                assert span.text.startswith('"') and span.text.endswith('"')
+            else:
+                assert loads("x = " + span.text)["x"] == Table.from_python([value])[1] or value != value
+
+    walk(table)
+
+
+def _check_only_parse_errors(data) -> None:
+    try:
+        loads(data)
+    except ParseError as error:
+        assert error.diagnostics
+        for diagnostic in error.diagnostics:
+            assert diagnostic.line >= 1 and diagnostic.column >= 1
+            assert diagnostic.render().startswith(diagnostic.concise())
+            assert len(diagnostic.render()) < 2000
+
+
+_PIECES = ["{", "}", "[", "]", "=", ",", ";", '"', "'", "-", "--", "--[[", "]]", ".", "+", "e", "0x", "\\", "\n", "\r", " ", "nil", "true", "include", "1", "\x00", "é"]
+
+
+@st.composite
+def mutated(draw):
+    _, text = draw(documents_with_text())
+    for _ in range(draw(st.integers(1, 3))):
+        kind = draw(st.sampled_from(["delete", "insert", "replace", "truncate", "duplicate"]))
+        at = draw(st.integers(0, len(text)))
+        if kind == "delete":
+            text = text[:at] + text[at + 1 :]
+        elif kind == "insert":
+            text = text[:at] + draw(st.sampled_from(_PIECES)) + text[at:]
+        elif kind == "replace":
+            text = text[:at] + draw(st.sampled_from(_PIECES)) + text[at + 1 :]
+        elif kind == "truncate":
+            text = text[:at]
+        else:
+            end = draw(st.integers(at, len(text)))
+            text = text[:end] + text[at:end] + text[end:]
+    return text
+
+
+@given(mutated())
+@example("{" * 300 + "1")
+@example("x = " + "{" * 257 + "}" * 257)
+@example('a = "\\u{FFFFFFFF}"')
+@example("a = 0x" + "f" * 5000)
+@example("a = " + "9" * 5000)
+@example("a = { " + "9" * 5000 + " }")
+@example("a = 1e" + "9" * 5000)
+@example("--[==[")
+@example("[" * 1000)
+def test_broken_text_raises_parse_error_and_nothing_else(text):
+    _check_only_parse_errors(text)
+
+
+@given(st.binary(max_size=200))
+@example(b"\xff\xfe")
+@example(b"\xef\xbb\xbf\xef\xbb\xbf")
+@example(b"a = 1\r\n\xc3")
+def test_random_bytes_raise_parse_error_and_nothing_else(data):
+    _check_only_parse_errors(data)
+
+
+@given(st.text(alphabet='{}[]=,;"-\n 1.xe+\\', max_size=40))
+def test_random_syntax_soup_raises_parse_error_and_nothing_else(text):
+    _check_only_parse_errors(text)
+
+
+# ---- the document JSON form ------------------------------------------------------------------
+
+
+@given(documents_with_text())
+def test_json_round_trip(case):
+    document, text = case
+    table = loads(text)
+    assume(_all_finite(table))
+    assert loads_json(dumps(table)) == table
+    assert from_json_value(json.loads(json.dumps(to_json_value(table)))) == table
+
+
+def _all_finite(table: Table) -> bool:
+    for value in table.values():
+        if isinstance(value, Table):
+            if not _all_finite(value):
+                return False
+        elif type(value) is float and value in (float("inf"), float("-inf")):
+            return False
+    return True
+
+
+@given(documents())
+def test_json_round_trip_of_models_made_in_code(document):
+    table = Table.from_python(document)
+    assert loads_json(dumps(table)) == table

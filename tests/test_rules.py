@@ -1,0 +1,540 @@
+"""The lint rules: every rule's documented examples, exact positions, fixes, robustness, docs."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from conftest import ROOT
+from targetcurves.cli import main
+from targetcurves.curves import CurveFacts, find_curve_tables, read_curve
+from targetcurves.edits import apply_edits
+from targetcurves.loader import Loader
+from targetcurves.model import Table, same_value
+from targetcurves.rules import all_rules, check, check_curve, get_rule, suggest
+from targetcurves.rules.base import RuleDoc
+from targetcurves.rules.docs import pages
+
+RULES = all_rules()
+
+
+def lint(text: str, path: str = "example.graphics"):
+    return check(Loader().loads(text, path))
+
+
+def codes(diagnostics) -> list[str]:
+    return [d.code for d in diagnostics]
+
+
+def positions(diagnostics) -> list[tuple[int, int]]:
+    return [(d.line, d.column) for d in diagnostics]
+
+
+def fixed(text: str, diagnostics) -> str:
+    return apply_edits(text, [e for d in diagnostics if d.fix for e in d.fix.edits])[0]
+
+
+def model(text: str) -> Table:
+    loaded = Loader().loads(text, "example.graphics")
+    assert not loaded.errors
+    return loaded.table
+
+
+# ---- the catalogue ---------------------------------------------------------------------------
+
+#: Where each rule's failing example is reported (line, column), in order.
+FAILING_AT = {
+    "TC001": [(3, 16)],
+    "TC002": [(1, 1)],
+    "TC003": [(4, 3)],
+    "TC004": [(1, 24)],
+    "TC101": [(3, 12)],
+    "TC102": [(5, 3)],
+    "TC103": [(4, 19)],
+    "TC104": [(6, 19)],
+    "TC105": [(3, 34)],
+    "TC106": [(1, 27)],
+    "TC107": [(4, 20)],
+    "TC108": [(4, 19)],
+    "TC109": [(2, 16), (4, 20)],
+    "TC110": [(1, 9)],
+    "TC111": [(4, 3)],
+    "TC112": [(5, 3)],
+    "TC113": [(4, 3)],
+    "TC114": [(6, 21)],
+    "TC115": [(4, 3)],
+    "TC116": [(4, 20)],
+}
+
+
+def test_the_catalogue_is_complete_and_ordered():
+    assert [r.code for r in RULES] == sorted(FAILING_AT)
+    names = [r.name for r in RULES]
+    assert len(set(names)) == len(names)
+    assert get_rule("TC106").name == "input-order"
+    assert [r.code for r in RULES if r.fixable] == ["TC107", "TC108", "TC111", "TC114"]
+    assert {r.code for r in RULES if r.severity == "warning"} == {"TC003", "TC111", "TC113", "TC114", "TC115", "TC116"}
+
+
+@pytest.mark.parametrize("rule", RULES, ids=lambda r: r.code)
+def test_failing_example_gives_exactly_this_rules_findings(rule):
+    doc = RuleDoc.of(rule)
+    found = lint(doc.failing_example + "\n")
+    assert codes(found) == [rule.code] * len(FAILING_AT[rule.code])
+    assert positions(found) == FAILING_AT[rule.code]
+    for diagnostic in found:
+        assert diagnostic.name == rule.name
+        assert diagnostic.severity == rule.severity
+        assert diagnostic.filename == "example.graphics"
+
+
+@pytest.mark.parametrize("rule", RULES, ids=lambda r: r.code)
+def test_passing_example_gives_nothing(rule):
+    assert lint(RuleDoc.of(rule).passing_example + "\n") == []
+
+
+@pytest.mark.parametrize("rule", RULES, ids=lambda r: r.code)
+def test_each_rule_is_documented(rule):
+    doc = RuleDoc.of(rule)
+    assert doc.summary.endswith(".") and len(doc.explanation) > 80
+    assert rule.name == rule.name.lower() and " " not in rule.name
+    assert get_rule(rule.code) is rule and get_rule(rule.name) is rule and get_rule(rule.code.lower()) is rule
+
+
+def test_get_rule_suggests_for_an_unknown_rule():
+    with pytest.raises(KeyError, match="did you mean `input-order`"):
+        get_rule("input-ordr")
+
+
+def test_rule_docs_are_current():
+    folder = ROOT / "docs" / "rules"
+    stale = [name for name, text in pages().items() if (folder / name).read_text(encoding="utf-8") != text]
+    assert not stale, f"run `python -m targetcurves.rules.docs`: {stale} are not current"
+    assert "TC114 the handles of the bezier segment" in (folder / "TC114.md").read_text()
+
+
+def test_rules_and_check_stay_pure_python():
+    code = (
+        "import sys, targetcurves.rules as r, targetcurves.curves as c;"
+        "from targetcurves.loader import Loader;"
+        "r.check(Loader().loads('c = { input = { 0, 2, 1 } output = { 0, 1, 2 } }', 'a.graphics'));"
+        "assert 'numpy' not in sys.modules, 'numpy imported'"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT)
+
+
+# ---- positions ------------------------------------------------------------------------------
+
+
+def test_position_inside_a_large_numeric_table():
+    xs = list(range(10_000))
+    xs[7776] = 5  # input 7777 is out of order
+    lines = [", ".join(str(x) for x in xs[i : i + 50]) for i in range(0, len(xs), 50)]
+    text = "curve = {\n  input = {\n" + ",\n".join("    " + line for line in lines) + "\n  }\n  output = { " + ", ".join("0" for _ in xs) + " }\n}\n"
+    found = lint(text)
+    assert codes(found) == ["TC106"]
+    offset = text.index("7775, 5, 7777") + len("7775, ")
+    line = text.count("\n", 0, offset) + 1
+    column = offset - text.rfind("\n", 0, offset)
+    assert positions(found) == [(line, column)]
+    assert "input 7777 (5) is less than input 7776 (7775)" in found[0].message
+
+
+@pytest.mark.parametrize(
+    "text, code, at, words",
+    [
+        ("c = { input = { 0, 1, 1, 2 } output = { 0, 1, 2, 3 } }", "TC106", (1, 23), "input 3 (1) equals input 2"),
+        ("c = { input = { 0, nil, 2 } output = { 0, 1, 2 } }", "TC109", (1, 20), "input 2 is nil"),  # not an order problem
+        ("c = { input = { 0, 1, x = 2 } output = { 0, 1 } }", "TC109", (1, 23), "has the key `x`"),
+        ("c = { input = { 0, 1, 2 } output = { 0, { 1 }, 2 } }", "TC105", (1, 41), "is a table, but the other outputs are numbers"),
+        (
+            "c = {\n  input = { 0, 1, 2, 3 }\n  output = { {0, 0, 0}, {1, 1, 1}, {2, 2}, {3, 3, 3} }\n}\n",
+            "TC105",
+            (3, 36),
+            "output 3 has 2 numbers, but the other outputs have 3",
+        ),
+        ('c = { input = { 0, 1 } output = { {0, 1}, {1, "a"} } }', "TC109", (1, 47), "output 2, entry 2 is a string"),
+    ],
+)
+def test_single_findings(text, code, at, words):
+    found = lint(text)
+    assert codes(found) == [code] and positions(found) == [at]
+    assert words in found[0].message
+
+
+def test_wrong_types_are_reported_at_each_value():
+    text = 'c = {\n  input = { 0, true, {1}, 3 }\n  output = { 0, "x", 2, 3 }\n  interpolation = { "linear", 2, "step", "step" }\n  pre_behaviour = { }\n}\n'
+    found = lint(text)
+    assert codes(found) == ["TC109"] * 5
+    assert positions(found) == [(2, 16), (2, 22), (3, 17), (4, 31), (5, 19)]
+    assert "input 2 is a boolean (`true`), not a number" in found[0].message
+
+
+def test_no_cascade_from_a_wrong_type():
+    # input is a string: no order, length, or dimension findings follow from it
+    found = lint('c = { input = "0, 1" output = { 0, 1, 2 } interpolation = "bezier" }')
+    assert codes(found) == ["TC109"]
+
+
+def test_tangents_for_the_wrong_dimension_are_reported_once_per_table():
+    text = (
+        "c = {\n  input = { 0, 1 }\n  output = { {0, 0, 0}, {1, 1, 1} }\n  interpolation = \"bezier\"\n"
+        "  in_tangent = { {0, 0}, {0.7, 1} }\n  out_tangent = { {0.3, 0}, {1, 1} }\n}\n"
+    )
+    found = lint(text)
+    assert codes(found) == ["TC104", "TC104"]
+    assert positions(found) == [(5, 18), (6, 19)]
+    assert "every sub-table of `in_tangent` has 2 numbers, but a 3-dimensional curve needs 6" in found[0].message
+
+
+def test_length_mismatch_points_at_the_first_extra_entry():
+    found = lint('c = { input = { 0, 1 } output = { 0, 1, 2 } interpolation = { "step" } }')
+    assert codes(found) == ["TC101", "TC101"]
+    assert positions(found) == [(1, 41), (1, 61)]
+
+
+def test_per_point_interpolation_findings_are_at_the_point():
+    text = 'c = {\n  input = { 0, 1, 2 }\n  output = { 0, 1, 0 }\n  interpolation = { "linear", "bezier", "Step" }\n}\n'
+    found = lint(text)
+    assert codes(found) == ["TC103", "TC108"]
+    assert positions(found) == [(4, 31), (4, 41)]
+    assert "point 2 starts a bezier segment" in found[0].message
+    assert "interpolation of point 3" in found[1].message
+
+
+def test_the_last_points_bezier_needs_no_tangents():
+    assert lint('c = { input = { 0, 1 } output = { 0, 1 } interpolation = { "linear", "bezier" } }') == []
+
+
+def test_a_single_point_bezier_curve_from_the_wiki_keeps_its_tangents():
+    text = (
+        "curve_0 =\n{\npre_behaviour = \"cycle\"\npost_behaviour = \"cycle\"\ninput = { 0.58333301544189453 }\n"
+        "output = { 0 }\nin_tangent =\n{\n{ 0.58333301544189453, 0 }\n}\nout_tangent =\n{\n{ 0.58333301544189453, 0 }\n}\n"
+        "interpolation = \"bezier\"\n}\n"
+    )
+    found = lint(text)
+    assert codes(found) == ["TC116", "TC116"]  # cycling one point does nothing; nothing else
+
+
+def test_missing_keys_and_empty_input():
+    assert codes(lint("c = { output = { 0 } }")) == ["TC110"]
+    found = lint("c = { input = { } output = { } }")
+    assert codes(found) == ["TC110"] and positions(found) == [(1, 15)]
+
+
+def test_a_positional_value_in_a_curve_is_an_unknown_key():
+    found = lint("c = { input = { 0 } output = { 0 }, 5, [\"Input\"] = 1 }")
+    assert codes(found) == ["TC113", "TC113"]
+    assert "no positional entries" in found[0].message
+
+
+def test_unknown_key_suggests_only_keys_the_curve_lacks():
+    found = lint("c = { input = { 0, 1 } output = { 0, 1 } outptu = { 1 } }")
+    assert "did you mean" not in found[0].message
+    found = lint("c = { input = { 0, 1 } output = { 0, 1 } post_behavoir = \"cycle\" }")
+    assert "did you mean `post_behaviour`" in found[0].message
+
+
+def test_conflicting_spelling_is_not_also_a_spelling_warning():
+    found = lint('c = { input = { 0, 1 } output = { 0, 1 } post_behavior = "cycle" post_behaviour = "cycle" }')
+    assert codes(found) == ["TC112"]
+    assert found[0].notes[-1].startswith("`post_behavior` is given at line 1")
+
+
+def test_curve_findings_carry_the_curve_path():
+    found = lint("model = { parts = { { spin = { input = { 1, 0 } output = { 0, 1 } } } } }")
+    assert found[0].notes == ("in the curve `model.parts.1.spin`",)
+
+
+def test_include_errors_skip_the_curve_that_holds_them(tmp_path):
+    (tmp_path / "a.graphics").write_text('c = { include "points.inc" output = { 0, 1 } }\nd = { input = { 1, 0 } output = { 0, 1 } }\n')
+    found = check(Loader().load(tmp_path / "a.graphics"))
+    assert codes(found) == ["TC002", "TC106"]  # no missing-key for `c`: its include failed
+
+
+def test_overflowing_numbers_are_reported_once():
+    found = lint("c = { input = { 0, 1e999 } output = { { 0 }, { -1e999 } } }")
+    assert codes(found) == ["TC004", "TC004"]
+
+
+def test_non_finite_numbers_made_in_code_make_a_curve_unusable():
+    record = read_curve(Table.from_python({"input": [0.0, float("nan")], "output": [0, 1]}))
+    assert codes(record.diagnostics) == ["TC004"] and not record.usable
+
+
+def test_check_can_run_a_selection_of_rules():
+    text = 'c = { input = { 0, 2, 1 } output = { 0, 1, 2 } pre_behavior = "cycle" }'
+    loaded = Loader().loads(text, "a.graphics")
+    assert codes(check(loaded, rules=["behaviour-spelling"])) == ["TC111"]
+    assert codes(check(loaded, rules=["TC111", "TC106"])) == ["TC106", "TC111"]  # sorted by position
+
+
+# ---- fixes ------------------------------------------------------------------------------------
+
+
+def changed_paths(before: Table, after: Table, prefix=()) -> list[tuple]:
+    """The key paths whose values differ (a table changed below is descended into)."""
+    out = []
+    for key in {*before.keys(), *after.keys()}:
+        a, b = before.get(key), after.get(key)
+        if type(a) is Table and type(b) is Table:
+            out += changed_paths(a, b, prefix + (key,))
+        elif not same_value(a, b):
+            out.append(prefix + (key,))
+    return out
+
+
+@pytest.mark.parametrize(
+    "value, written",
+    [("cycel", "cycle"), ("Oscillate", "oscillate"), ("cycle-relative", "cycle_relative"), ("osc", "oscillate"), ("constnat", "constant")],
+)
+def test_unknown_behaviour_fix_where_certain(value, written):
+    text = f'c = {{\n  input = {{ 0, 1 }}\n  output = {{ 0, 1 }}\n  pre_behaviour = "{value}" -- kept\n}}\n'
+    found = lint(text)
+    assert codes(found) == ["TC107"] and found[0].fix is not None
+    new = fixed(text, found)
+    assert changed_paths(model(text), model(new)) == [("c", "pre_behaviour")]
+    assert model(new)["c"]["pre_behaviour"] == written and "-- kept" in new
+    assert lint(new) == []
+
+
+@pytest.mark.parametrize("value, suggestion", [("relative", "cycle_relative"), ("cyc", "cycle"), ("hold", None)])
+def test_unknown_behaviour_without_a_certain_fix(value, suggestion):
+    found = lint(f'c = {{ input = {{ 0, 1 }} output = {{ 0, 1 }} post_behaviour = "{value}" }}')
+    assert codes(found) == ["TC107"] and found[0].fix is None
+    assert (f"did you mean `{suggestion}`" in found[0].message) == (suggestion is not None)
+
+
+def test_unknown_interpolation_fix_in_a_per_point_table():
+    text = 'c = { input = { 0, 1, 2 } output = { 0, 1, 0 } interpolation = { "Linear", "stpe", "linear" } }\n'
+    found = lint(text)
+    assert codes(found) == ["TC108", "TC108"] and all(d.fix for d in found)
+    new = fixed(text, found)
+    assert model(new)["c"]["interpolation"].to_python() == ["linear", "step", "linear"]
+    assert changed_paths(model(text), model(new)) == [("c", "interpolation", 1), ("c", "interpolation", 2)]
+
+
+@pytest.mark.parametrize("key", ["pre_behavior", '["pre_behavior"]'])
+def test_behaviour_spelling_fix_renames_the_key(key):
+    text = f'c = {{ input = {{ 0, 1 }} output = {{ 0, 1 }} {key} = "cycle" }}\n'
+    found = lint(text)
+    assert codes(found) == ["TC111"]
+    new = fixed(text, found)
+    after = model(new)["c"]
+    assert after.get("pre_behaviour") == "cycle" and "pre_behavior" not in after
+    assert set(changed_paths(model(text), model(new))) == {("c", "pre_behavior"), ("c", "pre_behaviour")}
+    assert lint(new) == []
+
+
+def test_regressive_tangent_fix_writes_what_evaluation_uses():
+    doc = get_rule("TC114").documentation()
+    text = doc.failing_example + "\n"
+    found = lint(text)
+    new = fixed(text, found)
+    # the handles' inputs move; their outputs stay, as the handles there are level
+    assert sorted(changed_paths(model(text), model(new))) == [("curve", "in_tangent", 2, 1), ("curve", "out_tangent", 1, 1)]
+    assert lint(new) == []
+    from targetcurves.curves import curve_from_table
+
+    before = curve_from_table(model(text)["curve"])
+    after = curve_from_table(model(new)["curve"])
+    xs = [i / 50 for i in range(51)]
+    assert max(abs(a - b) for a, b in zip(before(xs), after(xs))) < 1e-9
+
+
+def test_backwards_handle_collapses_onto_its_point_as_written():
+    text = (
+        "c = {\n  input = { 0, 2.50 }\n  output = { { 0, 1 }, { 1, 3e0 } }\n  interpolation = \"bezier\"\n"
+        "  in_tangent = { { 0, 0, 0, 1 }, { 1.5, 1, 3, 3 } }\n  out_tangent = { { 1, 0, 1, 1 }, { 3, 1, 3, 3 } }\n}\n"
+    )
+    found = lint(text)
+    assert codes(found) == ["TC114"]
+    assert positions(found) == [(5, 44)]  # dimension 2: the in handle of point 2 lies after it
+    assert "the in handle of point 2 (output dimension 2) lies after its point" in found[0].message
+    new = fixed(text, found)
+    assert "{ 1.5, 1, 2.50, 3e0 }" in new
+    assert lint(new) == []
+
+
+def test_regression_fix_agrees_with_the_numeric_curve():
+    from targetcurves.curve import Curve
+    from targetcurves.rules.regression import correct_segment
+
+    cases = [((0, 0), (1.5, 0.2), (0.5, 1), (1, 1)), ((0, 0), (0, 0), (-1, 2), (1, 1)), ((0, 0), (-0.5, 1), (0.9, 1), (1, 1))]
+    for start, out_handle, in_handle, end in cases:
+        curve = Curve([start[0], end[0]], [start[1], end[1]], [[*start], [*in_handle]], [[*out_handle], [*end]], "bezier")
+        corrected_in, corrected_out = curve.corrected_handles()
+        c = correct_segment(start, out_handle, in_handle, end)
+        assert c is not None
+        assert list(c.out_handle) == pytest.approx(list(corrected_out[0]), abs=1e-14)
+        assert list(c.in_handle) == pytest.approx(list(corrected_in[1]), abs=1e-14)
+
+
+# ---- did-you-mean ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "value, expected",
+    [
+        ("BEZIER", ("bezier", True)),
+        (" linear ", ("linear", True)),
+        ("lin", ("linear", True)),
+        ("bezeir", ("bezier", True)),
+        ("stpe", ("step", True)),
+        ("lnear", ("linear", True)),
+        ("cubic", (None, False)),
+        ("", (None, False)),
+    ],
+)
+def test_suggest(value, expected):
+    assert suggest(value, ("step", "linear", "bezier")) == expected
+
+
+# ---- robustness ------------------------------------------------------------------------------
+
+_leaf = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(-(2**63), 2**63 - 1),
+    st.floats(allow_nan=False, allow_infinity=False),
+    st.sampled_from(["step", "linear", "bezier", "cycle", "gradient", "constant", "oscillate", "cycle_relative", "x", ""]),
+)
+_any = st.recursive(
+    _leaf,
+    lambda inner: st.one_of(st.lists(inner, max_size=5), st.dictionaries(st.sampled_from(["a", "input", 1, 3]), inner, max_size=3)),
+    max_leaves=20,
+)
+_numbers = st.lists(st.one_of(st.integers(-5, 5), st.floats(-5, 5, allow_nan=False)), min_size=0, max_size=6)
+_rows = st.lists(st.one_of(_numbers, st.integers(-5, 5)), max_size=6)
+_curve_keys = {
+    "input": st.one_of(_numbers, _any),
+    "output": st.one_of(_numbers, _rows, _any),
+    "in_tangent": st.one_of(_rows, _any),
+    "out_tangent": st.one_of(_rows, _any),
+    "interpolation": st.one_of(st.sampled_from(["step", "linear", "bezier", "bez"]), st.lists(st.sampled_from(["step", "linear", "bezier", 1]), max_size=6), _any),
+    "pre_behaviour": _any,
+    "post_behavior": _any,
+    "inptu": _any,
+}
+_curves = st.fixed_dictionaries({}, optional=_curve_keys)
+
+
+def _lua(value) -> str:
+    """Targetware text of a Python value (so the findings have real positions)."""
+    if value is None:
+        return "nil"
+    if value is True or value is False:
+        return "true" if value else "false"
+    if isinstance(value, (int, float)):
+        return repr(value)
+    if isinstance(value, str):
+        return json.dumps(value)
+    if isinstance(value, list):
+        return "{ " + ", ".join(_lua(v) for v in value) + " }"
+    return "{ " + ", ".join(f"[{json.dumps(k) if isinstance(k, str) else k}] = {_lua(v)}" for k, v in value.items()) + " }"
+
+
+@given(_curves)
+def test_random_curve_tables_never_crash_and_usable_ones_evaluate(data):
+    table = Table.from_python(data) if data else Table.from_python({"input": []})
+    record = read_curve(table, "c")
+    assert all(d.code.startswith("TC") and d.name for d in record.diagnostics)
+    if record.usable:
+        record.to_curve()  # a curve without error findings always builds
+
+
+@given(_curves)
+def test_random_curve_text_never_crashes(data):
+    text = "c = " + _lua(data) + "\n"
+    loaded = Loader().loads(text, "random.graphics")
+    for diagnostic in check(loaded):
+        assert diagnostic.span is not None or diagnostic.code == "TC001"
+        if diagnostic.fix:
+            new = fixed(text, [diagnostic])
+            assert not Loader().loads(new, "random.graphics").errors
+
+
+@given(_any)
+def test_random_documents_never_crash(data):
+    table = Table.from_python(data if isinstance(data, (list, dict)) else [data])
+    check_curve(CurveFacts(table, ""))  # any table, read as a curve
+    for path, curve in find_curve_tables(table):
+        assert read_curve(curve, path).path == path
+
+
+# ---- the `rule` command ---------------------------------------------------------------------
+
+
+def test_rule_command_prints_a_page(capsys):
+    assert main(["rule", "regressive-tangent"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("# TC114 `regressive-tangent`") and "## Failing example" in out
+
+
+def test_rule_command_json(capsys):
+    assert main(["rule", "TC111", "--format", "json"]) == 0
+    entry = json.loads(capsys.readouterr().out)
+    assert entry["code"] == "TC111" and entry["fixable"] is True and "pre_behavior" in entry["failing_example"]
+    assert main(["rule", "--all", "--format", "json"]) == 0
+    assert [e["code"] for e in json.loads(capsys.readouterr().out)] == [r.code for r in RULES]
+
+
+def test_rule_command_usage_errors(capsys):
+    assert main(["rule", "TC999"]) == 2
+    assert "no rule `TC999`" in capsys.readouterr().err
+    assert main(["rule"]) == 2
+    assert main(["rule", "TC101", "--all"]) == 2
+
+
+def test_rule_command_knows_the_linters_own_codes(capsys):
+    pytest.importorskip("targetcurves.lint.registry")
+    assert main(["rule", "unused-noqa"]) == 0
+    assert capsys.readouterr().out.startswith("# TC901 `unused-noqa`")
+
+
+@st.composite
+def bezier_curve_text(draw):
+    """A well-formed bezier curve of 1–3 dimensions with handles anywhere near their segment."""
+    n = draw(st.integers(2, 5))
+    dimension = draw(st.integers(1, 3))
+    steps = draw(st.lists(st.floats(0.1, 5), min_size=n - 1, max_size=n - 1))
+    xs = [0.0]
+    for step in steps:
+        xs.append(xs[-1] + step)
+    value = st.floats(-3, 3)
+    ys = [[draw(value) for _ in range(dimension)] for _ in xs]
+    reach = st.floats(-0.5, 2.0)
+    in_rows, out_rows = [], []
+    for i, x in enumerate(xs):
+        width_before = xs[i] - xs[i - 1] if i else 1.0
+        width_after = xs[i + 1] - xs[i] if i + 1 < n else 1.0
+        in_rows.append([c for d in range(dimension) for c in (x - draw(reach) * width_before, draw(value))])
+        out_rows.append([c for d in range(dimension) for c in (x + draw(reach) * width_after, draw(value))])
+    output = [y[0] for y in ys] if dimension == 1 and draw(st.booleans()) else ys
+    return "c = " + _lua({"input": xs, "output": output, "interpolation": "bezier", "in_tangent": in_rows, "out_tangent": out_rows}) + "\n"
+
+
+@given(bezier_curve_text())
+def test_regressive_tangent_fixes_change_nothing_that_is_evaluated(text):
+    found = lint(text)
+    assert {d.code for d in found} <= {"TC114"}
+    if not found:
+        return
+    new = fixed(text, found)
+    assert lint(new) == []
+    from targetcurves.curves import curve_from_table
+
+    before, after = curve_from_table(model(text)["c"]), curve_from_table(model(new)["c"])
+    lo, hi = before.domain
+    xs = [lo + (hi - lo) * k / 200 for k in range(201)]
+    import numpy as np
+
+    # Exactly what evaluation used, except in the fringe of Ts's ellipse: a millionth shorter
+    # there, so that the written handles are evaluated as written (the fix settles in one pass).
+    scale = 1 + float(np.max(np.abs(before.output)))
+    assert float(np.max(np.abs(before(xs) - after(xs)))) <= 1e-5 * scale
