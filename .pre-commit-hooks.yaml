@@ -22,7 +22,7 @@
 - id: targetcurves-format
   name: targetcurves format
   description: Rewrite Targetware configuration files in the canonical style.
-  entry: targetcurves format
+  entry: targetcurves format --force-exclude
   language: python
   files: \.(graphics|particles|curves?)$
   require_serial: false

@@ -1,7 +1,7 @@
 """Converting a file of 1,000 curves to .usdc, against a minimal pxr loop authoring the same
 splines, measured in one run.
 
-    python bench/convert.py           # 1,000 curves, best of 5
+    python bench/convert.py           # 1,000 curves, best of 7
     python bench/convert.py --quick   # best of 2
 
 The file holds 1,000 curves of 8 points (a quarter of them 3-dimensional, so 1,500 spline
@@ -16,8 +16,8 @@ attributes), mixed step / linear / bezier, with handles and all five behaviours.
   offers; no customData) and writing the layer. A second peer does the same through the Usd
   API (`DefinePrim`, `CreateAttribute`, `SetSpline`), as a script commonly would.
 
-Times are the best of several runs in this process; ratios are against the Sdf peer. Speed is
-never asserted by a test.
+Times are the best of several runs in this process, taken in turns; ratios are against the Sdf
+peer, and the whole conversion against the script peer. Speed is never asserted by a test.
 """
 
 from __future__ import annotations
@@ -78,13 +78,16 @@ def make_file(count: int = 1000, points: int = 8, seed: int = 7) -> str:
     return "".join(lines)
 
 
-def best(function, repeats: int) -> float:
-    times = []
+def best_of(functions: dict, repeats: int) -> dict:
+    """The best time of each function, run in turns (so that a busy moment of the machine
+    falls on all of them alike)."""
+    times = {name: float("inf") for name in functions}
     for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return min(times)
+        for name, function in functions.items():
+            start = time.perf_counter()
+            function()
+            times[name] = min(times[name], time.perf_counter() - start)
+    return times
 
 
 def peer_input(table):
@@ -95,7 +98,7 @@ def peer_input(table):
 
     jobs = []
     for record in curve_records(table):
-        parts = name_parts(keys_of(record))
+        parts = [name for name, _ in name_parts(keys_of(record))]
         suffixes = [None] if record.is_scalar else component_names(record.dimension)
         for d, suffix in enumerate(suffixes):
             name = parts[-1] if suffix is None else f"{parts[-1]}:{suffix}"
@@ -191,7 +194,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true")
     args = parser.parse_args()
-    repeats = 2 if args.quick else 5
+    repeats = 2 if args.quick else 7
 
     from pxr import Tf
 
@@ -214,14 +217,17 @@ def main() -> None:
             return lambda: usdc.write(table, folder / "write.usdc", Options(values, source_name=str(source)))
 
         with Tf.DiagnosticTrap() as trap:  # the crate-upgrade notices of the peers
-            results = {
-                "peer: pxr Sdf loop over prepared knots": best(lambda: peer_sdf(jobs, folder / "sdf.usdc"), repeats),
-                "peer: pxr Usd loop over prepared knots": best(lambda: peer_usd(jobs, folder / "usd.usdc"), repeats),
-                "targetcurves: write (data model -> usdc)": best(write(), repeats),
-                "targetcurves: write, --no-document": best(write(no_document=True), repeats),
-                "peer: script (load + walk tables + Sdf loop)": best(lambda: peer_script(source, folder / "script.usdc"), repeats),
-                "targetcurves: convert FILE -o OUT.usdc": best(whole, repeats),
-            }
+            results = best_of(
+                {
+                    "peer: pxr Sdf loop over prepared knots": lambda: peer_sdf(jobs, folder / "sdf.usdc"),
+                    "peer: pxr Usd loop over prepared knots": lambda: peer_usd(jobs, folder / "usd.usdc"),
+                    "targetcurves: write (data model -> usdc)": write(),
+                    "targetcurves: write, --no-document": write(no_document=True),
+                    "peer: script (load + walk tables + Sdf loop)": lambda: peer_script(source, folder / "script.usdc"),
+                    "targetcurves: convert FILE -o OUT.usdc": whole,
+                },
+                repeats,
+            )
             trap.Clear()
     print(f"{len(jobs)} spline attributes from 1,000 curves; best of {repeats}")
     groups = (

@@ -13,7 +13,8 @@ form it understands:
 - lupa (real Lua 5.4): `execute("return {...}")` plus conversion to Python objects
 - slpp (pure-Python Lua-table decoder) on the Lua-compatible form (1 MB only: it is slow)
 
-Every measurement runs in a fresh subprocess: time is the best of several runs; peak memory is
+Every measurement runs in a fresh subprocess: time is the best of several runs, in CPU time of
+the process (the machine is shared: wall time measures the neighbours too); peak memory is
 tracemalloc's peak during one more run (what parsing allocates at most, the result it keeps
 included; the input text is not counted). Lua's own heap is invisible to tracemalloc, so lupa's
 figure counts only the Python side. Ratios are against json.loads measured in this same run;
@@ -199,9 +200,9 @@ def _child(tool: str, path: str, repeats: int) -> None:
     run({"json.loads": "[1]"}.get(tool, "a = 1"))
     times = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = time.process_time()
         result = run(text)
-        times.append(time.perf_counter() - start)
+        times.append(time.process_time() - start)
         del result
     tracemalloc.start()
     result = run(text)
@@ -267,7 +268,7 @@ def main() -> None:
             size = len(forms["targetware"].encode())
             repeats = 5 if mb >= 5 else (5 if args.quick else 9)
             print(f"\n## {size / 1e6:.1f} MB Targetware file ({len(doc['parts'])} parts), best of {repeats}")
-            print(f"{'tool':<26} {'input':>10} {'MB/s':>8} {'time':>9} {'json time ÷':>12} {'peak MB':>8} {'peak ÷ file':>11}")
+            print(f"{'tool':<26} {'input':>10} {'MB/s':>8} {'time':>9} {'speed vs json':>13} {'peak MB':>8} {'peak ÷ file':>11}")
             results = {}
             for tool in tools:
                 if tool == "slpp" and mb > 1:
@@ -282,7 +283,7 @@ def main() -> None:
                 peak_mb = result["peak_bytes"] / 1e6
                 print(
                     f"{tool:<26} {form:>10} {nbytes / 1e6 / seconds:8.1f} {seconds * 1e3:7.0f}ms"
-                    f" {'1/%.2f' % (seconds / json_seconds):>12} {peak_mb:8.1f} {peak_mb * 1e6 / nbytes:10.1f}x"
+                    f" {'1/%.2f' % (seconds / json_seconds):>13} {peak_mb:8.1f} {peak_mb * 1e6 / nbytes:10.1f}x"
                 )
     print("\n## start-up (median of 15 runs, wall)")
     for label, wall in startup(15):

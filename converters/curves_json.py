@@ -12,12 +12,12 @@ from pathlib import Path
 from typing import Any
 
 from targetcurves.converter import Converter, Options
-from targetcurves.fileio import write_atomic
 from targetcurves.curves import CurveRecord
+from targetcurves.fileio import write_atomic
 from targetcurves.model import Table
 
 from .curvedata import check_record, curve_records, curve_table, keys_of, make_record, set_path
-from .jsoninput import load_json, structure_error
+from .jsoninput import read_json_document
 
 FORMAT = "targetcurves-curves"
 VERSION = 1
@@ -188,11 +188,7 @@ class CurvesJsonConverter(Converter):
         return f'"format": "{FORMAT}"'.encode() in head or f'"format":"{FORMAT}"'.encode() in head
 
     def read(self, source: Path | bytes, options: Options) -> Table:
-        value = load_json(source, options)
-        try:
-            return table_from_curves_json(value)
-        except ValueError as error:
-            raise structure_error(options, str(error)) from None
+        return read_json_document(source, options, table_from_curves_json)
 
     def dumps(self, table: Table, options: Options) -> str:
         document = curves_document(table, options.source_name)

@@ -5,7 +5,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from targetcurves.converter import Converter, Options
+from targetcurves.converter import ConversionError, Converter, Options
+from targetcurves.diagnostics import ParseError
 from targetcurves.fileio import write_atomic
 from targetcurves.model import Table
 
@@ -21,11 +22,10 @@ class DocumentJsonConverter(Converter):
     def read(self, source: Path | bytes, options: Options) -> Table:
         from targetcurves.jsonform import from_json_value
 
-        return read_json_document(source, options, from_json_value)
+        # its error paths name Targetware keys: array positions from 1
+        return read_json_document(source, options, from_json_value, one_based=True)
 
     def dumps(self, table: Table, options: Options) -> str:
-        from targetcurves.diagnostics import ParseError
-        from targetcurves.converter import ConversionError
         from targetcurves.jsonform import dumps
 
         try:

@@ -4,6 +4,7 @@ error, the JSON path (`$.parts[2].input`) of a value that has no meaning in the 
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 from typing import Any, Callable
 
@@ -14,8 +15,9 @@ from targetcurves.diagnostics import Diagnostic
 INVALID_JSON_STRUCTURE = "TC901"
 
 
-def load_json(source: Path | bytes, options: Options) -> Any:
-    """The parsed JSON value of a file or of bytes; ConversionError on unreadable input."""
+def load_json(source: Path | bytes, options: Options) -> tuple[Any, str]:
+    """The parsed JSON value of a file or of bytes, and its text; ConversionError on
+    unreadable input."""
     name = options.source_name or (str(source) if isinstance(source, Path) else "<input>")
     try:
         data = source if isinstance(source, bytes) else Path(source).read_bytes()
@@ -27,7 +29,7 @@ def load_json(source: Path | bytes, options: Options) -> Any:
         message = f"invalid UTF-8 at byte {error.start}"
         raise ConversionError([Diagnostic("TC001", message, path=name)]) from None
     try:
-        return json.loads(text, parse_constant=_refuse_constant)
+        return json.loads(text, parse_constant=_refuse_constant), text
     except json.JSONDecodeError as error:
         message = f"invalid JSON: {error.msg}"
         raise ConversionError([Diagnostic("TC001", message, path=name, position=(error.lineno, error.colno))]) from None
@@ -39,16 +41,85 @@ def _refuse_constant(name: str):
     raise ValueError(f"`{name}` is not a JSON number")
 
 
-def structure_error(options: Options, message: str) -> ConversionError:
-    """An error in valid JSON; `message` starts with the JSON path of the problem."""
+def structure_error(options: Options, message: str, text: str | None = None, one_based: bool = False) -> ConversionError:
+    """An error in valid JSON; `message` starts with the JSON path of the problem (`$.a[2]: ...`),
+    which also gives the line and column when `text` is given."""
     name = options.source_name or "<input>"
-    return ConversionError([Diagnostic(INVALID_JSON_STRUCTURE, message, path=name)])
+    path = message.split(": ", 1)[0]
+    position = locate(text, path, one_based) if text is not None and path.startswith("$") else None
+    return ConversionError([Diagnostic(INVALID_JSON_STRUCTURE, message, path=name, position=position)])
 
 
-def read_json_document(source: Path | bytes, options: Options, convert: Callable[[Any], Any]):
+_STEP = re.compile(r"\.([^.\[]*)|\[(-?[0-9]+)\]")
+_SPACE = re.compile(r"[ \t\n\r]*")
+_DECODER = json.JSONDecoder()
+
+
+def locate(text: str, path: str, one_based: bool = False) -> tuple[int, int] | None:
+    """(line, column) of the value at a JSON path (`$.parts[2].input`) in `text`; None when the
+    path can't be followed. `one_based`: array positions count from 1 (document JSON's paths
+    name the Targetware key), else from 0."""
+    steps = []
+    position = 1
+    while position < len(path):
+        match = _STEP.match(path, position)
+        if match is None:
+            return None
+        steps.append(match.group(1) if match.group(1) is not None else int(match.group(2)))
+        position = match.end()
+    try:
+        offset = _SPACE.match(text, 0).end()
+        for step in steps:
+            opener = text[offset]
+            if opener == "{":
+                offset = _member(text, offset, step if type(step) is str else f"[{step}]")
+            elif opener == "[" and type(step) is int:
+                offset = _element(text, offset, step - 1 if one_based else step)
+            else:
+                return None
+            if offset is None:
+                return None
+    except (IndexError, ValueError):
+        return None
+    line = text.count("\n", 0, offset) + 1
+    column = offset - (text.rfind("\n", 0, offset) + 1) + 1
+    return line, column
+
+
+def _member(text: str, offset: int, wanted: str) -> int | None:
+    offset = _SPACE.match(text, offset + 1).end()
+    while text[offset] == '"':
+        key, offset = json.decoder.scanstring(text, offset + 1)
+        offset = _SPACE.match(text, offset).end() + 1  # past the colon
+        offset = _SPACE.match(text, offset).end()
+        if key == wanted:
+            return offset
+        offset = _next(text, offset)
+    return None
+
+
+def _element(text: str, offset: int, index: int) -> int | None:
+    offset = _SPACE.match(text, offset + 1).end()
+    for _ in range(index):
+        if text[offset] == "]":
+            return None
+        offset = _next(text, offset)
+    return None if text[offset] == "]" else offset
+
+
+def _next(text: str, offset: int) -> int:
+    """Past the value at offset and its comma: the next member or element (or the closer)."""
+    _, offset = _DECODER.raw_decode(text, offset)
+    offset = _SPACE.match(text, offset).end()
+    if text[offset] == ",":
+        offset = _SPACE.match(text, offset + 1).end()
+    return offset
+
+
+def read_json_document(source: Path | bytes, options: Options, convert: Callable[[Any], Any], one_based: bool = False):
     """Load JSON and convert it with `convert(value)`, which raises ValueError("$.path: ...")."""
-    value = load_json(source, options)
+    value, text = load_json(source, options)
     try:
         return convert(value)
     except ValueError as error:
-        raise structure_error(options, str(error)) from None
+        raise structure_error(options, str(error), text, one_based) from None

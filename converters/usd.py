@@ -26,11 +26,10 @@ from pathlib import Path
 from typing import Any
 
 from targetcurves.converter import ConversionError, Converter, Option, Options
+from targetcurves.curves import KNOWN_KEYS, CurveRecord, find_curve_tables, parse_path, read_curve
 from targetcurves.diagnostics import Diagnostic
 from targetcurves.fileio import write_atomic
 from targetcurves.model import Table
-
-from targetcurves.curves import KNOWN_KEYS, CurveRecord, parse_path, read_curve
 
 from .curvedata import CANONICAL_KEYS, curve_records, curve_table, get_path, keys_of, make_record, point_methods, set_path
 
@@ -63,7 +62,7 @@ OPTIONS = (
     Option("bake", "also write D-dimensional curves as vector attributes sampled RATE times per time code", _positive, None, metavar="RATE"),
     Option("bake_range", "the time code range to bake (default: each curve's own range)", float, None, nargs=2, metavar=("A", "B")),
     Option("root_prim", "name of the root prim (default: the input file's name)", str, None, metavar="NAME"),
-    Option("no_document", "USD: writing, don't keep the whole document in the root prim's customData; reading, ignore it (the curves from the splines alone)", direction="both", flag=True),
+    Option("no_document", "writing, don't keep the whole document in the root prim's customData; reading, ignore it (the curves from the splines alone)", direction="both", flag=True),
 )
 
 
@@ -82,16 +81,16 @@ def identifier(key: int | str) -> str:
     return name
 
 
-def name_parts(keys: tuple) -> list[str]:
-    """The names of a key path: an array position joins the name before it (`parts_3`);
-    one at the top of the document is `item_3`."""
-    names: list[str] = []
-    for key in keys:
+def name_parts(keys: tuple) -> list[tuple[str, int]]:
+    """The names of a key path, each with the number of keys it stands for so far: an array
+    position joins the name before it (`parts_3`); one at the top of the document is `item_3`."""
+    names: list[tuple[str, int]] = []
+    for end, key in enumerate(keys, 1):
         if type(key) is int:
-            base = names.pop() if names else "item"
-            names.append(base + identifier(key))
+            base = names.pop()[0] if names else "item"
+            names.append((base + identifier(key), end))
         else:
-            names.append(identifier(key))
+            names.append((identifier(key), end))
     return names
 
 
@@ -103,17 +102,19 @@ class _Names:
     """Unique names among siblings, given in document order (`a_b`, `a_b_2`, ...)."""
 
     def __init__(self):
-        self._taken: dict[Any, dict[Any, str]] = {}
+        self._given: dict[Any, dict[Any, str]] = {}
+        self._used: dict[Any, set[str]] = {}
 
     def name(self, parent: Any, wanted: str, identity: Any) -> str:
-        siblings = self._taken.setdefault(parent, {})
-        if identity in siblings:
-            return siblings[identity]
-        used = set(siblings.values())
+        given = self._given.setdefault(parent, {})
+        if identity in given:
+            return given[identity]
+        used = self._used.setdefault(parent, set())
         name, suffix = wanted, 2
         while name in used:
             name, suffix = f"{wanted}_{suffix}", suffix + 1
-        siblings[identity] = name
+        given[identity] = name
+        used.add(name)
         return name
 
 
@@ -254,11 +255,11 @@ def build_layer(table: Table, options: Options, extension: str):
         for index, record in enumerate(records):
             # prim names: unique per parent, decided by the key path (document order)
             keys = keys_of(record)
-            parts = name_parts(keys) or ["curve"]
+            parts = name_parts(keys) or [("curve", 0)]
             prim_parts: tuple[str, ...] = ()
-            for depth, part in enumerate(parts[:-1]):
-                prim_parts += (names.name(prim_parts, part, keys[: depth + 1]),)
-            attribute_name = names.name(("attr", prim_parts), parts[-1], keys)
+            for part, length in parts[:-1]:
+                prim_parts += (names.name(prim_parts, part, keys[:length]),)
+            attribute_name = names.name(("attr", prim_parts), parts[-1][0], keys)
             prim = prim_spec(prim_parts)
             problems: list[str] = []
             info = {
@@ -433,7 +434,7 @@ def read_stage(stage, options: Options) -> Table:
 
     name = options.source_name
     roots: dict[str, _DocumentRoot] = {}
-    foreign: list[_Component] = []
+    foreign: list[tuple[_DocumentRoot | None, _Component]] = []
     sampled: list[str] = []
 
     def report(attribute_path: str, message: str) -> None:
@@ -453,7 +454,7 @@ def read_stage(stage, options: Options) -> Table:
             component = _Component(str(attribute.GetPath()), info or {}, attribute.GetSpline())
             root = _owning_root(roots, prim.GetPath())
             if info is None or "path" not in info or root is None:
-                foreign.append(component)
+                foreign.append((root, component))
                 continue
             root.curves.setdefault(info["path"], {})[int(info.get("component", 0))] = component
     if sampled:
@@ -467,22 +468,25 @@ def read_stage(stage, options: Options) -> Table:
             )
         )
     given_scale = options.get("time_scale")
-    documents = []
-    for root in roots.values():
+    documents = {}
+    for path, root in roots.items():
         scale = given_scale or float(root.info.get("timeScale", 1.0))
-        documents.append((root, _read_document(root, scale, report, use_stored=not options.get("no_document"))))
-    if len(documents) == 1 and not foreign:
-        return documents[0][1]
-    table = Table()
-    for root, document in documents:
-        table._set(root.prim_path.rsplit("/", 1)[-1], document)
-    scale = given_scale or 1.0
-    for component in foreign:
-        record = _record_from_splines(
-            [component], _foreign_keys(component.attribute_path), {}, scale, report
-        )
+        documents[path] = _read_document(root, scale, report, use_stored=not options.get("no_document"))
+    # one converted file: its document; several (referenced into one stage): a table each
+    if len(documents) == 1:
+        (only,) = documents
+        table = documents[only]
+    else:
+        table = Table()
+        for path, document in documents.items():
+            table._set(path.rsplit("/", 1)[-1], document)
+    for root, component in foreign:
+        # a spline added under a converted file's root goes into that file's document
+        keys = _foreign_keys(component.attribute_path, root.prim_path if root is not None and len(documents) == 1 else None)
+        scale = given_scale or (float(root.info.get("timeScale", 1.0)) if root is not None else 1.0)
+        record = _record_from_splines([component], keys, {}, scale, report)
         if record is not None:
-            set_path(table, keys_of(record), curve_table(record))
+            set_path(table, keys, curve_table(record))
     return table
 
 
@@ -494,15 +498,19 @@ def _owning_root(roots: dict[str, _DocumentRoot], prim_path) -> _DocumentRoot | 
     return None
 
 
-def _foreign_keys(attribute_path: str) -> tuple:
+def _foreign_keys(attribute_path: str, below: str | None = None) -> tuple:
+    """The keys of a spline from another tool: its prim path's names and its attribute name,
+    from the root prim `below` on when given."""
     prim_path, _, attribute = attribute_path.rpartition(".")
+    if below is not None and prim_path.startswith(below):
+        prim_path = prim_path[len(below) :]
     return tuple(part for part in prim_path.split("/") if part) + (attribute,)
 
 
 def _read_document(root: _DocumentRoot, scale: float, report, use_stored: bool = True) -> Table:
     """The document of one converted file: the stored document with each curve whose splines
     were edited rebuilt from them (an unedited curve keeps its exact text: integers,
-    spellings, extra keys)."""
+    spellings, extra keys) and each curve whose splines are gone left out."""
     from targetcurves.jsonform import from_json_value
 
     stored = None
@@ -548,6 +556,13 @@ def _read_document(root: _DocumentRoot, scale: float, report, use_stored: bool =
                 if key not in new and key not in KNOWN_KEYS:
                     new._set(key, value)
         set_path(document, keys, new)
+    if stored is not None:
+        # a curve whose splines were deleted in USD is deleted from the document too
+        for path, _ in find_curve_tables(stored):
+            keys = parse_path(path)
+            if path not in root.curves and keys:
+                get_path(document, keys[:-1])._delete(keys[-1])
+                report(root.prim_path, f"curve `{path}` has no spline in the stage; it is left out of the document")
     return document
 
 

@@ -116,7 +116,6 @@ class _Builder:
         text = self.text
         comments = self.comments
         count = len(comments)
-        index = self.next
         body = Body(node)
         pos = start
         # where a comment on the same line as the last thing goes: after `{`, after an entry
@@ -125,16 +124,8 @@ class _Builder:
         items = body.items
         for entry in entries:
             entry_start = entry.start
-            while index < count and comments[index].start < entry_start:
-                comment = comments[index]
-                index += 1
-                prefix = text[pos : comment.start]
-                pos = comment.end
-                if same_line is not None and "\n" not in prefix and "\r" not in prefix:
-                    same_line.append(Attached(comment, prefix))
-                else:
-                    same_line = None
-                    leading.append(Attached(comment, prefix))
+            if self.next < count and comments[self.next].start < entry_start:
+                pos, same_line = self.gap(pos, entry_start, same_line, leading)
             item = Item(entry, leading, text[pos:entry_start])
             leading = []
             pos = entry_start
@@ -145,23 +136,28 @@ class _Builder:
                 stop = entry.path.start
             else:
                 stop = entry_start
-            if index < count and comments[index].start < stop:
-                interior = item.interior
-                while index < count and comments[index].start < stop:
-                    comment = comments[index]
-                    index += 1
-                    interior.append(Attached(comment, text[pos : comment.start]))
-                    pos = comment.end
+            if self.next < count and comments[self.next].start < stop:
+                pos, _ = self.gap(pos, stop, None, item.interior)
             item.head = text[pos:stop]
             if kind is not Include and type(entry.value) is TableNode:
                 value = entry.value
-                self.next = index
                 item.table = self.body(value, value.entries, value.start + 1, value.end - 1, True)
-                index = self.next
             pos = entry.end
             same_line = item.trailing
             items.append(item)
-        while index < count and comments[index].start < end:
+        if self.next < count and comments[self.next].start < end:
+            pos, _ = self.gap(pos, end, same_line, leading)
+        body.dangling = leading
+        body.suffix = text[pos:end]
+        return body
+
+    def gap(self, pos: int, until: int, same_line: list | None, others: list) -> tuple[int, list | None]:
+        """Attach the comments between `pos` and `until`: those on the line of what stands
+        before (no line break since it) to `same_line`, the rest to `others`."""
+        text = self.text
+        comments = self.comments
+        index = self.next
+        while index < len(comments) and comments[index].start < until:
             comment = comments[index]
             index += 1
             prefix = text[pos : comment.start]
@@ -170,11 +166,9 @@ class _Builder:
                 same_line.append(Attached(comment, prefix))
             else:
                 same_line = None
-                leading.append(Attached(comment, prefix))
-        body.dangling = leading
-        body.suffix = text[pos:end]
+                others.append(Attached(comment, prefix))
         self.next = index
-        return body
+        return pos, same_line
 
 
 def unparse(tree: Document | Body) -> str:

@@ -42,8 +42,10 @@ _TS_READ_PADDING = 1e-6
 _TS_CONTAINED_MAX = 1.0
 
 # A Bezier segment is treated as a polynomial in x when its input handles sit at 1/3 and 2/3
-# of the segment to within this fraction of the segment width (the t error is below it).
+# of the segment to within this fraction of the segment width, or within 4 ulps of the inputs
+# but never more than _HERMITE_MAX of the width (the t error is below half of it).
 _HERMITE_TOL = 1e-14
+_HERMITE_MAX = 1e-12
 # Collinear control points (the segment is a straight line): allowed deviation of a handle
 # from the chord, relative to the segment's value extent.
 _COLLINEAR_TOL = 1e-14
@@ -53,7 +55,8 @@ _GUESS_DEGREE = 5  # quintic Hermite guess of t(x) in a general Bezier cell
 _INITIAL_CELLS = 4  # cells per general Bezier segment before refinement
 _MAX_DEPTH = 8  # bisections of a cell before it is left "hard"
 _SAMPLES = 16  # interior samples that certify a cell's guess
-_NEWTON_TOL = 1e-16  # required bound on the t error after the one Newton step
+_NEWTON_STEPS = 2  # Newton steps after the guess (1 or 2: the certified bound follows)
+_NEWTON_TOL = 1e-16  # required bound on the t error after the Newton steps
 
 
 class HandleCorrection(NamedTuple):
@@ -76,7 +79,7 @@ class HandleCorrection(NamedTuple):
 
 def _float_array(value: Any, what: str) -> np.ndarray:
     if isinstance(value, (str, bytes)):
-        raise ValueError(f"{what} must be numbers, not a string")
+        raise ValueError(f"{what} must be numbers, not a string")  # noqa: TRY004 - the API's error
     try:
         arr = np.array(value, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -155,6 +158,14 @@ def _hermite_quintic(f0, f1, d0, d1, s0, s1):
     return np.stack([c0, c1, c2, c3, c4, c5], axis=-1)
 
 
+def _hermite_cubic(f0, f1, d0, d1):
+    """Coefficients c0..c3 (last axis) of the cubic on z in [0, 1] with the given values and
+    first derivatives at 0 and 1."""
+    A = f1 - f0 - d0
+    B = d1 - d0
+    return np.stack([f0, d0, 3.0 * A - B, B - 2.0 * A], axis=-1)
+
+
 def _horner(coefs, z):
     """Evaluate sum coefs[..., k] z^k (coefs on the last axis)."""
     r = coefs[..., -1] * np.ones_like(z)
@@ -163,60 +174,76 @@ def _horner(coefs, z):
     return r
 
 
-def _certify(A, B, C, sa, sb):
-    """Fit and certify the guess of t(s) on cells [sa, sb] of normalised segments
-    x(t) = A t^3 + B t^2 + C t (x and s in units of the segment width, x(0)=0, x(1)=1).
+def _solve_normalised(A, B, C, s):
+    """t in [0, 1] with A t^3 + B t^2 + C t = s (normalised segment: x(0) = 0, x(1) = 1)."""
+    t = _solve_monotone(A, B, C, -s, np.clip(s, 0.0, 1.0), 0.0, 1.0)
+    t = np.where(s <= 0.0, 0.0, t)
+    return np.where(s >= 1.0, 1.0, t)
 
-    Returns (passed, coefficients in z = (s - sa)/(sb - sa), ta, tb).
+
+def _certify(A, B, C, sa, sb, ta, tb):
+    """Fit and certify the guess of t(s) on cells [sa, sb] of normalised segments
+    x(t) = A t^3 + B t^2 + C t (x and s in units of the segment width), t(sa) = ta, t(sb) = tb.
+
+    The guess is the quintic Hermite interpolant of t(s) (values, dt/ds, d2t/ds2 at the cell's
+    ends); its error E is sampled at points chosen in t (so that their s needs no solve). Two
+    Newton steps then leave at most K (K E^2)^2 with K = max|x''| / (2 min x') over the
+    t-interval widened by E. Returns (passed, coefficients in z = (s - sa)/(sb - sa)).
     """
-    grid = np.linspace(0.0, 1.0, _SAMPLES + 2)
+    grid = np.linspace(0.0, 1.0, _SAMPLES + 2)[1:-1]
     ds = sb - sa
-    s = sa[:, None] + ds[:, None] * grid[None, :]
-    s[:, -1] = sb
-    A2, B2, C2 = A[:, None], B[:, None], C[:, None]
-    t0 = np.clip(s, 0.0, 1.0)  # initial guess: the linear t
-    t = _solve_monotone(A2 + 0 * s, B2, C2, -s, t0, 0.0, 1.0)
-    t[:, 0] = np.where(sa == 0.0, 0.0, t[:, 0])
-    t[:, -1] = np.where(sb == 1.0, 1.0, t[:, -1])
-    ta, tb = t[:, 0], t[:, -1]
     with np.errstate(all="ignore"):
         xpa = (3.0 * A * ta + 2.0 * B) * ta + C
         xpb = (3.0 * A * tb + 2.0 * B) * tb + C
         xppa = 6.0 * A * ta + 2.0 * B
         xppb = 6.0 * A * tb + 2.0 * B
         # dt/ds = 1/x', d2t/ds2 = -x''/x'^3; in z: times ds, ds^2
-        d0 = ds / xpa
-        d1 = ds / xpb
-        s0 = -xppa / xpa**3 * ds * ds
-        s1 = -xppb / xpb**3 * ds * ds
-        coefs = _hermite_quintic(ta, tb, d0, d1, s0, s1)
+        if _GUESS_DEGREE == 5:
+            coefs = _hermite_quintic(ta, tb, ds / xpa, ds / xpb, -xppa / xpa**3 * ds * ds, -xppb / xpb**3 * ds * ds)
+        else:
+            coefs = _hermite_cubic(ta, tb, ds / xpa, ds / xpb)
         ends_ok = (xpa > 0) & (xpb > 0) & np.all(np.isfinite(coefs), axis=-1)
         linear = np.zeros_like(coefs)
         linear[:, 0] = ta
         linear[:, 1] = tb - ta
         coefs = np.where(ends_ok[:, None], coefs, linear)
-        guess = _horner(coefs[:, None, :], grid[None, :])
-        err = np.max(np.abs(guess[:, 1:-1] - t[:, 1:-1]), axis=1)
+        tt = ta[:, None] + (tb - ta)[:, None] * grid[None, :]
+        A2, B2, C2 = A[:, None], B[:, None], C[:, None]
+        ss = ((A2 * tt + B2) * tt + C2) * tt
+        z = (ss - sa[:, None]) / ds[:, None]
+        err = np.max(np.abs(_horner(coefs[:, None, :], z) - tt), axis=1)
         E = 2.0 * err + 4e-16
         lo, hi = ta - E, tb + E
         # min of x' = 3A t^2 + 2B t + C over [lo, hi]; max |x''| (linear) at the ends
-        xp_lo = (3.0 * A * lo + 2.0 * B) * lo + C
-        xp_hi = (3.0 * A * hi + 2.0 * B) * hi + C
-        m1 = np.minimum(xp_lo, xp_hi)
+        m1 = np.minimum((3.0 * A * lo + 2.0 * B) * lo + C, (3.0 * A * hi + 2.0 * B) * hi + C)
         tv = np.where(A > 0, -B / (3.0 * A), np.nan)
         inside = (A > 0) & (tv > lo) & (tv < hi)
-        xp_v = (3.0 * A * tv + 2.0 * B) * tv + C
-        m1 = np.where(inside, np.minimum(m1, xp_v), m1)
+        m1 = np.where(inside, np.minimum(m1, (3.0 * A * tv + 2.0 * B) * tv + C), m1)
         M2 = np.maximum(np.abs(6.0 * A * lo + 2.0 * B), np.abs(6.0 * A * hi + 2.0 * B))
-        bound = M2 * E * E / (2.0 * m1)
-        passed = ends_ok & (m1 > 0) & np.isfinite(err) & (bound <= _NEWTON_TOL)
-    return passed, coefs, ta, tb
+        K = M2 / (2.0 * m1)
+        e1 = K * E * E
+        bound = e1 if _NEWTON_STEPS == 1 else K * e1 * e1
+        passed = ends_ok & (m1 > 0) & np.isfinite(err) & (K * E <= 0.5) & (bound <= _NEWTON_TOL)
+    return passed, coefs
+
+
+class _Work:
+    """Preallocated per-call work buffers for one chunk."""
+
+    __slots__ = ("a", "a3", "b", "b1", "b2", "c", "d", "f1", "f2", "f3", "i1", "j", "r", "t", "u")
+
+    def __init__(self, k: int) -> None:
+        self.j = np.empty(k, dtype=np.intp)
+        self.i1 = np.empty(k, dtype=np.intp)
+        self.b1 = np.empty(k, dtype=bool)
+        for name in ("f1", "f2", "f3", "u", "r", "t", "a", "b", "c", "a3", "b2", "d"):
+            setattr(self, name, np.empty(k))
 
 
 class _Group:
     """Dimensions that share X(t) in every cell (and so the t solve)."""
 
-    __slots__ = ("dims", "g", "a", "b", "c", "d", "a3", "b2", "hard", "hard_any")
+    __slots__ = ("a", "a3", "b", "b2", "c", "d", "dims", "g", "hard", "hard_any")
 
 
 class Curve:
@@ -235,7 +262,7 @@ class Curve:
 
     def __init__(
         self,
-        input: Any,  # noqa: A002 - the curve key's name
+        input: Any,
         output: Any,
         in_tangent: Any = None,
         out_tangent: Any = None,
@@ -321,24 +348,33 @@ class Curve:
         self._x1 = float(xs[-1])
         self._L = self._x1 - self._x0
         if n > 1:
-            self._slope_pre = (Y[1] - Y[0]) / (xs[1] - xs[0])
-            self._slope_post = (Y[-1] - Y[-2]) / (xs[-1] - xs[-2])
+            with np.errstate(all="ignore"):
+                self._slope_pre = (Y[1] - Y[0]) / (xs[1] - xs[0])
+                self._slope_post = (Y[-1] - Y[-2]) / (xs[-1] - xs[-2])
         else:
             self._slope_pre = self._slope_post = np.zeros(D)
         self._delta = Y[-1] - Y[0]
         self._corrections: tuple[HandleCorrection, ...] = ()
         self._cin = self._cout = None
-        if n > 1:
-            self._build()
+        self._corr_arrays = None
+        self._bez = np.flatnonzero(np.array(seg_interp, dtype=object) == "bezier") if n > 1 else np.zeros(0, int)
+        with np.errstate(all="ignore"):
+            self._handles = self._correct_handles(self._bez) if self._bez.size else None
+        # the evaluation tables are built on first evaluation (see _build): a linter that only
+        # validates curves, or asks for their corrected handles, does not pay for them
+        self._built = n == 1
 
     # ------------------------------------------------------------------ construction
 
     def _build(self) -> None:
+        with np.errstate(all="ignore"):  # absurdly short segments overflow harmlessly
+            self._build_tables()
+
+    def _build_tables(self) -> None:
         xs, Y, D, n = np.asarray(self._xs), self._Y, self._D, self._n
         S = n - 1
         h = np.diff(xs)
         interp = np.array(self._seg_interp)
-        is_bez = interp == "bezier"
         is_lin = interp == "linear"
         y0, y1 = Y[:-1], Y[1:]
         # power-form coefficients of Y(t) per segment and dim: Y = ya t^3 + yb t^2 + yc t + yd
@@ -352,9 +388,9 @@ class Curve:
         XC = np.ones((S, D))
         general = np.zeros(S, dtype=bool)
 
-        bi = np.flatnonzero(is_bez)
+        bi = self._bez
         if bi.size:
-            P1x, P1y, P2x, P2y = self._correct_handles(bi)
+            P1x, P1y, P2x, P2y = self._handles
             xa_, xb_ = xs[bi][:, None], xs[bi + 1][:, None]
             hb = h[bi][:, None]
             ya0, ya1 = Y[bi], Y[bi + 1]
@@ -365,9 +401,13 @@ class Curve:
             extent = np.maximum.reduce([np.abs(ya1 - ya0), np.abs(P1y - ya0), np.abs(P2y - ya0)])
             scale = extent + 4 * np.finfo(float).eps * np.maximum(np.abs(ya0), np.abs(ya1))
             line = (dev1 <= _COLLINEAR_TOL * scale) & (dev2 <= _COLLINEAR_TOL * scale)
-            w1 = (P1x - xa_) / hb
-            w2 = (xb_ - P2x) / hb
-            herm = (np.abs(w1 - 1.0 / 3.0) <= _HERMITE_TOL) & (np.abs(w2 - 1.0 / 3.0) <= _HERMITE_TOL)
+            # handles at 1/3 and 2/3 up to the rounding of the coordinates (a few ulps of the
+            # inputs, at most 1e-12 of the width): X(t) is then linear to within that
+            ulp = 4.0 * np.spacing(np.maximum(np.abs(xa_), np.abs(xb_))) / hb
+            tol = np.clip(ulp, _HERMITE_TOL, _HERMITE_MAX)
+            dev1 = np.abs((P1x - xa_) - hb / 3.0) / hb
+            dev2 = np.abs((xb_ - P2x) - hb / 3.0) / hb
+            herm = (dev1 <= tol) & (dev2 <= tol)
             # Bezier power form (as Ts's _Cubic::FromPoints)
             by_a = -ya0 + 3 * P1y - 3 * P2y + ya1
             by_b = 3 * ya0 - 6 * P1y + 3 * P2y
@@ -407,12 +447,14 @@ class Curve:
             cs = np.repeat(gs, m0)
             sa = np.tile(np.arange(m0) / m0, gs.size)
             sb = np.tile(np.arange(1, m0 + 1) / m0, gs.size)
-            budget = 64 * gs.size + 4096
+            budget = 32 * gs.size + 4096
             for depth in range(_MAX_DEPTH + 1):
                 ok = np.ones(cs.size, dtype=bool)
                 for g in groups:
                     d = g[0]
-                    p, _, _, _ = _certify(XA[cs, d], XB[cs, d], XC[cs, d], sa, sb)
+                    A, B, C = XA[cs, d], XB[cs, d], XC[cs, d]
+                    tab = _solve_normalised(np.concatenate([A, A]), np.concatenate([B, B]), np.concatenate([C, C]), np.concatenate([sa, sb]))
+                    p, _ = _certify(A, B, C, sa, sb, tab[: cs.size], tab[cs.size :])
                     ok &= p
                 total = sum(x.size for x in cell_seg) + cs.size
                 if depth == _MAX_DEPTH or total + np.count_nonzero(~ok) > budget:
@@ -453,19 +495,33 @@ class Curve:
             T[-1, 0] = Y[-1, d]
             self._Yt.append(tuple(np.ascontiguousarray(T[:, k]) for k in range(4)))
 
+        self._P = None
         if self._poly_only:
-            # polynomial in u = x - cell start: p_k = Yt_k / h^k
+            # polynomial in u = x - cell start: p_k = Yt_k / h^k (zero stays zero; on absurdly
+            # short segments, where that overflows, the t form below is used instead)
             hh = np.append(hc, 1.0)
-            self._P = [tuple(np.ascontiguousarray(T[k] / hh**k) for k in range(4)) for T in self._Yt]
-            self._groups = []
-        else:
-            self._P = None
+            P = []
+            with np.errstate(all="ignore"):
+                for T in self._Yt:
+                    coefs = [T[0]]
+                    for k in range(1, 4):
+                        c = T[k]
+                        for _ in range(k):
+                            c = c / hh
+                        coefs.append(np.where(T[k] == 0, 0.0, c))
+                    P.append(tuple(np.ascontiguousarray(c) for c in coefs))
+            if all(np.all(np.isfinite(c)) for pd in P for c in pd):
+                self._P = P
+                self._groups = []
+        if self._P is None:
             self._groups = []
             is_gen_cell = general[cseg]
             for g in groups:
                 d = g[0]
                 A, B, C = XA[cseg, d], XB[cseg, d], XC[cseg, d]
-                passed, coefs, ta, tb = _certify(A, B, C, csa, csb)
+                ta = _solve_normalised(A, B, C, csa)
+                tb = _solve_normalised(A, B, C, csb)
+                passed, coefs = _certify(A, B, C, csa, csb, ta, tb)
                 hard = ~passed & is_gen_cell
                 if dropped_segs.size:
                     hard |= np.isin(cseg, dropped_segs) & is_gen_cell
@@ -473,7 +529,15 @@ class Curve:
                 grp = _Group()
                 grp.dims = list(g)
                 G = np.zeros((N, _GUESS_DEGREE + 1))
-                G[:-1] = coefs / du[:, None] ** np.arange(_GUESS_DEGREE + 1)
+                with np.errstate(all="ignore"):
+                    Gc = coefs.copy()
+                    for k in range(1, _GUESS_DEGREE + 1):
+                        Gc[:, k:] /= du[:, None]
+                # cells too short for the guess in x units: solved by the fallback
+                unfit = ~np.all(np.isfinite(Gc), axis=1)
+                Gc[unfit] = 0.0
+                hard |= unfit
+                G[:-1] = Gc
                 G[-1, 1] = 1.0
                 grp.g = tuple(np.ascontiguousarray(G[:, k]) for k in range(_GUESS_DEGREE + 1))
                 a = np.append(A * hc, 0.0)
@@ -487,6 +551,7 @@ class Curve:
                 self._groups.append(grp)
         self._cell_seg = np.append(cseg, S)  # the terminal cell belongs to no segment (index S)
         self._bucket = self._make_bucket(self._bp)
+        self._built = True
 
     def _correct_handles(self, bi: np.ndarray):
         """Collapse backwards handles, then Ts's eval-time Keep Ratio de-regression.
@@ -498,7 +563,7 @@ class Curve:
         moved along the line of constant ratio onto the ellipse, less 1e-5, keeping each
         handle's slope.
         """
-        xs, Y, D = np.asarray(self._xs), self._Y, self._D
+        xs, Y = np.asarray(self._xs), self._Y
         tin, tout = np.asarray(self._tin), np.asarray(self._tout)
         x0 = xs[bi][:, None]
         x1 = xs[bi + 1][:, None]
@@ -537,15 +602,15 @@ class Curve:
             nw2[case_c] = (adj - _TS_WRITE_PADDING)[case_c]
             ch1 = regressive & (nw1 != w1)
             ch2 = regressive & (nw2 != w2)
-            with np.errstate(all="ignore"):
+            with np.errstate(all="ignore"):  # slopes of zero-width handles: unused
                 s1 = (ohy - y0) / wout
                 s2 = (y1 - ihy) / win
-            W1 = nw1 * h2
-            W2 = nw2 * h2
-            ohx = np.where(ch1, x0 + W1, ohx)
-            ohy = np.where(ch1, y0 + W1 * s1, ohy)
-            ihx = np.where(ch2, x1 - W2, ihx)
-            ihy = np.where(ch2, y1 - W2 * s2, ihy)
+                W1 = nw1 * h2
+                W2 = nw2 * h2
+                ohx = np.where(ch1, x0 + W1, ohx)
+                ohy = np.where(ch1, y0 + W1 * s1, ohy)
+                ihx = np.where(ch2, x1 - W2, ihx)
+                ihy = np.where(ch2, y1 - W2 * s2, ihy)
         # record
         self._corr_arrays = (bi, out_back, in_back, regressive, ohx, ohy, ihx, ihy)
         cin = tin.copy()
@@ -557,29 +622,39 @@ class Curve:
 
     @staticmethod
     def _make_bucket(bp: np.ndarray):
-        """A uniform table that finds the cell of x in O(1): cell = table[floor((x-lo)*inv)],
-        then K corrections ``j += x >= next_start[j]``. None when the knots are too clustered
-        for a small K (np.searchsorted is used then)."""
+        """A uniform table that finds the cell of x in O(1): j = table[floor((x - lo) * inv)],
+        then K exact corrections ``j += x >= next_start[j]``. None when the cells are too
+        clustered for a small K and table (np.searchsorted is used then).
+
+        floor((x - lo) * inv) is computed with a rounding error far below ``margin`` (in x);
+        so x lies within [g_c - margin, g_{c+1} + margin] for the bucket c it lands in, and the
+        table holds the cell at g_c - margin (a lower bound), K the most cells a bucket spans.
+        The table has M + 1 entries: x = x_{n-1} lands in bucket M, no clipping is needed.
+        """
         N = bp.size
-        span = bp[-1] - bp[0]
+        lo, hi = float(bp[0]), float(bp[-1])
+        span = hi - lo
         if N < 2 or not span > 0:
             return None
-        idx = np.arange
-        for M in (2 * N, 4 * N, 8 * N, 16 * N, 64 * N):
-            if M > 1 << 17:
+        margin = 1e-12 * span + 8.0 * float(np.spacing(max(abs(lo), abs(hi))))
+        best = None
+        for M in (2 * N, 4 * N, 8 * N, 16 * N, 32 * N):
+            if M > 1 << 16 and best is not None:
                 break
             inv = M / span
-            if not np.isfinite(inv):
-                return None
-            c = idx(M, dtype=float)
-            lo_edge = bp[0] + (c - 1.0) / inv
-            hi_edge = bp[0] + (c + 2.0) / inv
-            table = np.maximum(np.searchsorted(bp, lo_edge, "right") - 1, 0)
-            top = np.minimum(np.searchsorted(bp, hi_edge, "right") - 1, N - 1)
+            if not np.isfinite(inv) or margin * inv > 0.25:
+                break
+            g = lo + np.arange(M + 2, dtype=float) / inv
+            table = np.maximum(np.searchsorted(bp, g[:-1] - margin, "right") - 1, 0)
+            top = np.minimum(np.searchsorted(bp, g[1:] + margin, "right") - 1, N - 1)
             K = int(np.max(top - table))
-            if K <= 2 or (K <= 3 and M >= 8 * N):
-                return (float(bp[0]), float(inv), float(M - 1), table.astype(np.intp), K)
-        return None
+            if best is None or K < best[-1]:
+                best = (lo, float(inv), table.astype(np.intp), K)
+            if K <= 1:
+                break
+        if best is None or best[-1] > 4:
+            return None
+        return best
 
     # ------------------------------------------------------------------ properties
 
@@ -658,7 +733,7 @@ class Curve:
 
     def regressive_segments(self) -> tuple[HandleCorrection, ...]:
         """The Bezier segments (per output dimension) whose handles needed correction."""
-        if self._corrections or getattr(self, "_corr_arrays", None) is None:
+        if self._corrections or self._corr_arrays is None:
             return self._corrections
         bi, out_back, in_back, regressive, ohx, ohy, ihx, ihy = self._corr_arrays
         any_ = out_back | in_back | regressive
@@ -717,6 +792,8 @@ class Curve:
         out = np.empty((m, D))
         if m == 0:
             return out
+        if not self._built:
+            self._build()
         if self._n == 1:
             out[:] = 0.0 if nu else self._Y[0]
             out[np.isnan(x)] = np.nan
@@ -803,103 +880,117 @@ class Curve:
             out[nan] = np.nan
         return out
 
-    def _search(self, x: np.ndarray) -> np.ndarray:
-        """Cell index of each x in [x_0, x_{n-1}]: the last cell start <= x."""
+    def _search(self, x: np.ndarray, w: _Work) -> np.ndarray:
+        """Cell index of each x in [x_0, x_{n-1}]: the last cell start <= x (into w.j)."""
+        k = x.size
+        j = w.j[:k]
         bk = self._bucket
         if bk is None:
-            return np.searchsorted(self._bp, x, "right") - 1
-        lo, inv, top, table, K = bk
-        c = x - lo
+            j[:] = np.searchsorted(self._bp, x, "right")
+            j -= 1
+            return j
+        lo, inv, table, K = bk
+        c = np.subtract(x, lo, out=w.f1[:k])
         c *= inv
-        np.clip(c, 0.0, top, out=c)
-        j = table.take(c.astype(np.intp))
-        nxt = self._nxt
-        for _ in range(K):
-            j += x >= nxt.take(j)
+        ci = w.i1[:k]
+        np.copyto(ci, c, casting="unsafe")  # truncation = floor: c >= 0
+        table.take(ci, out=j)
+        if K:
+            nxt, tmp, ge = self._nxt, w.f1[:k], w.b1[:k]
+            for _ in range(K):
+                nxt.take(j, out=tmp)
+                np.greater_equal(x, tmp, out=ge)
+                j += ge
         return j
 
-    def _solve_t(self, grp: _Group, j: np.ndarray, u: np.ndarray) -> np.ndarray:
+    def _solve_t(self, grp: _Group, j: np.ndarray, u: np.ndarray, w: _Work) -> np.ndarray:
+        k = j.size
+        t, tmp = w.t[:k], w.f1[:k]
         g = grp.g
-        t = g[-1].take(j)
-        for k in range(len(g) - 2, -1, -1):
+        g[-1].take(j, out=t)
+        for q in range(len(g) - 2, -1, -1):
             t *= u
-            t += g[k].take(j)
-        # one Newton step on X(t) - x
-        cj = grp.c.take(j)
-        f = grp.a.take(j)
-        f *= t
-        f += grp.b.take(j)
-        f *= t
-        f += cj
-        f *= t
-        f += grp.d.take(j)
-        f -= u
-        fp = grp.a3.take(j)
-        fp *= t
-        fp += grp.b2.take(j)
-        fp *= t
-        fp += cj
-        with np.errstate(divide="ignore", invalid="ignore"):
-            f /= fp
-        t -= f
-        np.clip(t, 0.0, 1.0, out=t)
+            t += g[q].take(j, out=tmp)
         if grp.hard_any:
             hi = np.flatnonzero(grp.hard.take(j))
-            if hi.size:
-                jj = j.take(hi)
-                t[hi] = _solve_monotone(
-                    grp.a.take(jj), grp.b.take(jj), grp.c.take(jj), grp.d.take(jj) - u.take(hi), t.take(hi), 0.0, 1.0
-                )
+            start = t.take(hi)  # the guess: exact at a segment's start (t = 0, f = 0)
+        # two Newton steps on X(t) - x
+        aj, bj, cj = grp.a.take(j, out=w.a[:k]), grp.b.take(j, out=w.b[:k]), grp.c.take(j, out=w.c[:k])
+        du = grp.d.take(j, out=w.d[:k])
+        du -= u
+        f, fp = w.f2[:k], w.f3[:k]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            for _ in range(_NEWTON_STEPS):
+                np.multiply(aj, t, out=fp)  # a t
+                np.add(fp, bj, out=f)  # a t + b
+                fp += f
+                fp += f  # 3a t + 2b
+                fp *= t
+                fp += cj  # X'(t)
+                f *= t
+                f += cj
+                f *= t
+                f += du  # X(t) - x
+                f /= fp
+                t -= f
+        np.clip(t, 0.0, 1.0, out=t)
+        if grp.hard_any and hi.size:
+            jj = j.take(hi)
+            t[hi] = _solve_monotone(
+                grp.a.take(jj), grp.b.take(jj), grp.c.take(jj), grp.d.take(jj) - u.take(hi), start, 0.0, 1.0
+            )
         return t
 
     def _core(self, x: np.ndarray, out: np.ndarray, nu: int, left: np.ndarray | None) -> None:
-        """Evaluate at x in [x_0, x_{n-1}] (finite) into out (m, D)."""
+        """Evaluate at x in [x_0, x_{n-1}] (finite) into out (m, D), in cache-sized chunks."""
         m = x.size
         bp = self._bp
+        w = _Work(min(m, _CHUNK))
         for s in range(0, m, _CHUNK):
             e = min(m, s + _CHUNK)
+            k = e - s
             xc = x[s:e]
-            j = self._search(xc)
+            j = self._search(xc, w)
             if left is not None:
                 lc = left[s:e]
                 back = lc & (j > 0) & (xc == bp.take(j))
                 j -= back
-            u = xc - bp.take(j)
+            u = bp.take(j, out=w.u[:k])
+            np.subtract(xc, u, out=u)
+            tmp = w.f2[:k]
             if self._P is not None:
                 for d, P in enumerate(self._P):
+                    dest = out[s:e, d]
+                    r = w.r[:k]
                     if nu == 0:
-                        r = P[3].take(j)
+                        P[3].take(j, out=r)
                         r *= u
-                        r += P[2].take(j)
+                        r += P[2].take(j, out=tmp)
                         r *= u
-                        r += P[1].take(j)
+                        r += P[1].take(j, out=tmp)
                         r *= u
-                        r += P[0].take(j)
+                        np.add(r, P[0].take(j, out=tmp), out=dest)
                     else:
-                        r = 3.0 * P[3].take(j)
-                        r *= u
-                        r += 2.0 * P[2].take(j)
-                        r *= u
-                        r += P[1].take(j)
-                    out[s:e, d] = r
+                        dest[:] = (3.0 * P[3].take(j) * u + 2.0 * P[2].take(j)) * u + P[1].take(j)
                 continue
             for grp in self._groups:
-                t = self._solve_t(grp, j, u)
+                t = self._solve_t(grp, j, u, w)
                 if nu:
                     dxdt = (grp.a3.take(j) * t + grp.b2.take(j)) * t + grp.c.take(j)
                 for d in grp.dims:
                     Yt = self._Yt[d]
+                    dest = out[s:e, d]
                     if nu == 0:
-                        r = Yt[3].take(j)
+                        r = w.r[:k]
+                        Yt[3].take(j, out=r)
                         r *= t
-                        r += Yt[2].take(j)
+                        r += Yt[2].take(j, out=tmp)
                         r *= t
-                        r += Yt[1].take(j)
+                        r += Yt[1].take(j, out=tmp)
                         r *= t
-                        r += Yt[0].take(j)
+                        np.add(r, Yt[0].take(j, out=tmp), out=dest)
                     else:
-                        r = self._deriv(grp, Yt, j, t, dxdt)
-                    out[s:e, d] = r
+                        dest[:] = self._deriv(grp, Yt, j, t, dxdt)
 
     @staticmethod
     def _deriv(grp: _Group, Yt, j, t, dxdt):

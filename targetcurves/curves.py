@@ -17,10 +17,11 @@ import json
 import math
 import re
 from collections import Counter
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from itertools import chain, islice
 from operator import lt
-from typing import TYPE_CHECKING, Any, Iterable
+from typing import TYPE_CHECKING, Any
 
 from .diagnostics import Diagnostic, ParseError
 from .model import Table
@@ -276,7 +277,7 @@ def _all_finite(numbers: Iterable) -> bool:
         return False
 
 
-class cached_property:  # noqa: N801 - functools' without its lock (3.11 takes one per read)
+class cached_property:  # functools' without its lock (3.11 takes one on every read)
     """A property computed on first use and then kept in the instance."""
 
     def __init__(self, compute):
@@ -357,13 +358,13 @@ class CurveFacts:
     def _behaviour(self, side: str) -> BehaviourFacts:
         canonical, alternate = f"{side}_behaviour", f"{side}_behavior"
         table = self.table
-        keys = [k for k in table.keys() if k == canonical or k == alternate]
+        keys = [k for k in table if k == canonical or k == alternate]
         key = canonical if canonical in keys else (alternate if keys else None)
         return BehaviourFacts(side, canonical, keys, key, table.get(key) if key else None)
 
     @cached_property
     def unknown_keys(self) -> list:
-        return [k for k in self.table.keys() if k not in KNOWN_KEYS]
+        return [k for k in self.table if k not in KNOWN_KEYS]
 
     # ---- derived facts -----------------------------------------------------------------------
 

@@ -9,7 +9,7 @@ edit was meant to change, so that a fix can never silently alter anything else.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 
 from .diagnostics import Edit, ParseError
 from .loader import Loader, _Job
@@ -106,7 +106,7 @@ def _difference(a, b, path: tuple, allowed: set) -> str | None:
     if type(a) is not Table or type(b) is not Table:
         return None if same_value(a, b) else _shown(path)
     missing = object()
-    for key in [*a.keys(), *(k for k in b.keys() if k not in a)]:
+    for key in [*a.keys(), *(k for k in b if k not in a)]:
         inner = path + (key,)
         x, y = a.get(key, missing), b.get(key, missing)
         if x is missing or y is missing:

@@ -13,13 +13,12 @@ out canonically) and wrapped by a regular expression.
 from __future__ import annotations
 
 import functools
-import gc
 import re
-from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
 from .cst import Body, concrete
+from .gcpause import gc_paused as _gc_paused
 from .parser import parse
 from .syntax import (
     Boolean,
@@ -53,6 +52,9 @@ class FormatOptions:
             raise ValueError(f"indent must be a tab or 1 to 16 spaces, not {self.indent!r}")
         if type(self.line_length) is not int or not 1 <= self.line_length <= 1000:
             raise ValueError(f"line-length must be an integer from 1 to 1000, not {self.line_length!r}")
+
+
+DEFAULT_OPTIONS = FormatOptions()
 
 
 # ---- the layout every file is described in ------------------------------------------------
@@ -209,14 +211,15 @@ _INLINE_NUMBERS = re.compile(r"\{ [^\s,;{}]+(?:, [^\s,;{}]+)* \}")
 _ROW = re.compile(r"\{[^{}]*\}")
 # A NUMBER_MATRIX token whose rows are all in canonical inline form.
 _INLINE_MATRIX = re.compile(r"\{\s*+(?:\{ [^\s,;{}]++(?:, [^\s,;{}]++)*+ \}\s*+)++\}")
-# In a NumberTable token: braces and numerals, in order (its fingerprint).
-_BRACE_OR_NUMERAL = re.compile(r"[{}]|-?[0-9][0-9.eE+-]*")
+
+
+_NO_WHITESPACE = str.maketrans("", "", " \t\n\r\f\v")
 
 
 def _compact(token: str) -> str:
     """A NumberTable token without whitespace, `;` or trailing separators: `{1,2}`, `{{1,2}{3,4}}`.
     (The token holds numerals, separators, braces and whitespace only.)"""
-    return "".join(token.split()).replace(";", ",").replace(",}", "}").replace("},{", "}{")
+    return token.translate(_NO_WHITESPACE).replace(";", ",").replace(",}", "}").replace("},{", "}{")
 
 
 def _inline_numbers(token: str) -> str:
@@ -240,7 +243,7 @@ def _packer(width: int) -> re.Pattern:
     """Splits `a, b, c, ...` (numerals joined by `, `) into rows of at most `width` characters
     (a longer numeral stands alone), filling each row before the next: the same rows as
     `_pack_items` gives, for text that holds no `,` inside items."""
-    return re.compile(r"((?:.{1,%d}(?=, |\Z))|[^,]+)(?:, |\Z)" % width)
+    return re.compile(rf"((?:.{{1,{width}}}(?=, |\Z))|[^,]+)(?:, |\Z)")
 
 
 def _pack_items(items: list[str], width: int) -> list[str]:
@@ -373,7 +376,11 @@ class _Printer:
         inline = _inline_numbers(token)
         if len(head) + len(inline) <= self.room(level):
             self.lines.append(self.pad(level) + head + inline + trail)
-            return
+        else:
+            self.wrap(head, inline, level, trail)
+
+    def wrap(self, head: str, inline: str, level: int, trail: str) -> None:
+        """`{ 1, 2, ... }` (canonical inline numbers) in rows filled up to the line length."""
         self.open(head, level, ())
         inner = self.pad(level + 1)
         rows = _packer(max(1, self.room(level + 1) - 1)).findall(inline, 2, len(inline) - 2)
@@ -386,12 +393,16 @@ class _Printer:
         rows = _matrix_rows(token)
         inner = self.pad(level + 1)
         room = self.room(level + 1)
+        lines = self.lines
         if max(map(len, rows)) <= room:
-            self.lines.append(inner + ("\n" + inner).join(rows))
+            lines.append(inner + ("\n" + inner).join(rows))
         else:
             for row in rows:
-                self.numbers("", row, level + 1, "")
-        self.lines.append(self.pad(level) + "}" + trail)
+                if len(row) <= room:
+                    lines.append(inner + row)
+                else:
+                    self.wrap("", row, level + 1, "")
+        lines.append(self.pad(level) + "}" + trail)
 
     def scalars(self, head: str, items: list[str], level: int, trail: str) -> None:
         inline = "{ " + ", ".join(items) + " }" if items else "{}"
@@ -429,7 +440,7 @@ def line_ending(text: str) -> str:
     return "\r\n" if text.startswith("\n", cr + 1) else "\r"
 
 
-def format_document(document: Document, options: FormatOptions = FormatOptions()) -> str:
+def format_document(document: Document, options: FormatOptions = DEFAULT_OPTIONS) -> str:
     """A parsed file in the canonical style (keeping its BOM and its line ending)."""
     with _gc_paused():
         block = _layout(concrete(document), True)
@@ -438,7 +449,7 @@ def format_document(document: Document, options: FormatOptions = FormatOptions()
 
 
 def format_text(
-    text: str | bytes, path: str | Path | None = None, options: FormatOptions = FormatOptions()
+    text: str | bytes, path: str | Path | None = None, options: FormatOptions = DEFAULT_OPTIONS
 ) -> str:
     """Parse and format; raises ParseError (with every diagnostic) when the text does not parse."""
     return format_document(parse(text, path), options)
@@ -468,7 +479,9 @@ def difference(before: Document, after: Document) -> str | None:
 
 
 def _fingerprint(entries) -> list:
-    """The entries as a flat list: keys, values (numerals as written), table boundaries."""
+    """The entries as a flat list: keys, values (numerals as written), table boundaries. A
+    table of numbers (or of rows of numbers) is one string, `{1,2}` / `{{1,2}{3,4}}`, whether
+    the lexer read it as one token or not (formatting may turn one kind into the other)."""
     out: list = []
     _fingerprint_into(entries, out)
     return out
@@ -487,26 +500,38 @@ def _fingerprint_into(entries, out: list) -> None:
         if value_kind is Number:
             out.append(node.text)
         elif value_kind is NumberTable:
-            out.extend(_BRACE_OR_NUMERAL.findall(node.text))
+            out.append(_compact(node.text))
         elif value_kind is TableNode:
-            out.append("{")
-            _fingerprint_into(node.entries, out)
-            out.append("}")
+            numbers = _numbers_only(node)
+            if numbers is not None:
+                out.append(numbers)
+            else:
+                out.append("{")
+                _fingerprint_into(node.entries, out)
+                out.append("}")
         else:  # strings by value, booleans, nil
             out.append((value_kind.__name__, node.value))
 
 
-@contextmanager
-def _gc_paused():
-    """Pause the cyclic garbage collector: building a layout makes many small objects and no
-    cycles, and the collector's passes over a large file's tree cost more than the work."""
-    enabled = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if enabled:
-            gc.enable()
+def _numbers_only(node: TableNode) -> str | None:
+    """`{1,2}` for a table of positional numerals, `{{1,2}{3,4}}` for one of such rows (as
+    `_compact` writes a NumberTable token); None for any other table."""
+    entries = node.entries
+    if not all(type(e) is Positional for e in entries):
+        return None
+    kinds = {type(e.value) for e in entries}
+    if kinds <= {Number}:
+        return "{" + ",".join(e.value.text for e in entries) + "}"
+    rows = []
+    for entry in entries:
+        value = entry.value
+        if type(value) is NumberTable and not value.nested:
+            rows.append(_compact(value.text))
+        elif type(value) is TableNode and all(type(e) is Positional and type(e.value) is Number for e in value.entries):
+            rows.append("{" + ",".join(e.value.text for e in value.entries) + "}")
+        else:
+            return None
+    return "{" + "".join(rows) + "}"
 
 
 __all__ = [

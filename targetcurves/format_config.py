@@ -1,8 +1,8 @@
 """The formatter's settings: `[tool.targetcurves.format]` in pyproject.toml, `[format]` in a
 targetcurves.toml (as ruff has `[tool.ruff.format]` and `[format]` in ruff.toml).
 
-Which file governs a folder is the linter's business (targetcurves/lint/config.py: the closest
-configuration file upward); this module reads the format section of that file:
+Which file governs a folder, and reading it, is the linter's business (targetcurves/lint/
+config.py: the closest configuration file upward); this module checks its format section:
 
     [tool.targetcurves.format]
     indent = "tab"        # or a number of spaces: indent = 4
@@ -12,10 +12,9 @@ configuration file upward); this module reads the format section of that file:
 from __future__ import annotations
 
 import difflib
-import tomllib
 from pathlib import Path
 
-from .format import FormatOptions
+from .format import DEFAULT_OPTIONS, FormatOptions
 
 SETTINGS = ("indent", "line-length")
 
@@ -24,7 +23,7 @@ class FormatConfigError(ValueError):
     """A format setting that cannot be used; the message names the file and the setting."""
 
 
-def format_options(values: dict, source: str, base: FormatOptions = FormatOptions()) -> FormatOptions:
+def format_options(values: dict, source: str, base: FormatOptions = DEFAULT_OPTIONS) -> FormatOptions:
     """`base` with the settings of one format section (kebab-case keys) applied; `source`
     names where they come from, for messages."""
     where = f"{source}: " if source else ""
@@ -53,42 +52,27 @@ def _indent(value, where: str) -> str:
     raise FormatConfigError(f'{where}`indent` must be "tab" or a number of spaces from 1 to 16, not {value!r}')
 
 
-def read_format_section(path: str | Path) -> dict:
-    """The format section of a configuration file ({} when it has none)."""
-    path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as error:
-        raise FormatConfigError(f"{path}: cannot read the configuration: {error.strerror or error}") from None
-    except UnicodeDecodeError as error:
-        raise FormatConfigError(f"{path}: the configuration is not UTF-8 ({error.reason} at byte {error.start})") from None
-    except tomllib.TOMLDecodeError as error:
-        raise FormatConfigError(f"{path}: invalid TOML: {error}") from None
-    if path.name == "pyproject.toml":
-        data = data.get("tool", {}).get("targetcurves", {})
-        name = "[tool.targetcurves.format]"
-    else:
-        name = "[format]"
-    section = data.get("format", {}) if isinstance(data, dict) else {}
-    if not isinstance(section, dict):
-        raise FormatConfigError(f"{path}: `{name[1:-1]}` must be a table")
-    return section
-
-
 class FormatConfig:
-    """The options for each configuration file (None: no file), read once each, with the
-    command line's settings over them."""
+    """The format options for each file: the format section of the configuration file the
+    linter's resolver finds for it (read once each), with the command line's settings over it."""
 
-    def __init__(self, overrides: dict | None = None):
+    def __init__(self, resolver, overrides: dict | None = None):
+        self.resolver = resolver
         self.overrides = dict(overrides or {})
         format_options(self.overrides, "the command line")  # refuse bad options at once
         self._cache: dict[str | None, FormatOptions] = {}
 
-    def options(self, config: str | None) -> FormatOptions:
+    def for_file(self, path: str | Path) -> FormatOptions:
+        config = self.resolver.for_file(path).config
         found = self._cache.get(config)
         if found is None:
-            base = FormatOptions()
+            base = DEFAULT_OPTIONS
             if config is not None:
-                base = format_options(read_format_section(config), config)
+                options = self.resolver.read(Path(config))
+                section = options.get("format", {}) if options is not None else {}
+                name = "[tool.targetcurves.format]" if Path(config).name == "pyproject.toml" else "[format]"
+                if not isinstance(section, dict):
+                    raise FormatConfigError(f"{config}: `{name[1:-1]}` must be a table")
+                base = format_options(section, f"{config}: {name}")
             found = self._cache[config] = format_options(self.overrides, "the command line", base)
         return found

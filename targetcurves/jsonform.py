@@ -18,6 +18,7 @@ import re
 from typing import Any
 
 from .diagnostics import Diagnostic, ParseError
+from .gcpause import gc_paused
 from .model import Table
 
 _INT_KEY = re.compile(r"\[(-?[0-9]+)\]\Z")
@@ -51,7 +52,8 @@ def decode_key(text: str) -> int | str:
 def to_json_value(table: Table) -> Any:
     """The JSON-ready value of a table (lists, dicts, numbers, strings, bools, None)."""
     problems: list[Diagnostic] = []
-    value = _encode(table, problems)
+    with gc_paused():
+        value = _encode(table, problems)
     if problems:
         raise ParseError(problems)
     return value
@@ -95,6 +97,11 @@ def dumps(table: Table, indent: int | None = 2) -> str:
 def from_json_value(value: Any, where: str = "$") -> Table:
     """The table a document JSON value describes. Raises ValueError naming the JSON path of
     anything that has no Targetware form."""
+    with gc_paused():
+        return _decode(value, where)
+
+
+def _decode(value: Any, where: str) -> Table:
     if not isinstance(value, (list, dict)):
         raise ValueError(f"{where}: a document is a JSON object or array, not {type(value).__name__}")
     table = Table()
@@ -107,7 +114,7 @@ def from_json_value(value: Any, where: str = "$") -> Table:
                 raise ValueError(f"{where}: {error}") from None
         path = f"{where}[{key}]" if isinstance(key, int) else f"{where}.{key}"
         if isinstance(item, (list, dict)):
-            item = from_json_value(item, path)
+            item = _decode(item, path)
         elif item is None:
             if isinstance(value, dict) and not isinstance(key, int):
                 raise ValueError(f"{path}: null is only allowed for positional entries (integer keys)")

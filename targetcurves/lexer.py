@@ -8,13 +8,16 @@ MAX_DEPTH stops the parse here, so nothing later recurses that deep), and text t
 at all is reported in the user's words and skipped, so that the parse goes on.
 
 The terminals, their priorities and which names are keywords all come from
-grammar/targetware.lark, exactly as Lark's basic lexer would read them.
+grammar/targetware.lark, exactly as Lark's basic lexer would read them. The tables of numbers
+(NUMBER_TABLE, NUMBER_MATRIX) are read here too, by the JSON parser: a candidate that JSON does
+not read is no such token, and the lexer reads `{` instead.
 """
 
 from __future__ import annotations
 
 import re
 
+from .numerals import read_number_table
 from .syntax import Comment
 
 #: Tables nested deeper than this are an error (SPEC §1): found here, never by recursion.
@@ -50,7 +53,7 @@ def _token_class():
     class _Token(Token):
         # Lark reads these only to copy them into messages we do not use: positions are
         # offsets (start_pos, end_pos); lines and columns come from the SourceFile on demand.
-        __slots__ = ()
+        __slots__ = ("values",)  # the numbers of a NUMBER_TABLE / NUMBER_MATRIX token
         line = column = end_line = end_column = None
 
     return _Token
@@ -138,6 +141,15 @@ class Lexer:
                 comments.append(Comment(source, start, pos))
                 continue
             value = found.group(kind)
+            values = None
+            if kind == "NUMBER_TABLE" or kind == "NUMBER_MATRIX":
+                nested = kind == "NUMBER_MATRIX"
+                values = read_number_table(value, nested)
+                if values is None or (nested and not all(values)):
+                    # not all JSON numerals: just `{`, and the general rules read the rest
+                    kind, pos, value, values = "LBRACE", start + 1, "{", None
+                elif len(open_braces) + (2 if nested else 1) > MAX_DEPTH:
+                    raise TooDeep(start, pos)
             if kind == "NAME":
                 kind = name_keywords.get(value, kind)
             elif kind == "LBRACE":
@@ -155,9 +167,6 @@ class Lexer:
                 state.closed_unopened = not open_braces
                 if open_braces:
                     open_braces.pop()
-            elif kind == "NUMBER_TABLE" or kind == "NUMBER_MATRIX":
-                if len(open_braces) + (2 if kind == "NUMBER_MATRIX" else 1) > MAX_DEPTH:
-                    raise TooDeep(start, pos)
             # The token's own string stays empty: its text is `value` (a large table of numbers
             # is not copied twice).
             token = new(token_class, "")
@@ -165,6 +174,7 @@ class Lexer:
             token.value = value
             token.start_pos = start
             token.end_pos = pos
+            token.values = values
             state.prev = state.last
             state.last = token
             yield token

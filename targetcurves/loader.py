@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .diagnostics import Diagnostic, ParseError
+from .gcpause import gc_paused
 from .model import Table
 from .parser import MAX_DEPTH, parse
 from .syntax import Boolean, Document, Include, Keyed, Nil, Number, NumberTable, Positional, String, TableNode
@@ -100,7 +101,8 @@ class Loader:
         table = job.loaded.table
         table.node = document
         job.stack.append((real, None))
-        job.fill(table, document.entries, folder, [0], depth=0)
+        with gc_paused():
+            job.fill(table, document.entries, folder, [0], depth=0)
         return job.loaded
 
 

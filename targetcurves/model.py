@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from typing import Any, Iterator
 
+from .gcpause import gc_paused
 from .source import Span
 from .syntax import Keyed, NumberTable, Positional, TableNode
 
@@ -223,15 +224,19 @@ class Table:
     def to_python(self) -> list | dict:
         """Plain Python: a list when the keys are exactly 1..n (an empty table too), else a
         dict with int and str keys (array part first). A positional nil is None."""
+        with gc_paused():
+            return self._to_python()
+
+    def _to_python(self) -> list | dict:
         if not self._hash:
             if self._rows is not None:
                 return [list(row) for row in self._rows]
             if self._origins is None and (not self._seq or type(self._seq[0]) is not Table):
                 return list(self._seq)
-            return [v.to_python() if type(v) is Table else v for v in self._seq]
+            return [v._to_python() if type(v) is Table else v for v in self._seq]
         out: dict = {}
         for key, value in self.items():
-            out[key] = value.to_python() if type(value) is Table else value
+            out[key] = value._to_python() if type(value) is Table else value
         return out
 
     @classmethod

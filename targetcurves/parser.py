@@ -16,7 +16,9 @@ import threading
 from pathlib import Path
 
 from .diagnostics import Diagnostic, ParseError
+from .gcpause import gc_paused
 from .lexer import MAX_DEPTH, MAX_ERRORS, Lexer, TooDeep, TooManyErrors
+from .numerals import may_overflow, numeral_value
 from .source import DecodeError, SourceFile, decode, decode_replacing
 from .syntax import (
     Boolean,
@@ -49,57 +51,13 @@ def grammar_path() -> Path:
     return installed  # missing: the error names where it was expected
 
 
-# ---- numerals -----------------------------------------------------------------------------
-
-_INT64 = 1 << 63
-
-
-def _wrap_int64(value: int) -> int:
-    return ((value + _INT64) % (1 << 64)) - _INT64
-
-
-def numeral_value(text: str) -> int | float:
-    """The value of a numeral as Lua 5.4 reads it (the leading `-` applied afterwards).
-
-    An integer numeral is an int; a decimal integer that does not fit 64 bits becomes a float,
-    a hexadecimal one wraps around (both as in Lua 5.4). Anything with `.` or an exponent is a
-    float, correctly rounded; one too large for a float is infinity (reported as TC004).
-    """
-    negative = text.startswith("-")
-    body = text[1:] if negative else text
-    if body[:2] in ("0x", "0X"):
-        digits = body[2:].lstrip("0")[-16:] or "0"  # only the low 64 bits survive the wrap
-        value: int | float = _wrap_int64(int(digits, 16))
-        return _wrap_int64(-value) if negative else value  # type: ignore[arg-type]
-    if "." in body or "e" in body or "E" in body or len(body.lstrip("0")) > 19:
-        value = float(body)
-    else:
-        value = int(body)
-        if value >= _INT64:
-            value = float(body)
-    return -value if negative else value
-
-
 _TO_JSON = str.maketrans("{};", "[],")
-_TRAILING_COMMA = re.compile(r",(\s*)\]")
-_ROW_GAP = re.compile(r"\](?=[ \t\n\r\f\v]*\[)")
 _INF = float("inf")
-_SEPARATORS_AND_SPACE = ",; \t\n\r\f\v"
 
 
-def _number_table_values(text: str, nested: bool) -> list:
-    """The numbers of a NUMBER_TABLE / NUMBER_MATRIX token, read by the C JSON parser.
-
-    The terminals admit only numerals that JSON reads exactly as Lua does: decimal, no leading
-    zeros, at most 18 digits before the point (so every integer fits 64 bits).
-    """
-    json_text = text.translate(_TO_JSON)
-    if nested:  # rows may stand apart with no separator: JSON needs a comma there
-        json_text = _ROW_GAP.sub("],", json_text)
-    try:
-        return json.loads(json_text)
-    except ValueError:  # a trailing separator: JSON has none
-        return json.loads(_TRAILING_COMMA.sub(r"\1]", json_text))
+def _shorten(text: str, limit: int = 40) -> str:
+    """Source text quoted in a message: a 5000-digit numeral is shown by its start."""
+    return text if len(text) <= limit else text[: limit - 1] + "…"
 
 
 # ---- strings ------------------------------------------------------------------------------
@@ -166,6 +124,7 @@ _DESCRIPTIONS = {
     "NUMBER_HEAD": "a table",
     "$END": "end of file",
 }
+_LONG_BRACKET = re.compile(r"\[=*\[")
 _VALUE_START = frozenset(
     {"NUMBER", "STRING", "LBRACE", "TRUE", "FALSE", "NIL", "NUMBER_TABLE", "NUMBER_MATRIX", "NUMBER_HEAD"}
 )
@@ -217,7 +176,7 @@ class _Builder:
             st.notes.append(
                 Diagnostic(
                     INVALID_NUMBER,
-                    f"numeral `{token.value}` overflows to infinity",
+                    f"numeral `{_shorten(token.value)}` overflows to infinity",
                     st.source.span(token.start_pos, token.end_pos),
                 )
             )
@@ -225,11 +184,9 @@ class _Builder:
 
     def _number_table(self, token, nested: bool):
         st = self.state
-        text = token.value
-        values = _number_table_values(text, nested)
-        node = NumberTable(st.source, token.start_pos, token.end_pos, values, nested)
-        if "e" in text or "E" in text:  # with at most 18 digits before the point, only an
-            self._check_overflow(node)  # exponent can overflow
+        node = NumberTable(st.source, token.start_pos, token.end_pos, token.values, nested)
+        if may_overflow(token.value):
+            self._check_overflow(node)
         return node
 
     def number_table(self, children):
@@ -247,7 +204,7 @@ class _Builder:
                 if type(value) is float and math.isinf(value):
                     span = node.element_span(i, r if node.nested else None)
                     self.state.notes.append(
-                        Diagnostic(INVALID_NUMBER, f"numeral `{span.text}` overflows to infinity", span)
+                        Diagnostic(INVALID_NUMBER, f"numeral `{_shorten(span.text)}` overflows to infinity", span)
                     )
 
     def string(self, children):
@@ -282,11 +239,11 @@ class _Builder:
         )
 
     def _head(self, token) -> NumberTable:
-        """The numbers of a NUMBER_HEAD token (`{ 1, 2, 3,`) as a flat NumberTable."""
+        """The numbers of a NUMBER_HEAD token (`{ 1, 2, 3`) as a flat NumberTable."""
         text = token.value
-        values = json.loads("[" + text[1:].rstrip(_SEPARATORS_AND_SPACE).translate(_TO_JSON) + "]")
+        values = json.loads("[" + text[1:].translate(_TO_JSON) + "]")
         node = NumberTable(self.state.source, token.start_pos, token.end_pos, values, False)
-        if "e" in text or "E" in text:
+        if may_overflow(text):
             self._check_overflow(node)
         return node
 
@@ -312,7 +269,7 @@ class _Builder:
             self.state.semantic_error(
                 number.start_pos,
                 number.end_pos,
-                f"a bracket key must be a string or an integer, not `{number.value}`",
+                f"a bracket key must be a string or an integer, not `{_shorten(number.value)}`",
             )
         return Key(self.state.source, open_.start_pos, close.end_pos, value, "bracket-number")
 
@@ -469,15 +426,16 @@ def _token_message(state: ParseState, token, expected) -> tuple[str, object]:
     if token.type == "EQUAL" and prev is not None and prev.type == "NUMBER":
         before = state.source.text[max(0, prev.start_pos - 100) : prev.start_pos].rstrip()
         if not before.endswith("="):  # the number stands where a key would
-            return f"a number as a key goes in brackets: `[{prev.value}] = ...`", prev
+            return f"a number as a key goes in brackets: `[{_shorten(prev.value)}] = ...`", prev
     if prev is not None and prev.type == "LSQB" and token.type not in ("STRING", "NUMBER"):
         return f'a bracket key must be a string or an integer (`["name"]`, `[3]`), found {found}', token
+    if token.type == "LSQB" and prev is not None and prev.type in ("EQUAL", "LBRACE", "_SEP"):
+        if _LONG_BRACKET.match(state.source.text, token.start_pos):
+            return 'long strings `[[...]]` are not part of the format: write a double-quoted string', token
     if token.type == "LSQB" and prev is not None and prev.type == "EQUAL":
         return "expected a value after `=`, found `[`: tables are written with braces, `{ 1, 2 }`", token
     if token.type == "_SEP":
-        if prev is not None and (
-            prev.type == "_SEP" or (prev.type == "NUMBER_HEAD" and prev.value.rstrip()[-1] in ",;")
-        ):
+        if prev is not None and prev.type == "_SEP":
             return "two separators in a row: write one `,` or `;` between entries", token
         return f"unexpected `{token.value}`: a separator must follow an entry", token
     if token.type == "RBRACE" and state.closed_unopened and "RBRACE" not in expected:
@@ -490,7 +448,7 @@ def _token_message(state: ParseState, token, expected) -> tuple[str, object]:
         if prev.type == "INCLUDE" and "STRING" in expected:
             return f'expected the file name after `include` (`include "file.graphics"`), found {found}', token
         if "EQUAL" in expected and prev.type in ("NAME", "INCLUDE", "STRING", "RSQB"):
-            key = prev.value if prev.type != "RSQB" else "[...]"
+            key = _shorten(prev.value) if prev.type != "RSQB" else "[...]"
             if expected == {"EQUAL"} or set(expected) <= {"EQUAL"}:
                 return f"expected `=` after key `{key}`, found {found}", token
             return f"expected `=` or a value after `{key}`, found {found}", token
@@ -595,7 +553,8 @@ def parse(text: str | bytes, path: str | Path | None = None) -> Document:
     lexer.state = state
     entries: list = []
     try:
-        entries = parser.parse(text, on_error=lambda e: _recover(state, e, text))
+        with gc_paused():
+            entries = parser.parse(text, on_error=lambda e: _recover(state, e, text))
     except TooDeep as deep:
         state.errors.append(
             Diagnostic(

@@ -10,9 +10,24 @@ and no integer key given both by position and in brackets.
 from __future__ import annotations
 
 import math
+import re
 import struct
 
 from hypothesis import strategies as st
+
+#: What must never show in a message: the grammar's and Lark's own names for things.
+GRAMMAR_NAMES = re.compile(
+    r"__ANON|\$END|_SEP|\b(?:LBRACE|RBRACE|LSQB|RSQB|NUMBER_TABLE|NUMBER_MATRIX|NUMBER_HEAD|EQUAL|NAME|STRING|"
+    r"NUMBER|TRUE|FALSE|NIL|INCLUDE|COMMENT)\b|Token\(|Tree\(|__start|_fields"
+)
+
+_QUOTED = re.compile(r"`[^`]*`")
+
+
+def shows_grammar_names(message: str) -> bool:
+    """Whether a message shows a grammar name outside what it quotes of the user's text."""
+    return bool(GRAMMAR_NAMES.search(_QUOTED.sub("", message)))
+
 
 RESERVED = {"true", "false", "nil"}
 LUA_KEYWORDS = RESERVED | {

@@ -9,6 +9,8 @@ import sys
 from pathlib import Path
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 import targetcurves.converter as registry
 from targetcurves.cli import main
@@ -212,3 +214,12 @@ def test_options_fall_back_to_defaults_and_collect_reports():
     assert options.get("time_scale", 1.0) == 1.0 and options.get("bake") == 2.0
     options.report(Diagnostic("TC902", "a note"))
     assert [d.message for d in options.diagnostics] == ["a note"]
+
+
+@given(keys=st.lists(st.one_of(st.text(max_size=5), st.integers(-50, 50)), max_size=5))
+def test_keys_of_a_record_invert_its_dotted_path(keys):
+    from targetcurves.converters.curvedata import keys_of
+    from targetcurves.curves import CurveRecord, format_path
+
+    record = CurveRecord(path=format_path(keys), table=None, diagnostics=[])
+    assert keys_of(record) == tuple(keys)

@@ -175,3 +175,37 @@ def test_curves_json_to_targetware():
     assert curve["interpolation"].array() == ["step", "bezier", "bezier"]
     assert curve["post_behaviour"] == "oscillate"
     assert loads(to_text(table)) == table
+
+
+def test_structure_errors_point_at_the_value():
+    text = _curves_json(input=[0.0, "1", 2.0]).replace('"input"', '\n  "input"')
+    with pytest.raises(ConversionError) as caught:
+        read(text, "curves-json")
+    diagnostic = caught.value.diagnostics[0]
+    line = text.splitlines()[diagnostic.line - 1]
+    assert line[diagnostic.column - 1 :].startswith('"1"')
+    with pytest.raises(ConversionError) as caught:
+        read('{"parts": [\n  {"name": "x"},\n  {"speed": null}]}', "json")
+    assert (caught.value.diagnostics[0].line, caught.value.diagnostics[0].column) == (3, 13)
+
+
+@given(value=plain_values.filter(lambda v: isinstance(v, Table)), data=st.data())
+def test_locate_finds_every_value(value, data):
+    from targetcurves.converters.jsoninput import locate
+    from targetcurves.jsonform import to_json_value
+
+    document = to_json_value(value)
+    text = json.dumps(document, indent=data.draw(st.sampled_from([None, 1, 4])))
+    path, node = "$", document
+    while isinstance(node, (list, dict)) and node:
+        if isinstance(node, list):
+            index = data.draw(st.integers(0, len(node) - 1))
+            path, node = f"{path}[{index}]", node[index]
+        else:
+            key = data.draw(st.sampled_from(sorted(node)))
+            if "." in key or "[" in key:
+                return
+            path, node = f"{path}.{key}", node[key]
+    line, column = locate(text, path)
+    offset = sum(len(l) + 1 for l in text.split("\n")[: line - 1]) + column - 1
+    assert json.JSONDecoder().raw_decode(text, offset)[0] == node

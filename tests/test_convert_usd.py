@@ -56,12 +56,17 @@ def assert_same_curves(before: Table, after: Table, seed: int, tolerance: float 
 
 @pytest.mark.parametrize("suffix", [".usda", ".usdc"])
 @settings(max_examples=25)
-@given(document=documents(), seed=st.integers(0, 2**32 - 1))
-def test_round_trip_keeps_the_whole_document(tmp_path_factory, suffix, document, seed):
+@given(document=documents())
+def test_round_trip_keeps_the_whole_document(tmp_path_factory, suffix, document):
+    from targetcurves.converters.targetware import write_text
+    from targetcurves.loader import loads
+
+    original = loads(write_text(document))  # Targetware -> USD -> Targetware
     path = tmp_path_factory.mktemp("rt") / ("doc" + suffix)
-    convert_to_usd(document, path)
+    convert_to_usd(original, path)
     back, _ = read_usd(path)
-    assert back == document, (back.to_python(), document.to_python())
+    assert back == original, (back.to_python(), original.to_python())
+    assert loads(write_text(back)) == original
 
 
 @pytest.mark.parametrize("suffix", [".usda", ".usdc"])
@@ -92,6 +97,12 @@ def test_an_edited_spline_wins_over_the_stored_document(tmp_path):
     back, _ = read_usd(path)
     assert back["fx"]["name"] == "smoke"
     assert back["fx"]["size"]["output"].array() == [0.0, 5.0]
+    stage = Usd.Stage.Open(str(path))
+    stage.GetPrimAtPath("/test/fx").RemoveProperty("size")
+    stage.Save()
+    back, options = read_usd(path)
+    assert "size" not in back["fx"] and back["fx"]["name"] == "smoke"
+    assert any("`fx.size` has no spline" in d.message for d in options.diagnostics)
 
 
 # ---- agreement with USD ---------------------------------------------------------------------
@@ -139,15 +150,18 @@ def test_bake_writes_vector_samples(tmp_path):
 def test_layout_names_and_custom_data(tmp_path):
     from targetcurves.loader import loads
 
-    text = 'parts = { { spin = { input = { 0, 1 }, output = { 0, 1 } } } }\n"odd key" = { input = { 0 }, output = { 1 } }\n'
+    spin = "spin = { input = { 0, 1 }, output = { 0, 1 } }"
+    text = f'parts = {{ {{ {spin} }}, {{ {spin} }} }}\n"odd key" = {{ input = {{ 0 }}, output = {{ 1 }} }}\nodd_key = {{ input = {{ 0 }}, output = {{ 2 }} }}\n'
     path = tmp_path / "fx.particles.usda"
     convert_to_usd(loads(text), path)
     stage = Usd.Stage.Open(str(path))
     assert stage.GetDefaultPrim().GetPath() == Sdf.Path("/test")
-    spin = stage.GetPrimAtPath("/test/parts_1").GetAttribute("spin")
-    assert spin.GetCustomDataByKey("targetcurves")["path"] == "parts.1.spin"
-    odd = stage.GetPrimAtPath("/test").GetAttribute("odd_key")
-    assert odd.GetCustomDataByKey("targetcurves")["path"] == '"odd key"'
+    for position in (1, 2):
+        attribute = stage.GetPrimAtPath(f"/test/parts_{position}").GetAttribute("spin")
+        assert attribute.GetCustomDataByKey("targetcurves")["path"] == f"parts.{position}.spin"
+    root = stage.GetPrimAtPath("/test")
+    assert root.GetAttribute("odd_key").GetCustomDataByKey("targetcurves")["path"] == '"odd key"'
+    assert root.GetAttribute("odd_key_2").GetCustomDataByKey("targetcurves")["path"] == "odd_key"
 
 
 def test_vertical_handle_is_reported(tmp_path):
@@ -296,3 +310,24 @@ def test_reading_usd_bytes(tmp_path):
     convert_to_usd(document, path)
     table = get_converter("usdc").read(path.read_bytes(), Options(source_name="<stdin>"))
     assert table == document
+
+
+def test_a_spline_added_in_usd_joins_the_document(tmp_path):
+    from targetcurves.loader import loads
+
+    document = loads('fx = { size = { input = { 0, 1 }, output = { 0, 2 } } }\nname = "smoke"\n')
+    path = tmp_path / "fx.usda"
+    convert_to_usd(document, path)
+    stage = Usd.Stage.Open(str(path))
+    spline = Ts.Spline()
+    for time, value in ((0.0, 1.0), (2.0, 3.0)):
+        knot = Ts.Knot()
+        knot.SetTime(time)
+        knot.SetValue(value)
+        knot.SetNextInterpolation(Ts.InterpLinear)
+        spline.SetKnot(knot)
+    stage.GetPrimAtPath("/test/fx").CreateAttribute("glow", Sdf.ValueTypeNames.Double).SetSpline(spline)
+    stage.Save()
+    back, _ = read_usd(path)
+    assert back["name"] == "smoke" and back["fx"]["size"] == document["fx"]["size"]
+    assert back["fx"]["glow"]["output"].array() == [1.0, 3.0]

@@ -36,7 +36,8 @@ from hypothesis import strategies as st
 from targetcurves.curve import BEHAVIOURS, INTERPOLATIONS, Curve
 
 Ts = pytest.importorskip("pxr.Ts")
-from pxr import Tf  # noqa: E402
+from pxr import Tf
+
 mpmath = pytest.importorskip("mpmath")
 
 _INTERP = {"step": Ts.InterpHeld, "linear": Ts.InterpLinear, "bezier": Ts.InterpCurve}
@@ -316,9 +317,9 @@ def test_each_component_agrees_with_ts(curve, seed):
 # ---------------------------------------------------------------- every pre/post combination
 
 _CURVE_KINDS = {
-    "linear": dict(interpolation="linear"),
-    "mixed": dict(interpolation=["bezier", "step", "linear", "bezier", "linear"]),
-    "bezier": dict(interpolation="bezier"),
+    "linear": {"interpolation": "linear"},
+    "mixed": {"interpolation": ["bezier", "step", "linear", "bezier", "linear"]},
+    "bezier": {"interpolation": "bezier"},
 }
 
 

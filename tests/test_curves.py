@@ -159,6 +159,12 @@ def test_find_curves_gives_the_usable_curves_evaluated():
     assert curves['"muzzle flash"'](0.5) == 5.0
 
 
+def test_find_curves_is_exported_lazily_by_the_package():
+    import targetcurves
+
+    assert targetcurves.find_curves is find_curves
+
+
 def test_the_wiki_curve_is_usable():
     text = (
         "curve_0 =\n{\npre_behaviour = \"cycle\"\npost_behaviour = \"cycle\"\ninput = { 0.58333301544189453 }\noutput = { 0 }\n"
@@ -224,6 +230,11 @@ def test_eval_json(document_file, capsys):
 def test_eval_range_csv_on_a_quoted_name(document_file, capsys):
     assert main(["eval", str(document_file), "--curve", '"muzzle flash"', "--range", "0", "2", "--samples", "5", "--format", "csv"]) == 0
     assert capsys.readouterr().out.splitlines() == ["input,output", "0.0,5.0", "0.5,5.0", "1.0,6.0", "1.5,6.5", "2.0,7.0"]
+
+
+def test_eval_takes_negative_numbers_in_any_form(document_file, capsys):
+    assert main(["eval", str(document_file), "--curve", '"muzzle flash"', "--at", "-1e3", "-.5", "-2", "--format", "json"]) == 0
+    assert json.loads(capsys.readouterr().out)["input"] == [-1000.0, -0.5, -2.0]
 
 
 def test_eval_table_of_a_3d_curve(document_file, capsys):

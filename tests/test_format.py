@@ -1,6 +1,7 @@
 """The canonical style: properties over generated documents in any style (with comments in
 every position), and the decisions of docs/style.md one by one."""
 
+import itertools
 import re
 
 import pytest
@@ -23,7 +24,7 @@ from targetcurves.format import (
 from targetcurves.parser import parse
 from targetcurves.syntax import NumberTable
 
-_LONG_COMMENT = re.compile(r"--\[(=*)\[.*?\]\1\]", re.S)
+_LONG_COMMENT = re.compile(r"--\[(=*)\[.*?\]\1\]", re.DOTALL)
 OPTIONS = st.sampled_from(
     [FormatOptions(), FormatOptions("  ", 30), FormatOptions("\t", 1), FormatOptions("    ", 60)]
 )
@@ -75,9 +76,9 @@ def test_formatted_text_is_tidy(text, options):
     lines = _LONG_COMMENT.sub("--[[]]", body).split(newline)[:-1]
     assert all(line == line.rstrip() for line in lines)
     assert lines[0] != ""
-    for previous, line in zip(lines, lines[1:]):
+    for previous, line in itertools.pairwise(lines):
         assert not (previous == "" and line == ""), "two blank lines in a row"
-        assert not (previous.strip().startswith("{") and line == ""), "a blank line after `{`"
+        assert not (re.fullmatch(r"\s*\{(?: --.*)?", previous) and line == ""), "a blank line after `{`"
         assert not (previous == "" and line.strip() == "}"), "a blank line before `}`"
 
 
@@ -117,7 +118,7 @@ def test_long_tables_wrap_in_filled_rows_ending_with_commas():
     assert all(row.endswith(",") for row in rows[:-1]) and not rows[-1].endswith(",")
     assert [n for row in rows for n in re.findall(r"\d+", row)] == [str(i) for i in range(40)]
     # a row takes as many numbers as fit: the next number would not have fitted
-    for row, following in zip(rows, rows[1:]):
+    for row, following in itertools.pairwise(rows):
         first = following.strip().split(",")[0]
         assert len((row + " " + first + ",").expandtabs(4)) > 30
 

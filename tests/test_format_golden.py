@@ -45,3 +45,22 @@ def test_construct(case: Path):
 @pytest.mark.parametrize("example", EXAMPLE_FILES, ids=lambda p: p.name)
 def test_example(example: Path):
     _check(example, GOLDEN / f"example_{example.name}.after")
+
+
+def _style_examples():
+    """The (before, after) pairs of docs/style.md: a `-- Before` code block and the next one."""
+    import re
+
+    blocks = re.findall(r"```lua\n(.*?)```", (ROOT / "docs" / "style.md").read_text(), re.DOTALL)
+    pairs = []
+    for block, following in zip(blocks, blocks[1:], strict=False):
+        if block.startswith("-- Before") and following.startswith("-- After"):
+            pairs.append((block.split("\n", 1)[1], following.split("\n", 1)[1]))
+    return pairs
+
+
+def test_the_examples_of_the_style_guide_are_true():
+    pairs = _style_examples()
+    assert len(pairs) >= 2
+    for before, after in pairs:
+        assert format_text(before) == after

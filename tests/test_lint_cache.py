@@ -4,11 +4,13 @@ the linter itself; a broken or unwritable cache never fails a run."""
 from __future__ import annotations
 
 import json
+import os
+import time
 
 import pytest
 
 from lint_support import BAD_ORDER, GOOD, MISSPELT, lint, write
-from targetcurves.lint import LintOptions, cache, lint_paths
+from targetcurves.lint import LintOptions, cache, engine, lint_paths
 
 
 @pytest.fixture
@@ -94,11 +96,11 @@ def test_include_errors_are_not_cached(here):
     assert run()[1]["uses.graphics"] is False
 
 
-@pytest.mark.parametrize("content", ["garbage{", "[]", '{"format": 1, "entries": []}', '{"format": 1, "entries": {"x": 1}}',
-                                     '{"format": 0, "entries": {}}'])
+@pytest.mark.parametrize("content", ["garbage{", "[]", '{"format": 2, "entries": []}', '{"format": 2, "entries": {"x": 1}}',
+                                     '{"format": 1, "entries": {}}'])
 def test_a_corrupt_cache_is_ignored_and_replaced(here, content):
     run()
-    data_file = here / ".targetcurves_cache" / "lint-v1.json"
+    data_file = here / ".targetcurves_cache" / "lint-v2.json"
     entries = json.loads(data_file.read_text())["entries"]
     data_file.write_text(content)
     report, hits = run()
@@ -108,7 +110,7 @@ def test_a_corrupt_cache_is_ignored_and_replaced(here, content):
 
 def test_a_tampered_entry_is_a_miss_not_a_crash(here):
     run()
-    data_file = here / ".targetcurves_cache" / "lint-v1.json"
+    data_file = here / ".targetcurves_cache" / "lint-v2.json"
     data = json.loads(data_file.read_text())
     for entry in data["entries"].values():
         entry["findings"] = [["not", "a", "record"]]
@@ -130,10 +132,10 @@ def test_no_cache_reads_and_writes_nothing(here):
 
 def test_cache_dir_option_and_environment(here, monkeypatch):
     run(cache_dir=str(here / "elsewhere"))
-    assert (here / "elsewhere" / "lint-v1.json").is_file()
+    assert (here / "elsewhere" / "lint-v2.json").is_file()
     monkeypatch.setenv("TARGETCURVES_CACHE_DIR", str(here / "fromenv"))
     run()
-    assert (here / "fromenv" / "lint-v1.json").is_file()
+    assert (here / "fromenv" / "lint-v2.json").is_file()
 
 
 def test_fix_relints_a_cached_file_with_fixes(here):
@@ -148,5 +150,49 @@ def test_entries_of_deleted_files_are_dropped(here):
     (here / "b.curve").unlink()
     write(here, {"a.curve": GOOD})
     run()
-    entries = json.loads((here / ".targetcurves_cache" / "lint-v1.json").read_text())["entries"]
+    entries = json.loads((here / ".targetcurves_cache" / "lint-v2.json").read_text())["entries"]
     assert {name.rsplit("/", 1)[-1] for name in entries} == {"a.curve", "uses.graphics", "shared.curves"}
+
+
+def _age(path, seconds=60):
+    """Make a file's modification time `seconds` old (as files are, between edits)."""
+    old = time.time_ns() - seconds * 1_000_000_000
+    os.utime(path, ns=(old, old))
+
+
+def test_unchanged_old_files_are_not_read_again(here, monkeypatch):
+    for path in here.glob("*.*"):
+        _age(path)
+    run()
+    reads = []
+    real = engine.read_stamped
+    monkeypatch.setattr(engine, "read_stamped", lambda p: reads.append(p) or real(p))
+    report, hits = run()
+    assert all(hits.values()) and reads == []  # size and time answered
+    assert [f.code for f in report.findings] == ["TC106", "TC111"]
+
+
+def test_a_change_that_keeps_size_and_time_is_seen_while_the_stamp_is_fresh(here):
+    # git's "racy" case: written again within the same clock tick as it was hashed
+    path = here / "a.curve"
+    run()
+    status = path.stat()
+    path.write_text(BAD_ORDER.replace("1, 0", "2, 0"))  # same size
+    os.utime(path, ns=(status.st_atime_ns, status.st_mtime_ns))  # same time
+    report, hits = run()
+    assert hits["a.curve"] is False
+    assert "input 2 (0) is less than input 1 (2)" in [f.message for f in report.findings][0]
+
+
+def test_a_file_hashed_again_unchanged_gets_a_trusted_stamp(here, monkeypatch):
+    run()  # the files were just written: their stamps are too fresh to be trusted
+    for path in here.glob("*.*"):
+        _age(path)  # a new time, the same bytes: read and hashed again, found unchanged
+    report, hits = run()
+    assert all(hits.values())
+    entries = json.loads((here / ".targetcurves_cache" / "lint-v2.json").read_text())["entries"]
+    assert entries[str(here / "a.curve")]["stamp"][1] == (here / "a.curve").stat().st_mtime_ns
+    reads = []
+    real = engine.read_stamped
+    monkeypatch.setattr(engine, "read_stamped", lambda p: reads.append(p) or real(p))
+    assert all(run()[1].values()) and reads == []

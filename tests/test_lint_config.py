@@ -259,3 +259,11 @@ def test_config_error_is_an_exception_with_the_file(tmp_path):
     write(tmp_path, {"targetcurves.toml": "colour = 1\n"})
     with pytest.raises(ConfigError, match="targetcurves.toml: unknown setting `colour`"):
         ConfigResolver(cwd=tmp_path).for_folder(tmp_path)
+
+
+def test_the_formatter_section_is_allowed(tree, capsys):
+    write(tree, {"pyproject.toml": '[tool.targetcurves]\nselect = ["TC113"]\n\n[tool.targetcurves.format]\nline-length = 80\n'})
+    assert codes(capsys, "m.curve") == ["TC113"]
+    write(tree, {"pyproject.toml": '[tool.targetcurves]\nformat = 3\n'})
+    run = lint(capsys, "m.curve")
+    assert run.code == 2 and "`format` in [tool.targetcurves] must be a table" in run.err

@@ -212,3 +212,62 @@ def test_parallel_fix(here, capsys):
     run = lint(capsys, "--fix", "--jobs", "2", "--output-format", "concise", ".")
     assert run.out.splitlines()[-1] == "Found 30 problems (15 fixed, 15 remaining)."
     assert all("pre_behaviour" in (here / f"f{i:02}.curve").read_text() for i in range(1, 30, 2))
+
+
+# ---- a property: whatever the misspellings, --fix changes exactly them ---------------------------
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from targetcurves.lint import LintOptions, lint_paths  # noqa: E402
+from targetcurves.loader import Loader  # noqa: E402
+
+BEHAVIOURS = ["constant", "gradient", "cycle", "oscillate", "cycle_relative"]
+
+
+@st.composite
+def curve_files(draw):
+    """A file of curves whose behaviour keys are spelt either way, with values sometimes
+    misspelt by one dropped letter (a certain suggestion), some lines silenced with `-- noqa`,
+    and what the fixed data must be."""
+    lines, expected = [], {}
+    for index in range(draw(st.integers(1, 4))):
+        points = draw(st.integers(2, 5))
+        name = f"c{index}"
+        fields = {"input": list(range(points)), "output": [draw(st.integers(-9, 9)) for _ in range(points)]}
+        body = [f"  input = {{ {', '.join(map(str, fields['input']))} }}",
+                f"  output = {{ {', '.join(map(str, fields['output']))} }}"]
+        for side in ("pre", "post"):
+            if draw(st.booleans()):
+                value = draw(st.sampled_from(BEHAVIOURS))
+                written = value[:-1] if draw(st.booleans()) and value in ("constant", "oscillate") else value
+                key = f"{side}_behavior" if draw(st.booleans()) else f"{side}_behaviour"
+                silenced = draw(st.integers(0, 5)) == 0  # a silenced finding is not fixed either
+                body.append(f'  {key} = "{written}"' + (" -- noqa" if silenced else ""))
+                if silenced:
+                    fields[key] = written
+                else:
+                    fields[f"{side}_behaviour"] = value
+        lines += [f"{name} =", "{", *body, "}"]
+        expected[name] = fields
+    return "\n".join(lines) + "\n", expected
+
+
+@settings(max_examples=25, deadline=None)
+@given(curve_files())
+def test_fix_changes_exactly_what_the_findings_name(tmp_path_factory, case):
+    text, expected = case
+    folder = tmp_path_factory.mktemp("prop")
+    path = folder / "curves.graphics"
+    path.write_text(text)
+    cwd = os.getcwd()
+    os.chdir(folder)
+    try:
+        report = lint_paths(["curves.graphics"], LintOptions(fix=True, cache=False, jobs=1, isolated=True))
+    finally:
+        os.chdir(cwd)
+    fixed = Loader().load(path)
+    assert not fixed.errors
+    assert fixed.table.to_python() == expected  # renamed keys, corrected values, nothing else
+    assert not [f for f in report.findings if f.code in ("TC107", "TC111", "TC901")]
+    assert not report.messages  # every fix passed its proof

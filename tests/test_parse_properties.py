@@ -7,7 +7,7 @@ import json
 
 from hypothesis import assume, example, given, strategies as st
 
-from parse_strategies import documents, documents_with_text, written
+from parse_strategies import documents, documents_with_text, shows_grammar_names
 from targetcurves import ParseError, Table, loads
 from targetcurves.jsonform import dumps, from_json_value, loads_json, to_json_value
 
@@ -15,14 +15,9 @@ from targetcurves.jsonform import dumps, from_json_value, loads_json, to_json_va
 @given(documents_with_text())
 def test_written_documents_parse_back_to_the_same_model(case):
     document, text = case
-    assert loads(text) == Table.from_python(document), text
-
-
-@given(documents_with_text())
-def test_bytes_and_text_parse_alike(case):
-    _, text = case
-    assert loads(text.encode("utf-8")) == loads(text)
-    assert loads(b"\xef\xbb\xbf" + text.encode("utf-8")) == loads(text)
+    table = loads(text)
+    assert table == Table.from_python(document), text
+    assert loads(b"\xef\xbb\xbf" + text.encode("utf-8")) == table  # as bytes, with a BOM
 
 
 @given(documents_with_text())
@@ -55,6 +50,7 @@ def _check_only_parse_errors(data) -> None:
     except ParseError as error:
         assert error.diagnostics
         for diagnostic in error.diagnostics:
+            assert not shows_grammar_names(diagnostic.message), diagnostic.message
             assert diagnostic.line >= 1 and diagnostic.column >= 1
             assert diagnostic.render().startswith(diagnostic.concise())
             assert len(diagnostic.render()) < 2000
@@ -136,3 +132,17 @@ def _all_finite(table: Table) -> bool:
 def test_json_round_trip_of_models_made_in_code(document):
     table = Table.from_python(document)
     assert loads_json(dumps(table)) == table
+
+
+@given(documents_with_text())
+def test_leading_runs_of_numbers_read_as_one_token_give_the_same_model(case):
+    from targetcurves import lexer
+
+    document, text = case
+    saved = lexer.HEAD_MIN
+    lexer.HEAD_MIN = 1  # every table that starts with numbers takes the NUMBER_HEAD path
+    try:
+        assert loads(text) == Table.from_python(document), text
+        _check_only_parse_errors(text[: len(text) // 2])
+    finally:
+        lexer.HEAD_MIN = saved

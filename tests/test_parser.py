@@ -3,10 +3,9 @@
 
 from __future__ import annotations
 
-import re
-
 import pytest
 
+from parse_strategies import shows_grammar_names
 from targetcurves import ParseError, Table, loads
 from targetcurves.parser import MAX_DEPTH, numeral_value, parse
 from targetcurves.syntax import Comment, Keyed, NumberTable, Positional
@@ -598,7 +597,6 @@ def test_summary_counts_further_errors():
     assert str(caught.value).endswith("(and 2 more)")
 
 
-_LARK_NAMES = re.compile(r"__ANON|\$END|_SEP|\bLBRACE\b|\bRBRACE\b|\bLSQB\b|\bRSQB\b|\bNUMBER_TABLE\b|\bNUMBER_MATRIX\b|\bEQUAL\b|\bNAME\b|\bSTRING\b|Token\(|\bTree\(")
 
 
 @pytest.mark.parametrize(
@@ -615,7 +613,7 @@ def test_messages_never_show_grammar_names(text):
         loads(text)
     except ParseError as caught:
         for diagnostic in caught.diagnostics:
-            assert not _LARK_NAMES.search(diagnostic.message), diagnostic.message
+            assert not shows_grammar_names(diagnostic.message), diagnostic.message
             assert diagnostic.code == "TC001"
             assert diagnostic.span is not None
     else:
@@ -652,3 +650,81 @@ def test_a_very_long_string_parses_and_its_errors_are_shown_briefly():
     with pytest.raises(ParseError) as caught:
         loads(f'a = "{body}')
     assert len(caught.value.render()) < 600
+
+
+# ---- Lark's grammar cache ----------------------------------------------------------------------
+
+_PARSE_IN_A_FRESH_PROCESS = "import targetcurves; print(targetcurves.loads('a = { 1, 2 }').to_python())"
+
+
+def _fresh_parse(env_changes: dict) -> str:
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    env = dict(os.environ, **env_changes)
+    root = Path(__file__).resolve().parent.parent
+    done = subprocess.run(
+        [sys.executable, "-c", _PARSE_IN_A_FRESH_PROCESS], capture_output=True, text=True, env=env, cwd=root, timeout=60
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stderr == ""
+    return done.stdout.strip()
+
+
+def test_grammar_cache_is_written_and_used(tmp_path):
+    assert _fresh_parse({"XDG_CACHE_HOME": str(tmp_path)}) == "{'a': [1, 2]}"
+    (cache,) = (tmp_path / "targetcurves").iterdir()
+    assert cache.stat().st_size > 0
+    before = cache.stat().st_mtime_ns
+    assert _fresh_parse({"XDG_CACHE_HOME": str(tmp_path)}) == "{'a': [1, 2]}"
+    assert cache.stat().st_mtime_ns == before  # read, not rewritten
+
+
+def test_a_corrupt_grammar_cache_is_rebuilt(tmp_path):
+    _fresh_parse({"XDG_CACHE_HOME": str(tmp_path)})
+    (cache,) = (tmp_path / "targetcurves").iterdir()
+    cache.write_bytes(b"not a pickle at all")
+    assert _fresh_parse({"XDG_CACHE_HOME": str(tmp_path)}) == "{'a': [1, 2]}"
+    cache.write_bytes(cache.read_bytes()[:40])  # truncated by a concurrent writer
+    assert _fresh_parse({"XDG_CACHE_HOME": str(tmp_path)}) == "{'a': [1, 2]}"
+
+
+@pytest.mark.parametrize("kind", ["missing", "read-only", "a file"])
+def test_an_unusable_cache_folder_means_no_cache_not_a_crash(tmp_path, kind):
+    import os
+
+    place = tmp_path / "cache"
+    if kind == "read-only":
+        place.mkdir()
+        place.chmod(0o500)
+    elif kind == "a file":
+        place.write_text("")
+    else:
+        place = tmp_path / "no" / "such" / "folder"
+        tmp_path.chmod(0o500)
+    try:
+        assert _fresh_parse({"XDG_CACHE_HOME": str(place), "TMPDIR": str(place)}) == "{'a': [1, 2]}"
+    finally:
+        tmp_path.chmod(0o700)
+        if place.is_dir():
+            place.chmod(0o700)
+    if os.geteuid() != 0 and kind != "a file":  # root may write anywhere
+        assert not (place / "targetcurves").exists() or not any((place / "targetcurves").iterdir())
+
+
+def test_the_garbage_collector_is_left_as_it_was():
+    import gc
+
+    assert gc.isenabled()
+    loads("a = { 1, 2 }").to_python()
+    with pytest.raises(ParseError):
+        loads("a = +")
+    assert gc.isenabled()
+    gc.disable()
+    try:
+        loads("a = { 1, 2 }").to_python()
+        assert not gc.isenabled()
+    finally:
+        gc.enable()

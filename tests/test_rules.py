@@ -7,10 +7,10 @@ import subprocess
 import sys
 
 import pytest
-from hypothesis import given
+from conftest import ROOT
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from conftest import ROOT
 from targetcurves.cli import main
 from targetcurves.curves import CurveFacts, find_curve_tables, read_curve
 from targetcurves.edits import apply_edits
@@ -357,7 +357,7 @@ def test_backwards_handle_collapses_onto_its_point_as_written():
     assert positions(found) == [(5, 44)]  # dimension 2: the in handle of point 2 lies after it
     assert "the in handle of point 2 (output dimension 2) lies after its point" in found[0].message
     new = fixed(text, found)
-    assert "{ 1.5, 1, 2.50, 3e0 }" in new
+    assert "{ 1.5, 1, 2.50, 3 }" in new  # the point's input as written; its output was already there
     assert lint(new) == []
 
 
@@ -511,8 +511,8 @@ def bezier_curve_text(draw):
     reach = st.floats(-0.5, 2.0)
     in_rows, out_rows = [], []
     for i, x in enumerate(xs):
-        width_before = xs[i] - xs[i - 1] if i else 1.0
-        width_after = xs[i + 1] - xs[i] if i + 1 < n else 1.0
+        width_before = x - xs[i - 1] if i else 1.0
+        width_after = xs[i + 1] - x if i + 1 < n else 1.0
         in_rows.append([c for d in range(dimension) for c in (x - draw(reach) * width_before, draw(value))])
         out_rows.append([c for d in range(dimension) for c in (x + draw(reach) * width_after, draw(value))])
     output = [y[0] for y in ys] if dimension == 1 and draw(st.booleans()) else ys
@@ -523,18 +523,37 @@ def bezier_curve_text(draw):
 def test_regressive_tangent_fixes_change_nothing_that_is_evaluated(text):
     found = lint(text)
     assert {d.code for d in found} <= {"TC114"}
-    if not found:
-        return
+    assume(found and all(d.fix for d in found))
     new = fixed(text, found)
     assert lint(new) == []
     from targetcurves.curves import curve_from_table
 
     before, after = curve_from_table(model(text)["c"]), curve_from_table(model(new)["c"])
-    lo, hi = before.domain
-    xs = [lo + (hi - lo) * k / 200 for k in range(201)]
     import numpy as np
 
-    # Exactly what evaluation used, except in the fringe of Ts's ellipse: a millionth shorter
-    # there, so that the written handles are evaluated as written (the fix settles in one pass).
-    scale = 1 + float(np.max(np.abs(before.output)))
-    assert float(np.max(np.abs(before(xs) - after(xs)))) <= 1e-5 * scale
+    # The fixed file is evaluated as written...
+    assert np.array_equal(after.corrected_handles()[0], after.in_tangent)
+    assert np.array_equal(after.corrected_handles()[1], after.out_tangent)
+    # ...with the handles evaluation used for the original: exactly, or where Ts's own result
+    # would be corrected once more (the fringe of its ellipse) a little shorter, by at most a
+    # thousandth of the segment's width and output extent (here 0.1 to 5 wide, outputs within 3)
+    for used, written in zip(before.corrected_handles(), (after.in_tangent, after.out_tangent)):
+        assert float(np.max(np.abs(used - written))) <= 1e-3 * 6
+
+
+def test_no_fix_where_keep_ratio_flips_a_nearly_zero_handle():
+    text = (
+        "c = { input = { 3, 4 } output = { 0, 1 } interpolation = \"bezier\"\n"
+        "  in_tangent = { { 3, 0 }, { 3.999999, 0 } } out_tangent = { { 5, 0 }, { 4, 1 } } }\n"
+    )
+    found = lint(text)
+    assert codes(found) == ["TC114"] and found[0].fix is None
+
+
+def test_a_huge_3d_curve_with_one_short_row_at_the_end():
+    n = 100_000
+    rows = ",\n".join(f"    {{ {i}, {i}.5, -{i} }}" for i in range(n - 1)) + ",\n    { 7, 7 }"
+    text = f"c = {{\n  input = {{ {', '.join(map(str, range(n)))} }}\n  output = {{\n{rows}\n  }}\n}}\n"
+    found = lint(text)
+    assert codes(found) == ["TC105"]
+    assert positions(found) == [(n + 3, 5)]

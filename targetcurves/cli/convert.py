@@ -48,21 +48,24 @@ def configure(parser) -> None:
     parser.add_argument("--from", dest="from_format", choices=readers, metavar="FORMAT", help=f"input format: {', '.join(readers)} (default: from each input's name)")
     parser.add_argument("-o", "--output", metavar="OUT", help="output file, or folder for several inputs (default: standard output)")
     parser.add_argument("--force", action="store_true", help="overwrite outputs that exist")
-    seen = set()
+    # each option once, in a group named after the formats that declare it ("usda, usdc options")
+    declared: dict[str, tuple[object, list[str]]] = {}
     for converter in converters:
-        group = None
         for option in converter.options:
-            if option.name in seen:
-                continue
-            seen.add(option.name)
-            group = group or parser.add_argument_group(f"{converter.name} options")
-            flag = "--" + option.name.replace("_", "-")
-            if option.flag:
-                group.add_argument(flag, dest=option.name, action="store_true", help=option.help)
-            elif option.repeat:
-                group.add_argument(flag, dest=option.name, action="append", default=[], type=_checked(option.type), metavar=option.metavar, help=option.help)
-            else:
-                group.add_argument(flag, dest=option.name, type=_checked(option.type), nargs=option.nargs, metavar=option.metavar, default=option.default, help=option.help)
+            declared.setdefault(option.name, (option, []))[1].append(converter.name)
+    groups: dict[str, object] = {}
+    for option, owners in declared.values():
+        title = f"{', '.join(owners)} options"
+        group = groups.get(title)
+        if group is None:
+            group = groups[title] = parser.add_argument_group(title)
+        flag = "--" + option.name.replace("_", "-")
+        if option.flag:
+            group.add_argument(flag, dest=option.name, action="store_true", help=option.help)
+        elif option.repeat:
+            group.add_argument(flag, dest=option.name, action="append", default=[], type=_checked(option.type), metavar=option.metavar, help=option.help)
+        else:
+            group.add_argument(flag, dest=option.name, type=_checked(option.type), nargs=option.nargs, metavar=option.metavar, default=option.default, help=option.help)
 
 
 @dataclass

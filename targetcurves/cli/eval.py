@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import sys
 
 from . import EXIT_FINDINGS, EXIT_OK, UsageError
@@ -21,11 +22,16 @@ from .curves import add_include_root, label, load_records, print_table
 LISTED = 20
 
 
+# argparse takes `-1e3` for an option (it knows only `-1` and `-1.5` as negative numbers).
+_NEGATIVE_NUMBER = re.compile(r"^-(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?$")
+
+
 def configure(parser) -> None:
+    parser._negative_number_matcher = _NEGATIVE_NUMBER  # a private hook, stable since argparse began
     parser.add_argument("input", metavar="FILE", help="a Targetware file")
     parser.add_argument("--curve", metavar="NAME", help="the curve's dotted path (`targetcurves curves FILE` lists them)")
     where = parser.add_mutually_exclusive_group(required=True)
-    where.add_argument("--at", nargs="+", type=float, metavar="X", help="inputs to evaluate at (write a negative exponent form as --at=-1e3)")
+    where.add_argument("--at", nargs="+", type=float, metavar="X", help="inputs to evaluate at")
     where.add_argument("--range", nargs=2, type=float, metavar=("A", "B"), help="evenly spaced inputs from A to B")
     parser.add_argument("--samples", type=int, default=11, metavar="N", help="number of inputs with --range (default: 11)")
     parser.add_argument("--format", choices=("table", "json", "csv"), default="table", help="output format (default: table)")

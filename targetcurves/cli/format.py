@@ -60,20 +60,16 @@ def run(args) -> int:
     if not args.paths and not stdin:
         raise UsageError("give the files or folders to format (`.` for the current folder), or `-` for standard input")
     try:
-        formats = FormatConfig(overrides)
         resolver = ConfigResolver(config=args.config, isolated=args.isolated)
+        formats = FormatConfig(resolver, overrides)
         if stdin:
             name = args.stdin_filename or "<stdin>"
-            config = resolver.for_file(args.stdin_filename or "stdin").config
-            return _run_stdin(name, formats.options(config), args)
+            return _run_stdin(name, formats.for_file(args.stdin_filename or "stdin"), args)
         from ..lint.files import discover
 
         found = discover(args.paths, resolver, force_exclude=args.force_exclude or None)
         mode = "diff" if args.diff else "check" if args.check else "write"
-        jobs = [
-            (os.path.abspath(display), display, formats.options(settings.config), mode)
-            for display, settings in found.files
-        ]
+        jobs = [(os.path.abspath(display), display, formats.for_file(display), mode) for display, _ in found.files]
     except (ConfigError, FormatConfigError) as error:
         raise UsageError(str(error)) from None
     for display, message in found.problems:

@@ -1,11 +1,13 @@
 """The lint cache: `.targetcurves_cache/` at the project root (or `cache-dir`).
 
 A file's findings are reused when its bytes, the bytes of every file it included, its settings
-and the linter itself are all unchanged: an entry is keyed by the file's content hash, its
-settings' fingerprint and the linter's fingerprint (the version, and the size and time of each
-of the package's source files, so that an edited checkout never reads stale results), and it
-records the hash of each included file, checked again on use. Results with an include error
-are not cached (a missing file may appear).
+and the linter itself are all unchanged: an entry holds the file's content hash, its settings'
+fingerprint and the linter's fingerprint (the version, and the size and time of each of the
+package's source files, so that an edited checkout never reads stale results), and the hash of
+each included file, all checked on use. As git does with its index, a file whose size and
+modification time equal those recorded when it was hashed, and whose time was then at least
+2 s old, is taken as unchanged without reading it again; any other file is read and hashed.
+Results with an include error are not cached (a missing file may appear).
 
 The cache is one JSON file (never pickle: a cache folder may come from anyone), read once and
 written once per run, atomically, merged with what another run wrote meanwhile. A cache that
@@ -24,8 +26,11 @@ from .engine import FileResult, content_hash
 from .findings import Finding
 
 CACHE_DIR_NAME = ".targetcurves_cache"
-_FORMAT = 1
-_FILE = "lint-v1.json"
+_FORMAT = 2
+_FILE = "lint-v2.json"
+#: A stamp is trusted only when the file's time is this much older than its reading (coarse
+#: file-system clocks tick in up to 2 s).
+RACY_NS = 2_000_000_000
 
 
 @lru_cache(maxsize=1)
@@ -85,6 +90,8 @@ class LintCache:
         self.entries: dict[str, dict] = {}
         self.changed: dict[str, dict] = {}
         self._hashes: dict[str, str] = {}
+        #: files found unchanged by their content whose stamps can now be trusted
+        self.restamped: dict[str, list[int]] = {}
         self._load()
 
     def _load(self) -> None:
@@ -102,44 +109,69 @@ class LintCache:
             return {}
 
     @staticmethod
-    def key(settings_fingerprint: str, data_hash: str) -> str:
-        return f"{linter_fingerprint()}:{settings_fingerprint}:{data_hash}"
+    def key(settings_fingerprint: str) -> str:
+        return f"{linter_fingerprint()}:{settings_fingerprint}"
 
-    def _hash_of(self, path: str) -> str:
-        found = self._hashes.get(path)
-        if found is None:
-            try:
-                with open(path, "rb") as handle:
-                    found = content_hash(handle.read())
-            except OSError:
-                found = ""
-            self._hashes[path] = found
-        return found
+    def _same_content(self, path: str, expected: str, stamp) -> bool:
+        """Does the file still hold the bytes hashed as `expected`? Its stamp answers without
+        reading it when the size and time are unchanged and the time was at least RACY_NS
+        before the bytes were read (git's rule against a change within one clock tick)."""
+        known = self._hashes.get(path)
+        if known is not None:
+            return known == expected
+        same = False
+        try:
+            status = os.stat(path)
+            size, mtime, read_at = stamp
+            if status.st_size == size and status.st_mtime_ns == mtime and read_at - mtime >= RACY_NS:
+                same = True
+            else:
+                from .engine import read_stamped
 
-    def lookup(self, path: str, data: bytes, settings_fingerprint: str) -> FileResult | None:
-        """The cached result for a file with these bytes and settings, or None."""
-        entry = self.entries.get(os.path.abspath(path))
+                data, new_stamp = read_stamped(path)
+                same = content_hash(data) == expected
+                if same and new_stamp[2] - new_stamp[1] >= RACY_NS:
+                    self.restamped[path] = new_stamp
+        except (OSError, TypeError, ValueError):
+            same = False
+        self._hashes[path] = expected if same else ""
+        return same
+
+    def lookup(self, path: str, settings_fingerprint: str, absolute: str | None = None) -> FileResult | None:
+        """The cached result for the file as it is now, with these settings, or None."""
+        absolute = absolute or os.path.abspath(path)
+        entry = self.entries.get(absolute)
         if not isinstance(entry, dict):
             return None
-        data_hash = content_hash(data)
         try:
-            if entry["key"] != self.key(settings_fingerprint, data_hash):
+            if entry["key"] != self.key(settings_fingerprint):
+                return None
+            if not self._same_content(absolute, entry["hash"], entry["stamp"]):
                 return None
             dependencies = entry["dependencies"]
-            for dependency, expected in dependencies.items():
-                if not expected or self._hash_of(dependency) != expected:
+            for dependency, (expected, *stamp) in dependencies.items():
+                if not expected or not self._same_content(dependency, expected, stamp):
                     return None
             findings = [Finding.from_record(_named(record, path)) for record in entry["findings"]]
         except Exception:  # an entry is data from disk: whatever is wrong with it, it is a miss
             return None
-        return FileResult(path, findings, data_hash, dict(dependencies), True, from_cache=True)
+        if absolute in self.restamped or any(d in self.restamped for d in dependencies):
+            refreshed = dict(entry)
+            refreshed["stamp"] = self.restamped.get(absolute, entry["stamp"])
+            refreshed["dependencies"] = {
+                d: [values[0], *self.restamped[d]] if d in self.restamped else values for d, values in dependencies.items()
+            }
+            self.changed[absolute] = refreshed
+        return FileResult(path, findings, entry["hash"], dict(dependencies), True, from_cache=True, stamp=entry["stamp"])
 
     def store(self, result: FileResult, settings_fingerprint: str) -> None:
-        if not result.cacheable or result.content_hash is None:
+        if not result.cacheable or result.content_hash is None or result.stamp is None:
             return
         top = os.path.abspath(result.path)
         self.changed[top] = {
-            "key": self.key(settings_fingerprint, result.content_hash),
+            "key": self.key(settings_fingerprint),
+            "hash": result.content_hash,
+            "stamp": result.stamp,
             "dependencies": result.dependencies,
             "findings": [_unnamed(f.to_record(), top) for f in result.findings],
         }

@@ -33,7 +33,9 @@ _LISTS = ("select", "extend-select", "ignore", "include", "extend-include", "exc
 _TABLES = ("per-file-ignores", "extend-per-file-ignores", "severity")
 _BOOLS = ("allow-outside-roots", "respect-gitignore", "force-exclude")
 _STRINGS = ("output-format", "cache-dir")
-SETTINGS = _LISTS + _TABLES + _BOOLS + _STRINGS
+#: the formatter's section, `[tool.targetcurves.format]` (targetcurves/format_config.py checks it)
+_SECTIONS = ("format",)
+SETTINGS = _LISTS + _TABLES + _BOOLS + _STRINGS + _SECTIONS
 _SELECTOR_SETTINGS = ("select", "extend-select", "ignore")
 
 
@@ -77,6 +79,8 @@ def check_options(values: dict, source: str, section: str) -> Options:
         elif key in _STRINGS:
             if not isinstance(value, str):
                 raise ConfigError(f"{where}`{key}` in {section} must be a string")
+        elif key == "format":
+            _check_format_section(value, where, section)
         elif key == "severity":
             if not isinstance(value, dict):
                 raise ConfigError(f"{where}`severity` in {section} must be a table of rule = \"error\" or \"warning\"")
@@ -104,6 +108,13 @@ def check_options(values: dict, source: str, section: str) -> Options:
             f"{where}`output-format` in {section} must be one of {', '.join(OUTPUT_FORMATS)}, not {values['output-format']!r}"
         )
     return Options(dict(values), source)
+
+
+def _check_format_section(value, where: str, section: str) -> None:
+    # What is inside is the formatter's to check (targetcurves format names the file and the
+    # setting too); importing it here would cost every lint run the formatter's start-up.
+    if not isinstance(value, dict):
+        raise ConfigError(f"{where}`format` in {section} must be a table")
 
 
 def _check_selector(selector: str, where: str) -> None:
@@ -204,6 +215,12 @@ class Settings:
     @property
     def fingerprint(self) -> str:
         """What a cached result depends on, as a digest."""
+        found = self._globs.get("<fingerprint>")
+        if found is None:
+            found = self._globs["<fingerprint>"] = self._digest()
+        return found
+
+    def _digest(self) -> str:
         data = [
             sorted(self.enabled),
             sorted(self.severity.items()),
@@ -280,7 +297,7 @@ class ConfigResolver:
 
     def __init__(self, *, config: str | Path | None = None, isolated: bool = False,
                  overrides: dict | None = None, cwd: Path | None = None):
-        self.cwd = (cwd or Path.cwd()).resolve()
+        self.cwd = Path(os.path.abspath(cwd or os.getcwd()))
         self.overrides = check_options(dict(overrides or {}), "", "the command-line options")
         self._by_folder: dict[Path, Settings] = {}
         self._by_file: dict[Path, Settings] = {}

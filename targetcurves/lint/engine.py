@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import time
 import traceback
 from dataclasses import dataclass, field
 
@@ -21,16 +22,26 @@ from .noqa import Suppressions
 
 
 def content_hash(data: bytes) -> str:
-    return hashlib.blake2b(data, digest_size=16).hexdigest()
+    return hashlib.sha256(data).hexdigest()[:32]
+
+
+def read_stamped(path: str) -> tuple[bytes, list[int]]:
+    """A file's bytes, and its stamp: [size, mtime_ns, when it was read (ns)]. The cache uses
+    the stamp as git uses its index: a file whose size and time are unchanged, and whose time
+    was well before it was read, need not be read and hashed again."""
+    with open(path, "rb") as handle:
+        status = os.fstat(handle.fileno())
+        stamp = [status.st_size, status.st_mtime_ns, time.time_ns()]
+        return handle.read(), stamp
 
 
 @dataclass
 class FileResult:
     path: str
     findings: list[Finding] = field(default_factory=list)
-    #: the hash of the bytes linted, and of each included file (by real path)
+    #: the hash and stamp of the bytes linted, and [hash, *stamp] of each included file (by real path)
     content_hash: str | None = None
-    dependencies: dict[str, str] = field(default_factory=dict)
+    dependencies: dict[str, list] = field(default_factory=dict)
     cacheable: bool = False
     #: --fix / --diff: fixes applied, the diff, and why some fixes were not applied
     fixed: int = 0
@@ -39,6 +50,7 @@ class FileResult:
     #: a bug of ours (or of a rule) met while linting this file
     internal_error: str | None = None
     from_cache: bool = False
+    stamp: list[int] | None = None
 
     @property
     def unreadable(self) -> bool:
@@ -121,8 +133,7 @@ def lint_file(path: str, settings: Settings, *, fix: bool = False, unsafe: bool 
     """Lint (and with `fix` or `diff`, fix) one file. Never raises for bad input."""
     result = FileResult(path)
     try:
-        with open(path, "rb") as handle:
-            data = handle.read()
+        data, result.stamp = read_stamped(path)
     except OSError as error:
         result.findings.append(read_error(path, error))
         return result
@@ -143,13 +154,13 @@ def lint_file(path: str, settings: Settings, *, fix: bool = False, unsafe: bool 
     return result
 
 
-def _dependencies(loaded: Loaded) -> dict[str, str]:
-    """The hash of each included file (a missing one makes the result uncacheable)."""
+def _dependencies(loaded: Loaded) -> dict[str, list]:
+    """[hash, *stamp] of each included file (an unreadable one is never equal again)."""
     found = {}
     for real in list(loaded.documents)[1:]:
         try:
-            with open(real, "rb") as handle:
-                found[real] = content_hash(handle.read())
+            data, stamp = read_stamped(real)
+            found[real] = [content_hash(data), *stamp]
         except OSError:
-            found[real] = ""
+            found[real] = ["", -1, -1, -1]
     return found

@@ -112,18 +112,31 @@ class Glob:
 
 
 class GlobSet:
-    """Several patterns; a path matches when any pattern matches it or one of its folders."""
+    """Several patterns; a path matches when any pattern matches it or one of its folders.
 
-    __slots__ = ("globs",)
+    The patterns are joined into one regular expression per kind (name or anchored, any entry
+    or folders only): a folder search asks this once per entry, thousands of times."""
+
+    __slots__ = ("globs", "_combined")
 
     def __init__(self, patterns):
         self.globs = tuple(Glob.compile(p) for p in patterns)
+        groups: dict[tuple[bool, bool], list[str]] = {}
+        for glob in self.globs:
+            groups.setdefault((glob.anchored, glob.directory_only), []).append(glob.regex.pattern)
+        self._combined = {key: re.compile("|".join(f"(?:{p})" for p in parts)) for key, parts in groups.items()}
 
     def __bool__(self) -> bool:
         return bool(self.globs)
 
     def matches_entry(self, relative: str | None, name: str, is_dir: bool) -> bool:
-        return any(g.matches(relative, name, is_dir) for g in self.globs)
+        for (anchored, directory_only), regex in self._combined.items():
+            if directory_only and not is_dir:
+                continue
+            subject = relative if anchored else name
+            if subject is not None and regex.match(subject) is not None:
+                return True
+        return False
 
     def matches_path(self, parts: list[str], inside: bool, is_dir: bool = False) -> bool:
         """The entry or any folder above it matches. `parts`: the names from the base down to

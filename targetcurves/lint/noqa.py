@@ -23,7 +23,6 @@ from ..diagnostics import Diagnostic, Edit, Fix
 from ..source import SourceFile
 from . import registry
 
-_ANY = re.compile("noqa", re.IGNORECASE)
 _LINE = re.compile(r"(?:^|(?<=\s))--\s*noqa(?![\w-])(?:\s*:)?", re.IGNORECASE)
 _FILE = re.compile(r"(?:^|(?<=\s))--\s*targetcurves\s*:\s*noqa(?![\w-])(?:\s*:)?", re.IGNORECASE)
 # A code (letters then digits) or a kebab-case name (with at least one hyphen): a plain word
@@ -52,8 +51,6 @@ class Directive:
 def parse_directives(document) -> list[Directive]:
     """The noqa directives among a document's comments."""
     source = document.source
-    if not document.comments or not _ANY.search(source.text):
-        return []
     found = []
     for comment in document.comments:
         text = comment.text

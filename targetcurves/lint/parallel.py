@@ -32,6 +32,23 @@ def _lint_task(task) -> FileResult:
     return lint_file(path, _state["settings"][index], **_state["flags"])
 
 
+def _warm_up() -> None:
+    """Build the parser and import the rules once, here, so that forked workers start with
+    them instead of each doing it again; freeze what exists, so the workers' garbage
+    collector does not copy the parent's memory page by page."""
+    import gc
+
+    from ..parser import parse
+    from .engine import _rule_check
+
+    try:
+        parse("", "<warm-up>")
+    except Exception:  # warming up is an optimisation only
+        pass
+    _rule_check()
+    gc.freeze()
+
+
 def lint_files(tasks, *, jobs: int, fix: bool = False, unsafe: bool = False, diff: bool = False) -> list[FileResult]:
     """Lint (path, settings) tasks; results in the same order."""
     flags = {"fix": fix, "unsafe": unsafe, "diff": diff}
@@ -53,7 +70,10 @@ def lint_files(tasks, *, jobs: int, fix: bool = False, unsafe: bool = False, dif
     from concurrent.futures import ProcessPoolExecutor
     from concurrent.futures.process import BrokenProcessPool
 
-    context = multiprocessing.get_context("fork") if sys.platform.startswith("linux") else None
+    context = None
+    if sys.platform.startswith("linux"):
+        context = multiprocessing.get_context("fork")
+        _warm_up()
     results: list[FileResult] = []
     try:
         with ProcessPoolExecutor(workers, mp_context=context, initializer=_initialise, initargs=(table, flags)) as pool:

@@ -79,10 +79,11 @@ def cache_folder(options: LintOptions, resolver: ConfigResolver) -> Path:
     return root / CACHE_DIR_NAME
 
 
-def lint_paths(paths, options: LintOptions | None = None, *, cwd: Path | None = None) -> LintReport:
-    """Lint files and folders. Raises ConfigError for a configuration that cannot be used."""
+def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
+    """Lint files and folders (relative paths from the current folder). Raises ConfigError for
+    a configuration that cannot be used."""
     options = options or LintOptions()
-    resolver = ConfigResolver(config=options.config, isolated=options.isolated, overrides=options.overrides, cwd=cwd)
+    resolver = ConfigResolver(config=options.config, isolated=options.isolated, overrides=options.overrides)
     discovered = discover(paths, resolver, force_exclude=options.force_exclude,
                           respect_gitignore=options.respect_gitignore)
     fixing = options.fix or options.diff
@@ -92,21 +93,16 @@ def lint_paths(paths, options: LintOptions | None = None, *, cwd: Path | None = 
 
         cache = LintCache(cache_folder(options, resolver))
     results: list[FileResult | None] = [None] * len(discovered.files)
+    absolute = [os.path.abspath(path) for path, _ in discovered.files]
     misses = []
     for index, (path, settings) in enumerate(discovered.files):
         if cache is not None:
-            try:
-                with open(path, "rb") as handle:
-                    data = handle.read()
-            except OSError:
-                data = None  # the worker reports it
-            if data is not None:
-                hit = cache.lookup(path, data, settings.fingerprint)
-                if hit is not None and not (fixing and any(
-                    f.fix is not None and f.fix.applies(options.unsafe_fixes) for f in hit.findings
-                )):
-                    results[index] = hit
-                    continue
+            hit = cache.lookup(path, settings.fingerprint, absolute[index])
+            if hit is not None and not (fixing and any(
+                f.fix is not None and f.fix.applies(options.unsafe_fixes) for f in hit.findings
+            )):
+                results[index] = hit
+                continue
         misses.append(index)
     jobs = options.jobs or default_jobs()
     linted = lint_files([discovered.files[i] for i in misses], jobs=jobs, fix=options.fix,
@@ -117,20 +113,19 @@ def lint_paths(paths, options: LintOptions | None = None, *, cwd: Path | None = 
             cache.store(result, discovered.files[index][1].fingerprint)
     if cache is not None:
         cache.save()
-    done = [r for r in results if r is not None]
+    done: list[FileResult] = results  # type: ignore[assignment]  # each one a hit or linted
     findings = [Finding.for_path(registry.IO_ERROR, "io-error", path, message) for path, message in discovered.problems]
-    findings += _merge(done, fixing, options.unsafe_fixes)
+    findings += _merge(done, absolute, fixing, options.unsafe_fixes)
     findings.sort(key=Finding.sort_key)
     messages = [m for r in done for m in r.messages]
     return LintReport(findings, done, resolver, messages)
 
 
-def _merge(results: list[FileResult], fixing: bool, unsafe: bool) -> list[Finding]:
-    linted = {os.path.abspath(r.path) for r in results}
+def _merge(results: list[FileResult], absolute: list[str], fixing: bool, unsafe: bool) -> list[Finding]:
+    linted = set(absolute)
     seen: set[tuple] = set()
     merged = []
-    for result in results:
-        top = os.path.abspath(result.path)
+    for result, top in zip(results, absolute):
         for finding in result.findings:
             if fixing and finding.fix is not None and finding.fix.applies(unsafe):
                 where = os.path.abspath(finding.path)

@@ -10,8 +10,10 @@ CONTRACT (shared by the linter engine and the curve reader; owned by the rules m
 - `check(loaded, rules=None)` (a `targetcurves.loader.Loaded`) returns every Diagnostic of every
   rule (or of the rules named in `rules`), sorted by file and position, each with code, `name`
   (the rule's name), the rule's default severity, the span of the offending value, and `fix`
-  where the rule has one. The loader's findings (TC001–TC004) are passed through; a file that
-  did not parse has only those.
+  where the rule has one. The loader's findings (TC001–TC004) are passed through (a number the
+  loader reported is not reported again from its curve); a file that did not parse has only
+  those, and a curve holding an include that failed is not checked (its findings would only be
+  consequences of the missing file).
 - `check_curve(facts)` runs the curve rules over one curve (`targetcurves.curves.CurveFacts`);
   `targetcurves.curves.read_curve` uses it. Error-level findings make a curve unusable.
 - Pure Python: importing this package or running `check` never imports numpy.
@@ -19,7 +21,8 @@ CONTRACT (shared by the linter engine and the curve reader; owned by the rules m
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Iterable
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
 from . import document, names, shape, tangents  # noqa: F401 - importing registers the rules
 from .base import CurveRule, DocumentRule, Rule, RuleDoc, all_rules, get_rule, suggest

@@ -8,8 +8,9 @@ look at a `Loaded` document; curve rules look at one curve (`targetcurves.curves
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, ClassVar, Iterable, Iterator, Sequence
+from typing import TYPE_CHECKING, ClassVar
 
 from ..diagnostics import Diagnostic, Edit, Fix
 from ..source import Span
@@ -174,8 +175,8 @@ def replace_string_fix(span: Span | None, text: str, message: str) -> Fix | None
 
 # ---- documentation from docstrings -----------------------------------------------------------
 
-_SECTION = re.compile(r"^\*\*(Failing|Passing) example\*\*\s*$", re.M)
-_FENCE = re.compile(r"```[a-z]*\n(.*?)\n```", re.S)
+_SECTION = re.compile(r"^\*\*(Failing|Passing) example\*\*\s*$", re.MULTILINE)
+_FENCE = re.compile(r"```[a-z]*\n(.*?)\n```", re.DOTALL)
 
 
 @dataclass(frozen=True)

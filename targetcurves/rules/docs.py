@@ -82,8 +82,10 @@ def rule_page(rule: type[Rule]) -> str:
         "",
         "## Selecting and silencing",
         "",
-        f"Name the rule as `{doc.code}` or `{doc.name}` in `select`, `ignore` or `per-file-ignores`; "
-        f"silence one line with `-- noqa: {doc.code}` at its end. All rules: [README.md](README.md).",
+        (
+            f"Name the rule as `{doc.code}` or `{doc.name}` in `select`, `ignore` or `per-file-ignores`; "
+            f"silence one line with `-- noqa: {doc.code}` at its end. All rules: [README.md](README.md)."
+        ),
         "",
     ]
     return "\n".join(lines)
@@ -95,10 +97,12 @@ def index_page() -> str:
         "",
         "# Lint rules",
         "",
-        "Every rule has a code and a kebab-case name; either may be used wherever a rule is named "
-        "(`select`, `ignore`, `-- noqa:`, `targetcurves rule`). Error-level findings in a curve make it "
-        "unusable: `targetcurves eval` refuses it and `find_curves` leaves it out. "
-        "`targetcurves rule CODE` prints a page in the terminal.",
+        (
+            "Every rule has a code and a kebab-case name; either may be used wherever a rule is named "
+            "(`select`, `ignore`, `-- noqa:`, `targetcurves rule`). Error-level findings in a curve make it "
+            "unusable: `targetcurves eval` refuses it and `find_curves` leaves it out. "
+            "`targetcurves rule CODE` prints a page in the terminal."
+        ),
         "",
         "| Code | Name | Severity | Fix | What it finds |",
         "|---|---|---|---|---|",

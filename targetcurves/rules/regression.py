@@ -112,26 +112,57 @@ def correct_segment(
     )
 
 
+#: How far the written handles may be from those evaluation uses, as a fraction of the
+#: segment's width (inputs) and of its extent in output (outputs); farther, no fix is offered.
+SETTLE_TOLERANCE = 1e-3
+
+
 def settled_handles(
     start: tuple[float, float], end: tuple[float, float], correction: SegmentCorrection
-) -> tuple[tuple[float, float], tuple[float, float]]:
-    """Handles to write so that evaluation uses them as written: the corrected ones, shortened
-    a little further (about a millionth of their length) where Keep Ratio's own result still
-    fails Ts's regression test. That happens in the "fringe" of Ts's ellipse (one handle much
-    shorter than the other), where its write padding does not cover its read padding; without
-    this, a fixed file would be corrected again, by about 1e-5 of the segment, at each fix."""
+) -> tuple[tuple[float, float], tuple[float, float]] | None:
+    """Handles to write so that evaluation uses them as written, as close as can be to the
+    corrected ones; None when there are none close enough (a fix would change the curve).
+
+    Where one handle is far shorter than the other (the "fringe" of Ts's ellipse) Keep
+    Ratio's own result does not pass Ts's regression test (its write padding does not cover its
+    read padding there), and may even put the short handle behind its point; written as is, it
+    would be corrected again at each evaluation. So a handle behind its point goes onto it, and
+    both are then shortened by the least factor that passes the test (typically a millionth).
+    If that moves a handle by more than SETTLE_TOLERANCE (a nearly zero handle that Keep Ratio
+    flipped to the wrong side, scaling its output offset with it), None.
+    """
     x0, y0 = start
     x1, y1 = end
-    (ox, oy), (ix, iy) = correction.out_handle, correction.in_handle
+    used = correction.out_handle, correction.in_handle
+    (ox, oy), (ix, iy) = used
+    if ox < x0:
+        ox, oy = x0, y0
+    if ix > x1:
+        ix, iy = x1, y1
     interval = x1 - x0
-    shrink = 0.0
-    step = 1e-7
-    for _ in range(64):
+
+    def shortened(shrink: float):
         keep = 1.0 - shrink
-        out_handle = (x0 + (ox - x0) * keep, y0 + (oy - y0) * keep)
-        in_handle = (x1 + (ix - x1) * keep, y1 + (iy - y1) * keep)
-        if not widths_regressive((out_handle[0] - x0) / interval, (x1 - in_handle[0]) / interval):
-            return out_handle, in_handle
-        shrink = step
-        step *= 2
-    return (x0, y0), (x1, y1)  # unreachable in practice: handles on their points never regress
+        return (x0 + (ox - x0) * keep, y0 + (oy - y0) * keep), (x1 + (ix - x1) * keep, y1 + (iy - y1) * keep)
+
+    def regressive(shrink: float) -> bool:
+        out_handle, in_handle = shortened(shrink)
+        return widths_regressive((out_handle[0] - x0) / interval, (x1 - in_handle[0]) / interval)
+
+    if not regressive(0.0):
+        settled = (ox, oy), (ix, iy)
+    else:
+        low, high = 0.0, 1e-7
+        while regressive(high):  # bracket the least shortening that passes, then bisect to it
+            low, high = high, high * 2
+            if high > SETTLE_TOLERANCE:
+                return None
+        for _ in range(40):
+            middle = 0.5 * (low + high)
+            low, high = (middle, high) if regressive(middle) else (low, middle)
+        settled = shortened(high)
+    extent = max(y0, y1, used[0][1], used[1][1]) - min(y0, y1, used[0][1], used[1][1])
+    for (sx, sy), (ux, uy) in zip(settled, used):
+        if abs(sx - ux) > SETTLE_TOLERANCE * interval or abs(sy - uy) > SETTLE_TOLERANCE * extent:
+            return None
+    return settled

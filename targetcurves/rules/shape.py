@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from itertools import islice
 from operator import lt
-from typing import TYPE_CHECKING, Iterator
+from typing import TYPE_CHECKING
 
 from ..diagnostics import Diagnostic
 from .base import CurveRule, describe, key_text

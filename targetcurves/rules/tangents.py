@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from itertools import islice
 from operator import itemgetter, le
-from typing import TYPE_CHECKING, Iterator
+from typing import TYPE_CHECKING
 
 from ..diagnostics import Diagnostic, Edit, Fix
 from .base import CurveRule
@@ -198,7 +199,11 @@ class RegressiveTangent(CurveRule):
     rule "Keep Ratio" (both keep their slope and their ratio of lengths, and are shortened
     until the segment has at most a single vertical tangent). The finding is at the input of
     the handle at fault (for an overreach, the longer one); the fix writes the corrected
-    handles, so the file says what is evaluated.
+    handles, so the file says what is evaluated. Where one handle is far shorter than the
+    other, OpenUSD's own result would be corrected again when read, so the fix shortens both a
+    little more (typically by a millionth) until they are evaluated as written; where even
+    that would move a handle by more than a thousandth of the segment (a nearly zero handle
+    that Keep Ratio flips to the wrong side), no fix is offered: that segment needs a person.
 
     **Failing example**
 
@@ -279,30 +284,30 @@ class RegressiveTangent(CurveRule):
             if c.overreach:
                 message += " and shortens the other handle"
         span = facts.item_span("out_tangent", first, 2 * d + 1) if at_out else facts.item_span("in_tangent", second, 2 * d + 1)
-        return self.at(facts, message, span, self._fix(facts, i, d, c))
-
-    def _fix(self, facts: CurveFacts, i: int, d: int, c: SegmentCorrection) -> Fix | None:
-        edits = []
         xs = facts.input.items
-        ys = facts.output.items if facts.output.scalar else [row[d] for row in facts.output.rows]
-        out_handle, in_handle = settled_handles((xs[i], ys[i]), (xs[i + 1], ys[i + 1]), c)
-        moves = (
-            ("out_tangent", i + 1, out_handle, c.out_backwards and out_handle == c.out_handle, c.out_changed or out_handle != c.out_handle),
-            ("in_tangent", i + 2, in_handle, c.in_backwards and in_handle == c.in_handle, c.in_changed or in_handle != c.in_handle),
-        )
-        for key, point, (hx, hy), backwards, changed in moves:
-            if not changed:
+        ys = {p: facts.output.items[p] if facts.output.scalar else facts.output.rows[p][d] for p in (i, i + 1)}
+        settled = settled_handles((xs[i], ys[i]), (xs[i + 1], ys[i + 1]), c)
+        if settled is None:
+            message += "; no fix is offered: handles written there would not evaluate the same"
+            return self.at(facts, message, span)
+        return self.at(facts, message, span, self._fix(facts, i, d, settled, xs, ys))
+
+    def _fix(self, facts: CurveFacts, i: int, d: int, settled, xs: list, ys: dict) -> Fix | None:
+        """Edits that write the settled handles (see `settled_handles`) over the handles."""
+        edits = []
+        for key, point, handle in (("out_tangent", i + 1, settled[0]), ("in_tangent", i + 2, settled[1])):
+            row = facts.tangent(key).rows[point - 1]
+            if handle == (row[2 * d], row[2 * d + 1]):
                 continue
-            if backwards:  # onto the point: its own numerals, exactly as written
+            if handle == (xs[point - 1], ys[point - 1]):  # onto its point: the point's own numerals
                 texts = (facts.item_text("input", point), _point_output_text(facts, point, d))
             else:
-                texts = (_numeral(hx), _numeral(hy))
-            old_row = facts.table[key][point]
-            for inner, text, value in zip((2 * d + 1, 2 * d + 2), texts, (hx, hy)):
+                texts = (_numeral(handle[0]), _numeral(handle[1]))
+            for inner, text, value in zip((2 * d + 1, 2 * d + 2), texts, handle):
                 span = facts.item_span(key, point, inner)
                 if span is None:
                     return None
-                if (backwards or old_row[inner] != value) and span.text != text:
+                if row[inner - 1] != value and span.text != text:
                     edits.append(Edit(span.path, span.start, span.end, text))
         if not edits:
             return None
@@ -315,10 +320,9 @@ def _handles_inside(xs: list, ins: list, outs: list, column: int) -> bool:
     get = itemgetter(column)
     out_x = list(map(get, outs))
     in_x = list(map(get, ins))
-    after = islice(xs, 1, None)
     return (
         all(map(le, xs, out_x[:-1]))
-        and all(map(le, out_x[:-1], after))
+        and all(map(le, out_x[:-1], islice(xs, 1, None)))
         and all(map(le, xs, in_x[1:]))
         and all(map(le, in_x[1:], islice(xs, 1, None)))
     )
@@ -387,5 +391,5 @@ class UnusedTangents(CurveRule):
             why = "no point's interpolation is bezier"
         else:
             why = "the curve's interpolation is linear (the default)"
-        first = next(k for k in facts.table.keys() if k in ("in_tangent", "out_tangent"))
+        first = next(k for k in facts.table if k in ("in_tangent", "out_tangent"))
         yield self.at(facts, f"the tangents have no effect: {why}", facts.key_span(first))
