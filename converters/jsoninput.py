@@ -12,7 +12,7 @@ from targetcurves.converter import ConversionError, Options
 from targetcurves.diagnostics import Diagnostic
 
 #: valid JSON that is not a valid document / curves file (the message names the JSON path)
-INVALID_JSON_STRUCTURE = "TC901"
+INVALID_JSON_STRUCTURE = "TC801"
 
 
 def load_json(source: Path | bytes, options: Options) -> tuple[Any, str]:

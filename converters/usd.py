@@ -9,7 +9,7 @@ file -> USD -> file loses nothing; an edited spline wins over the stored copy of
 
 Reading: every spline attribute of the stage. Ours become their curves again; splines authored
 by other tools become one scalar curve each, named by their prim path and attribute name.
-Whatever Ts can express and Targetware cannot is reported by name (TC902), never dropped.
+Whatever Ts can express and Targetware cannot is reported by name (TC802), never dropped.
 
 usd-core is imported only when a USD file is read or written.
 """
@@ -34,9 +34,9 @@ from targetcurves.model import Table
 from .curvedata import CANONICAL_KEYS, curve_records, curve_table, get_path, keys_of, make_record, point_methods, set_path
 
 #: a spline (or stage) feature with no Targetware equivalent, converted as told in the message
-USD_UNSUPPORTED = "TC902"
+USD_UNSUPPORTED = "TC802"
 #: a curve feature a Ts spline can't hold (a vertical handle), written as told in the message
-USD_UNREPRESENTABLE = "TC903"
+USD_UNREPRESENTABLE = "TC803"
 
 FORMAT_VERSION = 1
 DICT_KEY = "targetcurves"

@@ -1,8 +1,9 @@
 """The numeric curve model and its exact, vectorised evaluator (SPEC section 3).
 
 A :class:`Curve` validates its points once, corrects regressive Bezier handles with the rule
-OpenUSD's Ts library applies when it evaluates a spline, and precomputes per-segment tables, in
-the manner of ``scipy.interpolate.PPoly``: evaluating is then vectorised numpy.
+OpenUSD's Ts library applies when it evaluates a spline, and precomputes per-segment tables
+(on the first evaluation), in the manner of ``scipy.interpolate.PPoly``: evaluating is then
+vectorised numpy.
 
 How evaluation works (see docs/curves.md for the semantics):
 
@@ -12,9 +13,9 @@ How evaluation works (see docs/curves.md for the semantics):
   segment, plus one zero-width cell at the last point. A cell is found in O(1) by a uniform
   bucket table with a few exact corrections (equivalent to ``np.searchsorted(..., "right")``).
 * In a general Bezier cell, t with X(t) = x is found by a polynomial guess of t(x) fitted at
-  construction, then one Newton step. The guess of every cell is certified at construction:
-  its sampled error E must satisfy ``max|X''| E^2 / (2 min X') <= 1e-16`` (the Newton error
-  bound), else the cell is split, and a cell still failing at the depth limit (next to a
+  construction, then two Newton steps. The guess of every cell is certified: its sampled
+  error E must satisfy ``K (K E^2)^2 <= 1e-16`` with ``K = max|X''| / (2 min X')`` (the Newton
+  error bound), else the cell is split, and a cell still failing at the depth limit (next to a
   vertical tangent) is marked *hard*: queries landing in it are solved by a bracketed
   Newton-bisection iteration to machine precision instead. The answer is exact to ~1e-15 of t.
 * Queries are processed in cache-sized chunks; dimensions share the cell search, and dimensions
@@ -549,7 +550,6 @@ class Curve:
                 grp.hard = np.append(hard, False)
                 grp.hard_any = bool(hard.any())
                 self._groups.append(grp)
-        self._cell_seg = np.append(cseg, S)  # the terminal cell belongs to no segment (index S)
         self._bucket = self._make_bucket(self._bp)
         self._built = True
 

@@ -212,7 +212,7 @@ def test_options_fall_back_to_defaults_and_collect_reports():
 
     options = Options({"time_scale": None, "bake": 2.0}, source_name="x")
     assert options.get("time_scale", 1.0) == 1.0 and options.get("bake") == 2.0
-    options.report(Diagnostic("TC902", "a note"))
+    options.report(Diagnostic("TC802", "a note"))
     assert [d.message for d in options.diagnostics] == ["a note"]
 
 

@@ -67,7 +67,7 @@ def test_invalid_document_json_is_named(text, where):
     if where is None:
         assert diagnostic.code == "TC001"
     else:
-        assert diagnostic.code == "TC901"
+        assert diagnostic.code == "TC801"
         assert diagnostic.message.startswith(where + ":"), diagnostic.message
 
 

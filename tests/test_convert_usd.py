@@ -76,7 +76,7 @@ def test_curves_from_the_splines_alone_evaluate_identically(tmp_path_factory, su
     path = tmp_path_factory.mktemp("rt") / ("doc" + suffix)
     convert_to_usd(document, path, time_scale=scale)
     back, options = read_usd(path, no_document=True)
-    assert not [d for d in options.diagnostics if d.code == "TC902"]
+    assert not [d for d in options.diagnostics if d.code == "TC802"]
     assert_same_curves(document, back, seed)
 
 
@@ -169,7 +169,7 @@ def test_vertical_handle_is_reported(tmp_path):
 
     text = "c = { input = { 0, 1 }, output = { 0, 1 }, interpolation = \"bezier\", in_tangent = { { 0, 0 }, { 1, 1 } }, out_tangent = { { 0, 0.5 }, { 1, 1 } } }\n"
     options = convert_to_usd(loads(text), tmp_path / "v.usda")
-    assert [d.code for d in options.diagnostics] == ["TC903"]
+    assert [d.code for d in options.diagnostics] == ["TC803"]
     assert "out handle of point 1 is vertical" in options.diagnostics[0].message
 
 
@@ -260,7 +260,7 @@ def test_splines_of_other_tools_evaluate_as_usd_says(tmp_path):
         tolerance = 1e-6 if name == "grip" else 1e-9
         assert np.max(np.abs(curve(xs) - expected)) <= tolerance * max(1.0, np.ptp(expected)), name
     messages = [d.message for d in options.diagnostics]
-    assert all(d.code == "TC902" for d in options.diagnostics)
+    assert all(d.code == "TC802" for d in options.diagnostics)
     assert any(m.startswith("/World/arm.jump:") and "dual-valued" in m for m in messages)
     assert any(m.startswith("/World/arm.jump:") and "value block" in m for m in messages)
     assert any(m.startswith("/World/arm.reach:") and "slope 3.0" in m for m in messages)

@@ -453,3 +453,32 @@ def test_derivatives_agree_with_ts():
     ours = curve(xq, nu=1)
     ts = np.array([spline.EvalDerivative(float(x)) for x in xq])
     np.testing.assert_allclose(ours, ts, rtol=1e-9, atol=1e-9)
+
+
+@given(
+    st.one_of(st.just(0.0), st.floats(0.0, 3.0)),
+    st.one_of(st.just(0.0), st.floats(0.0, 3.0)),
+    st.floats(-3.0, 3.0),
+    st.floats(-3.0, 3.0),
+    st.floats(0.1, 3.0),
+    st.floats(-5.0, 5.0),
+)
+def test_corrected_handles_match_ts_keep_ratio(w1, w2, s1, s2, h, x0):
+    """Our corrected handles equal what Ts's Keep Ratio de-regression writes.
+
+    Spline.AdjustRegressiveTangents under the Keep Ratio authoring mode runs the same
+    Ts_RegressionPreventerBatchAccess::ProcessSegment(..., KeepRatio) that _EvalBezier runs
+    at evaluation time, and exposes the resulting widths and slopes."""
+    x1 = x0 + h
+    curve = Curve([x0, x1], [0.0, 1.0], [[x0, 0.0], [x1 - w2 * h, 1.0 - w2 * h * s2]], [[x0 + w1 * h, w1 * h * s1], [x1, 1.0]], "bezier")
+    spline = ts_spline(curve)
+    # the same verdict (TC114 reports exactly what Ts would change)
+    assert spline.HasRegressiveTangents() == any(c.overreach for c in curve.regressive_segments())
+    with Ts.AntiRegressionAuthoringSelector(Ts.AntiRegressionKeepRatio):
+        spline.AdjustRegressiveTangents()
+    k0, k1 = spline.GetKnots().values()
+    cin, cout = curve.corrected_handles()
+    assert cout[0, 0] - x0 == pytest.approx(k0.GetPostTanWidth(), rel=1e-13, abs=1e-14)
+    assert x1 - cin[1, 0] == pytest.approx(k1.GetPreTanWidth(), rel=1e-13, abs=1e-14)
+    assert cout[0, 1] == pytest.approx(k0.GetPostTanWidth() * k0.GetPostTanSlope(), rel=1e-13, abs=1e-14)
+    assert 1.0 - cin[1, 1] == pytest.approx(k1.GetPreTanWidth() * k1.GetPreTanSlope(), rel=1e-13, abs=1e-14)
