@@ -130,30 +130,36 @@ def knot_rows(record: CurveRecord, d: int, scale: float, problems: list[str] | N
     collapses onto it (as evaluation does); a vertical handle (no width, some height) can't
     be a Ts tangent: it is written flat, and said in `problems`."""
     xs, methods = record.input, point_methods(record)
-    ys = [row[d] for row in record.outputs]
+    ys = record.output if record.is_scalar else [row[d] for row in record.output]
     tin, tout = record.in_tangent, record.out_tangent
-    n = len(xs)
-    rows = []
-    for i in range(n):
-        x, y = xs[i], ys[i]
+    last = len(xs) - 1
+    hx_at, hy_at = 2 * d, 2 * d + 1
+    rows: list[KnotRow] = []
+    append = rows.append
+    before = None  # the previous point's method
+    for i, x in enumerate(xs):
+        y, method = ys[i], methods[i]
         pre_w = pre_s = post_w = post_s = 0.0
-        if i < n - 1 and methods[i] == "bezier":
-            hx, hy = tout[i][2 * d], tout[i][2 * d + 1]
+        if method == "bezier" and i < last:
+            handle = tout[i]
+            hx, hy = handle[hx_at], handle[hy_at]
             width = hx - x
             if width > 0:
                 post_w = width * scale
                 post_s = (hy - y) / post_w
             elif width == 0 and hy != y and problems is not None:
                 problems.append(f"the out handle of point {i + 1} is vertical")
-        if i > 0 and methods[i - 1] == "bezier":
-            hx, hy = tin[i][2 * d], tin[i][2 * d + 1]
+        if before == "bezier":
+            handle = tin[i]
+            hx, hy = handle[hx_at], handle[hy_at]
             width = x - hx
             if width > 0:
                 pre_w = width * scale
                 pre_s = (y - hy) / pre_w
             elif width == 0 and hy != y and problems is not None:
                 problems.append(f"the in handle of point {i + 1} is vertical")
-        rows.append((x * scale, float(y), methods[i], pre_w, pre_s, post_w, post_s))
+        append((x * scale, float(y), method, pre_w, pre_s, post_w, post_s))
+        before = method
     return rows
 
 
@@ -172,7 +178,7 @@ def used_tangents_only(rows: list[KnotRow]) -> list[KnotRow]:
 
 def extrapolations(record: CurveRecord, d: int, scale: float) -> tuple[tuple[str, float], tuple[str, float]]:
     """(mode, slope) before and after the knots: SPEC section 4."""
-    xs, rows = record.input, record.outputs
+    xs, ys = record.input, record.output
     out = []
     for side, behaviour in (("pre", record.pre), ("post", record.post)):
         if behaviour == "constant":
@@ -181,37 +187,58 @@ def extrapolations(record: CurveRecord, d: int, scale: float) -> tuple[tuple[str
             slope = 0.0
             if len(xs) > 1:
                 a, b = (0, 1) if side == "pre" else (-2, -1)
-                slope = (rows[b][d] - rows[a][d]) / ((xs[b] - xs[a]) * scale)
+                ya, yb = (ys[a], ys[b]) if record.is_scalar else (ys[a][d], ys[b][d])
+                slope = (yb - ya) / ((xs[b] - xs[a]) * scale)
             out.append(("Sloped", slope))
         else:
             out.append((_LOOPS[behaviour], 0.0))
     return out[0], out[1]
 
 
-def _make_spline(Ts, rows: list[KnotRow], pre: tuple[str, float], post: tuple[str, float]):
-    interp = {"step": Ts.InterpHeld, "linear": Ts.InterpLinear, "bezier": Ts.InterpCurve}
-    spline = Ts.Spline("double")
-    spline.SetCurveType(Ts.CurveTypeBezier)
-    knot = Ts.Knot
-    for time, value, method, pre_w, pre_s, post_w, post_s in rows:
-        spline.SetKnot(
-            knot(
-                typeName="double",
-                time=time,
-                value=value,
-                nextInterp=interp[method],
-                preTanWidth=pre_w,
-                preTanSlope=pre_s,
-                postTanWidth=post_w,
-                postTanSlope=post_s,
-            )
+class _SplineMaker:
+    """Ts splines from knot rows with little Python per knot: one `Ts.Knot` is reused (SetKnot
+    copies it) through setters bound once, and the extrapolations without a slope are made once."""
+
+    def __init__(self):
+        from pxr import Ts
+
+        self.Ts = Ts
+        self.interp = {"step": Ts.InterpHeld, "linear": Ts.InterpLinear, "bezier": Ts.InterpCurve}
+        knot = self.knot = Ts.Knot(typeName="double")
+        self.setters = (
+            knot.SetTime,
+            knot.SetValue,
+            knot.SetNextInterpolation,
+            knot.SetPreTanWidth,
+            knot.SetPreTanSlope,
+            knot.SetPostTanWidth,
+            knot.SetPostTanSlope,
         )
-    for (mode, slope), setter in ((pre, spline.SetPreExtrapolation), (post, spline.SetPostExtrapolation)):
-        extrapolation = Ts.Extrapolation(getattr(Ts, "Extrap" + mode))
-        if mode == "Sloped":
-            extrapolation.slope = slope
-        setter(extrapolation)
-    return spline
+        self.fixed = {mode: Ts.Extrapolation(getattr(Ts, "Extrap" + mode)) for mode in ("Held", *_LOOPS.values())}
+
+    def __call__(self, rows: list[KnotRow], pre: tuple[str, float], post: tuple[str, float]):
+        Ts, interp, knot = self.Ts, self.interp, self.knot
+        set_time, set_value, set_interp, set_pre_w, set_pre_s, set_post_w, set_post_s = self.setters
+        spline = Ts.Spline("double")
+        spline.SetCurveType(Ts.CurveTypeBezier)
+        set_knot = spline.SetKnot
+        for time, value, method, pre_w, pre_s, post_w, post_s in rows:
+            set_time(time)
+            set_value(value)
+            set_interp(interp[method])
+            set_pre_w(pre_w)
+            set_pre_s(pre_s)
+            set_post_w(post_w)
+            set_post_s(post_s)
+            set_knot(knot)
+        for (mode, slope), setter in ((pre, spline.SetPreExtrapolation), (post, spline.SetPostExtrapolation)):
+            extrapolation = self.fixed.get(mode)
+            if extrapolation is None:
+                extrapolation = Ts.Extrapolation(getattr(Ts, "Extrap" + mode))
+                if mode == "Sloped":
+                    extrapolation.slope = slope
+            setter(extrapolation)
+        return spline
 
 
 # ---- writing --------------------------------------------------------------------------------
@@ -319,6 +346,12 @@ def _document_json(table: Table, options: Options) -> str | None:
     from targetcurves.jsonform import to_json_value
 
     try:
+        # json.dumps checks every float in C (allow_nan=False): no check of our own first
+        return json.dumps(to_json_value(table, finite=True), ensure_ascii=False, separators=(",", ":"), allow_nan=False)
+    except ValueError:
+        pass
+    try:
+        # a non-finite number: to_json_value's ParseError says where
         return json.dumps(to_json_value(table), ensure_ascii=False, separators=(",", ":"), allow_nan=False)
     except ParseError as error:
         for diagnostic in error.diagnostics:

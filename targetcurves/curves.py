@@ -611,6 +611,113 @@ def _rows_or_items(part: RowsFacts) -> list:
     return [row if row is not None else item for row, item in zip(part.rows, part.items)]
 
 
+def read_clean_curve(table: Table, path: str = "") -> CurveRecord | None:
+    """The record `read_curve` gives for a plainly well-formed curve, found without running
+    the rules; None for any curve that needs their judgement (then call `read_curve`).
+
+    Plainly well-formed is what no error-level curve rule objects to: `input` a non-empty
+    list of finite, strictly increasing numbers; `output` as many finite numbers, or as many
+    rows of D >= 1 finite numbers; both tangent tables or neither, each as many rows of 2·D
+    finite numbers; `interpolation` missing, a known name or a list of as many known names;
+    each behaviour spelled once, a known name; and tangents wherever a segment is bezier.
+    Anything else (a finding, or a doubt, such as a sum of finite numbers that overflows)
+    gives None. The record's fields are those `read_curve` gives; its `diagnostics` are
+    empty: the warning-level rules are not run (converters refuse only errors)."""
+    inputs = table.get("input")
+    if type(inputs) is not Table or not inputs.is_array:
+        return None
+    xs = inputs.array()
+    n = len(xs)
+    if not n or not _NUMBER_TYPES.issuperset(map(type, xs)) or not _all_finite(xs):
+        return None
+    if n > 1 and not all(map(lt, xs, islice(xs, 1, None))):
+        return None
+    record = CurveRecord(path, table, [], input=xs)
+    outputs = _clean_rows(table.get("output"), n, None)
+    if outputs is None:
+        return None
+    record.is_scalar, record.dimension, record.output = outputs
+    in_tangent, out_tangent = table.get("in_tangent", _MISSING), table.get("out_tangent", _MISSING)
+    if (in_tangent is _MISSING) != (out_tangent is _MISSING):
+        return None
+    if in_tangent is not _MISSING:
+        size = 2 * record.dimension
+        in_rows, out_rows = _clean_rows(in_tangent, n, size), _clean_rows(out_tangent, n, size)
+        if in_rows is None or out_rows is None:
+            return None
+        record.in_tangent, record.out_tangent = in_rows[2], out_rows[2]
+    interpolation = table.get("interpolation", _MISSING)
+    if type(interpolation) is str:
+        if interpolation not in INTERPOLATIONS:
+            return None
+        record.interpolation = interpolation
+        bezier = interpolation == "bezier" and n > 1
+    elif type(interpolation) is Table:
+        methods = interpolation.array()
+        if not interpolation.is_array or len(methods) != n or not _STR.issuperset(map(type, methods)):
+            return None
+        if not _INTERPOLATION_SET.issuperset(methods):
+            return None
+        record.interpolation = list(methods)
+        bezier = "bezier" in islice(methods, n - 1)
+    elif interpolation is _MISSING:
+        bezier = False
+    else:
+        return None
+    if bezier and in_tangent is _MISSING:
+        return None
+    for side, canonical, alternate in _BEHAVIOUR_KEYS:
+        value = table.get(canonical, _MISSING)
+        key = canonical
+        if alternate in table:
+            if value is not _MISSING:
+                return None  # both spellings: conflicting-spelling
+            value, key = table[alternate], alternate
+        if value is _MISSING:
+            continue
+        if type(value) is not str or value not in BEHAVIOURS:
+            return None
+        if side == "pre":
+            record.pre, record.pre_key = value, key
+        else:
+            record.post, record.post_key = value, key
+    return record
+
+
+_INTERPOLATION_SET = frozenset(INTERPOLATIONS)
+_STR = frozenset((str,))
+_BEHAVIOUR_KEYS = (("pre", "pre_behaviour", "pre_behavior"), ("post", "post_behaviour", "post_behavior"))
+
+
+def _clean_rows(value, n: int, size: int | None):
+    """(scalar, D, items) of a plainly well-formed `output` (size None: numbers or rows of
+    any one length D >= 1) or tangent table (rows of `size` numbers); None otherwise."""
+    if type(value) is not Table or not value.is_array or value.array_length != n:
+        return None
+    lexed = _lexed_rows(value)
+    if lexed is not None:
+        rows = lexed
+    else:
+        items = value.array()
+        types = set(map(type, items))
+        if size is None and types <= _NUMBER_TYPES:
+            return (True, 1, items) if _all_finite(items) else None
+        if types != {Table} or not all(item.is_array for item in items):
+            return None
+        rows = [item.array() for item in items]
+        if not _NUMBER_TYPES.issuperset(map(type, chain.from_iterable(rows))):
+            return None
+    lengths = set(map(len, rows))
+    if len(lengths) != 1:
+        return None
+    (length,) = lengths
+    if length == 0 or (size is not None and length != size):
+        return None
+    if not _all_finite(chain.from_iterable(rows)):
+        return None
+    return False, length, list(rows)
+
+
 def read_curves(table: Table) -> list[CurveRecord]:
     """Every curve of a document, read (usable or not), in document order."""
     return [read_curve(curve, path) for path, curve in find_curve_tables(table)]
@@ -644,6 +751,7 @@ __all__ = [
     "find_curves",
     "format_path",
     "parse_path",
+    "read_clean_curve",
     "read_curve",
     "read_curves",
 ]

@@ -8,8 +8,9 @@ edit was meant to change, so that a fix can never silently alter anything else.
 
 from __future__ import annotations
 
-from pathlib import Path
+import os
 from collections.abc import Callable, Iterable, Sequence
+from pathlib import Path
 
 from .diagnostics import Edit, ParseError
 from .loader import Loader, _Job
@@ -93,6 +94,87 @@ def only_at(*paths: Sequence) -> Expectation:
         return _difference(before, after, (), allowed)
 
     return check
+
+
+def within_edits(edits: Sequence[Edit], path: str | None) -> Expectation:
+    """An expectation: the data may change only where the edits touched the text (what a lint
+    fix means: it edits the values it fixes and nothing else)."""
+    top = os.path.realpath(path if path is not None else "<string>")
+
+    def check(before: Table, after: Table) -> str | None:
+        changed = changed_outside(before, after, list(edits), top)
+        return f"`{changed}`" if changed is not None else None
+
+    return check
+
+
+def shifted_regions(edits: list[Edit]) -> list[tuple[int, int]]:
+    """Where each edit's new text stands in the edited text (edits sorted, non-overlapping)."""
+    regions = []
+    delta = 0
+    for edit in edits:
+        start = edit.start + delta
+        regions.append((start, start + len(edit.text)))
+        delta += len(edit.text) - (edit.end - edit.start)
+    return regions
+
+
+def shifted_offset(offset: int, edits: list[Edit]) -> int:
+    """Where an offset of the old text moves to in the edited text."""
+    delta = 0
+    for edit in edits:
+        if edit.end <= offset and not (edit.start == edit.end == offset):
+            delta += len(edit.text) - (edit.end - edit.start)
+        elif edit.start <= offset < edit.end:
+            return edit.start + delta
+        else:
+            break
+    return offset + delta
+
+
+def changed_outside(old: Table, new: Table, edits: list[Edit], top: str, where: str = "") -> str | None:
+    """The dotted path of the first difference between two loads of a file that is not written
+    inside a region the edits touched (before or after them), or None. `top` is the real path
+    of the edited file: a value from another file (an include) never counts as edited."""
+    edits = sorted(edits, key=lambda e: (e.start, e.end))
+    old_regions = [(e.start, e.end) for e in edits]
+    new_regions = shifted_regions(edits)
+    if same_value(old, new):
+        return None
+    real: dict[str, str] = {}
+
+    def touches(span, regions) -> bool:
+        if span is None:
+            return False
+        path = real.get(span.path)
+        if path is None:
+            path = real[span.path] = os.path.realpath(span.path)
+        if path != top:
+            return False
+        return any(span.start <= b and a <= span.end for a, b in regions)
+
+    stack = [(old, new, where)]
+    while stack:
+        a, b, prefix = stack.pop()
+        keys = list(a.keys()) + [k for k in b.keys() if k not in a]
+        for key in keys:
+            dotted = f"{prefix}.{key}" if prefix else str(key)
+            if key not in b:
+                if not touches(a.entry_span(key), old_regions):
+                    return dotted
+            elif key not in a:
+                if not touches(b.entry_span(key), new_regions):
+                    return dotted
+            else:
+                x, y = a.get(key), b.get(key)
+                if type(x) is Table and type(y) is Table:
+                    if not same_value(x, y):
+                        stack.append((x, y, dotted))
+                elif not same_value(x, y):
+                    if not (touches(a.value_span(key), old_regions) and touches(b.value_span(key), new_regions)):
+                        return dotted
+    return None
+
 
 
 def _unchanged(before: Table, after: Table) -> str | None:

@@ -15,6 +15,7 @@ from __future__ import annotations
 import json
 import math
 import re
+from itertools import chain
 from typing import Any
 
 from .diagnostics import Diagnostic, ParseError
@@ -49,14 +50,54 @@ def decode_key(text: str) -> int | str:
     return text
 
 
-def to_json_value(table: Table) -> Any:
-    """The JSON-ready value of a table (lists, dicts, numbers, strings, bools, None)."""
-    problems: list[Diagnostic] = []
+def to_json_value(table: Table, *, finite: bool = False) -> Any:
+    """The JSON-ready value of a table (lists, dicts, numbers, strings, bools, None).
+
+    A non-finite number raises ParseError (TC004, naming where it is). `finite=True` skips
+    that check, for a caller that knows every number is finite or checks afterwards (as
+    `json.dumps(..., allow_nan=False)` does, in C)."""
     with gc_paused():
+        try:
+            return _plain(table, not finite)
+        except _NotFinite:
+            pass
+        # something is (or may be) not finite: the careful walk, which says where
+        problems: list[Diagnostic] = []
         value = _encode(table, problems)
     if problems:
         raise ParseError(problems)
     return value
+
+
+class _NotFinite(Exception):
+    """A number that may not be finite (or a sum of finite ones that overflows)."""
+
+
+def _plain(table: Table, check: bool) -> Any:
+    """The JSON value, fast: number tables copied whole, each checked by one sum in C; raises
+    _NotFinite at any doubt (then `_encode` finds the culprits)."""
+    if table._origins is None and not table._hash:
+        # Read as one number token (or a row of one): plain numbers, copied at C speed.
+        value = table._to_python()
+        if check and value:
+            try:
+                total = sum(chain.from_iterable(value)) if type(value[0]) is list else sum(value)
+                finite = math.isfinite(total)
+            except OverflowError:
+                finite = False
+            if not finite:
+                raise _NotFinite
+        return value
+    if table._hash:
+        out: Any = {encode_key(k): _plain(v, check) if type(v) is Table else v for k, v in table.items()}
+        values = out.values()
+    else:
+        out = values = [_plain(v, check) if type(v) is Table else v for v in table._seq]
+    if check and float in set(map(type, values)):
+        for v in values:
+            if type(v) is float and not math.isfinite(v):
+                raise _NotFinite
+    return out
 
 
 def _encode(table: Table, problems: list[Diagnostic], path: str = "") -> Any:
@@ -91,6 +132,12 @@ def _encode(table: Table, problems: list[Diagnostic], path: str = "") -> Any:
 
 
 def dumps(table: Table, indent: int | None = 2) -> str:
+    try:
+        # json checks every float in C (allow_nan=False): no check of our own first
+        return json.dumps(to_json_value(table, finite=True), indent=indent, ensure_ascii=False, allow_nan=False) + "\n"
+    except ValueError:
+        pass
+    # a non-finite number: to_json_value's ParseError says where
     return json.dumps(to_json_value(table), indent=indent, ensure_ascii=False, allow_nan=False) + "\n"
 
 

@@ -75,3 +75,17 @@ def test_any_callable_can_say_what_was_meant():
 
 def test_apply_edits_is_unchanged():
     assert apply_edits("abc", [Edit("p", 0, 1, "x"), Edit("p", 0, 2, "y")]) == ("xbc", [Edit("p", 0, 1, "x")])
+
+
+def test_within_edits_allows_only_the_edited_values():
+    from targetcurves.edits import within_edits
+
+    text = "curve = { input = { 0, 1 } output = { 0, 2 } pre_behavior = \"cycle\" }\n"
+    start = text.index("pre_behavior")
+    rename = Edit("x.graphics", start, start + len("pre_behavior"), "pre_behaviour")
+    assert "pre_behaviour" in apply_and_verify(text, [rename], "x.graphics", within_edits([rename], "x.graphics"))
+    # an edit that also changes a value it does not touch is refused
+    far = text.index("2 }")
+    sneaky = Edit("x.graphics", far, far + 1, "3")
+    with pytest.raises(EditError, match="output"):
+        apply_and_verify(text, [rename, sneaky], "x.graphics", within_edits([rename], "x.graphics"))

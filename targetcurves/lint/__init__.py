@@ -11,8 +11,26 @@ Modules: `config` (settings files), `files` (which files), `engine` (one file), 
 
 from __future__ import annotations
 
-from .config import ConfigError
-from .findings import Finding
-from .runner import LintOptions, LintReport, lint_paths
+import importlib
+
+# Loaded on first use: `targetcurves format` imports lint.config and lint.files only, and
+# should not pay for the runner and the rules at start-up.
+_EXPORTS = {
+    "ConfigError": "config",
+    "Finding": "findings",
+    "LintOptions": "runner",
+    "LintReport": "runner",
+    "lint_paths": "runner",
+}
+
+
+def __getattr__(name: str):
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'targetcurves.lint' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
 
 __all__ = ["ConfigError", "Finding", "LintOptions", "LintReport", "lint_paths"]

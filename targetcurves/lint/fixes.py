@@ -21,10 +21,9 @@ import difflib
 import os
 from dataclasses import dataclass
 
-from ..diagnostics import Diagnostic, Edit
-from ..edits import apply_edits
+from ..diagnostics import Diagnostic
+from ..edits import apply_edits, changed_outside, shifted_offset
 from ..fileio import write_atomic
-from ..model import Table, same_value
 
 MAX_PASSES = 10
 
@@ -124,82 +123,19 @@ def _attempt(text: str, fixes: list[Diagnostic], before, path: str, settings, to
     after = check_text(new_text, path, settings)
     if after.loaded.errors:
         return f"the fixed text would not load: {after.loaded.errors[0].message}"
-    old_regions = [(e.start, e.end) for e in edits]
-    new_regions = _new_regions(edits)
-    changed = _model_change(before.loaded.table, after.loaded.table, old_regions, new_regions, top)
+    changed = changed_outside(before.loaded.table, after.loaded.table, edits, top)
     if changed is not None:
         return f"it would change `{changed}`, which the fix does not edit"
     for diagnostic in fixes:
         span = diagnostic.span
         if span is None or os.path.realpath(span.path) != top:
             continue
-        moved = _map_offset(span.start, edits)
+        moved = shifted_offset(span.start, edits)
         for later in after.diagnostics:
             if later.code == diagnostic.code and later.message == diagnostic.message and later.span is not None \
                     and later.span.start == moved and os.path.realpath(later.span.path) == top:
                 return "the finding is still there after it"
     return _Pass(new_text, after)
-
-
-def _new_regions(edits: list[Edit]) -> list[tuple[int, int]]:
-    regions = []
-    delta = 0
-    for edit in edits:
-        start = edit.start + delta
-        regions.append((start, start + len(edit.text)))
-        delta += len(edit.text) - (edit.end - edit.start)
-    return regions
-
-
-def _map_offset(offset: int, edits: list[Edit]) -> int:
-    delta = 0
-    for edit in edits:
-        if edit.end <= offset and not (edit.start == edit.end == offset):
-            delta += len(edit.text) - (edit.end - edit.start)
-        elif edit.start <= offset < edit.end:
-            return edit.start + delta
-        else:
-            break
-    return offset + delta
-
-
-def _model_change(old: Table, new: Table, old_regions, new_regions, top: str, where: str = "") -> str | None:
-    """The dotted path of the first difference not written inside an edited region, or None."""
-    if same_value(old, new):
-        return None
-    real: dict[str, str] = {}
-
-    def touches(span, regions) -> bool:
-        if span is None:
-            return False
-        path = real.get(span.path)
-        if path is None:
-            path = real[span.path] = os.path.realpath(span.path)
-        if path != top:
-            return False
-        return any(span.start <= b and a <= span.end for a, b in regions)
-
-    stack = [(old, new, where)]
-    while stack:
-        a, b, prefix = stack.pop()
-        keys = list(a.keys()) + [k for k in b.keys() if k not in a]
-        for key in keys:
-            dotted = f"{prefix}.{key}" if prefix else str(key)
-            if key not in b:
-                if not touches(a.entry_span(key), old_regions):
-                    return dotted
-            elif key not in a:
-                if not touches(b.entry_span(key), new_regions):
-                    return dotted
-            else:
-                x, y = a.get(key), b.get(key)
-                if type(x) is Table and type(y) is Table:
-                    if not same_value(x, y):
-                        stack.append((x, y, dotted))
-                elif not same_value(x, y):
-                    if not (touches(a.value_span(key), old_regions) and touches(b.value_span(key), new_regions)):
-                        return dotted
-    return None
 
 
 def unified_diff(path: str, before: str, after: str) -> str:
