@@ -1,28 +1,36 @@
 """Converting a file of 1,000 curves to .usdc, against a minimal pxr loop authoring the same
-splines, measured in one run.
+splines, measured in one run (issue 5: the converter's overhead <= 1.5x that loop).
 
-    python bench/convert.py           # 1,000 curves, best of 7
-    python bench/convert.py --quick   # best of 2
+    python bench/convert.py               # 1,000 curves, best of 7
+    python bench/convert.py --quick       # best of 2
+    python bench/convert.py --repeats 15  # best of 15
 
 The file holds 1,000 curves of 8 points (a quarter of them 3-dimensional, so 1,500 spline
-attributes), mixed step / linear / bezier, with handles and all five behaviours. Measured:
+attributes), mixed step / linear / bezier, with handles and all five behaviours. Two
+comparisons, both printed with the target's verdict:
 
-- targetcurves, whole: `targetcurves convert FILE -o OUT.usdc` as a function call (parse the
-  file, read its curves with the curve rules, author, keep the document, write).
-- targetcurves, writing: the usdc converter from the loaded data model (curves read with the
-  rules, author, keep the document, write), and the same without the document.
-- the peer: a minimal loop over the same knots, already in Python lists, authoring the same
-  prims and spline attributes through pxr (Sdf specs in a change block, the fastest way pxr
-  offers; no customData) and writing the layer. A second peer does the same through the Usd
-  API (`DefinePrim`, `CreateAttribute`, `SetSpline`), as a script commonly would.
+- Whole conversion, file -> .usdc: `targetcurves convert FILE -o OUT.usdc` as a function call
+  (parse, read every curve once with the curve rules' verdict, author, keep the document,
+  write), against a script that loads the same file with targetcurves' loader, walks its
+  curve tables, maps them by SPEC section 4 and runs the minimal loop. This is the issue's
+  comparison: a file converted against the loop that authors the same splines (a loop needs
+  the file read too). Loading alone is shown for scale: both sides pay it.
+- Write stage, data model -> .usdc: the usdc converter from the loaded data model (with and
+  without the document), against the minimal loop alone over knots prepared beforehand, in
+  Python lists (Sdf specs in a change block, the fastest way pxr offers; no customData and no
+  document, which the converter must write). A second peer does the same through the Usd API
+  (`DefinePrim`, `CreateAttribute`, `SetSpline`), as a script commonly would; a third is the
+  Sdf loop making its splines the converter's way (one reused `Ts.Knot`), for reference.
 
-Times are the best of several runs in this process, taken in turns; ratios are against the Sdf
-peer, and the whole conversion against the script peer. Speed is never asserted by a test.
+Times are the best of several runs in this process, taken in turns (a busy moment of a shared
+machine falls on all alike), each started after a garbage collection. Speed is never asserted
+by a test.
 """
 
 from __future__ import annotations
 
 import argparse
+import gc
 import random
 import sys
 import tempfile
@@ -80,10 +88,11 @@ def make_file(count: int = 1000, points: int = 8, seed: int = 7) -> str:
 
 def best_of(functions: dict, repeats: int) -> dict:
     """The best time of each function, run in turns (so that a busy moment of the machine
-    falls on all of them alike)."""
+    falls on all of them alike), each after a garbage collection."""
     times = {name: float("inf") for name in functions}
     for _ in range(repeats):
         for name, function in functions.items():
+            gc.collect()
             start = time.perf_counter()
             function()
             times[name] = min(times[name], time.perf_counter() - start)
@@ -125,7 +134,15 @@ def _spline(Ts, knots, extrapolation):
     return spline
 
 
-def peer_sdf(jobs, out: Path) -> None:
+def reused_knot_splines():
+    """The converter's own way of making splines (one Ts.Knot reused), in `_spline`'s form."""
+    from targetcurves.converters.usd import _SplineMaker
+
+    make = _SplineMaker()
+    return lambda Ts, knots, extrapolation: make(knots, *extrapolation)
+
+
+def peer_sdf(jobs, out: Path, make_spline=_spline) -> None:
     from pxr import Sdf, Ts
 
     layer = Sdf.Layer.CreateAnonymous(".usdc")
@@ -140,7 +157,7 @@ def peer_sdf(jobs, out: Path) -> None:
                     prims[key] = Sdf.PrimSpec(prim, prim_names[depth], Sdf.SpecifierDef, "Scope")
                 prim = prims[key]
             attribute = Sdf.AttributeSpec(prim, name, Sdf.ValueTypeNames.Double, Sdf.VariabilityVarying, True)
-            attribute.SetSpline(_spline(Ts, knots, extrapolation))
+            attribute.SetSpline(make_spline(Ts, knots, extrapolation))
     layer.Export(str(out))
 
 
@@ -190,11 +207,24 @@ def peer_script(source: Path, out: Path) -> None:
     peer_sdf(jobs, out)
 
 
+TARGET = 1.5  # issue 5: the converter's overhead <= 1.5x the minimal loop
+
+WHOLE_PEER = "peer: script (load + walk tables + Sdf loop)"
+WHOLE = "targetcurves convert FILE -o OUT.usdc"
+LOAD = "(load alone: parse + data model)"
+WRITE_PEER = "peer: pxr Sdf loop over prepared knots"
+WRITE = "targetcurves: write (data model -> usdc)"
+WRITE_BARE = "targetcurves: write, --no-document"
+USD_PEER = "peer: pxr Usd loop over prepared knots"
+REUSE_PEER = "peer: Sdf loop, one reused Ts.Knot"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--quick", action="store_true", help="best of 2")
+    parser.add_argument("--repeats", type=int, default=None, help="best of N (default 7)")
     args = parser.parse_args()
-    repeats = 2 if args.quick else 7
+    repeats = args.repeats or (2 if args.quick else 7)
 
     from pxr import Tf
 
@@ -219,27 +249,37 @@ def main() -> None:
         with Tf.DiagnosticTrap() as trap:  # the crate-upgrade notices of the peers
             results = best_of(
                 {
-                    "peer: pxr Sdf loop over prepared knots": lambda: peer_sdf(jobs, folder / "sdf.usdc"),
-                    "peer: pxr Usd loop over prepared knots": lambda: peer_usd(jobs, folder / "usd.usdc"),
-                    "targetcurves: write (data model -> usdc)": write(),
-                    "targetcurves: write, --no-document": write(no_document=True),
-                    "peer: script (load + walk tables + Sdf loop)": lambda: peer_script(source, folder / "script.usdc"),
-                    "targetcurves: convert FILE -o OUT.usdc": whole,
+                    WHOLE_PEER: lambda: peer_script(source, folder / "script.usdc"),
+                    WHOLE: whole,
+                    LOAD: lambda: Loader().load(source),
+                    WRITE_PEER: lambda: peer_sdf(jobs, folder / "sdf.usdc"),
+                    WRITE: write(),
+                    WRITE_BARE: write(no_document=True),
+                    USD_PEER: lambda: peer_usd(jobs, folder / "usd.usdc"),
+                    REUSE_PEER: lambda: peer_sdf(jobs, folder / "reuse.usdc", reused_knot_splines()),
                 },
                 repeats,
             )
             trap.Clear()
-    print(f"{len(jobs)} spline attributes from 1,000 curves; best of {repeats}")
+    print(f"{len(jobs)} spline attributes from 1,000 curves; best of {repeats}, taken in turns")
     groups = (
-        ("peer: pxr Sdf loop over prepared knots", list(results)[:4]),
-        ("peer: script (load + walk tables + Sdf loop)", list(results)[4:]),
+        ("whole conversion, file -> usdc (the issue's comparison)", WHOLE_PEER, (WHOLE, LOAD)),
+        ("write stage, data model -> usdc", WRITE_PEER, (WRITE, WRITE_BARE, USD_PEER, REUSE_PEER)),
     )
-    for base_name, names in groups:
+    for title, base_name, names in groups:
         base = results[base_name]
-        print(f"ratios against {base_name}:")
-        for name in names:
+        print(f"{title}, ratios against the first line:")
+        for name in (base_name, *names):
             seconds = results[name]
             print(f"  {name:46s} {seconds * 1000:8.1f} ms   {seconds / base:5.2f}x")
+    print(f"target (issue 5): the converter <= {TARGET}x the minimal pxr loop")
+    for what, name, base_name in (
+        ("file -> usdc, against load + loop", WHOLE, WHOLE_PEER),
+        ("write stage, against the bare loop", WRITE, WRITE_PEER),
+        ("write stage --no-document, against the bare loop", WRITE_BARE, WRITE_PEER),
+    ):
+        ratio = results[name] / results[base_name]
+        print(f"  {what:50s} {ratio:5.2f}x   {'met' if ratio <= TARGET else 'not met'}")
 
 
 if __name__ == "__main__":

@@ -29,6 +29,7 @@ from targetcurves.converter import ConversionError, Converter, Option, Options
 from targetcurves.curves import KNOWN_KEYS, CurveRecord, find_curve_tables, parse_path, read_curve
 from targetcurves.diagnostics import Diagnostic
 from targetcurves.fileio import write_atomic
+from targetcurves.gcpause import gc_paused
 from targetcurves.model import Table
 
 from .curvedata import CANONICAL_KEYS, curve_records, curve_table, get_path, keys_of, make_record, point_methods, set_path
@@ -255,6 +256,13 @@ def _root_name(options: Options) -> str:
 
 def build_layer(table: Table, options: Options, extension: str):
     """An anonymous Sdf layer with the curves of `table` (and the document, unless told not)."""
+    # many small objects, no cycles: the collector's passes over a large document's tables
+    # would cost more than the authoring
+    with gc_paused():
+        return _build_layer(table, options, extension)
+
+
+def _build_layer(table: Table, options: Options, extension: str):
     from pxr import Sdf, Ts
 
     scale = options.get("time_scale", 1.0)
@@ -278,6 +286,8 @@ def build_layer(table: Table, options: Options, extension: str):
 
     bake = options.get("bake")
     start = end = None
+    make_spline = _SplineMaker()
+    attribute_spec, double, varying = Sdf.AttributeSpec, Sdf.ValueTypeNames.Double, Sdf.VariabilityVarying
     with Sdf.ChangeBlock(), Ts.AntiRegressionAuthoringSelector(Ts.AntiRegressionNone):
         for index, record in enumerate(records):
             # prim names: unique per parent, decided by the key path (document order)
@@ -305,11 +315,10 @@ def build_layer(table: Table, options: Options, extension: str):
             suffixes = [None] if record.is_scalar else component_names(record.dimension)
             for d, suffix in enumerate(suffixes):
                 name = attribute_name if suffix is None else f"{attribute_name}:{suffix}"
-                rows = knot_rows(record, d, scale, problems)
-                pre, post = extrapolations(record, d, scale)
-                attribute = Sdf.AttributeSpec(prim, name, Sdf.ValueTypeNames.Double, Sdf.VariabilityVarying, True)
-                attribute.SetSpline(_make_spline(Ts, rows, pre, post))
-                attribute.customData = {DICT_KEY: dict(info, component=d)}
+                attribute = attribute_spec(prim, name, double, varying, True)
+                attribute.SetSpline(make_spline(knot_rows(record, d, scale, problems), *extrapolations(record, d, scale)))
+                info["component"] = d  # (the dictionary is copied into USD)
+                attribute.customData = {DICT_KEY: info}
             for problem in dict.fromkeys(problems):
                 options.report(
                     Diagnostic(
