@@ -489,9 +489,11 @@ def _recover(state: ParseState, error, text: str) -> bool:
     line_of = state.source.line_col
     if token.type == "$END":
         message, _ = _token_message(state, token, expected)
+        last = state.last
         if state.open_braces:  # an unclosed table is never an echo of an error on its line
             state.semantic_error(len(text), len(text), message)
-        else:
+        elif not (state.errors and last is not None and state.last_error_line == line_of(last.end_pos)[0]):
+            # (an entry left unfinished by an error already reported on its line is no news)
             state.error(len(text), len(text), message)
         # Close whatever is open so that the parse can end with what it has.
         for prefix in _COMPLETIONS:

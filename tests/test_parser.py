@@ -728,3 +728,16 @@ def test_the_garbage_collector_is_left_as_it_was():
         assert not gc.isenabled()
     finally:
         gc.enable()
+
+
+def test_an_unfinished_last_entry_is_not_reported_again_at_end_of_file():
+    # The unterminated string leaves `x =` unfinished: one error, not a second at the end.
+    with pytest.raises(ParseError) as raised:
+        parse('bad = { 1,, 2 }\nx = "unterminated\n', "a.graphics")
+    assert [(d.line, d.column) for d in raised.value.diagnostics] == [(1, 11), (2, 5)]
+    # Without an earlier error on its line, a missing last value is still reported.
+    with pytest.raises(ParseError) as raised:
+        parse("x =\n", "c.graphics")
+    assert [(d.line, d.column, d.message) for d in raised.value.diagnostics] == [
+        (2, 1, "expected a value after `=`, found end of file")
+    ]
