@@ -3,7 +3,9 @@
 `include "path"` splices the entries of another file into the enclosing table where it stands
 (positional entries continue the numbering; later keys override earlier ones). Paths resolve
 against the including file's folder, then the include roots in order, and must stay inside the
-allowed roots (the project root and the include roots) unless that is switched off.
+allowed roots (the project root and the include roots) unless that is switched off. Each load
+records the places it looked in without finding a file (`Loaded.probes`), so that the lint cache
+can tell when a new file would shadow the one included.
 """
 
 from __future__ import annotations
@@ -47,6 +49,11 @@ class Loaded:
     notes: list[Diagnostic] = field(default_factory=list)
     #: every file read, by resolved path: the top file first
     documents: dict[str, Document] = field(default_factory=dict)
+    #: the places an include looked in and found no file, as absolute paths, in the order
+    #: probed (each once): those before the place it was found in, all of them for an include
+    #: not found. A file appearing at one of them would change what is loaded (it would shadow
+    #: the file used), which is why the lint cache checks that they are still not files.
+    probes: list[str] = field(default_factory=list)
 
     def raise_errors(self) -> Table:
         if self.errors:
@@ -115,6 +122,7 @@ class _Job:
         self.loaded = Loaded(Table())
         self.stack: list[tuple[str, Include | None]] = []
         self.reported: set[str] = set()
+        self._probed: set[str] = set()
 
     def chain_notes(self) -> tuple[str, ...]:
         """"in the file included at a.graphics:3:1" for each include on the way here, the
@@ -245,18 +253,29 @@ class _Job:
         else:
             places = [folder / candidate] + [root / candidate for root in loader.include_roots]
         for place in places:
-            if place.is_file():
-                if not loader.allow_outside_roots and not self.allowed(place):
-                    self.error(
-                        entry,
-                        f"include `{target}` resolves outside the allowed folders "
-                        f"(the project root {self.root} and the include roots)",
-                    )
-                    return None
-                return Path(os.path.normpath(place))
+            if not place.is_file():
+                self.probed(place)
+                continue
+            if not loader.allow_outside_roots and not self.allowed(place):
+                self.error(
+                    entry,
+                    f"include `{target}` resolves outside the allowed folders "
+                    f"(the project root {self.root} and the include roots)",
+                )
+                return None
+            return Path(os.path.normpath(place))
         looked = ", ".join(str(p.parent) or "." for p in places)
         self.error(entry, f"included file `{target}` not found (looked in {looked})")
         return None
+
+    def probed(self, place: Path) -> None:
+        """Note a place looked in without finding a file. The path is made absolute but not
+        normalised: `..` is then resolved by the system when the cache looks again, as it was
+        when the loader looked, also through symbolic links."""
+        probe = os.path.join(os.getcwd(), place)
+        if probe not in self._probed:
+            self._probed.add(probe)
+            self.loaded.probes.append(probe)
 
     def allowed(self, place: Path) -> bool:
         real = Path(os.path.realpath(place))

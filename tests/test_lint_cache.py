@@ -196,3 +196,43 @@ def test_a_file_hashed_again_unchanged_gets_a_trusted_stamp(here, monkeypatch):
     real = engine.read_stamped
     monkeypatch.setattr(engine, "read_stamped", lambda p: reads.append(p) or real(p))
     assert all(run()[1].values()) and reads == []
+
+
+def test_a_new_file_shadowing_an_include_misses(here, capsys):
+    write(here, {
+        "targetcurves.toml": 'include-roots = ["shared"]\n',
+        "assets/uses.graphics": 'fx = {\n  include "x.graphics"\n}\n',
+        "shared/x.graphics": GOOD,
+    })
+    args = ("--cache-dir", str(here / "cache"), "--output-format", "concise", "assets/uses.graphics")
+    first = lint(capsys, *args)
+    assert first.code == 0 and "All checks passed!" in first.out
+    assert lint(capsys, *args).out == first.out
+    entries = json.loads((here / "cache" / "lint-v2.json").read_text())["entries"]
+    assert entries[str(here / "assets" / "uses.graphics")]["probes"] == [str(here / "assets" / "x.graphics")]
+    # a file now found first for the include, beside the including file
+    write(here, {"assets/x.graphics": BAD_ORDER})
+    second = lint(capsys, *args)
+    assert second.code == 1 and f"{os.path.join('assets', 'x.graphics')}:1:14: TC106" in second.out
+    # and that result is cached in turn, with the file it now depends on
+    assert lint(capsys, *args).out == second.out
+
+
+def test_probes_keep_an_unchanged_run_a_hit(here):
+    write(here, {"targetcurves.toml": 'include-roots = ["shared"]\n', "uses.graphics": 'include "x.curves"\n',
+                 "shared/x.curves": GOOD})
+    run()
+    report, hits = run()
+    assert all(hits.values())
+    hit = next(r for r in report.results if r.path == "uses.graphics")
+    assert hit.probes == [str(here / "x.curves")]
+
+
+def test_an_entry_without_probes_is_a_miss(here):
+    run()
+    data_file = here / ".targetcurves_cache" / "lint-v2.json"
+    data = json.loads(data_file.read_text())
+    for entry in data["entries"].values():
+        del entry["probes"]  # as written before probes were recorded
+    data_file.write_text(json.dumps(data))
+    assert not any(run()[1].values())

@@ -107,6 +107,38 @@ def test_resolution_order_folder_then_include_roots_in_order(project):
     assert load(main, include_roots=roots).to_python() == {"from": "beside", "second": True}
 
 
+def test_probes_are_the_places_looked_in_before_the_file_found(project):
+    project("roots/first/other.graphics", "other = 1")
+    project("roots/second/shared.graphics", 'from = "second"')
+    project("beside.graphics", "beside = true")
+    main = project("main.graphics", 'include "shared.graphics"\ninclude "beside.graphics"\ninclude "shared.graphics"')
+    roots = [project.root / "roots/first", project.root / "roots/second"]
+    loaded = load_all(main, include_roots=roots)
+    assert not loaded.errors and loaded.table.to_python() == {"from": "second", "beside": True}
+    # each once, absolute; nothing for `beside.graphics`, found at the first place
+    assert loaded.probes == [str(project.root / "shared.graphics"), str(project.root / "roots/first/shared.graphics")]
+
+
+def test_probes_of_an_include_not_found_are_every_place(project, monkeypatch):
+    project("sub/inner.graphics", 'include "../missing.graphics"')
+    main = project("main.graphics", 'include "sub/inner.graphics"')
+    monkeypatch.chdir(project.root)
+    loaded = Loader(include_roots=["roots"]).load("main.graphics")
+    assert [d.code for d in loaded.errors] == ["TC002"]
+    # made absolute but not normalised: `..` is resolved by the system, as when it was probed
+    assert loaded.probes == [
+        str(project.root / "sub/../missing.graphics"),
+        str(project.root / "roots/../missing.graphics"),
+    ]
+    assert Loader().load(main).probes == [str(project.root / "sub/../missing.graphics")]
+
+
+def test_no_probes_without_includes_or_when_found_beside(project):
+    project("part.graphics", "x = 1")
+    assert load_all(project("main.graphics", 'include "part.graphics"')).probes == []
+    assert Loader().loads("x = 1").probes == []
+
+
 def test_include_roots_outside_the_project_are_allowed(tmp_path, project):
     outside = tmp_path / "library"
     outside.mkdir()

@@ -1,4 +1,6 @@
 """`targetcurves lint PATH...`: check files for problems in their curves (docs/lint.md).
+`-` (or `--stdin-filename PATH`) lints standard input as the file PATH; with --fix the fixed
+text goes to standard output and the findings to standard error.
 
 Exit status: 0 clean or warnings only; 1 an error-level finding, more warnings than
 --max-warnings, or (--diff) fixes to make; 2 bad usage or configuration, a file that could not
@@ -21,7 +23,10 @@ def _codes(text: str) -> list[str]:
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("paths", nargs="*", metavar="PATH", help="files and folders to lint (default: the current folder)")
+    parser.add_argument("paths", nargs="*", metavar="PATH",
+                        help="files and folders to lint (default: the current folder); - for standard input")
+    parser.add_argument("--stdin-filename", metavar="PATH",
+                        help="lint standard input as the file PATH: findings name it, its configuration applies")
 
     output = parser.add_argument_group("output")
     output.add_argument("--output-format", choices=FORMATS, default=None,
@@ -118,17 +123,33 @@ def run(args) -> int:
         force_exclude=args.force_exclude,
         respect_gitignore=args.respect_gitignore,
     )
+    stdin = _reads_stdin(args)
     paths = args.paths or ["."]
+    data = b""
     try:
         if args.show_files:
+            if stdin:
+                print(args.stdin_filename or "-")
+                return EXIT_OK
             return _show_files(paths, options)
-        report = lint_paths(paths, options)
+        if stdin:
+            from ..lint import lint_stdin
+
+            options.cache = False
+            data = sys.stdin.buffer.read()
+            report = lint_stdin(data, args.stdin_filename, options)
+        else:
+            report = lint_paths(paths, options)
     except ConfigError as error:
         raise UsageError(str(error)) from None
 
     fmt = args.output_format or report.resolver.root.output_format or "full"
+    # --fix on standard input: the fixed text goes to standard output, the findings to
+    # standard error (as ruff does)
+    fixing_stdin = stdin and options.fix
     try:
-        stream = open(args.output_file, "w", encoding="utf-8") if args.output_file else sys.stdout
+        stream = open(args.output_file, "w", encoding="utf-8") if args.output_file else \
+            sys.stderr if fixing_stdin else sys.stdout
     except OSError as error:
         raise UsageError(f"cannot write {args.output_file}: {error.strerror or error}") from None
     try:
@@ -136,6 +157,11 @@ def run(args) -> int:
     finally:
         if args.output_file:
             stream.close()
+    if fixing_stdin:
+        fixed = report.results[0].text
+        sys.stdout.flush()
+        sys.stdout.buffer.write(fixed.encode("utf-8") if fixed is not None else data)
+        sys.stdout.flush()
 
     for message in report.messages:
         print(f"targetcurves: warning: {message}", file=sys.stderr)
@@ -162,6 +188,18 @@ def run(args) -> int:
     return EXIT_OK
 
 
+def _reads_stdin(args) -> bool:
+    """`-` alone, or --stdin-filename with `-` or no path: lint standard input."""
+    stdin = args.paths == ["-"] or (args.stdin_filename is not None and not args.paths)
+    if "-" in args.paths and not stdin:
+        raise UsageError("`-` (standard input) cannot be mixed with other paths")
+    if args.stdin_filename is not None and not stdin:
+        raise UsageError("--stdin-filename names standard input: give `-` (or no path) with it")
+    if stdin and args.plot:
+        raise UsageError("--plot cannot draw standard input: lint the file itself")
+    return stdin
+
+
 def _write(report, fmt: str, stream, args, output) -> None:
     findings = report.findings
     unsafe = args.unsafe_fixes
@@ -183,7 +221,8 @@ def _write(report, fmt: str, stream, args, output) -> None:
         stream.write(output.render_statistics(findings, "json" if fmt == "json" else "text", unsafe=unsafe))
     else:
         successful = not (report.internal_errors or report.unreadable)
-        stream.write(output.render(findings, fmt, unsafe=unsafe, color=_colour(stream), successful=successful))
+        stream.write(output.render(findings, fmt, unsafe=unsafe, color=_colour(stream), successful=successful,
+                                   sources=report.sources))
     if text_format and not args.quiet:
         stream.write(output.summary(findings, fixed=report.fixed, fixing=args.fix, unsafe=unsafe) + "\n")
 

@@ -21,6 +21,7 @@ _EXPORTS = {
     "LintOptions": "runner",
     "LintReport": "runner",
     "lint_paths": "runner",
+    "lint_stdin": "runner",
 }
 
 
@@ -33,4 +34,4 @@ def __getattr__(name: str):
     return value
 
 
-__all__ = ["ConfigError", "Finding", "LintOptions", "LintReport", "lint_paths"]
+__all__ = ["ConfigError", "Finding", "LintOptions", "LintReport", "lint_paths", "lint_stdin"]

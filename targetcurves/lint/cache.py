@@ -4,7 +4,9 @@ A file's findings are reused when its bytes, the bytes of every file it included
 and the linter itself are all unchanged: an entry holds the file's content hash, its settings'
 fingerprint and the linter's fingerprint (the version, and the size and time of each of the
 package's source files, so that an edited checkout never reads stale results), and the hash of
-each included file, all checked on use. As git does with its index, a file whose size and
+each included file, all checked on use, and the places includes looked in before the file
+they found (a file appearing at one of them would now be included instead): each must still
+not be a file, one stat call each. As git does with its index, a file whose size and
 modification time equal those recorded when it was hashed, and whose time was then at least
 2 s old, is taken as unchanged without reading it again; any other file is read and hashed.
 Results with an include error are not cached (a missing file may appear).
@@ -90,6 +92,8 @@ class LintCache:
         self.entries: dict[str, dict] = {}
         self.changed: dict[str, dict] = {}
         self._hashes: dict[str, str] = {}
+        #: the places known to be still without a file, in this run
+        self._absent: dict[str, bool] = {}
         #: files found unchanged by their content whose stamps can now be trusted
         self.restamped: dict[str, list[int]] = {}
         self._load()
@@ -137,6 +141,13 @@ class LintCache:
         self._hashes[path] = expected if same else ""
         return same
 
+    def _still_absent(self, path: str) -> bool:
+        """Is there still no file at a place an include looked in (and found none)?"""
+        known = self._absent.get(path)
+        if known is None:
+            known = self._absent[path] = not os.path.isfile(path)
+        return known
+
     def lookup(self, path: str, settings_fingerprint: str, absolute: str | None = None) -> FileResult | None:
         """The cached result for the file as it is now, with these settings, or None."""
         absolute = absolute or os.path.abspath(path)
@@ -152,6 +163,9 @@ class LintCache:
             for dependency, (expected, *stamp) in dependencies.items():
                 if not expected or not self._same_content(dependency, expected, stamp):
                     return None
+            probes = entry["probes"]
+            if not all(isinstance(probe, str) and self._still_absent(probe) for probe in probes):
+                return None
             findings = [Finding.from_record(_named(record, path)) for record in entry["findings"]]
         except Exception:  # an entry is data from disk: whatever is wrong with it, it is a miss
             return None
@@ -162,7 +176,8 @@ class LintCache:
                 d: [values[0], *self.restamped[d]] if d in self.restamped else values for d, values in dependencies.items()
             }
             self.changed[absolute] = refreshed
-        return FileResult(path, findings, entry["hash"], dict(dependencies), True, from_cache=True, stamp=entry["stamp"])
+        return FileResult(path, findings, entry["hash"], dict(dependencies), probes=list(probes), cacheable=True,
+                          from_cache=True, stamp=entry["stamp"])
 
     def store(self, result: FileResult, settings_fingerprint: str) -> None:
         if not result.cacheable or result.content_hash is None or result.stamp is None:
@@ -173,6 +188,7 @@ class LintCache:
             "hash": result.content_hash,
             "stamp": result.stamp,
             "dependencies": result.dependencies,
+            "probes": result.probes,
             "findings": [_unnamed(f.to_record(), top) for f in result.findings],
         }
 

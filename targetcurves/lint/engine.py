@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 from ..diagnostics import Diagnostic
 from ..loader import INCLUDE_ERROR, Loaded, Loader
+from ..source import DecodeError, SourceFile, decode
 from . import registry
 from .config import Settings
 from .findings import Finding
@@ -42,6 +43,9 @@ class FileResult:
     #: the hash and stamp of the bytes linted, and [hash, *stamp] of each included file (by real path)
     content_hash: str | None = None
     dependencies: dict[str, list] = field(default_factory=dict)
+    #: the places includes looked in and found no file (Loaded.probes): the result holds only
+    #: while they are still not files
+    probes: list[str] = field(default_factory=list)
     cacheable: bool = False
     #: --fix / --diff: fixes applied, the diff, and why some fixes were not applied
     fixed: int = 0
@@ -49,6 +53,10 @@ class FileResult:
     messages: list[str] = field(default_factory=list)
     #: a bug of ours (or of a rule) met while linting this file
     internal_error: str | None = None
+    #: lint_text: the text the findings' positions are in (not on disk), when it decodes
+    source: SourceFile | None = None
+    #: lint_text with `fix`: the fixed text, when fixes changed it (standard input)
+    text: str | None = None
     from_cache: bool = False
     stamp: list[int] | None = None
 
@@ -138,20 +146,45 @@ def lint_file(path: str, settings: Settings, *, fix: bool = False, unsafe: bool 
         result.findings.append(read_error(path, error))
         return result
     result.content_hash = content_hash(data)
+    checked = _check(data, path, settings, result, fix=fix, unsafe=unsafe, diff=diff, output="diff" if diff else "write")
+    if checked is None:
+        return result
+    result.dependencies = _dependencies(checked.loaded)
+    result.probes = list(checked.loaded.probes)
+    result.cacheable = not any(d.code == INCLUDE_ERROR for d in checked.loaded.errors) and result.fixed == 0
+    return result
+
+
+def lint_text(data: bytes, path: str, settings: Settings, *, fix: bool = False, unsafe: bool = False,
+              diff: bool = False) -> FileResult:
+    """Lint text given rather than read (standard input) as if it were the file at `path`: its
+    includes are read from beside `path`, its findings name `path`. Nothing is written: with
+    `fix` the fixed text is `result.text`, with `diff` the diff is `result.diff`. Never cached."""
+    result = FileResult(path)
+    _check(data, path, settings, result, fix=fix, unsafe=unsafe, diff=diff, output="diff" if diff else "text")
+    try:
+        text, has_bom = decode(result.text.encode("utf-8") if result.text is not None else data)
+        result.source = SourceFile(text, path, has_bom=has_bom)
+    except DecodeError:
+        pass
+    return result
+
+
+def _check(data: bytes, path: str, settings: Settings, result: FileResult, *, fix: bool, unsafe: bool,
+           diff: bool, output: str) -> Checked | None:
+    """Check (and fix) `data` into `result`; None after an internal error (recorded there)."""
     try:
         checked = check_text(data, path, settings)
         if fix or diff:
             from .fixes import fix_file
 
-            checked = fix_file(path, data, checked, settings, result, unsafe=unsafe, write=not diff)
+            checked = fix_file(path, data, checked, settings, result, unsafe=unsafe, output=output)
     except Exception as error:  # a bug: reported with the file's name, the run goes on
         detail = traceback.format_exc() if os.environ.get("TARGETCURVES_DEBUG") else f"{type(error).__name__}: {error}"
         result.internal_error = f"while linting {path}: {detail}"
-        return result
+        return None
     result.findings = checked.findings
-    result.dependencies = _dependencies(checked.loaded)
-    result.cacheable = not any(d.code == INCLUDE_ERROR for d in checked.loaded.errors) and result.fixed == 0
-    return result
+    return checked
 
 
 def _dependencies(loaded: Loaded) -> dict[str, list]:

@@ -39,8 +39,10 @@ def applicable(diagnostic: Diagnostic, unsafe: bool) -> bool:
     return fix is not None and (fix.applicability == "safe" or (unsafe and fix.applicability == "unsafe"))
 
 
-def fix_file(path: str, data: bytes, checked, settings, result, *, unsafe: bool, write: bool):
-    """Fix one file; returns the Checked of the final text. Fills result.fixed / diff / messages."""
+def fix_file(path: str, data: bytes, checked, settings, result, *, unsafe: bool, output: str = "write"):
+    """Fix one file; returns the Checked of the final text. Fills result.fixed / messages, and
+    with fixes made, by `output`: "write" writes the file, "diff" fills result.diff, "text"
+    result.text (standard input)."""
     from .engine import check_text
 
     top = os.path.realpath(path)
@@ -83,8 +85,10 @@ def fix_file(path: str, data: bytes, checked, settings, result, *, unsafe: bool,
         text, current = outcome.text, outcome.checked  # type: ignore[union-attr]
         result.fixed += len(chosen)
     if text != original:
-        if write:
+        if output == "write":
             write_atomic(path, ("\ufeff" if document.source.has_bom else "") + text)
+        elif output == "text":
+            result.text = ("\ufeff" if document.source.has_bom else "") + text
         else:
             result.diff = unified_diff(path, original, text)
     return current

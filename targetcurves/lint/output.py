@@ -41,8 +41,9 @@ class _Paint:
 class SourceCache:
     """The text of files, read again to show their lines (None when it cannot be read)."""
 
-    def __init__(self):
-        self._sources: dict[str, SourceFile | None] = {}
+    def __init__(self, known: dict[str, SourceFile] | None = None):
+        #: `known`: texts not to read from disk (standard input), by the path findings give
+        self._sources: dict[str, SourceFile | None] = dict(known or {})
 
     def get(self, path: str) -> SourceFile | None:
         if path not in self._sources:
@@ -59,9 +60,11 @@ def _fixable(finding: Finding, unsafe: bool) -> bool:
     return finding.fix is not None and finding.fix.applies(unsafe)
 
 
-def render_full(findings: list[Finding], *, unsafe: bool = False, color: bool = False) -> str:
+def render_full(findings: list[Finding], *, unsafe: bool = False, color: bool = False,
+                sources: dict[str, SourceFile] | None = None) -> str:
+    """`sources`: the texts of files not to read again from disk (standard input)."""
     paint = _Paint(color)
-    sources = SourceCache()
+    texts = SourceCache(sources)
     blocks = []
     for finding in findings:
         tone = "red" if finding.severity == "error" else "yellow"
@@ -72,7 +75,7 @@ def render_full(findings: list[Finding], *, unsafe: bool = False, color: bool = 
         )
         lines = [head]
         label = f"{finding.severity}: {finding.name}" if finding.name else finding.severity
-        source = sources.get(finding.path) if finding.start >= 0 else None
+        source = texts.get(finding.path) if finding.start >= 0 else None
         diagnostic = finding.to_diagnostic(source)
         if diagnostic.span is not None:
             excerpt = render_excerpt(diagnostic.span)
@@ -237,9 +240,9 @@ def render_github(findings: list[Finding]) -> str:
 
 
 def render(findings: list[Finding], output_format: str, *, unsafe: bool = False, color: bool = False,
-           successful: bool = True) -> str:
+           successful: bool = True, sources: dict[str, SourceFile] | None = None) -> str:
     if output_format == "full":
-        return render_full(findings, unsafe=unsafe, color=color)
+        return render_full(findings, unsafe=unsafe, color=color, sources=sources)
     if output_format == "concise":
         return render_concise(findings, color=color)
     if output_format == "json":

@@ -49,6 +49,11 @@ class LintReport:
         return [r.path for r in self.results]
 
     @property
+    def sources(self) -> dict:
+        """The texts not on disk that findings are in (standard input), by path."""
+        return {r.path: r.source for r in self.results if r.source is not None}
+
+    @property
     def fixed(self) -> int:
         return sum(r.fixed for r in self.results)
 
@@ -119,6 +124,28 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     findings.sort(key=Finding.sort_key)
     messages = [m for r in done for m in r.messages]
     return LintReport(findings, done, resolver, messages)
+
+
+def lint_stdin(data: bytes, filename: str | None = None, options: LintOptions | None = None) -> LintReport:
+    """Lint text read from standard input as the file `filename` (its configuration, its
+    per-file-ignores, its includes resolved beside it); findings name `filename`, or `-`.
+    Never cached; nothing is written (with --fix, the fixed text is the result's `text`).
+    Excluded by `--force-exclude` (or `force-exclude = true`), it is not linted."""
+    options = options or LintOptions()
+    resolver = ConfigResolver(config=options.config, isolated=options.isolated, overrides=options.overrides)
+    display = filename or "-"
+    settings = resolver.for_file(filename) if filename else resolver.for_folder(resolver.cwd)
+    forced = settings.force_exclude if options.force_exclude is None else options.force_exclude
+    if filename and forced:
+        from .files import is_excluded
+
+        if is_excluded(os.path.abspath(filename), settings):
+            return LintReport([], [FileResult(display)], resolver)
+    from .engine import lint_text
+
+    result = lint_text(data, display, settings, fix=options.fix, unsafe=options.unsafe_fixes, diff=options.diff)
+    findings = sorted(result.findings, key=Finding.sort_key)
+    return LintReport(findings, [result], resolver, list(result.messages))
 
 
 def _merge(results: list[FileResult], absolute: list[str], fixing: bool, unsafe: bool) -> list[Finding]:
