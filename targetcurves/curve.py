@@ -58,8 +58,9 @@ _MAX_DEPTH = 8  # bisections of a cell before it is left "hard"
 _SAMPLES = 16  # interior samples that certify a cell's guess
 _NEWTON_STEPS = 2  # Newton steps after the guess (1 or 2: the certified bound follows)
 _NEWTON_TOL = 1e-16  # required bound on the t error after the Newton steps
-# ``take`` with ``out=`` buffers the output in its default mode ("raise"), which nearly doubles
-# its cost; every index the evaluator gathers with is a valid cell (or bucket) by construction.
+# ``take`` with ``out=`` in its default mode ("raise") buffers the output to avoid partial writes,
+# which nearly doubles its cost here; every index the evaluator gathers with is a valid cell (or
+# bucket) by construction, so the hot path gathers in "clip" mode (same result, no buffer).
 _CLIP = "clip"
 
 
@@ -248,13 +249,6 @@ class _Group:
     """Dimensions that share X(t) in every cell (and so the t solve)."""
 
     __slots__ = ("a", "a3", "b", "b2", "c", "d", "dims", "g", "hard", "hard_any")
-
-
-class _Batch:
-    """The tables of every group (and every dim) stacked group-major (dim-major): entry
-    ``q * N + j`` is cell j of group (dim) q, so one ``take`` gathers a (G, k) block."""
-
-    __slots__ = ("G", "Y", "a", "b", "c", "d", "g", "gi", "hard", "hard_any", "offD", "offG")
 
 
 class Curve:
@@ -560,31 +554,8 @@ class Curve:
                 grp.hard = np.append(hard, False)
                 grp.hard_any = bool(hard.any())
                 self._groups.append(grp)
-        self._batch = self._make_batch(N) if D > 1 and self._P is None else None
         self._bucket = self._make_bucket(self._bp)
         self._built = True
-
-    def _make_batch(self, N: int) -> _Batch:
-        """Stack the groups' tables (and the dims' Y tables) for the batched evaluation of
-        D-dimensional curves: all groups' t solves, then all dims' Y(t), in one pass each."""
-        groups, D = self._groups, self._D
-        bt = _Batch()
-        bt.G = G = len(groups)
-        cat = np.concatenate
-        bt.g = tuple(cat([grp.g[k] for grp in groups]) for k in range(_GUESS_DEGREE + 1))
-        bt.a, bt.b = cat([grp.a for grp in groups]), cat([grp.b for grp in groups])
-        bt.c, bt.d = cat([grp.c for grp in groups]), cat([grp.d for grp in groups])
-        bt.hard = cat([grp.hard for grp in groups])
-        bt.hard_any = any(grp.hard_any for grp in groups)
-        bt.Y = tuple(cat([self._Yt[d][k] for d in range(D)]) for k in range(4))
-        gi = np.empty(D, dtype=np.intp)
-        for q, grp in enumerate(groups):
-            gi[grp.dims] = q
-        # the group of each dim: None when group q is dim q (the Y index is the t index)
-        bt.gi = None if G == D and np.array_equal(gi, np.arange(D)) else gi
-        bt.offG = (np.arange(G, dtype=np.intp) * N)[:, None]
-        bt.offD = (np.arange(D, dtype=np.intp) * N)[:, None]
-        return bt
 
     def _correct_handles(self, bi: np.ndarray):
         """Collapse backwards handles, then Ts's eval-time Keep Ratio de-regression.
@@ -974,97 +945,8 @@ class Curve:
             )
         return t
 
-    def _solve_t_batch(self, bt: _Batch, j: np.ndarray, u: np.ndarray, wb: _Work) -> np.ndarray:
-        """_solve_t for all groups at once: t of shape (G, k) (the same arithmetic per element)."""
-        k, G = j.size, bt.G
-        n = G * k
-        jj = wb.i1[:n].reshape(G, k)
-        np.add(j, bt.offG, out=jj)
-        t, tmp = wb.t[:n].reshape(G, k), wb.f1[:n].reshape(G, k)
-        g = bt.g
-        g[-1].take(jj, mode=_CLIP, out=t)
-        for q in range(len(g) - 2, -1, -1):
-            t *= u
-            t += g[q].take(jj, mode=_CLIP, out=tmp)
-        if bt.hard_any:
-            hi = np.flatnonzero(bt.hard.take(jj, mode=_CLIP))
-            start = t.reshape(n).take(hi)
-        aj, bj, cj = bt.a.take(jj, mode=_CLIP, out=wb.a[:n].reshape(G, k)), bt.b.take(jj, mode=_CLIP, out=wb.b[:n].reshape(G, k)), bt.c.take(jj, mode=_CLIP, out=wb.c[:n].reshape(G, k))
-        du = bt.d.take(jj, mode=_CLIP, out=wb.d[:n].reshape(G, k))
-        du -= u
-        f, fp = wb.f2[:n].reshape(G, k), wb.f3[:n].reshape(G, k)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            for _ in range(_NEWTON_STEPS):
-                np.multiply(aj, t, out=fp)  # a t
-                np.add(fp, bj, out=f)  # a t + b
-                fp += f
-                fp += f  # 3a t + 2b
-                fp *= t
-                fp += cj  # X'(t)
-                f *= t
-                f += cj
-                f *= t
-                f += du  # X(t) - x
-                f /= fp
-                t -= f
-        np.clip(t, 0.0, 1.0, out=t)
-        if bt.hard_any and hi.size:
-            jh = jj.reshape(n).take(hi)
-            t.reshape(n)[hi] = _solve_monotone(
-                bt.a.take(jh), bt.b.take(jh), bt.c.take(jh), bt.d.take(jh) - u.take(hi % k), start, 0.0, 1.0
-            )
-        return t
-
-    def _core_batch(self, x: np.ndarray, out: np.ndarray, left: np.ndarray | None) -> None:
-        """_core for a D-dimensional curve with general Bezier cells, nu = 0: per chunk, one
-        cell search, the t solve of all groups in one block, Y(t) of all dims in one block."""
-        m, bt, D, bp = x.size, self._batch, self._D, self._bp
-        import os
-        chunk = int(os.environ.get('TCCH', _CHUNK))
-        k0 = min(m, chunk)
-        w = _Work(k0)
-        wb = _Work(k0 * max(bt.G, D)) if bt.G > 1 else w
-        single = self._groups[0] if bt.G == 1 else None
-        jd_buf = np.empty(k0 * D, dtype=np.intp)
-        r_buf, tmp_buf = np.empty(k0 * D), np.empty(k0 * D)
-        for s in range(0, m, chunk):
-            e = min(m, s + chunk)
-            k = e - s
-            xc = x[s:e]
-            j = self._search(xc, w)
-            if left is not None:
-                lc = left[s:e]
-                back = lc & (j > 0) & (xc == bp.take(j))
-                j -= back
-            u = bp.take(j, mode=_CLIP, out=w.u[:k])
-            np.subtract(xc, u, out=u)
-            if single is not None:
-                t = self._solve_t(single, j, u, w)
-                jd = jd_buf[: k * D].reshape(D, k)
-                np.add(j, bt.offD, out=jd)
-            else:
-                t = self._solve_t_batch(bt, j, u, wb)
-                if bt.gi is None:
-                    jd = wb.i1[: k * D].reshape(D, k)
-                else:
-                    t = t[bt.gi]
-                    jd = jd_buf[: k * D].reshape(D, k)
-                    np.add(j, bt.offD, out=jd)
-            Y = bt.Y
-            r, tmp = r_buf[: k * D].reshape(D, k), tmp_buf[: k * D].reshape(D, k)
-            Y[3].take(jd, mode=_CLIP, out=r)
-            r *= t
-            r += Y[2].take(jd, mode=_CLIP, out=tmp)
-            r *= t
-            r += Y[1].take(jd, mode=_CLIP, out=tmp)
-            r *= t
-            np.add(r, Y[0].take(jd, mode=_CLIP, out=tmp), out=out[s:e].T)
-
     def _core(self, x: np.ndarray, out: np.ndarray, nu: int, left: np.ndarray | None) -> None:
         """Evaluate at x in [x_0, x_{n-1}] (finite) into out (m, D), in cache-sized chunks."""
-        if nu == 0 and self._batch is not None:
-            self._core_batch(x, out, left)
-            return
         m = x.size
         bp = self._bp
         w = _Work(min(m, _CHUNK))
