@@ -10,12 +10,10 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Iterable, Sequence
-from pathlib import Path
 
 from .diagnostics import Edit, ParseError
-from .loader import Loader, _Job
+from .loader import Loader
 from .model import Table, same_value
-from .parser import parse
 
 
 def apply_edits(text: str, edits: Iterable[Edit]) -> tuple[str, list[Edit]]:
@@ -205,22 +203,10 @@ def _shown(path: tuple) -> str:
     return "`" + ".".join(str(k) for k in path) + "`" if path else "the top of the file"
 
 
-class _OwnEntries(_Job):
-    """A load of one file's own entries: includes are noted, not followed."""
-
-    def __init__(self):
-        super().__init__(Loader(), Path("."))
-        self.includes: list[str] = []
-
-    def include(self, table, entry, folder, counter, depth) -> None:
-        self.includes.append(entry.path.value)
-
-
 def _own_data(text: str, path: str | None, what: str) -> tuple[Table, list[str]]:
-    try:
-        document = parse(text, path)
-    except ParseError as error:
-        raise EditError(f"{what} does not parse:\n{error.render()}", error.diagnostics) from None
-    job = _OwnEntries()
-    job.fill(job.loaded.table, document.entries, Path("."), [0], depth=0)
-    return job.loaded.table, job.includes
+    """A file's own entries (its includes noted, not followed) and the paths it includes."""
+    loaded = Loader(follow_includes=False).loads(text, path)
+    if loaded.errors:
+        error = ParseError(loaded.errors)
+        raise EditError(f"{what} does not parse:\n{error.render()}", error.diagnostics)
+    return loaded.table, loaded.includes

@@ -18,7 +18,7 @@ from .diagnostics import Diagnostic, ParseError
 from .gcpause import gc_paused
 from .model import Table
 from .parser import MAX_DEPTH, parse
-from .syntax import Boolean, Document, Include, Keyed, Nil, Number, NumberTable, Positional, String, TableNode
+from .syntax import Boolean, Document, Include, Keyed, Nil, Number, NumberTable, Positional, String
 
 INCLUDE_ERROR = "TC002"
 DUPLICATE_KEY = "TC003"
@@ -54,6 +54,8 @@ class Loaded:
     #: not found. A file appearing at one of them would change what is loaded (it would shadow
     #: the file used), which is why the lint cache checks that they are still not files.
     probes: list[str] = field(default_factory=list)
+    #: with `Loader(follow_includes=False)`: the paths of the includes, as written, in order
+    includes: list[str] = field(default_factory=list)
 
     def raise_errors(self) -> Table:
         if self.errors:
@@ -69,8 +71,12 @@ class Loader:
         include_roots=(),
         project_root: str | Path | None = None,
         allow_outside_roots: bool = False,
+        follow_includes: bool = True,
     ):
         self.include_roots = [Path(r) for r in include_roots]
+        #: False: a file's own entries only, its includes noted in `Loaded.includes` (what a
+        #: check of an edit to one file compares)
+        self.follow_includes = follow_includes
         self.project_root = Path(project_root) if project_root is not None else None
         self.allow_outside_roots = allow_outside_roots
         self._cache: dict[str, Document | None] = {}
@@ -218,6 +224,9 @@ class _Job:
 
     def include(self, table: Table, entry: Include, folder: Path, counter: list[int], depth: int) -> None:
         target = entry.path.value
+        if not self.loader.follow_includes:
+            self.loaded.includes.append(target)
+            return
         if len(self.stack) > MAX_INCLUDE_DEPTH:
             self.error(entry, f"includes nested deeper than {MAX_INCLUDE_DEPTH} files")
             return

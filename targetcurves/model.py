@@ -13,7 +13,7 @@ from typing import Any, Iterator
 
 from .gcpause import gc_paused
 from .source import Span
-from .syntax import Keyed, NumberTable, Positional, TableNode
+from .syntax import Keyed, NumberTable, Positional
 
 Key = int | str
 _MISSING = object()
@@ -279,10 +279,6 @@ def same_value(a: Any, b: Any) -> bool:
             return a != 0.0 or math.copysign(1.0, a) == math.copysign(1.0, b)
         return math.isnan(a) and math.isnan(b)
     return a == b
-
-
-def is_table_node(node) -> bool:
-    return isinstance(node, (TableNode, NumberTable))
 
 
 __all__ = ["Table", "same_value", "Keyed", "Positional"]

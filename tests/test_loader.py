@@ -323,3 +323,15 @@ def test_duplicate_inside_an_included_file_is_reported_there(project):
     main = project("main.graphics", 'include "inner.graphics"')
     (note,) = load_all(main).notes
     assert (note.code, note.filename, note.line) == ("TC003", str(inner), 2)
+
+
+def test_a_loader_that_does_not_follow_includes_notes_them(tmp_path):
+    (tmp_path / "other.graphics").write_text("b = 2\n")
+    main = tmp_path / "main.graphics"
+    main.write_text('a = 1\ninclude "other.graphics"\nt = { include "missing.graphics" }\n')
+    loaded = Loader(follow_includes=False).load(main)
+    assert not loaded.errors  # a missing file is not looked for
+    assert loaded.table.to_python() == {"a": 1, "t": []}
+    assert loaded.includes == ["other.graphics", "missing.graphics"]
+    followed = Loader().load(main)
+    assert followed.table.get("b") == 2 and followed.includes == []

@@ -76,3 +76,5 @@ def test_format_imports_nothing_heavy():
     modules = _modules_after(["format", "--check", "examples/"])
     assert "targetcurves.cli.format" in modules
     assert not {m.split(".")[0] for m in modules} & set(HEAVY)
+    # the formatter shares lint's settings but needs none of the rules
+    assert "targetcurves.rules" not in modules

@@ -14,10 +14,3 @@ def print_diagnostics(diagnostics: Iterable[Diagnostic], *, full: bool = True, f
         print(diagnostic.render() if full else diagnostic.concise(), file=out)
         if full:
             print(file=out)
-
-
-def stdout_is_terminal() -> bool:
-    try:
-        return sys.stdout.isatty()
-    except (AttributeError, ValueError):
-        return False

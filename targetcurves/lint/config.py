@@ -10,6 +10,7 @@ second layer over the file's (see registry.resolve_selection).
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import os
@@ -155,9 +156,10 @@ class Settings:
     config: str | None
     #: relative paths and globs resolve against this folder
     base: Path
-    enabled: frozenset[str]
-    severity: dict[str, str]
-    per_file_ignores: tuple[tuple[str, frozenset[str]], ...]
+    #: (selection layers, severity selectors, per-file-ignores) as written: resolved against
+    #: the rules only when a lint asks (`targetcurves format` shares these settings and should
+    #: not import every rule at start-up)
+    rule_settings: tuple
     include: tuple[str, ...]
     exclude: tuple[str, ...]
     include_roots: tuple[str, ...]
@@ -168,6 +170,24 @@ class Settings:
     cache_dir: str | None = None
     _enabled_for: dict = field(default_factory=dict, repr=False)
     _globs: dict = field(default_factory=dict, repr=False)
+
+    @functools.cached_property
+    def enabled(self) -> frozenset[str]:
+        return registry.resolve_selection(self.rule_settings[0])
+
+    @functools.cached_property
+    def severity(self) -> dict[str, str]:
+        return registry.resolve_severities(self.rule_settings[1])
+
+    @functools.cached_property
+    def per_file_ignores(self) -> tuple[tuple[str, frozenset[str]], ...]:
+        resolved = []
+        for pattern, codes in self.rule_settings[2].items():
+            expanded: set[str] = set()
+            for selector in codes:
+                expanded |= registry.expand(selector)[1]
+            resolved.append((pattern, frozenset(expanded)))
+        return tuple(resolved)
 
     def __getstate__(self):  # compiled globs and memos are rebuilt on the other side
         state = dict(self.__dict__)
@@ -268,18 +288,10 @@ def build_settings(layers: list[Options], base: Path, config: str | None, cli_ba
         for key in strings:
             if get(key) is not None:
                 strings[key] = get(key) if key != "cache-dir" else str(folder / get(key))
-    pfi = []
-    for pattern, codes in per_file.items():
-        expanded: set[str] = set()
-        for selector in codes:
-            expanded |= registry.expand(selector)[1]
-        pfi.append((pattern, frozenset(expanded)))
     return Settings(
         config=config,
         base=base,
-        enabled=registry.resolve_selection(selection),
-        severity=registry.resolve_severities(severity),
-        per_file_ignores=tuple(pfi),
+        rule_settings=(selection, severity, per_file),
         include=tuple(include),
         exclude=tuple(exclude),
         include_roots=tuple(include_roots),
