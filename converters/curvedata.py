@@ -36,11 +36,7 @@ def curve_records(table: Table) -> list[CurveRecord]:
 
 def keys_of(record: CurveRecord) -> tuple:
     """The keys of a record's dotted path."""
-    path = record.path
-    if path and '"' not in path:
-        # no quoted key: the parts are names and integers (a fast path for large files)
-        return tuple(int(part) if part[0] in "-0123456789" else part for part in path.split("."))
-    return parse_path(path)
+    return parse_path(record.path)
 
 
 def point_methods(record: CurveRecord) -> list[str]:

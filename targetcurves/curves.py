@@ -65,6 +65,9 @@ def parse_path(text: str) -> tuple[int | str, ...]:
     """The keys of a dotted path (the inverse of `format_path`). Raises ValueError."""
     if text == "":
         return ()
+    if '"' not in text and not text.endswith(".") and ".." not in text:
+        # no quoted key (most paths): the parts are names and integers
+        return tuple(_plain_key(part, text) for part in text.split("."))
     keys: list[int | str] = []
     position = 0
     decoder = json.JSONDecoder()
@@ -78,15 +81,7 @@ def parse_path(text: str) -> tuple[int | str, ...]:
         else:
             end = text.find(".", position)
             end = len(text) if end < 0 else end
-            part = text[position:end]
-            if _INTEGER.match(part):
-                keys.append(int(part))
-            elif _IDENTIFIER.match(part):
-                keys.append(part)
-            else:
-                raise ValueError(
-                    f"`{part}` in `{text}` is neither a name nor a number; quote such keys: {json.dumps(part)}"
-                )
+            keys.append(_plain_key(text[position:end], text))
             position = end
         if position == len(text):
             return tuple(keys)
@@ -95,6 +90,14 @@ def parse_path(text: str) -> tuple[int | str, ...]:
         position += 1
         if position == len(text):
             raise ValueError(f"`{text}` ends with `.`")
+
+
+def _plain_key(part: str, text: str) -> int | str:
+    if _INTEGER.match(part):
+        return int(part)
+    if _IDENTIFIER.match(part):
+        return part
+    raise ValueError(f"`{part}` in `{text}` is neither a name nor a number; quote such keys: {json.dumps(part)}")
 
 
 def is_curve_table(table: Table) -> bool:
