@@ -18,7 +18,7 @@ from targetcurves.loader import Loader
 from targetcurves.model import Table, same_value
 from targetcurves.rules import all_rules, check, check_curve, get_rule, suggest
 from targetcurves.rules.base import RuleDoc
-from targetcurves.rules.docs import pages
+from targetcurves.catalogue import pages
 
 RULES = all_rules()
 
@@ -114,7 +114,7 @@ def test_get_rule_suggests_for_an_unknown_rule():
 def test_rule_docs_are_current():
     folder = ROOT / "docs" / "rules"
     stale = [name for name, text in pages().items() if (folder / name).read_text(encoding="utf-8") != text]
-    assert not stale, f"run `python -m targetcurves.rules.docs`: {stale} are not current"
+    assert not stale, f"run `python -m targetcurves.catalogue`: {stale} are not current"
     assert "TC114 the handles of the bezier segment" in (folder / "TC114.md").read_text()
 
 
@@ -481,20 +481,44 @@ def test_rule_command_json(capsys):
     entry = json.loads(capsys.readouterr().out)
     assert entry["code"] == "TC111" and entry["fixable"] is True and "pre_behavior" in entry["failing_example"]
     assert main(["rule", "--all", "--format", "json"]) == 0
-    assert [e["code"] for e in json.loads(capsys.readouterr().out)] == [r.code for r in RULES]
+    every = [e["code"] for e in json.loads(capsys.readouterr().out)]
+    assert every == [*(r.code for r in RULES), "TC801", "TC802", "TC803", "TC901", "TC902"]
 
 
 def test_rule_command_usage_errors(capsys):
     assert main(["rule", "TC999"]) == 2
-    assert "no rule `TC999`" in capsys.readouterr().err
+    assert "no code `TC999`" in capsys.readouterr().err
     assert main(["rule"]) == 2
     assert main(["rule", "TC101", "--all"]) == 2
 
 
 def test_rule_command_knows_the_linters_own_codes(capsys):
-    pytest.importorskip("targetcurves.lint.registry")
     assert main(["rule", "unused-noqa"]) == 0
     assert capsys.readouterr().out.startswith("# TC901 `unused-noqa`")
+
+
+def test_rule_command_knows_the_converters_codes(capsys):
+    assert main(["rule", "TC802"]) == 0
+    assert capsys.readouterr().out.startswith("# TC802 `usd-unsupported`")
+    assert main(["rule", "invalid-json-structure", "--format", "json"]) == 0
+    assert json.loads(capsys.readouterr().out)["code"] == "TC801"
+
+
+def test_every_code_in_the_source_is_in_the_catalogue():
+    """A code written anywhere in the package (a rule's, a converter's, the engine's) has a
+    class, so `targetcurves rule` and docs/rules/ know it."""
+    import re
+    from pathlib import Path
+
+    from targetcurves.catalogue import catalogue
+
+    root = Path(__file__).resolve().parent.parent
+    known = {c.code for c in catalogue()}
+    used = set()
+    for folder in ("targetcurves", "converters"):
+        for path in (root / folder).rglob("*.py"):
+            used |= set(re.findall(r"[\"'](TC[0-9]{3})[\"']", path.read_text(encoding="utf-8")))
+    assert used and used <= known, f"codes without a class: {sorted(used - known)}"
 
 
 @st.composite

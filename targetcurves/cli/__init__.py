@@ -12,6 +12,7 @@ import argparse
 import importlib
 import os
 import sys
+from pathlib import Path
 
 #: name -> (module, one-line help)
 COMMANDS = {
@@ -53,6 +54,39 @@ def build_parser(command: str | None) -> argparse.ArgumentParser:
     return parser
 
 
+def broken_module(error: BaseException) -> str | None:
+    """The project's module whose import raised `error` (None when no import of ours failed).
+
+    Our own modules are imported unconditionally, so a broken one (a bad edit, a broken install)
+    fails the run naming it, instead of leaving, say, the rules out and passing every file."""
+    package = Path(__file__).resolve().parent.parent
+    roots = {package: "targetcurves", package.parent / "converters": "targetcurves.converters"}
+    if isinstance(error, SyntaxError) and error.filename:  # the module never ran: name it by its file
+        named = _module_of(Path(error.filename), roots)
+        if named is not None:
+            return named
+    found = None
+    trace = error.__traceback__
+    while trace is not None:  # the innermost module body of ours that was running
+        frame = trace.tb_frame
+        name = str(frame.f_globals.get("__name__", ""))
+        if frame.f_code.co_name == "<module>" and (name == "targetcurves" or name.startswith("targetcurves.")):
+            found = name
+        trace = trace.tb_next
+    return found
+
+
+def _module_of(path: Path, roots: dict[Path, str]) -> str | None:
+    resolved = path.resolve()
+    for root, prefix in roots.items():
+        if resolved.is_relative_to(root):
+            parts = list(resolved.relative_to(root).with_suffix("").parts)
+            if parts and parts[-1] == "__init__":
+                parts.pop()
+            return ".".join([prefix, *parts])
+    return None
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     command = next((a for a in argv if not a.startswith("-")), None)
@@ -83,6 +117,14 @@ def main(argv: list[str] | None = None) -> int:
     except Exception as error:  # the last line of defence: never a bare traceback
         if os.environ.get("TARGETCURVES_DEBUG"):
             raise
+        broken = broken_module(error)
+        if broken is not None:
+            print(
+                f"targetcurves: error: the module {broken} failed to import: {type(error).__name__}: {error}\n"
+                "  (a broken edit or installation; set TARGETCURVES_DEBUG=1 for the traceback)",
+                file=sys.stderr,
+            )
+            return EXIT_ERROR
         print(
             f"targetcurves: internal error: {type(error).__name__}: {error}\n"
             "  (set TARGETCURVES_DEBUG=1 for the traceback, and please report it)",

@@ -74,7 +74,7 @@ def choose(records: list, name: str | None, path: str):
     for record in records:
         if record.path in (name, wanted):
             return record
-    from ..rules.base import suggest
+    from ..didyoumean import suggest
 
     suggestion = suggest(name, [n for n in names if n])[0]
     hint = f" (did you mean `{suggestion}`?)" if suggestion else ""

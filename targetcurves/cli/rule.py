@@ -1,82 +1,65 @@
-"""`targetcurves rule CODE|NAME` (or `--all`): print a rule's documentation page."""
+"""`targetcurves rule CODE|NAME` (or `--all`): print the documentation page of a message code.
+
+Every code is known: the lint rules', the converters' (TC8xx) and the linter's own (TC9xx),
+from `targetcurves.catalogue`.
+"""
 
 from __future__ import annotations
 
+import argparse
 import json
 import sys
+from typing import Any
 
+from ..catalogue import catalogue, code_page, get_code
+from ..codes import Code
+from ..rules.base import Rule, RuleDoc
 from . import EXIT_OK, UsageError
 
 
-def configure(parser) -> None:
-    parser.add_argument("rule", nargs="?", metavar="CODE|NAME", help="a rule code (TC114) or name (regressive-tangent)")
-    parser.add_argument("--all", action="store_true", help="every rule")
-    parser.add_argument("--format", choices=("text", "json"), default="text", help="output format (default: text, the Markdown page)")
+def configure(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("rule", nargs="?", metavar="CODE|NAME", help="a code (TC114) or name (regressive-tangent)")
+    parser.add_argument("--all", action="store_true", help="every code")
+    parser.add_argument(
+        "--format", choices=("text", "json"), default="text", help="output format (default: text, the Markdown page)"
+    )
 
 
-def run(args) -> int:
-    from ..rules import all_rules, get_rule
-    from ..rules.base import RuleDoc
-
+def run(args: argparse.Namespace) -> int:
     if args.all == (args.rule is not None):
-        raise UsageError("give one rule (a code such as TC114 or a name such as regressive-tangent), or --all")
+        raise UsageError("give one code (such as TC114), a name (such as regressive-tangent), or --all")
     if args.all:
-        rules = all_rules()
+        chosen = catalogue()
     else:
         try:
-            rules = [get_rule(args.rule)]
+            chosen = [get_code(args.rule)]
         except KeyError as error:
-            engine = _engine_code(args.rule)
-            if engine is None:
-                raise UsageError(error.args[0]) from None
-            return _print_engine_code(engine, args.format)
+            raise UsageError(error.args[0]) from None
     if args.format == "json":
-        entries = [_json_entry(RuleDoc.of(rule)) for rule in rules]
+        entries = [_json_entry(entry) for entry in chosen]
         json.dump(entries if args.all else entries[0], sys.stdout, indent=2, ensure_ascii=False)
         sys.stdout.write("\n")
         return EXIT_OK
-    from ..rules.docs import rule_page
-
-    pages = [_without_marker(rule_page(rule)) for rule in rules]
-    sys.stdout.write("\n\n".join(pages))
+    sys.stdout.write("\n\n".join(_without_marker(code_page(entry)) for entry in chosen))
     return EXIT_OK
 
 
-def _engine_code(token: str):
-    """A code the lint engine itself reports (TC9xx: unused-noqa, io-error), if `token` names one."""
-    try:
-        from ..lint import registry
-    except ImportError:
-        return None
-    code = registry.code_of(token)
-    return registry.info(code) if code is not None and code.startswith("TC9") else None
-
-
-def _print_engine_code(info, form: str) -> int:
-    if form == "json":
-        entry = {"code": info.code, "name": info.name, "severity": info.severity, "fixable": info.fixable, "summary": info.summary}
-        json.dump(entry, sys.stdout, indent=2, ensure_ascii=False)
-        sys.stdout.write("\n")
-        return EXIT_OK
-    fix = "yes" if info.fixable else "no"
-    sys.stdout.write(
-        f"# {info.code} `{info.name}`\n\n{info.summary}\n\n| Code | Name | Default severity | Fix |\n|---|---|---|---|\n"
-        f"| `{info.code}` | `{info.name}` | {info.severity} | {fix} |\n\nReported by the linter itself (`targetcurves lint`), not by a curve rule.\n"
-    )
-    return EXIT_OK
-
-
-def _json_entry(doc) -> dict:
-    return {
-        "code": doc.code,
-        "name": doc.name,
-        "severity": doc.severity,
-        "fixable": doc.fixable,
-        "summary": doc.summary,
-        "explanation": doc.explanation,
-        "failing_example": doc.failing_example,
-        "passing_example": doc.passing_example,
+def _json_entry(entry: type[Code]) -> dict[str, Any]:
+    found: dict[str, Any] = {
+        "code": entry.code,
+        "name": entry.name,
+        "severity": entry.severity,
+        "fixable": entry.fixable,
+        "summary": entry.summary(),
     }
+    if issubclass(entry, Rule):
+        doc = RuleDoc.of(entry)
+        found.update(
+            explanation=doc.explanation, failing_example=doc.failing_example, passing_example=doc.passing_example
+        )
+    else:
+        found.update(explanation=entry.explanation(), reporter=entry.reporter)
+    return found
 
 
 def _without_marker(page: str) -> str:

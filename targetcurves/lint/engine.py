@@ -11,10 +11,12 @@ import hashlib
 import os
 import time
 import traceback
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from ..diagnostics import Diagnostic
 from ..loader import INCLUDE_ERROR, Loaded, Loader
+from ..rules import all_rules, check
 from ..source import DecodeError, SourceFile, decode
 from . import registry
 from .config import Settings
@@ -74,11 +76,9 @@ class Checked:
     findings: list[Finding]
 
 
-def _rule_check():
-    try:
-        from ..rules import all_rules, check
-    except ImportError:
-        return None, frozenset()
+def _rule_check() -> tuple[Callable[..., list[Diagnostic]], frozenset[str]]:
+    """The rules' check and the codes it can report (a seam for the tests). The rules are
+    imported unconditionally: a rule module that fails to import fails the run."""
     return check, frozenset(rule.code for rule in all_rules())
 
 
@@ -88,9 +88,8 @@ def check_text(data: bytes | str, path: str, settings: Settings) -> Checked:
     loaded = loader.loads(data, path)
     diagnostics = list(loaded.errors) + list(loaded.notes)
     check, known = _rule_check()
-    if check is not None:
-        # only the rules that can report here (per-file-ignores only take codes away)
-        diagnostics += check(loaded, sorted(known & settings.enabled))
+    # only the rules that can report here (per-file-ignores only take codes away)
+    diagnostics += check(loaded, sorted(known & settings.enabled))
     diagnostics = _unique(diagnostics)
     suppressions = Suppressions(loaded.documents)
     kept = []

@@ -1,8 +1,9 @@
 """Every code the linter can report, and rule selection (`select`, `ignore`, prefixes, `ALL`).
 
-The rules come from `targetcurves.rules` (its CONTRACT: `all_rules()`); the loader's own
-findings (TC001-TC004) are known here too, so that linting works with whatever rules exist,
-and the engine adds its codes in the TC9xx range:
+The rules come from `targetcurves.rules` (its CONTRACT: `all_rules()`; the loader's own
+findings TC001-TC004 are document rules there), imported unconditionally: a rule module that
+fails to import fails the run. The engine adds its codes in the TC9xx range
+(`targetcurves.lint.codes`):
 
 - TC901 `unused-noqa` (warning, fixable): a suppression comment that suppresses nothing, or
   names a code that does not exist or is not enabled (ruff's RUF100).
@@ -18,22 +19,25 @@ layer below.
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 from functools import lru_cache
 
+from .. import rules as rule_classes
+from .. import codes as code_classes
+from ..codes import Code
+from . import codes as engine_codes
+
+SEVERITIES = code_classes.SEVERITIES
 SYNTAX_ERROR = "TC001"
-UNUSED_NOQA = "TC901"
-IO_ERROR = "TC902"
+UNUSED_NOQA = engine_codes.UnusedNoqa.code
+IO_ERROR = engine_codes.IoError.code
 #: Findings that configuration cannot switch off or silence: without them nothing was linted.
 ALWAYS_ON = frozenset({SYNTAX_ERROR, IO_ERROR})
 
-SEVERITIES = ("error", "warning")
-_CODE = re.compile(r"TC\d+\Z")
-
-
 @dataclass(frozen=True, slots=True)
 class RuleInfo:
+    """What the linter needs of one code (read from its class)."""
+
     code: str
     name: str
     severity: str
@@ -41,45 +45,22 @@ class RuleInfo:
     summary: str
     doc: str = ""
 
-
-_BUILTIN = (
-    RuleInfo("TC001", "syntax-error", "error", False, "The file does not parse."),
-    RuleInfo("TC002", "include-error", "error", False,
-             "An include is not found, makes a cycle, is nested too deep, or leaves the allowed roots."),
-    RuleInfo("TC003", "duplicate-key", "warning", False, "A key is given twice in one table; the later value wins."),
-    RuleInfo("TC004", "invalid-number", "error", False, "A numeral overflows to infinity."),
-)
-_ENGINE = (
-    RuleInfo(UNUSED_NOQA, "unused-noqa", "warning", True,
-             "A `noqa` comment that suppresses nothing, or names an unknown or disabled code."),
-    RuleInfo(IO_ERROR, "io-error", "error", False, "A file or folder could not be read."),
-)
+    @classmethod
+    def of(cls, declared: type[Code]) -> RuleInfo:
+        return cls(
+            declared.code, declared.name, declared.severity, declared.fixable, declared.summary(), declared.__doc__ or ""
+        )
 
 
-def _doc_summary(doc: str) -> str:
-    for line in (doc or "").strip().splitlines():
-        if line.strip():
-            return line.strip()
-    return ""
+#: The codes of the linter itself, beside the rules'.
+ENGINE_CODES: tuple[type[Code], ...] = (engine_codes.UnusedNoqa, engine_codes.IoError)
 
 
 @lru_cache(maxsize=1)
 def rules() -> dict[str, RuleInfo]:
-    """code -> RuleInfo for every code, in code order."""
-    found: dict[str, RuleInfo] = {info.code: info for info in _BUILTIN}
-    try:
-        from .. import rules as rule_module
-
-        classes = rule_module.all_rules()
-    except (ImportError, AttributeError):
-        classes = ()
-    for rule in classes:
-        doc = rule.__doc__ or ""
-        found[rule.code] = RuleInfo(
-            rule.code, rule.name, rule.severity, bool(getattr(rule, "fixable", False)), _doc_summary(doc), doc
-        )
-    for info in _ENGINE:
-        found.setdefault(info.code, info)
+    """code -> RuleInfo for every code the linter can report (the rules', TC001-TC1xx, and the
+    engine's, TC9xx), in code order. Read from the classes: nothing here is a copy."""
+    found = {rule.code: RuleInfo.of(rule) for rule in (*rule_classes.all_rules(), *ENGINE_CODES)}
     return dict(sorted(found.items()))
 
 

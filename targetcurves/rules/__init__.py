@@ -4,7 +4,7 @@ CONTRACT (shared by the linter engine and the curve reader; owned by the rules m
 - `Rule` subclasses set `code` ("TC106"), `name` ("input-order"), `severity` ("error" or
   "warning"), `fixable` (bool), and have a docstring whose sections "**Failing example**" and
   "**Passing example**" hold fenced code blocks; those examples are run as the rule's tests and
-  rendered as docs/rules/<code>.md (`python -m targetcurves.rules.docs`).
+  rendered as docs/rules/<code>.md (`python -m targetcurves.catalogue`).
 - `all_rules()` returns the rule classes in code order; `get_rule(code_or_name)` finds one
   (code in any case, or kebab-case name; KeyError with a did-you-mean otherwise).
 - `check(loaded, rules=None)` (a `targetcurves.loader.Loaded`) returns every Diagnostic of every
@@ -24,8 +24,9 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import TYPE_CHECKING
 
+from ..didyoumean import suggest
 from . import document, names, shape, tangents  # noqa: F401 - importing registers the rules
-from .base import CurveRule, DocumentRule, Rule, RuleDoc, all_rules, get_rule, suggest
+from .base import CurveRule, DocumentRule, Rule, RuleDoc, all_rules, get_rule
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..curves import CurveFacts

@@ -10,9 +10,11 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
+from ..codes import CODE_PATTERN, Code
 from ..diagnostics import Diagnostic, Edit, Fix
+from ..didyoumean import suggest
 from ..source import Span
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -21,30 +23,19 @@ if TYPE_CHECKING:  # pragma: no cover
 
 _REGISTRY: dict[str, type[Rule]] = {}
 _BY_NAME: dict[str, type[Rule]] = {}
-_CODE = re.compile(r"TC[0-9]{3}\Z")
-_NAME = re.compile(r"[a-z]+(?:-[a-z]+)*\Z")
 
 
-class Rule:
-    """One lint rule. Subclasses set the class attributes and implement `check`."""
+class Rule(Code):
+    """One lint rule (a `targetcurves.codes.Code` with a check). Subclasses set the class
+    attributes and implement `check`; the default severity "error" makes a curve unusable."""
 
-    code: ClassVar[str]
-    #: kebab-case; usable wherever a code is
-    name: ClassVar[str]
-    #: the default severity: "error" (makes a curve unusable) or "warning"
-    severity: ClassVar[str] = "error"
-    fixable: ClassVar[bool] = False
     #: "document": `check(loaded)`; "curve": `check(facts)` once per curve
     scope: ClassVar[str] = "curve"
 
-    def __init_subclass__(cls, **kwargs):
-        super().__init_subclass__(**kwargs)
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)  # validates and declares the code
         if "code" not in cls.__dict__:
             return  # an intermediate base class
-        if not _CODE.match(cls.code) or not _NAME.match(cls.name) or cls.severity not in ("error", "warning"):
-            raise TypeError(f"rule {cls.__name__}: bad code, name or severity")
-        if cls.code in _REGISTRY or cls.name in _BY_NAME:
-            raise TypeError(f"rule {cls.code} {cls.name} is defined twice")
         _REGISTRY[cls.code] = cls
         _BY_NAME[cls.name] = cls
 
@@ -106,64 +97,8 @@ def get_rule(code_or_name: str) -> type[Rule]:
     if rule is not None:
         return rule
     suggestion = suggest(text.lower(), [*_BY_NAME, *(c.lower() for c in _REGISTRY)])[0]
-    hint = f"; did you mean `{suggestion.upper() if _CODE.match(suggestion.upper()) else suggestion}`?" if suggestion else ""
+    hint = f"; did you mean `{suggestion.upper() if CODE_PATTERN.match(suggestion.upper()) else suggestion}`?" if suggestion else ""
     raise KeyError(f"no rule `{code_or_name}`{hint} (`targetcurves rule --all` lists them)")
-
-
-# ---- did-you-mean ----------------------------------------------------------------------------
-
-#: A suggestion is certain (safe to apply as a fix) when it is the only choice this similar.
-CERTAIN_RATIO = 0.8
-#: ...and every other choice is less similar than this.
-RIVAL_RATIO = 0.6
-#: Below this, nothing is suggested.
-SUGGEST_RATIO = 0.6
-
-
-def suggest(value: str, choices: Sequence[str]) -> tuple[str | None, bool]:
-    """(the choice `value` most likely means, or None; whether that is certain).
-
-    Certain: `value` differs from the choice only in case, surrounding blanks, or `-`/blank
-    for `_`; or it is an abbreviation (3 characters or more) of exactly one choice; or it is
-    one typing slip (a letter added, left out, changed, or two neighbours swapped) away from
-    exactly one choice, 4 characters or longer; or exactly one choice has a difflib similarity
-    ratio of at least 0.8 and every other is below 0.6.
-    """
-    import difflib
-
-    normal = re.sub(r"[\s-]+", "_", value.strip().lower())
-    if normal in choices:
-        return normal, True
-    if len(normal) >= 3:
-        prefixed = [c for c in choices if c.startswith(normal)]
-        if len(prefixed) == 1:
-            return prefixed[0], True
-    if len(normal) >= 4:
-        slips = [c for c in choices if _one_slip(normal, c)]
-        if len(slips) == 1:
-            return slips[0], True
-    ranked = sorted(((difflib.SequenceMatcher(None, normal, c).ratio(), c) for c in choices), reverse=True)
-    if not ranked or ranked[0][0] < SUGGEST_RATIO:
-        return None, False
-    best_ratio, best = ranked[0]
-    rival = ranked[1][0] if len(ranked) > 1 else 0.0
-    return best, best_ratio >= CERTAIN_RATIO and rival < RIVAL_RATIO
-
-
-def _one_slip(a: str, b: str) -> bool:
-    """Whether `a` becomes `b` by one insertion, deletion, substitution or adjacent swap."""
-    if a == b or abs(len(a) - len(b)) > 1:
-        return False
-    if len(a) == len(b):
-        diff = [i for i in range(len(a)) if a[i] != b[i]]
-        return len(diff) == 1 or (len(diff) == 2 and diff[1] == diff[0] + 1 and a[diff[0]] == b[diff[1]] and a[diff[1]] == b[diff[0]])
-    short, long_ = (a, b) if len(a) < len(b) else (b, a)
-    i = next((k for k in range(len(short)) if short[k] != long_[k]), len(short))
-    return short[i:] == long_[i + 1 :]
-
-
-def did_you_mean(suggestion: str | None) -> str:
-    return f"; did you mean `{suggestion}`?" if suggestion else ""
 
 
 def replace_string_fix(span: Span | None, text: str, message: str) -> Fix | None:
@@ -200,7 +135,7 @@ class RuleDoc:
         summary, _, rest = doc.partition("\n")
         parts = _SECTION.split(rest)
         examples = {}
-        for heading, body in zip(parts[1::2], parts[2::2]):
+        for heading, body in zip(parts[1::2], parts[2::2], strict=True):
             fence = _FENCE.search(body)
             examples[heading.lower()] = fence.group(1) if fence else ""
         if set(examples) != {"failing", "passing"}:

@@ -7,8 +7,9 @@ from typing import TYPE_CHECKING
 
 from ..curves import BEHAVIOURS, CURVE_KEYS, INTERPOLATIONS
 from ..diagnostics import Diagnostic, Edit, Fix
+from ..didyoumean import did_you_mean, suggest
 from ..syntax import Positional
-from .base import CurveRule, did_you_mean, key_text, replace_string_fix, suggest
+from .base import CurveRule, key_text, replace_string_fix
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..curves import CurveFacts

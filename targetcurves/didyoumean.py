@@ -1,0 +1,67 @@
+"""Did-you-mean: the choice a mistyped word most likely means, and whether that is certain.
+
+Used by the rules (a fix for a misspelt behaviour), the configuration readers and the CLI (an
+unknown rule or curve). Pure Python; imports nothing of the project.
+"""
+
+from __future__ import annotations
+
+import difflib
+import re
+from collections.abc import Sequence
+
+#: A suggestion is certain (safe to apply as a fix) when it is the only choice this similar.
+CERTAIN_RATIO = 0.8
+#: ...and every other choice is less similar than this.
+RIVAL_RATIO = 0.6
+#: Below this, nothing is suggested.
+SUGGEST_RATIO = 0.6
+
+
+def suggest(value: str, choices: Sequence[str]) -> tuple[str | None, bool]:
+    """(the choice `value` most likely means, or None; whether that is certain).
+
+    Certain: `value` differs from the choice only in case, surrounding blanks, or `-`/blank
+    for `_`; or it is an abbreviation (3 characters or more) of exactly one choice; or it is
+    one typing slip (a letter added, left out, changed, or two neighbours swapped) away from
+    exactly one choice, 4 characters or longer; or exactly one choice has a difflib similarity
+    ratio of at least 0.8 and every other is below 0.6.
+    """
+    normal = re.sub(r"[\s-]+", "_", value.strip().lower())
+    if normal in choices:
+        return normal, True
+    if len(normal) >= 3:
+        prefixed = [c for c in choices if c.startswith(normal)]
+        if len(prefixed) == 1:
+            return prefixed[0], True
+    if len(normal) >= 4:
+        slips = [c for c in choices if _one_slip(normal, c)]
+        if len(slips) == 1:
+            return slips[0], True
+    ranked = sorted(((difflib.SequenceMatcher(None, normal, c).ratio(), c) for c in choices), reverse=True)
+    if not ranked or ranked[0][0] < SUGGEST_RATIO:
+        return None, False
+    best_ratio, best = ranked[0]
+    rival = ranked[1][0] if len(ranked) > 1 else 0.0
+    return best, best_ratio >= CERTAIN_RATIO and rival < RIVAL_RATIO
+
+
+def _one_slip(a: str, b: str) -> bool:
+    """Whether `a` becomes `b` by one insertion, deletion, substitution or adjacent swap."""
+    if a == b or abs(len(a) - len(b)) > 1:
+        return False
+    if len(a) == len(b):
+        diff = [i for i in range(len(a)) if a[i] != b[i]]
+        return len(diff) == 1 or (
+            len(diff) == 2 and diff[1] == diff[0] + 1 and a[diff[0]] == b[diff[1]] and a[diff[1]] == b[diff[0]]
+        )
+    short, long_ = (a, b) if len(a) < len(b) else (b, a)
+    i = next((k for k in range(len(short)) if short[k] != long_[k]), len(short))
+    return short[i:] == long_[i + 1 :]
+
+
+def did_you_mean(suggestion: str | None) -> str:
+    return f"; did you mean `{suggestion}`?" if suggestion else ""
+
+
+__all__ = ["CERTAIN_RATIO", "RIVAL_RATIO", "SUGGEST_RATIO", "did_you_mean", "suggest"]
