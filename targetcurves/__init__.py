@@ -6,6 +6,7 @@ Importing the package is cheap: the parser loads on first use, and numpy only wi
 from __future__ import annotations
 
 import sys as _sys
+from importlib.machinery import ModuleSpec as _ModuleSpec
 from pathlib import Path as _Path
 
 from .diagnostics import Diagnostic, ParseError
@@ -15,10 +16,26 @@ from .model import Table
 __version__ = "0.1.0"
 
 # In a source checkout, `converters/` sits at the top of the repository and is shipped inside
-# this package by the wheel build; make `targetcurves.converters` importable from the checkout too.
-_checkout = _Path(__file__).resolve().parent.parent
-if not (_Path(__file__).resolve().parent / "converters").is_dir() and (_checkout / "pyproject.toml").is_file():
-    __path__.append(str(_checkout))  # type: ignore[name-defined]
+# this package by the wheel build (hatch_build.py). Make exactly `targetcurves.converters`
+# importable from the checkout too, and nothing else of it: the checkout's root is never on
+# this package's path (`targetcurves.tests` must not import). The grammar file is found by
+# `targetcurves.parser.grammar_path`.
+_here = _Path(__file__).resolve().parent
+_checkout_converters = _here.parent / "converters"
+if not (_here / "converters").is_dir() and (_here.parent / "pyproject.toml").is_file() and _checkout_converters.is_dir():
+    import importlib.abc as _abc
+    import importlib.util as _util
+
+    class _CheckoutConverters(_abc.MetaPathFinder):
+        """Finds `targetcurves.converters` in the checkout's top-level `converters/`."""
+
+        def find_spec(self, name: str, path: object = None, target: object = None) -> _ModuleSpec | None:
+            if name != "targetcurves.converters":
+                return None
+            folder = _checkout_converters
+            return _util.spec_from_file_location(name, folder / "__init__.py", submodule_search_locations=[str(folder)])
+
+    _sys.meta_path.append(_CheckoutConverters())
 
 _LAZY = {
     "Curve": ("targetcurves.curve", "Curve"),

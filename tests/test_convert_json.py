@@ -14,8 +14,9 @@ from targetcurves.converter import ConversionError, Options, get_converter
 from targetcurves.curves import find_curve_tables, read_curve
 from targetcurves.loader import loads
 from targetcurves.model import Table
+from oracle import need_module
 
-jsonschema = pytest.importorskip("jsonschema")
+jsonschema = need_module("jsonschema", "the JSON Schema oracle")
 
 
 def to_text(table: Table) -> str:

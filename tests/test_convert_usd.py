@@ -13,8 +13,9 @@ from hypothesis import strategies as st
 from targetcurves.converter import ConversionError, Options, get_converter
 from targetcurves.curves import find_curve_tables, read_curve
 from targetcurves.model import Table
+from oracle import need_module
 
-pxr = pytest.importorskip("pxr")
+pxr = need_module("pxr", "usd-core, the USD oracle")
 from pxr import Sdf, Ts, Usd  # noqa: E402
 
 

@@ -34,11 +34,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from targetcurves.curve import BEHAVIOURS, INTERPOLATIONS, Curve
+from oracle import need_module
 
-Ts = pytest.importorskip("pxr.Ts")
+Ts = need_module("pxr.Ts", "usd-core: OpenUSD Ts is the reference evaluator")
 from pxr import Tf
 
-mpmath = pytest.importorskip("mpmath")
+mpmath = need_module("mpmath", "exact references for the Ts comparison")
 
 _INTERP = {"step": Ts.InterpHeld, "linear": Ts.InterpLinear, "bezier": Ts.InterpCurve}
 _LOOP = {"cycle": Ts.ExtrapLoopReset, "cycle_relative": Ts.ExtrapLoopRepeat, "oscillate": Ts.ExtrapLoopOscillate}

@@ -16,6 +16,7 @@ import pytest
 from lint_support import BAD_ORDER, GOOD, MISSPELT, lint, write
 from targetcurves.cli import main
 from targetcurves.lint import engine, files, runner
+from oracle import need_module
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -126,9 +127,9 @@ def test_an_unreadable_file_simulated(here, capsys, monkeypatch):
     assert run.code == 2
 
 
-@pytest.mark.skipif(not hasattr(os, "fork") or os.geteuid() != 0, reason="needs root to become another user")
 def test_an_unreadable_file_for_real(capsys):
-    """A forked child drops to `nobody`, for whom a mode-000 file really is unreadable."""
+    """A mode-000 file really is unreadable: for a normal user directly, and for root (CI's
+    containers) in a forked child that drops to `nobody`. Never skipped."""
     folder = Path(tempfile.mkdtemp(prefix="tc-unreadable-", dir="/tmp"))
     try:
         os.chmod(folder, 0o755)
@@ -137,6 +138,20 @@ def test_an_unreadable_file_for_real(capsys):
         os.chmod(folder / "bad.curve", 0o644)
         main(["lint", "--no-cache", "-q", str(folder / "bad.curve")])  # import everything first
         capsys.readouterr()
+        if not hasattr(os, "geteuid") or os.geteuid() != 0:
+            here = os.getcwd()
+            try:
+                os.chdir(folder)
+                code = main(["lint", "--no-cache", "--output-format", "concise", "."])
+            finally:
+                os.chdir(here)
+            out = capsys.readouterr().out
+            assert code == 2, out
+            assert out.splitlines()[:2] == [
+                "bad.curve:1:14: TC106 input 2 (0) is less than input 1 (1): inputs must be strictly increasing",
+                "locked.curve:1:1: TC902 cannot read the file: Permission denied",
+            ]
+            return
         read, write_end = os.pipe()
         pid = os.fork()
         if pid == 0:  # the child: never returns into pytest
@@ -285,7 +300,7 @@ def test_lint_imports_no_heavy_module(tmp_path):
 
 
 def test_plot_option(here, capsys):
-    pytest.importorskip("matplotlib")
+    need_module("matplotlib", "lint --plot draws with it")
     write(here, {"bad.curve": 'curve = {\n  input = { 0, 2, 1 }\n  output = { 0, 1, 2 }\n}\n'})
     run = lint(capsys, "--plot", "plots", "bad.curve")
     assert run.code == 1

@@ -13,9 +13,11 @@ from __future__ import annotations
 import os
 import shutil
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
+from oracle import missing, need_executable, need_module
 
 ROOT = Path(__file__).resolve().parent.parent
 SKIPPED_NAMES = {".git", ".targetcurves_cache", "__pycache__", ".pytest_cache", ".hypothesis", "build", "dist"}
@@ -24,10 +26,10 @@ OFFLINE_SIGNS = (
     "Could not find a version that satisfies", "No matching distribution found", "ConnectTimeoutError",
 )
 
-pytestmark = [
-    pytest.mark.skipif(shutil.which("git") is None, reason="needs git"),
-    pytest.mark.skipif(shutil.which("pre-commit") is None, reason="needs pre-commit (the test extra)"),
-]
+need_executable("git", "pre-commit installs hooks from a git repository")
+# pre-commit as a module of this interpreter (the test extra), not whatever is on PATH
+need_module("pre_commit", "the test extra")
+PRE_COMMIT = [sys.executable, "-m", "pre_commit"]
 
 
 def _git(*args: str, cwd: Path, env=None, check: bool = True) -> subprocess.CompletedProcess:
@@ -75,7 +77,7 @@ def test_pre_commit_refuses_a_bad_curve_and_accepts_a_good_one(tmp_path):
         f"repos:\n- repo: {hooks}\n  rev: {revision}\n  hooks:\n  - id: targetcurves-lint\n  - id: targetcurves-fix\n"
     )
     (work / "targetcurves.toml").write_text('extend-exclude = ["vendor"]\n')
-    subprocess.run(["pre-commit", "install"], cwd=work, env=env, check=True, capture_output=True, timeout=120)
+    subprocess.run([*PRE_COMMIT, "install"], cwd=work, env=env, check=True, capture_output=True, timeout=120)
 
     # 1. a curve whose inputs go backwards: the commit is refused, the finding shown
     (work / "bad.curve").write_text("input = { 1, 0 }\noutput = { 0, 1 }\n")
@@ -88,8 +90,8 @@ def test_pre_commit_refuses_a_bad_curve_and_accepts_a_good_one(tmp_path):
         log = (tmp_path / "pre-commit-home" / "pre-commit.log")
         details = shown + (log.read_text() if log.exists() else "")
         if any(sign in details for sign in OFFLINE_SIGNS):
-            pytest.skip("pre-commit could not build the hook environment without the package index: "
-                        + details.strip().splitlines()[-1])
+            missing("pre-commit could not build the hook environment without the package index: "
+                    + details.strip().splitlines()[-1])
         pytest.fail("pre-commit failed before running the hook:\n" + details)
     assert refused.returncode != 0
     assert "bad.curve:1:14: TC106 input 2 (0) is less than input 1 (1)" in shown

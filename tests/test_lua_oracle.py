@@ -10,8 +10,9 @@ from hypothesis import example, given
 
 from parse_strategies import documents_with_text
 from targetcurves import Table, loads
+from oracle import need_module
 
-lupa = pytest.importorskip("lupa")
+lupa = need_module("lupa", "Lua, the reference reader of the format")
 from lupa import lua54  # noqa: E402
 
 _LUA = lua54.LuaRuntime()

@@ -7,8 +7,9 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
+from oracle import need_module
 
-matplotlib = pytest.importorskip("matplotlib")
+matplotlib = need_module("matplotlib", "the plot extra")
 matplotlib.use("Agg")
 
 from targetcurves.curve import Curve  # noqa: E402

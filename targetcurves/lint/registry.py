@@ -22,7 +22,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 
-from .. import rules as rule_classes
 from .. import codes as code_classes
 from ..codes import Code
 from . import codes as engine_codes
@@ -59,7 +58,11 @@ ENGINE_CODES: tuple[type[Code], ...] = (engine_codes.UnusedNoqa, engine_codes.Io
 @lru_cache(maxsize=1)
 def rules() -> dict[str, RuleInfo]:
     """code -> RuleInfo for every code the linter can report (the rules', TC001-TC1xx, and the
-    engine's, TC9xx), in code order. Read from the classes: nothing here is a copy."""
+    engine's, TC9xx), in code order. Read from the classes: nothing here is a copy. The rules
+    are imported here, on first use, so that `format` (which reads the lint settings) imports
+    none; unconditionally: a rule module that fails to import fails the run."""
+    from .. import rules as rule_classes
+
     found = {rule.code: RuleInfo.of(rule) for rule in (*rule_classes.all_rules(), *ENGINE_CODES)}
     return dict(sorted(found.items()))
 
