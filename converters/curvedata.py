@@ -10,7 +10,7 @@ from __future__ import annotations
 from typing import Any
 
 from targetcurves.converter import ConversionError
-from targetcurves.curves import CurveRecord, find_curve_tables, format_path, parse_path, read_clean_curve, read_curve
+from targetcurves.curves import CurveRecord, find_curve_tables, format_path, parse_path, read_curve
 from targetcurves.model import Table
 
 CANONICAL_KEYS = {"pre": "pre_behaviour", "post": "post_behaviour"}
@@ -18,16 +18,14 @@ CANONICAL_KEYS = {"pre": "pre_behaviour", "post": "post_behaviour"}
 
 def curve_records(table: Table) -> list[CurveRecord]:
     """The curves of a document, read once each; ConversionError with the findings of unusable
-    ones. A plainly well-formed curve is read without running the rules (`read_clean_curve`:
-    its record has no diagnostics, as only errors matter here); any other by `read_curve`."""
+    ones. Only errors matter here (`warnings=False`: a curve the error-level rules call plainly
+    fine is read without running them)."""
     records, errors = [], []
     for path, curve_table_ in find_curve_tables(table):
-        record = read_clean_curve(curve_table_, path)
-        if record is None:
-            record = read_curve(curve_table_, path)
-            if not record.usable:
-                errors.extend(record.errors)
-                continue
+        record = read_curve(curve_table_, path, warnings=False)
+        if not record.usable:
+            errors.extend(record.errors)
+            continue
         records.append(record)
     if errors:
         raise ConversionError(errors)

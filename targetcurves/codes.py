@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import inspect
 import re
+from collections.abc import Iterator
+from contextlib import AbstractContextManager, contextmanager
 from typing import Any, ClassVar
 
 CODE_PATTERN = re.compile(r"TC[0-9]{3}\Z")
@@ -21,6 +23,8 @@ SEVERITIES = ("error", "warning")
 
 _DECLARED: dict[str, type[Code]] = {}
 _NAMES: dict[str, str] = {}
+#: bumped whenever the set of codes changes: what is computed from the codes is cached by it
+_GENERATION = [0]
 
 
 class Code:
@@ -48,6 +52,7 @@ class Code:
             raise TypeError(f"code {cls.code} {cls.name} is declared twice")
         _DECLARED[cls.code] = cls
         _NAMES[cls.name] = cls.code
+        _GENERATION[0] += 1
 
     @classmethod
     def summary(cls) -> str:
@@ -60,9 +65,48 @@ class Code:
         return inspect.cleandoc(cls.__doc__ or "").partition("\n")[2].strip()
 
 
+def generation() -> int:
+    """A number that changes whenever a code is declared or taken away."""
+    return _GENERATION[0]
+
+
+@contextmanager
+def restored(*registries: dict[Any, Any]) -> Iterator[None]:
+    """Put each dict back as it was at the start of the `with` block (the registries of codes
+    and rules, for a test that declares some for a while)."""
+    saved = [dict(registry) for registry in registries]
+    try:
+        yield
+    finally:
+        for registry, before in zip(registries, saved, strict=True):
+            registry.clear()
+            registry.update(before)
+        _GENERATION[0] += 1
+
+
+def registries() -> tuple[dict[str, Any], ...]:
+    """The dicts that hold the declared codes (for `restored`)."""
+    return _DECLARED, _NAMES
+
+
+def temporary_codes() -> AbstractContextManager[None]:
+    """Codes declared inside the `with` block are forgotten at its end."""
+    return restored(*registries())
+
+
 def declared() -> list[type[Code]]:
     """Every code class declared so far (in the modules imported so far), in code order."""
     return [_DECLARED[code] for code in sorted(_DECLARED)]
 
 
-__all__ = ["CODE_PATTERN", "NAME_PATTERN", "SEVERITIES", "Code", "declared"]
+__all__ = [
+    "CODE_PATTERN",
+    "NAME_PATTERN",
+    "SEVERITIES",
+    "Code",
+    "declared",
+    "generation",
+    "registries",
+    "restored",
+    "temporary_codes",
+]

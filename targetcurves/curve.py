@@ -31,16 +31,11 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from .constants import BEHAVIOURS, INTERPOLATIONS
+from .keepratio import correct_handles
+
 __all__ = ["BEHAVIOURS", "INTERPOLATIONS", "Curve", "HandleCorrection"]
 
-INTERPOLATIONS = ("step", "linear", "bezier")
-BEHAVIOURS = ("constant", "gradient", "cycle", "oscillate", "cycle_relative")
-
-# Anti-regression constants of OpenUSD Ts, pxr/base/ts/regressionPreventer.cpp:
-# kWritePadding, kReadPadding, kContainedMax.
-_TS_WRITE_PADDING = 1e-5
-_TS_READ_PADDING = 1e-6
-_TS_CONTAINED_MAX = 1.0
 
 # A Bezier segment is treated as a polynomial in x when its input handles sit at 1/3 and 2/3
 # of the segment to within this fraction of the segment width, or within 4 ulps of the inputs
@@ -558,63 +553,19 @@ class Curve:
         self._built = True
 
     def _correct_handles(self, bi: np.ndarray):
-        """Collapse backwards handles, then Ts's eval-time Keep Ratio de-regression.
-
-        Mirrors Ts_RegressionPreventerBatchAccess::ProcessSegment(..., KeepRatio), called by
-        _EvalBezier in pxr/base/ts/eval.cpp: normalised widths w1 (out handle of the start
-        point) and w2 (in handle of the end point); regressive when not both <= 1 and
-        (w1+r)^2 + (w2+r)^2 - 2(w1+w2+2r) + (w1+r)(w2+r) + 1 > 0 (r = 1e-6); then the widths are
-        moved along the line of constant ratio onto the ellipse, less 1e-5, keeping each
-        handle's slope.
-        """
+        """Collapse backwards handles, then Ts's eval-time Keep Ratio de-regression, for the
+        Bezier segments `bi` (all dimensions at once): `targetcurves.keepratio`, the one
+        implementation lint rule TC114 uses too (Ts_RegressionPreventerBatchAccess::
+        ProcessSegment(..., KeepRatio), called by _EvalBezier in pxr/base/ts/eval.cpp)."""
         xs, Y = np.asarray(self._xs), self._Y
         tin, tout = np.asarray(self._tin), np.asarray(self._tout)
-        x0 = xs[bi][:, None]
-        x1 = xs[bi + 1][:, None]
-        h = x1 - x0
-        y0, y1 = Y[bi], Y[bi + 1]
-        ohx, ohy = tout[bi, 0::2].copy(), tout[bi, 1::2].copy()
-        ihx, ihy = tin[bi + 1, 0::2].copy(), tin[bi + 1, 1::2].copy()
-        wout = ohx - x0
-        win = x1 - ihx
-        out_back = wout < 0
-        in_back = win < 0
-        ohx = np.where(out_back, x0, ohx)
-        ohy = np.where(out_back, y0, ohy)
-        ihx = np.where(in_back, x1, ihx)
-        ihy = np.where(in_back, y1, ihy)
-        wout = np.where(out_back, 0.0, wout)
-        win = np.where(in_back, 0.0, win)
-        h2 = np.broadcast_to(h, wout.shape)
-        w1 = wout / h2
-        w2 = win / h2
-        contained = (w1 <= _TS_CONTAINED_MAX) & (w2 <= _TS_CONTAINED_MAX)
-        p1 = w1 + _TS_READ_PADDING
-        p2 = w2 + _TS_READ_PADDING
-        regressive = ~contained & ((p1 * p1) + (p2 * p2) - 2 * (p1 + p2) + (p1 * p2) + 1 > 0.0)
-        nw1, nw2 = w1.copy(), w2.copy()
-        if regressive.any():
-            case_a = regressive & (w1 < _TS_READ_PADDING)
-            case_b = regressive & ~case_a & (w2 < _TS_READ_PADDING)
-            case_c = regressive & ~case_a & ~case_b
-            nw2[case_a] = _TS_CONTAINED_MAX - _TS_WRITE_PADDING
-            nw1[case_b] = _TS_CONTAINED_MAX - _TS_WRITE_PADDING
-            with np.errstate(all="ignore"):
-                ratio = w1 / w2
-                adj = (np.sqrt(ratio) + ratio + 1) / (ratio * ratio + ratio + 1)
-            nw1[case_c] = (ratio * adj - _TS_WRITE_PADDING)[case_c]
-            nw2[case_c] = (adj - _TS_WRITE_PADDING)[case_c]
-            ch1 = regressive & (nw1 != w1)
-            ch2 = regressive & (nw2 != w2)
-            with np.errstate(all="ignore"):  # slopes of zero-width handles: unused
-                s1 = (ohy - y0) / wout
-                s2 = (y1 - ihy) / win
-                W1 = nw1 * h2
-                W2 = nw2 * h2
-                ohx = np.where(ch1, x0 + W1, ohx)
-                ohy = np.where(ch1, y0 + W1 * s1, ohy)
-                ihx = np.where(ch2, x1 - W2, ihx)
-                ihy = np.where(ch2, y1 - W2 * s2, ihy)
+        done = correct_handles(
+            xs[bi][:, None], Y[bi], xs[bi + 1][:, None], Y[bi + 1],
+            tout[bi, 0::2], tout[bi, 1::2], tin[bi + 1, 0::2], tin[bi + 1, 1::2],
+            np,
+        )  # fmt: skip
+        ohx, ohy, ihx, ihy = done.out_x, done.out_y, done.in_x, done.in_y
+        out_back, in_back, regressive = done.out_backwards, done.in_backwards, done.regressive
         # record
         self._corr_arrays = (bi, out_back, in_back, regressive, ohx, ohy, ihx, ihy)
         cin = tin.copy()

@@ -1,5 +1,7 @@
-"""`read_clean_curve`, the converters' fast path, against `read_curve` and its rules: whenever it
-gives a record, the rules find no error and `read_curve` gives the same record."""
+"""The readers' fast path (`read_curve(..., warnings=False)` on a curve every error-level rule
+calls plainly fine) against the rules themselves: whenever it is taken, the rules find no error
+and the slow path gives the same record. The fast path is derived from the rules' own
+`plainly_fine` predicates, so a rule without one is never skipped (tests/test_validity.py)."""
 
 from __future__ import annotations
 
@@ -7,10 +9,17 @@ from convert_strategies import curve_tables
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from targetcurves.curves import find_curve_tables, read_clean_curve, read_curve
+from targetcurves.curves import CurveRecord, _plain_record, find_curve_tables, read_curve
+from targetcurves.curvefacts import PlainCurve
 from targetcurves.loader import Loader
 from targetcurves.model import Table
-from targetcurves.rules import all_rules
+from targetcurves.rules import all_rules, plainly_fine
+
+
+def read_clean_curve(table: Table, path: str = "") -> CurveRecord | None:
+    """The record the fast path gives, or None when it is not taken."""
+    plain = PlainCurve(table)
+    return _plain_record(plain, path) if plainly_fine(plain) else None
 
 FIELDS = ("path", "input", "output", "dimension", "is_scalar", "in_tangent", "out_tangent", "interpolation", "pre", "post", "pre_key", "post_key")
 
@@ -21,6 +30,7 @@ def check_agrees(table: Table, path: str = "c") -> bool:
     slow = read_curve(table, path)
     if fast is None:
         return False
+    assert read_curve(table, path, warnings=False) == fast
     assert slow.usable, [d.code for d in slow.errors]
     assert fast.table is slow.table and fast.diagnostics == []
     for name in FIELDS:

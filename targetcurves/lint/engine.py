@@ -177,7 +177,9 @@ def _check(data: bytes, path: str, settings: Settings, result: FileResult, *, fi
         if fix or diff:
             from .fixes import fix_file
 
-            checked = fix_file(path, data, checked, settings, result, unsafe=unsafe, output=output)
+            checked = fix_file(
+                path, data, checked, settings, result, unsafe=unsafe, output=output, check_text=check_text
+            )
     except Exception as error:  # a bug: reported with the file's name, the run goes on
         detail = traceback.format_exc() if os.environ.get("TARGETCURVES_DEBUG") else f"{type(error).__name__}: {error}"
         result.internal_error = f"while linting {path}: {detail}"

@@ -19,7 +19,9 @@ from __future__ import annotations
 
 import difflib
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 from ..diagnostics import Diagnostic
 from ..edits import apply_edits, changed_outside, shifted_offset
@@ -39,12 +41,12 @@ def applicable(diagnostic: Diagnostic, unsafe: bool) -> bool:
     return fix is not None and (fix.applicability == "safe" or (unsafe and fix.applicability == "unsafe"))
 
 
-def fix_file(path: str, data: bytes, checked, settings, result, *, unsafe: bool, output: str = "write"):
+def fix_file(path: str, data: bytes, checked, settings, result, *, unsafe: bool, output: str = "write",
+             check_text: Callable[[str, str, Any], Any]):
     """Fix one file; returns the Checked of the final text. Fills result.fixed / messages, and
     with fixes made, by `output`: "write" writes the file, "diff" fills result.diff, "text"
-    result.text (standard input)."""
-    from .engine import check_text
-
+    result.text (standard input). `check_text` is the engine's (passed in: the engine calls
+    this module, never the reverse)."""
     top = os.path.realpath(path)
     document = checked.loaded.documents.get(top)
     if document is None or checked.loaded.errors:

@@ -55,7 +55,9 @@ class RuleInfo:
 ENGINE_CODES: tuple[type[Code], ...] = (engine_codes.UnusedNoqa, engine_codes.IoError)
 
 
-@lru_cache(maxsize=1)
+_RULES: list = [-1, {}]
+
+
 def rules() -> dict[str, RuleInfo]:
     """code -> RuleInfo for every code the linter can report (the rules', TC001-TC1xx, and the
     engine's, TC9xx), in code order. Read from the classes: nothing here is a copy. The rules
@@ -63,8 +65,11 @@ def rules() -> dict[str, RuleInfo]:
     none; unconditionally: a rule module that fails to import fails the run."""
     from .. import rules as rule_classes
 
-    found = {rule.code: RuleInfo.of(rule) for rule in (*rule_classes.all_rules(), *ENGINE_CODES)}
-    return dict(sorted(found.items()))
+    if _RULES[0] != code_classes.generation():
+        found = {rule.code: RuleInfo.of(rule) for rule in (*rule_classes.all_rules(), *ENGINE_CODES)}
+        _RULES[:] = [code_classes.generation(), dict(sorted(found.items()))]
+        _names.cache_clear()
+    return _RULES[1]
 
 
 @lru_cache(maxsize=1)

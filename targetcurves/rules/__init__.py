@@ -14,8 +14,11 @@ CONTRACT (shared by the linter engine and the curve reader; owned by the rules m
   loader reported is not reported again from its curve); a file that did not parse has only
   those, and a curve holding an include that failed is not checked (its findings would only be
   consequences of the missing file).
-- `check_curve(facts)` runs the curve rules over one curve (`targetcurves.curves.CurveFacts`);
-  `targetcurves.curves.read_curve` uses it. Error-level findings make a curve unusable.
+- `check_curve(facts)` runs the curve rules over one curve (`targetcurves.curvefacts.CurveFacts`);
+  `targetcurves.curves.read_curve` uses it. Error-level findings make a curve unusable: the
+  rules are the one place that decides what a valid curve is.
+- `plainly_fine(table)`: every error-level curve rule's `plainly_fine` predicate says the
+  curve is fine (the readers' fast path); a rule without one makes it False.
 - Pure Python: importing this package or running `check` never imports numpy.
 """
 
@@ -24,12 +27,15 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import TYPE_CHECKING
 
+from ..codes import generation
+from ..curvefacts import CurveFacts, PlainCurve
+from ..curvepaths import find_curve_tables
 from ..didyoumean import suggest
+from ..model import Table
 from . import document, names, shape, tangents  # noqa: F401 - importing registers the rules
-from .base import CurveRule, DocumentRule, Rule, RuleDoc, all_rules, get_rule
+from .base import CurveRule, DocumentRule, Rule, RuleDoc, all_rules, get_rule, temporary_rules
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..curves import CurveFacts
     from ..diagnostics import Diagnostic
     from ..loader import Loaded
 
@@ -38,7 +44,7 @@ _INSTANCES: dict[str, Rule] = {}
 
 def _instance(rule: type[Rule]) -> Rule:
     instance = _INSTANCES.get(rule.code)
-    if instance is None:
+    if type(instance) is not rule:
         instance = _INSTANCES[rule.code] = rule()
     return instance
 
@@ -62,18 +68,39 @@ def _curve_checks(rules: list[type[Rule]]) -> list:
     return checks
 
 
-_ALL_CURVE_CHECKS: list = []
+# (registry generation, checks): rebuilt when a rule is added or taken away
+_ALL_CURVE_CHECKS: list = [-1, []]
+_ERROR_PREDICATES: list = [-1, []]
+
+
+def _all_curve_checks() -> list:
+    if _ALL_CURVE_CHECKS[0] != generation():
+        _ALL_CURVE_CHECKS[:] = [generation(), _curve_checks(all_rules())]
+    return _ALL_CURVE_CHECKS[1]
+
+
+def _error_predicates() -> list:
+    """The `plainly_fine` of every error-level rule that looks at curves."""
+    if _ERROR_PREDICATES[0] != generation():
+        predicates = []
+        for rule in all_rules():
+            if rule.severity == "error" and (rule.scope == "curve" or hasattr(rule, "check_curve")):
+                predicates.append(_instance(rule).plainly_fine)
+        _ERROR_PREDICATES[:] = [generation(), predicates]
+    return _ERROR_PREDICATES[1]
+
+
+def plainly_fine(curve: Table | PlainCurve) -> bool:
+    """Whether every error-level curve rule says, from the curve's plain view, that its check
+    finds nothing (then no error-level finding is possible; warnings may be)."""
+    plain = curve if type(curve) is PlainCurve else PlainCurve(curve)
+    return all(fine(plain) for fine in _error_predicates())
 
 
 def check_curve(facts: CurveFacts, rules: Iterable[str | type[Rule]] | None = None) -> list[Diagnostic]:
     """Every finding of the curve rules (or of those named in `rules`) in one curve, in rule
     order."""
-    if rules is None:
-        if not _ALL_CURVE_CHECKS:
-            _ALL_CURVE_CHECKS.extend(_curve_checks(all_rules()))
-        checks = _ALL_CURVE_CHECKS
-    else:
-        checks = _curve_checks(_selected(rules))
+    checks = _all_curve_checks() if rules is None else _curve_checks(_selected(rules))
     found: list[Diagnostic] = []
     for run in checks:
         found.extend(run(facts))
@@ -83,8 +110,6 @@ def check_curve(facts: CurveFacts, rules: Iterable[str | type[Rule]] | None = No
 def check(loaded: Loaded, rules: Iterable[str | type[Rule]] | None = None) -> list[Diagnostic]:
     """Every finding in a loaded document: the loader's, then each curve's, sorted by
     position. Pure Python."""
-    from ..curves import CurveFacts, find_curve_tables
-
     selected = _selected(rules)
     found: list[Diagnostic] = []
     for rule in selected:
@@ -123,5 +148,7 @@ __all__ = [
     "check",
     "check_curve",
     "get_rule",
+    "plainly_fine",
     "suggest",
+    "temporary_rules",
 ]

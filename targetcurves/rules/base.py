@@ -9,16 +9,17 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable, Iterator, Sequence
+from contextlib import AbstractContextManager
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar
 
-from ..codes import CODE_PATTERN, Code
+from ..codes import CODE_PATTERN, Code, registries, restored
 from ..diagnostics import Diagnostic, Edit, Fix
 from ..didyoumean import suggest
 from ..source import Span
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..curves import CurveFacts
+    from ..curvefacts import CurveFacts, PlainCurve
     from ..loader import Loaded
 
 _REGISTRY: dict[str, type[Rule]] = {}
@@ -65,6 +66,15 @@ class CurveRule(Rule):
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:  # pragma: no cover - abstract
         raise NotImplementedError
 
+    def plainly_fine(self, plain: PlainCurve) -> bool:
+        """Whether `check` certainly finds nothing in the curve, told cheaply from its plain view
+        (`targetcurves.curvefacts.PlainCurve`). False means "no quick verdict: run `check`".
+
+        The readers' fast path for well-formed curves asks every error-level rule this and takes
+        the path only when all say True; a rule that does not answer (this default) keeps every
+        curve on the slow path, where `check` runs: a new rule can be slow, never missed."""
+        return False
+
     def at(self, facts: CurveFacts, message: str, span: Span | None, fix: Fix | None = None) -> Diagnostic:
         """A finding in a curve: at `span`, or at the curve when the value has no position."""
         return self.finding(message, span or facts.curve_span, notes=facts.notes, fix=fix)
@@ -81,6 +91,12 @@ class DocumentRule(Rule):
                 diagnostic.name = self.name
                 diagnostic.severity = self.severity
                 yield diagnostic
+
+
+def temporary_rules() -> AbstractContextManager[None]:
+    """Rules defined inside the `with` block are forgotten at its end: a scratch registry for
+    tests (say, one that adds an error-level rule and shows every reader refuses the curve)."""
+    return restored(_REGISTRY, _BY_NAME, *registries())
 
 
 def all_rules() -> list[type[Rule]]:
@@ -150,6 +166,33 @@ class RuleDoc:
             examples["failing"],
             examples["passing"],
         )
+
+
+# ---- shared by the rules' `plainly_fine` predicates ------------------------------------------
+
+
+def plain_point_count(plain: PlainCurve) -> int | None:
+    """n when `input` is plainly readable (a list of numbers), else None."""
+    inputs = plain.inputs
+    return len(inputs) if type(inputs) is list else None
+
+
+def plain_parts_readable(plain: PlainCurve) -> bool:
+    """Every part the curve has is plainly readable (none is None)."""
+    return None not in (plain.inputs, plain.outputs, plain.in_tangent, plain.out_tangent, plain.interpolation)
+
+
+def plain_segment_methods(plain: PlainCurve) -> list[str] | None:
+    """The method of each segment, as written, when it can be told plainly."""
+    n = plain_point_count(plain)
+    interpolation = plain.interpolation
+    if n is None or interpolation is None:
+        return None
+    if type(interpolation) is str:
+        return [interpolation] * max(n - 1, 0)
+    if type(interpolation) is list:
+        return interpolation[: max(n - 1, 0)]
+    return ["linear"] * max(n - 1, 0)  # not given: the default
 
 
 def describe(value) -> str:

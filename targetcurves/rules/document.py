@@ -6,10 +6,10 @@ from collections.abc import Iterator
 from typing import TYPE_CHECKING
 
 from ..diagnostics import Diagnostic
-from .base import DocumentRule
+from .base import DocumentRule, plain_parts_readable
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..curves import CurveFacts
+    from ..curvefacts import CurveFacts, PlainCurve
 
 
 class UnparsableFile(DocumentRule):
@@ -127,6 +127,9 @@ class InvalidNumber(DocumentRule):
 
     code = "TC004"
     name = "invalid-number"
+
+    def plainly_fine(self, plain: PlainCurve) -> bool:
+        return plain_parts_readable(plain) and plain.all_finite
 
     def check_curve(self, facts: CurveFacts) -> Iterator[Diagnostic]:
         """Non-finite numbers in a curve's tables: the loader reports overflowing numerals in

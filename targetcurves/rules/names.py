@@ -5,15 +5,18 @@ from __future__ import annotations
 from collections.abc import Iterator
 from typing import TYPE_CHECKING
 
-from ..curves import BEHAVIOURS, CURVE_KEYS, INTERPOLATIONS
+from ..constants import BEHAVIOURS, CURVE_KEYS, INTERPOLATIONS
+from ..curvefacts import ABSENT
 from ..diagnostics import Diagnostic, Edit, Fix
 from ..didyoumean import did_you_mean, suggest
 from ..syntax import Positional
 from .base import CurveRule, key_text, replace_string_fix
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..curves import CurveFacts
+    from ..curvefacts import CurveFacts, PlainCurve
 
+
+_KNOWN_INTERPOLATIONS = frozenset(INTERPOLATIONS)
 
 class UnknownBehaviour(CurveRule):
     """A behaviour that is not one of the five.
@@ -51,6 +54,14 @@ class UnknownBehaviour(CurveRule):
     code = "TC107"
     name = "unknown-behaviour"
     fixable = True
+
+    def plainly_fine(self, plain: PlainCurve) -> bool:
+        table = plain.table
+        for key in ("pre_behaviour", "pre_behavior", "post_behaviour", "post_behavior"):
+            value = table.get(key)
+            if type(value) is str and value not in BEHAVIOURS:
+                return False
+        return True
 
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:
         for side in ("pre", "post"):
@@ -100,6 +111,14 @@ class UnknownInterpolation(CurveRule):
     code = "TC108"
     name = "unknown-interpolation"
     fixable = True
+
+    def plainly_fine(self, plain: PlainCurve) -> bool:
+        interpolation = plain.interpolation
+        if interpolation is ABSENT:
+            return True
+        if type(interpolation) is str:
+            return interpolation in INTERPOLATIONS
+        return type(interpolation) is list and _KNOWN_INTERPOLATIONS.issuperset(interpolation)
 
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:
         for position, value in facts.unknown_interpolations:
@@ -205,6 +224,12 @@ class ConflictingSpelling(CurveRule):
 
     code = "TC112"
     name = "conflicting-spelling"
+
+    def plainly_fine(self, plain: PlainCurve) -> bool:
+        table = plain.table
+        return not ("pre_behaviour" in table and "pre_behavior" in table) and not (
+            "post_behaviour" in table and "post_behavior" in table
+        )
 
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:
         for side in ("pre", "post"):

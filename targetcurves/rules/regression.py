@@ -1,21 +1,18 @@
-"""Regressive Bezier handles and their correction, in pure Python (one segment at a time).
+"""Regressive Bezier handles, one segment at a time, for lint rule TC114 and its fix.
 
-The same correction `targetcurves.Curve` applies, vectorised, when it evaluates (SPEC §3): a
-handle on the wrong side of its point collapses onto the point; then handles that overreach are
-shortened by the rule OpenUSD's Ts library applies when it evaluates a spline, anti-regression
-"Keep Ratio" (pxr/base/ts/regressionPreventer.cpp, `_AreTanWidthsRegressive` and
-`_AdjustWithKeepRatio`), so that a curve and its USD export evaluate identically.
+The correction itself is `targetcurves.keepratio` (the one implementation, which
+`targetcurves.Curve` applies to all segments at once when it evaluates;
+docs/curves.md#handles-that-run-backwards-the-regression-rule): a handle on the wrong side of
+its point collapses onto the point; then handles that overreach are shortened by OpenUSD Ts's
+anti-regression "Keep Ratio". Here: what was corrected, and handles a fix can write so that
+evaluation uses them as written.
 """
 
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
-# The constants of pxr/base/ts/regressionPreventer.cpp.
-WRITE_PADDING = 1e-5  # kWritePadding: corrected handles end this much inside the limit
-READ_PADDING = 1e-6  # kReadPadding: the margin the regression test insists on
-CONTAINED_MAX = 1.0  # kContainedMax: handles within the segment never regress
+from ..keepratio import correct_handles, widths_regressive
 
 
 class SegmentCorrection(NamedTuple):
@@ -47,26 +44,6 @@ class SegmentCorrection(NamedTuple):
         return self.in_backwards or self.in_moved
 
 
-def widths_regressive(width_out: float, width_in: float) -> bool:
-    """Ts's `_AreTanWidthsRegressive`: do normalised handle widths make x(t) run backwards?"""
-    if width_out <= CONTAINED_MAX and width_in <= CONTAINED_MAX:
-        return False
-    w1 = width_out + READ_PADDING
-    w2 = width_in + READ_PADDING
-    return (w1 * w1) + (w2 * w2) - 2 * (w1 + w2) + (w1 * w2) + 1 > 0.0
-
-
-def keep_ratio(width_out: float, width_in: float) -> tuple[float, float]:
-    """Ts's `_AdjustWithKeepRatio` for regressive widths: the corrected normalised widths."""
-    if width_out < READ_PADDING:
-        return width_out, CONTAINED_MAX - WRITE_PADDING
-    if width_in < READ_PADDING:
-        return CONTAINED_MAX - WRITE_PADDING, width_in
-    ratio = width_out / width_in
-    adjusted_in = (math.sqrt(ratio) + ratio + 1) / (ratio * ratio + ratio + 1)
-    return ratio * adjusted_in - WRITE_PADDING, adjusted_in - WRITE_PADDING
-
-
 def correct_segment(
     start: tuple[float, float],
     out_handle: tuple[float, float],
@@ -74,41 +51,25 @@ def correct_segment(
     end: tuple[float, float],
 ) -> SegmentCorrection | None:
     """The correction of the segment from point `start` to point `end` (x strictly
-    increasing), or None when its handles need none."""
+    increasing), or None when its handles need none (`targetcurves.keepratio`, as evaluation)."""
     x0, y0 = start
     x1, y1 = end
-    ox, oy = out_handle
-    ix, iy = in_handle
-    out_backwards = ox < x0
-    in_backwards = ix > x1
-    if out_backwards:
-        ox, oy = x0, y0
-    if in_backwards:
-        ix, iy = x1, y1
-    interval = x1 - x0
-    width_out = (ox - x0) / interval
-    width_in = (x1 - ix) / interval
-    overreach = widths_regressive(width_out, width_in)
-    out_moved = in_moved = False
-    if overreach:
-        new_out, new_in = keep_ratio(width_out, width_in)
-        # As Ts's _SetActiveWidth / _SetOppositeWidth: scale the handle vector to the new width.
-        if new_out != width_out:
-            tx, ty = ox - x0, oy - y0
-            scale = 1.0 if tx == 0 else new_out * interval / tx
-            ox, oy = x0 + tx * scale, y0 + ty * scale
-            out_moved = True
-        if new_in != width_in:
-            tx, ty = ix - x1, iy - y1
-            scale = 1.0 if tx == 0 else -new_in * interval / tx
-            ix, iy = x1 + tx * scale, y1 + ty * scale
-            in_moved = True
-    if not (out_backwards or in_backwards or overreach):
+    done = correct_handles(x0, y0, x1, y1, *out_handle, *in_handle)
+    if not (done.out_backwards or done.in_backwards or done.regressive):
         return None
+    interval = x1 - x0
     given_out = (out_handle[0] - x0) / interval
     given_in = (x1 - in_handle[0]) / interval
     return SegmentCorrection(
-        (ox, oy), (ix, iy), out_backwards, in_backwards, overreach, given_out, given_in, out_moved, in_moved
+        (done.out_x, done.out_y),
+        (done.in_x, done.in_y),
+        done.out_backwards,
+        done.in_backwards,
+        done.regressive,
+        given_out,
+        given_in,
+        done.out_moved,
+        done.in_moved,
     )
 
 

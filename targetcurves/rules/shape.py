@@ -7,11 +7,12 @@ from itertools import islice
 from operator import lt
 from typing import TYPE_CHECKING
 
+from ..curvefacts import ABSENT
 from ..diagnostics import Diagnostic
-from .base import CurveRule, describe, key_text
+from .base import CurveRule, describe, key_text, plain_parts_readable, plain_point_count
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..curves import CurveFacts, ItemsFacts, RowsFacts
+    from ..curvefacts import CurveFacts, ItemsFacts, PlainCurve, RowsFacts
 
 
 class LengthMismatch(CurveRule):
@@ -42,6 +43,14 @@ class LengthMismatch(CurveRule):
 
     code = "TC101"
     name = "length-mismatch"
+
+    def plainly_fine(self, plain: PlainCurve) -> bool:
+        n = plain_point_count(plain)
+        if n is None or not plain_parts_readable(plain):
+            return False
+        outputs = plain.outputs
+        parts = [outputs if outputs is ABSENT else outputs[1], plain.in_tangent, plain.out_tangent, plain.interpolation]
+        return all(len(part) == n for part in parts if part is not ABSENT and type(part) is not str)
 
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:
         n = facts.point_count
@@ -88,6 +97,12 @@ class OutputDimension(CurveRule):
 
     code = "TC105"
     name = "output-dimension"
+
+    def plainly_fine(self, plain: PlainCurve) -> bool:
+        outputs = plain.outputs
+        if outputs is ABSENT:
+            return True
+        return type(outputs) is tuple and (outputs[0] or not outputs[1] or bool(plain.dimension))
 
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:
         output: RowsFacts = facts.output
@@ -146,6 +161,10 @@ class InputOrder(CurveRule):
     code = "TC106"
     name = "input-order"
 
+    def plainly_fine(self, plain: PlainCurve) -> bool:
+        xs = plain.inputs
+        return type(xs) is list and all(map(lt, xs, islice(xs, 1, None)))
+
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:
         part = facts.input
         if not part.is_table or part.bad or part.nonfinite:
@@ -196,6 +215,16 @@ class WrongType(CurveRule):
 
     code = "TC109"
     name = "wrong-type"
+
+    def plainly_fine(self, plain: PlainCurve) -> bool:
+        if not plain_parts_readable(plain):
+            return False
+        table = plain.table
+        return all(
+            type(table[key]) is str
+            for key in ("pre_behaviour", "pre_behavior", "post_behaviour", "post_behavior")
+            if key in table
+        )
 
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:
         yield from self._items(facts, facts.input, "a table of numbers", "a number")
@@ -265,6 +294,9 @@ class MissingKey(CurveRule):
 
     code = "TC110"
     name = "missing-key"
+
+    def plainly_fine(self, plain: PlainCurve) -> bool:
+        return bool(plain_point_count(plain)) and plain.outputs is not ABSENT
 
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:
         for part in (facts.input, facts.output):

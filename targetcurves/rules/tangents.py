@@ -7,12 +7,13 @@ from itertools import islice
 from operator import itemgetter, le
 from typing import TYPE_CHECKING
 
+from ..curvefacts import ABSENT
 from ..diagnostics import Diagnostic, Edit, Fix
-from .base import CurveRule
+from .base import CurveRule, plain_segment_methods
 from .regression import SegmentCorrection, correct_segment, settled_handles
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..curves import CurveFacts
+    from ..curvefacts import CurveFacts, PlainCurve
 
 
 class UnpairedTangent(CurveRule):
@@ -48,6 +49,9 @@ class UnpairedTangent(CurveRule):
 
     code = "TC102"
     name = "unpaired-tangent"
+
+    def plainly_fine(self, plain: PlainCurve) -> bool:
+        return (plain.in_tangent is ABSENT) == (plain.out_tangent is ABSENT)
 
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:
         has_in = facts.in_tangent.kind != "missing"
@@ -94,6 +98,12 @@ class MissingTangents(CurveRule):
 
     code = "TC103"
     name = "missing-tangents"
+
+    def plainly_fine(self, plain: PlainCurve) -> bool:
+        if plain.in_tangent is not ABSENT or plain.out_tangent is not ABSENT:
+            return True
+        segments = plain_segment_methods(plain)
+        return segments is not None and "bezier" not in segments
 
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:
         if facts.has_tangents:
@@ -149,6 +159,16 @@ class TangentSize(CurveRule):
 
     code = "TC104"
     name = "tangent-size"
+
+    def plainly_fine(self, plain: PlainCurve) -> bool:
+        dimension = plain.dimension
+        if not dimension:
+            return False
+        size = 2 * dimension
+        for rows in (plain.in_tangent, plain.out_tangent):
+            if rows is None or rows is not ABSENT and not all(map(size.__eq__, map(len, rows))):
+                return False
+        return True
 
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:
         output = facts.output
