@@ -32,9 +32,13 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .constants import BEHAVIOURS, INTERPOLATIONS
+from .curvefacts import CurveError, CurveFacts
+from .diagnostics import Diagnostic
 from .keepratio import correct_handles
+from .model import Table
+from .rules import check_curve, plainly_fine
 
-__all__ = ["BEHAVIOURS", "INTERPOLATIONS", "Curve", "HandleCorrection"]
+__all__ = ["BEHAVIOURS", "INTERPOLATIONS", "Curve", "CurveError", "HandleCorrection", "curve_table"]
 
 
 # A Bezier segment is treated as a polynomial in x when its input handles sit at 1/3 and 2/3
@@ -59,6 +63,45 @@ _NEWTON_TOL = 1e-16  # required bound on the t error after the Newton steps
 _CLIP = "clip"
 
 
+def curve_table(
+    input: Any,
+    output: Any,
+    in_tangent: Any = None,
+    out_tangent: Any = None,
+    interpolation: Any = "linear",
+    pre: Any = "constant",
+    post: Any = "constant",
+) -> Table:
+    """The curve table (`targetcurves.model.Table`) that `Curve`'s arguments stand for, as a
+    file would hold it, for the rules to judge (numpy arrays become nested tables)."""
+    table = Table()
+    for key, value in (
+        ("input", input),
+        ("output", output),
+        ("in_tangent", in_tangent),
+        ("out_tangent", out_tangent),
+        ("interpolation", interpolation),
+        ("pre_behaviour", pre),
+        ("post_behaviour", post),
+    ):
+        if value is None and key in ("interpolation", "pre_behaviour", "post_behaviour"):
+            raise CurveError("", [Diagnostic("TC109", f"`{key}` must be a string, not None")])
+        if value is not None:
+            table.set(key, _table_value(value))
+    return table
+
+
+def _table_value(value: Any) -> Any:
+    """A value as a table holds it: sequences and arrays become Tables, numpy scalars numbers."""
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    elif isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, (list, tuple)):
+        return Table([_table_value(item) for item in value])
+    return value
+
+
 class HandleCorrection(NamedTuple):
     """A Bezier segment (and output dimension) whose handles were corrected for evaluation.
 
@@ -75,21 +118,6 @@ class HandleCorrection(NamedTuple):
     overreach: bool
     out_handle: tuple[float, float]
     in_handle: tuple[float, float]
-
-
-def _float_array(value: Any, what: str) -> np.ndarray:
-    if isinstance(value, (str, bytes)):
-        raise ValueError(f"{what} must be numbers, not a string")  # noqa: TRY004 - the API's error
-    try:
-        arr = np.array(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{what} must contain only numbers ({exc})") from None
-    probe = np.asarray(value)
-    if probe.dtype == bool:
-        raise ValueError(f"{what} must contain numbers, not booleans")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{what} must contain only finite numbers")
-    return arr
 
 
 def _readonly(arr: np.ndarray) -> np.ndarray:
@@ -256,8 +284,16 @@ class Curve:
     i's method governs segment i). ``pre`` / ``post``: "constant", "gradient", "cycle",
     "oscillate", "cycle_relative".
 
+    ``Curve(...)`` asks the curve rules (docs/rules/) whether the arguments are a valid curve,
+    exactly as `targetcurves lint` would for the same table: an error-level finding raises
+    ``CurveError`` (a ``ValueError`` carrying the findings). ``Curve.construct_fast(...)``
+    builds without asking, for data the rules have already accepted (a usable
+    ``CurveRecord``).
+
     ``curve(x, nu=0)`` evaluates (``nu=1``: the first derivative); see docs/curves.md.
-    Invalid arguments raise ``ValueError``.
+    The class is a thin shell: handle correction is `targetcurves.keepratio`; the evaluation
+    tables (coefficients, dimension groups, cells), built on first evaluation, and the cell
+    search and evaluation below work on plain arrays.
     """
 
     def __init__(
@@ -272,64 +308,56 @@ class Curve:
         *,
         name: str | None = None,
     ) -> None:
-        xs = _float_array(input, "input")
-        if xs.ndim != 1:
-            raise ValueError(f"input must be a flat sequence of numbers, got shape {xs.shape}")
+        table = curve_table(input, output, in_tangent, out_tangent, interpolation, pre, post)
+        if not plainly_fine(table):
+            errors = [d for d in check_curve(CurveFacts(table, name or "")) if d.severity == "error"]
+            if errors:
+                raise CurveError(name or "", errors)
+        self._setup(input, output, in_tangent, out_tangent, interpolation, pre, post, name)
+
+    @classmethod
+    def construct_fast(
+        cls,
+        input: Any,
+        output: Any,
+        in_tangent: Any = None,
+        out_tangent: Any = None,
+        interpolation: str | Sequence[str] = "linear",
+        pre: str = "constant",
+        post: str = "constant",
+        *,
+        name: str | None = None,
+    ) -> Curve:
+        """A curve from arguments the rules have already accepted, without asking them again
+        (as scipy's ``PPoly.construct_fast``). Arguments that are not a valid curve give
+        undefined results: use ``Curve(...)`` for anything not read by `targetcurves.curves`."""
+        curve = cls.__new__(cls)
+        curve._setup(input, output, in_tangent, out_tangent, interpolation, pre, post, name)
+        return curve
+
+    def _setup(
+        self,
+        input: Any,
+        output: Any,
+        in_tangent: Any,
+        out_tangent: Any,
+        interpolation: str | Sequence[str],
+        pre: str,
+        post: str,
+        name: str | None,
+    ) -> None:
+        xs = np.array(input, dtype=float)
         n = xs.size
-        if n < 1:
-            raise ValueError("a curve needs at least one point (input is empty)")
-        if n > 1:
-            steps = np.diff(xs)
-            if not np.all(steps > 0):
-                i = int(np.flatnonzero(~(steps > 0))[0])
-                raise ValueError(
-                    f"input must be strictly increasing: input[{i + 1}] = {xs[i + 1]!r} "
-                    f"does not exceed input[{i}] = {xs[i]!r}"
-                )
-        ys = _float_array(output, "output")
-        if ys.ndim == 1:
-            scalar = True
-            Y = ys[:, None]
-        elif ys.ndim == 2:
-            scalar = False
-            Y = ys
-            if ys.shape[1] < 1:
-                raise ValueError("output points must have at least one dimension")
-        else:
-            raise ValueError(f"output must have shape (n,) or (n, D), got {ys.shape}")
-        if ys.shape[0] != n:
-            raise ValueError(f"input has {n} points but output has {ys.shape[0]}")
+        ys = np.array(output, dtype=float)
+        scalar = ys.ndim == 1
+        Y = ys[:, None] if scalar else ys
         D = Y.shape[1]
-
-        if isinstance(interpolation, str):
-            methods = [interpolation] * n
-        else:
-            try:
-                methods = list(interpolation)
-            except TypeError:
-                raise ValueError("interpolation must be a string or a sequence of strings") from None
-            if len(methods) != n:
-                raise ValueError(f"interpolation has {len(methods)} entries but the curve has {n} points")
-        for i, m in enumerate(methods):
-            if not isinstance(m, str) or m not in INTERPOLATIONS:
-                where = "" if isinstance(interpolation, str) else f" at point {i}"
-                raise ValueError(f"unknown interpolation {m!r}{where}; expected one of {', '.join(INTERPOLATIONS)}")
-        for which, b in (("pre", pre), ("post", post)):
-            if not isinstance(b, str) or b not in BEHAVIOURS:
-                raise ValueError(f"unknown {which} behaviour {b!r}; expected one of {', '.join(BEHAVIOURS)}")
-
-        if (in_tangent is None) != (out_tangent is None):
-            raise ValueError("in_tangent and out_tangent must be given together (both or neither)")
+        methods = [interpolation] * n if isinstance(interpolation, str) else list(interpolation)
         tin = tout = None
         if in_tangent is not None:
-            tin = _float_array(in_tangent, "in_tangent")
-            tout = _float_array(out_tangent, "out_tangent")
-            for what, t in (("in_tangent", tin), ("out_tangent", tout)):
-                if t.shape != (n, 2 * D):
-                    raise ValueError(f"{what} must have shape ({n}, {2 * D}) (2 numbers per output dimension per point), got {t.shape}")
+            tin = np.array(in_tangent, dtype=float)
+            tout = np.array(out_tangent, dtype=float)
         seg_interp = tuple(methods[: n - 1])
-        if "bezier" in seg_interp and tin is None:
-            raise ValueError("bezier segments need in_tangent and out_tangent")
 
         self._name = name
         self._xs = _readonly(xs)

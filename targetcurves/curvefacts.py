@@ -17,11 +17,27 @@ from operator import lt
 from typing import Any
 
 from .constants import INTERPOLATIONS, KNOWN_KEYS
+from .diagnostics import Diagnostic, ParseError
 from .model import Table
 from .source import Span
 from .syntax import NumberTable
 
 _NUMBER_TYPES = frozenset((int, float))
+
+
+class CurveError(ParseError):
+    """A curve that cannot be evaluated: carries its error-level findings (`diagnostics`)."""
+
+    def __init__(self, path: str, diagnostics: list[Diagnostic]):
+        self.path = path
+        if not diagnostics:
+            diagnostics = [Diagnostic("TC110", f"`{path}` is not a curve")]
+        super().__init__(diagnostics)
+        if all(d.span is None and d.path is None for d in self.diagnostics):
+            # a curve made in code (`Curve(...)`): no file to point at, the findings say it all
+            where = f"curve `{path}`: " if path else ""
+            self.args = ("; ".join(f"{where}{d.code} {d.message}" for d in self.diagnostics),)
+
 _MISSING = object()
 
 
@@ -526,4 +542,4 @@ def _plain_rows(value: Any, numbers_allowed: bool) -> tuple[bool, list[Any]] | N
     return False, rows
 
 
-__all__ = ["ABSENT", "BehaviourFacts", "CurveFacts", "ItemsFacts", "PlainCurve", "RowsFacts"]
+__all__ = ["ABSENT", "BehaviourFacts", "CurveError", "CurveFacts", "ItemsFacts", "PlainCurve", "RowsFacts"]

@@ -18,9 +18,9 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from .constants import ALTERNATE_SPELLINGS, BEHAVIOURS, CURVE_KEYS, INTERPOLATIONS, KNOWN_KEYS
-from .curvefacts import ABSENT, CurveFacts, PlainCurve, RowsFacts
+from .curvefacts import ABSENT, CurveError, CurveFacts, PlainCurve, RowsFacts
 from .curvepaths import find_curve_tables, format_path, is_curve_table, parse_path
-from .diagnostics import Diagnostic, ParseError
+from .diagnostics import Diagnostic
 from .model import Table
 from .rules import check_curve, plainly_fine
 
@@ -96,7 +96,7 @@ class CurveRecord:
             raise CurveError(self.path, self.errors)
         from .curve import Curve
 
-        return Curve(
+        return Curve.construct_fast(
             self.input,
             self.output,
             self.in_tangent,
@@ -106,16 +106,6 @@ class CurveRecord:
             self.post,
             name=self.path,
         )
-
-
-class CurveError(ParseError):
-    """A curve that cannot be evaluated: carries its error-level findings (`diagnostics`)."""
-
-    def __init__(self, path: str, diagnostics: list[Diagnostic]):
-        self.path = path
-        if not diagnostics:
-            diagnostics = [Diagnostic("TC110", f"`{path}` is not a curve")]
-        super().__init__(diagnostics)
 
 
 def read_curve(table: Table, path: str = "", *, warnings: bool = True) -> CurveRecord:

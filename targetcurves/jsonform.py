@@ -173,7 +173,7 @@ def _decode(value: Any, where: str) -> Table:
             raise ValueError(f"{path}: the integer {item} does not fit 64 bits")
         if type(key) is int and not _INT64_MIN <= key <= _INT64_MAX:
             raise ValueError(f"{where}: the integer key {key} does not fit 64 bits")
-        table._set(key, item)
+        table.set(key, item)
     return table
 
 

@@ -79,7 +79,18 @@ class Table:
             return seq
         raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
-    # ---- building (used by the loader and by converters) ----------------------------------
+    # ---- building (used by the loader, the converters, and code that makes documents) -------
+
+    def set(self, key: Key, value: Any, origin: Keyed | Positional | None = None) -> None:
+        """Set `key` to `value`, as an assignment in a file does: an int key n+1 extends the
+        array part (and pulls in n+2, n+3... from the hash part). `value` is None, bool, int,
+        float, str or Table (None is a nil kept in place, as a positional `nil` is; `delete`
+        removes a key). `origin`: the syntax entry it was read from (the loader's)."""
+        self._set(key, value, origin)
+
+    def delete(self, key: Key) -> None:
+        """Remove `key`, as `key = nil` does in a file (see `_delete`)."""
+        self._delete(key)
 
     def _set(self, key: Key, value: Any, origin=None) -> None:
         """Set a key; an int key n+1 extends the array part and pulls in n+2, n+3... ."""

@@ -33,8 +33,8 @@ def curve_tables(draw, *, max_points: int = 6, tame: bool = False, allow_ints: b
     per_point = draw(st.booleans())
     methods = draw(st.lists(st.sampled_from(METHODS), min_size=n, max_size=n)) if per_point else [draw(st.sampled_from(METHODS))] * n
     table = Table()
-    table._set("input", Table(list(xs)))
-    table._set("output", Table([row[0] for row in ys] if dim is None else [Table(row) for row in ys]))
+    table.set("input", Table(list(xs)))
+    table.set("output", Table([row[0] for row in ys] if dim is None else [Table(row) for row in ys]))
     bezier = "bezier" in methods[:-1]
     if bezier or draw(st.booleans()):
         tin, tout = [], []
@@ -54,16 +54,16 @@ def curve_tables(draw, *, max_points: int = 6, tame: bool = False, allow_ints: b
                 row_out += [xs[i] + b * right, y + s_out * b * right]
             tin.append(Table(row_in))
             tout.append(Table(row_out))
-        table._set("in_tangent", Table(tin))
-        table._set("out_tangent", Table(tout))
+        table.set("in_tangent", Table(tin))
+        table.set("out_tangent", Table(tout))
     if per_point:
-        table._set("interpolation", Table(methods))
+        table.set("interpolation", Table(methods))
     elif draw(st.booleans()) or methods[0] != "linear":
-        table._set("interpolation", methods[0])
+        table.set("interpolation", methods[0])
     for side in ("pre", "post"):
         if draw(st.booleans()):
             key = f"{side}_behaviour" if draw(st.integers(0, 4)) else f"{side}_behavior"
-            table._set(key, draw(st.sampled_from(BEHAVIOURS)))
+            table.set(key, draw(st.sampled_from(BEHAVIOURS)))
     return table
 
 
@@ -91,7 +91,7 @@ def _table_of(items: dict) -> Table:
     for key, value in items.items():
         if value is None:
             continue  # `key = nil` is no entry
-        table._set(key, value)
+        table.set(key, value)
     return table
 
 
@@ -104,7 +104,7 @@ def documents(draw, *, tame: bool = False, with_data: bool = True, max_curves: i
     document = Table()
     if with_data:
         for key, value in draw(st.dictionaries(names, plain_values.filter(lambda v: v is not None), max_size=3)).items():
-            document._set(key, value)
+            document.set(key, value)
     for _ in range(draw(st.integers(1, max_curves))):
         curve = draw(curve_tables(tame=tame))
         where = draw(st.sampled_from(["top", "nested", "array"]))
@@ -112,17 +112,17 @@ def documents(draw, *, tame: bool = False, with_data: bool = True, max_curves: i
         if key in ("input", "output"):
             key = "c_" + key
         if where == "top":
-            document._set(key, curve)
+            document.set(key, curve)
         elif where == "nested":
             holder = Table()
             inner = draw(st.one_of(names, odd_keys))
-            holder._set("k" + inner if inner in ("input", "output") else inner, curve)
-            document._set(key, holder)
+            holder.set("k" + inner if inner in ("input", "output") else inner, curve)
+            document.set(key, holder)
         else:
             holder = Table()
-            holder._set(1, Table({"name": "part"}))
-            holder._set(2, Table({"motion": curve}))
-            document._set(key, holder)
+            holder.set(1, Table({"name": "part"}))
+            holder.set(2, Table({"motion": curve}))
+            document.set(key, holder)
     return document
 
 

@@ -49,7 +49,7 @@ def test_valid_curves_in_text_take_the_fast_path(table):
     from targetcurves.writer import write_table
 
     document = Table()
-    document._set("c", table)
+    document.set("c", table)
     loaded = Loader().loads(write_table(document), "c.graphics")
     ((path, curve),) = find_curve_tables(loaded.table)
     assert check_agrees(curve, path)
@@ -124,7 +124,7 @@ def as_code(table: Table) -> Table:
     """The same curve built in code (no number tokens: every row its own Table)."""
     copy = Table()
     for key, value in table.items():
-        copy._set(key, as_code(value) if type(value) is Table else value)
+        copy.set(key, as_code(value) if type(value) is Table else value)
     return copy
 
 

@@ -114,7 +114,7 @@ def test_an_edited_spline_wins_over_the_stored_document(tmp_path):
 def test_exported_attributes_evaluate_as_targetcurves_does(tmp_path_factory, curve, seed, scale):
     path = tmp_path_factory.mktemp("diff") / "c.usda"
     document = Table()
-    document._set("c", curve)
+    document.set("c", curve)
     convert_to_usd(document, path, time_scale=scale)
     stage = Usd.Stage.Open(str(path))
     record = read_curve(curve, "c")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import bisect
 import math
+import re
 
 import numpy as np
 import pytest
@@ -495,32 +496,33 @@ def test_many_points():
 @pytest.mark.parametrize(
     "kwargs, message",
     [
-        ({"input": [], "output": []}, "at least one point"),
+        ({"input": [], "output": []}, "TC110 the curve has no points"),
         ({"input": [0, 1, 1], "output": [0, 1, 2]}, "strictly increasing"),
         ({"input": [0, 2, 1], "output": [0, 1, 2]}, "strictly increasing"),
         ({"input": [0, np.nan], "output": [0, 1]}, "finite"),
         ({"input": [0, 1], "output": [0, np.inf]}, "finite"),
         ({"input": [0, 1], "output": [0, 1, 2]}, "3"),
-        ({"input": [[0, 1]], "output": [0]}, "flat"),
-        ({"input": [0, 1], "output": [[0, 1], [2]]}, "numbers"),
-        ({"input": [0, 1], "output": np.zeros((2, 0))}, "dimension"),
-        ({"input": ["a", 1], "output": [0, 1]}, "numbers"),
-        ({"input": [True, False], "output": [0, 1]}, "booleans"),
+        ({"input": [[0, 1]], "output": [0]}, "input 1 is a table, not a number"),
+        ({"input": [0, 1], "output": [[0, 1], [2]]}, "output 2 has 1 number"),
+        ({"input": [0, 1], "output": np.zeros((2, 0))}, "the outputs are empty tables"),
+        ({"input": ["a", 1], "output": [0, 1]}, "not a number"),
+        ({"input": [True, False], "output": [0, 1]}, "a boolean"),
         ({"input": "01", "output": [0, 1]}, "string"),
         ({"input": [0, 1], "output": [0, 1], "interpolation": "cubic"}, "unknown interpolation"),
-        ({"input": [0, 1], "output": [0, 1], "interpolation": ["linear"]}, "1 entries"),
-        ({"input": [0, 1], "output": [0, 1], "interpolation": ["linear", 3]}, "unknown interpolation"),
-        ({"input": [0, 1], "output": [0, 1], "pre": "cyclic"}, "pre behaviour"),
-        ({"input": [0, 1], "output": [0, 1], "post": None}, "post behaviour"),
-        ({"input": [0, 1], "output": [0, 1], "interpolation": "bezier"}, "need in_tangent"),
-        ({"input": [0, 1], "output": [0, 1], "in_tangent": [[0, 0], [1, 1]]}, "together"),
-        ({"input": [0, 1], "output": [0, 1], "in_tangent": [[0, 0], [1, 1]], "out_tangent": [[0, 0, 0], [1, 1, 1]]}, "shape"),
-        ({"input": [0, 1], "output": [[0, 1], [1, 1]], "in_tangent": [[0, 0], [1, 1]], "out_tangent": [[0, 0], [1, 1]]}, "(2, 4)"),
+        ({"input": [0, 1], "output": [0, 1], "interpolation": ["linear"]}, "has 1 entry but `input` has 2"),
+        ({"input": [0, 1], "output": [0, 1], "interpolation": ["linear", 3]}, "interpolation 2 is a number, not a string"),
+        ({"input": [0, 1], "output": [0, 1], "pre": "cyclic"}, "unknown pre_behaviour"),
+        ({"input": [0, 1], "output": [0, 1], "post": None}, "`post_behaviour` must be a string"),
+        ({"input": [0, 1], "output": [0, 1], "interpolation": "bezier"}, "TC103 a bezier segment needs handles"),
+        ({"input": [0, 1], "output": [0, 1], "in_tangent": [[0, 0], [1, 1]]}, "`in_tangent` without `out_tangent`"),
+        ({"input": [0, 1], "output": [0, 1], "in_tangent": [[0, 0], [1, 1]], "out_tangent": [[0, 0, 0], [1, 1, 1]]}, "has 3 numbers, but a scalar curve needs 2"),
+        ({"input": [0, 1], "output": [[0, 1], [1, 1]], "in_tangent": [[0, 0], [1, 1]], "out_tangent": [[0, 0], [1, 1]]}, "a 2-dimensional curve needs 4"),
         ({"input": [0, 1], "output": [0, 1], "in_tangent": [[0, 0], [1, np.nan]], "out_tangent": [[0, 0], [1, 1]]}, "finite"),
     ],
 )
 def test_invalid_arguments_raise_value_error(kwargs, message):
-    with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)")):
+    """The rules judge `Curve`'s arguments (the same findings as lint gives for the table)."""
+    with pytest.raises(ValueError, match=re.escape(message)):
         Curve(**kwargs)
 
 

@@ -108,7 +108,7 @@ def test_deep_nesting_needs_no_recursion():
 
 def _wrap(inner: Table) -> Table:
     outer = Table()
-    outer._set("x", inner)
+    outer.set("x", inner)
     return outer
 
 

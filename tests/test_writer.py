@@ -109,7 +109,7 @@ def test_the_writer_accepts_numpy_like_numbers():
 def test_what_targetware_cannot_hold_is_refused_with_its_path(value, words):
     table = Table()
     for key, item in value.items():
-        table._set(key, Table.from_python(item) if isinstance(item, (dict, list)) else item)
+        table.set(key, Table.from_python(item) if isinstance(item, (dict, list)) else item)
     with pytest.raises(WriteError, match=words.replace(".", r"\.")):
         write_table(table)
 
