@@ -1,4 +1,4 @@
-"""The numeric curve model and its exact, vectorised evaluator (SPEC section 3).
+"""The numeric curve model and its exact, vectorised evaluator (docs/curves.md).
 
 A :class:`Curve` validates its points once, corrects regressive Bezier handles with the rule
 OpenUSD's Ts library applies when it evaluates a spline, and precomputes per-segment tables

@@ -20,7 +20,7 @@ import re
 from .numerals import read_number_table
 from .syntax import Comment
 
-#: Tables nested deeper than this are an error (SPEC §1): found here, never by recursion.
+#: Tables nested deeper than this are an error (docs/format.md#limits): found here, never by recursion.
 MAX_DEPTH = 256
 #: After this many syntax errors in one file, stop: the rest is noise.
 MAX_ERRORS = 50

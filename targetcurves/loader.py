@@ -22,7 +22,7 @@ from .syntax import Boolean, Document, Include, Keyed, Nil, Number, NumberTable,
 
 INCLUDE_ERROR = "TC002"
 DUPLICATE_KEY = "TC003"
-#: Includes nested deeper than this are an error (SPEC §1).
+#: Includes nested deeper than this are an error (docs/format.md#includes).
 MAX_INCLUDE_DEPTH = 64
 PROJECT_MARKERS = ("targetcurves.toml", "pyproject.toml", ".git")
 #: At most this many lines of an include chain are shown under a message.

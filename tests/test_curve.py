@@ -1,4 +1,4 @@
-"""targetcurves.curve.Curve: SPEC section 3 semantics, properties, validation, API."""
+"""targetcurves.curve.Curve: docs/curves.md semantics, properties, validation, API."""
 
 from __future__ import annotations
 
@@ -81,7 +81,7 @@ def value_range(curve: Curve) -> float:
 
 
 def reference_value(curve: Curve, x: float, d: int = 0) -> float:
-    """SPEC section 3, point by point in plain Python (Bezier by bisection, on the corrected
+    """docs/curves.md, point by point in plain Python (Bezier by bisection, on the corrected
     handles, which test_curve_vs_ts checks against Ts)."""
     xs = [float(v) for v in curve.input]
     out = np.asarray(curve.output, dtype=float)

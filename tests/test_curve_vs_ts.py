@@ -1,13 +1,13 @@
-"""Differential tests: targetcurves.curve.Curve against OpenUSD Ts (usd-core), SPEC section 4.
+"""Differential tests: targetcurves.curve.Curve against OpenUSD Ts (usd-core), by the mapping of docs/usd.md#the-mapping.
 
-A Ts spline is built from a curve by the SPEC section 4 mapping (small helper below; the real
+A Ts spline is built from a curve by the mapping of docs/usd.md#the-mapping (small helper below; the real
 converter lives elsewhere) and both are evaluated at knots, midpoints, random points and exact
 period boundaries. Agreement: 1e-9 relative to the curve's value range.
 
 Documented differences (docs/curves.md, "Differences from OpenUSD Ts"):
-* post = cycle at exactly x = x_{n-1}: SPEC gives y_{n-1} (the range includes its last point);
+* post = cycle at exactly x = x_{n-1}: docs/curves.md gives y_{n-1} (the range includes its last point);
   Ts evaluates the last knot as the start of the next loop iteration and gives y_0.
-* oscillate: where a mirrored position lands exactly on a knot that ends a step segment, SPEC
+* oscillate: where a mirrored position lands exactly on a knot that ends a step segment, docs/curves.md
   gives the value there (step is right-continuous); Ts evaluates the mirror image on its
   left side and gives the step's held value.
 * Near-vertical Bezier segments (min dX/dt < 1e-3 of the width; notably every segment Ts's
@@ -20,7 +20,7 @@ Documented differences (docs/curves.md, "Differences from OpenUSD Ts"):
 * Ts raises a verification error where its loop arithmetic lands a rounding error outside the
   knots (x_{n-1} - L < x_0); we clamp into the range.
 * A handle straight above or below its point (zero width, non-zero height) is a proper Bezier
-  control point in SPEC; Ts stores tangents as width and slope and cannot represent it.
+  control point in docs/curves.md; Ts stores tangents as width and slope and cannot represent it.
 """
 
 from __future__ import annotations
@@ -47,7 +47,7 @@ NEAR_VERTICAL = 1e-3  # min of the normalised dX/dt on a segment under which Ts 
 
 
 def ts_spline(curve: Curve, d: int = 0):
-    """The Ts spline of component d of a curve, by the SPEC section 4 mapping."""
+    """The Ts spline of component d of a curve, by the mapping of docs/usd.md#the-mapping."""
     xs = curve.input
     ys = curve.output if curve.is_scalar else curve.output[:, d]
     n = xs.size
@@ -98,11 +98,11 @@ def ts_eval(spline, xs) -> np.ndarray:
     return np.array(out)
 
 
-# ---------------------------------------------------------------- SPEC-side helpers of the test
+# ---------------------------------------------------------------- docs/curves.md-side helpers of the test
 
 
 def spec_map(curve: Curve, x: float):
-    """(mapped x in the range, k, mirrored) by SPEC's formulas (floats; for classification)."""
+    """(mapped x in the range, k, mirrored) by the formulas of docs/curves.md (floats; for classification)."""
     x0, x1 = curve.domain
     L = x1 - x0
     behaviour = curve.pre if x < x0 else curve.post if x > x1 else None
@@ -375,7 +375,7 @@ def test_exact_period_boundaries(behaviour):
 
 def test_cycle_at_last_point_follows_spec_not_ts():
     curve = Curve([0.0, 1.0, 2.0], [0.0, 1.0, 5.0], post="cycle")
-    assert curve(2.0) == 5.0  # SPEC: x = x_{n-1} gives y_{n-1}
+    assert curve(2.0) == 5.0  # docs/curves.md: x = x_{n-1} gives y_{n-1}
     assert ts_spline(curve).Eval(2.0) == 0.0  # Ts: the start of the next iteration
     assert curve(4.0) == 0.0 and ts_spline(curve).Eval(4.0) == 0.0
 
@@ -383,10 +383,10 @@ def test_cycle_at_last_point_follows_spec_not_ts():
 def test_oscillate_mirror_on_step_knot_follows_spec_not_ts():
     curve = Curve([0.0, 1.0, 2.0], [0.0, 1.0, 5.0], interpolation="step", pre="oscillate", post="oscillate")
     spline = ts_spline(curve)
-    # x = 3 mirrors to 1, a knot that ends a step segment: SPEC evaluates f(1) = 1
+    # x = 3 mirrors to 1, a knot that ends a step segment: docs/curves.md evaluates f(1) = 1
     assert curve(3.0) == 1.0
     assert spline.Eval(3.0) == 0.0  # Ts: the left side of the knot, the held y_0
-    # mirrors onto x_{n-1} (k odd, r = 0): SPEC y_{n-1}; Ts the held y_{n-2}
+    # mirrors onto x_{n-1} (k odd, r = 0): docs/curves.md gives y_{n-1}; Ts the held y_{n-2}
     for x in (-2.0, 2.0, 6.0):
         assert curve(x) == 5.0 and spline.Eval(x) == 1.0
     assert curve(-1.0) == 1.0 and spline.Eval(-1.0) == 0.0
@@ -434,7 +434,7 @@ def test_backwards_handle_collapses_like_ts_zero_width():
 
 
 def test_vertical_handle_is_spec_bezier_not_representable_in_ts():
-    # out handle straight above its point: a proper control point in SPEC
+    # out handle straight above its point: a proper control point in docs/curves.md
     curve = Curve([0.0, 1.0], [0.0, 0.0], [[0.0, 0.0], [2.0 / 3.0, 0.0]], [[0.0, 3.0], [1.0, 0.0]], "bezier")
     x = 0.25
     assert curve(x) == pytest.approx(exact_bezier(curve, 0, x), abs=1e-13)

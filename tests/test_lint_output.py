@@ -1,4 +1,4 @@
-"""The output formats of `targetcurves lint`: full, concise, json (ruff's shape, SPEC §5),
+"""The output formats of `targetcurves lint`: full, concise, json (ruff's shape, docs/lint.md#output-formats),
 sarif (validated against the official SARIF 2.1.0 schema), github; statistics; summary."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Includes (SPEC §1): splicing, resolution order, and every include error with the statement's
+"""Includes (docs/format.md#includes): splicing, resolution order, and every include error with the statement's
 position and the chain of files; duplicate keys and `nil` across files."""
 
 from __future__ import annotations

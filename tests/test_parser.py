@@ -1,4 +1,4 @@
-"""SPEC §1, rule by rule: every accepted form and every rejected one, with the exact position
+"""docs/format.md, rule by rule: every accepted form and every rejected one, with the exact position
 (line, column) of each error and, where it matters, the wording of its message."""
 
 from __future__ import annotations

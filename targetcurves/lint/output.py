@@ -3,8 +3,8 @@ summary line.
 
 - full: ruff's full view: `path:line:col: CODE [*] message`, the source line with carets
   labelled with the severity and rule name, the notes, and `= help:` with the fix.
-- concise: `path:line:col: CODE message`, one line each (SPEC §5).
-- json: an array in ruff's shape (SPEC §5); `filename` is absolute, as ruff writes it.
+- concise: `path:line:col: CODE message`, one line each (docs/lint.md#output-formats).
+- json: an array in ruff's shape (docs/lint.md#output-formats); `filename` is absolute, as ruff writes it.
 - sarif: SARIF 2.1.0, paths relative to `%SRCROOT%` (the current folder) where they can be,
   columns in Unicode code points, fixes as artifact changes.
 - github: GitHub Actions workflow commands (`::error file=...::message`), one per line.
