@@ -126,7 +126,7 @@ def _spline(Ts, knots, extrapolation):
                 preTanWidth=pre_w, preTanSlope=pre_s, postTanWidth=post_w, postTanSlope=post_s,
             )
         )
-    for (mode, slope), setter in zip(extrapolation, (spline.SetPreExtrapolation, spline.SetPostExtrapolation)):
+    for (mode, slope), setter in zip(extrapolation, (spline.SetPreExtrapolation, spline.SetPostExtrapolation), strict=True):
         extrap = Ts.Extrapolation(getattr(Ts, "Extrap" + mode))
         if mode == "Sloped":
             extrap.slope = slope
@@ -175,7 +175,6 @@ def peer_usd(jobs, out: Path) -> None:
 def peer_script(source: Path, out: Path) -> None:
     """What a user would write without the converter: load the file, walk its curve tables and
     author each component's spline by docs/usd.md#the-mapping (no checks, no customData, no document)."""
-    from pxr import Sdf, Ts
 
     from targetcurves.curves import find_curve_tables
     from targetcurves.loader import Loader

@@ -21,14 +21,13 @@ from __future__ import annotations
 import argparse
 import os
 import random
+import resource
 import shutil
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
-
-import resource
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -57,7 +56,7 @@ def curve_text(rng: random.Random, name: str, points: int, flaw: str | None) -> 
     if rng.random() < 0.5:
         lines.append('\t\tinterpolation = "bezier"')
         for key in ("in_tangent", "out_tangent"):
-            rows = [f"{{ {x}, {y} }}" for x, y in zip(xs, ys)]
+            rows = [f"{{ {x}, {y} }}" for x, y in zip(xs, ys, strict=True)]
             lines.append(f"\t\t{key} = {{ {', '.join(rows)} }}")
     else:
         lines.append('\t\tinterpolation = "linear"')
@@ -147,7 +146,7 @@ def profile_one_process(root: Path, sample: int) -> dict[str, float]:
     for _ in range(3):  # interleaved rounds, best of each: the machine is shared
         for name, step in work.items():
             started = time.process_time()
-            for path, blob in zip(paths, data):
+            for path, blob in zip(paths, data, strict=True):
                 step(str(path), blob)
             stages[name] = min(stages[name], time.process_time() - started)
     return stages

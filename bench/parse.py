@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import random
 import statistics
 import subprocess
@@ -47,7 +46,7 @@ def _numeral(rng: random.Random, scale: float) -> float | int:
     value = rng.uniform(-scale, scale)
     if kind < 0.5:
         return round(value, rng.randint(1, 4))
-    return float("%.17g" % value)
+    return float(f"{value:.17g}")
 
 
 def _curve(rng: random.Random) -> dict:
@@ -56,7 +55,7 @@ def _curve(rng: random.Random) -> dict:
     xs, x = [], 0.0
     for _ in range(points):
         x += rng.uniform(0.01, 2.0)
-        xs.append(float("%.17g" % x) if rng.random() < 0.6 else round(x, 3))
+        xs.append(float(f"{x:.17g}") if rng.random() < 0.6 else round(x, 3))
     curve: dict = {
         "pre_behaviour": rng.choice(("constant", "gradient", "cycle")),
         "post_behaviour": rng.choice(("constant", "gradient", "oscillate", "cycle_relative")),
@@ -205,9 +204,10 @@ def _child(tool: str, path: str, repeats: int) -> None:
         times.append(time.process_time() - start)
         del result
     tracemalloc.start()
-    result = run(text)
+    result = run(text)  # kept alive until the peak is read
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
+    del result
     print(json.dumps({"seconds": min(times), "peak_bytes": peak}))
 
 

@@ -32,7 +32,16 @@ from targetcurves.fileio import write_atomic
 from targetcurves.gcpause import gc_paused
 from targetcurves.model import Table
 
-from .curvedata import CANONICAL_KEYS, curve_records, curve_table, get_path, keys_of, make_record, point_methods, set_path
+from .curvedata import (
+    CANONICAL_KEYS,
+    curve_records,
+    curve_table,
+    get_path,
+    keys_of,
+    make_record,
+    point_methods,
+    set_path,
+)
 
 #: a spline (or stage) feature with no Targetware equivalent, converted as told in the message
 USD_UNSUPPORTED = "TC802"
@@ -396,7 +405,7 @@ def _bake(Sdf, prim, name: str, record: CurveRecord, scale: float, rate: float, 
     attribute = Sdf.AttributeSpec(prim, name, type_name, Sdf.VariabilityVarying, True)
     attribute.customData = {DICT_KEY: {"path": record.path, "baked": True, "rate": rate}}
     layer = prim.layer
-    for time, row in zip(times, values.tolist()):
+    for time, row in zip(times, values.tolist(), strict=True):
         layer.SetTimeSample(attribute.path, time, make(*row) if dim <= 4 else make(row))
 
 

@@ -14,9 +14,10 @@ imports a module only when its converter is asked for, or when a file's extensio
 from __future__ import annotations
 
 import importlib
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, ClassVar
+from typing import Any, ClassVar
 
 from .diagnostics import Diagnostic
 from .model import Table

@@ -631,7 +631,7 @@ class Curve:
             table = np.maximum(np.searchsorted(bp, g[:-1] - margin, "right") - 1, 0)
             top = np.minimum(np.searchsorted(bp, g[1:] + margin, "right") - 1, N - 1)
             K = int(np.max(top - table))
-            if best is None or K < best[-1]:
+            if best is None or best[-1] > K:
                 best = (lo, float(inv), table.astype(np.intp), K)
             if K <= 1:
                 break
@@ -721,7 +721,7 @@ class Curve:
         bi, out_back, in_back, regressive, ohx, ohy, ihx, ihy = self._corr_arrays
         any_ = out_back | in_back | regressive
         result = []
-        for s, d in zip(*np.nonzero(any_)):
+        for s, d in zip(*np.nonzero(any_), strict=True):
             result.append(
                 HandleCorrection(
                     int(bi[s]),

@@ -156,7 +156,7 @@ def _read_rows(curve: Table, key: str, numbers_allowed: bool) -> RowsFacts:
         if numbers_allowed:
             facts.mixed = [i for i, k in enumerate(kinds, 1) if k not in ("bad", majority)]
         if scalar:
-            numbers = [v if k == "number" else 0 for v, k in zip(items, kinds)]
+            numbers = [v if k == "number" else 0 for v, k in zip(items, kinds, strict=True)]
             facts.nonfinite = [(i, None) for i in _nonfinite_positions(numbers)]
             facts.lengths = [None] * len(items)
             return facts
@@ -281,7 +281,7 @@ class CurveFacts:
     def _behaviour(self, side: str) -> BehaviourFacts:
         canonical, alternate = f"{side}_behaviour", f"{side}_behavior"
         table = self.table
-        keys = [k for k in table if k == canonical or k == alternate]
+        keys = [k for k in table if k in (canonical, alternate)]
         key = canonical if canonical in keys else (alternate if keys else None)
         return BehaviourFacts(side, canonical, keys, key, table.get(key) if key else None)
 

@@ -178,7 +178,7 @@ def _plain_record(plain: PlainCurve, path: str) -> CurveRecord | None:
 
 def _rows_or_items(part: RowsFacts) -> list:
     """Each item as a list of numbers where it is a row, else as it is."""
-    return [row if row is not None else item for row, item in zip(part.rows, part.items)]
+    return [row if row is not None else item for row, item in zip(part.rows, part.items, strict=True)]
 
 
 def read_curves(table: Table, *, warnings: bool = True) -> list[CurveRecord]:

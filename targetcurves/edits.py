@@ -154,7 +154,7 @@ def changed_outside(old: Table, new: Table, edits: list[Edit], top: str, where: 
     stack = [(old, new, where)]
     while stack:
         a, b, prefix = stack.pop()
-        keys = list(a.keys()) + [k for k in b.keys() if k not in a]
+        keys = list(a.keys()) + [k for k in b if k not in a]
         for key in keys:
             dotted = f"{prefix}.{key}" if prefix else str(key)
             if key not in b:
@@ -168,9 +168,10 @@ def changed_outside(old: Table, new: Table, edits: list[Edit], top: str, where: 
                 if type(x) is Table and type(y) is Table:
                     if not same_value(x, y):
                         stack.append((x, y, dotted))
-                elif not same_value(x, y):
-                    if not (touches(a.value_span(key), old_regions) and touches(b.value_span(key), new_regions)):
-                        return dotted
+                elif not same_value(x, y) and not (
+                    touches(a.value_span(key), old_regions) and touches(b.value_span(key), new_regions)
+                ):
+                    return dotted
     return None
 
 

@@ -465,13 +465,16 @@ def difference(before: Document, after: Document) -> str | None:
     with _gc_paused():
         old, new = _fingerprint(before.entries), _fingerprint(after.entries)
     if old != new:
-        at = next((i for i, (a, b) in enumerate(zip(old, new)) if a != b), min(len(old), len(new)))
-        shown = lambda items: repr(items[at]) if at < len(items) else "the end of the file"
+        at = next((i for i, (a, b) in enumerate(zip(old, new, strict=False)) if a != b), min(len(old), len(new)))
+
+        def shown(items: list) -> str:
+            return repr(items[at]) if at < len(items) else "the end of the file"
+
         return f"the data differs: {shown(old)} became {shown(new)}"
     old_comments = [comment_text(c) for c in before.comments]
     new_comments = [comment_text(c) for c in after.comments]
     if old_comments != new_comments:
-        lost = next((a for a, b in zip(old_comments, new_comments) if a != b), None)
+        lost = next((a for a, b in zip(old_comments, new_comments, strict=False) if a != b), None)
         if lost is None:
             lost = (old_comments + new_comments)[min(len(old_comments), len(new_comments))]
         return f"the comments differ, from {lost[:60]!r} on"

@@ -9,7 +9,8 @@ lexer read as one token (found again from the token's text only when asked).
 from __future__ import annotations
 
 import math
-from typing import Any, Iterator
+from collections.abc import Iterator
+from typing import Any
 
 from .gcpause import gc_paused
 from .source import Span
@@ -278,13 +279,10 @@ def same_value(a: Any, b: Any) -> bool:
     if type(a) is Table:
         if a.array_length != b.array_length or len(a._hash) != len(b._hash):
             return False
-        for x, y in zip(a._seq, b._seq):
+        for x, y in zip(a._seq, b._seq, strict=True):
             if not same_value(x, y):
                 return False
-        for key, value in a._hash.items():
-            if key not in b._hash or not same_value(value, b._hash[key]):
-                return False
-        return True
+        return all(key in b._hash and same_value(value, b._hash[key]) for key, value in a._hash.items())
     if type(a) is float:
         if a == b:
             return a != 0.0 or math.copysign(1.0, a) == math.copysign(1.0, b)

@@ -396,10 +396,10 @@ def _describe_token(token) -> str:
 def _describe_expected(expected) -> str:
     names = set(expected)
     parts: list[str] = []
-    if _ENTRY_START <= names:
+    if names >= _ENTRY_START:
         parts.append("an entry")
         names -= _ENTRY_START
-    elif _VALUE_START <= names:
+    elif names >= _VALUE_START:
         parts.append("a value")
         names -= _VALUE_START
     for name in ("EQUAL", "RBRACE", "RSQB", "STRING", "NUMBER", "NAME", "_SEP", "$END"):
@@ -429,9 +429,13 @@ def _token_message(state: ParseState, token, expected) -> tuple[str, object]:
             return f"a number as a key goes in brackets: `[{_shorten(prev.value)}] = ...`", prev
     if prev is not None and prev.type == "LSQB" and token.type not in ("STRING", "NUMBER"):
         return f'a bracket key must be a string or an integer (`["name"]`, `[3]`), found {found}', token
-    if token.type == "LSQB" and prev is not None and prev.type in ("EQUAL", "LBRACE", "_SEP"):
-        if _LONG_BRACKET.match(state.source.text, token.start_pos):
-            return 'long strings `[[...]]` are not part of the format: write a double-quoted string', token
+    if (
+        token.type == "LSQB"
+        and prev is not None
+        and prev.type in ("EQUAL", "LBRACE", "_SEP")
+        and _LONG_BRACKET.match(state.source.text, token.start_pos)
+    ):
+        return 'long strings `[[...]]` are not part of the format: write a double-quoted string', token
     if token.type == "LSQB" and prev is not None and prev.type == "EQUAL":
         return "expected a value after `=`, found `[`: tables are written with braces, `{ 1, 2 }`", token
     if token.type == "_SEP":
@@ -506,7 +510,10 @@ def _recover(state: ParseState, error, text: str) -> bool:
         return False
     prev = state.prev
     message, marked = _token_message(state, token, expected)
-    report = lambda: state.error(marked.start_pos, marked.end_pos, message)
+
+    def report() -> None:
+        state.error(marked.start_pos, marked.end_pos, message)
+
     if prev is not None and line_of(prev.end_pos)[0] < line_of(token.start_pos)[0]:
         # An entry left unfinished on its line: complete it and go on with this token. When the
         # entry is unfinished because of an error already reported on its line, say nothing more.

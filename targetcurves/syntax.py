@@ -9,7 +9,6 @@ position and spelling of each single number in it are found again only when aske
 from __future__ import annotations
 
 import re
-from typing import Union
 
 from .source import SourceFile, Span
 
@@ -93,7 +92,7 @@ class TableNode(Node):
             head, source = self.head, self.source
             numbers = [
                 Positional(source, start, end, Number(source, start, end, value))
-                for (start, end), value in zip(head.element_offsets(), head.values)
+                for (start, end), value in zip(head.element_offsets(), head.values, strict=True)
             ]
             self._entries = numbers + self.entries_after_head
         return self._entries
@@ -156,7 +155,7 @@ class NumberTable(Node):
         return self.source.text[start:end]
 
 
-Value = Union[Number, String, Boolean, Nil, TableNode, NumberTable]
+Value = Number | String | Boolean | Nil | TableNode | NumberTable
 
 
 # ---- keys and entries ---------------------------------------------------------------------
@@ -205,7 +204,7 @@ class Include(Node):
         self.path = path
 
 
-Entry = Union[Keyed, Positional, Include]
+Entry = Keyed | Positional | Include
 
 
 class Comment(Node):

@@ -23,7 +23,7 @@ def curve_tables(draw, *, max_points: int = 6, tame: bool = False, allow_ints: b
     xs = [x0]
     for step in steps:
         xs.append(xs[-1] + step)
-    if len(set(xs)) != n or any(b <= a for a, b in zip(xs, xs[1:])):
+    if len(set(xs)) != n or any(b <= a for a, b in zip(xs, xs[1:], strict=False)):
         xs = [x0 + i for i in range(n)]
     dim = draw(st.sampled_from([None, None, 1, 2, 3]))  # None: a scalar curve
     width = dim or 1

@@ -96,7 +96,7 @@ def _float_spellings(value: float) -> list[str]:
     text = repr(value)
     sign = "-" if math.copysign(1.0, value) < 0 else ""
     magnitude = abs(value)
-    out = [text, "%.17g" % value, "%.16e" % value, text.upper()]
+    out = [text, f"{value:.17g}", f"{value:.16e}", text.upper()]
     if magnitude < 1 and magnitude != 0 and "e" not in text:
         out.append(sign + text.lstrip("-")[1:])  # `.5`
     if value == int(value) and magnitude < 1e16:
@@ -131,13 +131,13 @@ def _string_literal(draw, value: str) -> str:
             if char == "\t" and choice == 0:
                 out.append("\t")  # a raw tab is fine
             elif choice == 1 and char not in '"\\':
-                out.append("\\x%02X" % ord(char))
+                out.append(f"\\x{ord(char):02X}")
             else:
                 out.append(_SIMPLE[char])
         elif ord(char) < 32 or ord(char) == 127 or (0x80 <= ord(char) < 0xA0):
-            out.append(draw(st.sampled_from(["\\x%02x" % ord(char), "\\u{%x}" % ord(char)])) if ord(char) < 128 else "\\u{%X}" % ord(char))
+            out.append(draw(st.sampled_from([f"\\x{ord(char):02x}", f"\\u{{{ord(char):x}}}"])) if ord(char) < 128 else f"\\u{{{ord(char):X}}}")
         elif ord(char) > 127 and draw(st.integers(0, 4)) == 0:
-            out.append("\\u{%x}" % ord(char))
+            out.append(f"\\u{{{ord(char):x}}}")
         else:
             out.append(char)
     out.append('"')
@@ -241,7 +241,7 @@ def _write(draw, value, depth: int, lua: bool, top: bool) -> str:
         return _scalar_text(draw, value, lua)
     entries = _entries(draw, value, lua)
     parts = []
-    for index, (key, item) in enumerate(entries):
+    for key, item in entries:
         text = _write(draw, item, depth + 1, lua, False)
         if key is not None:
             text = _key_text(draw, key, lua) + draw(trivia(False, lua)) + "=" + draw(trivia(False, lua)) + text

@@ -5,12 +5,12 @@ and the slow path gives the same record. The fast path is derived from the rules
 
 from __future__ import annotations
 
-from convert_strategies import curve_tables
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from targetcurves.curves import CurveRecord, _plain_record, find_curve_tables, read_curve
+from convert_strategies import curve_tables
 from targetcurves.curvefacts import PlainCurve
+from targetcurves.curves import CurveRecord, _plain_record, find_curve_tables, read_curve
 from targetcurves.loader import Loader
 from targetcurves.model import Table
 from targetcurves.rules import all_rules, plainly_fine

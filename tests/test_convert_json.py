@@ -6,15 +6,15 @@ import json
 
 import numpy as np
 import pytest
-from convert_strategies import documents, plain_values, sample_points
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from convert_strategies import documents, plain_values, sample_points
+from oracle import need_module
 from targetcurves.converter import ConversionError, Options, get_converter
 from targetcurves.curves import find_curve_tables, read_curve
 from targetcurves.loader import loads
 from targetcurves.model import Table
-from oracle import need_module
 
 jsonschema = need_module("jsonschema", "the JSON Schema oracle")
 
@@ -208,5 +208,5 @@ def test_locate_finds_every_value(value, data):
                 return
             path, node = f"{path}.{key}", node[key]
     line, column = locate(text, path)
-    offset = sum(len(l) + 1 for l in text.split("\n")[: line - 1]) + column - 1
+    offset = sum(len(part) + 1 for part in text.split("\n")[: line - 1]) + column - 1
     assert json.JSONDecoder().raw_decode(text, offset)[0] == node

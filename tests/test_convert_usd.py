@@ -6,14 +6,14 @@ import warnings
 
 import numpy as np
 import pytest
-from convert_strategies import curve_tables, documents, sample_points
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from convert_strategies import curve_tables, documents, sample_points
+from oracle import need_module
 from targetcurves.converter import ConversionError, Options, get_converter
 from targetcurves.curves import find_curve_tables, read_curve
 from targetcurves.model import Table
-from oracle import need_module
 
 pxr = need_module("pxr", "usd-core, the USD oracle")
 from pxr import Sdf, Ts, Usd  # noqa: E402

@@ -102,10 +102,7 @@ def reference_value(curve: Curve, x: float, d: int = 0) -> float:
             return ys[-1] + (ys[-1] - ys[-2]) / (xs[-1] - xs[-2]) * (x - x1)
         k = math.floor((x - x0) / L)
         r = x - x0 - k * L
-        if b == "oscillate" and k % 2:
-            x = x1 - r
-        else:
-            x = x0 + r
+        x = x1 - r if b == "oscillate" and k % 2 else x0 + r
         if b == "cycle_relative":
             offset = k * (ys[-1] - ys[0])
     if x >= x1:
@@ -267,7 +264,7 @@ def test_vectorised_and_scalar_evaluation_agree(data, seed):
     even = xq[: xq.size // 2 * 2]
     grid = curve(even.reshape(2, -1))
     np.testing.assert_array_equal(grid.reshape((even.size,) + vec.shape[1:]), vec[: even.size])
-    for x, v in zip(xq, vec):
+    for x, v in zip(xq, vec, strict=True):
         one = curve(float(x))
         if curve.is_scalar:
             assert isinstance(one, float)

@@ -33,11 +33,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from targetcurves.curve import BEHAVIOURS, INTERPOLATIONS, Curve
 from oracle import need_module
+from targetcurves.curve import BEHAVIOURS, INTERPOLATIONS, Curve
 
 Ts = need_module("pxr.Ts", "usd-core: OpenUSD Ts is the reference evaluator")
-from pxr import Tf
+from pxr import Tf  # noqa: E402 - only once need_module found usd-core
 
 mpmath = need_module("mpmath", "exact references for the Ts comparison")
 
@@ -213,7 +213,7 @@ def compare(curve: Curve, d: int, xq: np.ndarray, ours: np.ndarray):
     x0, x1 = curve.domain
     ys_d = curve.output if curve.is_scalar else curve.output[:, d]
     loose_checked = 0
-    for x, a, b in zip(xq, ours, ts):
+    for x, a, b in zip(xq, ours, ts, strict=True):
         tol = 1e-9 * (R + abs(b))
         if xs.size > 1:
             xm, k, mirrored = spec_map(curve, float(x))
@@ -418,7 +418,7 @@ def test_keep_ratio_correction_matches_ts_and_is_exact():
     assert corr.out_handle[0] == pytest.approx(4.0 / 3.0 - 1e-5, abs=1e-15)
     xq = np.linspace(0.0, 1.0, 41)
     ours = curve(xq)
-    for x, a in zip(xq[::5], ours[::5]):
+    for x, a in zip(xq[::5], ours[::5], strict=True):
         assert a == pytest.approx(exact_bezier(curve, 0, float(x)), abs=1e-13)
     assert np.max(np.abs(ours - ts_eval(ts_spline(curve), xq))) < 1e-4  # Ts's own error
 

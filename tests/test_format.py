@@ -5,10 +5,10 @@ import itertools
 import re
 
 import pytest
-from format_strategies import documents
 from hypothesis import given
 from hypothesis import strategies as st
 
+from format_strategies import documents
 from targetcurves.diagnostics import ParseError
 from targetcurves.edits import _own_data
 from targetcurves.format import (

@@ -1,10 +1,10 @@
 """The concrete syntax: every comment attached to exactly one place, and the file printed back
 byte for byte from the pieces (`unparse(parse(x)) == x`)."""
 
-from format_strategies import documents
 from hypothesis import given
 from hypothesis import strategies as st
 
+from format_strategies import documents
 from targetcurves.cst import concrete, has_blank_line, unparse
 from targetcurves.parser import parse
 

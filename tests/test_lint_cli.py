@@ -14,9 +14,9 @@ from pathlib import Path
 import pytest
 
 from lint_support import BAD_ORDER, GOOD, MISSPELT, lint, write
+from oracle import need_module
 from targetcurves.cli import main
 from targetcurves.lint import engine, files, runner
-from oracle import need_module
 
 ROOT = Path(__file__).resolve().parent.parent
 

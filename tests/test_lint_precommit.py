@@ -17,6 +17,7 @@ import sys
 from pathlib import Path
 
 import pytest
+
 from oracle import missing, need_executable, need_module
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -184,7 +184,7 @@ def test_include_error_deep_in_the_chain(project):
 
 @pytest.mark.parametrize("names", [["self"], ["a", "b"], ["a", "b", "c"]])
 def test_include_cycle(project, names):
-    for name, following in zip(names, names[1:] + names[:1]):
+    for name, following in zip(names, names[1:] + names[:1], strict=True):
         project(f"{name}.graphics", f'v_{name} = 1\ninclude "{following}.graphics"')
     error = only_error(load_all(project.root / f"{names[0]}.graphics"))
     assert (error.code, error.line, error.column) == ("TC002", 2, 1)

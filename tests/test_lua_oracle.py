@@ -8,9 +8,9 @@ import math
 import pytest
 from hypothesis import example, given
 
+from oracle import need_module
 from parse_strategies import documents_with_text
 from targetcurves import Table, loads
-from oracle import need_module
 
 lupa = need_module("lupa", "Lua, the reference reader of the format")
 from lupa import lua54  # noqa: E402

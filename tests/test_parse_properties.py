@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import json
 
-from hypothesis import assume, example, given, strategies as st
+from hypothesis import assume, example, given
+from hypothesis import strategies as st
 
 from parse_strategies import documents, documents_with_text, shows_grammar_names
 from targetcurves import ParseError, Table, loads

@@ -7,6 +7,7 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
+
 from oracle import need_module
 
 matplotlib = need_module("matplotlib", "the plot extra")

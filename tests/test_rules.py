@@ -11,6 +11,7 @@ from conftest import ROOT
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
+from targetcurves.catalogue import pages
 from targetcurves.cli import main
 from targetcurves.curves import CurveFacts, find_curve_tables, read_curve
 from targetcurves.edits import apply_edits
@@ -18,7 +19,6 @@ from targetcurves.loader import Loader
 from targetcurves.model import Table, same_value
 from targetcurves.rules import all_rules, check, check_curve, get_rule, suggest
 from targetcurves.rules.base import RuleDoc
-from targetcurves.catalogue import pages
 
 RULES = all_rules()
 
@@ -344,7 +344,7 @@ def test_regressive_tangent_fix_writes_what_evaluation_uses():
     before = curve_from_table(model(text)["curve"])
     after = curve_from_table(model(new)["curve"])
     xs = [i / 50 for i in range(51)]
-    assert max(abs(a - b) for a, b in zip(before(xs), after(xs))) < 1e-9
+    assert max(abs(a - b) for a, b in zip(before(xs), after(xs), strict=True)) < 1e-9
 
 
 def test_backwards_handle_collapses_onto_its_point_as_written():
@@ -561,7 +561,7 @@ def test_regressive_tangent_fixes_change_nothing_that_is_evaluated(text):
     # ...with the handles evaluation used for the original: exactly, or where Ts's own result
     # would be corrected once more (the fringe of its ellipse) a little shorter, by at most a
     # thousandth of the segment's width and output extent (here 0.1 to 5 wide, outputs within 3)
-    for used, written in zip(before.corrected_handles(), (after.in_tangent, after.out_tangent)):
+    for used, written in zip(before.corrected_handles(), (after.in_tangent, after.out_tangent), strict=True):
         assert float(np.max(np.abs(used - written))) <= 1e-3 * 6
 
 

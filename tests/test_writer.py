@@ -3,10 +3,10 @@
 import math
 
 import pytest
-from format_strategies import tables
 from hypothesis import given
 
 import targetcurves
+from format_strategies import tables
 from targetcurves.format import FormatOptions, format_text
 from targetcurves.jsonform import loads_json
 from targetcurves.model import Table

@@ -9,6 +9,7 @@ usd-core or matplotlib. Exit codes follow ESLint and ruff: 0 clean (or warnings 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import os
 import sys
@@ -107,10 +108,9 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         # `targetcurves ... | head`: the reader left; say nothing more.
-        try:
-            sys.stdout = open(os.devnull, "w")
-        except OSError:
-            pass
+        with contextlib.suppress(OSError):
+            # left open: it stands in for stdout until the interpreter exits
+            sys.stdout = open(os.devnull, "w")  # noqa: SIM115
         return EXIT_OK
     except SystemExit:
         raise

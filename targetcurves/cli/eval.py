@@ -9,6 +9,7 @@ exit code is 1, as `lint` would give. Warnings of a usable curve go to standard 
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import re
@@ -67,10 +68,8 @@ def choose(records: list, name: str | None, path: str):
             return records[0]
         raise UsageError(f"{path} has {len(records)} curves; choose one with --curve: {shown}")
     wanted = name
-    try:
+    with contextlib.suppress(ValueError):
         wanted = format_path(parse_path(name))
-    except ValueError:
-        pass
     for record in records:
         if record.path in (name, wanted):
             return record
@@ -114,7 +113,7 @@ def write(form: str, name: str, xs: list[float], outputs: list) -> None:
         return
     scalar = not outputs or not isinstance(outputs[0], list)
     header = ["input", "output"] if scalar else ["input", *(f"output_{d}" for d in range(1, len(outputs[0]) + 1))]
-    rows = [[_text(x), *([_text(y)] if scalar else [_text(v) for v in y])] for x, y in zip(xs, outputs)]
+    rows = [[_text(x), *([_text(y)] if scalar else [_text(v) for v in y])] for x, y in zip(xs, outputs, strict=True)]
     if form == "csv":
         import csv
 

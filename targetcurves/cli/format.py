@@ -10,6 +10,7 @@ is reported with its diagnostics and left as it is (exit 2); the others are stil
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 from concurrent.futures import ProcessPoolExecutor
@@ -81,10 +82,8 @@ def run(args) -> int:
 def _format_all(jobs: list) -> list[_Outcome]:
     size = 0
     for path, *_ in jobs:
-        try:
+        with contextlib.suppress(OSError):
             size += os.path.getsize(path)
-        except OSError:
-            pass
     workers = min(os.cpu_count() or 1, len(jobs))
     if workers > 1 and (len(jobs) >= _PARALLEL_FILES or size >= _PARALLEL_BYTES):
         with ProcessPoolExecutor(max_workers=workers) as pool:

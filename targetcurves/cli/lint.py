@@ -103,8 +103,7 @@ def _colour(stream) -> bool:
 
 
 def run(args) -> int:
-    from ..lint import ConfigError, LintOptions, lint_paths
-    from ..lint import output
+    from ..lint import ConfigError, LintOptions, lint_paths, output
 
     if args.jobs is not None and args.jobs < 1:
         raise UsageError("--jobs must be 1 or more")
@@ -148,8 +147,12 @@ def run(args) -> int:
     # standard error (as ruff does)
     fixing_stdin = stdin and options.fix
     try:
-        stream = open(args.output_file, "w", encoding="utf-8") if args.output_file else \
-            sys.stderr if fixing_stdin else sys.stdout
+        # an --output-file stays open while the report is written, and is closed after it
+        stream = (
+            open(args.output_file, "w", encoding="utf-8")  # noqa: SIM115
+            if args.output_file
+            else sys.stderr if fixing_stdin else sys.stdout
+        )
     except OSError as error:
         raise UsageError(f"cannot write {args.output_file}: {error.strerror or error}") from None
     try:

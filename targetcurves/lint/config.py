@@ -263,7 +263,7 @@ def build_settings(layers: list[Options], base: Path, config: str | None, cli_ba
     include_roots: list[str] = []
     flags = {"allow-outside-roots": False, "respect-gitignore": True, "force-exclude": False}
     strings: dict[str, str | None] = {"output-format": None, "cache-dir": None}
-    for options, folder in zip(layers, [base, cli_base]):
+    for options, folder in zip(layers, [base, cli_base], strict=False):
         get = options.get
         selection.append(registry.SelectionLayer(
             tuple(get("select")) if get("select") is not None else None,

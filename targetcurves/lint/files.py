@@ -19,11 +19,9 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, field
-from pathlib import Path
 
 from .config import ConfigResolver, Settings
 from .globs import Glob
-
 
 NEVER_SEARCHED = frozenset({".git", ".hg", ".svn", ".targetcurves_cache"})
 
@@ -53,9 +51,7 @@ def read_ignore_file(path: str) -> list[tuple[Glob, bool]]:
         if not stripped.strip():
             continue
         negated = stripped.startswith("!")
-        if negated:
-            stripped = stripped[1:]
-        elif stripped.startswith("\\!") or stripped.startswith("\\#"):
+        if negated or stripped.startswith("\\!") or stripped.startswith("\\#"):
             stripped = stripped[1:]
         rules.append((Glob.compile(stripped), negated))
     return rules

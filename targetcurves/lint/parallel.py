@@ -7,6 +7,7 @@ case). On Linux workers are forked, so they start with the parser and rules alre
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 
@@ -41,10 +42,8 @@ def _warm_up() -> None:
     from ..parser import parse
     from .engine import _rule_check
 
-    try:
+    with contextlib.suppress(Exception):  # warming up is an optimisation only
         parse("", "<warm-up>")
-    except Exception:  # warming up is an optimisation only
-        pass
     _rule_check()
     gc.freeze()
 

@@ -112,7 +112,7 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     jobs = options.jobs or default_jobs()
     linted = lint_files([discovered.files[i] for i in misses], jobs=jobs, fix=options.fix,
                         unsafe=options.unsafe_fixes, diff=options.diff)
-    for index, result in zip(misses, linted):
+    for index, result in zip(misses, linted, strict=True):
         results[index] = result
         if cache is not None:
             cache.store(result, discovered.files[index][1].fingerprint)
@@ -152,7 +152,7 @@ def _merge(results: list[FileResult], absolute: list[str], fixing: bool, unsafe:
     linted = set(absolute)
     seen: set[tuple] = set()
     merged = []
-    for result, top in zip(results, absolute):
+    for result, top in zip(results, absolute, strict=True):
         for finding in result.findings:
             if fixing and finding.fix is not None and finding.fix.applies(unsafe):
                 where = os.path.abspath(finding.path)

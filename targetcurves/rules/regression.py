@@ -123,7 +123,7 @@ def settled_handles(
             low, high = (middle, high) if regressive(middle) else (low, middle)
         settled = shortened(high)
     extent = max(y0, y1, used[0][1], used[1][1]) - min(y0, y1, used[0][1], used[1][1])
-    for (sx, sy), (ux, uy) in zip(settled, used):
+    for (sx, sy), (ux, uy) in zip(settled, used, strict=True):
         if abs(sx - ux) > SETTLE_TOLERANCE * interval or abs(sy - uy) > SETTLE_TOLERANCE * extent:
             return None
     return settled

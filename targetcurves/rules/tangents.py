@@ -323,7 +323,7 @@ class RegressiveTangent(CurveRule):
                 texts = (facts.item_text("input", point), _point_output_text(facts, point, d))
             else:
                 texts = (_numeral(handle[0]), _numeral(handle[1]))
-            for inner, text, value in zip((2 * d + 1, 2 * d + 2), texts, handle):
+            for inner, text, value in zip((2 * d + 1, 2 * d + 2), texts, handle, strict=True):
                 span = facts.item_span(key, point, inner)
                 if span is None:
                     return None
