@@ -14,7 +14,7 @@ imports a module only when its converter is asked for, or when a file's extensio
 from __future__ import annotations
 
 import importlib
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, ClassVar
@@ -150,7 +150,7 @@ def _load_specs() -> dict[str, str]:
         try:
             from importlib.metadata import entry_points
 
-            found = entry_points(group=ENTRY_POINT_GROUP)
+            found: Iterable[Any] = entry_points(group=ENTRY_POINT_GROUP)
         except Exception:  # broken installation metadata must not break the built-ins
             found = ()
         for entry in found:

@@ -88,7 +88,7 @@ class Diagnostic:
         return (self.filename, self.line, self.column, self.code)
 
 
-_VISIBLE = {code: 0x2400 + code for code in range(32)} | {9: " ", 0x7F: 0x2421}
+_VISIBLE: dict[int, int | str] = {**{code: 0x2400 + code for code in range(32)}, 9: " ", 0x7F: 0x2421}
 
 
 def render_excerpt(span: Span) -> list[str]:

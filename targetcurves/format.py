@@ -16,6 +16,7 @@ import functools
 import re
 from dataclasses import dataclass
 from pathlib import Path
+from typing import cast
 
 from .cst import Body, concrete
 from .gcpause import gc_paused as _gc_paused
@@ -137,9 +138,9 @@ def _key_text(key: Key, interior) -> str:
     if form == "name":
         return key.text
     if form == "string":
-        return _quoted(key.text, key.value)
+        return _quoted(key.text, str(key.value))  # a string key's value is a str
     if form == "bracket-string":
-        return "[" + quote(key.value) + "]"
+        return "[" + quote(str(key.value)) + "]"
     # `[ 12 ]`: the numeral as written, without the spaces (or comments) around it
     text = key.source.text
     pieces = []
@@ -181,6 +182,7 @@ def _layout(body: Body, top: bool):
         elif value_kind is NumberTable:
             value = node
         elif value_kind is TableNode:
+            assert item.table is not None  # cst gives every table value its body
             value = _layout(item.table, False)
         elif value_kind is Boolean:
             value = "true" if node.value else "false"
@@ -519,9 +521,9 @@ def _fingerprint_into(entries, out: list) -> None:
 def _numbers_only(node: TableNode) -> str | None:
     """`{1,2}` for a table of positional numerals, `{{1,2}{3,4}}` for one of such rows (as
     `_compact` writes a NumberTable token); None for any other table."""
-    entries = node.entries
-    if not all(type(e) is Positional for e in entries):
+    if not all(type(e) is Positional for e in node.entries):
         return None
+    entries = cast("list[Positional]", node.entries)
     kinds = {type(e.value) for e in entries}
     if kinds <= {Number}:
         return "{" + ",".join(e.value.text for e in entries) + "}"
@@ -531,7 +533,7 @@ def _numbers_only(node: TableNode) -> str | None:
         if type(value) is NumberTable and not value.nested:
             rows.append(_compact(value.text))
         elif type(value) is TableNode and all(type(e) is Positional and type(e.value) is Number for e in value.entries):
-            rows.append("{" + ",".join(e.value.text for e in value.entries) + "}")
+            rows.append("{" + ",".join(cast(Positional, e).value.text for e in value.entries) + "}")
         else:
             return None
     return "{" + "".join(rows) + "}"

@@ -16,7 +16,7 @@ import json
 import math
 import re
 from itertools import chain
-from typing import Any
+from typing import Any, cast
 
 from .diagnostics import Diagnostic, ParseError
 from .gcpause import gc_paused
@@ -27,7 +27,7 @@ _INT64_MIN, _INT64_MAX = -(2**63), 2**63 - 1
 
 
 def encode_key(key: int | str) -> str:
-    if type(key) is int:
+    if isinstance(key, int):  # never a bool: table keys are int or str
         return f"[{key}]"
     if key.startswith("[") and key.endswith("]"):
         return "[" + json.dumps(key, ensure_ascii=False) + "]"
@@ -156,7 +156,7 @@ def _decode(value: Any, where: str) -> Table:
     for key, item in items:
         if isinstance(value, dict):
             try:
-                key = decode_key(key)
+                key = decode_key(cast(str, key))  # an object's keys are strings
             except ValueError as error:
                 raise ValueError(f"{where}: {error}") from None
         path = f"{where}[{key}]" if isinstance(key, int) else f"{where}.{key}"

@@ -16,6 +16,7 @@ not read is no such token, and the lexer reads `{` instead.
 from __future__ import annotations
 
 import re
+from typing import Any
 
 from .numerals import read_number_table
 from .syntax import Comment
@@ -70,7 +71,7 @@ class Lexer:
         regex_terminals = [t for t in terminals if t.pattern.type == "re"]
         self.keywords: dict[str, dict[str, str]] = {}
         scanned = []
-        self.head = None
+        self.head: re.Pattern[str] | None = None
         for terminal in terminals:
             if terminal.name in ignore and terminal.name != _KEPT_IGNORED:
                 continue  # whitespace: skipped by _SPACE in front of every token
@@ -99,7 +100,8 @@ class Lexer:
         self.pattern = re.compile(f"{_SPACE}(?:{alternatives})")
         self.space = re.compile(_SPACE)
         self.token_class = _token_class()
-        self.state = None
+        #: the ParseState of the parse under way (parser.py)
+        self.state: Any = None
 
     def lex(self, lexer_state, parser_state):
         # Lark calls this again to resume after a syntax error: go on from the same generator,
@@ -120,12 +122,13 @@ class Lexer:
         token_class = self.token_class
         comments = state.comments
         open_braces = state.open_braces
+        assert self.head is not None  # the grammar has NUMBER_HEAD
         head_match = self.head.match
         pos = 0
         while True:
             found = match(text, pos)
             if found is None:
-                pos = skip_space(text, pos).end()
+                pos = skip_space(text, pos).end()  # type: ignore[union-attr]  # _SPACE matches anywhere, if only ""
                 if pos >= length:
                     return
                 message, start, end, resume = character_error(text, pos)
@@ -134,7 +137,7 @@ class Lexer:
                 state.error(start, end, message)
                 pos = max(resume, pos + 1)
                 continue
-            kind = found.lastgroup
+            kind: str = found.lastgroup  # type: ignore[assignment]  # one named group always matches
             start = found.start(kind)
             pos = found.end()
             if kind == "COMMENT":

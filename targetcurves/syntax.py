@@ -90,6 +90,7 @@ class TableNode(Node):
     def entries(self) -> list[Entry]:
         if self._entries is None:
             head, source = self.head, self.source
+            assert head is not None  # _entries is None only while the head is unread
             numbers = [
                 Positional(source, start, end, Number(source, start, end, value))
                 for (start, end), value in zip(head.element_offsets(), head.values, strict=True)

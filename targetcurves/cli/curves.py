@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import sys
+from collections.abc import Container, Sequence
 
 from . import EXIT_ERROR, EXIT_OK
 from .common import print_diagnostics
@@ -95,7 +96,7 @@ def _count(value) -> str:
     return "?" if value is None else str(value)
 
 
-def print_table(rows: list[tuple[str, ...]], right_aligned=frozenset()) -> None:
+def print_table(rows: Sequence[Sequence[str]], right_aligned: Container[int] = frozenset()) -> None:
     widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
     for row in rows:
         cells = [cell.rjust(w) if i in right_aligned else cell.ljust(w) for i, (cell, w) in enumerate(zip(row, widths, strict=True))]

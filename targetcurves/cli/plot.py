@@ -18,6 +18,7 @@ import os
 import sys
 from pathlib import Path
 
+from ..diagnostics import ParseError
 from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError
 from .common import print_diagnostics
 
@@ -89,7 +90,7 @@ def run(args) -> int:
             curves[name] = record.to_curve()
         except ValueError as error:  # CurveError carries the findings; a bare one, a message
             skipped.append(name)
-            if getattr(error, "diagnostics", None):
+            if isinstance(error, ParseError) and error.diagnostics:
                 print_diagnostics(error.diagnostics)
             else:  # the rules passed what the evaluator refuses: say so, at the curve
                 print(f"{_where(record, args.input)}: the curve cannot be evaluated: {error}\n", file=sys.stderr)

@@ -382,6 +382,7 @@ class ConfigResolver:
                 settings = self._by_file.get(config)
                 if settings is None:
                     options = self.read(config)
+                    assert options is not None  # found because it holds our settings
                     settings = self._by_file[config] = self._build(options, config.parent, str(config))
             self._by_folder[folder] = settings
         return settings

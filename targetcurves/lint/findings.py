@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
+from typing import Any
 
 from ..diagnostics import Diagnostic
 from ..source import SourceFile
@@ -123,7 +124,8 @@ class Finding:
         if fix is not None:
             message, applicability, edits = fix
             fix_record = FixRecord(message, applicability, tuple(EditRecord(*e) for e in edits))
-        return cls(*head, tuple(notes), fix_record)
+        fields: tuple[Any, ...] = (*head, tuple(notes), fix_record)
+        return cls(*fields)
 
     # ---- order and identity -----------------------------------------------------------------
 

@@ -23,7 +23,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from ..diagnostics import Diagnostic
+from ..diagnostics import Diagnostic, Edit
 from ..edits import apply_edits, changed_outside, shifted_offset
 from ..fileio import write_atomic
 
@@ -84,7 +84,7 @@ def fix_file(path: str, data: bytes, checked, settings, result, *, unsafe: bool,
                 good = good[:1]
                 outcome = _attempt(text, good, current, path, settings, top, check_text)
             chosen = good
-        text, current = outcome.text, outcome.checked  # type: ignore[union-attr]
+        text, current = outcome.text, outcome.checked
         result.fixed += len(chosen)
     if text != original:
         if output == "write":
@@ -100,15 +100,20 @@ def _key(diagnostic: Diagnostic) -> tuple[str, str, int]:
     return (diagnostic.code, diagnostic.message, diagnostic.span.start if diagnostic.span else -1)
 
 
+def _edits(diagnostic: Diagnostic) -> tuple[Edit, ...]:
+    """The edits of a diagnostic's fix (only those with one are offered here)."""
+    return diagnostic.fix.edits if diagnostic.fix is not None else ()
+
+
 def _in_file(diagnostic: Diagnostic, top: str) -> bool:
-    return all(os.path.realpath(edit.path) == top for edit in diagnostic.fix.edits)
+    return all(os.path.realpath(edit.path) == top for edit in _edits(diagnostic))
 
 
 def _non_overlapping(diagnostics: list[Diagnostic]) -> list[Diagnostic]:
     chosen: list[Diagnostic] = []
     taken: list[tuple[int, int]] = []
-    for diagnostic in sorted(diagnostics, key=lambda d: min(e.start for e in d.fix.edits) if d.fix.edits else 0):
-        edits = diagnostic.fix.edits
+    for diagnostic in sorted(diagnostics, key=lambda d: min((e.start for e in _edits(d)), default=0)):
+        edits = _edits(diagnostic)
         if any(_overlap(e.start, e.end, a, b) for e in edits for a, b in taken):
             continue
         chosen.append(diagnostic)
@@ -124,7 +129,7 @@ def _overlap(start: int, end: int, a: int, b: int) -> bool:
 
 def _attempt(text: str, fixes: list[Diagnostic], before, path: str, settings, top: str, check_text):
     """Apply the fixes and check the outcome; a _Pass, or the reason it fails."""
-    edits = sorted((e for d in fixes for e in d.fix.edits), key=lambda e: (e.start, e.end))
+    edits = sorted((e for d in fixes for e in _edits(d)), key=lambda e: (e.start, e.end))
     new_text, _ = apply_edits(text, edits)
     after = check_text(new_text, path, settings)
     if after.loaded.errors:

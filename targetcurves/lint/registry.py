@@ -120,7 +120,7 @@ def resolve_selection(layers: list[SelectionLayer]) -> frozenset[str]:
     """The codes enabled by the layers, lowest first (default: everything)."""
     enabled: set[str] = set(rules())
     for layer in layers:
-        chosen: list[tuple[int, bool, frozenset[str]]] = []
+        chosen: list[tuple[int, frozenset[str], bool]] = []
         if layer.select is not None:
             enabled = set()
             chosen += [(*expand(s), True) for s in layer.select]

@@ -93,7 +93,7 @@ def _error_predicates() -> list:
 def plainly_fine(curve: Table | PlainCurve) -> bool:
     """Whether every error-level curve rule says, from the curve's plain view, that its check
     finds nothing (then no error-level finding is possible; warnings may be)."""
-    plain = curve if type(curve) is PlainCurve else PlainCurve(curve)
+    plain = curve if isinstance(curve, PlainCurve) else PlainCurve(curve)
     return all(fine(plain) for fine in _error_predicates())
 
 

@@ -43,6 +43,16 @@ class Rule(Code):
     def check(self, context) -> Iterable[Diagnostic]:  # pragma: no cover - abstract
         raise NotImplementedError
 
+    def plainly_fine(self, plain: PlainCurve) -> bool:
+        """Whether `check` (a document rule's `check_curve`) certainly finds nothing in the curve,
+        told cheaply from its plain view (`targetcurves.curvefacts.PlainCurve`). False means "no
+        quick verdict: run `check`".
+
+        The readers' fast path for well-formed curves asks every error-level rule this and takes
+        the path only when all say True; a rule that does not answer (this default) keeps every
+        curve on the slow path, where `check` runs: a new rule can be slow, never missed."""
+        return False
+
     def finding(
         self,
         message: str,
@@ -65,15 +75,6 @@ class CurveRule(Rule):
 
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:  # pragma: no cover - abstract
         raise NotImplementedError
-
-    def plainly_fine(self, plain: PlainCurve) -> bool:
-        """Whether `check` certainly finds nothing in the curve, told cheaply from its plain view
-        (`targetcurves.curvefacts.PlainCurve`). False means "no quick verdict: run `check`".
-
-        The readers' fast path for well-formed curves asks every error-level rule this and takes
-        the path only when all say True; a rule that does not answer (this default) keeps every
-        curve on the slow path, where `check` runs: a new rule can be slow, never missed."""
-        return False
 
     def at(self, facts: CurveFacts, message: str, span: Span | None, fix: Fix | None = None) -> Diagnostic:
         """A finding in a curve: at `span`, or at the curve when the value has no position."""

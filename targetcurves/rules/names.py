@@ -70,7 +70,7 @@ class UnknownBehaviour(CurveRule):
                 if type(value) is str and value not in BEHAVIOURS:
                     suggestion, certain = suggest(value, BEHAVIOURS)
                     span = facts.value_span(key)
-                    fix = replace_string_fix(span, suggestion, f'write "{suggestion}"') if certain else None
+                    fix = replace_string_fix(span, suggestion, f'write "{suggestion}"') if certain and suggestion else None
                     yield self.at(
                         facts,
                         f'unknown {key} `"{value}"`{did_you_mean(suggestion)} (known: {", ".join(BEHAVIOURS)})',
@@ -129,7 +129,7 @@ class UnknownInterpolation(CurveRule):
             else:
                 span = facts.item_span("interpolation", position)
                 where = f"interpolation of point {position}"
-            fix = replace_string_fix(span, suggestion, f'write "{suggestion}"') if certain else None
+            fix = replace_string_fix(span, suggestion, f'write "{suggestion}"') if certain and suggestion else None
             yield self.at(
                 facts,
                 f'unknown {where} `"{value}"`{did_you_mean(suggestion)} (known: {", ".join(INTERPOLATIONS)})',
