@@ -14,15 +14,17 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from itertools import chain, islice
 from operator import lt
-from typing import Any
+from collections.abc import Callable
+from typing import Any, Generic, TypeVar, cast, overload
 
 from .constants import INTERPOLATIONS, KNOWN_KEYS
 from .diagnostics import Diagnostic, ParseError
-from .model import Table
+from .model import Key, Table
 from .source import Span
 from .syntax import NumberTable
 
 _NUMBER_TYPES = frozenset((int, float))
+_T = TypeVar("_T")
 
 
 class CurveError(ParseError):
@@ -50,9 +52,9 @@ class ItemsFacts:
     kind: str
     value: Any = None
     #: the array part (items 1..n)
-    items: list = field(default_factory=list)
+    items: list[Any] = field(default_factory=list)
     #: keys of the table outside 1..n: a curve's item tables are lists
-    extra_keys: list = field(default_factory=list)
+    extra_keys: list[Key] = field(default_factory=list)
     #: 1-based positions of items of the wrong type
     bad: list[int] = field(default_factory=list)
     #: (position, inner position or None) of items that are not finite numbers
@@ -77,11 +79,11 @@ class RowsFacts(ItemsFacts):
     #: 1-based positions of the kind in the minority: numbers among rows or rows among numbers
     mixed: list[int] = field(default_factory=list)
     #: the number of numbers of each row item (None for a non-row)
-    lengths: list = field(default_factory=list)
+    lengths: list[int | None] = field(default_factory=list)
     #: (row, position) of row entries that are not numbers; (row, key) of rows' extra keys
     inner_bad: list[tuple[int, Any]] = field(default_factory=list)
     #: the rows' numbers as lists (None for an item that is not a row); empty when scalar
-    rows: list = field(default_factory=list)
+    rows: list[list[Any] | None] = field(default_factory=list)
 
     @property
     def clean(self) -> bool:
@@ -99,21 +101,24 @@ class BehaviourFacts:
     value: Any = None
 
 
-def _finite(value) -> bool:
+def _finite(value: Any) -> bool:
     try:
         return math.isfinite(value)
     except OverflowError:  # an int beyond any float
         return False
 
 
-def _nonfinite_positions(numbers: list) -> list[int]:
+def _nonfinite_positions(numbers: list[Any]) -> list[int]:
     # One C-level pass decides the usual case: the sum of finite numbers is finite unless huge.
     if _all_finite(numbers):
         return []
     return [i for i, v in enumerate(numbers, 1) if type(v) in _NUMBER_TYPES and not _finite(v)]
 
 
-def _read_table(curve: Table, key: str, facts_class=ItemsFacts):
+_Facts = TypeVar("_Facts", bound=ItemsFacts)
+
+
+def _read_table(curve: Table, key: str, facts_class: type[_Facts]) -> _Facts:
     """The facts of a curve's table `key`, as far as its kind: missing, wrong-type, or a
     table with its items and extra keys."""
     value = curve.get(key, _MISSING)
@@ -125,7 +130,7 @@ def _read_table(curve: Table, key: str, facts_class=ItemsFacts):
 
 
 def _read_numbers(curve: Table, key: str) -> ItemsFacts:
-    facts = _read_table(curve, key)
+    facts = _read_table(curve, key, ItemsFacts)
     if facts.is_table:
         items = facts.items
         if not _NUMBER_TYPES.issuperset(map(type, items)):
@@ -161,8 +166,9 @@ def _read_rows(curve: Table, key: str, numbers_allowed: bool) -> RowsFacts:
             facts.lengths = [None] * len(items)
             return facts
     lexed = _lexed_rows(value) if types == {Table} else None
+    rows: list[list[Any] | None]
     if lexed is not None:  # one token of numbers: no type to check, no extra keys
-        rows = lexed
+        rows = cast("list[list[Any] | None]", lexed)  # rows of numbers, none missing
     else:
         rows = [v.array() if type(v) is Table else None for v in items]
         present = [r for r in rows if r is not None]
@@ -174,9 +180,9 @@ def _read_rows(curve: Table, key: str, numbers_allowed: bool) -> RowsFacts:
             if type(item) is Table and not item.is_array:
                 facts.inner_bad.extend((i, k) for k, _ in item.hash_items())
     facts.rows = rows
-    facts.lengths = [len(r) if r is not None else None for r in rows] if lexed is None else list(map(len, rows))
+    facts.lengths = [len(r) if r is not None else None for r in rows] if lexed is None else list(map(len, lexed))
     if not _all_finite(
-        chain.from_iterable(r for r in rows if r is not None) if lexed is None else chain.from_iterable(rows)
+        chain.from_iterable(r for r in rows if r is not None) if lexed is None else chain.from_iterable(lexed)
     ):
         for i, row in enumerate(rows, 1):
             if row is not None:
@@ -184,31 +190,36 @@ def _read_rows(curve: Table, key: str, numbers_allowed: bool) -> RowsFacts:
     return facts
 
 
-def _lexed_rows(table: Table) -> list[list] | None:
+def _lexed_rows(table: Table) -> list[list[Any]] | None:
     """The rows of a table of rows that the lexer read as one token (`{ {0, 1}, {2, 3} }`):
     its lists of numbers as they are, without a call per row."""
     node = table.node
     if type(node) is NumberTable and node.nested and len(node.values) == table.array_length:
-        return node.values
+        values: list[list[Any]] = node.values
+        return values
     return None
 
 
-def _all_finite(numbers: Iterable) -> bool:
+def _all_finite(numbers: Iterable[Any]) -> bool:
     try:
         return math.isfinite(sum(numbers))
     except (OverflowError, TypeError):
         return False
 
 
-class cached_property:  # functools' without its lock (3.11 takes one on every read)
+class cached_property(Generic[_T]):  # functools' without its lock (3.11 takes one on every read)
     """A property computed on first use and then kept in the instance."""
 
-    def __init__(self, compute):
+    def __init__(self, compute: Callable[[Any], _T]) -> None:
         self.compute = compute
         self.name = compute.__name__
         self.__doc__ = compute.__doc__
 
-    def __get__(self, instance, owner=None):
+    @overload
+    def __get__(self, instance: None, owner: type | None = None) -> cached_property[_T]: ...
+    @overload
+    def __get__(self, instance: object, owner: type | None = None) -> _T: ...
+    def __get__(self, instance: object, owner: type | None = None) -> _T | cached_property[_T]:
         if instance is None:
             return self
         value = instance.__dict__[self.name] = self.compute(instance)
@@ -253,7 +264,7 @@ class CurveFacts:
         items that are not strings."""
         if type(self.table.get("interpolation")) is str:
             return ItemsFacts("interpolation", "string", self.table["interpolation"])
-        facts = _read_table(self.table, "interpolation")
+        facts = _read_table(self.table, "interpolation", ItemsFacts)
         facts.bad = [i for i, v in enumerate(facts.items, 1) if type(v) is not str]
         return facts
 
@@ -286,7 +297,7 @@ class CurveFacts:
         return BehaviourFacts(side, canonical, keys, key, table.get(key) if key else None)
 
     @cached_property
-    def unknown_keys(self) -> list:
+    def unknown_keys(self) -> list[Key]:
         return [k for k in self.table if k not in KNOWN_KEYS]
 
     # ---- derived facts -----------------------------------------------------------------------
@@ -307,7 +318,8 @@ class CurveFacts:
         lengths = [n for n in output.lengths if n is not None]
         if not lengths:
             return None
-        return Counter(lengths).most_common(1)[0][0]
+        most: int = Counter(lengths).most_common(1)[0][0]
+        return most
 
     @cached_property
     def methods(self) -> list[str] | None:
@@ -363,14 +375,14 @@ class CurveFacts:
 
     # ---- positions (looked up only for findings) ----------------------------------------------
 
-    def value_span(self, key) -> Span | None:
+    def value_span(self, key: Key) -> Span | None:
         """Where the curve's value of `key` is written."""
         return self.table.value_span(key)
 
-    def key_span(self, key) -> Span | None:
+    def key_span(self, key: Key) -> Span | None:
         return self.table.key_span(key)
 
-    def item_span(self, key: str, position, inner=None) -> Span | None:
+    def item_span(self, key: str, position: Key, inner: Key | None = None) -> Span | None:
         """Where item `position` (1-based) of the curve's table `key` is written, or entry
         `inner` of that item; an extra (non-list) key is found by its key."""
         table = self.table.get(key)
@@ -387,7 +399,7 @@ class CurveFacts:
             return row.value_span(inner)
         return row.key_span(inner) or row.span
 
-    def item_text(self, key: str, position, inner=None) -> str:
+    def item_text(self, key: str, position: Key, inner: Key | None = None) -> str:
         """An item's source text (a numeral as written), or its Python form when unknown."""
         span = self.item_span(key, position, inner)
         if span is not None:

@@ -13,7 +13,7 @@ import json
 import re
 from collections.abc import Iterable
 
-from .model import Table
+from .model import Key, Table
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _INTEGER = re.compile(r"-?[0-9]+\Z")
@@ -24,7 +24,7 @@ def format_path(keys: Iterable[int | str]) -> str:
     an identifier is written as a JSON string (`"odd key"`, `"3"`), so every path reads back."""
     parts = []
     for key in keys:
-        if type(key) is int:
+        if isinstance(key, int):  # never a bool: table keys are int or str
             parts.append(str(key))
         elif _IDENTIFIER.match(key):
             parts.append(key)
@@ -81,7 +81,7 @@ def find_curve_tables(table: Table) -> list[tuple[str, Table]]:
     sub-tables are its parts, not further curves: the search does not descend into curves."""
     found: list[tuple[str, Table]] = []
     # Depth-first without recursion: documents nest up to 256 levels (more across includes).
-    stack: list[tuple[tuple, Table]] = [((), table)]
+    stack: list[tuple[tuple[Key, ...], Table]] = [((), table)]
     while stack:
         keys, current = stack.pop()
         if is_curve_table(current):

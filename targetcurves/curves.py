@@ -15,7 +15,7 @@ build `targetcurves.Curve` objects.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from .constants import ALTERNATE_SPELLINGS, BEHAVIOURS, CURVE_KEYS, INTERPOLATIONS, KNOWN_KEYS
 from .curvefacts import ABSENT, CurveError, CurveFacts, PlainCurve, RowsFacts
@@ -43,14 +43,14 @@ class CurveRecord:
     table: Table
     diagnostics: list[Diagnostic]
     #: the inputs x_0..x_{n-1} (None when unreadable)
-    input: list | None = None
+    input: list[Any] | None = None
     #: n numbers (a scalar curve) or n lists of D numbers
-    output: list | None = None
+    output: list[Any] | None = None
     dimension: int | None = None
     is_scalar: bool = True
     #: n lists of 2·D numbers: absolute handle positions (input, output) per dimension
-    in_tangent: list | None = None
-    out_tangent: list | None = None
+    in_tangent: list[list[Any]] | None = None
+    out_tangent: list[list[Any]] | None = None
     #: the curve-wide method, or one per point (the last point's is never used)
     interpolation: str | list[str] = "linear"
     pre: str = "constant"
@@ -84,7 +84,7 @@ class CurveRecord:
         return tuple(self.interpolation[: max(n - 1, 0)])
 
     @property
-    def outputs(self) -> list[list]:
+    def outputs(self) -> list[list[Any]]:
         """The outputs as n rows of D numbers (a scalar curve's too)."""
         if self.output is None:
             return []
@@ -167,16 +167,16 @@ def _plain_record(plain: PlainCurve, path: str) -> CurveRecord | None:
     if interpolation is None:
         return None
     if interpolation is not ABSENT:
-        record.interpolation = interpolation if type(interpolation) is str else list(interpolation)
+        record.interpolation = interpolation if isinstance(interpolation, str) else list(interpolation)
     for side in ("pre", "post"):
-        key, value = plain.behaviour(side)
-        setattr(record, f"{side}_key", key)
+        spelling, value = plain.behaviour(side)
+        setattr(record, f"{side}_key", spelling)
         if type(value) is str:
             setattr(record, side, value)
     return record
 
 
-def _rows_or_items(part: RowsFacts) -> list:
+def _rows_or_items(part: RowsFacts) -> list[Any]:
     """Each item as a list of numbers where it is a row, else as it is."""
     return [row if row is not None else item for row, item in zip(part.rows, part.items, strict=True)]
 

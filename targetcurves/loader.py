@@ -11,14 +11,28 @@ can tell when a new file would shadow the one included.
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from .diagnostics import Diagnostic, ParseError
 from .gcpause import gc_paused
-from .model import Table
-from .parser import MAX_DEPTH, parse
-from .syntax import Boolean, Document, Include, Keyed, Nil, Number, NumberTable, Positional, String
+from .lexer import MAX_DEPTH
+from .model import Key, Table
+from .parser import parse
+from .syntax import (
+    Boolean,
+    Document,
+    Include,
+    Keyed,
+    Nil,
+    Node,
+    Number,
+    NumberTable,
+    Positional,
+    String,
+)
 
 INCLUDE_ERROR = "TC002"
 DUPLICATE_KEY = "TC003"
@@ -68,11 +82,11 @@ class Loader:
 
     def __init__(
         self,
-        include_roots=(),
+        include_roots: Iterable[str | Path] = (),
         project_root: str | Path | None = None,
         allow_outside_roots: bool = False,
         follow_includes: bool = True,
-    ):
+    ) -> None:
         self.include_roots = [Path(r) for r in include_roots]
         #: False: a file's own entries only, its includes noted in `Loaded.includes` (what a
         #: check of an edit to one file compares)
@@ -101,7 +115,7 @@ class Loader:
 
     # ---- the work ---------------------------------------------------------------------------
 
-    def _load_text(self, text, display: str | None, folder: Path) -> Loaded:
+    def _load_text(self, text: str | bytes, display: str | None, folder: Path) -> Loaded:
         root = self.project_root or find_project_root(folder)
         job = _Job(self, root)
         try:
@@ -143,7 +157,9 @@ class _Job:
             notes[_CHAIN_SHOWN - 3 : -2] = [f"… {hidden} more includes …"]
         return tuple(notes)
 
-    def fill(self, table: Table, entries, folder: Path, counter: list[int], depth: int) -> None:
+    def fill(self, table: Table, entries: Iterable[Any], folder: Path, counter: list[int], depth: int) -> None:
+        # entries: syntax.Entry nodes, dispatched on their exact type (`type(x) is`, which mypy
+        # does not narrow): typed Any here
         """Add `entries` to `table`; `counter` is the last positional index used (shared with
         the entries of included files, which continue the numbering)."""
         for entry in entries:
@@ -166,7 +182,8 @@ class _Job:
             else:
                 self.include(table, entry, folder, counter, depth)
 
-    def value(self, node, folder: Path, depth: int):
+    def value(self, node: Any, folder: Path, depth: int) -> Any:
+        # node: a syntax.Value, dispatched on its exact type (see `fill`)
         kind = type(node)
         if kind is Number or kind is String or kind is Boolean:
             return node.value
@@ -194,7 +211,7 @@ class _Job:
             self.fill(table, node.entries_after_head, folder, [len(head.values)], depth + 1)
         return table
 
-    def _duplicate(self, table: Table, key, entry) -> None:
+    def _duplicate(self, table: Table, key: Key, entry: Keyed | Positional) -> None:
         first = table.entry(key)
         if first is None:
             span = table.value_span(key)  # a number of a table's leading run, if anything
@@ -215,7 +232,7 @@ class _Job:
             )
         )
 
-    def error(self, node, message: str, brace: bool = False) -> None:
+    def error(self, node: Node, message: str, brace: bool = False) -> None:
         """An include error at `node` (with `brace`, at the opening brace of a table)."""
         span = node.source.span(node.start, node.start + 1) if brace else node.span
         self.loaded.errors.append(Diagnostic(INCLUDE_ERROR, message, span, notes=self.chain_notes()))
@@ -318,12 +335,17 @@ class _Job:
 # ---- the public functions ---------------------------------------------------------------------
 
 
-def loads(text: str | bytes, path: str | Path | None = None, include_roots=()) -> Table:
+def loads(text: str | bytes, path: str | Path | None = None, include_roots: Iterable[str | Path] = ()) -> Table:
     """Parse a document from text; includes resolve against `path`'s folder (or the current one).
     Raises ParseError carrying every error found."""
     return Loader(include_roots).loads(text, path).raise_errors()
 
 
-def load(path: str | Path, include_roots=(), project_root=None, allow_outside_roots=False) -> Table:
+def load(
+    path: str | Path,
+    include_roots: Iterable[str | Path] = (),
+    project_root: str | Path | None = None,
+    allow_outside_roots: bool = False,
+) -> Table:
     """Read a file with its includes. Raises ParseError carrying every error found."""
     return Loader(include_roots, project_root, allow_outside_roots).load(path).raise_errors()

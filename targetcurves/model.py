@@ -26,16 +26,16 @@ class Table:
 
     __slots__ = ("_seq", "_hash", "_origins", "node", "_row", "_rows", "_head")
 
-    def __init__(self, items: dict | list | None = None):
-        self._seq: list = []
-        self._hash: dict = {}
+    def __init__(self, items: dict[Key, Any] | list[Any] | None = None) -> None:
+        self._seq: list[Any] = []
+        self._hash: dict[Key, Any] = {}
         #: key -> the syntax entry it came from; None for a table read as one number token
-        self._origins: dict | None = {}
+        self._origins: dict[Key, Keyed | Positional] | None = {}
         #: the TableNode / NumberTable / Document this table was written as (None if made in code)
-        self.node = None
+        self.node: Any = None
         self._row: int | None = None
         #: the rows of a number matrix whose row Tables are not made yet (see _of_matrix)
-        self._rows: list | None = None
+        self._rows: list[list[Any]] | None = None
         #: the NumberTable of the table's leading numbers, when read as one token
         self._head: NumberTable | None = None
         if isinstance(items, list):
@@ -46,7 +46,7 @@ class Table:
                 self._set(key, value)
 
     @classmethod
-    def _of_numbers(cls, values: list, node: NumberTable, row: int | None) -> Table:
+    def _of_numbers(cls, values: list[Any], node: NumberTable, row: int | None) -> Table:
         table = cls.__new__(cls)
         table._seq = values
         table._hash = {}
@@ -58,7 +58,7 @@ class Table:
         return table
 
     @classmethod
-    def _of_matrix(cls, rows: list, node: NumberTable) -> Table:
+    def _of_matrix(cls, rows: list[list[Any]], node: NumberTable) -> Table:
         """A table of rows of numbers. Most such tables (outputs, tangents) are only ever read
         whole, by to_python or a curve: the row Tables are made on first use of `_seq`."""
         table = cls.__new__(cls)
@@ -70,7 +70,7 @@ class Table:
         table._head = None
         return table
 
-    def __getattr__(self, name: str):
+    def __getattr__(self, name: str) -> Any:
         # Only reached for a slot never set: `_seq` of a matrix whose rows are not made yet.
         if name == "_seq" and self._rows is not None:
             node = self.node
@@ -93,7 +93,7 @@ class Table:
         """Remove `key`, as `key = nil` does in a file (see `_delete`)."""
         self._delete(key)
 
-    def _set(self, key: Key, value: Any, origin=None) -> None:
+    def _set(self, key: Key, value: Any, origin: Keyed | Positional | None = None) -> None:
         """Set a key; an int key n+1 extends the array part and pulls in n+2, n+3... ."""
         if type(key) is bool or not isinstance(key, (int, str)):
             raise TypeError(f"table keys are int or str, not {type(key).__name__}")
@@ -155,7 +155,7 @@ class Table:
         """The array part's keys 1..n, then the other keys in the order they were written."""
         return [*range(1, len(self._seq) + 1), *self._hash]
 
-    def values(self) -> list:
+    def values(self) -> list[Any]:
         return [*self._seq, *self._hash.values()]
 
     def items(self) -> list[tuple[Key, Any]]:
@@ -171,7 +171,7 @@ class Table:
         """True when the keys are exactly 1..n (an empty table too)."""
         return not self._hash
 
-    def array(self) -> list:
+    def array(self) -> list[Any]:
         """The values of keys 1..n (no copy for a table read as one number token: don't modify)."""
         return self._seq
 
@@ -187,10 +187,12 @@ class Table:
         if node is None:
             return None
         if self._row is not None:
-            return node.row_span(self._row)
-        return node.span
+            row: Span = node.row_span(self._row)
+            return row
+        whole: Span = node.span
+        return whole
 
-    def entry(self, key: Key):
+    def entry(self, key: Key) -> Keyed | Positional | None:
         """The syntax entry (`Keyed` or `Positional`) that gave `key` its value, if any."""
         if self._origins is None:
             return None
@@ -207,7 +209,8 @@ class Table:
             return None
         entry = self._origins.get(key)
         if entry is not None:
-            return entry.value.span
+            span: Span | None = entry.value.span
+            return span
         head = self._head
         if head is not None and type(key) is int and 1 <= key <= len(head.values) and key in self:
             return head.element_span(key - 1)
@@ -223,7 +226,8 @@ class Table:
     def entry_span(self, key: Key) -> Span | None:
         entry = self.entry(key)
         if entry is not None:
-            return entry.span
+            span: Span = entry.span
+            return span
         return self.value_span(key)
 
     def value_text(self, key: Key) -> str | None:
@@ -233,26 +237,26 @@ class Table:
 
     # ---- conversion --------------------------------------------------------------------------
 
-    def to_python(self) -> list | dict:
+    def to_python(self) -> list[Any] | dict[Key, Any]:
         """Plain Python: a list when the keys are exactly 1..n (an empty table too), else a
         dict with int and str keys (array part first). A positional nil is None."""
         with gc_paused():
             return self._to_python()
 
-    def _to_python(self) -> list | dict:
+    def _to_python(self) -> list[Any] | dict[Key, Any]:
         if not self._hash:
             if self._rows is not None:
                 return [list(row) for row in self._rows]
             if self._origins is None and (not self._seq or type(self._seq[0]) is not Table):
                 return list(self._seq)
             return [v._to_python() if type(v) is Table else v for v in self._seq]
-        out: dict = {}
+        out: dict[Key, Any] = {}
         for key, value in self.items():
             out[key] = value._to_python() if type(value) is Table else value
         return out
 
     @classmethod
-    def from_python(cls, value: list | dict) -> Table:
+    def from_python(cls, value: list[Any] | dict[Key, Any]) -> Table:
         """The inverse of to_python (nested lists and dicts become Tables)."""
         table = cls()
         items = enumerate(value, 1) if isinstance(value, list) else value.items()
@@ -268,7 +272,8 @@ class Table:
     __hash__ = None  # type: ignore[assignment]
 
     def __repr__(self) -> str:
-        where = f" at {self.span.path}:{self.span.line}:{self.span.column}" if self.node is not None else ""
+        span = self.span
+        where = f" at {span.path}:{span.line}:{span.column}" if span is not None else ""
         return f"<Table {len(self._seq)} array + {len(self._hash)} keys{where}>"
 
 
@@ -282,12 +287,14 @@ def same_value(a: Any, b: Any) -> bool:
         for x, y in zip(a._seq, b._seq, strict=True):
             if not same_value(x, y):
                 return False
-        return all(key in b._hash and same_value(value, b._hash[key]) for key, value in a._hash.items())
+        hashed: dict[Key, Any] = b._hash
+        return all(key in hashed and same_value(value, hashed[key]) for key, value in a._hash.items())
     if type(a) is float:
         if a == b:
             return a != 0.0 or math.copysign(1.0, a) == math.copysign(1.0, b)
         return math.isnan(a) and math.isnan(b)
-    return a == b
+    equal: bool = a == b
+    return equal
 
 
 __all__ = ["Table", "same_value", "Keyed", "Positional"]
