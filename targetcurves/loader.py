@@ -158,10 +158,10 @@ class _Job:
         return tuple(notes)
 
     def fill(self, table: Table, entries: Iterable[Any], folder: Path, counter: list[int], depth: int) -> None:
-        # entries: syntax.Entry nodes, dispatched on their exact type (`type(x) is`, which mypy
-        # does not narrow): typed Any here
         """Add `entries` to `table`; `counter` is the last positional index used (shared with
         the entries of included files, which continue the numbering)."""
+        # entries: syntax.Entry nodes, dispatched on their exact type (`type(x) is`, which mypy
+        # does not narrow): typed Any here
         for entry in entries:
             kind = type(entry)
             if kind is Keyed:
