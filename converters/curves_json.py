@@ -178,10 +178,7 @@ def table_from_curves_json(value: Any) -> Table:
 
 
 class CurvesJsonConverter(Converter):
-    name = "curves-json"
-    description = "every curve normalised, as JSON (schema: targetcurves/schemas/curves.schema.json)"
-    # `.json` too, claimed by content (the `format` member) from the document JSON
-    extensions = (".curves.json", ".json")
+    # name, description and suffixes: converters/manifest.json
     default_extension = ".curves.json"
 
     def sniff(self, head: bytes) -> bool:

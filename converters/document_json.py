@@ -14,9 +14,7 @@ from .jsoninput import read_json_document
 
 
 class DocumentJsonConverter(Converter):
-    name = "json"
-    description = "the document as JSON (targetcurves.jsonform)"
-    extensions = (".json",)
+    # name, description and suffixes: converters/manifest.json
     default_extension = ".json"
 
     def read(self, source: Path | bytes, options: Options) -> Table:

@@ -11,9 +11,7 @@ from targetcurves.model import Table
 
 
 class TargetwareConverter(Converter):
-    name = "targetware"
-    description = "Targetware configuration files (.graphics, .particles and others)"
-    extensions = (".graphics", ".particles", ".targetware")
+    # name, description and suffixes: converters/manifest.json
     default_extension = ".targetware"
     keep_name = True
     options = (

@@ -793,9 +793,7 @@ class _UsdConverter(Converter):
 
 
 class UsdaConverter(_UsdConverter):
-    name = "usda"
-    description = "OpenUSD text: curves as Ts spline attributes"
-    extensions = (".usda",)
+    # name, description and suffixes: converters/manifest.json
     default_extension = ".usda"
     binary = False
 
@@ -808,9 +806,7 @@ class UsdaConverter(_UsdConverter):
 
 
 class UsdcConverter(_UsdConverter):
-    name = "usdc"
-    description = "OpenUSD binary (crate): curves as Ts spline attributes"
-    extensions = (".usdc", ".usd")
+    # name, description and suffixes: converters/manifest.json
     default_extension = ".usdc"
 
     def sniff(self, head: bytes) -> bool:

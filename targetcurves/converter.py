@@ -1,36 +1,87 @@
-"""The converter interface and the registry that finds converters (after OpenTimelineIO's adapters).
+"""The converter interface and the registry that finds converters (after OpenTimelineIO's
+plugin manifests).
 
-A converter turns files of one format into the data model (`Table`) and/or back. Built-in
-converters live in `targetcurves.converters`; others are found through the entry point group
-`targetcurves.converters`, so a third party adds a format with one module and one entry point:
+A converter turns files of one format into the data model (`Table`) and/or back. The built-in
+converters are listed once, in `converters/manifest.json` (shipped as
+`targetcurves/converters/manifest.json`): name, class, file suffixes and directions. A converter
+is chosen by a file's suffix from that metadata, and only the chosen module is imported (two
+modules at most, where a suffix is shared and the content decides: `.json`).
+
+Others come in through the entry point group `targetcurves.converters`, so a third party adds a
+format with one module and one entry point:
 
     [project.entry-points."targetcurves.converters"]
     myformat = "mypackage.myformat:MyFormatConverter"
 
-A converter module must import cheaply (heavy libraries inside `read`/`write`): the registry
-imports a module only when its converter is asked for, or when a file's extension must be matched.
+A plugin declares its `extensions` on its class; it is imported when the registry needs its
+metadata. Failures differ by origin: a built-in converter that fails to import is a broken
+installation and fails loudly (`ConverterLoadError` naming the module: exit 2); a plugin that
+fails is left out, reported once by name on stderr, and the rest keeps working.
+
+A converter module must import cheaply (heavy libraries inside `read`/`write`).
 """
 
 from __future__ import annotations
 
 import importlib
-from dataclasses import dataclass
+import json
+import sys
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from importlib import resources
 from pathlib import Path
-from typing import Any, Callable, ClassVar
+from typing import Any, ClassVar
 
 from .diagnostics import Diagnostic
 from .model import Table
 
 ENTRY_POINT_GROUP = "targetcurves.converters"
+MANIFEST = "manifest.json"
 
-#: The built-in converters, by name: found without installation metadata (a source checkout).
-BUILTINS: dict[str, str] = {
-    "targetware": "targetcurves.converters.targetware:TargetwareConverter",
-    "json": "targetcurves.converters.document_json:DocumentJsonConverter",
-    "curves-json": "targetcurves.converters.curves_json:CurvesJsonConverter",
-    "usda": "targetcurves.converters.usd:UsdaConverter",
-    "usdc": "targetcurves.converters.usd:UsdcConverter",
-}
+
+class ConverterLoadError(RuntimeError):
+    """A built-in converter's module could not be imported: the installation is broken."""
+
+    def __init__(self, name: str, spec: str, error: BaseException):
+        self.converter = name
+        self.module = spec.partition(":")[0]
+        reason = f"{type(error).__name__}: {error}"
+        super().__init__(f"the built-in converter `{name}` can't be loaded: module {self.module}: {reason}")
+
+
+@dataclass(frozen=True)
+class ManifestEntry:
+    """What the registry knows of a converter before importing it."""
+
+    name: str
+    spec: str  # module:Class
+    suffixes: tuple[str, ...] = ()
+    read: bool = True
+    write: bool = True
+    description: str = ""
+    builtin: bool = True
+    fields: dict[str, Any] = field(default_factory=dict, compare=False)
+
+
+def read_manifest(text: str) -> list[ManifestEntry]:
+    """The entries of a manifest (ValueError for one that is not well formed)."""
+    data = json.loads(text)
+    entries = []
+    for item in data["converters"]:
+        suffixes = tuple(item.get("suffixes", ()))
+        well_formed = isinstance(item.get("name"), str) and isinstance(item.get("class"), str)
+        if not well_formed or not all(isinstance(s, str) for s in suffixes):
+            raise ValueError(f"a manifest entry needs a name, a class and string suffixes: {item!r}")
+        directions = bool(item.get("read", True)), bool(item.get("write", True))
+        description = str(item.get("description", ""))
+        entries.append(ManifestEntry(item["name"], item["class"], suffixes, *directions, description))
+    return entries
+
+
+def builtin_manifest() -> list[ManifestEntry]:
+    """The built-in converters, from converters/manifest.json (an error here is a broken install:
+    not caught)."""
+    return read_manifest(resources.files("targetcurves.converters").joinpath(MANIFEST).read_text(encoding="utf-8"))
 
 
 class ConversionError(Exception):
@@ -88,10 +139,10 @@ class Converter:
     """
 
     #: the name used with `--from` / `--to`
-    name: ClassVar[str] = ""
-    description: ClassVar[str] = ""
+    name: str = ""
+    description: str = ""
     #: file name endings, with the dot, most specific first (`.curves.json`)
-    extensions: ClassVar[tuple[str, ...]] = ()
+    extensions: tuple[str, ...] = ()
     #: the ending given to output files
     default_extension: ClassVar[str | None] = None
     options: ClassVar[tuple[Option, ...]] = ()
@@ -138,85 +189,124 @@ class Converter:
 
 # ---- the registry ---------------------------------------------------------------------------
 
-_specs: dict[str, str] | None = None
+_entries: dict[str, ManifestEntry] | None = None
 _loaded: dict[str, Converter] = {}
+#: plugins that failed (name -> reason), each reported once
+_broken_plugins: dict[str, str] = {}
 
 
-def _load_specs() -> dict[str, str]:
-    global _specs
-    if _specs is None:
-        specs = dict(BUILTINS)
-        try:
-            from importlib.metadata import entry_points
+def _report_plugin(name: str, error: BaseException) -> None:
+    if name not in _broken_plugins:
+        _broken_plugins[name] = f"{type(error).__name__}: {error}"
+        print(f"targetcurves: warning: converter plugin `{name}` is left out: {_broken_plugins[name]}", file=sys.stderr)
 
-            found = entry_points(group=ENTRY_POINT_GROUP)
-        except Exception:  # broken installation metadata must not break the built-ins
-            found = ()
-        for entry in found:
-            # a built-in name can't be taken over by a plugin; our own entry points repeat them
-            specs.setdefault(entry.name, entry.value)
-        _specs = specs
-    return _specs
+
+def _load_entries() -> dict[str, ManifestEntry]:
+    global _entries
+    if _entries is None:
+        entries = {entry.name: entry for entry in builtin_manifest()}
+        from importlib.metadata import entry_points
+
+        for plugin in entry_points(group=ENTRY_POINT_GROUP):
+            # a built-in name can't be taken over by a plugin
+            if plugin.name not in entries:
+                entries[plugin.name] = ManifestEntry(plugin.name, plugin.value, builtin=False)
+        _entries = entries
+    return _entries
 
 
 def register(name: str, spec: str | type[Converter]) -> None:
-    """Add a converter by `module:Class` or by class (for tests and embedding applications)."""
-    specs = _load_specs()
+    """Add a converter by `module:Class` or by class (for tests and embedding applications); it
+    counts as a plugin."""
+    entries = _load_entries()
     if isinstance(spec, str):
-        specs[name] = spec
+        entries[name] = ManifestEntry(name, spec, builtin=False)
         _loaded.pop(name, None)
     else:
-        specs[name] = f"{spec.__module__}:{spec.__qualname__}"
-        _loaded[name] = spec()
+        entries[name] = ManifestEntry(name, f"{spec.__module__}:{spec.__qualname__}", builtin=False)
+        _loaded[name] = _made(spec(), entries[name])
 
 
 def converter_names() -> list[str]:
-    return list(_load_specs())
+    return list(_load_entries())
+
+
+def _made(converter: Converter, entry: ManifestEntry) -> Converter:
+    if entry.builtin:
+        # the manifest is the one list of a built-in's name, description and suffixes
+        converter.name = entry.name
+        converter.description = entry.description
+        converter.extensions = entry.suffixes
+    elif not converter.name:
+        converter.name = entry.name
+    return converter
 
 
 def get_converter(name: str) -> Converter:
-    """The converter called `name`; KeyError (with the known names) if there is none, and
-    ImportError with the reason if its module cannot be loaded."""
-    specs = _load_specs()
-    if name not in specs:
-        raise KeyError(f"unknown format `{name}` (known: {', '.join(specs)})")
+    """The converter called `name`; KeyError (with the known names) if there is none.
+    A built-in whose module fails raises ConverterLoadError; a plugin's failure propagates."""
+    entries = _load_entries()
+    if name not in entries:
+        raise KeyError(f"unknown format `{name}` (known: {', '.join(entries)})")
     if name not in _loaded:
-        module_name, _, attribute = specs[name].partition(":")
-        module = importlib.import_module(module_name)
-        cls = getattr(module, attribute)
-        converter = cls()
-        if not converter.name:
-            converter.name = name
-        _loaded[name] = converter
+        entry = entries[name]
+        module_name, _, attribute = entry.spec.partition(":")
+        if entry.builtin:
+            try:
+                cls = getattr(importlib.import_module(module_name), attribute)
+            except Exception as error:  # re-raised, naming the module: never a silent fallback
+                raise ConverterLoadError(name, entry.spec, error) from error
+        else:
+            cls = getattr(importlib.import_module(module_name), attribute)
+        _loaded[name] = _made(cls(), entry)
     return _loaded[name]
 
 
+def _plugin(name: str) -> Converter | None:
+    """A plugin converter, or None (reported once) when it fails to load."""
+    try:
+        return get_converter(name)
+    except Exception as error:  # a third party's bug must not break the other formats
+        _report_plugin(name, error)
+        return None
+
+
 def all_converters() -> list[Converter]:
-    """Every converter that loads (one whose module fails to import is left out)."""
+    """Every converter: the built-ins (loud when broken) and the plugins that load."""
     out = []
-    for name in _load_specs():
-        try:
-            out.append(get_converter(name))
-        except Exception:
-            continue
+    for name, entry in _load_entries().items():
+        converter = get_converter(name) if entry.builtin else _plugin(name)
+        if converter is not None:
+            out.append(converter)
     return out
 
 
+def _suffix_length(name: str, suffixes: tuple[str, ...]) -> int:
+    return max((len(s) for s in suffixes if name.endswith(s.lower())), default=0)
+
+
 def converter_for_path(path: Path, *, reading: bool, head: bytes | None = None) -> Converter | None:
-    """The converter for a file by its name (the longest matching ending wins); where several
-    share an ending (`.json`), the first whose `sniff(head)` says yes, else the first one."""
+    """The converter for a file by its name (the longest matching suffix wins); where several
+    share a suffix (`.json`), the first whose `sniff(head)` says yes, else the first one.
+    Built-ins are matched by their manifest, importing only the candidates."""
     name = path.name.lower()
-    best: list[tuple[int, Converter]] = []
-    for converter in all_converters():
-        if not (converter.can_read() if reading else converter.can_write()):
-            continue
-        lengths = [len(e) for e in converter.extensions if name.endswith(e.lower())]
-        if lengths:
-            best.append((max(lengths), converter))
+    best: list[tuple[int, str]] = []
+    for entry_name, entry in _load_entries().items():
+        if entry.builtin:
+            if not (entry.read if reading else entry.write):
+                continue
+            length = _suffix_length(name, entry.suffixes)
+        else:
+            plugin = _plugin(entry_name)
+            if plugin is None or not (plugin.can_read() if reading else plugin.can_write()):
+                continue
+            length = _suffix_length(name, plugin.extensions)
+        if length:
+            best.append((length, entry_name))
     if not best:
         return None
     longest = max(length for length, _ in best)
-    candidates = [c for length, c in best if length == longest]
+    candidates = [get_converter(n) for length, n in best if length == longest]
     if len(candidates) > 1 and head is not None:
         for converter in candidates:
             if converter.sniff(head):
@@ -225,15 +315,18 @@ def converter_for_path(path: Path, *, reading: bool, head: bytes | None = None) 
 
 
 __all__ = [
-    "BUILTINS",
     "ENTRY_POINT_GROUP",
     "ConversionError",
     "Converter",
+    "ConverterLoadError",
+    "ManifestEntry",
     "Option",
     "Options",
     "all_converters",
+    "builtin_manifest",
     "converter_for_path",
     "converter_names",
     "get_converter",
+    "read_manifest",
     "register",
 ]

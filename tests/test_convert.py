@@ -78,7 +78,7 @@ def test_a_plugin_comes_in_through_its_entry_point(monkeypatch, tmp_path):
     entry = EntryPoint("toy", "toy_plugin:ToyConverter", registry.ENTRY_POINT_GROUP)
     hijack = EntryPoint("json", "toy_plugin:ToyConverter", registry.ENTRY_POINT_GROUP)
     monkeypatch.setattr("importlib.metadata.entry_points", lambda group: [entry, hijack] if group == registry.ENTRY_POINT_GROUP else [])
-    monkeypatch.setattr(registry, "_specs", None)
+    monkeypatch.setattr(registry, "_entries", None)
     monkeypatch.setattr(registry, "_loaded", {})
     assert get_converter("toy").can_write() and not get_converter("toy").can_read()
     assert get_converter("json").name == "json"  # a plugin can't take over a built-in
