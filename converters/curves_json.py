@@ -17,11 +17,13 @@ from targetcurves.fileio import write_atomic
 from targetcurves.model import Table
 
 from .curvedata import check_record, curve_records, curve_table, keys_of, make_record, set_path
-from .jsoninput import read_json_document
+from .jsoninput import MAX_JSON_DEPTH, read_json_document
 
 FORMAT = "targetcurves-curves"
 VERSION = 1
 _METHODS = ("step", "linear", "bezier")
+#: the longest key path of a curve: its tables nest no deeper than Targetware text allows
+MAX_KEYS = MAX_JSON_DEPTH - 2
 _NUMBER_ARRAY = re.compile(r"\[\s+((?:-?[0-9][0-9.eE+-]*,?\s+)*-?[0-9][0-9.eE+-]*)\s+\]")
 
 
@@ -109,6 +111,7 @@ def record_from_json(obj: Any, where: str) -> CurveRecord:
         _expect(key in obj, where, f"`{key}` is missing")
     keys = obj["keys"]
     _expect(isinstance(keys, list), f"{where}.keys", "expected an array of keys")
+    _expect(len(keys) <= MAX_KEYS, f"{where}.keys", f"more than {MAX_KEYS} keys (tables can't nest deeper)")
     for i, key in enumerate(keys):
         _expect(type(key) in (int, str), f"{where}.keys[{i}]", "expected a string or an integer")
     xs = obj["input"]
@@ -163,6 +166,7 @@ def table_from_curves_json(value: Any) -> Table:
     _expect(isinstance(curves, list), "$.curves", "expected an array of curves")
     document = Table()
     seen: dict[tuple, int] = {}
+    prefixes: dict[tuple, int] = {}
     for i, obj in enumerate(curves):
         where = f"$.curves[{i}]"
         record = record_from_json(obj, where)
@@ -172,7 +176,13 @@ def table_from_curves_json(value: Any) -> Table:
             _expect(len(curves) == 1, where, "a curve with an empty key path must be the only one")
             return table
         _expect(keys not in seen, f"{where}.keys", f"the same path as $.curves[{seen.get(keys)}]")
+        # a curve inside another curve's table would be lost or nested silently: refuse both ways
+        for end in range(1, len(keys)):
+            _expect(keys[:end] not in seen, f"{where}.keys", f"inside the curve $.curves[{seen.get(keys[:end])}] (its keys are a prefix)")
+        _expect(keys not in prefixes, f"{where}.keys", f"a prefix of the keys of $.curves[{prefixes.get(keys)}]")
         seen[keys] = i
+        for end in range(1, len(keys)):
+            prefixes.setdefault(keys[:end], i)
         set_path(document, keys, table)
     return document
 

@@ -10,9 +10,42 @@ from typing import Any, Callable
 
 from targetcurves.converter import ConversionError, Options
 from targetcurves.diagnostics import Diagnostic
+from targetcurves.lexer import MAX_DEPTH
 
 #: valid JSON that is not a valid document / curves file (the message names the JSON path)
 INVALID_JSON_STRUCTURE = "TC801"
+#: arrays and objects nested deeper than this are refused (TC801 naming the JSON path): the same
+#: bound as tables in Targetware text (targetcurves.lexer.MAX_DEPTH), so every document read
+#: from JSON can be written as Targetware
+MAX_JSON_DEPTH = MAX_DEPTH
+
+
+def too_deep(value: Any, limit: int = MAX_JSON_DEPTH) -> str | None:
+    """The JSON path of the first array or object nested deeper than `limit`, or None; without
+    recursion, so any depth is safe."""
+    stack: list[tuple[Any, str, int]] = [(value, "$", 1)]
+    while stack:
+        item, where, depth = stack.pop()
+        if depth > limit:
+            return where
+        if isinstance(item, dict):
+            stack.extend((v, f"{where}.{k}", depth + 1) for k, v in item.items() if isinstance(v, (dict, list)))
+        elif isinstance(item, list):
+            stack.extend((v, f"{where}[{i}]", depth + 1) for i, v in enumerate(item) if isinstance(v, (dict, list)))
+    return None
+
+
+def parse_json_text(text: str) -> Any:
+    """json.loads with NaN/Infinity refused and nesting bounded: ValueError (JSONDecodeError for
+    a syntax error) with the JSON path, never RecursionError."""
+    try:
+        value = json.loads(text, parse_constant=_refuse_constant)
+    except RecursionError:
+        raise ValueError(f"$: arrays or objects nested deeper than {MAX_JSON_DEPTH} levels") from None
+    where = too_deep(value)
+    if where is not None:
+        raise ValueError(f"{where}: arrays or objects nested deeper than {MAX_JSON_DEPTH} levels")
+    return value
 
 
 def load_json(source: Path | bytes, options: Options) -> tuple[Any, str]:
@@ -29,11 +62,13 @@ def load_json(source: Path | bytes, options: Options) -> tuple[Any, str]:
         message = f"invalid UTF-8 at byte {error.start}"
         raise ConversionError([Diagnostic("TC001", message, path=name)]) from None
     try:
-        return json.loads(text, parse_constant=_refuse_constant), text
+        return parse_json_text(text), text
     except json.JSONDecodeError as error:
         message = f"invalid JSON: {error.msg}"
         raise ConversionError([Diagnostic("TC001", message, path=name, position=(error.lineno, error.colno))]) from None
-    except ValueError as error:  # NaN / Infinity
+    except ValueError as error:  # NaN / Infinity, or too deep (the message starts with its path)
+        if str(error).startswith("$"):
+            raise structure_error(options, str(error), text) from None
         raise ConversionError([Diagnostic("TC001", f"invalid JSON: {error}", path=name)]) from None
 
 

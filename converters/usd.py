@@ -19,14 +19,14 @@ from __future__ import annotations
 import json
 import math
 import os
-import re
+import fnmatch
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from targetcurves.converter import ConversionError, Converter, Option, Options
-from targetcurves.curves import KNOWN_KEYS, CurveRecord, find_curve_tables, parse_path, read_curve
+from targetcurves.curves import BEHAVIOURS, KNOWN_KEYS, CurveRecord, find_curve_tables, parse_path, read_curve
 from targetcurves.diagnostics import Diagnostic
 from targetcurves.fileio import write_atomic
 from targetcurves.gcpause import gc_paused
@@ -38,8 +38,15 @@ from .curvedata import CANONICAL_KEYS, curve_records, curve_table, get_path, key
 USD_UNSUPPORTED = "TC802"
 #: a curve feature a Ts spline can't hold (a vertical handle), written as told in the message
 USD_UNREPRESENTABLE = "TC803"
+#: samples mode would write more samples than MAX_SAMPLES for one curve
+USD_TOO_MANY_SAMPLES = "TC804"
+#: customData of ours that is out of range or of the wrong type (a hostile or damaged layer)
+USD_BAD_METADATA = "TC805"
+#: a layer with animation that gives no curve at all
+USD_NO_CURVES = "TC806"
 
-FORMAT_VERSION = 1
+#: 2: times in seconds (timeCodesPerSecond), attributes in the `targetcurves:` namespace
+FORMAT_VERSION = 2
 DICT_KEY = "targetcurves"
 #: component attribute suffixes for D <= 4 (beyond: c0, c1, ...)
 XYZW = "xyzw"
@@ -51,6 +58,27 @@ _BEHAVIOUR_OF_LOOP = {mode: behaviour for behaviour, mode in _LOOPS.items()}
 _QUIET = ("inner looping is deprecated", "Upgrading crate file")
 
 
+#: the largest frame rate (and sampling rate) accepted: knot times stay far inside a double's
+#: exact range, and --time-scale 1e308 is refused rather than written as infinity
+MAX_RATE = 1e6
+#: the most time samples one curve may get (samples mode): beyond, a message instead of a file
+#: of gigabytes (`--bake 1e9`)
+MAX_SAMPLES = 1_000_000
+DEFAULT_FPS = 24.0
+ANIMATION_MODES = ("splines", "samples", "both")
+#: the namespace of every curve attribute: no curve name can meet a schema's attribute
+NAMESPACE = "targetcurves"
+#: the variant set of `--animation both`
+VARIANT_SET = "animation"
+
+
+def _rate(text: str) -> float:
+    value = float(text)
+    if not (math.isfinite(value) and 0 < value <= MAX_RATE):
+        raise ValueError(f"expected a number above 0 and at most {MAX_RATE:g}, got {text}")
+    return value
+
+
 def _positive(text: str) -> float:
     value = float(text)
     if not (math.isfinite(value) and value > 0):
@@ -58,41 +86,113 @@ def _positive(text: str) -> float:
     return value
 
 
+def _seconds(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value) or abs(value) > 1e12:
+        raise ValueError(f"expected a finite number of seconds, got {text}")
+    return value
+
+
+def _tolerance(text: str) -> float:
+    value = float(text)
+    if not (math.isfinite(value) and value >= 0):
+        raise ValueError(f"expected a tolerance of 0 or more, got {text}")
+    return value
+
+
+def _animation(text: str) -> str:
+    if text not in ANIMATION_MODES:
+        raise ValueError(f"expected one of {', '.join(ANIMATION_MODES)}, got {text!r}")
+    return text
+
+
+def _axis(text: str) -> str:
+    if text.upper() not in ("Y", "Z"):
+        raise ValueError(f"expected Y or Z, got {text!r}")
+    return text.upper()
+
+
+def _kind(text: str) -> str:
+    kinds = ("component", "assembly", "group", "subcomponent")
+    if text not in kinds:
+        raise ValueError(f"expected one of {', '.join(kinds)}, got {text!r}")
+    return text
+
+
 OPTIONS = (
-    Option("time_scale", "time codes per unit of curve input (default 1; on reading, the scale the file was written with)", _positive, None, "both", metavar="S"),
-    Option("bake", "also write D-dimensional curves as vector attributes sampled RATE times per time code", _positive, None, metavar="RATE"),
-    Option("bake_range", "the time code range to bake (default: each curve's own range)", float, None, nargs=2, metavar=("A", "B")),
+    Option("fps", "frames and time codes per second (default 24): writing, a knot at input x seconds is at time code x*FPS and the layer authors timeCodesPerSecond = framesPerSecond = FPS; reading, overrides the layer's timeCodesPerSecond", _rate, None, "both", metavar="FPS"),
+    Option("time_scale", "the former name of --fps, with the same meaning", _rate, None, "both", metavar="S"),
+    Option("animation", "splines (Ts splines, default), samples (time samples at every frame: any USD reads them) or both (a variant set `animation`: splines selected, samples beside)", _animation, None, metavar="MODE"),
+    Option("bake", "samples per second for samples/both (default: FPS, one per frame); given alone it means --animation both", _rate, None, metavar="RATE"),
+    Option("bake_range", "the range to sample, in seconds of curve input (default: each curve's own range)", _seconds, None, nargs=2, metavar=("A", "B")),
+    Option("untimed", "a curve whose input is not time (glob over curve paths, repeatable): converted alike, but not counted in the stage's start/endTimeCode", str, None, repeat=True, metavar="PATTERN"),
+    Option("meters_per_unit", "the layer's metersPerUnit (default 1)", _positive, None, metavar="M"),
+    Option("up_axis", "the layer's upAxis, Y or Z (default Y)", _axis, None, metavar="AXIS"),
+    Option("kind", "a model kind for the root prim (default: none, so that the layer can be referenced under any model)", _kind, None, metavar="KIND"),
     Option("root_prim", "name of the root prim (default: the input file's name)", str, None, metavar="NAME"),
     Option("no_document", "writing, don't keep the whole document in the root prim's customData; reading, ignore it (the curves from the splines alone)", direction="both", flag=True),
+    Option("fit_tolerance", "reading time samples: fit a sparse curve within E of every sample instead of a knot per sample", _tolerance, None, "read", metavar="E"),
 )
+
+
+def frame_rate(options: Options) -> float | None:
+    """--fps, or its former name --time-scale; None when neither is given."""
+    value = options.get("fps")
+    return options.get("time_scale") if value is None else value
 
 
 # ---- names ----------------------------------------------------------------------------------
 
-_NOT_IDENTIFIER = re.compile(r"[^A-Za-z0-9_]")
-
 
 def identifier(key: int | str) -> str:
-    """A USD identifier for a key: other characters become `_`, a leading digit gets `_`."""
+    """A USD identifier for a key. USD (like Python) takes UTF-8 identifiers: XID_Start or `_`,
+    then XID_Continue (`größe` stays `größe`); other characters become `_`, and a name that
+    can't start an identifier gets a leading `_`."""
     if type(key) is int:
         return f"_{key}" if key >= 0 else f"_m{-key}"
-    name = _NOT_IDENTIFIER.sub("_", key)
-    if not name or name[0].isdigit():
+    if key.isidentifier():
+        return key
+    name = "".join(c if ("_" + c).isidentifier() else "_" for c in key)
+    if not name[:1].isidentifier():
         name = "_" + name
     return name
 
 
-def name_parts(keys: tuple) -> list[tuple[str, int]]:
+def name_parts(keys: tuple, element_names: dict[tuple, str] | None = None) -> list[tuple[str, int]]:
     """The names of a key path, each with the number of keys it stands for so far: an array
-    position joins the name before it (`parts_3`); one at the top of the document is `item_3`."""
+    position joins the name before it (`parts_3`, or `parts_propeller` when the element has a
+    unique `name`, given in `element_names` by its keys); one at the top of the document is
+    `item_3`."""
     names: list[tuple[str, int]] = []
     for end, key in enumerate(keys, 1):
         if type(key) is int:
             base = names.pop()[0] if names else "item"
-            names.append((base + identifier(key), end))
+            given = element_names.get(keys[:end]) if element_names else None
+            names.append((base + ("_" + identifier(given) if given else identifier(key)), end))
         else:
             names.append((identifier(key), end))
     return names
+
+
+def element_names(document: Table, key_paths: list[tuple]) -> dict[tuple, str]:
+    """For every array element on the way to a curve: its `name` field, where the array's
+    elements all have distinct string names."""
+    out: dict[tuple, str] = {}
+    arrays: set[tuple] = {keys[:end] for keys in key_paths for end, key in enumerate(keys) if type(key) is int}
+    for parent_keys in arrays:
+        parent = get_path(document, parent_keys) if parent_keys else document
+        if type(parent) is not Table:
+            continue
+        named = {}
+        for key, value in parent.items():
+            if type(key) is int and type(value) is Table:
+                name = value.get("name")
+                if type(name) is str and name:
+                    named[key] = name
+        if named and len(set(named.values())) == len(named):
+            for key, name in named.items():
+                out[parent_keys + (key,)] = name
+    return out
 
 
 def component_names(dim: int) -> list[str]:
@@ -102,7 +202,7 @@ def component_names(dim: int) -> list[str]:
 class _Names:
     """Unique names among siblings, given in document order (`a_b`, `a_b_2`, ...)."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self._given: dict[Any, dict[Any, str]] = {}
         self._used: dict[Any, set[str]] = {}
 
@@ -254,6 +354,30 @@ def _root_name(options: Options) -> str:
     return identifier(name)
 
 
+@dataclass
+class _Placed:
+    """One curve's place in the layer: its prim, its attribute name (without the namespace) and
+    the customData every one of its attributes carries."""
+
+    record: CurveRecord
+    prim_parts: tuple[str, ...]
+    name: str
+    info: dict
+    timed: bool
+
+
+def _animation_mode(options: Options) -> str:
+    mode = options.get("animation")
+    if mode is None:
+        # --bake alone: the splines and samples beside them, as --bake always wrote
+        mode = "both" if options.get("bake") else "splines"
+    return str(mode)
+
+
+def _is_untimed(path: str, patterns: list[str]) -> bool:
+    return any(fnmatch.fnmatchcase(path, pattern) for pattern in patterns)
+
+
 def build_layer(table: Table, options: Options, extension: str):
     """An anonymous Sdf layer with the curves of `table` (and the document, unless told not)."""
     # many small objects, no cycles: the collector's passes over a large document's tables
@@ -262,81 +386,92 @@ def build_layer(table: Table, options: Options, extension: str):
         return _build_layer(table, options, extension)
 
 
+def _place(records: list[CurveRecord], table: Table, patterns: list[str]) -> list[_Placed]:
+    names = _Names()
+    key_paths = [keys_of(record) for record in records]
+    named = element_names(table, key_paths)
+    placed = []
+    for index, (record, keys) in enumerate(zip(records, key_paths)):
+        # prim names: unique per parent, decided by the key path (document order)
+        parts = name_parts(keys, named) or [("curve", 0)]
+        prim_parts: tuple[str, ...] = ()
+        for part, length in parts[:-1]:
+            prim_parts += (names.name(prim_parts, part, keys[:length]),)
+        attribute_name = names.name(("attr", prim_parts), parts[-1][0], keys)
+        timed = not _is_untimed(record.path, patterns)
+        info: dict[str, Any] = {
+            "path": record.path,
+            "dimension": record.dimension,
+            "scalar": record.is_scalar,
+            "index": index,
+            "pre": record.pre,
+            "post": record.post,
+            "tangents": record.in_tangent is not None,
+        }
+        if not timed:
+            info["timed"] = False
+        for side in ("pre", "post"):
+            spelling = getattr(record, side + "_key")
+            if spelling not in (None, CANONICAL_KEYS[side]):
+                info[side + "Key"] = spelling
+        placed.append(_Placed(record, prim_parts, attribute_name, info, timed))
+    return placed
+
+
 def _build_layer(table: Table, options: Options, extension: str):
     from pxr import Sdf, Ts
 
-    scale = options.get("time_scale", 1.0)
+    fps = frame_rate(options) or DEFAULT_FPS
+    mode = _animation_mode(options)
+    rate = options.get("bake") or fps
+    window = options.get("bake_range")
     source = options.source_name
     records = curve_records(table)
+    placed = _place(records, table, list(options.get("untimed") or []))
     layer = Sdf.Layer.CreateAnonymous(extension)
     root_name = _root_name(options)
-    names = _Names()
-    prims: dict[tuple, Any] = {}
-
-    def prim_spec(parts: tuple[str, ...]):
-        spec = prims.get(parts)
-        if spec is None:
-            if parts:
-                parent = prim_spec(parts[:-1])
-                spec = Sdf.PrimSpec(parent, parts[-1], Sdf.SpecifierDef, "Scope")
-            else:
-                spec = Sdf.PrimSpec(layer, root_name, Sdf.SpecifierDef, "Scope")
-            prims[parts] = spec
-        return spec
-
-    bake = options.get("bake")
+    root = Sdf.PrimSpec(layer, root_name, Sdf.SpecifierDef, "Scope")
+    containers = [(root, mode)]
+    if mode == "both":
+        # time samples beat a spline on the same attribute: the samples go in a variant of
+        # their own, with the same attribute names (a pipeline switches with the selection)
+        variant_set = Sdf.VariantSetSpec(root, VARIANT_SET)
+        containers = [(Sdf.VariantSpec(variant_set, name).primSpec, name) for name in ("splines", "samples")]
+        root.variantSelections[VARIANT_SET] = "splines"
+        root.variantSetNameList.Prepend(VARIANT_SET)
     start = end = None
-    make_spline = _SplineMaker()
-    attribute_spec, double, varying = Sdf.AttributeSpec, Sdf.ValueTypeNames.Double, Sdf.VariabilityVarying
     with Sdf.ChangeBlock(), Ts.AntiRegressionAuthoringSelector(Ts.AntiRegressionNone):
-        for index, record in enumerate(records):
-            # prim names: unique per parent, decided by the key path (document order)
-            keys = keys_of(record)
-            parts = name_parts(keys) or [("curve", 0)]
-            prim_parts: tuple[str, ...] = ()
-            for part, length in parts[:-1]:
-                prim_parts += (names.name(prim_parts, part, keys[:length]),)
-            attribute_name = names.name(("attr", prim_parts), parts[-1][0], keys)
-            prim = prim_spec(prim_parts)
-            problems: list[str] = []
-            info = {
-                "path": record.path,
-                "dimension": record.dimension,
-                "scalar": record.is_scalar,
-                "index": index,
-                "pre": record.pre,
-                "post": record.post,
-                "tangents": record.in_tangent is not None,
-            }
-            for side in ("pre", "post"):
-                spelling = getattr(record, side + "_key")
-                if spelling not in (None, CANONICAL_KEYS[side]):
-                    info[side + "Key"] = spelling
-            suffixes = [None] if record.is_scalar else component_names(record.dimension)
-            for d, suffix in enumerate(suffixes):
-                name = attribute_name if suffix is None else f"{attribute_name}:{suffix}"
-                attribute = attribute_spec(prim, name, double, varying, True)
-                attribute.SetSpline(make_spline(knot_rows(record, d, scale, problems), *extrapolations(record, d, scale)))
-                info["component"] = d  # (the dictionary is copied into USD)
-                attribute.customData = {DICT_KEY: info}
-            for problem in dict.fromkeys(problems):
-                options.report(
-                    Diagnostic(
-                        USD_UNREPRESENTABLE,
-                        f"curve `{record.path}`: {problem}; a Ts tangent has a width and a slope, so it is written flat (width 0)",
-                        record.table.span,
-                        severity="warning",
-                        path=source,
-                    )
-                )
-            x0, x1 = record.input[0] * scale, record.input[-1] * scale
+        for container, kind in containers:
+            prims: dict[tuple, Any] = {(): container}
+
+            def prim_spec(parts: tuple[str, ...]):
+                spec = prims.get(parts)
+                if spec is None:
+                    spec = prims[parts] = Sdf.PrimSpec(prim_spec(parts[:-1]), parts[-1], Sdf.SpecifierDef, "Scope")
+                return spec
+
+            if kind == "splines":
+                _write_splines(Sdf, placed, prim_spec, fps, options)
+            else:
+                _write_samples(Sdf, placed, prim_spec, fps, rate, window, options)
+        for place in placed:
+            if not place.timed:
+                continue  # a stick deflection, not a time: it doesn't stretch the shot
+            x0, x1 = place.record.input[0] * fps, place.record.input[-1] * fps
+            if mode != "splines" and window:
+                x0, x1 = min(x0, min(window) * fps), max(x1, max(window) * fps)
             start = x0 if start is None else min(start, x0)
             end = x1 if end is None else max(end, x1)
-            if bake and not record.is_scalar and record.dimension > 1:
-                _bake(Sdf, prim, attribute_name, record, scale, bake, options.get("bake_range"))
-        root = prim_spec(())
         layer.defaultPrim = root_name
-        root_info: dict[str, Any] = {"version": FORMAT_VERSION, "timeScale": float(scale)}
+        layer.timeCodesPerSecond = fps
+        layer.framesPerSecond = fps
+        layer.pseudoRoot.SetInfo("metersPerUnit", float(options.get("meters_per_unit", 1.0)))
+        layer.pseudoRoot.SetInfo("upAxis", str(options.get("up_axis", "Y")))
+        layer.documentation = f"Curves converted by targetcurves from {Path(source).name}" if source else "Curves converted by targetcurves"
+        kind_name = options.get("kind")
+        if kind_name:
+            root.SetInfo("kind", kind_name)
+        root_info: dict[str, Any] = {"version": FORMAT_VERSION, "fps": float(fps), "animation": mode}
         if source:
             root_info["source"] = Path(source).name
         if not options.get("no_document"):
@@ -348,6 +483,97 @@ def _build_layer(table: Table, options: Options, extension: str):
             layer.startTimeCode = start
             layer.endTimeCode = end
     return layer
+
+
+def _attribute_names(place: _Placed) -> list[str]:
+    """The attribute of each component: `targetcurves:size`, `targetcurves:drift:x`, ..."""
+    base = f"{NAMESPACE}:{place.name}"
+    if place.record.is_scalar:
+        return [base]
+    return [f"{base}:{suffix}" for suffix in component_names(place.record.dimension)]
+
+
+def _write_splines(Sdf, placed: list[_Placed], prim_spec, fps: float, options: Options) -> None:
+    make_spline = _SplineMaker()
+    attribute_spec, double, varying = Sdf.AttributeSpec, Sdf.ValueTypeNames.Double, Sdf.VariabilityVarying
+    for place in placed:
+        record, info = place.record, dict(place.info)
+        prim = prim_spec(place.prim_parts)
+        problems: list[str] = []
+        for d, name in enumerate(_attribute_names(place)):
+            attribute = attribute_spec(prim, name, double, varying, True)
+            attribute.SetSpline(make_spline(knot_rows(record, d, fps, problems), *extrapolations(record, d, fps)))
+            info["component"] = d  # (the dictionary is copied into USD)
+            attribute.customData = {DICT_KEY: info}
+        for problem in dict.fromkeys(problems):
+            options.report(
+                Diagnostic(
+                    USD_UNREPRESENTABLE,
+                    f"curve `{record.path}`: {problem}; a Ts tangent has a width and a slope, so it is written flat (width 0)",
+                    record.table.span,
+                    severity="warning",
+                    path=options.source_name,
+                )
+            )
+
+
+def sample_times(xs: list[float], fps: float, rate: float, window: tuple[float, float] | None) -> list[tuple[float, float]]:
+    """(time code, seconds) of every sample of a curve with inputs `xs`: one every 1/rate
+    seconds over its range (or `window`), and one at every knot inside it, so that the values
+    there are exact. ValueError when that would be more than MAX_SAMPLES."""
+    lo, hi = (min(window), max(window)) if window else (xs[0], xs[-1])
+    first, last = math.ceil(lo * rate - 1e-9), math.floor(hi * rate + 1e-9)
+    count = last - first + 1
+    if count > MAX_SAMPLES:
+        raise ValueError(f"{count} samples ({hi - lo:g} s at {rate:g} per second); at most {MAX_SAMPLES}")
+    step = fps / rate
+    samples = {round(k * step, 9) if step != 1 else float(k): k / rate for k in range(first, last + 1)}
+    for x in (lo, *[x for x in xs if lo <= x <= hi], hi):
+        code = x * fps
+        near = round(code, 9)
+        samples.pop(near, None)  # a frame on a knot: the knot's own time wins
+        samples[code] = x
+    return sorted(samples.items())
+
+
+def _write_samples(Sdf, placed: list[_Placed], prim_spec, fps: float, rate: float, window, options: Options) -> None:
+    import numpy as np
+    from pxr import Gf, Vt
+
+    vector_types = {2: (Sdf.ValueTypeNames.Double2, Gf.Vec2d), 3: (Sdf.ValueTypeNames.Double3, Gf.Vec3d), 4: (Sdf.ValueTypeNames.Double4, Gf.Vec4d)}
+    attribute_spec, double, varying = Sdf.AttributeSpec, Sdf.ValueTypeNames.Double, Sdf.VariabilityVarying
+    for place in placed:
+        record, info = place.record, dict(place.info)
+        info["samples"] = True
+        try:
+            samples = sample_times(list(record.input), fps, rate, window)
+        except ValueError as error:
+            raise ConversionError(
+                [Diagnostic(USD_TOO_MANY_SAMPLES, f"curve `{record.path}`: {error}; give a lower --bake or a shorter --bake-range", record.table.span, path=options.source_name)]
+            ) from None
+        codes = [code for code, _ in samples]
+        values = np.asarray(record.to_curve()(np.asarray([x for _, x in samples], dtype=float)), dtype=float).reshape(len(samples), -1)
+        rows = values.tolist()
+        prim = prim_spec(place.prim_parts)
+        layer = prim.layer
+        set_sample = layer.SetTimeSample
+        for d, name in enumerate(_attribute_names(place)):
+            attribute = attribute_spec(prim, name, double, varying, True)
+            info["component"] = d
+            attribute.customData = {DICT_KEY: info}
+            path = attribute.path
+            for code, row in zip(codes, rows):
+                set_sample(path, code, row[d])
+        dim = record.dimension
+        if not record.is_scalar and dim > 1:
+            # the vector as one attribute too, as a DCC wants a position or a colour
+            type_name, make = vector_types.get(dim, (Sdf.ValueTypeNames.DoubleArray, None))
+            attribute = attribute_spec(prim, f"{NAMESPACE}:{place.name}", type_name, varying, True)
+            info["component"] = -1
+            attribute.customData = {DICT_KEY: info}
+            path = attribute.path
+            for code, row in zip(codes, rows):
+                set_sample(path, code, make(*row) if make is not None else Vt.DoubleArray(row))
 
 
 def _document_json(table: Table, options: Options) -> str | None:
@@ -371,40 +597,20 @@ def _document_json(table: Table, options: Options) -> str | None:
         return None
 
 
-def bake_times(start: float, end: float, rate: float) -> list[float]:
-    """start, start + 1/rate, ... up to end, and end itself (in time codes)."""
-    count = int(math.floor((end - start) * rate + 1e-9))
-    times = [start + k / rate for k in range(count + 1)]
-    if times[-1] < end:
-        times.append(end)
-    return times
-
-
-def _bake(Sdf, prim, name: str, record: CurveRecord, scale: float, rate: float, window) -> None:
-    import numpy as np
-    from pxr import Gf, Vt
-
-    dim = record.dimension
-    start, end = (window if window else (record.input[0] * scale, record.input[-1] * scale))
-    times = bake_times(min(start, end), max(start, end), rate)
-    values = np.asarray(record.to_curve()(np.asarray(times) / scale), dtype=float)
-    if dim <= 4:
-        type_name = {2: Sdf.ValueTypeNames.Double2, 3: Sdf.ValueTypeNames.Double3, 4: Sdf.ValueTypeNames.Double4}[dim]
-        make = {2: Gf.Vec2d, 3: Gf.Vec3d, 4: Gf.Vec4d}[dim]
-    else:
-        type_name, make = Sdf.ValueTypeNames.DoubleArray, Vt.DoubleArray
-    attribute = Sdf.AttributeSpec(prim, name, type_name, Sdf.VariabilityVarying, True)
-    attribute.customData = {DICT_KEY: {"path": record.path, "baked": True, "rate": rate}}
-    layer = prim.layer
-    for time, row in zip(times, values.tolist()):
-        layer.SetTimeSample(attribute.path, time, make(*row) if dim <= 4 else make(row))
+def clean_text(text: str, limit: int = 500) -> str:
+    """A message from USD made safe to print: bytes that were not UTF-8 (surrogates) and control
+    characters escaped, at most `limit` characters."""
+    out = "".join(c if c.isprintable() or c == " " else repr(c)[1:-1] for c in str(text).strip())
+    return out if len(out) <= limit else out[: limit - 3] + "..."
 
 
 class _Quiet:
-    """Trap Tf diagnostics: drop the noise, turn errors into ConversionError."""
+    """Trap Tf diagnostics: drop the noise, report each warning once (TC802, through `report`),
+    turn errors into ConversionError (TC001) naming the file."""
 
-    def __init__(self, name: str):
+    def __init__(self, name: str, report=None):
         self.name = name
+        self.report = report
 
     def __enter__(self):
         from pxr import Tf
@@ -416,9 +622,13 @@ class _Quiet:
     def __exit__(self, kind, error, traceback):
         trap = self.trap
         trap.EraseMatching(lambda d: any(q in d.commentary for q in _QUIET))
-        errors = [e.commentary for e in trap.GetErrors()]
-        trap.ClearErrors()
+        errors = [clean_text(e.commentary) for e in trap.GetErrors()]
+        warnings = [clean_text(w.commentary) for w in trap.GetWarnings()] + [clean_text(s.commentary) for s in trap.GetStatuses()]
+        trap.Clear()
         self._trap.__exit__(None, None, None)
+        if self.report is not None:
+            for warning in dict.fromkeys(warnings):
+                self.report(Diagnostic(USD_UNSUPPORTED, f"USD: {warning}", severity="warning", path=self.name))
         if errors and kind is None:
             raise ConversionError([Diagnostic("TC001", f"USD: {errors[0]}", path=self.name)])
         return False
@@ -426,12 +636,17 @@ class _Quiet:
 
 # ---- reading --------------------------------------------------------------------------------
 
+#: the largest curve dimension read from customData (a layer claiming 10^9 is refused)
+MAX_DIMENSION = 1024
+
 
 @dataclass
 class _Component:
     attribute_path: str
     info: dict
-    spline: Any
+    spline: Any = None
+    #: (time codes, one row of numbers per time) of a time-sampled attribute
+    samples: tuple[list[float], list[list[float]]] | None = None
 
 
 @dataclass
@@ -441,7 +656,7 @@ class _DocumentRoot:
     curves: dict[str, dict[int, _Component]] = field(default_factory=dict)
 
 
-def _open_stage(source: Path | bytes, name: str):
+def _open_stage(source: Path | bytes, name: str, report=None):
     from pxr import Tf, Usd
 
     folder = None
@@ -456,10 +671,11 @@ def _open_stage(source: Path | bytes, name: str):
         if not os.path.isfile(path):
             raise ConversionError([Diagnostic("TC001", "cannot read the file: no such file", path=name)])
     try:
-        with _Quiet(name):
+        with _Quiet(name, report):
             stage = Usd.Stage.Open(path, Usd.Stage.LoadAll)
     except Tf.ErrorException as error:
-        raise ConversionError([Diagnostic("TC001", f"not a USD file USD can open: {str(error).strip().splitlines()[-1]}", path=name)]) from None
+        lines = str(error).strip().splitlines() or ["(no reason given)"]
+        raise ConversionError([Diagnostic("TC001", f"not a USD file USD can open: {clean_text(lines[-1])}", path=name)]) from None
     finally:
         if folder is not None:
             for entry in os.listdir(folder):
@@ -470,50 +686,156 @@ def _open_stage(source: Path | bytes, name: str):
     return stage
 
 
+def _is_int(value: Any) -> bool:
+    return type(value) is int
+
+
+_ATTRIBUTE_KEYS: dict[str, tuple[Any, str]] = {
+    "path": (lambda v: type(v) is str and 0 < len(v) <= 100_000, "a curve path (a string)"),
+    "dimension": (lambda v: _is_int(v) and 1 <= v <= MAX_DIMENSION, f"an integer from 1 to {MAX_DIMENSION}"),
+    "component": (lambda v: _is_int(v) and -1 <= v < MAX_DIMENSION, "a component number"),
+    "index": (lambda v: _is_int(v) and 0 <= v <= 2**53, "a position (an integer from 0)"),
+    "scalar": (lambda v: type(v) is bool, "true or false"),
+    "tangents": (lambda v: type(v) is bool, "true or false"),
+    "timed": (lambda v: type(v) is bool, "true or false"),
+    "samples": (lambda v: type(v) is bool, "true or false"),
+    "baked": (lambda v: type(v) is bool, "true or false"),
+    "pre": (lambda v: v in BEHAVIOURS, "a behaviour"),
+    "post": (lambda v: v in BEHAVIOURS, "a behaviour"),
+    "preKey": (lambda v: v in ("pre_behaviour", "pre_behavior"), "a key spelling"),
+    "postKey": (lambda v: v in ("post_behaviour", "post_behavior"), "a key spelling"),
+}
+
+_ROOT_KEYS: dict[str, tuple[Any, str]] = {
+    "version": (lambda v: _is_int(v) and 1 <= v <= FORMAT_VERSION, f"a format version from 1 to {FORMAT_VERSION}"),
+    "fps": (lambda v: type(v) in (int, float) and math.isfinite(v) and 0 < v <= MAX_RATE, f"a rate above 0 and at most {MAX_RATE:g}"),
+    "timeScale": (lambda v: type(v) in (int, float) and math.isfinite(v) and 0 < v <= MAX_RATE, f"a scale above 0 and at most {MAX_RATE:g}"),
+    "document": (lambda v: type(v) is str, "a string"),
+    "source": (lambda v: type(v) is str, "a string"),
+    "animation": (lambda v: v in ANIMATION_MODES, "splines, samples or both"),
+}
+
+
+def checked_info(raw: Any, keys: dict[str, tuple[Any, str]], where: str, report) -> dict:
+    """The entries of a customData dictionary of ours that have the type and range they must
+    have; each other one is reported (naming the attribute and the key) and left out."""
+    if not isinstance(raw, dict):
+        report(where, f"customData {DICT_KEY} is not a dictionary ({type(raw).__name__}); ignored")
+        return {}
+    info = {}
+    for key, value in raw.items():
+        check = keys.get(key)
+        if check is None:
+            continue
+        valid, expected = check
+        if valid(value):
+            info[key] = value
+        else:
+            shown = clean_text(repr(value), 60)
+            report(where, f"customData {DICT_KEY}.{key}: expected {expected}, got {shown}; ignored")
+    if "component" in info and info.get("component", 0) >= info.get("dimension", 1):
+        report(where, f"customData {DICT_KEY}.component: {info['component']} is not below the dimension {info.get('dimension', 1)}; ignored")
+        del info["component"]
+    return info
+
+
+def _stage_rate(stage, roots: dict[str, _DocumentRoot], options: Options, report) -> float:
+    """Time codes per second of the stage: --fps if given, else its timeCodesPerSecond, else
+    (a file of format 1) the time scale it recorded, else USD's default 24 (said once)."""
+    given = frame_rate(options)
+    if given:
+        return float(given)
+    layer = stage.GetRootLayer()
+    if layer.HasTimeCodesPerSecond():
+        rate = float(stage.GetTimeCodesPerSecond())
+        if math.isfinite(rate) and 0 < rate <= MAX_RATE:
+            return rate
+        report(layer.identifier, f"timeCodesPerSecond {rate!r} is out of range; read at USD's default, 24 per second")
+        return DEFAULT_FPS
+    scales = {float(root.info["timeScale"]) for root in roots.values() if "timeScale" in root.info}
+    if len(scales) == 1:
+        return scales.pop()
+    report(str(stage.GetRootLayer().GetDisplayName()), "the layer authors no timeCodesPerSecond; read at USD's default, 24 per second")
+    return DEFAULT_FPS
+
+
+def _sample_rows(attribute, report) -> tuple[list[float], list[list[float]]] | None:
+    """The time samples of an attribute as (time codes, rows of numbers); None (reported) for
+    values that are not numbers or vectors of numbers."""
+    where = str(attribute.GetPath())
+    codes = [float(t) for t in attribute.GetTimeSamples()]
+    rows = []
+    width = None
+    for code in codes:
+        value = attribute.Get(code)
+        if type(value) in (bool, int, float):
+            row = [float(value)]
+        else:
+            try:
+                row = [float(v) for v in value]
+            except (TypeError, ValueError):
+                report(where, f"time samples of type {attribute.GetTypeName()} are not numbers or vectors of numbers; not converted")
+                return None
+        if not row or len(row) > MAX_DIMENSION or (width is not None and len(row) != width):
+            report(where, f"time samples of type {attribute.GetTypeName()} vary in length or are empty or too long; not converted")
+            return None
+        if not all(math.isfinite(v) for v in row):
+            report(where, f"the sample at time {code!r} is not finite; not converted")
+            return None
+        width = len(row)
+        rows.append(row)
+    return codes, rows
+
+
 def read_stage(stage, options: Options) -> Table:
-    """The document of a stage's spline attributes (see the module docstring)."""
+    """The document of a stage's animated attributes (see the module docstring)."""
     from pxr import Usd
 
     name = options.source_name
     roots: dict[str, _DocumentRoot] = {}
     foreign: list[tuple[_DocumentRoot | None, _Component]] = []
-    sampled: list[str] = []
+    animated = 0
 
     def report(attribute_path: str, message: str) -> None:
         options.report(Diagnostic(USD_UNSUPPORTED, f"{attribute_path}: {message}", severity="warning", path=name))
 
+    def report_bad(attribute_path: str, message: str) -> None:
+        options.report(Diagnostic(USD_BAD_METADATA, f"{attribute_path}: {message}", severity="warning", path=name))
+
+    held = stage.GetInterpolationType() == Usd.InterpolationTypeHeld
     for prim in stage.Traverse(Usd.TraverseInstanceProxies(Usd.PrimAllPrimsPredicate)):
-        prim_info = prim.GetCustomDataByKey(DICT_KEY)
-        if isinstance(prim_info, dict) and "version" in prim_info:
-            roots[str(prim.GetPath())] = _DocumentRoot(str(prim.GetPath()), dict(prim_info))
+        raw = prim.GetCustomDataByKey(DICT_KEY)
+        if isinstance(raw, dict) and "version" in raw:
+            prim_info = checked_info(raw, _ROOT_KEYS, str(prim.GetPath()), report_bad)
+            if "version" in prim_info:
+                roots[str(prim.GetPath())] = _DocumentRoot(str(prim.GetPath()), prim_info)
         for attribute in prim.GetAttributes():
-            info = attribute.GetCustomDataByKey(DICT_KEY)
-            info = dict(info) if isinstance(info, dict) else None
-            if not attribute.HasSpline():
-                if info is None and attribute.GetNumTimeSamples() > 0:
-                    sampled.append(str(attribute.GetPath()))
+            has_spline = attribute.HasSpline()
+            if not has_spline and attribute.GetNumTimeSamples() == 0:
                 continue
-            component = _Component(str(attribute.GetPath()), info or {}, attribute.GetSpline())
+            animated += 1
+            where = str(attribute.GetPath())
+            raw = attribute.GetCustomDataByKey(DICT_KEY)
+            info = checked_info(raw, _ATTRIBUTE_KEYS, where, report_bad) if raw is not None else None
+            if info is not None and (info.get("baked") or info.get("component") == -1):
+                continue  # the vector beside a curve's components (or a format-1 bake): not a curve of its own
+            if has_spline:
+                component = _Component(where, info or {}, spline=attribute.GetSpline())
+            else:
+                samples = _sample_rows(attribute, report)
+                if samples is None:
+                    continue
+                component = _Component(where, info or {}, samples=samples)
             root = _owning_root(roots, prim.GetPath())
-            if info is None or "path" not in info or root is None:
+            if not info or "path" not in info or root is None:
                 foreign.append((root, component))
                 continue
             root.curves.setdefault(info["path"], {})[int(info.get("component", 0))] = component
-    if sampled:
-        shown = ", ".join(sampled[:3]) + (", ..." if len(sampled) > 3 else "")
-        options.report(
-            Diagnostic(
-                USD_UNSUPPORTED,
-                f"{len(sampled)} attribute(s) hold time samples, not splines, and are not converted: {shown}",
-                severity="warning",
-                path=name,
-            )
-        )
-    given_scale = options.get("time_scale")
+    rate = _stage_rate(stage, roots, options, report)
+    reading = _Reading(rate, "step" if held else "linear", options.get("fit_tolerance"), report)
     documents = {}
     for path, root in roots.items():
-        scale = given_scale or float(root.info.get("timeScale", 1.0))
-        documents[path] = _read_document(root, scale, report, use_stored=not options.get("no_document"))
+        documents[path] = _read_document(root, reading, use_stored=not options.get("no_document"))
     # one converted file: its document; several (referenced into one stage): a table each
     if len(documents) == 1:
         (only,) = documents
@@ -523,13 +845,78 @@ def read_stage(stage, options: Options) -> Table:
         for path, document in documents.items():
             table._set(path.rsplit("/", 1)[-1], document)
     for root, component in foreign:
-        # a spline added under a converted file's root goes into that file's document
+        # an attribute added under a converted file's root goes into that file's document
         keys = _foreign_keys(component.attribute_path, root.prim_path if root is not None and len(documents) == 1 else None)
-        scale = given_scale or (float(root.info.get("timeScale", 1.0)) if root is not None else 1.0)
-        record = _record_from_splines([component], keys, {}, scale, report)
+        record = reading.record([component], keys, {})
         if record is not None:
             set_path(table, keys, curve_table(record))
+    if animated and not find_curve_tables(table):
+        message = f"{animated} animated attribute(s) and no curve could be made of any (the warnings say why)"
+        raise ConversionError([*options.diagnostics, Diagnostic(USD_NO_CURVES, message, path=name)], exit_status=1)
     return table
+
+
+@dataclass
+class _Reading:
+    """How the curves of one stage are read: seconds per time code, the stage's interpolation
+    of time samples, the fit tolerance, where to report."""
+
+    rate: float
+    interpolation: str
+    fit: float | None
+    report: Any
+
+    def record(self, components: list[_Component], keys: tuple, info: dict) -> CurveRecord | None:
+        if all(c.spline is not None for c in components):
+            return _record_from_splines(components, keys, info, self.rate, self.report)
+        if all(c.samples is not None for c in components):
+            return self.sampled(components, keys, info)
+        self.report(components[0].attribute_path, "the components mix splines and time samples; not converted")
+        return None
+
+    def sampled(self, components: list[_Component], keys: tuple, info: dict) -> CurveRecord | None:
+        """A `step` or `linear` curve through the samples (per the stage's interpolation),
+        exactly, in seconds; with a fit tolerance, through as few of them as stay within it."""
+        where = components[0].attribute_path
+        codes = components[0].samples[0]
+        if any(c.samples[0] != codes for c in components):
+            self.report(where, "the components' samples are at different times; one Targetware curve can't hold them; not converted")
+            return None
+        rows = [[v for c in components for v in c.samples[1][i]] for i in range(len(codes))]
+        xs = [code / self.rate for code in codes]
+        if len(set(xs)) != len(xs):
+            self.report(where, "samples closer than the time resolution; not converted")
+            return None
+        if self.fit is not None and len(xs) > 2:
+            kept = fit_indices(xs, rows, self.fit, self.interpolation == "step")
+            self.report(where, f"fitted within {self.fit:g}: {len(kept)} of {len(xs)} samples kept as knots")
+            xs, rows = [xs[i] for i in kept], [rows[i] for i in kept]
+        dim = len(rows[0])
+        scalar = bool(info.get("scalar", dim == 1)) and dim == 1
+        return make_record(keys, xs, rows, scalar, [self.interpolation] * len(xs), None, None, "constant", "constant")
+
+
+def fit_indices(xs: list[float], rows: list[list[float]], tolerance: float, step: bool = False) -> list[int]:
+    """The samples to keep so that the linear (or, with `step`, held) curve through them stays
+    within `tolerance` of every sample (Ramer-Douglas-Peucker on the value, without recursion)."""
+    n = len(xs)
+    if step:
+        return [0] + [i for i in range(1, n) if max(abs(a - b) for a, b in zip(rows[i], rows[i - 1], strict=True)) > tolerance or i == n - 1]
+    keep = {0, n - 1}
+    stack = [(0, n - 1)]
+    while stack:
+        a, b = stack.pop()
+        worst, at = -1.0, -1
+        xa, xb = xs[a], xs[b]
+        for i in range(a + 1, b):
+            u = (xs[i] - xa) / (xb - xa)
+            error = max(abs(ra + u * (rb - ra) - r) for ra, rb, r in zip(rows[a], rows[b], rows[i], strict=True))
+            if error > worst:
+                worst, at = error, i
+        if worst > tolerance:
+            keep.add(at)
+            stack += [(a, at), (at, b)]
+    return sorted(keep)
 
 
 def _owning_root(roots: dict[str, _DocumentRoot], prim_path) -> _DocumentRoot | None:
@@ -549,16 +936,19 @@ def _foreign_keys(attribute_path: str, below: str | None = None) -> tuple:
     return tuple(part for part in prim_path.split("/") if part) + (attribute,)
 
 
-def _read_document(root: _DocumentRoot, scale: float, report, use_stored: bool = True) -> Table:
+def _read_document(root: _DocumentRoot, reading: _Reading, use_stored: bool = True) -> Table:
     """The document of one converted file: the stored document with each curve whose splines
     were edited rebuilt from them (an unedited curve keeps its exact text: integers,
     spellings, extra keys) and each curve whose splines are gone left out."""
     from targetcurves.jsonform import from_json_value
 
+    from .jsoninput import parse_json_text
+
+    report, scale = reading.report, reading.rate
     stored = None
     if use_stored and "document" in root.info:
         try:
-            stored = from_json_value(json.loads(root.info["document"]))
+            stored = from_json_value(parse_json_text(root.info["document"]))
         except ValueError as error:
             report(root.prim_path, f"the stored document can't be read ({error}); only the curves are converted")
     document = stored if stored is not None else Table()
@@ -575,7 +965,7 @@ def _read_document(root: _DocumentRoot, scale: float, report, use_stored: bool =
         if missing:
             report(first.attribute_path, f"curve `{first.info.get('path')}` lacks component(s) {missing}; not converted")
             continue
-        record = _record_from_splines([components[d] for d in range(dim)], keys, first.info, scale, report)
+        record = reading.record([components[d] for d in range(dim)], keys, first.info)
         if record is None:
             continue
         index = first.info.get("index", len(found))
@@ -616,6 +1006,8 @@ def _unchanged(stored: Table, keys: tuple, record: CurveRecord, scale: float, co
     old_record = read_curve(old, record.path)
     if not old_record.usable or old_record.dimension != record.dimension or old_record.is_scalar != record.is_scalar:
         return False
+    if any(c.samples is not None for c in components.values()):
+        return _same_samples(old_record, scale, components)
     for d, component in components.items():
         spline = component.spline
         if knot_rows(old_record, d, scale) != used_tangents_only(_spline_rows(spline)):
@@ -623,6 +1015,24 @@ def _unchanged(stored: Table, keys: tuple, record: CurveRecord, scale: float, co
         if extrapolations(old_record, d, scale) != (_extrapolation(spline.GetPreExtrapolation()), _extrapolation(spline.GetPostExtrapolation())):
             return False
         if component.info.get("pre", old_record.pre) != old_record.pre or component.info.get("post", old_record.post) != old_record.post:
+            return False
+    return True
+
+
+def _same_samples(record: CurveRecord, scale: float, components: dict[int, _Component]) -> bool:
+    """Whether the samples are what sampling the stored curve gives (to rounding: a time code
+    divided by the rate is not always the input it came from)."""
+    import numpy as np
+
+    for d, component in components.items():
+        if component.samples is None:
+            return False
+        codes, rows = component.samples
+        values = np.asarray(record.to_curve()(np.asarray(codes, dtype=float) / scale), dtype=float).reshape(len(codes), -1)
+        if values.shape[1] <= d:
+            return False
+        got = np.asarray([row[0] for row in rows], dtype=float)
+        if not np.allclose(values[:, d], got, rtol=1e-9, atol=1e-12):
             return False
     return True
 
@@ -772,12 +1182,25 @@ class _UsdConverter(Converter):
     def read(self, source: Path | bytes, options: Options) -> Table:
         from pxr import Ts
 
+        from pxr import Tf
+
         name = options.source_name or (str(source) if isinstance(source, Path) else "<input>")
+
+        def report(diagnostic: Diagnostic) -> None:
+            if diagnostic.message not in seen:  # USD's own warnings: once each
+                seen.add(diagnostic.message)
+                options.report(diagnostic)
+
+        seen: set[str] = set()
         # reading a crate file authors its splines' knots: keep the handles as they are stored
-        with Ts.AntiRegressionAuthoringSelector(Ts.AntiRegressionNone):
-            stage = _open_stage(source, name)
-            with _Quiet(name):
-                return read_stage(stage, options)
+        try:
+            with Ts.AntiRegressionAuthoringSelector(Ts.AntiRegressionNone):
+                stage = _open_stage(source, name, report)
+                with _Quiet(name, report):
+                    return read_stage(stage, options)
+        except Tf.ErrorException as error:  # a damaged file USD opened but can't read through
+            lines = str(error).strip().splitlines() or ["(no reason given)"]
+            raise ConversionError([Diagnostic("TC001", f"USD can't read the file: {clean_text(lines[-1])}", path=name)]) from None
 
     def write(self, table: Table, target: Path, options: Options) -> None:
         extension = self.default_extension

@@ -175,14 +175,36 @@ def test_options_reach_the_converter(tmp_path):
     source = tmp_path / "m.graphics"
     source.write_text("move = { input = { 0, 1 }, output = { { 0, 0 }, { 1, 2 } } }\n")
     out = tmp_path / "m.usda"
-    assert main(["convert", str(source), "-o", str(out), "--time-scale", "24", "--bake", "0.25", "--root-prim", "Rig"]) == 0
+    argv = ["convert", str(source), "-o", str(out), "--time-scale", "24", "--animation", "samples", "--bake", "6", "--root-prim", "Rig"]
+    assert main(argv) == 0
     stage = Usd.Stage.Open(str(out))
     assert (stage.GetStartTimeCode(), stage.GetEndTimeCode()) == (0.0, 24.0)
-    attribute = stage.GetPrimAtPath("/Rig").GetAttribute("move")
+    assert stage.GetTimeCodesPerSecond() == 24.0
+    attribute = stage.GetPrimAtPath("/Rig").GetAttribute("targetcurves:move")
     assert attribute.GetTimeSamples() == [0.0, 4.0, 8.0, 12.0, 16.0, 20.0, 24.0]
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [["--time-scale", "-1"], ["--time-scale", "1e308"], ["--fps", "0"], ["--fps", "nan"], ["--bake", "1e9"], ["--bake-range", "nan", "1"], ["--bake-range", "0", "inf"], ["--animation", "keys"], ["--up-axis", "X"]],
+)
+def test_out_of_range_options_are_refused_with_a_message(tmp_path, capsys, bad):
+    source = tmp_path / "m.graphics"
+    source.write_text("move = { input = { 0, 1 }, output = { 0, 1 } }\n")
     with pytest.raises(SystemExit) as exited:  # argparse's own usage error
-        main(["convert", str(source), "-o", str(tmp_path / "x.usda"), "--time-scale", "-1"])
+        main(["convert", str(source), "-o", str(tmp_path / "x.usda"), *bad])
     assert exited.value.code == 2
+    assert "expected" in capsys.readouterr().err
+    assert not (tmp_path / "x.usda").exists()
+
+
+def test_too_many_samples_is_a_message_not_a_huge_file(tmp_path, capsys):
+    source = tmp_path / "m.graphics"
+    source.write_text("move = { input = { 0, 1000 }, output = { 0, 1 } }\n")
+    assert main(["convert", str(source), "-o", str(tmp_path / "x.usda"), "--animation", "samples", "--bake", "1e6"]) == 2
+    captured = capsys.readouterr()
+    assert "TC804" in captured.out + captured.err
+    assert not (tmp_path / "x.usda").exists()
 
 
 def test_progress_bar_only_on_a_terminal():

@@ -87,7 +87,7 @@ def test_an_edited_spline_wins_over_the_stored_document(tmp_path):
     path = tmp_path / "fx.usda"
     convert_to_usd(document, path)
     stage = Usd.Stage.Open(str(path))
-    attribute = stage.GetPrimAtPath("/test/fx").GetAttribute("size")
+    attribute = stage.GetPrimAtPath("/test/fx").GetAttribute("targetcurves:size")
     spline = attribute.GetSpline()
     knot = spline.GetKnots().values()[1]
     knot.SetValue(5.0)
@@ -98,7 +98,7 @@ def test_an_edited_spline_wins_over_the_stored_document(tmp_path):
     assert back["fx"]["name"] == "smoke"
     assert back["fx"]["size"]["output"].array() == [0.0, 5.0]
     stage = Usd.Stage.Open(str(path))
-    stage.GetPrimAtPath("/test/fx").RemoveProperty("size")
+    stage.GetPrimAtPath("/test/fx").RemoveProperty("targetcurves:size")
     stage.Save()
     back, options = read_usd(path)
     assert "size" not in back["fx"] and back["fx"]["name"] == "smoke"
@@ -121,7 +121,7 @@ def test_exported_attributes_evaluate_as_targetcurves_does(tmp_path_factory, cur
     xs = sample_points(evaluate, np.random.default_rng(seed))
     expected = np.asarray(evaluate(xs)).reshape(len(xs), -1)
     value_range = max(1.0, float(np.ptp(expected)), float(np.max(np.abs(expected))) * 1e-3)
-    names = ["c"] if record.is_scalar else [f"c:{s}" for s in "xyz"[: record.dimension]]
+    names = ["targetcurves:c"] if record.is_scalar else [f"targetcurves:c:{s}" for s in "xyz"[: record.dimension]]
     prim = stage.GetPrimAtPath("/test")
     for d, name in enumerate(names):
         attribute = prim.GetAttribute(name)
@@ -131,19 +131,21 @@ def test_exported_attributes_evaluate_as_targetcurves_does(tmp_path_factory, cur
         assert np.max(np.abs(got - expected[:, d])) <= 1e-9 * value_range
 
 
-def test_bake_writes_vector_samples(tmp_path):
+def test_samples_mode_writes_components_and_the_vector(tmp_path):
     from targetcurves.loader import loads
 
     document = loads("move = { input = { 0, 2 }, output = { { 0, 0, 0 }, { 2, 4, 6 } } }\n")
     path = tmp_path / "m.usda"
-    convert_to_usd(document, path, bake=2.0)
+    convert_to_usd(document, path, animation="samples", fps=1.0, bake=2.0)
     stage = Usd.Stage.Open(str(path))
-    attribute = stage.GetPrimAtPath("/test").GetAttribute("move")
+    attribute = stage.GetPrimAtPath("/test").GetAttribute("targetcurves:move")
     assert attribute.GetTypeName() == Sdf.ValueTypeNames.Double3
     assert attribute.GetTimeSamples() == [0.0, 0.5, 1.0, 1.5, 2.0]
     assert tuple(attribute.Get(1.5)) == (1.5, 3.0, 4.5)
+    assert stage.GetPrimAtPath("/test").GetAttribute("targetcurves:move:y").Get(1.5) == 3.0
+    assert not any(a.HasSpline() for a in stage.GetPrimAtPath("/test").GetAttributes())
     assert (stage.GetStartTimeCode(), stage.GetEndTimeCode()) == (0.0, 2.0)
-    back, _ = read_usd(path, no_document=True)  # the baked attribute is not a curve of its own
+    back, _ = read_usd(path, no_document=True)  # the vector attribute is not a curve of its own
     assert [p for p, _ in find_curve_tables(back)] == ["move"]
 
 
@@ -157,11 +159,11 @@ def test_layout_names_and_custom_data(tmp_path):
     stage = Usd.Stage.Open(str(path))
     assert stage.GetDefaultPrim().GetPath() == Sdf.Path("/test")
     for position in (1, 2):
-        attribute = stage.GetPrimAtPath(f"/test/parts_{position}").GetAttribute("spin")
+        attribute = stage.GetPrimAtPath(f"/test/parts_{position}").GetAttribute("targetcurves:spin")
         assert attribute.GetCustomDataByKey("targetcurves")["path"] == f"parts.{position}.spin"
     root = stage.GetPrimAtPath("/test")
-    assert root.GetAttribute("odd_key").GetCustomDataByKey("targetcurves")["path"] == '"odd key"'
-    assert root.GetAttribute("odd_key_2").GetCustomDataByKey("targetcurves")["path"] == "odd_key"
+    assert root.GetAttribute("targetcurves:odd_key").GetCustomDataByKey("targetcurves")["path"] == '"odd key"'
+    assert root.GetAttribute("targetcurves:odd_key_2").GetCustomDataByKey("targetcurves")["path"] == "odd_key"
 
 
 def test_vertical_handle_is_reported(tmp_path):
@@ -243,9 +245,9 @@ EXACT = ("bend", "lift", "grip")
 def test_splines_of_other_tools_evaluate_as_usd_says(tmp_path):
     path = tmp_path / "foreign.usda"
     stage = _foreign_stage(path)
-    back, options = read_usd(path)
+    back, options = read_usd(path, fps=1.0)  # one time code per second of curve input
     curves = curves_of(back)
-    assert set(curves) == {f"World.arm.{name}" for name in (*EXACT, "jump", "reach")}
+    assert set(curves) == {f"World.arm.{name}" for name in (*EXACT, "jump", "reach", "weight")}
     bend = curves["World.arm.bend"]
     assert bend.segment_interpolation == ("bezier", "step", "bezier")
     assert (bend.pre, bend.post) == ("cycle_relative", "oscillate")
@@ -264,7 +266,6 @@ def test_splines_of_other_tools_evaluate_as_usd_says(tmp_path):
     assert any(m.startswith("/World/arm.jump:") and "dual-valued" in m for m in messages)
     assert any(m.startswith("/World/arm.jump:") and "value block" in m for m in messages)
     assert any(m.startswith("/World/arm.reach:") and "slope 3.0" in m for m in messages)
-    assert any("/World/arm.weight" in m and "time samples" in m for m in messages)
     assert not any("bend" in m or "lift" in m or "grip" in m for m in messages)
 
 
@@ -286,7 +287,7 @@ def test_inner_loops_are_baked_and_reported(tmp_path):
     attribute = stage.DefinePrim("/A").CreateAttribute("x", Sdf.ValueTypeNames.Double)
     attribute.SetSpline(spline)
     stage.Save()
-    back, options = read_usd(path)
+    back, options = read_usd(path, fps=1.0)
     assert any("inner loop" in d.message and d.message.startswith("/A.x:") for d in options.diagnostics)
     curve = curves_of(back)["A.x"].to_curve()
     xs = np.linspace(-1, 8, 181) + 1e-4

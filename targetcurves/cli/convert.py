@@ -255,6 +255,7 @@ def run(args) -> int:
     values = _option_values(args)
     progress = Progress(len(jobs))
     failed = 0
+    status = EXIT_OK
     for done, job in enumerate(jobs):
         progress.show(done, job.name)
         try:
@@ -263,6 +264,7 @@ def run(args) -> int:
             progress.clear()
             print_diagnostics(error.diagnostics)
             failed += 1
+            status = max(status, error.exit_status)
             continue
         except ImportError as error:
             raise UsageError(f"{writer.name}: {error} (install the extra: pip install 'targetcurves[usd]')") from None
@@ -273,4 +275,4 @@ def run(args) -> int:
     progress.clear()
     if failed and len(jobs) > 1:
         print(f"targetcurves: {failed} of {len(jobs)} files could not be converted", file=sys.stderr)
-    return EXIT_ERROR if failed else EXIT_OK
+    return status
