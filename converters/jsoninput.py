@@ -44,8 +44,17 @@ def parse_json_text(text: str) -> Any:
         raise ValueError(f"$: arrays or objects nested deeper than {MAX_JSON_DEPTH} levels") from None
     where = too_deep(value)
     if where is not None:
-        raise ValueError(f"{where}: arrays or objects nested deeper than {MAX_JSON_DEPTH} levels")
+        raise TooDeep(where)
     return value
+
+
+class TooDeep(ValueError):
+    """JSON nested deeper than MAX_JSON_DEPTH: `path` is the full JSON path, the message a short one."""
+
+    def __init__(self, path: str):
+        self.path = path
+        shown = path if len(path) <= 80 else path[:40] + "..." + path[-30:]
+        super().__init__(f"{shown}: arrays or objects nested deeper than {MAX_JSON_DEPTH} levels")
 
 
 def load_json(source: Path | bytes, options: Options) -> tuple[Any, str]:
@@ -66,7 +75,10 @@ def load_json(source: Path | bytes, options: Options) -> tuple[Any, str]:
     except json.JSONDecodeError as error:
         message = f"invalid JSON: {error.msg}"
         raise ConversionError([Diagnostic("TC001", message, path=name, position=(error.lineno, error.colno))]) from None
-    except ValueError as error:  # NaN / Infinity, or too deep (the message starts with its path)
+    except TooDeep as error:
+        position = locate(text, error.path)
+        raise ConversionError([Diagnostic(INVALID_JSON_STRUCTURE, str(error), path=name, position=position)]) from None
+    except ValueError as error:  # NaN / Infinity, or nesting beyond what json itself takes
         if str(error).startswith("$"):
             raise structure_error(options, str(error), text) from None
         raise ConversionError([Diagnostic("TC001", f"invalid JSON: {error}", path=name)]) from None

@@ -16,10 +16,13 @@ usd-core is imported only when a USD file is read or written.
 
 from __future__ import annotations
 
+import fnmatch
+import io
 import json
 import math
 import os
-import fnmatch
+import re
+import sys
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -32,7 +35,16 @@ from targetcurves.fileio import write_atomic
 from targetcurves.gcpause import gc_paused
 from targetcurves.model import Table
 
-from .curvedata import CANONICAL_KEYS, curve_records, curve_table, get_path, keys_of, make_record, point_methods, set_path
+from .curvedata import (
+    CANONICAL_KEYS,
+    curve_records,
+    curve_table,
+    get_path,
+    keys_of,
+    make_record,
+    point_methods,
+    set_path,
+)
 
 #: a spline (or stage) feature with no Targetware equivalent, converted as told in the message
 USD_UNSUPPORTED = "TC802"
@@ -599,35 +611,88 @@ def _document_json(table: Table, options: Options) -> str | None:
 
 def clean_text(text: str, limit: int = 500) -> str:
     """A message from USD made safe to print: bytes that were not UTF-8 (surrogates) and control
-    characters escaped, at most `limit` characters."""
-    out = "".join(c if c.isprintable() or c == " " else repr(c)[1:-1] for c in str(text).strip())
+    characters escaped, USD's C++ location prefix dropped, at most `limit` characters."""
+    text = _LOCATION.sub("", str(text).strip()).strip("'")
+    out = "".join(c if c.isprintable() or c == " " else repr(c)[1:-1] for c in text)
     return out if len(out) <= limit else out[: limit - 3] + "..."
+
+
+#: "Error in 'pxrInternal_...::UsdStage::Open' at line 1287 in file /opt/USD/...cpp : '...'"
+_LOCATION = re.compile(r"^(?:Error|Warning|Status|Coding error|Runtime error) in '[^']*' at line \d+ in file \S+ : ")
+NOT_UTF8 = "(a message from USD that is not valid UTF-8)"
+
+
+def commentary(diagnostic: Any) -> str:
+    """The text of a Tf diagnostic or error, whatever bytes USD put in it."""
+    try:
+        text = diagnostic.commentary if not isinstance(diagnostic, str) else diagnostic
+    except UnicodeDecodeError:
+        return NOT_UTF8
+    except AttributeError:
+        return clean_text(str(type(diagnostic).__name__))
+    return clean_text(text)
+
+
+def error_text(error: BaseException) -> str:
+    """The first message of a Tf.ErrorException (the cause; the last is "Failed to open layer"),
+    safe to print."""
+    texts = [commentary(arg) for arg in error.args]
+    return texts[0] if texts else "(no reason given)"
 
 
 class _Quiet:
     """Trap Tf diagnostics: drop the noise, report each warning once (TC802, through `report`),
-    turn errors into ConversionError (TC001) naming the file."""
+    turn errors into ConversionError (TC001) naming the file. With `report`, whatever USD
+    prints itself on the standard error stream (fd 2: crate and memory-mapping messages that
+    bypass Tf) is captured too and reported the same way, escaped: never printed raw."""
+
+    #: the most bytes of USD's own printing kept for the messages
+    CAPTURE_LIMIT = 64 * 1024
 
     def __init__(self, name: str, report=None):
         self.name = name
         self.report = report
+        self._saved: int | None = None
 
     def __enter__(self):
         from pxr import Tf
 
+        if self.report is not None:
+            sys.stderr.flush()
+            self._capture = tempfile.TemporaryFile()
+            self._saved = os.dup(2)
+            os.dup2(self._capture.fileno(), 2)
+            # what Python itself prints from inside USD's callbacks goes to sys.stderr
+            self._python_stderr, sys.stderr = sys.stderr, io.StringIO()
         self._trap = Tf.DiagnosticTrap()
         self.trap = self._trap.__enter__()
         return self
 
+    def _printed(self) -> list[str]:
+        if self._saved is None:
+            return []
+        python_text, sys.stderr = sys.stderr.getvalue(), self._python_stderr
+        os.dup2(self._saved, 2)
+        os.close(self._saved)
+        self._saved = None
+        self._capture.seek(0)
+        data = self._capture.read(self.CAPTURE_LIMIT)
+        self._capture.close()
+        text = data.decode("utf-8", "backslashreplace") + python_text[: self.CAPTURE_LIMIT]
+        return [clean_text(line) for line in text.splitlines() if line.strip() and not any(q in line for q in _QUIET)]
+
     def __exit__(self, kind, error, traceback):
         trap = self.trap
-        trap.EraseMatching(lambda d: any(q in d.commentary for q in _QUIET))
-        errors = [clean_text(e.commentary) for e in trap.GetErrors()]
-        warnings = [clean_text(w.commentary) for w in trap.GetWarnings()] + [clean_text(s.commentary) for s in trap.GetStatuses()]
-        trap.Clear()
-        self._trap.__exit__(None, None, None)
+        try:
+            trap.EraseMatching(lambda d: any(q in commentary(d) for q in _QUIET))
+            errors = [commentary(e) for e in trap.GetErrors()]
+            warnings = [commentary(w) for w in [*trap.GetWarnings(), *trap.GetStatuses()]]
+            trap.Clear()
+            self._trap.__exit__(None, None, None)
+        finally:
+            printed = self._printed()
         if self.report is not None:
-            for warning in dict.fromkeys(warnings):
+            for warning in dict.fromkeys(warnings + printed):
                 self.report(Diagnostic(USD_UNSUPPORTED, f"USD: {warning}", severity="warning", path=self.name))
         if errors and kind is None:
             raise ConversionError([Diagnostic("TC001", f"USD: {errors[0]}", path=self.name)])
@@ -656,31 +721,16 @@ class _DocumentRoot:
     curves: dict[str, dict[int, _Component]] = field(default_factory=dict)
 
 
-def _open_stage(source: Path | bytes, name: str, report=None):
+def _open_stage(path: str, name: str, report=None):
     from pxr import Tf, Usd
 
-    folder = None
-    if isinstance(source, bytes):
-        extension = ".usdc" if source.startswith(b"PXR-USDC") else ".usda"
-        folder = tempfile.mkdtemp(prefix="targetcurves-")
-        path = os.path.join(folder, "input" + extension)
-        with open(path, "wb") as handle:
-            handle.write(source)
-    else:
-        path = str(source)
-        if not os.path.isfile(path):
-            raise ConversionError([Diagnostic("TC001", "cannot read the file: no such file", path=name)])
+    if not os.path.isfile(path):
+        raise ConversionError([Diagnostic("TC001", "cannot read the file: no such file", path=name)])
     try:
         with _Quiet(name, report):
             stage = Usd.Stage.Open(path, Usd.Stage.LoadAll)
     except Tf.ErrorException as error:
-        lines = str(error).strip().splitlines() or ["(no reason given)"]
-        raise ConversionError([Diagnostic("TC001", f"not a USD file USD can open: {clean_text(lines[-1])}", path=name)]) from None
-    finally:
-        if folder is not None:
-            for entry in os.listdir(folder):
-                os.unlink(os.path.join(folder, entry))
-            os.rmdir(folder)
+        raise ConversionError([Diagnostic("TC001", f"not a USD file USD can open: {error_text(error)}", path=name)]) from None
     if stage is None:
         raise ConversionError([Diagnostic("TC001", "not a USD file USD can open", path=name)])
     return stage
@@ -1172,6 +1222,13 @@ def _knots_of(component: _Component, report):
     return rows, spline.GetPreExtrapolation(), spline.GetPostExtrapolation()
 
 
+def _rename(diagnostics: list[Diagnostic], path: str, name: str) -> None:
+    """Messages name the input as the user gave it, never a temporary copy."""
+    if path != name:
+        for diagnostic in diagnostics:
+            diagnostic.message = diagnostic.message.replace(path, name)
+
+
 # ---- the converters -------------------------------------------------------------------------
 
 
@@ -1180,9 +1237,7 @@ class _UsdConverter(Converter):
     binary = True
 
     def read(self, source: Path | bytes, options: Options) -> Table:
-        from pxr import Ts
-
-        from pxr import Tf
+        from pxr import Tf, Ts
 
         name = options.source_name or (str(source) if isinstance(source, Path) else "<input>")
 
@@ -1192,15 +1247,26 @@ class _UsdConverter(Converter):
                 options.report(diagnostic)
 
         seen: set[str] = set()
-        # reading a crate file authors its splines' knots: keep the handles as they are stored
-        try:
-            with Ts.AntiRegressionAuthoringSelector(Ts.AntiRegressionNone):
-                stage = _open_stage(source, name, report)
-                with _Quiet(name, report):
-                    return read_stage(stage, options)
-        except Tf.ErrorException as error:  # a damaged file USD opened but can't read through
-            lines = str(error).strip().splitlines() or ["(no reason given)"]
-            raise ConversionError([Diagnostic("TC001", f"USD can't read the file: {clean_text(lines[-1])}", path=name)]) from None
+        with tempfile.TemporaryDirectory(prefix="targetcurves-") as folder:
+            path = str(source)
+            if isinstance(source, bytes):  # standard input: USD opens files by name
+                path = os.path.join(folder, "input" + (".usdc" if source.startswith(b"PXR-USDC") else ".usda"))
+                Path(path).write_bytes(source)
+            try:
+                # reading a crate file authors its splines' knots: keep the handles as they are stored
+                with Ts.AntiRegressionAuthoringSelector(Ts.AntiRegressionNone):
+                    stage = _open_stage(path, name, report)
+                    with _Quiet(name, report):
+                        table = read_stage(stage, options)
+            except Tf.ErrorException as error:  # a damaged file USD opened but can't read through
+                error = ConversionError([Diagnostic("TC001", f"USD can't read the file: {error_text(error)}", path=name)])
+                _rename(error.diagnostics + options.diagnostics, path, name)
+                raise error from None
+            except ConversionError as error:
+                _rename(error.diagnostics + options.diagnostics, path, name)
+                raise
+            _rename(options.diagnostics, path, name)
+            return table
 
     def write(self, table: Table, target: Path, options: Options) -> None:
         extension = self.default_extension
