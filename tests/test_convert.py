@@ -245,3 +245,25 @@ def test_keys_of_a_record_invert_its_dotted_path(keys):
 
     record = CurveRecord(path=format_path(keys), table=None, diagnostics=[])
     assert keys_of(record) == tuple(keys)
+
+
+def test_output_with_a_trailing_slash_is_a_folder_made_with_its_parents(tmp_path):
+    source = tmp_path / "fx.graphics"
+    source.write_text(CURVE)
+    out = tmp_path / "new" / "deeper"
+    assert main(["convert", str(source), "--to", "json", "-o", str(out) + "/"]) == 0
+    assert (out / "fx.graphics.json").is_file() and not (tmp_path / "new" / "deeper").is_file()
+    assert main(["convert", str(source), "-o", str(tmp_path / "made" / "for" / "fx.json")]) == 0
+    assert (tmp_path / "made" / "for" / "fx.json").is_file()
+
+
+def test_curve_and_curves_files_are_targetware_and_found_in_folders(tmp_path):
+    folder = tmp_path / "assets"
+    folder.mkdir()
+    (folder / "a.curve").write_text(CURVE)
+    (folder / "b.curves").write_text(CURVE)
+    (folder / "notes.txt").write_text("not a curve\n")
+    assert main(["convert", str(folder), "--to", "json", "-o", str(tmp_path / "out")]) == 0
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["a.curve.json", "b.curves.json"]
+    assert main(["convert", str(tmp_path / "out" / "a.curve.json"), "--to", "targetware", "-o", str(tmp_path / "back") + "/"]) == 0
+    assert (tmp_path / "back" / "a.curve").read_text().startswith("c =")

@@ -119,10 +119,12 @@ def plan(args) -> tuple[list[Job], object]:
     from ..converter import converter_for_path, get_converter
 
     out = Path(args.output) if args.output else None
+    # `-o out/` names a folder (made if missing), whether or not it exists yet
+    out_is_folder = out is not None and (args.output.endswith(("/", os.sep)) or out.is_dir())
     batch = len(args.inputs) > 1 or any(Path(p).is_dir() for p in args.inputs if p != STDIN)
     if args.to:
         writer = get_converter(args.to)
-    elif out is not None and not batch and not out.is_dir():
+    elif out is not None and not batch and not out_is_folder:
         writer = converter_for_path(out, reading=False)
         if writer is None:
             raise UsageError(f"can't tell the output format from the name {out}; give --to FORMAT")
@@ -160,7 +162,7 @@ def plan(args) -> tuple[list[Job], object]:
         if batch:
             relative = source.relative_to(folder).parent if folder is not None else Path()
             target = out / relative / writer.output_name(source, reader)
-        elif out is not None and out.is_dir():
+        elif out is not None and out_is_folder:
             name = writer.output_name(source or Path("stdin"), reader)
             target = out / name
         else:
