@@ -4,6 +4,7 @@ splines, measured in one run (issue 5: the converter's overhead <= 1.5x that loo
     python bench/convert.py               # 1,000 curves, best of 7
     python bench/convert.py --quick       # best of 2
     python bench/convert.py --repeats 15  # best of 15
+    python bench/convert.py --samples     # only the time-samples part (issue 10)
 
 The file holds 1,000 curves of 8 points (a quarter of them 3-dimensional, so 1,500 spline
 attributes), mixed step / linear / bezier, with handles and all five behaviours. Two
@@ -21,6 +22,12 @@ comparisons, both printed with the target's verdict:
   document, which the converter must write). A second peer does the same through the Usd API
   (`DefinePrim`, `CreateAttribute`, `SetSpline`), as a script commonly would; a third is the
   Sdf loop making its splines the converter's way (one reused `Ts.Knot`), for reference.
+
+Time samples (issue 10), `--samples` alone or after the above: 1,000 curves over 10 s written
+with `--animation samples` at 24 fps (a sample every frame and at every knot: 241+ per
+component) beside `--animation splines`, time and .usdc size; and the import of 1,000
+time-sampled attributes of 241 samples each (a stage authored by pxr, as a DCC exports it)
+against a pxr loop that only reads the same samples (GetTimeSamples + Get).
 
 Times are the best of several runs in this process, taken in turns (a busy moment of a shared
 machine falls on all alike), each started after a garbage collection. Speed is never asserted
@@ -44,7 +51,8 @@ BEHAVIOURS = ("constant", "gradient", "cycle", "oscillate", "cycle_relative")
 METHODS = ("step", "linear", "bezier")
 
 
-def make_file(count: int = 1000, points: int = 8, seed: int = 7) -> str:
+def make_file(count: int = 1000, points: int = 8, seed: int = 7, span: float | None = None) -> str:
+    """`count` curves of `points` points; with `span`, each curve's input runs from 0 to span."""
     rng = random.Random(seed)
     lines = []
     for c in range(count):
@@ -52,6 +60,8 @@ def make_file(count: int = 1000, points: int = 8, seed: int = 7) -> str:
         xs = [0.0]
         for _ in range(points - 1):
             xs.append(round(xs[-1] + rng.uniform(0.2, 2.0), 6))
+        if span is not None:
+            xs = [round(x * span / xs[-1], 6) for x in xs[:-1]] + [float(span)]
         ys = [[round(rng.uniform(-10, 10), 6) for _ in range(dim)] for _ in xs]
         methods = [rng.choice(METHODS) for _ in xs]
         tin, tout = [], []
@@ -219,12 +229,110 @@ USD_PEER = "peer: pxr Usd loop over prepared knots"
 REUSE_PEER = "peer: Sdf loop, one reused Ts.Knot"
 
 
+def sampled_stage(path: Path, count: int = 1000, frames: int = 241) -> None:
+    """A layer as a DCC exports animation: `count` double attributes with a sample per frame."""
+    import math
+
+    from pxr import Sdf
+
+    layer = Sdf.Layer.CreateNew(str(path))
+    layer.timeCodesPerSecond = 24
+    with Sdf.ChangeBlock():
+        root = Sdf.PrimSpec(layer, "World", Sdf.SpecifierDef, "Xform")
+        for c in range(count):
+            prim = Sdf.PrimSpec(root, f"part_{c // 10}", Sdf.SpecifierDef, "Xform") if c % 10 == 0 else prim
+            attribute = Sdf.AttributeSpec(prim, f"curve_{c % 10}", Sdf.ValueTypeNames.Double, Sdf.VariabilityVarying, True)
+            for frame in range(frames):
+                layer.SetTimeSample(attribute.path, float(frame), math.sin(frame * 0.01 * (c + 1)))
+    layer.Save()
+
+
+def peer_read_samples(path: Path) -> int:
+    from pxr import Usd
+
+    stage = Usd.Stage.Open(str(path))
+    total = 0
+    for prim in stage.Traverse():
+        for attribute in prim.GetAttributes():
+            values = [attribute.Get(t) for t in attribute.GetTimeSamples()]
+            total += len(values)
+    return total
+
+
+SPLINES_10S = "write --animation splines (1,000 curves, 10 s)"
+SAMPLES_10S = "write --animation samples, 24 fps"
+IMPORT_PEER = "peer: pxr loop reading 1,000 x 241 samples"
+IMPORT = "targetcurves: read them into curves"
+
+
+def bench_samples(repeats: int) -> None:
+    from pxr import Tf
+
+    from targetcurves.converter import Options, get_converter
+    from targetcurves.curves import find_curve_tables
+    from targetcurves.loader import Loader
+
+    with tempfile.TemporaryDirectory() as folder:
+        folder = Path(folder)
+        source = folder / "ten.graphics"
+        source.write_text(make_file(span=10.0))
+        table = Loader().load(source).raise_errors()
+        usdc = get_converter("usdc")
+        sampled = folder / "sampled.usdc"
+        sampled_stage(sampled)
+
+        def write(name: str, **values):
+            return lambda: usdc.write(table, folder / name, Options(values, source_name=str(source)))
+
+        def read():
+            found = usdc.read(sampled, Options({}, source_name=str(sampled)))
+            assert len(find_curve_tables(found)) == 1000
+
+        with Tf.DiagnosticTrap() as trap:
+            results = best_of(
+                {
+                    SPLINES_10S: write("splines.usdc", fps=24.0),
+                    SAMPLES_10S: write("samples.usdc", fps=24.0, animation="samples"),
+                    IMPORT_PEER: lambda: peer_read_samples(sampled),
+                    IMPORT: read,
+                },
+                repeats,
+            )
+            trap.Clear()
+        sizes = {SPLINES_10S: (folder / "splines.usdc").stat().st_size, SAMPLES_10S: (folder / "samples.usdc").stat().st_size}
+        sizes_bare = {}
+        for name, mode in ((SPLINES_10S, "splines"), (SAMPLES_10S, "samples")):
+            bare = folder / f"bare-{mode}.usdc"
+            usdc.write(table, bare, Options({"fps": 24.0, "animation": mode, "no_document": True}, source_name=str(source)))
+            sizes_bare[name] = bare.stat().st_size
+    print(f"time samples (issue 10); best of {repeats}, taken in turns")
+    base = results[SPLINES_10S]
+    print("  writing 1,000 curves (1,500 components) over 10 s, ratios against splines:")
+    for name in (SPLINES_10S, SAMPLES_10S):
+        seconds = results[name]
+        print(f"    {name:48s} {seconds * 1000:8.1f} ms   {seconds / base:5.2f}x   {sizes[name] / 1e6:6.2f} MB ({sizes_bare[name] / 1e6:.2f} MB --no-document)")
+    base = results[IMPORT_PEER]
+    print("  importing 1,000 time-sampled attributes (241 samples each), ratio against reading alone:")
+    for name in (IMPORT_PEER, IMPORT):
+        seconds = results[name]
+        print(f"    {name:48s} {seconds * 1000:8.1f} ms   {seconds / base:5.2f}x")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="best of 2")
     parser.add_argument("--repeats", type=int, default=None, help="best of N (default 7)")
+    parser.add_argument("--samples", action="store_true", help="only the time-samples part")
     args = parser.parse_args()
     repeats = args.repeats or (2 if args.quick else 7)
+    try:
+        import pxr  # noqa: F401
+    except ImportError:
+        print("bench/convert.py needs usd-core: pip install 'targetcurves[usd]'")
+        return
+    if args.samples:
+        bench_samples(repeats)
+        return
 
     from pxr import Tf
 
@@ -280,6 +388,7 @@ def main() -> None:
     ):
         ratio = results[name] / results[base_name]
         print(f"  {what:50s} {ratio:5.2f}x   {'met' if ratio <= TARGET else 'not met'}")
+    bench_samples(repeats)
 
 
 if __name__ == "__main__":
