@@ -136,7 +136,7 @@ def _spline(Ts, knots, extrapolation):
                 preTanWidth=pre_w, preTanSlope=pre_s, postTanWidth=post_w, postTanSlope=post_s,
             )
         )
-    for (mode, slope), setter in zip(extrapolation, (spline.SetPreExtrapolation, spline.SetPostExtrapolation)):
+    for (mode, slope), setter in zip(extrapolation, (spline.SetPreExtrapolation, spline.SetPostExtrapolation), strict=True):
         extrap = Ts.Extrapolation(getattr(Ts, "Extrap" + mode))
         if mode == "Sloped":
             extrap.slope = slope
@@ -185,7 +185,6 @@ def peer_usd(jobs, out: Path) -> None:
 def peer_script(source: Path, out: Path) -> None:
     """What a user would write without the converter: load the file, walk its curve tables and
     author each component's spline by SPEC section 4 (no checks, no customData, no document)."""
-    from pxr import Sdf, Ts
 
     from targetcurves.curves import find_curve_tables
     from targetcurves.loader import Loader
@@ -239,8 +238,10 @@ def sampled_stage(path: Path, count: int = 1000, frames: int = 241) -> None:
     layer.timeCodesPerSecond = 24
     with Sdf.ChangeBlock():
         root = Sdf.PrimSpec(layer, "World", Sdf.SpecifierDef, "Xform")
+        prim = root
         for c in range(count):
-            prim = Sdf.PrimSpec(root, f"part_{c // 10}", Sdf.SpecifierDef, "Xform") if c % 10 == 0 else prim
+            if c % 10 == 0:
+                prim = Sdf.PrimSpec(root, f"part_{c // 10}", Sdf.SpecifierDef, "Xform")
             attribute = Sdf.AttributeSpec(prim, f"curve_{c % 10}", Sdf.ValueTypeNames.Double, Sdf.VariabilityVarying, True)
             for frame in range(frames):
                 layer.SetTimeSample(attribute.path, float(frame), math.sin(frame * 0.01 * (c + 1)))

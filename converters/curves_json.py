@@ -55,7 +55,7 @@ def curve_json(record: CurveRecord) -> dict:
     """The curves JSON object of one curve."""
     xs = [float(x) for x in record.input]
     rows = _floats(record.outputs)
-    at_points = [[c for y in row for c in (x, y)] for x, row in zip(xs, rows)]
+    at_points = [[c for y in row for c in (x, y)] for x, row in zip(xs, rows, strict=True)]
     has_tangents = record.in_tangent is not None
     return {
         "path": record.path,

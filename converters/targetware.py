@@ -29,10 +29,7 @@ class TargetwareConverter(Converter):
 
         roots = options.get("include_root", [])
         loader = Loader(roots if isinstance(roots, (list, tuple)) else [roots])
-        if isinstance(source, bytes):
-            loaded = loader.loads(source, options.source_name)
-        else:
-            loaded = loader.load(source)
+        loaded = loader.loads(source, options.source_name) if isinstance(source, bytes) else loader.load(source)
         if loaded.errors:
             raise ConversionError(loaded.errors)
         return loaded.table

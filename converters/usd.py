@@ -403,7 +403,7 @@ def _place(records: list[CurveRecord], table: Table, patterns: list[str]) -> lis
     key_paths = [keys_of(record) for record in records]
     named = element_names(table, key_paths)
     placed = []
-    for index, (record, keys) in enumerate(zip(records, key_paths)):
+    for index, (record, keys) in enumerate(zip(records, key_paths, strict=True)):
         # prim names: unique per parent, decided by the key path (document order)
         parts = name_parts(keys, named) or [("curve", 0)]
         prim_parts: tuple[str, ...] = ()
@@ -454,14 +454,7 @@ def _build_layer(table: Table, options: Options, extension: str):
     start = end = None
     with Sdf.ChangeBlock(), Ts.AntiRegressionAuthoringSelector(Ts.AntiRegressionNone):
         for container, kind in containers:
-            prims: dict[tuple, Any] = {(): container}
-
-            def prim_spec(parts: tuple[str, ...]):
-                spec = prims.get(parts)
-                if spec is None:
-                    spec = prims[parts] = Sdf.PrimSpec(prim_spec(parts[:-1]), parts[-1], Sdf.SpecifierDef, "Scope")
-                return spec
-
+            prim_spec = _PrimSpecs(Sdf, container)
             if kind == "splines":
                 _write_splines(Sdf, placed, prim_spec, fps, options)
             else:
@@ -495,6 +488,21 @@ def _build_layer(table: Table, options: Options, extension: str):
             layer.startTimeCode = start
             layer.endTimeCode = end
     return layer
+
+
+class _PrimSpecs:
+    """The Scope prim spec of a tuple of names below `container`, made on first use."""
+
+    def __init__(self, Sdf: Any, container: Any) -> None:
+        self.Sdf = Sdf
+        self.specs: dict[tuple[str, ...], Any] = {(): container}
+
+    def __call__(self, parts: tuple[str, ...]) -> Any:
+        spec = self.specs.get(parts)
+        if spec is None:
+            Sdf = self.Sdf
+            spec = self.specs[parts] = Sdf.PrimSpec(self(parts[:-1]), parts[-1], Sdf.SpecifierDef, "Scope")
+        return spec
 
 
 def _attribute_names(place: _Placed) -> list[str]:
@@ -574,7 +582,7 @@ def _write_samples(Sdf, placed: list[_Placed], prim_spec, fps: float, rate: floa
             info["component"] = d
             attribute.customData = {DICT_KEY: info}
             path = attribute.path
-            for code, row in zip(codes, rows):
+            for code, row in zip(codes, rows, strict=True):
                 set_sample(path, code, row[d])
         dim = record.dimension
         if not record.is_scalar and dim > 1:
@@ -584,7 +592,7 @@ def _write_samples(Sdf, placed: list[_Placed], prim_spec, fps: float, rate: floa
             info["component"] = -1
             attribute.customData = {DICT_KEY: info}
             path = attribute.path
-            for code, row in zip(codes, rows):
+            for code, row in zip(codes, rows, strict=True):
                 set_sample(path, code, make(*row) if make is not None else Vt.DoubleArray(row))
 
 

@@ -84,7 +84,9 @@ def converted() -> dict[str, bytes]:
         with tempfile.TemporaryDirectory() as folder:
             for suffix, mode in ((".usdc", "splines"), (".usda", "splines"), (".usdc", "samples")):
                 path = Path(folder) / f"a.{mode}{suffix}"
-                get_converter(suffix[1:]).write(table, path, Options({"animation": mode}, source_name="aircraft.graphics"))
+                get_converter(suffix[1:]).write(
+                    table, path, Options({"animation": mode}, source_name="aircraft.graphics")
+                )
                 _CONVERTED[f"{mode}{suffix}"] = path.read_bytes()
     return _CONVERTED
 

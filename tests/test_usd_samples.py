@@ -45,7 +45,10 @@ def sampled_values(stage) -> dict[str, dict[str, list]]:
     for prim in stage.Traverse():
         for attribute in prim.GetAttributes():
             if attribute.GetNumTimeSamples():
-                out[str(attribute.GetPath())] = {str(t): np.asarray(attribute.Get(t), dtype=float).ravel().tolist() for t in attribute.GetTimeSamples()}
+                out[str(attribute.GetPath())] = {
+                    str(t): np.asarray(attribute.Get(t), dtype=float).ravel().tolist()
+                    for t in attribute.GetTimeSamples()
+                }
     return out
 
 
@@ -64,13 +67,19 @@ def test_samples_are_at_every_frame_and_every_knot_and_exact(tmp_path):
     for curve_path, table in find_curve_tables(document):
         record = read_curve(table, curve_path)
         curve = record.to_curve()
-        found = [a for a in _attributes(root) if a.GetCustomDataByKey("targetcurves") and a.GetCustomDataByKey("targetcurves")["path"] == curve_path]
+        found = [
+            a
+            for a in _attributes(root)
+            if a.GetCustomDataByKey("targetcurves") and a.GetCustomDataByKey("targetcurves")["path"] == curve_path
+        ]
         components = [a for a in found if a.GetCustomDataByKey("targetcurves")["component"] >= 0]
         assert len(components) == record.dimension
         for attribute in components:
             d = attribute.GetCustomDataByKey("targetcurves")["component"]
             times = attribute.GetTimeSamples()
-            frames = set(range(int(np.ceil(record.input[0] * 24 - 1e-9)), int(np.floor(record.input[-1] * 24 + 1e-9)) + 1))
+            frames = set(
+                range(int(np.ceil(record.input[0] * 24 - 1e-9)), int(np.floor(record.input[-1] * 24 + 1e-9)) + 1)
+            )
             assert frames <= {round(t, 6) for t in times}  # every frame ...
             for x in record.input:  # ... and every knot
                 assert any(abs(t - x * 24) < 1e-9 for t in times)
@@ -123,9 +132,16 @@ def test_both_keeps_splines_selected_and_samples_in_a_variant(tmp_path):
 def _old_python() -> Path:
     python = OLD_USD / "bin" / "python"
     if not python.exists():
-        run = subprocess.run(["bash", str(ROOT / ".ci" / "usd-old.sh")], capture_output=True, text=True, env={**os.environ, "TARGETCURVES_USD_OLD": str(OLD_USD)})
+        run = subprocess.run(
+            ["bash", str(ROOT / ".ci" / "usd-old.sh")],
+            capture_output=True,
+            text=True,
+            env={**os.environ, "TARGETCURVES_USD_OLD": str(OLD_USD)},
+        )
         if run.returncode != 0 or not python.exists():
-            missing(f"usd-core 24.3 could not be installed in {OLD_USD} (.ci/usd-old.sh): {run.stdout.strip()} {run.stderr.strip()[-300:]}")
+            missing(
+                f"usd-core 24.3 could not be installed in {OLD_USD} (.ci/usd-old.sh): {run.stdout.strip()} {run.stderr.strip()[-300:]}"
+            )
     return python
 
 
@@ -152,7 +168,12 @@ def test_a_usd_before_splines_reads_the_same_values(tmp_path, suffix):
     python = _old_python()
     path = tmp_path / ("aircraft" + suffix)
     write(load(EXAMPLE), path, animation="samples", fps=30.0)
-    run = subprocess.run([str(python), "-c", OLD_READER, str(path)], capture_output=True, text=True, env={"PATH": os.environ.get("PATH", "")})
+    run = subprocess.run(
+        [str(python), "-c", OLD_READER, str(path)],
+        capture_output=True,
+        text=True,
+        env={"PATH": os.environ.get("PATH", "")},
+    )
     assert run.returncode == 0, run.stderr
     old = json.loads(run.stdout)
     assert old["tcps"] == 30.0
@@ -173,7 +194,13 @@ def _sampled_stage(path: Path, fps: float | None, held: bool = False):
     arm = UsdGeom.Xform.Define(stage, "/World/arm")
     translate, rotate, scale = arm.AddTranslateOp(), arm.AddRotateXYZOp(), arm.AddScaleOp()
     bend = arm.GetPrim().CreateAttribute("bend", Sdf.ValueTypeNames.Float)
-    for frame, (t, r, s, b) in enumerate([((0, 0, 0), (0, 0, 0), (1, 1, 1), 0.0), ((1, 2, 3), (10, 20, 30), (2, 2, 2), 0.5), ((4, 2, 0), (90, 0, 45), (1, 3, 1), 0.25)]):
+    for frame, (t, r, s, b) in enumerate(
+        [
+            ((0, 0, 0), (0, 0, 0), (1, 1, 1), 0.0),
+            ((1, 2, 3), (10, 20, 30), (2, 2, 2), 0.5),
+            ((4, 2, 0), (90, 0, 45), (1, 3, 1), 0.25),
+        ]
+    ):
         code = frame * 6.0
         translate.Set(t, code)
         rotate.Set(r, code)
@@ -207,7 +234,10 @@ def test_time_samples_of_other_tools_become_exact_curves(tmp_path, fps, held):
         curve = record.to_curve()
         for code in [0.0, 3.0, 6.0, 7.5, 12.0]:  # at the samples and between them
             expected = np.asarray(attribute.Get(code), dtype=float).ravel()
-            assert np.allclose(np.asarray(curve(code / fps), dtype=float).ravel(), expected, rtol=1e-6, atol=1e-9), (name, code)
+            assert np.allclose(np.asarray(curve(code / fps), dtype=float).ravel(), expected, rtol=1e-6, atol=1e-9), (
+                name,
+                code,
+            )
     assert not [d for d in options.diagnostics if d.severity == "error"]
 
 
@@ -238,7 +268,9 @@ def test_the_fit_property(values, tolerance):
     kept = fit_indices(xs, [[v] for v in values], tolerance)
     assert kept[0] == 0 and kept[-1] == len(values) - 1
     interpolated = np.interp(xs, [xs[i] for i in kept], [values[i] for i in kept])
-    assert np.max(np.abs(interpolated - np.asarray(values))) <= tolerance * (1 + 1e-9) + 1e-9 * max(1.0, max(map(abs, values)))
+    assert np.max(np.abs(interpolated - np.asarray(values))) <= tolerance * (1 + 1e-9) + 1e-9 * max(
+        1.0, max(map(abs, values))
+    )
 
 
 def test_animation_that_gives_no_curve_is_an_error_with_exit_1(tmp_path, capsys):

@@ -40,7 +40,9 @@ def shot(tmp_path, layer_path, fps: float, name: str = "shot.usda"):
 @pytest.mark.parametrize("mode", ["splines", "samples"])
 @settings(max_examples=15, deadline=None)
 @given(curve=curve_tables(tame=True), seed=st.integers(0, 2**32 - 1), fps=st.sampled_from([24.0, 30.0, 12.5]))
-def test_a_layer_referenced_at_24_25_30_fps_gives_the_value_at_the_same_second(tmp_path_factory, mode, curve, seed, fps):
+def test_a_layer_referenced_at_24_25_30_fps_gives_the_value_at_the_same_second(
+    tmp_path_factory, mode, curve, seed, fps
+):
     folder = tmp_path_factory.mktemp("time")
     document = Table()
     document._set("c", curve)
@@ -51,7 +53,11 @@ def test_a_layer_referenced_at_24_25_30_fps_gives_the_value_at_the_same_second(t
     if mode == "splines":
         xs = sample_points(evaluate, np.random.default_rng(seed))
     else:  # samples are exact at themselves: every frame and every knot in the range
-        xs = np.unique(np.concatenate([np.arange(np.ceil(record.input[0] * fps), np.floor(record.input[-1] * fps) + 1) / fps, record.input]))
+        xs = np.unique(
+            np.concatenate(
+                [np.arange(np.ceil(record.input[0] * fps), np.floor(record.input[-1] * fps) + 1) / fps, record.input]
+            )
+        )
     expected = np.asarray(evaluate(xs)).reshape(len(xs), -1)
     scale = max(1.0, float(np.max(np.abs(expected))))
     names = ["targetcurves:c"] if record.is_scalar else [f"targetcurves:c:{s}" for s in "xyzw"[: record.dimension]]
@@ -65,7 +71,9 @@ def test_a_layer_referenced_at_24_25_30_fps_gives_the_value_at_the_same_second(t
 
 
 def test_every_layer_authors_its_rate_and_range(tmp_path):
-    document = loads("spin = { input = { 0, 2 }, output = { 0, 1 } }\nstick = { input = { -1, 1 }, output = { -25, 20 } }\n")
+    document = loads(
+        "spin = { input = { 0, 2 }, output = { 0, 1 } }\nstick = { input = { -1, 1 }, output = { -25, 20 } }\n"
+    )
     path = tmp_path / "a.usda"
     write(document, path, fps=30.0, untimed=["stick"])
     layer = Sdf.Layer.FindOrOpen(str(path))

@@ -89,7 +89,13 @@ def test_any_document_converts_to_valid_usd(tmp_path_factory, document, mode):
 
 def test_stage_metadata(tmp_path):
     path = tmp_path / "fx.usda"
-    write(loads("a = { input = { 0, 1 }, output = { 0, 1 } }\n"), path, meters_per_unit=0.01, up_axis="Z", kind="component")
+    write(
+        loads("a = { input = { 0, 1 }, output = { 0, 1 } }\n"),
+        path,
+        meters_per_unit=0.01,
+        up_axis="Z",
+        kind="component",
+    )
     stage = Usd.Stage.Open(str(path))
     assert UsdGeom.GetStageMetersPerUnit(stage) == 0.01 and UsdGeom.GetStageUpAxis(stage) == "Z"
     assert stage.GetDefaultPrim().GetName() == "fx"
@@ -119,11 +125,11 @@ def test_utf8_names_stay_and_named_elements_name_their_prim(tmp_path):
     write(document, path)
     stage = Usd.Stage.Open(str(path))
     root = stage.GetDefaultPrim()
-    assert root.GetAttribute("targetcurves:größe").GetCustomDataByKey("targetcurves")["path"] == "\"größe\""
+    assert root.GetAttribute("targetcurves:größe").GetCustomDataByKey("targetcurves")["path"] == '"größe"'
     assert root.GetAttribute("targetcurves:名前").IsValid()
     assert root.GetAttribute("targetcurves:muzzle_flash").GetCustomDataByKey("targetcurves")["path"] == '"muzzle flash"'
     spin = stage.GetPrimAtPath("/names/parts_propeller").GetAttribute("targetcurves:spin")
-    assert spin.GetCustomDataByKey("targetcurves") ["path"] == "parts.1.spin"
+    assert spin.GetCustomDataByKey("targetcurves")["path"] == "parts.1.spin"
     assert stage.GetPrimAtPath("/names/parts_rotor").IsValid()
     assert validate(path) == []
     assert curve_paths(read(path, no_document=True)) == curve_paths(document)
