@@ -156,16 +156,23 @@ def frame_rate(options: Options) -> float | None:
 # ---- names ----------------------------------------------------------------------------------
 
 
+def _is_identifier(text: str) -> bool:
+    """USD's own rule (Sdf.Path.IsValidIdentifier: UTF-8, XID_Start or `_` then XID_Continue),
+    by USD's Unicode tables, which can be newer than Python's."""
+    from pxr import Sdf
+
+    return bool(Sdf.Path.IsValidIdentifier(text))
+
+
 def identifier(key: int | str) -> str:
-    """A USD identifier for a key. USD (like Python) takes UTF-8 identifiers: XID_Start or `_`,
-    then XID_Continue (`größe` stays `größe`); other characters become `_`, and a name that
-    can't start an identifier gets a leading `_`."""
+    """A USD identifier for a key: kept where USD allows it (`größe` stays `größe`); other
+    characters become `_`, and a name that can't start an identifier gets a leading `_`."""
     if type(key) is int:
         return f"_{key}" if key >= 0 else f"_m{-key}"
-    if key.isidentifier():
+    if _is_identifier(key):
         return key
-    name = "".join(c if ("_" + c).isidentifier() else "_" for c in key)
-    if not name[:1].isidentifier():
+    name = "".join(c if _is_identifier("_" + c) else "_" for c in key)
+    if not _is_identifier(name):
         name = "_" + name
     return name
 
