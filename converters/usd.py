@@ -25,6 +25,7 @@ import re
 import sys
 import tempfile
 from dataclasses import dataclass, field
+from decimal import Decimal, InvalidOperation
 from pathlib import Path
 from typing import Any
 
@@ -238,6 +239,36 @@ class _Names:
         return name
 
 
+# ---- time ----------------------------------------------------------------------------------
+
+
+def _shorter(a: float, b: float) -> float:
+    return a if len(repr(a)) <= len(repr(b)) else b
+
+
+def time_code(x: float, fps: float) -> float:
+    """The time code of input `x` seconds: x * fps, or, where the product of the numbers as
+    written is shorter, that (0.1 s at 24 fps is 2.4, not 2.4000000000000004). Both are within
+    an ulp of the true product; the short one keeps loop periods exact in Ts, which fails a
+    verification evaluating a loop boundary of an inexact period (Ts 26.11)."""
+    product = x * fps
+    try:
+        decimal = float(Decimal(repr(float(x))) * Decimal(repr(float(fps))))
+    except (InvalidOperation, ValueError):
+        return product
+    return _shorter(product, decimal) if math.isfinite(decimal) else product
+
+
+def seconds(code: float, fps: float) -> float:
+    """The input of a time code, the inverse of time_code: 2.4 at 24 fps is 0.1 again."""
+    quotient = code / fps
+    try:
+        decimal = float(Decimal(repr(float(code))) / Decimal(repr(float(fps))))
+    except (InvalidOperation, ValueError, ZeroDivisionError):
+        return quotient
+    return _shorter(quotient, decimal) if math.isfinite(decimal) else quotient
+
+
 # ---- curves to knots ------------------------------------------------------------------------
 
 #: (time, value, method, pre width, pre slope, post width, post slope), widths in time codes
@@ -278,7 +309,7 @@ def knot_rows(record: CurveRecord, d: int, scale: float, problems: list[str] | N
                 pre_s = (y - hy) / pre_w
             elif width == 0 and hy != y and problems is not None:
                 problems.append(f"the in handle of point {i + 1} is vertical")
-        append((x * scale, float(y), method, pre_w, pre_s, post_w, post_s))
+        append((time_code(x, scale), float(y), method, pre_w, pre_s, post_w, post_s))
         before = method
     return rows
 
@@ -469,9 +500,9 @@ def _build_layer(table: Table, options: Options, extension: str):
         for place in placed:
             if not place.timed:
                 continue  # a stick deflection, not a time: it doesn't stretch the shot
-            x0, x1 = place.record.input[0] * fps, place.record.input[-1] * fps
+            x0, x1 = time_code(place.record.input[0], fps), time_code(place.record.input[-1], fps)
             if mode != "splines" and window:
-                x0, x1 = min(x0, min(window) * fps), max(x1, max(window) * fps)
+                x0, x1 = min(x0, time_code(min(window), fps)), max(x1, time_code(max(window), fps))
             start = x0 if start is None else min(start, x0)
             end = x1 if end is None else max(end, x1)
         layer.defaultPrim = root_name
@@ -556,7 +587,7 @@ def sample_times(xs: list[float], fps: float, rate: float, window: tuple[float, 
     step = fps / rate
     samples = {round(k * step, 9) if step != 1 else float(k): k / rate for k in range(first, last + 1)}
     for x in (lo, *[x for x in xs if lo <= x <= hi], hi):
-        code = x * fps
+        code = time_code(x, fps)
         near = round(code, 9)
         samples.pop(near, None)  # a frame on a knot: the knot's own time wins
         samples[code] = x
@@ -948,7 +979,7 @@ class _Reading:
             self.report(where, "the components' samples are at different times; one Targetware curve can't hold them; not converted")
             return None
         rows = [[v for c in components for v in c.samples[1][i]] for i in range(len(codes))]
-        xs = [code / self.rate for code in codes]
+        xs = [seconds(code, self.rate) for code in codes]
         if len(set(xs)) != len(xs):
             self.report(where, "samples closer than the time resolution; not converted")
             return None
@@ -1182,7 +1213,7 @@ def _record_from_splines(components: list[_Component], keys: tuple, info: dict, 
     rows0, pre0, post0 = per_component[0]
     pre = _behaviour("pre", pre0, rows0, info.get("pre"), where, report)
     post = _behaviour("post", post0, rows0, info.get("post"), where, report)
-    xs = [time / scale for time in times]
+    xs = [seconds(time, scale) for time in times]
     output, tin, tout = [], [], []
     curved = "bezier" in methods[:-1]
     for i, x in enumerate(xs):

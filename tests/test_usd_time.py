@@ -127,3 +127,30 @@ def test_the_cli_round_trip_keeps_seconds(tmp_path):
     back = loads((tmp_path / "back.graphics").read_text())
     assert [p for p, _ in find_curve_tables(back)] == ["fx.size"]
     assert back["fx"]["size"]["input"].array() == [0.0, 1.5]
+
+
+@pytest.mark.parametrize("shot_fps", [24.0, 25.0, 30.0])
+def test_loops_evaluate_at_every_frame_of_a_shot_even_on_their_boundaries(tmp_path, shot_fps):
+    # the propeller: 360 degrees in 0.1 s, cycle_relative; at 24 fps its period is 2.4 time
+    # codes, and Ts fails evaluating a loop boundary of an inexact period (2.4000000000000004)
+    from targetcurves.curves import find_curves
+
+    rotation = '{ input = { 0, 0.1 }, output = { 0, 360 }, pre_behaviour = "cycle_relative", post_behaviour = "cycle_relative" }'
+    source = loads(f'parts = {{ {{ name = "propeller", rotation = {rotation} }} }}\n')
+    layer = tmp_path / "prop.usda"
+    write(source, layer, fps=24.0)
+    stage = shot(tmp_path, layer, shot_fps)
+    attribute = stage.GetPrimAtPath("/Shot/Curves/parts_propeller").GetAttribute("targetcurves:rotation")
+    curve = find_curves(source)["parts.1.rotation"]
+    for frame in range(0, int(2 * shot_fps) + 1):
+        assert attribute.Get(float(frame)) == pytest.approx(float(curve(frame / shot_fps)), abs=1e-9)
+
+
+@settings(max_examples=300)
+@given(x=st.floats(-1e6, 1e6), fps=st.sampled_from([24.0, 25.0, 30.0, 29.97, 12.5, 1000.0]))
+def test_time_codes_are_the_product_within_an_ulp_and_come_back(x, fps):
+    from targetcurves.converters.usd import seconds, time_code
+
+    code = time_code(x, fps)
+    assert code == pytest.approx(x * fps, rel=4e-16, abs=1e-300)
+    assert seconds(code, fps) == pytest.approx(x, rel=1e-15, abs=1e-300)
