@@ -1,15 +1,20 @@
-"""OpenUSD (`.usda`, `.usdc`): curves as Ts spline attributes, both ways (SPEC section 4,
-docs/usd.md).
+"""OpenUSD (`.usda`, `.usdc`): curves as Ts spline attributes or time samples, both ways
+(docs/usd.md).
 
-Writing: one `Scope` prim per table that holds curves, one `double` spline attribute per curve
-(one per component for a D-dimensional curve: `position:x`, `position:y`, ...), knots authored
-with anti-regression off, and in `customData.targetcurves` what the way back needs. The root
-prim's `customData.targetcurves.document` keeps the whole document as document JSON, so that
-file -> USD -> file loses nothing; an edited spline wins over the stored copy of its curve.
+Writing: stage metadata (timeCodesPerSecond = framesPerSecond = --fps, metersPerUnit, upAxis,
+defaultPrim, doc), one `Scope` prim per table that holds curves, and per curve component a
+`double` attribute in the `targetcurves:` namespace (`targetcurves:position:x`, ...) holding a
+Ts spline (`--animation splines`, knots authored with anti-regression off), time samples at
+every frame and knot (`samples`, plus the vector attribute), or both (a variant set
+`animation`). Every attribute carries `customData.targetcurves` (path, component, ...); the root
+prim's keeps the whole document as document JSON, so that file -> USD -> file loses nothing;
+an edited spline or sample wins over the stored copy of its curve.
 
-Reading: every spline attribute of the stage. Ours become their curves again; splines authored
-by other tools become one scalar curve each, named by their prim path and attribute name.
-Whatever Ts can express and Targetware cannot is reported by name (TC802), never dropped.
+Reading: every animated attribute of the composed stage, time codes divided by its
+timeCodesPerSecond. Ours become their curves again; splines and time samples of other tools
+(xformOps included) become curves named by their prim path and attribute name. Whatever USD
+can express and Targetware cannot is reported by name (TC802), never dropped; every value of
+our customData is checked (TC805) before use, and USD's own messages are caught and escaped.
 
 usd-core is imported only when a USD file is read or written.
 """
@@ -276,7 +281,7 @@ KnotRow = tuple
 
 
 def knot_rows(record: CurveRecord, d: int, scale: float, problems: list[str] | None = None) -> list[KnotRow]:
-    """The knots of component d by the SPEC section 4 mapping. Only handles a Bezier segment
+    """The knots of component d by the mapping of docs/usd.md. Only handles a Bezier segment
     uses are written (USD keeps no others: usda drops them). A handle behind its point
     collapses onto it (as evaluation does); a vertical handle (no width, some height) can't
     be a Ts tangent: it is written flat, and said in `problems`."""
@@ -328,7 +333,7 @@ def used_tangents_only(rows: list[KnotRow]) -> list[KnotRow]:
 
 
 def extrapolations(record: CurveRecord, d: int, scale: float) -> tuple[tuple[str, float], tuple[str, float]]:
-    """(mode, slope) before and after the knots: SPEC section 4."""
+    """(mode, slope) before and after the knots (docs/usd.md, the spline mapping)."""
     xs, ys = record.input, record.output
     out = []
     for side, behaviour in (("pre", record.pre), ("post", record.post)):
