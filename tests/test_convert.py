@@ -78,7 +78,7 @@ def test_a_plugin_comes_in_through_its_entry_point(monkeypatch, tmp_path):
     entry = EntryPoint("toy", "toy_plugin:ToyConverter", registry.ENTRY_POINT_GROUP)
     hijack = EntryPoint("json", "toy_plugin:ToyConverter", registry.ENTRY_POINT_GROUP)
     monkeypatch.setattr("importlib.metadata.entry_points", lambda group: [entry, hijack] if group == registry.ENTRY_POINT_GROUP else [])
-    monkeypatch.setattr(registry, "_specs", None)
+    monkeypatch.setattr(registry, "_entries", None)
     monkeypatch.setattr(registry, "_loaded", {})
     assert get_converter("toy").can_write() and not get_converter("toy").can_read()
     assert get_converter("json").name == "json"  # a plugin can't take over a built-in
@@ -175,14 +175,36 @@ def test_options_reach_the_converter(tmp_path):
     source = tmp_path / "m.graphics"
     source.write_text("move = { input = { 0, 1 }, output = { { 0, 0 }, { 1, 2 } } }\n")
     out = tmp_path / "m.usda"
-    assert main(["convert", str(source), "-o", str(out), "--time-scale", "24", "--bake", "0.25", "--root-prim", "Rig"]) == 0
+    argv = ["convert", str(source), "-o", str(out), "--time-scale", "24", "--animation", "samples", "--bake", "6", "--root-prim", "Rig"]
+    assert main(argv) == 0
     stage = Usd.Stage.Open(str(out))
     assert (stage.GetStartTimeCode(), stage.GetEndTimeCode()) == (0.0, 24.0)
-    attribute = stage.GetPrimAtPath("/Rig").GetAttribute("move")
+    assert stage.GetTimeCodesPerSecond() == 24.0
+    attribute = stage.GetPrimAtPath("/Rig").GetAttribute("targetcurves:move")
     assert attribute.GetTimeSamples() == [0.0, 4.0, 8.0, 12.0, 16.0, 20.0, 24.0]
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [["--time-scale", "-1"], ["--time-scale", "1e308"], ["--fps", "0"], ["--fps", "nan"], ["--bake", "1e9"], ["--bake-range", "nan", "1"], ["--bake-range", "0", "inf"], ["--animation", "keys"], ["--up-axis", "X"]],
+)
+def test_out_of_range_options_are_refused_with_a_message(tmp_path, capsys, bad):
+    source = tmp_path / "m.graphics"
+    source.write_text("move = { input = { 0, 1 }, output = { 0, 1 } }\n")
     with pytest.raises(SystemExit) as exited:  # argparse's own usage error
-        main(["convert", str(source), "-o", str(tmp_path / "x.usda"), "--time-scale", "-1"])
+        main(["convert", str(source), "-o", str(tmp_path / "x.usda"), *bad])
     assert exited.value.code == 2
+    assert "expected" in capsys.readouterr().err
+    assert not (tmp_path / "x.usda").exists()
+
+
+def test_too_many_samples_is_a_message_not_a_huge_file(tmp_path, capsys):
+    source = tmp_path / "m.graphics"
+    source.write_text("move = { input = { 0, 1000 }, output = { 0, 1 } }\n")
+    assert main(["convert", str(source), "-o", str(tmp_path / "x.usda"), "--animation", "samples", "--bake", "1e6"]) == 2
+    captured = capsys.readouterr()
+    assert "TC804" in captured.out + captured.err
+    assert not (tmp_path / "x.usda").exists()
 
 
 def test_progress_bar_only_on_a_terminal():
@@ -223,3 +245,25 @@ def test_keys_of_a_record_invert_its_dotted_path(keys):
 
     record = CurveRecord(path=format_path(keys), table=None, diagnostics=[])
     assert keys_of(record) == tuple(keys)
+
+
+def test_output_with_a_trailing_slash_is_a_folder_made_with_its_parents(tmp_path):
+    source = tmp_path / "fx.graphics"
+    source.write_text(CURVE)
+    out = tmp_path / "new" / "deeper"
+    assert main(["convert", str(source), "--to", "json", "-o", str(out) + "/"]) == 0
+    assert (out / "fx.graphics.json").is_file() and not (tmp_path / "new" / "deeper").is_file()
+    assert main(["convert", str(source), "-o", str(tmp_path / "made" / "for" / "fx.json")]) == 0
+    assert (tmp_path / "made" / "for" / "fx.json").is_file()
+
+
+def test_curve_and_curves_files_are_targetware_and_found_in_folders(tmp_path):
+    folder = tmp_path / "assets"
+    folder.mkdir()
+    (folder / "a.curve").write_text(CURVE)
+    (folder / "b.curves").write_text(CURVE)
+    (folder / "notes.txt").write_text("not a curve\n")
+    assert main(["convert", str(folder), "--to", "json", "-o", str(tmp_path / "out")]) == 0
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["a.curve.json", "b.curves.json"]
+    assert main(["convert", str(tmp_path / "out" / "a.curve.json"), "--to", "targetware", "-o", str(tmp_path / "back") + "/"]) == 0
+    assert (tmp_path / "back" / "a.curve").read_text().startswith("c =")

@@ -14,7 +14,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from . import EXIT_ERROR, EXIT_OK, UsageError
+from . import EXIT_OK, UsageError
 from .common import print_diagnostics
 
 STDIN = "-"
@@ -119,10 +119,12 @@ def plan(args) -> tuple[list[Job], object]:
     from ..converter import converter_for_path, get_converter
 
     out = Path(args.output) if args.output else None
+    # `-o out/` names a folder (made if missing), whether or not it exists yet
+    out_is_folder = out is not None and (args.output.endswith(("/", os.sep)) or out.is_dir())
     batch = len(args.inputs) > 1 or any(Path(p).is_dir() for p in args.inputs if p != STDIN)
     if args.to:
         writer = get_converter(args.to)
-    elif out is not None and not batch and not out.is_dir():
+    elif out is not None and not batch and not out_is_folder:
         writer = converter_for_path(out, reading=False)
         if writer is None:
             raise UsageError(f"can't tell the output format from the name {out}; give --to FORMAT")
@@ -160,7 +162,7 @@ def plan(args) -> tuple[list[Job], object]:
         if batch:
             relative = source.relative_to(folder).parent if folder is not None else Path()
             target = out / relative / writer.output_name(source, reader)
-        elif out is not None and out.is_dir():
+        elif out is not None and out_is_folder:
             name = writer.output_name(source or Path("stdin"), reader)
             target = out / name
         else:
@@ -255,6 +257,7 @@ def run(args) -> int:
     values = _option_values(args)
     progress = Progress(len(jobs))
     failed = 0
+    status = EXIT_OK
     for done, job in enumerate(jobs):
         progress.show(done, job.name)
         try:
@@ -263,6 +266,7 @@ def run(args) -> int:
             progress.clear()
             print_diagnostics(error.diagnostics)
             failed += 1
+            status = max(status, error.exit_status)
             continue
         except ImportError as error:
             raise UsageError(f"{writer.name}: {error} (install the extra: pip install 'targetcurves[usd]')") from None
@@ -273,4 +277,4 @@ def run(args) -> int:
     progress.clear()
     if failed and len(jobs) > 1:
         print(f"targetcurves: {failed} of {len(jobs)} files could not be converted", file=sys.stderr)
-    return EXIT_ERROR if failed else EXIT_OK
+    return status
