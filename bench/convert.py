@@ -13,7 +13,7 @@ comparisons, both printed with the target's verdict:
 - Whole conversion, file -> .usdc: `targetcurves convert FILE -o OUT.usdc` as a function call
   (parse, read every curve once with the curve rules' verdict, author, keep the document,
   write), against a script that loads the same file with targetcurves' loader, walks its
-  curve tables, maps them by docs/usd.md#the-mapping and runs the minimal loop. This is the issue's
+  curve tables, maps them by docs/usd.md#the-spline-mapping and runs the minimal loop. This is the issue's
   comparison: a file converted against the loop that authors the same splines (a loop needs
   the file read too). Loading alone is shown for scale: both sides pay it.
 - Write stage, data model -> .usdc: the usdc converter from the loaded data model (with and
@@ -184,7 +184,7 @@ def peer_usd(jobs, out: Path) -> None:
 
 def peer_script(source: Path, out: Path) -> None:
     """What a user would write without the converter: load the file, walk its curve tables and
-    author each component's spline by docs/usd.md#the-mapping (no checks, no customData, no document)."""
+    author each component's spline by docs/usd.md#the-spline-mapping (no checks, no customData, no document)."""
 
     from targetcurves.curves import find_curve_tables
     from targetcurves.loader import Loader

@@ -281,7 +281,7 @@ KnotRow = tuple
 
 
 def knot_rows(record: CurveRecord, d: int, scale: float, problems: list[str] | None = None) -> list[KnotRow]:
-    """The knots of component d by the mapping of docs/usd.md#the-mapping. Only handles a Bezier segment
+    """The knots of component d by the mapping of docs/usd.md#the-spline-mapping. Only handles a Bezier segment
     uses are written (USD keeps no others: usda drops them). A handle behind its point
     collapses onto it (as evaluation does); a vertical handle (no width, some height) can't
     be a Ts tangent: it is written flat, and said in `problems`."""
@@ -333,7 +333,7 @@ def used_tangents_only(rows: list[KnotRow]) -> list[KnotRow]:
 
 
 def extrapolations(record: CurveRecord, d: int, scale: float) -> tuple[tuple[str, float], tuple[str, float]]:
-    """(mode, slope) before and after the knots: docs/usd.md#the-mapping."""
+    """(mode, slope) before and after the knots: docs/usd.md#the-spline-mapping."""
     xs, ys = record.input, record.output
     out = []
     for side, behaviour in (("pre", record.pre), ("post", record.post)):

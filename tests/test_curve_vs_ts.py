@@ -1,6 +1,6 @@
-"""Differential tests: targetcurves.curve.Curve against OpenUSD Ts (usd-core), by the mapping of docs/usd.md#the-mapping.
+"""Differential tests: targetcurves.curve.Curve against OpenUSD Ts (usd-core), by the mapping of docs/usd.md#the-spline-mapping.
 
-A Ts spline is built from a curve by the mapping of docs/usd.md#the-mapping (small helper below; the real
+A Ts spline is built from a curve by the mapping of docs/usd.md#the-spline-mapping (small helper below; the real
 converter lives elsewhere) and both are evaluated at knots, midpoints, random points and exact
 period boundaries. Agreement: 1e-9 relative to the curve's value range.
 
@@ -47,7 +47,7 @@ NEAR_VERTICAL = 1e-3  # min of the normalised dX/dt on a segment under which Ts 
 
 
 def ts_spline(curve: Curve, d: int = 0):
-    """The Ts spline of component d of a curve, by the mapping of docs/usd.md#the-mapping."""
+    """The Ts spline of component d of a curve, by the mapping of docs/usd.md#the-spline-mapping."""
     xs = curve.input
     ys = curve.output if curve.is_scalar else curve.output[:, d]
     n = xs.size
