@@ -87,6 +87,9 @@ class Diagnostic:
     def sort_key(self) -> tuple:
         return (self.filename, self.line, self.column, self.code)
 
+    def __str__(self) -> str:
+        return self.render()
+
 
 _VISIBLE = {code: 0x2400 + code for code in range(32)} | {9: " ", 0x7F: 0x2421}
 
@@ -136,3 +139,30 @@ class ParseError(ValueError):
 
     def render(self) -> str:
         return "\n\n".join(d.render() for d in self.diagnostics)
+
+
+class UnreadableFileError(OSError, ParseError):
+    """A file that could not be read at all (TC902): an OSError (a FileNotFoundError,
+    PermissionError, IsADirectoryError... as the system said) that is also a ParseError, so
+    that both ways of catching a failed load see it; `diagnostics` holds the TC902 diagnostic."""
+
+    def __init__(self, error: OSError, diagnostics: list[Diagnostic]):
+        OSError.__init__(self, error.errno, error.strerror or str(error), error.filename)
+        self.diagnostics = list(diagnostics)
+
+    def __str__(self) -> str:
+        return self.diagnostics[0].concise() if self.diagnostics else OSError.__str__(self)
+
+
+_UNREADABLE_KINDS: dict[type, type] = {
+    kind: type(kind.__name__, (UnreadableFileError, kind), {"__module__": __name__})
+    for kind in (FileNotFoundError, PermissionError, IsADirectoryError, NotADirectoryError)
+}
+
+
+def unreadable_file_error(error: OSError, diagnostics: list[Diagnostic]) -> UnreadableFileError:
+    """The UnreadableFileError for a system error: of the same kind (FileNotFoundError...)."""
+    for kind, ours in _UNREADABLE_KINDS.items():
+        if isinstance(error, kind):
+            return ours(error, diagnostics)
+    return UnreadableFileError(error, diagnostics)

@@ -3,27 +3,44 @@
 `include "path"` splices the entries of another file into the enclosing table where it stands
 (positional entries continue the numbering; later keys override earlier ones). Paths resolve
 against the including file's folder, then the include roots in order, and must stay inside the
-allowed roots (the project root and the include roots) unless that is switched off. Each load
-records the places it looked in without finding a file (`Loaded.probes`), so that the lint cache
-can tell when a new file would shadow the one included.
+allowed roots (the project root and the include roots) unless that is switched off.
+
+Safety: a place is resolved once (`os.path.realpath`), that real path is checked against the real
+roots, and exactly that path is opened (no symbolic link as its last part, the same file as the
+one checked, a regular file, at most `source.MAX_FILE_BYTES`): `x/../../secret` through a
+linked folder, or a link to `/dev/zero`, cannot be read. Include bombs: a table of an included
+file is built once per nesting depth and shared wherever the file is spliced again, splicing
+the same file of keys again right after itself is skipped (it changes nothing: later wins), and
+at most MAX_SPLICED_ENTRIES entries are spliced into one document.
+
+Each load records the places it looked in without finding a file (`Loaded.probes`) and the
+place each include was found at with its real path (`Loaded.places`), so that the lint cache
+can tell when a new file would shadow the one included, or a linked folder now points elsewhere.
 """
 
 from __future__ import annotations
 
+import errno
 import os
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .diagnostics import Diagnostic, ParseError
+from .diagnostics import Diagnostic, ParseError, unreadable_file_error
 from .gcpause import gc_paused
 from .model import Table
 from .parser import MAX_DEPTH, parse
-from .syntax import Boolean, Document, Include, Keyed, Nil, Number, NumberTable, Positional, String
+from .source import read_file_bytes
+from .syntax import Boolean, Document, Include, Keyed, Nil, Node, Number, NumberTable, Positional, String
 
 INCLUDE_ERROR = "TC002"
 DUPLICATE_KEY = "TC003"
+IO_ERROR = "TC902"
 #: Includes nested deeper than this are an error (SPEC §1).
 MAX_INCLUDE_DEPTH = 64
+#: At most this many entries are spliced from included files into one document, counting every
+#: entry of every table of an included file each time it is built (docs/format.md, Limits).
+MAX_SPLICED_ENTRIES = 200_000
 PROJECT_MARKERS = ("targetcurves.toml", "pyproject.toml", ".git")
 #: At most this many lines of an include chain are shown under a message.
 _CHAIN_SHOWN = 8
@@ -38,14 +55,25 @@ def find_project_root(start: Path) -> Path:
     return start
 
 
+def read_error_reason(error: OSError | ValueError) -> str:
+    """Why a file could not be read, in words (no errno numbers, no repr)."""
+    if isinstance(error, ValueError):  # os functions refuse a NUL in a path this way
+        return "the path contains a NUL character"
+    if isinstance(error, IsADirectoryError):
+        return "is a folder, not a file"
+    if error.errno == errno.ENAMETOOLONG:
+        return "the path is longer than the system allows"
+    return error.strerror or str(error)
+
+
 @dataclass
 class Loaded:
     """What loading a file gives: the table, and everything found on the way."""
 
     table: Table
-    #: errors: the file or an include could not be read (TC001, TC002)
+    #: errors: the file or an include could not be read (TC001, TC002, TC902)
     errors: list[Diagnostic] = field(default_factory=list)
-    #: findings that do not stop loading (TC003 duplicate keys, TC004 numerals)
+    #: findings that do not stop loading (TC003 duplicate keys, TC004 numerals), each place once
     notes: list[Diagnostic] = field(default_factory=list)
     #: every file read, by resolved path: the top file first
     documents: dict[str, Document] = field(default_factory=dict)
@@ -54,13 +82,45 @@ class Loaded:
     #: not found. A file appearing at one of them would change what is loaded (it would shadow
     #: the file used), which is why the lint cache checks that they are still not files.
     probes: list[str] = field(default_factory=list)
+    #: each place an include was found at (absolute, as looked in: not normalised) -> the real
+    #: path read there; the lint cache checks that each place still leads to the same file
+    places: dict[str, str] = field(default_factory=dict)
     #: with `Loader(follow_includes=False)`: the paths of the includes, as written, in order
     includes: list[str] = field(default_factory=list)
+    #: each include that failed: (the nodes that led there, top file first — include
+    #: statements, or the table that nests too deep — and its error); no nodes: the whole
+    #: document is incomplete (the expansion limit stopped it)
+    failures: list[tuple[tuple[Node, ...], Diagnostic]] = field(default_factory=list)
+    #: the system's error when the top file itself could not be read (then `errors` is TC902)
+    read_error: OSError | ValueError | None = None
 
     def raise_errors(self) -> Table:
+        """The table; or ParseError with every error (an UnreadableFileError, which is also
+        an OSError such as FileNotFoundError, when the file itself could not be read)."""
+        if self.read_error is not None:
+            error = self.read_error
+            if isinstance(error, ValueError):
+                error = OSError(errno.EINVAL, read_error_reason(error), None)
+            raise unreadable_file_error(error, self.errors)
         if self.errors:
             raise ParseError(self.errors)
         return self.table
+
+    def failure_in(self, table: Table) -> Diagnostic | None:
+        """The include error that `table` lacks the entries of, if any: an include that failed
+        inside its text, or on the way to one inside it (a table of an included file that holds a
+        failing include of its own). None when its entries are all there."""
+        where = table.span
+        for nodes, diagnostic in self.failures:
+            if not nodes:
+                return diagnostic
+            if where is None:
+                continue
+            source = where.source
+            for node in nodes:
+                if node.source is source and where.start <= node.start < where.end:
+                    return diagnostic
+        return None
 
 
 class Loader:
@@ -79,23 +139,28 @@ class Loader:
         self.follow_includes = follow_includes
         self.project_root = Path(project_root) if project_root is not None else None
         self.allow_outside_roots = allow_outside_roots
+        #: real path -> the parsed document (None: it could not be read or parsed)
         self._cache: dict[str, Document | None] = {}
 
     # ---- entry points -----------------------------------------------------------------------
 
     def load(self, path: str | Path) -> Loaded:
+        """Read a file (a regular file, at most source.MAX_FILE_BYTES) with its includes. A file
+        that cannot be read gives one TC902 error, and `read_error`."""
         path = Path(path)
         try:
-            data = path.read_bytes()
-        except OSError as error:
-            reason = error.strerror or str(error)
-            if isinstance(error, IsADirectoryError):
-                reason = "is a folder, not a file"
-            diagnostic = Diagnostic("TC001", f"cannot read the file: {reason}", path=str(path))
-            return Loaded(Table(), errors=[diagnostic])
+            data = read_file_bytes(path)
+        except (OSError, ValueError) as error:
+            message = f"cannot read the file: {read_error_reason(error)}"
+            diagnostic = Diagnostic(IO_ERROR, message, path=str(path), name="io-error")
+            return Loaded(Table(), errors=[diagnostic], read_error=error)
         return self._load_text(data, str(path), path.parent)
 
     def loads(self, text: str | bytes, path: str | Path | None = None) -> Loaded:
+        if not isinstance(text, (str, bytes, bytearray)):
+            raise TypeError(f"loads() takes the text of a file as str or bytes, not {type(text).__name__}")
+        if path is not None and not isinstance(path, (str, os.PathLike)):
+            raise TypeError(f"loads() takes the path as str or a path, not {type(path).__name__}")
         base = Path(path).parent if path is not None else Path.cwd()
         return self._load_text(text, str(path) if path is not None else None, base)
 
@@ -110,7 +175,8 @@ class Loader:
             return Loaded(Table(), errors=list(error.diagnostics))
         real = os.path.realpath(display) if display is not None else "<string>"
         job.loaded.documents[real] = document
-        job.loaded.notes.extend(document.notes)
+        for note in document.notes:
+            job.note(note)
         table = job.loaded.table
         table.node = document
         job.stack.append((real, None))
@@ -127,8 +193,22 @@ class _Job:
         self.root = root
         self.loaded = Loaded(Table())
         self.stack: list[tuple[str, Include | None]] = []
-        self.reported: set[str] = set()
         self._probed: set[str] = set()
+        self._noted: set[tuple] = set()
+        self._real_roots: list[Path] | None = None
+        #: entries spliced from included files so far (MAX_SPLICED_ENTRIES)
+        self.spliced = 0
+        self.exploded = False
+        #: (id of a TableNode of an included file, depth) -> the Table built from it, shared
+        #: wherever the file is spliced again (only tables built without an error)
+        self._built: dict[tuple[int, int], Table] = {}
+        #: (table, real path, counter) right after splicing a file that added no positional
+        #: entry: the same file spliced again at once changes nothing
+        self._last_splice: tuple[Table, str, int] | None = None
+        #: real path -> the error of a file that could not be read, for its later includes
+        self._unreadable: dict[str, str] = {}
+        #: (folder, path as written) -> what it resolved to (each include resolved once a load)
+        self._resolved: dict[tuple[str, str], tuple[str, str, tuple[int, int]]] = {}
 
     def chain_notes(self) -> tuple[str, ...]:
         """"in the file included at a.graphics:3:1" for each include on the way here, the
@@ -143,12 +223,37 @@ class _Job:
             notes[_CHAIN_SHOWN - 3 : -2] = [f"… {hidden} more includes …"]
         return tuple(notes)
 
+    def chain_nodes(self, last: Node | None) -> tuple[Node, ...]:
+        nodes: list[Node] = [include for _, include in self.stack if include is not None]
+        if last is not None:
+            nodes.append(last)
+        return tuple(nodes)
+
+    def note(self, diagnostic: Diagnostic) -> None:
+        """A finding that does not stop loading, once per place (a file spliced twenty times
+        has its duplicate keys reported once)."""
+        span = diagnostic.span
+        key = (diagnostic.code, diagnostic.message, span.path, span.start, span.end) if span is not None else None
+        if key is not None:
+            if key in self._noted:
+                return
+            self._noted.add(key)
+        self.loaded.notes.append(diagnostic)
+
     def fill(self, table: Table, entries, folder: Path, counter: list[int], depth: int) -> None:
         """Add `entries` to `table`; `counter` is the last positional index used (shared with
         the entries of included files, which continue the numbering)."""
+        if len(self.stack) > 1:
+            if self.exploded:
+                return
+            self.spliced += len(entries)
+            if self.spliced > MAX_SPLICED_ENTRIES:
+                self.explode()
+                return
         for entry in entries:
             kind = type(entry)
             if kind is Keyed:
+                self._last_splice = None
                 key = entry.key.value
                 if key in table:
                     self._duplicate(table, key, entry)
@@ -158,6 +263,7 @@ class _Job:
                 else:
                     table._set(key, value, entry)
             elif kind is Positional:
+                self._last_splice = None
                 counter[0] += 1
                 index = counter[0]
                 if index in table:
@@ -174,15 +280,21 @@ class _Job:
             return None
         if kind is NumberTable:
             if depth + (2 if node.nested else 1) > MAX_DEPTH:
-                self.error(node, f"tables nested deeper than {MAX_DEPTH} levels (counting included files)", brace=True)
+                self.too_deep(node)
                 return Table()
             if not node.nested:
                 return Table._of_numbers(node.values, node, None)
             return Table._of_matrix(node.values, node)
         # TableNode: nesting is limited per file by the lexer; across includes, here.
         if depth + 1 > MAX_DEPTH:
-            self.error(node, f"tables nested deeper than {MAX_DEPTH} levels (counting included files)", brace=True)
+            self.too_deep(node)
             return Table()
+        shared = len(self.stack) > 1
+        if shared:
+            built = self._built.get((id(node), depth))
+            if built is not None:
+                return built
+            errors_before = len(self.loaded.errors)
         table = Table()
         table.node = node
         head = node.head
@@ -192,6 +304,10 @@ class _Job:
             table._seq = list(head.values)
             table._head = head
             self.fill(table, node.entries_after_head, folder, [len(head.values)], depth + 1)
+        if shared and len(self.loaded.errors) == errors_before and not self.exploded:
+            # Built without an error, it is what the same node gives at this depth anywhere:
+            # no include below it can meet a file on the stack (that would have been a cycle).
+            self._built[(id(node), depth)] = table
         return table
 
     def _duplicate(self, table: Table, key, entry) -> None:
@@ -205,7 +321,7 @@ class _Job:
         else:
             span = first.span
         shown = key if isinstance(key, str) else f"[{key}]"
-        self.loaded.notes.append(
+        self.note(
             Diagnostic(
                 DUPLICATE_KEY,
                 f"key `{shown}` is given twice in one table; the later value wins",
@@ -215,10 +331,35 @@ class _Job:
             )
         )
 
-    def error(self, node, message: str, brace: bool = False) -> None:
-        """An include error at `node` (with `brace`, at the opening brace of a table)."""
+    def error(self, node, message: str, brace: bool = False) -> Diagnostic:
+        """An include error at `node` (with `brace`, at the opening brace of a table); the
+        entries it stands for are missing (`Loaded.failures`)."""
         span = node.source.span(node.start, node.start + 1) if brace else node.span
-        self.loaded.errors.append(Diagnostic(INCLUDE_ERROR, message, span, notes=self.chain_notes()))
+        diagnostic = Diagnostic(INCLUDE_ERROR, message, span, notes=self.chain_notes())
+        self.loaded.errors.append(diagnostic)
+        self.loaded.failures.append((self.chain_nodes(node), diagnostic))
+        return diagnostic
+
+    def too_deep(self, node) -> None:
+        self.error(node, f"tables nested deeper than {MAX_DEPTH} levels (counting included files)", brace=True)
+
+    def explode(self) -> None:
+        """The expansion limit is reached: say so once, at the include being spliced, naming
+        the chain of files; nothing more is spliced from any include."""
+        self.exploded = True
+        names = " → ".join(os.path.basename(real) for real, _ in self.stack)
+        include = self.stack[-1][1]
+        assert include is not None  # only entries of included files count
+        span = include.span
+        diagnostic = Diagnostic(
+            INCLUDE_ERROR,
+            f"includes splice more than {MAX_SPLICED_ENTRIES:,} entries into one document "
+            f"(each include splices the whole file again): {names}",
+            span,
+            notes=self.chain_notes()[1:],
+        )
+        self.loaded.errors.append(diagnostic)
+        self.loaded.failures.append(((), diagnostic))
 
     # ---- includes ---------------------------------------------------------------------------
 
@@ -227,52 +368,88 @@ class _Job:
         if not self.loader.follow_includes:
             self.loaded.includes.append(target)
             return
+        if self.exploded:
+            return
         if len(self.stack) > MAX_INCLUDE_DEPTH:
             self.error(entry, f"includes nested deeper than {MAX_INCLUDE_DEPTH} files")
             return
-        resolved = self.resolve(entry, target, folder)
-        if resolved is None:
-            return
-        real = os.path.realpath(resolved)
+        found = self._resolved.get((str(folder), target))
+        if found is None:
+            found = self.resolve(entry, target, folder)
+            if found is None:
+                return
+            self._resolved[(str(folder), target)] = found
+        display, real, identity = found
         chain = [p for p, _ in self.stack]
         if real in chain:
             names = [os.path.basename(p) for p in chain[chain.index(real) :]] + [os.path.basename(real)]
             self.error(entry, "include cycle: " + " → ".join(names))
             return
-        document = self.document(entry, resolved, real)
+        if self._last_splice is not None:
+            last_table, last_real, last_counter = self._last_splice
+            if last_table is table and last_real == real and last_counter == counter[0]:
+                return  # the same keys set to the same values again: later wins, nothing changes
+        document = self.document(entry, display, real, identity)
         if document is None:
             return
+        before = counter[0]
         self.stack.append((real, entry))
         try:
-            self.fill(table, document.entries, resolved.parent, counter, depth)
+            self.fill(table, document.entries, Path(display).parent, counter, depth)
         finally:
             self.stack.pop()
+        self._last_splice = (table, real, before) if counter[0] == before and not self.exploded else None
 
-    def resolve(self, entry: Include, target: str, folder: Path) -> Path | None:
+    def resolve(self, entry: Include, target: str, folder: Path) -> tuple[str, str, tuple[int, int]] | None:
+        """(the path to name the file by, its real path, its (device, inode)), or None after
+        reporting why not. The real path is what is checked and what is opened."""
         loader = self.loader
         if not target:
             self.error(entry, "include of an empty file name")
             return None
+        if "\x00" in target:
+            self.error(entry, "include path with a NUL character")
+            return None
         candidate = Path(target)
         if candidate.is_absolute():
             if not loader.allow_outside_roots:
-                self.error(entry, f'absolute include path `{target}` is refused: give it relative to the including file or an include root')
+                self.error(
+                    entry,
+                    f"absolute include path `{target}` is refused: "
+                    "give it relative to the including file or an include root",
+                )
                 return None
             places = [candidate]
         else:
             places = [folder / candidate] + [root / candidate for root in loader.include_roots]
         for place in places:
-            if not place.is_file():
+            try:
+                real = os.path.realpath(place)
+                status = os.stat(real)
+            except OSError as error:
+                if error.errno in (errno.ENOENT, errno.ENOTDIR):
+                    self.probed(place)
+                    continue
+                self.error(entry, f"cannot look for included file `{target}` at `{place}`: {read_error_reason(error)}")
+                return None
+            if stat.S_ISDIR(status.st_mode):
                 self.probed(place)
                 continue
-            if not loader.allow_outside_roots and not self.allowed(place):
+            if not loader.allow_outside_roots and not self.allowed(real):
                 self.error(
                     entry,
                     f"include `{target}` resolves outside the allowed folders "
                     f"(the project root {self.root} and the include roots)",
                 )
                 return None
-            return Path(os.path.normpath(place))
+            if not stat.S_ISREG(status.st_mode):
+                self.error(entry, f"included `{target}` is not a regular file (a FIFO, socket or device)")
+                return None
+            display = os.path.normpath(place)
+            if os.path.realpath(display) != real:  # `..` after a linked folder: name the real file
+                display = real
+            self.loaded.places[os.path.join(os.getcwd(), place)] = real
+            return display, real, (status.st_dev, status.st_ino)
         looked = ", ".join(str(p.parent) or "." for p in places)
         self.error(entry, f"included file `{target}` not found (looked in {looked})")
         return None
@@ -286,33 +463,50 @@ class _Job:
             self._probed.add(probe)
             self.loaded.probes.append(probe)
 
-    def allowed(self, place: Path) -> bool:
-        real = Path(os.path.realpath(place))
-        for root in [self.root, *self.loader.include_roots]:
-            if real.is_relative_to(Path(os.path.realpath(root))):
-                return True
-        return False
+    def allowed(self, real: str) -> bool:
+        """Is a real path (no links, no `..`) inside the real project root or an include root?"""
+        if self._real_roots is None:
+            self._real_roots = [Path(os.path.realpath(root)) for root in [self.root, *self.loader.include_roots]]
+        path = Path(real)
+        return any(path.is_relative_to(root) for root in self._real_roots)
 
-    def document(self, entry: Include, resolved: Path, real: str) -> Document | None:
+    def document(self, entry: Include, display: str, real: str, identity: tuple[int, int]) -> Document | None:
         cache = self.loader._cache
         if real in cache:
             document = cache[real]
+            if document is None and real in self._unreadable:
+                self.error(entry, self._unreadable[real])
+            elif document is None:  # its syntax errors are reported once, in the file
+                self.loaded.failures.append((self.chain_nodes(entry), self._first_error_of(real)))
         else:
             document = None
             try:
-                document = parse(resolved.read_bytes(), str(resolved))
+                data = read_file_bytes(real, follow_symlinks=False, identity=identity)
+                document = parse(data, display)
             except OSError as error:
-                self.error(entry, f"cannot read included file `{resolved}`: {error.strerror or error}")
+                message = f"cannot read included file `{display}`: {read_error_reason(error)}"
+                self._unreadable[real] = message
+                self.error(entry, message)
             except ParseError as error:
-                notes = (f"in the file included at {entry.span.path}:{entry.span.line}:{entry.span.column}",) + self.chain_notes()
+                span = entry.span
+                notes = (f"in the file included at {span.path}:{span.line}:{span.column}",) + self.chain_notes()
                 for diagnostic in error.diagnostics:
                     diagnostic.notes = diagnostic.notes + notes
                     self.loaded.errors.append(diagnostic)
+                if error.diagnostics:
+                    self.loaded.failures.append((self.chain_nodes(entry), error.diagnostics[0]))
             cache[real] = document
         if document is not None and real not in self.loaded.documents:
             self.loaded.documents[real] = document
-            self.loaded.notes.extend(document.notes)
+            for note in document.notes:
+                self.note(note)
         return document
+
+    def _first_error_of(self, real: str) -> Diagnostic:
+        for diagnostic in self.loaded.errors:
+            if diagnostic.span is not None and os.path.realpath(diagnostic.span.path) == real:
+                return diagnostic
+        return self.loaded.errors[0] if self.loaded.errors else Diagnostic(INCLUDE_ERROR, f"`{real}` could not be read")
 
 
 # ---- the public functions ---------------------------------------------------------------------
@@ -325,5 +519,9 @@ def loads(text: str | bytes, path: str | Path | None = None, include_roots=()) -
 
 
 def load(path: str | Path, include_roots=(), project_root=None, allow_outside_roots=False) -> Table:
-    """Read a file with its includes. Raises ParseError carrying every error found."""
+    """Read a file with its includes. Raises ParseError carrying every error found; a file that
+    cannot be read raises UnreadableFileError, which is also the OSError the system gave
+    (FileNotFoundError, PermissionError, IsADirectoryError...) and a ParseError."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"load() takes a path (str or os.PathLike), not {type(path).__name__}")
     return Loader(include_roots, project_root, allow_outside_roots).load(path).raise_errors()

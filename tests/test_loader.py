@@ -279,12 +279,17 @@ def test_nesting_limit_counts_number_tables_across_includes(project):
     load(main)
 
 
-def test_unreadable_top_file_is_an_error_not_a_traceback(tmp_path):
+def test_unreadable_top_file_is_tc902_not_a_traceback(tmp_path):
     loaded = Loader().load(tmp_path / "missing.graphics")
-    assert loaded.errors[0].code == "TC001" and "cannot read the file" in loaded.errors[0].message
-    with pytest.raises(ParseError):
+    assert loaded.errors[0].code == "TC902" and "cannot read the file" in loaded.errors[0].message
+    with pytest.raises(FileNotFoundError) as raised:
         load(tmp_path / "missing.graphics")
+    assert isinstance(raised.value, ParseError)  # both ways of catching a failed load see it
+    assert raised.value.diagnostics[0].code == "TC902"
+    assert str(raised.value).endswith("TC902 cannot read the file: No such file or directory")
     assert "is a folder" in Loader().load(tmp_path).errors[0].message
+    with pytest.raises(IsADirectoryError):
+        load(tmp_path)
 
 
 def test_invalid_utf8_in_an_included_file(project):
