@@ -13,6 +13,12 @@ form it understands:
 - lupa (real Lua 5.4): `execute("return {...}")` plus conversion to Python objects
 - slpp (pure-Python Lua-table decoder) on the Lua-compatible form (1 MB only: it is slow)
 
+A second table measures peak memory by kind of content (`--memory`; part of every run): a file
+made of nothing but one kind (strings, keys, empty tables, `{1}, `, comments ...), each read in
+its own subprocess, tracemalloc's peak and the growth of the resident set (ru_maxrss) both
+divided by the file's size. docs/format.md (Limits) states the bound these stay under, and
+tests/test_parse_memory.py holds it on small files of the same kinds (MEMORY_KINDS below).
+
 Every measurement runs in a fresh subprocess: time is the best of several runs, in CPU time of
 the process (the machine is shared: wall time measures the neighbours too); peak memory is
 tracemalloc's peak during one more run (what parsing allocates at most, the result it keeps
@@ -38,6 +44,47 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 # ---- content -----------------------------------------------------------------------------------
+
+#: One kind of content each, about `n` bytes: what costs the parser most per byte of input.
+MEMORY_KINDS = {
+    "numbers `1, `": lambda n: "t = { " + "1, " * (n // 3) + "}",
+    "mixed numerals `1, .5, `": lambda n: "t = { " + "1, .5, " * (n // 7) + "}",
+    'strings `"ab", `': lambda n: "t = { " + '"ab", ' * (n // 6) + "}",
+    "distinct strings": lambda n: "t = { " + "".join(f'"s{i}", ' for i in range(n // 10)) + "}",
+    "booleans `true, `": lambda n: "t = { " + "true, " * (n // 6) + "}",
+    "keys `k1 = 1`": lambda n: "".join(f"k{i} = 1\n" for i in range(n // 10)),
+    "tables of one `{1}, `": lambda n: "t = { " + "{1}, " * (n // 5) + "}",
+    "rows `{1, 2}, `": lambda n: "t = { " + "{1, 2}, " * (n // 8) + "}",
+    "empty tables `{}, `": lambda n: "t = { " + "{}, " * (n // 4) + "}",
+    "keyed tables `{a=1}, `": lambda n: "t = { " + "{a=1}, " * (n // 7) + "}",
+    "comments `--c`": lambda n: "--c\n" * (n // 4) + "a = 1",
+    "one line of a curve file": lambda n: " ".join(
+        f"c{i} = {{ input = {{ 0, 1 }} output = {{ 0, 1 }} interpolation = \"bezier\" }}" for i in range(n // 70)
+    ),
+}
+
+
+def memory_of(kind: str, size: int) -> dict:
+    """Peak memory of `targetcurves.loads` on `size` bytes of one kind, in this process:
+    tracemalloc's peak and the resident set's growth, each as a multiple of the input."""
+    import resource
+    import tracemalloc
+
+    import targetcurves
+
+    text = MEMORY_KINDS[kind](size)
+    targetcurves.loads("a = 1")  # Lark's tables are set up once, not counted
+    start = time.process_time()
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    result = targetcurves.loads(text)
+    seconds = time.process_time() - start
+    rss = (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) * 1024
+    del result
+    tracemalloc.start()
+    result = targetcurves.loads(text)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    return {"bytes": len(text), "traced": peak / len(text), "rss": rss / len(text), "seconds": seconds}
 
 
 def _numeral(rng: random.Random, scale: float) -> float | int:
@@ -190,6 +237,20 @@ def _job(tool: str):
     raise ValueError(tool)
 
 
+def memory_table(size: int) -> None:
+    print(f"\n## peak memory by kind of content, {size / 1e6:.1f} MB each (a subprocess per kind)")
+    print(f"{'content':<28} {'MB/s':>7} {'traced peak ÷ file':>19} {'RSS growth ÷ file':>18}")
+    for kind in MEMORY_KINDS:
+        done = subprocess.run(
+            [sys.executable, __file__, "--memory-child", kind, str(size)], capture_output=True, text=True, check=False
+        )
+        if done.returncode != 0:
+            raise SystemExit(f"{kind} failed:\n{done.stderr}")
+        result = json.loads(done.stdout)
+        speed = result["bytes"] / 1e6 / max(result["seconds"], 1e-9)
+        print(f"{kind:<28} {speed:7.1f} {result['traced']:18.1f}x {result['rss']:17.1f}x")
+
+
 def _child(tool: str, path: str, repeats: int) -> None:
     import tracemalloc
 
@@ -247,10 +308,18 @@ def main() -> None:
     if len(sys.argv) > 1 and sys.argv[1] == "--child":
         _child(sys.argv[2], sys.argv[3], int(sys.argv[4]))
         return
+    if len(sys.argv) > 1 and sys.argv[1] == "--memory-child":
+        sys.path.insert(0, str(ROOT))
+        print(json.dumps(memory_of(sys.argv[2], int(sys.argv[3]))))
+        return
     cli = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     cli.add_argument("--quick", action="store_true", help="1 MB only, fewer repeats")
     cli.add_argument("--sizes", default=None, help="comma-separated sizes in MB (default 1,10)")
+    cli.add_argument("--memory", type=float, default=None, metavar="MB", help="only the memory table, MB per kind")
     args = cli.parse_args()
+    if args.memory is not None:
+        memory_table(int(args.memory * 1_000_000))
+        return
     sizes = [float(s) for s in (args.sizes or ("1" if args.quick else "1,10")).split(",")]
     tools = ["json.loads", "targetcurves", "targetcurves+to_python", "lupa (Lua 5.4)", "slpp"]
     with tempfile.TemporaryDirectory() as folder:
@@ -285,6 +354,7 @@ def main() -> None:
                     f"{tool:<26} {form:>10} {nbytes / 1e6 / seconds:8.1f} {seconds * 1e3:7.0f}ms"
                     f" {'1/%.2f' % (seconds / json_seconds):>13} {peak_mb:8.1f} {peak_mb * 1e6 / nbytes:10.1f}x"
                 )
+    memory_table(1_000_000 if args.quick else 2_000_000)
     print("\n## start-up (median of 15 runs, wall)")
     for label, wall in startup(15):
         print(f"{label:<42} {wall * 1e3:6.0f} ms")

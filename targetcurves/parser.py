@@ -147,6 +147,9 @@ class ParseState:
         self.error_lines: set[int] = set()
         self.closed_unopened = False
         self.last_error_line = 0
+        #: each distinct string value and key once: real files repeat a few names thousands of
+        #: times (`input`, `"bezier"`), and a file of strings then costs a pointer per repeat
+        self.strings: dict[str, str] = {}
 
     def error(self, start: int, end: int, message: str, code: str = SYNTAX_ERROR) -> None:
         line = self.source.line_col(start)[0]
@@ -217,6 +220,7 @@ class _Builder:
         value = _unescape(token.value[1:-1], token.start_pos + 1, bad)
         for start, end, message in bad:
             st.semantic_error(start, end, message)
+        value = st.strings.setdefault(value, value)
         return String(st.source, token.start_pos, token.end_pos, value)
 
     def true(self, children):
@@ -250,7 +254,9 @@ class _Builder:
     # -- keys
     def name_key(self, children):
         t = children[0]
-        return Key(self.state.source, t.start_pos, t.end_pos, t.value, "name")
+        st = self.state
+        name = st.strings.setdefault(t.value, t.value)
+        return Key(st.source, t.start_pos, t.end_pos, name, "name")
 
     def string_key(self, children):
         t = children[0]
