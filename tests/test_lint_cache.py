@@ -236,3 +236,39 @@ def test_an_entry_without_probes_is_a_miss(here):
         del entry["probes"]  # as written before probes were recorded
     data_file.write_text(json.dumps(data))
     assert not any(run()[1].values())
+
+
+@pytest.mark.skipif(not hasattr(os, "symlink"), reason="no symbolic links here")
+def test_re_pointing_a_linked_include_folder_misses_even_with_the_same_bytes(here):
+    # uses -> lib/x.curves, lib a link to v1 then to v2: the same bytes in both, other files
+    for version in ("v1", "v2"):
+        (here / "versions" / version).mkdir(parents=True)
+        (here / "versions" / version / "x.curves").write_text(GOOD)
+    os.symlink(here / "versions" / "v1", here / "lib")
+    write(here, {"via.graphics": 'fx = {\n  include "lib/x.curves"\n}\n'})
+    run()
+    report, hits = run()
+    assert hits["via.graphics"]
+    entries = json.loads((here / ".targetcurves_cache" / "lint-v2.json").read_text())["entries"]
+    assert entries[str(here / "via.graphics")]["places"] == {str(here / "lib/x.curves"): str(here / "versions/v1/x.curves")}
+    os.unlink(here / "lib")
+    os.symlink(here / "versions" / "v2", here / "lib")
+    _, hits = run()
+    assert hits["via.graphics"] is False
+
+
+def test_a_file_replaced_by_one_with_the_same_size_and_time_is_read_again(here, monkeypatch):
+    for path in here.glob("*.*"):
+        _age(path)
+    run()
+    status = (here / "a.curve").stat()
+    replacement = here / "new.tmp"
+    replacement.write_text(BAD_ORDER.replace("1, 0", "2, 0"))  # same size
+    os.utime(replacement, ns=(status.st_atime_ns, status.st_mtime_ns))  # same time
+    os.replace(replacement, here / "a.curve")  # another inode (and change time)
+    reads = []
+    real = engine.read_stamped
+    monkeypatch.setattr(engine, "read_stamped", lambda p: reads.append(p) or real(p))
+    report, hits = run()
+    assert hits["a.curve"] is False and any(p.endswith("a.curve") for p in reads)
+    assert "input 2 (0) is less than input 1 (2)" in [f.message for f in report.findings][0]

@@ -6,9 +6,13 @@ fingerprint and the linter's fingerprint (the version, and the size and time of 
 package's source files, so that an edited checkout never reads stale results), and the hash of
 each included file, all checked on use, and the places includes looked in before the file
 they found (a file appearing at one of them would now be included instead): each must still
-not be a file, one stat call each. As git does with its index, a file whose size and
-modification time equal those recorded when it was hashed, and whose time was then at least
-2 s old, is taken as unchanged without reading it again; any other file is read and hashed.
+not be a file, one stat call each; and each include by the place it was found at, as written
+(not normalised, so through any linked folder): each must still resolve to the same real file
+(re-pointing a linked include folder is a miss even when both targets hold the same bytes).
+As git does with its index, a file whose size, modification time, change time and inode
+equal those recorded when it was hashed, and whose time was then at least 2 s old, is taken as
+unchanged without reading it again (a file replaced by another, or touched by `chmod` or a
+rename over it, is read again); any other file is read and hashed.
 Results with an include error are not cached (a missing file may appear).
 
 The cache is one JSON file (never pickle: a cache folder may come from anyone), read once and
@@ -28,7 +32,7 @@ from .engine import FileResult, content_hash
 from .findings import Finding
 
 CACHE_DIR_NAME = ".targetcurves_cache"
-_FORMAT = 2
+_FORMAT = 3
 _FILE = "lint-v2.json"
 #: A stamp is trusted only when the file's time is this much older than its reading (coarse
 #: file-system clocks tick in up to 2 s).
@@ -94,6 +98,8 @@ class LintCache:
         self._hashes: dict[str, str] = {}
         #: the places known to be still without a file, in this run
         self._absent: dict[str, bool] = {}
+        #: place as written -> the real path it resolves to now, in this run
+        self._leads: dict[str, str] = {}
         #: files found unchanged by their content whose stamps can now be trusted
         self.restamped: dict[str, list[int]] = {}
         self._load()
@@ -126,8 +132,14 @@ class LintCache:
         same = False
         try:
             status = os.stat(path)
-            size, mtime, read_at = stamp
-            if status.st_size == size and status.st_mtime_ns == mtime and read_at - mtime >= RACY_NS:
+            size, mtime, read_at, ctime, inode = stamp
+            if (
+                status.st_size == size
+                and status.st_mtime_ns == mtime
+                and status.st_ctime_ns == ctime
+                and status.st_ino == inode
+                and read_at - mtime >= RACY_NS
+            ):
                 same = True
             else:
                 from .engine import read_stamped
@@ -148,6 +160,13 @@ class LintCache:
             known = self._absent[path] = not os.path.isfile(path)
         return known
 
+    def _still_leads(self, place: str, real: str) -> bool:
+        """Does the place an include was found at, as written, still resolve to that file?"""
+        known = self._leads.get(place)
+        if known is None:
+            known = self._leads[place] = os.path.realpath(place)
+        return known == real
+
     def lookup(self, path: str, settings_fingerprint: str, absolute: str | None = None) -> FileResult | None:
         """The cached result for the file as it is now, with these settings, or None."""
         absolute = absolute or os.path.abspath(path)
@@ -166,6 +185,9 @@ class LintCache:
             probes = entry["probes"]
             if not all(isinstance(probe, str) and self._still_absent(probe) for probe in probes):
                 return None
+            places = entry["places"]
+            if not all(self._still_leads(place, real) for place, real in places.items()):
+                return None
             findings = [Finding.from_record(_named(record, path)) for record in entry["findings"]]
         except Exception:  # an entry is data from disk: whatever is wrong with it, it is a miss
             return None
@@ -176,8 +198,8 @@ class LintCache:
                 d: [values[0], *self.restamped[d]] if d in self.restamped else values for d, values in dependencies.items()
             }
             self.changed[absolute] = refreshed
-        return FileResult(path, findings, entry["hash"], dict(dependencies), probes=list(probes), cacheable=True,
-                          from_cache=True, stamp=entry["stamp"])
+        return FileResult(path, findings, entry["hash"], dict(dependencies), probes=list(probes), places=dict(places),
+                          cacheable=True, from_cache=True, stamp=entry["stamp"])
 
     def store(self, result: FileResult, settings_fingerprint: str) -> None:
         if not result.cacheable or result.content_hash is None or result.stamp is None:
@@ -189,6 +211,7 @@ class LintCache:
             "stamp": result.stamp,
             "dependencies": result.dependencies,
             "probes": result.probes,
+            "places": result.places,
             "findings": [_unnamed(f.to_record(), top) for f in result.findings],
         }
 

@@ -27,12 +27,12 @@ def content_hash(data: bytes) -> str:
 
 
 def read_stamped(path: str) -> tuple[bytes, list[int]]:
-    """A file's bytes, and its stamp: [size, mtime_ns, when it was read (ns)]. The cache uses
-    the stamp as git uses its index: a file whose size and time are unchanged, and whose time
-    was well before it was read, need not be read and hashed again."""
+    """A file's bytes, and its stamp: [size, mtime_ns, when it was read (ns), ctime_ns, inode].
+    The cache uses the stamp as git uses its index: a file whose size, times and inode are
+    unchanged, and whose time was well before it was read, need not be read and hashed again."""
     with open(path, "rb") as handle:
         status = os.fstat(handle.fileno())
-        stamp = [status.st_size, status.st_mtime_ns, time.time_ns()]
+        stamp = [status.st_size, status.st_mtime_ns, time.time_ns(), status.st_ctime_ns, status.st_ino]
         return handle.read(), stamp
 
 
@@ -46,6 +46,9 @@ class FileResult:
     #: the places includes looked in and found no file (Loaded.probes): the result holds only
     #: while they are still not files
     probes: list[str] = field(default_factory=list)
+    #: each place an include was found at -> its real path (Loaded.places): the result holds
+    #: only while each place still leads there (a linked folder re-pointed does not)
+    places: dict[str, str] = field(default_factory=dict)
     cacheable: bool = False
     #: --fix / --diff: fixes applied, the diff, and why some fixes were not applied
     fixed: int = 0
@@ -151,6 +154,7 @@ def lint_file(path: str, settings: Settings, *, fix: bool = False, unsafe: bool 
         return result
     result.dependencies = _dependencies(checked.loaded)
     result.probes = list(checked.loaded.probes)
+    result.places = dict(checked.loaded.places)
     result.cacheable = not any(d.code == INCLUDE_ERROR for d in checked.loaded.errors) and result.fixed == 0
     return result
 
@@ -195,5 +199,5 @@ def _dependencies(loaded: Loaded) -> dict[str, list]:
             data, stamp = read_stamped(real)
             found[real] = [content_hash(data), *stamp]
         except OSError:
-            found[real] = ["", -1, -1, -1]
+            found[real] = ["", -1, -1, -1, -1, -1]
     return found
