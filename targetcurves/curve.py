@@ -82,11 +82,18 @@ class HandleCorrection(NamedTuple):
     in_handle: tuple[float, float]
 
 
+class NotNumbersError(TypeError, ValueError):
+    """Numbers were expected and something else came (None, a string): a TypeError, and a
+    ValueError as the API's invalid arguments have always been."""
+
+
 def _float_array(value: Any, what: str) -> np.ndarray:
     if isinstance(value, (str, bytes)):
         raise ValueError(f"{what} must be numbers, not a string")  # noqa: TRY004 - the API's error
     try:
         arr = np.array(value, dtype=float)
+    except OverflowError:  # a Python int beyond any float: 10**400
+        raise ValueError(f"{what} must contain only finite numbers (one is too large for a float)") from None
     except (TypeError, ValueError) as exc:
         raise ValueError(f"{what} must contain only numbers ({exc})") from None
     probe = np.asarray(value)
@@ -95,6 +102,28 @@ def _float_array(value: Any, what: str) -> np.ndarray:
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{what} must contain only finite numbers")
     return arr
+
+
+def _inputs(x: Any) -> np.ndarray:
+    """The inputs of an evaluation as floats: numbers or arrays of them, nothing else (a string
+    or None is a TypeError, not a number parsed or a NaN made up)."""
+    if x is None or isinstance(x, (str, bytes)):
+        raise NotNumbersError(f"x must be a number or an array of numbers, not {type(x).__name__}")
+    probe = np.asarray(x)
+    if probe.dtype.kind in "iuf":
+        return probe.astype(float, copy=False)
+    if probe.dtype.kind == "O":
+        odd = [v for v in probe.ravel() if v is None or isinstance(v, (str, bytes, bool))]
+        if odd:
+            raise NotNumbersError(f"x must be numbers, not {type(odd[0]).__name__}")
+        try:
+            return np.asarray(x, dtype=float)
+        except OverflowError:
+            raise ValueError("x must be finite numbers (one is too large for a float)") from None
+        except (TypeError, ValueError) as exc:
+            raise NotNumbersError(f"x must be numbers ({exc})") from None
+    kind = {"b": "booleans", "U": "strings", "S": "bytes", "c": "complex numbers"}.get(probe.dtype.kind, str(probe.dtype))
+    raise NotNumbersError(f"x must be numbers, not {kind}")
 
 
 def _readonly(arr: np.ndarray) -> np.ndarray:
@@ -284,7 +313,8 @@ class Curve:
         if n < 1:
             raise ValueError("a curve needs at least one point (input is empty)")
         if n > 1:
-            steps = np.diff(xs)
+            with np.errstate(over="ignore"):  # an overflowing span is refused below
+                steps = np.diff(xs)
             if not np.all(steps > 0):
                 i = int(np.flatnonzero(~(steps > 0))[0])
                 raise ValueError(
@@ -351,7 +381,17 @@ class Curve:
         self._tout = None if tout is None else _readonly(tout)
         self._x0 = float(xs[0])
         self._x1 = float(xs[-1])
-        self._L = self._x1 - self._x0
+        with np.errstate(all="ignore"):
+            self._L = self._x1 - self._x0
+            spans = (("input", np.diff(xs)), ("input", np.array([self._L])), ("output", np.diff(Y, axis=0)))
+            if tin is not None and tout is not None:
+                spans += (("in_tangent", tin[:, 0::2] - xs[:, None]), ("out_tangent", tout[:, 0::2] - xs[:, None]))
+            for what, span in spans:
+                if not np.all(np.isfinite(span)):
+                    raise ValueError(
+                        f"{what} spans more than the largest float (differences of its values overflow): "
+                        "scale the curve down"
+                    )
         if n > 1:
             with np.errstate(all="ignore"):
                 self._slope_pre = (Y[1] - Y[0]) / (xs[1] - xs[0])
@@ -776,12 +816,12 @@ class Curve:
         """
         if nu not in (0, 1) or isinstance(nu, bool):
             raise ValueError(f"nu must be 0 or 1, got {nu!r}")
-        try:
-            xa = np.asarray(x, dtype=float)
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"x must be numbers ({exc})") from None
+        xa = _inputs(x)
         flat = np.ascontiguousarray(xa).ravel()
         res = self._evaluate(flat, nu)
+        # (a derivative may be infinite: a vertical tangent; a value never, at a finite input)
+        if nu == 0 and not np.isfinite(res).all() and np.isfinite(flat).all():
+            raise ValueError("the curve's values overflow a float at these inputs: scale the curve down")
         if self._scalar:
             res = res[:, 0]
             if xa.ndim == 0:

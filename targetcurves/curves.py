@@ -735,6 +735,8 @@ def curve_from_table(table: Table, path: str = "") -> Curve:
 def find_curves(table: Table) -> dict[str, Curve]:
     """Every usable curve of a document by dotted path (unusable ones are left out: lint them,
     or use `read_curves` to see why)."""
+    if not isinstance(table, Table):
+        raise TypeError(f"find_curves() takes a Table (from targetcurves.load or loads), not {type(table).__name__}")
     curves = {}
     for record in read_curves(table):
         if record.usable:
