@@ -122,7 +122,8 @@ def _inputs(x: Any) -> np.ndarray:
             raise ValueError("x must be finite numbers (one is too large for a float)") from None
         except (TypeError, ValueError) as exc:
             raise NotNumbersError(f"x must be numbers ({exc})") from None
-    kind = {"b": "booleans", "U": "strings", "S": "bytes", "c": "complex numbers"}.get(probe.dtype.kind, str(probe.dtype))
+    names = {"b": "booleans", "U": "strings", "S": "bytes", "c": "complex numbers"}
+    kind = names.get(probe.dtype.kind, str(probe.dtype))
     raise NotNumbersError(f"x must be numbers, not {kind}")
 
 
