@@ -166,7 +166,9 @@ class Lexer:
             elif kind == "RBRACE":
                 state.closed_unopened = not open_braces
                 if open_braces:
-                    open_braces.pop()
+                    opened = open_braces.pop()
+                    if state.unclosed_suspect is None:
+                        state.unclosed_suspect = closes_an_outer_table(text, opened, start)
             # The token's own string stays empty: its text is `value` (a large table of numbers
             # is not copied twice).
             token = new(token_class, "")
@@ -178,6 +180,25 @@ class Lexer:
             state.prev = state.last
             state.last = token
             yield token
+
+
+def closes_an_outer_table(text: str, opened: int, closing: int) -> tuple[int, int] | None:
+    """(opened, closing) when the `}` at `closing`, first on its line, is indented less than the
+    line on which the `{` it closes (at `opened`) stands: then it was most likely written for an
+    outer table, and that `{` is the one left open (what an unclosed table is blamed on). Cost:
+    the indentation of two lines, for a `}` that starts its line only."""
+    j = closing - 1
+    while j >= 0 and text[j] in " \t":
+        j -= 1
+    if j >= 0 and text[j] not in "\r\n":
+        return None  # not the first thing on its line: no indentation to go by
+    line_start = max(text.rfind("\n", 0, opened), text.rfind("\r", 0, opened)) + 1
+    if line_start > j:
+        return None  # opened on the same line
+    k = line_start
+    while k < opened and text[k] in " \t":
+        k += 1
+    return (opened, closing) if closing - j - 1 < k - line_start else None
 
 
 # What a reader would take for one malformed numeral: `1.5.3`, `12abc`, `1e+`, `1-2`.

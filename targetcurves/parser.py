@@ -140,6 +140,9 @@ class ParseState:
         self.notes: list[Diagnostic] = []
         self.comments: list[Comment] = []
         self.open_braces: list[int] = []
+        #: (`{`, `}`) offsets of the first `}` indented less than the line of the `{` it closed
+        #: (lexer.closes_an_outer_table): that `{` is the likely culprit of an unclosed table
+        self.unclosed_suspect: tuple[int, int] | None = None
         #: the lexer's token generator (Lark resumes it after an error)
         self.tokens = None
         self.last = None
@@ -438,6 +441,9 @@ def _token_message(state: ParseState, token, expected) -> tuple[str, object]:
     if token.type == "LSQB" and prev is not None and prev.type in ("EQUAL", "LBRACE", "_SEP"):
         if _LONG_BRACKET.match(state.source.text, token.start_pos):
             return 'long strings `[[...]]` are not part of the format: write a double-quoted string', token
+    if token.type == "NAME" and prev is not None and prev.type == "EQUAL" and "STRING" in expected:
+        name = _shorten(token.value)
+        return f'expected a value after `=`, found name `{name}`: a string is written in quotes (`"{name}"`)', token
     if token.type == "LSQB" and prev is not None and prev.type == "EQUAL":
         return "expected a value after `=`, found `[`: tables are written with braces, `{ 1, 2 }`", token
     if token.type == "_SEP":
@@ -461,6 +467,33 @@ def _token_message(state: ParseState, token, expected) -> tuple[str, object]:
         if prev.type == "EQUAL":
             context = " after `=`"
     return f"expected {_describe_expected(expected)}{context}, found {found}", token
+
+
+def _unclosed_table(state: ParseState, end: int) -> Diagnostic:
+    """A table left open at the end of the file, blamed on the `{` most likely left open (as
+    Python's "'{' was never closed"): the first one a `}` indented like an outer table closed
+    instead, else the innermost one still open. Says where the file ends."""
+    source = state.source
+    suspect = state.unclosed_suspect
+    culprit = suspect[0] if suspect is not None else state.open_braces[-1]
+    end_line, end_column = source.line_col(end)
+    still_open = len(state.open_braces)
+    notes = []
+    if suspect is not None:
+        line, column = source.line_col(suspect[1])
+        opened_line = source.line_col(suspect[0])[0]
+        notes.append(
+            f"the `}}` at line {line}, column {column} is indented less than line {opened_line}, "
+            "so it seems to close an outer table: this one needs its own `}`"
+        )
+    tables = "1 table is" if still_open == 1 else f"{still_open} tables are"
+    notes.append(f"the file ends at line {end_line}, column {end_column}, where {tables} still open")
+    return Diagnostic(
+        SYNTAX_ERROR,
+        "`{` was never closed: add the `}` that closes this table",
+        source.span(culprit, culprit + 1),
+        notes=tuple(notes),
+    )
 
 
 # ---- error recovery -----------------------------------------------------------------------
@@ -496,7 +529,9 @@ def _recover(state: ParseState, error, text: str) -> bool:
     if token.type == "$END":
         message, _ = _token_message(state, token, expected)
         last = state.last
-        if state.open_braces:  # an unclosed table is never an echo of an error on its line
+        if state.open_braces and "RBRACE" in expected:  # never an echo of an error on its line
+            state.errors.append(_unclosed_table(state, len(text)))
+        elif state.open_braces:
             state.semantic_error(len(text), len(text), message)
         elif not (state.errors and last is not None and state.last_error_line == line_of(last.end_pos)[0]):
             # (an entry left unfinished by an error already reported on its line is no news)

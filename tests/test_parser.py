@@ -5,7 +5,10 @@ from __future__ import annotations
 
 import pytest
 
+from hypothesis import given
+from hypothesis import strategies as st
 from parse_strategies import shows_grammar_names
+
 from targetcurves import ParseError, Table, loads
 from targetcurves.parser import MAX_DEPTH, numeral_value, parse
 from targetcurves.syntax import Comment, Keyed, NumberTable, Positional
@@ -378,7 +381,7 @@ def test_every_bad_escape_of_a_string_is_reported():
     [('a = "abc', (1, 5)), ('a = "abc\nb = 2', (1, 5)), ('x = { "a", "b }', (1, 12)), ('a = "ends with backslash\\"', (1, 5))],
 )
 def test_unterminated_string(text, position):
-    assert errors(text)[0] == (*position, 'unterminated string: a string must end with `"` on the line it starts')
+    assert (*position, 'unterminated string: a string must end with `"` on the line it starts') in errors(text)
 
 
 @pytest.mark.parametrize("newline", ["\n", "\r\n", "\r"])
@@ -541,8 +544,8 @@ def test_spans_of_values_inside_number_tables():
 def test_several_errors_in_one_file_are_all_reported():
     text = 'a = 1\nb = = 2\nc = +3\nd = "x\ne = 1.5.3\nf = { 1,, 2 }\ng = 4\ntrue = 5\nh = {'
     found = errors(text)
-    assert [(line, column) for line, column, _ in found] == [(2, 5), (3, 5), (4, 5), (5, 5), (6, 9), (8, 1), (9, 6)]
-    assert found[-1][2] == "expected `}` to close the table opened at line 9, column 5, found end of file"
+    assert [(line, column) for line, column, _ in found] == [(2, 5), (3, 5), (4, 5), (5, 5), (6, 9), (8, 1), (9, 5)]
+    assert found[-1][2] == "`{` was never closed: add the `}` that closes this table"
 
 
 def test_an_error_does_not_echo_on_the_next_line():
@@ -553,12 +556,59 @@ def test_stray_closing_brace_then_more_entries():
     assert errors("x = { a = 1 }}\ny = 2") == [(1, 14, "unexpected `}`: no table is open here")]
 
 
-def test_unclosed_table_names_where_it_opened():
-    assert error("a = {\n  b = { 1, 2 }\n  c = 3\n") == (
-        4,
-        1,
-        "expected `}` to close the table opened at line 1, column 5, found end of file",
+def test_unclosed_table_is_blamed_on_its_brace_and_says_where_the_file_ends():
+    with pytest.raises(ParseError) as caught:
+        parse("a = {\n  b = { 1, 2 }\n  c = 3\n")
+    [found] = caught.value.diagnostics
+    assert (found.line, found.column, found.message) == (1, 5, "`{` was never closed: add the `}` that closes this table")
+    assert found.notes == ("the file ends at line 4, column 1, where 1 table is still open",)
+
+
+def test_unclosed_table_is_blamed_on_the_table_left_open_not_the_outermost():
+    text = 'parts = {\n\t{\n\t\tname = "a"\n\t\trotation = { input = { 0, 1 }, output = { 0, 360 }\n\t}\n\t{\n\t}\n}\n'
+    with pytest.raises(ParseError) as caught:
+        parse(text)
+    [found] = caught.value.diagnostics
+    assert (found.line, found.column) == (4, 14)  # `rotation = {`, not `parts = {`
+    assert found.notes == (
+        "the `}` at line 5, column 2 is indented less than line 4, so it seems to close an outer table: "
+        "this one needs its own `}`",
+        "the file ends at line 9, column 1, where 1 table is still open",
     )
+
+
+@st.composite
+def _indented_tree(draw, depth=0):
+    """A table of numbers and tables written one entry a line, indented by depth."""
+    count = draw(st.integers(0, 3))
+    return [draw(_indented_tree(depth + 1)) if depth < 3 and draw(st.booleans()) else 1 for _ in range(count)]
+
+
+def _write_tree(tree, pad, out, braces):
+    for i, child in enumerate(tree):
+        if child == 1:
+            out.append(f"{pad}v{i} = 1\n")
+            continue
+        out.append(f"{pad}t{i} = ")
+        opened = sum(map(len, out))
+        out.append("{\n")
+        _write_tree(child, pad + "\t", out, braces)
+        out.append(pad)
+        braces.append((opened, sum(map(len, out))))
+        out.append("}\n")
+
+
+@given(_indented_tree().filter(lambda tree: any(child != 1 for child in tree)), st.data())
+def test_the_table_whose_closing_brace_is_removed_is_the_one_blamed(tree, data):
+    out: list[str] = []
+    braces: list[tuple[int, int]] = []
+    _write_tree(tree, "", out, braces)
+    text = "".join(out)
+    opened, closing = data.draw(st.sampled_from(braces))
+    with pytest.raises(ParseError) as caught:
+        parse(text[:closing] + text[closing + 1 :])
+    found = [d for d in caught.value.diagnostics if d.message.startswith("`{` was never closed")]
+    assert [d.span.start for d in found] == [opened]
 
 
 def test_include_statement_errors():
@@ -740,4 +790,11 @@ def test_an_unfinished_last_entry_is_not_reported_again_at_end_of_file():
         parse("x =\n", "c.graphics")
     assert [(d.line, d.column, d.message) for d in raised.value.diagnostics] == [
         (2, 1, "expected a value after `=`, found end of file")
+    ]
+
+
+@pytest.mark.parametrize("name", ["cycle", "bezier", "constant"])
+def test_a_bare_name_as_a_value_suggests_the_quoted_string(name):
+    assert errors(f"curve = {{ post_behaviour = {name} }}") == [
+        (1, 29, f'expected a value after `=`, found name `{name}`: a string is written in quotes (`"{name}"`)')
     ]
