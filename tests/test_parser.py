@@ -796,5 +796,5 @@ def test_an_unfinished_last_entry_is_not_reported_again_at_end_of_file():
 @pytest.mark.parametrize("name", ["cycle", "bezier", "constant"])
 def test_a_bare_name_as_a_value_suggests_the_quoted_string(name):
     assert errors(f"curve = {{ post_behaviour = {name} }}") == [
-        (1, 29, f'expected a value after `=`, found name `{name}`: a string is written in quotes (`"{name}"`)')
+        (1, 28, f'expected a value after `=`, found name `{name}`: a string is written in quotes (`"{name}"`)')
     ]
