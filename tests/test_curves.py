@@ -282,6 +282,6 @@ def test_eval_usage_errors(document_file, tmp_path, capsys):
     assert caught.value.code == 2
     empty = tmp_path / "empty.graphics"
     empty.write_text("name = 3\n")
-    assert main(["eval", str(empty), "--at", "1"]) == 2
-    assert "has no curves" in capsys.readouterr().err
+    assert main(["eval", str(empty), "--at", "1"]) == 1  # as `curves` and `plot` say it
+    assert f"{empty}: no curves (a curve is a table with `input` or `output`)" in capsys.readouterr().err
     assert main(["eval", str(tmp_path / "absent.graphics"), "--at", "1"]) == 2

@@ -490,7 +490,7 @@ def test_cli_on_a_desktop_without_a_window_backend_writes_a_file(example, monkey
 def test_cli_unknown_curve_suggests_and_lists(example, capsys):
     assert run_cli(example, "--curve", "lights.sweeep") == 2
     err = capsys.readouterr().err
-    assert "no curve `lights.sweeep`" in err and "Did you mean `lights.sweep`" in err
+    assert "no curve `lights.sweeep`" in err and "did you mean `lights.sweep`" in err
     assert "parts.1.rotation" in err
 
 

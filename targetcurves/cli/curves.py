@@ -1,16 +1,28 @@
 """`targetcurves curves FILE`: list the curves of a file with their points, dimension,
 interpolation, behaviours and whether they can be evaluated.
 
+Also what `curves`, `eval` and `plot` share (docs/curves.md, "Curves in files"):
+
+- reading a file's curves (`read_file_curves`): a file that cannot be read (TC902: missing, a
+  folder, a FIFO or a device, too large) or does not parse is exit 2; an include that failed
+  is reported as a warning and the rest goes on: the curves that lack what it holds
+  (`Loaded.failure_in`) are unusable, the others are used;
+- one resolution of curve names (`resolve_curve`): the dotted path, in any spelling that
+  `parse_path` reads, or a unique last part of it (`deflection` for `parts.1.deflection`);
+- one way of saying that a file has no curves (`no_curves`): a message, exit 1.
+
 Exit 0 when the file could be read (unusable curves are listed as such: `lint` is the command
-that fails on them), 2 when it could not.
+that fails on them), 1 when it has no curves, 2 when it could not be read.
 """
 
 from __future__ import annotations
 
+import difflib
 import json
 import sys
+from dataclasses import dataclass, field
 
-from . import EXIT_ERROR, EXIT_OK
+from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError
 from .common import print_diagnostics
 
 #: How the file itself is shown when it is a curve (its dotted path is empty).
@@ -29,16 +41,81 @@ def add_include_root(parser) -> None:
     )
 
 
-def load_records(path: str, include_roots) -> list | int:
-    """The curves of a file, read; or the exit code after reporting why the file can't be read."""
+@dataclass
+class FileCurves:
+    """The curves of one file, read."""
+
+    records: list = field(default_factory=list)
+    #: curve path -> the include error whose entries the curve lacks (it is unusable)
+    lacking: dict = field(default_factory=dict)
+
+    def usable(self, record) -> bool:
+        return record.usable and record.path not in self.lacking
+
+
+def read_file_curves(path: str, include_roots) -> FileCurves | int:
+    """The curves of a file; or the exit code after reporting why the file can't be read."""
     from ..curves import read_curves
     from ..loader import Loader
 
     loaded = Loader(include_roots).load(path)
-    if loaded.errors:
+    if loaded.read_error is not None or (loaded.errors and not loaded.documents):
         print_diagnostics(loaded.errors)
         return EXIT_ERROR
-    return read_curves(loaded.table)
+    found = FileCurves(read_curves(loaded.table))
+    if loaded.errors:  # includes that failed: what does not depend on them goes on
+        print_diagnostics(loaded.errors)
+        for record in found.records:
+            failure = loaded.failure_in(record.table)
+            if failure is not None:
+                found.lacking[record.path] = failure
+        print(
+            f"targetcurves: warning: {path}: an include failed (above); "
+            f"{len(found.lacking)} of {len(found.records)} curves lack what it holds and cannot be used",
+            file=sys.stderr,
+        )
+    return found
+
+
+def no_curves(path: str) -> int:
+    """What `curves`, `eval` and `plot` say of a file without curves: one message, exit 1."""
+    print(f"{path}: no curves (a curve is a table with `input` or `output`)", file=sys.stderr)
+    return EXIT_FINDINGS
+
+
+#: Most curves a message lists by name.
+LISTED = 20
+
+
+def listing(names: list[str]) -> str:
+    shown = ", ".join(label(n) for n in names[:LISTED])
+    return shown + (f" and {len(names) - LISTED} more" if len(names) > LISTED else "")
+
+
+def resolve_curve(wanted: str, names: list[str], file: str) -> str:
+    """The curve `wanted` names among `names`: its dotted path (in any spelling parse_path
+    reads: `parts[1].rotation`, `fx."muzzle flash"`), or a unique last part of it. A name
+    that fits several, or none, is a UsageError saying which, or what the file has."""
+    from ..curves import format_path, parse_path
+
+    if wanted in names:
+        return wanted
+    try:
+        canonical = format_path(parse_path(wanted))
+    except ValueError:
+        canonical = wanted
+    if canonical in names:
+        return canonical
+    ends = [n for n in names if n.endswith("." + canonical)]
+    if len(ends) == 1:
+        return ends[0]
+    if ends:
+        raise UsageError(f"`{wanted}` names several curves of {file}: {listing(ends)}; give the whole path")
+    # a suggestion from the whole paths and from their last parts (`deflect` -> parts.1.deflection)
+    candidates = {n: n for n in names if n} | {n.rsplit(".", 1)[-1]: n for n in names if "." in n}
+    close = difflib.get_close_matches(wanted, list(candidates), n=1)
+    hint = f" (did you mean `{candidates[close[0]]}`?)" if close else ""
+    raise UsageError(f"no curve `{wanted}` in {file}{hint}; its curves: {listing(names)}")
 
 
 def label(path: str) -> str:
@@ -55,7 +132,9 @@ def interpolation_summary(record) -> str:
     return f"mixed ({', '.join(methods)})" if methods else "-"
 
 
-def status(record) -> str:
+def status(record, lacking=None) -> str:
+    if lacking is not None:
+        return f"unusable: {lacking.code} (an include it holds failed)"
     codes = sorted({d.code for d in record.errors})
     if codes:
         return "unusable: " + ", ".join(codes)
@@ -64,16 +143,16 @@ def status(record) -> str:
 
 
 def run(args) -> int:
-    records = load_records(args.input, args.include_root)
-    if isinstance(records, int):
-        return records
+    found = read_file_curves(args.input, args.include_root)
+    if isinstance(found, int):
+        return found
+    records = found.records
     if args.format == "json":
-        json.dump([_json_entry(r) for r in records], sys.stdout, indent=2, ensure_ascii=False)
+        json.dump([_json_entry(r, found.lacking.get(r.path)) for r in records], sys.stdout, indent=2, ensure_ascii=False)
         sys.stdout.write("\n")
-        return EXIT_OK
+        return EXIT_OK if records else no_curves(args.input)
     if not records:
-        print(f"{args.input}: no curves (a curve is a table with `input` or `output`)", file=sys.stderr)
-        return EXIT_OK
+        return no_curves(args.input)
     rows = [("CURVE", "POINTS", "DIM", "INTERPOLATION", "PRE", "POST", "STATUS")]
     for r in records:
         rows.append(
@@ -84,7 +163,7 @@ def run(args) -> int:
                 interpolation_summary(r),
                 r.pre,
                 r.post,
-                status(r),
+                status(r, found.lacking.get(r.path)),
             )
         )
     print_table(rows, right_aligned={1, 2})
@@ -102,7 +181,8 @@ def print_table(rows: list[tuple[str, ...]], right_aligned=frozenset()) -> None:
         print("  ".join(cells).rstrip())
 
 
-def _json_entry(record) -> dict:
+def _json_entry(record, lacking=None) -> dict:
+    diagnostics = list(record.diagnostics) + ([lacking] if lacking is not None else [])
     return {
         "curve": record.path,
         "points": record.point_count,
@@ -112,7 +192,7 @@ def _json_entry(record) -> dict:
         ],
         "pre": record.pre,
         "post": record.post,
-        "usable": record.usable,
+        "usable": record.usable and lacking is None,
         "findings": [
             {
                 "code": d.code,
@@ -121,7 +201,8 @@ def _json_entry(record) -> dict:
                 "message": d.message,
                 "filename": d.filename,
                 "location": {"row": d.line, "column": d.column},
+                "notes": list(d.notes),
             }
-            for d in record.diagnostics
+            for d in diagnostics
         ],
     }

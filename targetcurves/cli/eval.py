@@ -2,9 +2,12 @@
 
 Prints the curve's outputs at the inputs (`--format table`, the default; `json`:
 `{"curve": NAME, "input": [...], "output": [...]}`; `csv`). `--curve` may be left out when the
-file has one curve. A name the file lacks is a usage error (exit 2) that lists the file's
-curves; a curve with error-level findings cannot be evaluated: its findings are printed and the
-exit code is 1, as `lint` would give. Warnings of a usable curve go to standard error.
+file has one curve; it takes the dotted path or a unique last part of it (cli/curves.py
+`resolve_curve`, as `plot` does). A name the file lacks is a usage error (exit 2) that lists
+the file's curves; a file without curves is exit 1 (as for `curves` and `plot`); a curve with
+error-level findings cannot be evaluated: its findings are printed and the exit code is 1, as
+`lint` would give; a curve that lacks what a failed include holds is exit 2 (the file could not
+be read whole). Warnings of a usable curve go to standard error.
 """
 
 from __future__ import annotations
@@ -14,13 +17,12 @@ import math
 import re
 import sys
 
-from . import EXIT_FINDINGS, EXIT_OK, UsageError
+from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError
 from .common import print_diagnostics
-from .curves import add_include_root, label, load_records, print_table
+from .curves import add_include_root, label, listing, no_curves, print_table, read_file_curves, resolve_curve
 
-#: Most curves a usage error lists by name.
-LISTED = 20
-
+#: The most inputs `--range A B --samples N` evaluates at (as `plot`'s --samples).
+MAX_SAMPLES = 1_000_000
 
 # argparse takes `-1e3` for an option (it knows only `-1` and `-1.5` as negative numbers).
 _NEGATIVE_NUMBER = re.compile(r"^-(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?$")
@@ -42,8 +44,8 @@ def inputs(args) -> list[float]:
     if args.at is not None:
         xs = list(args.at)
     else:
-        if args.samples < 1:
-            raise UsageError("--samples must be at least 1")
+        if not 1 <= args.samples <= MAX_SAMPLES:
+            raise UsageError(f"--samples must be between 1 and {MAX_SAMPLES:,}")
         a, b = args.range
         n = args.samples
         xs = [a] if n == 1 else [a + (b - a) * i / (n - 1) for i in range(n)]
@@ -56,37 +58,30 @@ def inputs(args) -> list[float]:
 
 def choose(records: list, name: str | None, path: str):
     """The record the user asked for, or a UsageError that lists what the file has."""
-    from ..curves import format_path, parse_path
-
-    if not records:
-        raise UsageError(f"{path} has no curves (a curve is a table with `input` or `output`)")
-    names = [r.path for r in records]
-    shown = ", ".join(label(n) for n in names[:LISTED]) + (f" and {len(names) - LISTED} more" if len(names) > LISTED else "")
     if name is None:
         if len(records) == 1:
             return records[0]
-        raise UsageError(f"{path} has {len(records)} curves; choose one with --curve: {shown}")
-    wanted = name
-    try:
-        wanted = format_path(parse_path(name))
-    except ValueError:
-        pass
-    for record in records:
-        if record.path in (name, wanted):
-            return record
-    from ..rules.base import suggest
-
-    suggestion = suggest(name, [n for n in names if n])[0]
-    hint = f" (did you mean `{suggestion}`?)" if suggestion else ""
-    raise UsageError(f"no curve `{name}` in {path}{hint}; its curves: {shown}")
+        raise UsageError(f"{path} has {len(records)} curves; choose one with --curve: {listing([r.path for r in records])}")
+    wanted = resolve_curve(name, [r.path for r in records], path)
+    return next(r for r in records if r.path == wanted)
 
 
 def run(args) -> int:
     xs = inputs(args)
-    records = load_records(args.input, args.include_root)
-    if isinstance(records, int):
-        return records
-    record = choose(records, args.curve, args.input)
+    found = read_file_curves(args.input, args.include_root)
+    if isinstance(found, int):
+        return found
+    if not found.records:
+        return no_curves(args.input)
+    record = choose(found.records, args.curve, args.input)
+    lacking = found.lacking.get(record.path)
+    if lacking is not None:
+        print(
+            f"targetcurves: the curve `{label(record.path)}` cannot be evaluated: it lacks what an include "
+            f"that failed holds ({lacking.filename}:{lacking.line}:{lacking.column}, above)",
+            file=sys.stderr,
+        )
+        return EXIT_ERROR
     if not record.usable:
         print(f"targetcurves: the curve `{label(record.path)}` cannot be evaluated:", file=sys.stderr)
         print_diagnostics(record.errors)
@@ -96,7 +91,10 @@ def run(args) -> int:
     import numpy as np
 
     curve = record.to_curve()
-    values = curve(np.asarray(xs, dtype=float))
+    try:
+        values = curve(np.asarray(xs, dtype=float))
+    except ValueError as error:  # the values overflow a float there
+        raise UsageError(f"cannot evaluate `{label(record.path)}` at these inputs: {error}") from None
     outputs = [_number(v) for v in values] if values.ndim == 1 else [[_number(v) for v in row] for row in values]
     write(args.format, record.path, xs, outputs)
     return EXIT_OK

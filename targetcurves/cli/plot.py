@@ -11,15 +11,15 @@ matplotlib missing, an output that cannot be written.
 
 from __future__ import annotations
 
-import difflib
 import io
 import math
 import os
 import sys
 from pathlib import Path
 
-from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError
+from . import EXIT_FINDINGS, EXIT_OK, UsageError
 from .common import print_diagnostics
+from .curves import label, listing, no_curves, read_file_curves, resolve_curve
 
 #: without --curve or --all, a file with at most this many curves is plotted whole
 DEFAULT_MAX_CURVES = 12
@@ -69,22 +69,26 @@ def run(args) -> int:
         plot.require_matplotlib()
     except ImportError:
         raise UsageError(plot.INSTALL_HINT) from None
-    from ..curves import read_curves
-    from ..loader import Loader
-
-    loaded = Loader(args.include_root).load(args.input)
-    if loaded.errors:
-        print_diagnostics(loaded.errors)
-        return EXIT_ERROR
-    records = {record.path: record for record in read_curves(loaded.table)}
+    found = read_file_curves(args.input, args.include_root)
+    if isinstance(found, int):
+        return found
+    records = {record.path: record for record in found.records}
     if not records:
-        print(f"{args.input}: no curves (a curve is a table with `input` and `output`)", file=sys.stderr)
-        return EXIT_FINDINGS
+        return no_curves(args.input)
     chosen = _choose(args, list(records))
 
     curves, skipped = {}, []
     for name in chosen:
         record = records[name]
+        if name in found.lacking:
+            skipped.append(name)
+            lacking = found.lacking[name]
+            print(
+                f"targetcurves: `{label(name)}` lacks what an include that failed holds "
+                f"({lacking.filename}:{lacking.line}:{lacking.column}, above)",
+                file=sys.stderr,
+            )
+            continue
         try:
             curves[name] = record.to_curve()
         except ValueError as error:  # CurveError carries the findings; a bare one, a message
@@ -94,7 +98,7 @@ def run(args) -> int:
             else:  # the rules passed what the evaluator refuses: say so, at the curve
                 print(f"{_where(record, args.input)}: the curve cannot be evaluated: {error}\n", file=sys.stderr)
     for name in skipped:
-        print(f"targetcurves: skipped `{name or '(the file)'}`: it cannot be evaluated (findings above)", file=sys.stderr)
+        print(f"targetcurves: skipped `{label(name)}`: it cannot be evaluated (above)", file=sys.stderr)
     if not curves:
         print("targetcurves: nothing to plot", file=sys.stderr)
         return EXIT_FINDINGS
@@ -143,33 +147,15 @@ def _choose(args, names: list[str]) -> list[str]:
         if len(names) > DEFAULT_MAX_CURVES:
             raise UsageError(
                 f"{args.input} has {len(names)} curves; choose with --curve NAME (repeatable), "
-                f"or pass --all for a grid of all of them. The curves: {_listing(names)}"
+                f"or pass --all for a grid of all of them. The curves: {listing(names)}"
             )
         return names
     chosen = []
     for wanted in args.curve:
-        name = _resolve(wanted, names, args.input)
+        name = resolve_curve(wanted, names, args.input)
         if name not in chosen:
             chosen.append(name)
     return chosen
-
-
-def _resolve(wanted: str, names: list[str], file: str) -> str:
-    if wanted in names:
-        return wanted
-    ends = [n for n in names if n.endswith("." + wanted)]
-    if len(ends) == 1:
-        return ends[0]
-    if ends:
-        raise UsageError(f"`{wanted}` names several curves of {file}: {', '.join(ends)}; give the whole path")
-    close = difflib.get_close_matches(wanted, names, n=1)
-    hint = f" Did you mean `{close[0]}`?" if close else ""
-    raise UsageError(f"{file} has no curve `{wanted}`.{hint} The curves: {_listing(names)}")
-
-
-def _listing(names: list[str], most: int = 30) -> str:
-    shown = ", ".join(n or '""' for n in names[:most])
-    return shown + (f", … ({len(names) - most} more)" if len(names) > most else "")
 
 
 def _has_display() -> bool:
