@@ -34,10 +34,10 @@ def write_plots(findings: list[Finding], out_dir: str, settings_for) -> tuple[li
     for path, file_findings in sorted(by_file.items()):
         settings = settings_for(path)
         loaded = Loader(settings.include_roots, None, settings.allow_outside_roots).load(path)
-        if loaded.errors:
-            continue  # nothing to draw
         document = loaded.documents.get(os.path.realpath(path))
-        if document is None:
+        if document is None:  # unreadable, or a syntax error: there is no curve to draw
+            why = loaded.errors[0].message if loaded.errors else "it could not be read"
+            messages.append(f"{path}: could not draw its curves: {why}")
             continue
         curves = []
         for name, table in find_curve_tables(loaded.table):
@@ -45,21 +45,30 @@ def write_plots(findings: list[Finding], out_dir: str, settings_for) -> tuple[li
             if span is not None and os.path.realpath(span.path) == os.path.realpath(path):
                 curves.append((span.end - span.start, name, table, span))
         records: dict[str, tuple] = {}
+        lacking: list[str] = []
         for finding in file_findings:
             holders = [c for c in curves if c[3].start <= finding.start and finding.end <= c[3].end]
             if not holders:
                 continue
             _, name, table, _ = min(holders, key=lambda c: c[0])
+            if name in lacking:
+                continue
             if name not in records:
+                if loaded.failure_in(table) is not None:  # it lacks what a failed include holds
+                    lacking.append(name)
+                    continue
                 try:
                     curve = curve_from_table(table, name)
                 except Exception:  # an unusable curve is drawn from its raw points
                     curve = None
                 records[name] = (curve, [])
             records[name][1].append(finding.to_diagnostic(document.source))
+        for name in lacking:
+            messages.append(f"{path}: could not draw `{name or '(the file)'}`: an include it holds failed")
         if records:
             try:
                 written += [str(p) for p in plot.plot_findings(path, records, out_dir)]
             except Exception as error:  # a plot must not fail the lint run
-                messages.append(f"{path}: could not plot its curves: {type(error).__name__}: {error}")
+                names = ", ".join(f"`{name or '(the file)'}`" for name in records)
+                messages.append(f"{path}: could not draw {names}: {type(error).__name__}: {error}")
     return written, messages
