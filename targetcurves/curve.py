@@ -104,6 +104,13 @@ def _float_array(value: Any, what: str) -> np.ndarray:
     return arr
 
 
+def _shown(value: Any) -> str:
+    """A value in a message as Python writes it: numpy's scalars as the Python value they hold."""
+    if isinstance(value, np.generic):
+        value = value.item()
+    return repr(value)
+
+
 def _inputs(x: Any) -> np.ndarray:
     """The inputs of an evaluation as floats: numbers or arrays of them, nothing else (a string
     or None is a TypeError, not a number parsed or a NaN made up)."""
@@ -319,8 +326,8 @@ class Curve:
             if not np.all(steps > 0):
                 i = int(np.flatnonzero(~(steps > 0))[0])
                 raise ValueError(
-                    f"input must be strictly increasing: input[{i + 1}] = {xs[i + 1]!r} "
-                    f"does not exceed input[{i}] = {xs[i]!r}"
+                    f"input must be strictly increasing: input[{i + 1}] = {float(xs[i + 1])!r} "
+                    f"does not exceed input[{i}] = {float(xs[i])!r}"
                 )
         ys = _float_array(output, "output")
         if ys.ndim == 1:
@@ -349,10 +356,10 @@ class Curve:
         for i, m in enumerate(methods):
             if not isinstance(m, str) or m not in INTERPOLATIONS:
                 where = "" if isinstance(interpolation, str) else f" at point {i}"
-                raise ValueError(f"unknown interpolation {m!r}{where}; expected one of {', '.join(INTERPOLATIONS)}")
+                raise ValueError(f"unknown interpolation {_shown(m)}{where}; expected one of {', '.join(INTERPOLATIONS)}")
         for which, b in (("pre", pre), ("post", post)):
             if not isinstance(b, str) or b not in BEHAVIOURS:
-                raise ValueError(f"unknown {which} behaviour {b!r}; expected one of {', '.join(BEHAVIOURS)}")
+                raise ValueError(f"unknown {which} behaviour {_shown(b)}; expected one of {', '.join(BEHAVIOURS)}")
 
         if (in_tangent is None) != (out_tangent is None):
             raise ValueError("in_tangent and out_tangent must be given together (both or neither)")

@@ -39,10 +39,10 @@ class Table:
         self._head: NumberTable | None = None
         if isinstance(items, list):
             for index, value in enumerate(items, 1):
-                self._set(index, value)
+                self._set(index, _plain(value))
         elif isinstance(items, dict):
             for key, value in items.items():
-                self._set(key, value)
+                self._set(_plain(key), _plain(value))
 
     @classmethod
     def _of_numbers(cls, values: list, node: NumberTable, row: int | None) -> Table:
@@ -245,7 +245,7 @@ class Table:
         table = cls()
         items = enumerate(value, 1) if isinstance(value, list) else value.items()
         for key, item in items:
-            table._set(key, cls.from_python(item) if isinstance(item, (list, dict)) else item)
+            table._set(_plain(key), cls.from_python(item) if isinstance(item, (list, dict)) else _plain(item))
         return table
 
     def __eq__(self, other: object) -> bool:
@@ -258,6 +258,19 @@ class Table:
     def __repr__(self) -> str:
         where = f" at {self.span.path}:{self.span.line}:{self.span.column}" if self.node is not None else ""
         return f"<Table {len(self._seq)} array + {len(self._hash)} keys{where}>"
+
+
+_PLAIN_TYPES = frozenset({bool, int, float, str, type(None)})
+
+
+def _plain(value: Any) -> Any:
+    """A numpy scalar as the Python number it holds (a table made in code from numpy values
+    holds Python values, as a loaded one does: messages never show `np.float64(0.5)`)."""
+    if type(value) in _PLAIN_TYPES or type(value) is Table:
+        return value
+    if type(value).__module__ == "numpy" and hasattr(value, "item") and getattr(value, "ndim", None) == 0:
+        return value.item()
+    return value
 
 
 def same_value(a: Any, b: Any) -> bool:

@@ -78,8 +78,9 @@ def test_json_is_ruffs_shape(here, capsys):
         "location": {"row": 1, "column": 14},
         "end_location": {"row": 1, "column": 15},
         "fix": None,
+        "notes": [],
     }
-    assert list(items[1]) == ["code", "name", "severity", "message", "filename", "location", "end_location", "fix"]
+    assert list(items[1]) == ["code", "name", "severity", "message", "filename", "location", "end_location", "fix", "notes"]
     assert items[1]["fix"] == {
         "message": "rename the key to `pre_behaviour`",
         "applicability": "safe",

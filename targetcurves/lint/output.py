@@ -132,6 +132,7 @@ def json_items(findings: list[Finding]) -> list[dict]:
             "location": _location(f.line, f.column),
             "end_location": _location(f.end_line, f.end_column),
             "fix": fix,
+            "notes": list(f.notes),  # the include chain, the first place of a duplicate key...
         })
     return items
 
