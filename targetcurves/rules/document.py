@@ -17,9 +17,11 @@ class UnparsableFile(DocumentRule):
 
     The file is not valid Targetware syntax: an unbalanced brace, two separators in a row, an
     unterminated string, a character that cannot start anything. The parser recovers where it
-    can, so one run reports several mistakes, one finding each. A file that cannot be read at
-    all (missing, a folder, not UTF-8 text, a binary file) is reported under this code too.
-    Nothing else is checked in a file that does not parse, and `--fix` never writes it.
+    can, so one run reports several mistakes, one finding each. Bytes that are not UTF-8 text,
+    or a NUL byte (a binary file), are reported under this code too. A file that cannot be read
+    at all (missing, a folder, a FIFO or a device, larger than 128 MiB) is not: that is TC902
+    (`io-error`), in every command and in `load()`. Nothing else is checked in a file that does
+    not parse, and `--fix` never writes it.
 
     **Failing example**
 
@@ -52,7 +54,10 @@ class IncludeError(DocumentRule):
     at the `include` statement when the file is not found, when files include each other in a
     cycle, when includes nest deeper than 64 files, or when the path resolves outside the
     allowed folders (the project root and the include roots: `..` escapes and absolute paths
-    are refused). Its notes give the chain of includes that led there.
+    are refused), when the place is not a regular file (a FIFO, a device) or cannot be looked
+    at (a path too long, a folder the user may not enter), and when includes splice more than
+    200,000 entries into one document (an include bomb). Its notes give the chain of includes
+    that led there.
 
     **Failing example**
 
