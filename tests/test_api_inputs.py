@@ -38,7 +38,8 @@ def test_a_curve_evaluated_at_what_is_not_numbers_is_a_type_error(x):
 
 
 def test_inputs_beyond_any_float_are_a_value_error():
-    with pytest.raises(ValueError, match="too large for a float"):
+    # the rules refuse it as input validation (TC004), a CurveError, which is a ValueError
+    with pytest.raises(ValueError, match="input 2 is not a finite number"):
         Curve([0, 10**400], [0, 1])
     with pytest.raises(ValueError, match="too large for a float"):
         Curve([0, 1], [0, 1])(10**400)
