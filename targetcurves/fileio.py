@@ -1,37 +1,296 @@
-"""Writing files safely: atomically, keeping permissions, never half-written."""
+"""Writing a user's file without losing what is there (docs/lint.md, "How files are written").
+
+Every command that writes a file (`format`, `lint --fix`, `lint --add-noqa`, `convert`, the
+cache) goes through `write_atomic`:
+
+- A regular file is replaced atomically: the new bytes go to a temporary file in the same
+  folder, which is given the old file's mode, owner and group, flushed to disk and renamed over
+  it, so a reader (or a crash) sees the old file or the new one, never a mix.
+- A symbolic link, or a chain of them, is followed: the file it finally names is written and
+  the links stay. A broken link is followed too: the file it names is created.
+- A file with several hard links is rewritten in place, so that every name sees the new text;
+  so is a file whose owner or group a new file cannot be given (another user's file that we
+  may write, as a user who is not root).
+- A device, FIFO or other file that is not a regular file is written into, never replaced.
+- A file the user may not write is not written, even when the folder would allow the rename;
+  as root, a file without any write permission bit (write-protected, as `rm` calls it) is not
+  written either.
+- `expected`: the bytes read before the new ones were computed. If the file holds other bytes
+  when it is about to be replaced, nothing is written (ChangedError). Cooperating writers (two
+  runs of targetcurves) take an advisory lock on the file for the compare and the rename, so
+  two runs at once on one tree lose nothing.
+- Temporary files are removed on any error, on Ctrl-C and on SIGTERM.
+
+Failures are `WriteError` (an OSError) whose `str()` is the reason in words.
+"""
 
 from __future__ import annotations
 
+import contextlib
+import errno
+import fcntl
 import os
+import signal
 import stat
 import tempfile
+import threading
+from collections.abc import Iterator
 from pathlib import Path
 
+#: How many symbolic links are followed before giving up (Linux's own limit).
+MAX_LINKS = 40
 
-def write_atomic(path: str | Path, data: str | bytes, *, encoding: str = "utf-8") -> None:
-    """Write `data` to `path` through a temporary file in the same folder and a rename, so that
-    a reader (or a crash) sees the old file or the new one, never a mix. An existing file's
-    permission bits are kept."""
-    path = Path(path)
+
+class WriteError(OSError):
+    """A file that was not written; `str(error)` (and `strerror`) says why, in words."""
+
+    def __init__(self, code: int, reason: str, path: str | Path) -> None:
+        super().__init__(code, reason, str(path))
+
+    def __str__(self) -> str:
+        return str(self.strerror)
+
+
+class ChangedError(WriteError):
+    """The file changed on disk between the moment it was read and the moment it was written."""
+
+
+def write_atomic(
+    path: str | Path, data: str | bytes, *, encoding: str = "utf-8", expected: bytes | None = None
+) -> None:
+    """Write `data` to `path` keeping what is there (see the module's docstring): the file a
+    link names, the links, hard links, owner, group and mode, devices and FIFOs. With
+    `expected` (the bytes read before), refuse with ChangedError when the file holds other
+    bytes now. Raises WriteError (an OSError) when the file cannot be written."""
     payload = data.encode(encoding) if isinstance(data, str) else data
+    target = final_target(Path(path))
+    with _temporaries_removed_on_sigterm():
+        try:
+            status: os.stat_result | None = os.stat(target)
+        except FileNotFoundError:
+            status = None
+        except OSError as error:
+            raise _write_error(error, target) from None
+        if status is None:
+            if expected is not None:
+                raise ChangedError(errno.ENOENT, "it was removed while being processed; run again", target)
+            _replace(target, payload, None)
+        elif stat.S_ISDIR(status.st_mode):
+            raise WriteError(errno.EISDIR, "is a folder, not a file", target)
+        elif not stat.S_ISREG(status.st_mode):
+            _write_into(target, payload)
+        else:
+            _write_regular(target, payload, expected)
+
+
+def final_target(path: Path) -> Path:
+    """The file a path finally names, following symbolic links (each relative to the folder
+    of its link); the path itself when it is not a link. A broken link gives the missing file
+    it names; a loop raises WriteError."""
+    current = path
+    for _ in range(MAX_LINKS):
+        try:
+            link = os.readlink(current)
+        except OSError as error:
+            if error.errno in (errno.EINVAL, errno.ENOENT, errno.ENOTDIR):
+                return current  # not a link (or nothing there): this is the file
+            raise _write_error(error, current) from None
+        current = Path(link) if os.path.isabs(link) else current.parent / link
+    raise WriteError(errno.ELOOP, "too many levels of symbolic links", path)
+
+
+# ---- the kinds of target -------------------------------------------------------------------
+
+
+def _write_regular(target: Path, payload: bytes, expected: bytes | None) -> None:
+    with _locked(target) as (fd, status):
+        if not _may_write(target, status):
+            raise WriteError(errno.EACCES, "permission denied: the file is read-only", target)
+        current = _read_all(fd)
+        if expected is not None and current != expected:
+            if current == payload:
+                return  # another run wrote the same text meanwhile: nothing is lost
+            raise ChangedError(errno.EAGAIN, "changed while formatting; run again", target)
+        if current == payload:
+            return
+        if status.st_nlink > 1 or not _replace(target, payload, status):
+            _rewrite_in_place(target, payload, current)
+
+
+def _replace(target: Path, payload: bytes, status: os.stat_result | None) -> bool:
+    """Write through a temporary file renamed over `target`; False (nothing done) when the
+    new file cannot be given the old one's owner and group."""
+    folder = target.parent if str(target.parent) else Path(".")
     try:
-        mode = stat.S_IMODE(path.stat().st_mode)
-    except FileNotFoundError:
-        umask = os.umask(0)
-        os.umask(umask)
-        mode = 0o666 & ~umask
-    folder = path.parent if str(path.parent) else Path(".")
-    fd, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
+        fd, temporary = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
+    except OSError as error:
+        if error.errno in (errno.EACCES, errno.EPERM, errno.EROFS):
+            reason = f"the folder {folder} is not writable ({(error.strerror or 'permission denied').lower()})"
+            raise WriteError(error.errno, reason, target) from None
+        raise _write_error(error, target) from None
     try:
+        if status is None:
+            umask = os.umask(0)
+            os.umask(umask)
+            mode = 0o666 & ~umask
+        else:
+            mode = stat.S_IMODE(status.st_mode)
+            if (status.st_uid, status.st_gid) != (os.geteuid(), os.getegid()):
+                try:
+                    os.fchown(fd, status.st_uid, status.st_gid)
+                except PermissionError:
+                    os.close(fd)
+                    fd = -1
+                    os.unlink(temporary)
+                    return False
         with os.fdopen(fd, "wb") as handle:
+            fd = -1
             handle.write(payload)
             handle.flush()
             os.fsync(handle.fileno())
-        os.chmod(temporary, mode)
-        os.replace(temporary, path)
-    except BaseException:
-        try:
+            os.fchmod(handle.fileno(), mode)  # after fchown, which clears set-user-ID bits
+        os.replace(temporary, target)
+    except BaseException as error:
+        if fd >= 0:
+            os.close(fd)
+        with contextlib.suppress(FileNotFoundError):
             os.unlink(temporary)
-        except FileNotFoundError:
-            pass
+        if isinstance(error, OSError) and not isinstance(error, WriteError):
+            raise _write_error(error, target) from None
         raise
+    _sync_folder(folder)
+    return True
+
+
+def _rewrite_in_place(target: Path, payload: bytes, original: bytes) -> None:
+    """Write over the file's own bytes (hard links, another user's file). Not atomic: if the
+    write fails half-way, the original bytes are put back."""
+    try:
+        fd = os.open(target, os.O_WRONLY)
+    except OSError as error:
+        raise _write_error(error, target) from None
+    try:
+        try:
+            _write_all(fd, payload)
+            os.ftruncate(fd, len(payload))
+            os.fsync(fd)
+        except BaseException:
+            with contextlib.suppress(OSError):
+                os.lseek(fd, 0, os.SEEK_SET)
+                _write_all(fd, original)
+                os.ftruncate(fd, len(original))
+            raise
+    except OSError as error:
+        raise _write_error(error, target) from None
+    finally:
+        os.close(fd)
+
+
+def _write_into(target: Path, payload: bytes) -> None:
+    """A device, FIFO or other special file: open it for writing and write, as `cat >` does."""
+    try:
+        fd = os.open(target, os.O_WRONLY | os.O_NOCTTY)
+    except OSError as error:
+        raise _write_error(error, target) from None
+    try:
+        _write_all(fd, payload)
+    except OSError as error:
+        raise _write_error(error, target) from None
+    finally:
+        os.close(fd)
+
+
+# ---- helpers --------------------------------------------------------------------------------
+
+
+@contextlib.contextmanager
+def _locked(target: Path) -> Iterator[tuple[int, os.stat_result]]:
+    """An exclusive advisory lock on the file now at `target` (its fd and status): another run
+    that replaced the file while this one waited is noticed, and the new file locked instead."""
+    for _ in range(100):
+        try:
+            fd = os.open(target, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK)
+        except OSError as error:
+            raise _write_error(error, target) from None
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX)
+            status = os.fstat(fd)
+            try:
+                now = os.stat(target)
+            except FileNotFoundError:
+                raise ChangedError(errno.ENOENT, "it was removed while being processed; run again", target) from None
+            if (now.st_dev, now.st_ino) == (status.st_dev, status.st_ino):
+                yield fd, status
+                return
+        finally:
+            os.close(fd)
+    raise ChangedError(errno.EAGAIN, "it keeps being replaced by another program; run again", target)
+
+
+def _may_write(target: Path, status: os.stat_result) -> bool:
+    if not os.access(target, os.W_OK):
+        return False
+    # root may write anything: a file without any write bit is write-protected on purpose
+    return os.geteuid() != 0 or bool(status.st_mode & 0o222)
+
+
+def _read_all(fd: int) -> bytes:
+    chunks: list[bytes] = []
+    offset = 0
+    while True:
+        chunk = os.pread(fd, 1 << 20, offset)
+        if not chunk:
+            return b"".join(chunks)
+        chunks.append(chunk)
+        offset += len(chunk)
+
+
+def _write_all(fd: int, payload: bytes) -> None:
+    view = memoryview(payload)
+    while view:
+        written = os.write(fd, view)
+        view = view[written:]
+
+
+def _sync_folder(folder: Path) -> None:
+    """Make the rename durable (best effort: some file systems cannot sync a folder)."""
+    try:
+        fd = os.open(folder, os.O_RDONLY | os.O_DIRECTORY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
+def _write_error(error: OSError, target: Path) -> WriteError:
+    reason = (error.strerror or str(error)).lower()
+    if error.errno == errno.ELOOP:
+        reason = "too many levels of symbolic links"
+    return WriteError(error.errno or errno.EIO, reason, target)
+
+
+class _Terminated(SystemExit):
+    """SIGTERM during a write: unwinds (removing the temporary file) and exits 128 + 15."""
+
+
+def _terminate(signum: int, frame: object) -> None:
+    raise _Terminated(128 + signum)
+
+
+@contextlib.contextmanager
+def _temporaries_removed_on_sigterm() -> Iterator[None]:
+    """While a file is written, SIGTERM unwinds like Ctrl-C does, so the temporary file is
+    removed; where the signal is already handled (or outside the main thread), as it is."""
+    main = threading.current_thread() is threading.main_thread()
+    if not main or signal.getsignal(signal.SIGTERM) is not signal.SIG_DFL:
+        yield
+        return
+    signal.signal(signal.SIGTERM, _terminate)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)

@@ -155,7 +155,6 @@ def test_bad_configuration_is_a_usage_error(project, capsys, section, words):
 
 
 def test_usage_errors(project, capsys):
-    assert main(["format"]) == 2
     assert main(["format", "-", "a.graphics"]) == 2
     assert main(["format", "--line-length", "0", "."]) == 2
     assert "error" in capsys.readouterr().err
@@ -208,3 +207,61 @@ class _Stdin:
         import io
 
         self.buffer = io.BytesIO(data)
+
+
+def test_no_path_formats_the_current_folder(project, capsys):
+    (project / "a.graphics").write_text(UGLY)
+    assert main(["format"]) == 0
+    assert (project / "a.graphics").read_text() == PRETTY
+
+
+def test_a_symlinked_file_is_written_through_its_link(project):
+    (project / "real").mkdir()
+    real = project / "real" / "a.graphics"
+    real.write_text(UGLY)
+    (project / "link.graphics").symlink_to("real/a.graphics")
+    assert main(["format", "link.graphics"]) == 0
+    assert (project / "link.graphics").is_symlink()
+    assert real.read_text() == PRETTY
+
+
+def test_a_hard_linked_file_is_rewritten_in_place(project):
+    first = project / "a.graphics"
+    first.write_text(UGLY)
+    os.link(first, project / "b.graphics")
+    assert main(["format", "a.graphics"]) == 0
+    assert (project / "b.graphics").read_text() == PRETTY
+    assert first.stat().st_ino == (project / "b.graphics").stat().st_ino
+
+
+def test_a_file_changed_while_formatting_is_not_overwritten(project, capsys, monkeypatch):
+    path = project / "a.graphics"
+    path.write_text(UGLY)
+    real_format_bytes = format_command._format_bytes
+
+    def edited_meanwhile(data, *rest):
+        outcome = real_format_bytes(data, *rest)
+        path.write_text(UGLY + "c = 3\n")  # another editor saves while we format
+        return outcome
+
+    monkeypatch.setattr(format_command, "_format_bytes", edited_meanwhile)
+    assert main(["format", "a.graphics"]) == 2
+    assert path.read_text() == UGLY + "c = 3\n"
+    assert "a.graphics: changed while formatting; run again" in capsys.readouterr().err
+
+
+def test_a_fifo_among_the_files_is_an_error_not_a_hang(project, capsys):
+    os.mkfifo(project / "pipe.graphics")
+    (project / "a.graphics").write_text(UGLY)
+    assert main(["format", "pipe.graphics", "a.graphics"]) == 2
+    assert (project / "a.graphics").read_text() == PRETTY
+    assert "pipe.graphics: cannot read: not a regular file" in capsys.readouterr().err
+
+
+def test_a_write_protected_file_is_reported_and_left(project, capsys):
+    path = project / "a.graphics"
+    path.write_text(UGLY)
+    path.chmod(0o444)
+    assert main(["format", "a.graphics"]) == 2
+    assert path.read_text() == UGLY
+    assert "a.graphics: cannot write: permission denied: the file is read-only" in capsys.readouterr().err

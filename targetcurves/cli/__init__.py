@@ -62,8 +62,9 @@ def main(argv: list[str] | None = None) -> int:
         parser = build_parser(command)
         args = parser.parse_args(argv)
         if getattr(args, "_run", None) is None:
-            parser.print_help()
-            return EXIT_ERROR if argv else EXIT_OK
+            # no subcommand is a usage error (as git and ruff): the help, then status 2
+            parser.print_help(sys.stderr)
+            return EXIT_ERROR
         return int(args._run(args) or 0)
     except UsageError as error:
         print(f"targetcurves: error: {error}", file=sys.stderr)

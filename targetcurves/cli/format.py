@@ -14,7 +14,6 @@ import os
 import sys
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
-from pathlib import Path
 
 from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError
 
@@ -24,7 +23,8 @@ _PARALLEL_BYTES = 1_000_000
 
 
 def configure(parser) -> None:
-    parser.add_argument("paths", nargs="*", metavar="PATH", help="files or folders to format; - for standard input")
+    parser.add_argument("paths", nargs="*", metavar="PATH",
+                        help="files or folders to format (default: the current folder); - for standard input")
     parser.add_argument("--check", action="store_true", help="write nothing; exit 1 if a file would be reformatted")
     parser.add_argument("--diff", action="store_true", help="write nothing; print a unified diff of the changes, exit 1 if any")
     parser.add_argument("--stdin-filename", metavar="NAME", help="the name of the file read from standard input (for messages and configuration)")
@@ -57,8 +57,7 @@ def run(args) -> int:
     stdin = args.paths == ["-"] or (args.stdin_filename is not None and not args.paths)
     if "-" in args.paths and not stdin:
         raise UsageError("`-` (standard input) cannot be mixed with other paths")
-    if not args.paths and not stdin:
-        raise UsageError("give the files or folders to format (`.` for the current folder), or `-` for standard input")
+    paths = args.paths or ["."]  # no path: the current folder, as `lint`
     try:
         resolver = ConfigResolver(config=args.config, isolated=args.isolated)
         formats = FormatConfig(resolver, overrides)
@@ -67,7 +66,7 @@ def run(args) -> int:
             return _run_stdin(name, formats.for_file(args.stdin_filename or "stdin"), args)
         from ..lint.files import discover
 
-        found = discover(args.paths, resolver, force_exclude=args.force_exclude or None)
+        found = discover(paths, resolver, force_exclude=args.force_exclude or None)
         mode = "diff" if args.diff else "check" if args.check else "write"
         jobs = [(os.path.abspath(display), display, formats.for_file(display), mode) for display, _ in found.files]
     except (ConfigError, FormatConfigError) as error:
@@ -96,20 +95,33 @@ def _format_all(jobs: list) -> list[_Outcome]:
 def _format_file(job) -> _Outcome:
     path, display, options, mode = job
     try:
-        data = Path(path).read_bytes()
+        data = _read_regular(path)
     except OSError as error:
         return _Outcome(display, "error", f"error: {display}: cannot read: {error.strerror or error}")
     outcome = _format_bytes(data, display, options, mode == "diff")
     if outcome.status == "changed" and mode == "write":
-        from ..fileio import write_atomic
+        from ..fileio import ChangedError, write_atomic
 
         try:
-            write_atomic(path, outcome.message)
+            write_atomic(path, outcome.message, expected=data)
+        except ChangedError as error:
+            return _Outcome(display, "error", f"error: {display}: {error}")
         except OSError as error:
             return _Outcome(display, "error", f"error: {display}: cannot write: {error.strerror or error}")
     if outcome.status == "changed":  # the new text stays here: only the diff travels back
         return _Outcome(display, "changed", diff=outcome.diff)
     return outcome
+
+
+def _read_regular(path: str) -> bytes:
+    """A regular file's bytes; a FIFO or device is refused rather than read (it may never end)."""
+    import stat
+
+    fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
+    with os.fdopen(fd, "rb") as handle:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            raise OSError(0, "not a regular file (a FIFO, device or socket)")
+        return handle.read()
 
 
 def _format_bytes(data: bytes, display: str, options, want_diff: bool) -> _Outcome:
