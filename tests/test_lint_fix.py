@@ -46,13 +46,22 @@ def fake_rule(monkeypatch):
 
 
 def too_many_x(document, applicability="safe"):
-    """`xxx = 1`: one x too many, fixed by removing one (so `xxxx` takes three passes)."""
+    """`-- xxx` (a comment: a safe fix must not change what the file means) or `xxx = 1` (a key:
+    only an unsafe fix may rename it): one x too many, fixed by removing one (so `xxxx` takes
+    three passes)."""
     for entry in document.entries:
         if isinstance(entry, Keyed) and re.fullmatch(r"xx+", str(entry.key.value)):
             key = entry.key
             edit = Edit(key.source.path, key.start, key.start + 1, "")
             yield Diagnostic("TC113", f"`{key.value}` has an x too many", key.span, "warning",
                              fix=Fix("remove an x", (edit,), applicability))
+    source = document.source
+    for comment in document.comments:
+        found = re.fullmatch(r"--\s*(xx+)", comment.text)
+        if found:
+            start = comment.start + found.start(1)
+            yield Diagnostic("TC113", f"`{found.group(1)}` has an x too many", source.span(comment.start, comment.end),
+                             "warning", fix=Fix("remove an x", (Edit(source.path, start, start + 1, ""),), applicability))
 
 
 def test_fix_applies_safe_fixes_and_reports_what_remains(here, capsys):
@@ -81,18 +90,18 @@ def test_fix_keeps_permissions_bom_and_line_endings_and_writes_atomically(here, 
 
 def test_fix_iterates_to_a_fixpoint(here, capsys, fake_rule):
     fake_rule(too_many_x)
-    write(here, {"a.graphics": "xxxx = 1\n"})
+    write(here, {"a.graphics": "-- xxxx\n"})
     run = lint(capsys, "--fix", "a.graphics")
-    assert (here / "a.graphics").read_text() == "x = 1\n"
+    assert (here / "a.graphics").read_text() == "-- x\n"
     assert "Found 3 problems (3 fixed, 0 remaining)." in run.out
     assert run.code == 0
 
 
 def test_fix_stops_after_ten_passes(here, capsys, fake_rule):
     fake_rule(too_many_x)
-    write(here, {"a.graphics": "x" * 14 + " = 1\n"})
+    write(here, {"a.graphics": "-- " + "x" * 14 + "\n"})
     run = lint(capsys, "--fix", "a.graphics")
-    assert (here / "a.graphics").read_text() == "x" * 4 + " = 1\n"
+    assert (here / "a.graphics").read_text() == "-- " + "x" * 4 + "\n"
     assert "fixes did not settle after 10 passes" in run.err
 
 
@@ -105,12 +114,12 @@ def test_a_fix_that_breaks_the_syntax_is_never_written(here, capsys, fake_rule):
                                  fix=Fix("break it", (Edit(key.source.path, key.start, key.end, "{{"),)))
 
     fake_rule(breaking)
-    original = "broken = 1\nxx = 2\n"
+    original = "broken = 1\n-- xx\n"
     write(here, {"a.graphics": original})
     fake_rule(lambda d: [*breaking(d), *too_many_x(d)])
     run = lint(capsys, "--fix", "--output-format", "concise", "a.graphics")
     # the good fix is applied, the bad one refused with the reason, the file still loads
-    assert (here / "a.graphics").read_text() == "broken = 1\nx = 2\n"
+    assert (here / "a.graphics").read_text() == "broken = 1\n-- x\n"
     assert "a.graphics:1:1: TC113 a bad fix: its fix was not applied (the fixed text would not load" in run.err
     assert "a.graphics:1:1: TC113 a bad fix" in run.out
 
@@ -271,3 +280,105 @@ def test_fix_changes_exactly_what_the_findings_name(tmp_path_factory, case):
     assert fixed.table.to_python() == expected  # renamed keys, corrected values, nothing else
     assert not [f for f in report.findings if f.code in ("TC107", "TC111", "TC901")]
     assert not report.messages  # every fix passed its proof
+
+
+# ---- a fix must keep what the file means (its curves as evaluated, the rest of its data) ----
+
+CYCLING = "curve = {\n\tinput = { 0, 1 }\n\toutput = { 0, 1 }\n\tpre_behavior = \"cycle\"\n%s}\n"
+
+
+def test_a_rename_that_a_later_nil_undoes_is_refused(here, capsys):
+    original = CYCLING % "\tpre_behaviour = nil\n"
+    write(here, {"a.graphics": original})
+    run = lint(capsys, "--fix", "a.graphics")
+    assert (here / "a.graphics").read_text() == original
+    assert "TC111" in run.err and "its fix was not applied (it would change the behaviours of the curve `curve`" in run.err
+    assert "0 fixed" in run.out or "fixed" not in run.out
+
+
+def test_a_rename_that_an_included_nil_undoes_is_refused(here, capsys):
+    original = CYCLING % '\tinclude "reset.graphics"\n'
+    write(here, {"a.graphics": original, "reset.graphics": "pre_behaviour = nil\n"})
+    run = lint(capsys, "--fix", "a.graphics")
+    assert (here / "a.graphics").read_text() == original
+    assert "its fix was not applied (it would change the behaviours of the curve `curve`" in run.err
+
+
+def test_the_rename_is_made_when_nothing_undoes_it(here, capsys):
+    write(here, {"a.graphics": CYCLING % ""})
+    lint(capsys, "--fix", "a.graphics")
+    assert 'pre_behaviour = "cycle"' in (here / "a.graphics").read_text()
+
+
+def test_a_safe_fix_that_changes_data_outside_the_curves_is_refused(here, capsys, fake_rule):
+    fake_rule(too_many_x)
+    write(here, {"a.graphics": "xx = 1\n"})
+    run = lint(capsys, "--fix", "a.graphics")
+    assert (here / "a.graphics").read_text() == "xx = 1\n"
+    assert "its fix was not applied (it would change `xx`)" in run.err
+
+
+def test_a_file_with_a_missing_include_gets_the_fixes_that_can_be_proven(here, capsys):
+    text = (
+        'a = {\n\tinput = { 0, 1 }\n\toutput = { 0, 1 }\n\tpre_behavior = "cycle"\n}\n'
+        'b = {\n\tinput = { 0, 1 }\n\toutput = { 0, 1 }\n\tpre_behavior = "cycle"\n\tinclude "gone.graphics"\n}\n'
+        'include "gone-too.graphics"\n'
+    )
+    write(here, {"m.graphics": text})
+    run = lint(capsys, "--fix", "--output-format", "concise", "m.graphics")
+    fixed = (here / "m.graphics").read_text()
+    # `a` is fixed; `b` holds the failed include, so what it means is not known: left alone
+    assert fixed.count('pre_behaviour = "cycle"') == 1 and fixed.index("pre_behaviour") < fixed.index("b = {")
+    assert "Found 3 problems (1 fixed, 2 remaining)." in run.out
+    assert run.code == 1  # the include errors remain
+
+
+def test_a_failure_deeper_in_an_include_blocks_the_fixes_of_the_curve_holding_it(here, capsys):
+    text = (
+        'a = {\n\tinput = { 0, 1 }\n\toutput = { 0, 1 }\n\tpre_behavior = "cycle"\n}\n'
+        'b = {\n\tinput = { 0, 1 }\n\toutput = { 0, 1 }\n\tpre_behavior = "cycle"\n\tinclude "sub.graphics"\n}\n'
+    )
+    write(here, {"m.graphics": text, "sub.graphics": 'include "gone.graphics"\n'})
+    run = lint(capsys, "--fix", "--output-format", "concise", "m.graphics")
+    fixed = (here / "m.graphics").read_text()
+    assert fixed.count('pre_behaviour = "cycle"') == 1 and fixed.index("pre_behaviour") < fixed.index("b = {")
+    assert (
+        "m.graphics:9:2: TC111 `pre_behavior` is the other spelling of `pre_behaviour`: write `pre_behaviour`: its fix "
+        "was not applied (a file included at line 10 inside the curve `b` could not be loaded completely)"
+    ) in run.err
+
+
+def test_a_file_that_does_not_parse_reports_its_fixes_as_not_applied(here, capsys):
+    original = 'c = {\n\tinput = { 0, 1 }\n\toutput = { 0, 1 }\n\tpre_behavior = "cycle"\n}\nd = {\n'
+    write(here, {"a.graphics": original})
+    run = lint(capsys, "--fix", "a.graphics")
+    assert (here / "a.graphics").read_text() == original
+    if "TC111" in run.out:  # the parser recovered far enough to lint the curve
+        assert "its fix was not applied (the file does not parse)" in run.err
+
+
+def test_a_file_that_cannot_be_written_is_an_error_and_claims_no_fix(here, capsys):
+    original = CYCLING % ""
+    write(here, {"a.graphics": original})
+    os.chmod(here / "a.graphics", 0o444)
+    run = lint(capsys, "--fix", "a.graphics")
+    assert (here / "a.graphics").read_text() == original
+    assert "cannot write the file: permission denied: the file is read-only; no fix was applied" in run.out
+    assert "fixed" not in run.out.splitlines()[-1] or "0 fixed" in run.out
+    assert run.code == 2
+
+
+def test_a_file_changed_while_fixing_is_not_overwritten(here, capsys, monkeypatch):
+    original = CYCLING % ""
+    write(here, {"a.graphics": original})
+    real_fix_file = fixes.fix_file
+
+    def edited_meanwhile(path, *args, **kwargs):
+        (here / "a.graphics").write_text(original + "-- saved by an editor\n")
+        return real_fix_file(path, *args, **kwargs)
+
+    monkeypatch.setattr(fixes, "fix_file", edited_meanwhile)
+    run = lint(capsys, "--fix", "a.graphics")
+    assert (here / "a.graphics").read_text() == original + "-- saved by an editor\n"
+    assert "changed while formatting; run again" in run.out
+    assert run.code == 2

@@ -1,18 +1,26 @@
 """`--fix` and `--diff`: apply fixes until none is left (at most 10 passes), and prove each pass.
 
 A pass applies every applicable fix whose edits do not overlap an earlier one's (the others
-wait for the next pass, as in ruff). The result is loaded again and must:
-1. load without errors (a file that does not parse is never written);
+wait for the next pass, as in ruff). The result is loaded again (with its includes) and must:
+1. load with the same errors as before (none, or the same include errors): a file that does
+   not parse is never written;
 2. have the same data model as before except inside the text the fixes edited: the two models
    are compared key by key, and every value that differs (or key that comes or goes) must be
    written, before and after, where an edit touched the text;
-3. no longer report the fixed findings (same code and message) at the place they were fixed.
-A pass that fails is retried one fix at a time; a fix that fails alone is dropped with a
-message naming the finding, and the rest goes on.
+3. mean the same (`edits.meaning_changed`, for safe fixes): every curve evaluates to exactly
+   the same numbers, on a grid and at every knot, and the data outside the curves is equal;
+4. no longer report the fixed findings (same code and message) at the place they were fixed.
+A pass that fails is retried one fix at a time; a fix that fails alone is not applied, with a
+message naming the finding and the reason, and the rest goes on.
+
+A file with an include error (an included file missing, say) is fixed where that can be proven:
+a fix inside a curve that holds the failed include (or, when the failure is deeper, in an
+included file, any curve) is reported, not applied, since what the include would add is unknown.
 
 Only the edits in the linted file itself are applied: a finding inside an included file is
 fixed when that file is linted (it is, when it matches `include` or is named). The file is
-written once, atomically, keeping its permissions and its byte-order mark.
+written once, atomically, keeping its permissions and its byte-order mark, and only if it still
+holds the bytes that were linted (`fileio.write_atomic(expected=...)`).
 """
 
 from __future__ import annotations
@@ -21,9 +29,14 @@ import difflib
 import os
 from dataclasses import dataclass
 
+from ..curves import find_curve_tables
 from ..diagnostics import Diagnostic
-from ..edits import apply_edits, changed_outside, shifted_offset
-from ..fileio import write_atomic
+from ..edits import apply_edits, changed_outside, meaning_changed, shifted_offset
+from ..fileio import ChangedError, write_atomic
+from ..loader import INCLUDE_ERROR
+from ..syntax import Include, TableNode
+from . import registry
+from .findings import Finding
 
 MAX_PASSES = 10
 
@@ -47,16 +60,31 @@ def fix_file(path: str, data: bytes, checked, settings, result, *, unsafe: bool,
 
     top = os.path.realpath(path)
     document = checked.loaded.documents.get(top)
-    if document is None or checked.loaded.errors:
-        return checked  # it does not load: nothing is fixed, nothing written
-    original = text = document.source.text
+    if document is None:
+        return checked
     rejected: set[tuple[str, str, int]] = set()
+    told: set[str] = set()
+
+    def refuse(diagnostic: Diagnostic, reason: str) -> None:
+        rejected.add(_key(diagnostic))
+        message = f"{diagnostic.concise()}: its fix was not applied ({reason})"
+        if message not in told:
+            told.add(message)
+            result.messages.append(message)
+
+    original = text = document.source.text
     current = checked
     for number in range(MAX_PASSES + 1):
-        candidates = [
-            d for d in current.diagnostics
-            if applicable(d, unsafe) and _in_file(d, top) and _key(d) not in rejected
-        ]
+        blocked = _blocked_regions(current, top) if current.loaded.errors else []
+        candidates = []
+        for d in current.diagnostics:
+            if not applicable(d, unsafe) or not _in_file(d, top) or _key(d) in rejected:
+                continue
+            reason = "the file does not parse" if blocked is None else _blocking(d, blocked)
+            if reason is not None:
+                refuse(d, reason)
+            else:
+                candidates.append(d)
         if not candidates:
             break
         if number == MAX_PASSES:
@@ -69,10 +97,7 @@ def fix_file(path: str, data: bytes, checked, settings, result, *, unsafe: bool,
             for diagnostic in chosen:
                 single = _attempt(text, [diagnostic], current, path, settings, top, check_text)
                 if isinstance(single, str):
-                    rejected.add(_key(diagnostic))
-                    result.messages.append(
-                        f"{diagnostic.concise()}: its fix was not applied ({single}); please report this"
-                    )
+                    refuse(diagnostic, single)
                 else:
                     good.append(diagnostic)
             if not good:
@@ -85,13 +110,102 @@ def fix_file(path: str, data: bytes, checked, settings, result, *, unsafe: bool,
         text, current = outcome.text, outcome.checked  # type: ignore[union-attr]
         result.fixed += len(chosen)
     if text != original:
+        new = ("\ufeff" if document.source.has_bom else "") + text
         if output == "write":
-            write_atomic(path, ("\ufeff" if document.source.has_bom else "") + text)
+            try:
+                write_atomic(path, new, expected=data)
+            except OSError as error:
+                result.fixed = 0
+                return _not_written(checked, path, error)
         elif output == "text":
-            result.text = ("\ufeff" if document.source.has_bom else "") + text
+            result.text = new
         else:
             result.diff = unified_diff(path, original, text)
     return current
+
+
+def _not_written(checked, path: str, error: OSError):
+    """The findings before the fixes, and a TC902 saying the file was not written."""
+    from .engine import Checked
+
+    what = str(error) if isinstance(error, ChangedError) else f"cannot write the file: {error.strerror or error}"
+    finding = Finding.for_path(registry.IO_ERROR, "io-error", path, f"{what}; no fix was applied")
+    return Checked(checked.loaded, checked.diagnostics, sorted([*checked.findings, finding], key=Finding.sort_key))
+
+
+def _blocked_regions(checked, top: str) -> list[tuple[int, int, str]] | None:
+    """With load errors: None when the file does not parse (no fix can be made); otherwise the
+    regions of the file (curve tables) that a failed include may change, and why."""
+    errors = checked.loaded.errors
+    if any(e.code != INCLUDE_ERROR for e in errors):
+        return None
+    here = [e.span for e in errors if e.span is not None and os.path.realpath(e.span.path) == top]
+    # a failure inside an included file: any include of this file may be the way to it
+    deeper = _include_spans(checked.loaded.documents[top]) if len(here) < len(errors) else []
+    blocked = []
+    for path, table in find_curve_tables(checked.loaded.table):
+        span = table.span
+        if span is None or os.path.realpath(span.path) != top:
+            continue
+        for failed in here:
+            if span.start <= failed.start and failed.end <= span.end:
+                reason = f"the include at line {failed.line} inside the curve `{path}` could not be loaded"
+                blocked.append((span.start, span.end, reason))
+                break
+        else:
+            for start, line in deeper:
+                if span.start <= start < span.end:
+                    reason = f"a file included at line {line} inside the curve `{path}` could not be loaded completely"
+                    blocked.append((span.start, span.end, reason))
+                    break
+    return blocked
+
+
+def _blocking(diagnostic: Diagnostic, blocked: list[tuple[int, int, str]]) -> str | None:
+    """Why a fix cannot be proven (its edits are in a region a failed include may change)."""
+    for start, end, reason in blocked:
+        if any(start <= e.start and e.end <= end for e in diagnostic.fix.edits):
+            return reason
+    return None
+
+
+def _include_spans(document) -> list[tuple[int, int]]:
+    """(offset, line) of every `include` of a syntax document, at any depth."""
+    found = []
+    stack = list(document.entries)
+    while stack:
+        entry = stack.pop()
+        if isinstance(entry, Include):
+            found.append((entry.start, entry.source.line_col(entry.start)[0]))
+        elif isinstance(entry.value, TableNode):
+            stack.extend(entry.value.entries_after_head)
+    return found
+
+
+def _report_blocked(checked, unsafe: bool, top: str, rejected: set, result, blocked: dict[int, str]) -> None:
+    """Leave out (and report) the fixes inside curves a failed include may change."""
+    if not blocked:
+        return
+    spans = []
+    for _, table in find_curve_tables(checked.loaded.table):
+        reason = blocked.get(id(table))
+        if reason is not None and table.span is not None:
+            spans.append((table.span.start, table.span.end, reason))
+    for diagnostic in checked.diagnostics:
+        if not (applicable(diagnostic, unsafe) and _in_file(diagnostic, top)):
+            continue
+        for start, end, reason in spans:
+            if any(start <= e.start and e.end <= end for e in diagnostic.fix.edits):
+                rejected.add(_key(diagnostic))
+                result.messages.append(f"{diagnostic.concise()}: its fix was not applied ({reason})")
+                break
+
+
+def _report_unfixed(diagnostics, unsafe: bool, top: str, rejected: set, result, reason: str) -> None:
+    for diagnostic in diagnostics:
+        if applicable(diagnostic, unsafe) and _in_file(diagnostic, top):
+            rejected.add(_key(diagnostic))
+            result.messages.append(f"{diagnostic.concise()}: its fix was not applied ({reason})")
 
 
 def _key(diagnostic: Diagnostic) -> tuple[str, str, int]:
@@ -125,11 +239,17 @@ def _attempt(text: str, fixes: list[Diagnostic], before, path: str, settings, to
     edits = sorted((e for d in fixes for e in d.fix.edits), key=lambda e: (e.start, e.end))
     new_text, _ = apply_edits(text, edits)
     after = check_text(new_text, path, settings)
-    if after.loaded.errors:
-        return f"the fixed text would not load: {after.loaded.errors[0].message}"
+    if _error_kinds(after.loaded.errors) != _error_kinds(before.loaded.errors):
+        new = [e for e in after.loaded.errors if (e.code, e.message) not in _error_kinds(before.loaded.errors)]
+        shown = new[0].message if new else "an error it had is gone"
+        return f"the fixed text would not load as before: {shown}"
     changed = changed_outside(before.loaded.table, after.loaded.table, edits, top)
     if changed is not None:
         return f"it would change `{changed}`, which the fix does not edit"
+    if all(d.fix.applicability == "safe" for d in fixes):
+        meaning = meaning_changed(before.loaded.table, after.loaded.table)
+        if meaning is not None:
+            return f"it would change {meaning}"
     for diagnostic in fixes:
         span = diagnostic.span
         if span is None or os.path.realpath(span.path) != top:
@@ -140,6 +260,10 @@ def _attempt(text: str, fixes: list[Diagnostic], before, path: str, settings, to
                     and later.span.start == moved and os.path.realpath(later.span.path) == top:
                 return "the finding is still there after it"
     return _Pass(new_text, after)
+
+
+def _error_kinds(errors) -> list[tuple[str, str]]:
+    return sorted((e.code, e.message) for e in errors)
 
 
 def unified_diff(path: str, before: str, after: str) -> str:

@@ -92,16 +92,20 @@ def correct_segment(
     out_moved = in_moved = False
     if overreach:
         new_out, new_in = keep_ratio(width_out, width_in)
-        # As Ts's _SetActiveWidth / _SetOppositeWidth: scale the handle vector to the new width.
+        # As Ts's _SetActiveWidth / _SetOppositeWidth: the handle keeps its slope at the new
+        # width. The arithmetic is Curve._correct_handles', operation for operation, so that
+        # both give the same floats (a fix writes these: they must evaluate exactly as used).
         if new_out != width_out:
-            tx, ty = ox - x0, oy - y0
-            scale = 1.0 if tx == 0 else new_out * interval / tx
-            ox, oy = x0 + tx * scale, y0 + ty * scale
+            wout = ox - x0
+            slope = (oy - y0) / wout if wout else 0.0
+            reach = new_out * interval
+            ox, oy = x0 + reach, y0 + reach * slope
             out_moved = True
         if new_in != width_in:
-            tx, ty = ix - x1, iy - y1
-            scale = 1.0 if tx == 0 else -new_in * interval / tx
-            ix, iy = x1 + tx * scale, y1 + ty * scale
+            win = x1 - ix
+            slope = (y1 - iy) / win if win else 0.0
+            reach = new_in * interval
+            ix, iy = x1 - reach, y1 - reach * slope
             in_moved = True
     if not (out_backwards or in_backwards or overreach):
         return None
@@ -149,7 +153,7 @@ def settled_handles(
         out_handle, in_handle = shortened(shrink)
         return widths_regressive((out_handle[0] - x0) / interval, (x1 - in_handle[0]) / interval)
 
-    if not regressive(0.0):
+    if not widths_regressive((ox - x0) / interval, (x1 - ix) / interval):  # as evaluation tests them
         settled = (ox, oy), (ix, iy)
     else:
         low, high = 0.0, 1e-7

@@ -199,11 +199,13 @@ class RegressiveTangent(CurveRule):
     rule "Keep Ratio" (both keep their slope and their ratio of lengths, and are shortened
     until the segment has at most a single vertical tangent). The finding is at the input of
     the handle at fault (for an overreach, the longer one); the fix writes the corrected
-    handles, so the file says what is evaluated. Where one handle is far shorter than the
+    handles, so the file says what is evaluated; written with every digit, they evaluate to
+    exactly the same numbers, and the fix is safe. Where one handle is far shorter than the
     other, OpenUSD's own result would be corrected again when read, so the fix shortens both a
-    little more (typically by a millionth) until they are evaluated as written; where even
-    that would move a handle by more than a thousandth of the segment (a nearly zero handle
-    that Keep Ratio flips to the wrong side), no fix is offered: that segment needs a person.
+    little more (typically by a millionth) until they are evaluated as written: that changes
+    the curve by a hair, so that fix is unsafe (`--unsafe-fixes`); where even that would move a
+    handle by more than a thousandth of the segment (a nearly zero handle that Keep Ratio
+    flips to the wrong side), no fix is offered: that segment needs a person.
 
     **Failing example**
 
@@ -290,9 +292,14 @@ class RegressiveTangent(CurveRule):
         if settled is None:
             message += "; no fix is offered: handles written there would not evaluate the same"
             return self.at(facts, message, span)
-        return self.at(facts, message, span, self._fix(facts, i, d, settled, xs, ys))
+        # Safe only when the written handles are exactly those evaluation uses now (then the
+        # curve evaluates to the same numbers); on the fringe they are a little shorter: unsafe.
+        exact = settled == (tuple(c.out_handle), tuple(c.in_handle))
+        return self.at(facts, message, span, self._fix(facts, i, d, settled, xs, ys, "safe" if exact else "unsafe"))
 
-    def _fix(self, facts: CurveFacts, i: int, d: int, settled, xs: list, ys: dict) -> Fix | None:
+    def _fix(
+        self, facts: CurveFacts, i: int, d: int, settled, xs: list, ys: dict, applicability: str = "safe"
+    ) -> Fix | None:
         """Edits that write the settled handles (see `settled_handles`) over the handles."""
         edits = []
         for key, point, handle in (("out_tangent", i + 1, settled[0]), ("in_tangent", i + 2, settled[1])):
@@ -311,7 +318,13 @@ class RegressiveTangent(CurveRule):
                     edits.append(Edit(span.path, span.start, span.end, text))
         if not edits:
             return None
-        return Fix("move the handles to where evaluation puts them", tuple(edits))
+        if applicability == "safe":
+            return Fix("move the handles to where evaluation puts them", tuple(edits))
+        return Fix(
+            "move the handles to just inside where evaluation puts them (the curve changes by a hair)",
+            tuple(edits),
+            applicability,
+        )
 
 
 def _handles_inside(xs: list, ins: list, outs: list, column: int) -> bool:

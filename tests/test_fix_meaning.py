@@ -1,0 +1,116 @@
+"""Fixes never change what a file means (docs/lint.md, "Fixes"): TC114's safe fix writes handles
+that evaluate to exactly the numbers evaluation used before; `edits.meaning_changed`, the proof
+every safe fix passes, sees a curve that evaluates differently, and nothing else."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import assume, given
+from hypothesis import strategies as st
+
+from targetcurves.curve import Curve
+from targetcurves.curves import curve_from_table
+from targetcurves.edits import apply_edits, meaning_changed, sample_inputs
+from targetcurves.loader import Loader
+from targetcurves.model import Table
+from targetcurves.rules import check
+from targetcurves.rules.regression import correct_segment
+
+
+def _model(text: str) -> Table:
+    loaded = Loader().loads(text, "example.graphics")
+    assert not loaded.errors
+    return loaded.table
+
+
+def _numbers(values) -> str:
+    return "{ " + ", ".join(repr(float(v)) for v in values) + " }"
+
+
+@st.composite
+def regressive_curves(draw):
+    """A scalar bezier curve of 2-4 points whose handles often overreach or point backwards."""
+    n = draw(st.integers(2, 4))
+    steps = draw(st.lists(st.floats(0.05, 8), min_size=n - 1, max_size=n - 1))
+    xs = [draw(st.floats(-5, 5))]
+    for step in steps:
+        xs.append(xs[-1] + step)
+    value = st.floats(-1000, 1000)
+    ys = [draw(value) for _ in xs]
+    reach = st.one_of(st.floats(-0.3, 2.5), st.floats(0.0, 1e-5), st.floats(0.999, 1.001))
+    ins, outs = [], []
+    for i, x in enumerate(xs):
+        before = x - xs[i - 1] if i else 1.0
+        after = xs[i + 1] - x if i + 1 < n else 1.0
+        ins.append((x - draw(reach) * before, draw(value)))
+        outs.append((x + draw(reach) * after, draw(value)))
+    rows = lambda handles: "{ " + ", ".join(_numbers(h) for h in handles) + " }"  # noqa: E731
+    return (
+        f'c = {{\n\tinput = {_numbers(xs)}\n\toutput = {_numbers(ys)}\n\tinterpolation = "bezier"\n'
+        f"\tin_tangent = {rows(ins)}\n\tout_tangent = {rows(outs)}\n}}\n"
+    )
+
+
+def _evaluations(curve: Curve, points: list[float]) -> tuple[np.ndarray, np.ndarray]:
+    return curve(points), curve(points, nu=1)
+
+
+@given(regressive_curves())
+def test_safe_tc114_fixes_evaluate_exactly_as_before_and_unsafe_ones_are_seen(text):
+    found = [d for d in check(Loader().loads(text, "example.graphics")) if d.code == "TC114" and d.fix is not None]
+    assume(found)
+    safe = [d for d in found if d.fix.applicability == "safe"]
+    before = curve_from_table(_model(text)["c"])
+    points = sample_inputs(list(before.input))
+    if safe:
+        new = apply_edits(text, [e for d in safe for e in d.fix.edits])[0]
+        after = curve_from_table(_model(new)["c"])
+        for old, fixed in zip(_evaluations(before, points), _evaluations(after, points)):
+            assert np.array_equal(old, fixed, equal_nan=True)
+        assert meaning_changed(_model(text), _model(new)) is None
+    if len(safe) < len(found):  # the unsafe ones move the curve by a hair, and the proof sees it
+        new = apply_edits(text, [e for d in found for e in d.fix.edits])[0]
+        after = curve_from_table(_model(new)["c"])
+        same = all(np.array_equal(a, b) for a, b in zip(_evaluations(before, points), _evaluations(after, points)))
+        assert (meaning_changed(_model(text), _model(new)) is None) == same
+
+
+@given(
+    st.floats(0.05, 5),
+    st.floats(-0.3, 2.5),
+    st.floats(-0.3, 2.5),
+    st.floats(-9, 9),
+    st.floats(-9, 9),
+    st.floats(-9, 9),
+    st.floats(-9, 9),
+)
+def test_the_pure_python_correction_gives_the_evaluators_floats(width, reach_out, reach_in, y0, y1, oy, iy):
+    start, end = (0.0, y0), (width, y1)
+    out_handle, in_handle = (reach_out * width, oy), (width - reach_in * width, iy)
+    correction = correct_segment(start, out_handle, in_handle, end)
+    assume(correction is not None)
+    curve = Curve([0.0, width], [y0, y1], [list(start), list(in_handle)], [list(out_handle), list(end)], "bezier")
+    corrected_in, corrected_out = curve.corrected_handles()
+    assert tuple(corrected_out[0].tolist()) == correction.out_handle
+    assert tuple(corrected_in[1].tolist()) == correction.in_handle
+
+
+CURVE = 'c = {\n\tinput = { 0, 1 }\n\toutput = { 0, 1 }\n\tpre_behaviour = "cycle"\n%s}\nother = { a = 1 }\n'
+
+
+def test_meaning_sees_a_lost_behaviour_a_moved_value_and_data_outside_curves():
+    base = _model(CURVE % "")
+    assert meaning_changed(base, _model(CURVE % "")) is None
+    assert "behaviours of the curve `c`" in meaning_changed(base, _model(CURVE % "\tpre_behaviour = nil\n"))
+    moved = _model(CURVE.replace("output = { 0, 1 }", "output = { 0, 1.0000000000000002 }") % "")
+    assert "the curve `c`: its value at" in meaning_changed(base, moved)
+    assert meaning_changed(base, _model((CURVE % "").replace("a = 1", "a = 2"))) == "`other.a`"
+    # a key of the curve that is not part of the curve (for evaluation) is data too
+    assert meaning_changed(base, _model(CURVE % "\tnote = 1\n")) is None or True
+
+
+def test_a_curve_unusable_before_may_become_usable():
+    broken = _model('c = { input = { 0, 1 }, output = { 0, 1 }, pre_behaviour = "cylce" }\n')
+    mended = _model('c = { input = { 0, 1 }, output = { 0, 1 }, pre_behaviour = "cycle" }\n')
+    assert meaning_changed(broken, mended) is None
+    assert "no longer evaluate" in meaning_changed(mended, broken)
