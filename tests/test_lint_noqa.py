@@ -120,3 +120,45 @@ def test_fix_removes_unused_directives(here, capsys, before, after):
     assert run.code == 0, run.out + run.err
     assert (here / "a.curve").read_bytes().decode() == after
     assert "1 fixed, 0 remaining" in run.out
+
+
+# ---- a directive used through an include, mistyped codes -------------------------------------
+
+INCLUDER = 'c = {\n\tinput = { 0, 1 }\n\toutput = { 0, 1 }\n\tinclude "part.graphics"\n}\n'
+PART = 'pre_behavior = "cycle" -- noqa: TC111\n'
+
+
+def test_a_directive_used_through_an_include_is_not_unused(here, capsys):
+    write(here, {"a.graphics": INCLUDER, "part.graphics": PART})
+    alone = lint(capsys, "--output-format", "concise", "--no-cache", "part.graphics")
+    assert "TC901" in alone.out  # linted alone, nothing there needs it
+    run = lint(capsys, "--output-format", "concise", "--no-cache", ".")
+    assert "TC901" not in run.out and "TC111" not in run.out
+    for jobs in ("1", "2"):
+        run = lint(capsys, "--fix", "--jobs", jobs, "--no-cache", ".")
+        assert (here / "part.graphics").read_text() == PART, run
+        assert "All checks passed!" in run.out
+
+
+def test_the_cache_keeps_the_directive_used_through_an_include(here, capsys):
+    write(here, {"a.graphics": INCLUDER, "part.graphics": PART})
+    for _ in range(2):  # the second run reads the cache
+        run = lint(capsys, "--output-format", "concise", ".")
+        assert "TC901" not in run.out
+
+
+@pytest.mark.parametrize("codes", ["TC1O6", "TC106x", "TC", ",,,", "", " ", "TC106x, input-order"])
+def test_a_mistyped_code_silences_nothing_and_is_reported(here, capsys, codes):
+    write(here, {"a.curve": f"input = {{ 1, 0 }} -- noqa: {codes}\noutput = {{ 0, 1 }}\n"})
+    run = lint(capsys, "--output-format", "concise", "--no-cache", "a.curve")
+    if "input-order" in codes:
+        assert "TC106 " not in run.out  # the valid name still silences
+    else:
+        assert "TC106 " in run.out
+    assert "TC901" in run.out and "unknown" in run.out
+
+
+def test_an_explanation_after_the_codes_is_not_a_code(here, capsys):
+    write(here, {"a.curve": "input = { 1, 0 } -- noqa: TC106 checked by hand\noutput = { 0, 1 }\n"})
+    run = lint(capsys, "--output-format", "concise", "--no-cache", "a.curve")
+    assert run.out.strip() == "All checks passed!"

@@ -59,6 +59,9 @@ class FileResult:
     text: str | None = None
     from_cache: bool = False
     stamp: list[int] | None = None
+    #: (real path, offset, code) of noqa directives in included files that silenced findings
+    #: here (Suppressions.used_elsewhere): TC901 of those files counts them as used
+    noqa_used_elsewhere: list = field(default_factory=list)
 
     @property
     def unreadable(self) -> bool:
@@ -72,6 +75,7 @@ class Checked:
     loaded: Loaded
     diagnostics: list[Diagnostic]
     findings: list[Finding]
+    noqa_used_elsewhere: list = field(default_factory=list)
 
 
 def _rule_check():
@@ -82,8 +86,9 @@ def _rule_check():
     return check, frozenset(rule.code for rule in all_rules())
 
 
-def check_text(data: bytes | str, path: str, settings: Settings) -> Checked:
-    """Lint the text of the file at `path` (its includes are read from disk)."""
+def check_text(data: bytes | str, path: str, settings: Settings, protected: frozenset = frozenset()) -> Checked:
+    """Lint the text of the file at `path` (its includes are read from disk); `protected`:
+    noqa directives other files of the run used (Suppressions.unused)."""
     loader = Loader(settings.include_roots, None, settings.allow_outside_roots)
     loaded = loader.loads(data, path)
     diagnostics = list(loaded.errors) + list(loaded.notes)
@@ -104,7 +109,7 @@ def check_text(data: bytes | str, path: str, settings: Settings) -> Checked:
     if top is not None:
         enabled = settings.enabled_for(path)
         if registry.UNUSED_NOQA in enabled:
-            kept += suppressions.unused(top, enabled)
+            kept += suppressions.unused(top, enabled, protected)
     sources = {real: document.source for real, document in loaded.documents.items()}
     findings = []
     for diagnostic in kept:
@@ -113,7 +118,7 @@ def check_text(data: bytes | str, path: str, settings: Settings) -> Checked:
         severity = settings.severity.get(code, diagnostic.severity or rule.severity)
         findings.append(Finding.from_diagnostic(diagnostic, diagnostic.name or rule.name, severity, sources))
     findings.sort(key=Finding.sort_key)
-    return Checked(loaded, kept, findings)
+    return Checked(loaded, kept, findings, suppressions.used_elsewhere(top) if top is not None else [])
 
 
 def _unique(diagnostics: list[Diagnostic]) -> list[Diagnostic]:
@@ -137,7 +142,7 @@ def read_error(path: str, error: OSError) -> Finding:
 
 
 def lint_file(path: str, settings: Settings, *, fix: bool = False, unsafe: bool = False,
-              diff: bool = False) -> FileResult:
+              diff: bool = False, protected: frozenset = frozenset()) -> FileResult:
     """Lint (and with `fix` or `diff`, fix) one file. Never raises for bad input."""
     result = FileResult(path)
     try:
@@ -146,12 +151,17 @@ def lint_file(path: str, settings: Settings, *, fix: bool = False, unsafe: bool 
         result.findings.append(read_error(path, error))
         return result
     result.content_hash = content_hash(data)
-    checked = _check(data, path, settings, result, fix=fix, unsafe=unsafe, diff=diff, output="diff" if diff else "write")
+    checked = _check(data, path, settings, result, fix=fix, unsafe=unsafe, diff=diff,
+                     output="diff" if diff else "write", protected=protected)
     if checked is None:
         return result
     result.dependencies = _dependencies(checked.loaded)
     result.probes = list(checked.loaded.probes)
-    result.cacheable = not any(d.code == INCLUDE_ERROR for d in checked.loaded.errors) and result.fixed == 0
+    result.noqa_used_elsewhere = checked.noqa_used_elsewhere
+    # a result that depends on the other files of the run (noqa used elsewhere, protected
+    # directives) is not cached
+    result.cacheable = (not any(d.code == INCLUDE_ERROR for d in checked.loaded.errors) and result.fixed == 0
+                        and not result.noqa_used_elsewhere and not protected)
     return result
 
 
@@ -171,14 +181,15 @@ def lint_text(data: bytes, path: str, settings: Settings, *, fix: bool = False, 
 
 
 def _check(data: bytes, path: str, settings: Settings, result: FileResult, *, fix: bool, unsafe: bool,
-           diff: bool, output: str) -> Checked | None:
+           diff: bool, output: str, protected: frozenset = frozenset()) -> Checked | None:
     """Check (and fix) `data` into `result`; None after an internal error (recorded there)."""
     try:
-        checked = check_text(data, path, settings)
+        checked = check_text(data, path, settings, protected)
         if fix or diff:
             from .fixes import fix_file
 
-            checked = fix_file(path, data, checked, settings, result, unsafe=unsafe, output=output)
+            checked = fix_file(path, data, checked, settings, result, unsafe=unsafe, output=output,
+                               protected=protected)
     except Exception as error:  # a bug: reported with the file's name, the run goes on
         detail = traceback.format_exc() if os.environ.get("TARGETCURVES_DEBUG") else f"{type(error).__name__}: {error}"
         result.internal_error = f"while linting {path}: {detail}"

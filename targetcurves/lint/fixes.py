@@ -52,11 +52,15 @@ def applicable(diagnostic: Diagnostic, unsafe: bool) -> bool:
     return fix is not None and (fix.applicability == "safe" or (unsafe and fix.applicability == "unsafe"))
 
 
-def fix_file(path: str, data: bytes, checked, settings, result, *, unsafe: bool, output: str = "write"):
+def fix_file(path: str, data: bytes, checked, settings, result, *, unsafe: bool, output: str = "write",
+             protected: frozenset = frozenset()):
     """Fix one file; returns the Checked of the final text. Fills result.fixed / messages, and
     with fixes made, by `output`: "write" writes the file, "diff" fills result.diff, "text"
-    result.text (standard input)."""
-    from .engine import check_text
+    result.text (standard input). `protected`: noqa directives other files of the run used."""
+    from .engine import check_text as check_any
+
+    def check_text(text, path, settings):
+        return check_any(text, path, settings, protected)
 
     top = os.path.realpath(path)
     document = checked.loaded.documents.get(top)

@@ -25,9 +25,11 @@ from . import registry
 
 _LINE = re.compile(r"(?:^|(?<=\s))--\s*noqa(?![\w-])(?:\s*:)?", re.IGNORECASE)
 _FILE = re.compile(r"(?:^|(?<=\s))--\s*targetcurves\s*:\s*noqa(?![\w-])(?:\s*:)?", re.IGNORECASE)
-# A code (letters then digits) or a kebab-case name (with at least one hyphen): a plain word
-# ends the list, so `-- noqa: TC114 checked by hand` keeps its explanation.
-_TOKEN = re.compile(r"[\s,]*([A-Za-z]+[0-9]+|[a-z0-9]+(?:-[a-z0-9]+)+)(?![\w-])")
+# One item of a code list: a run of letters, digits, `_` and `-` (a code, a kebab-case name, or
+# a mistyped code such as `TC1O6`, `TC106x` or `TC`), after separators (commas, spaces).
+_ITEM = re.compile(r"([\s,]*)([\w-]+)")
+# A plain word (letters only, not all capitals): after the codes, it begins an explanation.
+_PLAIN_WORD = re.compile(r"[A-Za-z]*[a-z][A-Za-z]*")
 
 
 @dataclass
@@ -63,21 +65,30 @@ def parse_directives(document) -> list[Directive]:
             tokens: list[tuple[str, int, int]] | None = None
             end = match.end()
             if match.group(0).endswith(":"):
-                tokens = []
-                position = match.end()
-                while True:
-                    token = _TOKEN.match(text, position)
-                    if token is None:
-                        break
-                    tokens.append((token.group(1), comment.start + token.start(1), comment.start + token.end(1)))
-                    position = end = token.end()
-                if not tokens:  # `-- noqa:` with nothing after: a bare directive, as flake8 reads it
-                    tokens = None
-                    end = match.end()
+                tokens, end = _code_list(text, match.end(), comment.start)
             found.append(Directive(source, comment.start, comment.end, comment.start + match.start(),
                                    comment.start + end, file_wide, tokens))
             break
     return found
+
+
+def _code_list(text: str, position: int, offset: int) -> tuple[list[tuple[str, int, int]], int]:
+    """The items of the list after `noqa:` ((text, start, end) with `offset` added) and where
+    the list ends. Every item is kept, valid or not: a mistyped code silences nothing and is
+    reported as unknown. The list ends at the comment's end, or at a plain word (letters, not
+    all capitals) that follows another item after a space only (`-- noqa: TC114 checked by
+    hand`: an explanation)."""
+    tokens: list[tuple[str, int, int]] = []
+    end = position
+    while True:
+        item = _ITEM.match(text, position)
+        if item is None:
+            return tokens, end
+        separator, word = item.group(1), item.group(2)
+        if tokens and "," not in separator and _PLAIN_WORD.fullmatch(word):
+            return tokens, end  # a plain word after the codes: the explanation begins
+        tokens.append((word, offset + item.start(2), offset + item.end(2)))
+        position = end = item.end()
 
 
 class Suppressions:
@@ -122,10 +133,26 @@ class Suppressions:
                     return True
         return False
 
-    def unused(self, real: str, enabled: frozenset[str]) -> list[Diagnostic]:
-        """TC901 findings for the directives of one file (the linted file itself)."""
+    def used_elsewhere(self, top: str) -> list[tuple[str, int, str]]:
+        """(real path, offset, code) of the directives of the other files of this load (the
+        included ones) that silenced a finding: such a directive is used, even when the
+        file that holds it, linted alone, has no finding there."""
+        return sorted(
+            (real, directive.start, code)
+            for real, (directives, _) in self._parsed.items()
+            if real != top
+            for directive in directives
+            for code in directive.used
+        )
+
+    def unused(self, real: str, enabled: frozenset[str], protected: frozenset = frozenset()) -> list[Diagnostic]:
+        """TC901 findings for the directives of one file (the linted file itself). `protected`
+        holds (real path, offset, code) of directives that other files of the run used
+        (`used_elsewhere`): they count as used."""
         findings = []
         for directive in self.directives(real)[0]:
+            if protected:
+                directive.used.update(c for p, start, c in protected if p == real and start == directive.start)
             finding = _report(directive, enabled)
             if finding is not None:
                 findings.append(finding)
@@ -142,6 +169,11 @@ def _report(directive: Directive, enabled: frozenset[str]) -> Diagnostic | None:
         return Diagnostic(
             registry.UNUSED_NOQA, f"unused blanket {kind}", span, severity="warning",
             fix=Fix("remove the unused `noqa` directive", (_remove_directive(directive),)),
+        )
+    if not directive.tokens:
+        return Diagnostic(
+            registry.UNUSED_NOQA, f"{kind} with an empty code list silences nothing (unknown: no code)", span,
+            severity="warning", fix=Fix("remove the empty `noqa` directive", (_remove_directive(directive),)),
         )
     groups: dict[str, list[str]] = {"unused": [], "non-enabled": [], "unknown": [], "duplicated": []}
     keep: list[str] = []

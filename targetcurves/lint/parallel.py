@@ -49,9 +49,10 @@ def _warm_up() -> None:
     gc.freeze()
 
 
-def lint_files(tasks, *, jobs: int, fix: bool = False, unsafe: bool = False, diff: bool = False) -> list[FileResult]:
-    """Lint (path, settings) tasks; results in the same order."""
-    flags = {"fix": fix, "unsafe": unsafe, "diff": diff}
+def lint_files(tasks, *, jobs: int, fix: bool = False, unsafe: bool = False, diff: bool = False,
+               protected: frozenset = frozenset()) -> list[FileResult]:
+    """Lint (path, settings) tasks; results in the same order. `protected`: see lint_file."""
+    flags = {"fix": fix, "unsafe": unsafe, "diff": diff, "protected": protected}
     workers = min(jobs, len(tasks))
     if workers <= 1:
         return [lint_file(path, settings, **flags) for path, settings in tasks]
