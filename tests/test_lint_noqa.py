@@ -162,3 +162,57 @@ def test_an_explanation_after_the_codes_is_not_a_code(here, capsys):
     write(here, {"a.curve": "input = { 1, 0 } -- noqa: TC106 checked by hand\noutput = { 0, 1 }\n"})
     run = lint(capsys, "--output-format", "concise", "--no-cache", "a.curve")
     assert run.out.strip() == "All checks passed!"
+
+
+# ---- regions: `-- targetcurves: disable=...` ... `-- targetcurves: enable=...` ----------------
+
+BAD = "{ input = { 1, 0 }, output = { 0, 1 } }"
+
+
+def _regions(here, capsys, lines: list[str]) -> list[str]:
+    write(here, {"r.graphics": "\n".join(lines) + "\n"})
+    run = lint(capsys, "--output-format", "concise", "--no-cache", "r.graphics")
+    return [line.split(": ", 1)[0].split(":")[1] + " " + line.split(": ", 1)[1].split(" ")[0]
+            for line in run.out.splitlines() if line.startswith("r.graphics")]
+
+
+def test_a_region_silences_its_codes_until_enabled(here, capsys):
+    found = _regions(here, capsys, [
+        "-- targetcurves: disable=TC106", f"a = {BAD}", f"b = {BAD}", "-- targetcurves: enable=TC106", f"c = {BAD}",
+    ])
+    assert found == ["5 TC106"]
+
+
+def test_disable_without_codes_silences_everything_until_enable(here, capsys):
+    found = _regions(here, capsys, ["-- targetcurves: disable", f"a = {BAD}", "-- targetcurves: enable", f"b = {BAD}"])
+    assert found == ["4 TC106"]
+
+
+def test_an_open_region_runs_to_the_end_of_the_file(here, capsys):
+    assert _regions(here, capsys, [f"a = {BAD}", "-- targetcurves: disable=input-order", f"b = {BAD}"]) == ["1 TC106"]
+
+
+def test_enable_of_one_code_leaves_the_others_disabled(here, capsys):
+    found = _regions(here, capsys, [
+        "-- targetcurves: disable=TC106, TC116",
+        'a = { input = { 0 }, output = { 0 }, pre_behaviour = "cycle" }', f"b = {BAD}",
+        "-- targetcurves: enable=TC106", f"c = {BAD}",
+        'd = { input = { 0 }, output = { 0 }, pre_behaviour = "cycle" }',
+    ])
+    assert found == ["5 TC106"]
+
+
+def test_unused_unmatched_and_unknown_regions_are_tc901(here, capsys):
+    write(here, {"r.graphics": "\n".join([
+        "-- targetcurves: disable=TC114,TC1O6", f"a = {BAD}", "-- targetcurves: enable=TC115",
+    ]) + "\n"})
+    run = lint(capsys, "--output-format", "concise", "--no-cache", "r.graphics")
+    assert "r.graphics:1:1: TC901 unused `disable` region (unused: `TC114`; unknown: `TC1O6`)" in run.out
+    assert "r.graphics:3:1: TC901 `enable` that closes no region (unmatched: `TC115`)" in run.out
+    assert "r.graphics:2:20: TC106" in run.out
+
+
+def test_a_noqa_on_a_tables_opening_line_covers_that_line_only(here, capsys):
+    write(here, {"a.graphics": "c = { -- noqa: TC106\n\tinput = { 1, 0 },\n\toutput = { 0, 1 }\n}\n"})
+    run = lint(capsys, "--output-format", "concise", "--no-cache", "a.graphics")
+    assert "a.graphics:2:" in run.out and "TC106" in run.out

@@ -6,10 +6,16 @@
   `-- handles checked by hand -- noqa: TC114`.
 - `-- targetcurves: noqa: TC113` anywhere in a file silences those rules in the whole file; a
   bare `-- targetcurves: noqa` silences everything in it.
+- Regions, as yamllint, ESLint and sqlfluff have them: `-- targetcurves: disable=TC114,TC115`
+  silences those rules from its line on, until `-- targetcurves: enable=TC114` (that rule, on
+  the line of the `enable` too) or `-- targetcurves: enable` (all open regions); `disable`
+  without codes silences every rule. A region left open runs to the end of the file.
 - A directive silences findings in the file that holds it, also when that file is included.
 - TC901 (unused-noqa) reports, in each linted file's own comments, a directive that silenced
   nothing, and codes in it that are unknown, not enabled, given twice or unused; its fix
   removes them. Not reported: a bare file-wide directive (it is how a generated file opts out).
+  Regions are reported the same way: a `disable` whose codes silenced nothing, an `enable`
+  that closes no region (unmatched), unknown or repeated codes (no fix: a person decides).
 - TC001 (syntax-error) and TC902 (io-error) cannot be silenced: without them nothing was linted.
 """
 
@@ -25,6 +31,9 @@ from . import registry
 
 _LINE = re.compile(r"(?:^|(?<=\s))--\s*noqa(?![\w-])(?:\s*:)?", re.IGNORECASE)
 _FILE = re.compile(r"(?:^|(?<=\s))--\s*targetcurves\s*:\s*noqa(?![\w-])(?:\s*:)?", re.IGNORECASE)
+_REGION = re.compile(r"(?:^|(?<=\s))--\s*targetcurves\s*:\s*(disable|enable)(?![\w-])(?:\s*=)?", re.IGNORECASE)
+#: A region that no `enable` closes runs to the end of the file.
+_END = 1 << 62
 # One item of a code list: a run of letters, digits, `_` and `-` (a code, a kebab-case name, or
 # a mistyped code such as `TC1O6`, `TC106x` or `TC`), after separators (commas, spaces).
 _ITEM = re.compile(r"([\s,]*)([\w-]+)")
@@ -44,6 +53,15 @@ class Directive:
     #: (text, start, end) of each code; None for a bare directive
     tokens: list[tuple[str, int, int]] | None
     used: set[str] = field(default_factory=set)
+    #: "noqa" (a line or file-wide `noqa`), "disable" or "enable" (a region's ends)
+    kind: str = "noqa"
+    #: a `disable`: the code of each region it opens ("*" for every rule), and the line its
+    #: `enable` closes it on (absent: the end of the file)
+    opens: list[str] = field(default_factory=list)
+    ends: dict[str, int] = field(default_factory=dict)
+    #: codes this directive names again (`disable`) or closes without a region (`enable`)
+    repeated: list[str] = field(default_factory=list)
+    unmatched: list[str] = field(default_factory=list)
 
     @property
     def line(self) -> int:
@@ -56,7 +74,17 @@ def parse_directives(document) -> list[Directive]:
     found = []
     for comment in document.comments:
         text = comment.text
-        if "noqa" not in text.lower() or comment.is_long:
+        lowered = text.lower()
+        if comment.is_long or ("noqa" not in lowered and "targetcurves" not in lowered):
+            continue
+        region = _REGION.search(text)
+        if region is not None:
+            tokens = None
+            end = region.end()
+            if region.group(0).endswith("="):
+                tokens, end = _code_list(text, region.end(), comment.start)
+            found.append(Directive(source, comment.start, comment.end, comment.start + region.start(),
+                                   comment.start + end, False, tokens, kind=region.group(1).lower()))
             continue
         for pattern, file_wide in ((_FILE, True), (_LINE, False)):
             match = pattern.search(text)
@@ -106,8 +134,9 @@ class Suppressions:
             directives = parse_directives(document) if document is not None else []
             by_line: dict[int, list[Directive]] = {}
             for directive in directives:
-                if not directive.file_wide:
+                if directive.kind == "noqa" and not directive.file_wide:
                     by_line.setdefault(directive.line, []).append(directive)
+            _match_regions(directives)
             parsed = self._parsed[real] = (directives, by_line)
         return parsed
 
@@ -122,7 +151,14 @@ class Suppressions:
         directives, by_line = self.directives(real)
         if not directives:
             return False
-        candidates = [d for d in directives if d.file_wide] + by_line.get(span.line, [])
+        line = span.line
+        for directive in directives:
+            if directive.kind == "disable":
+                for code in directive.opens:
+                    if (code == "*" or code == diagnostic.code) and directive.line <= line <= directive.ends.get(code, _END):
+                        directive.used.add(diagnostic.code)
+                        return True
+        candidates = [d for d in directives if d.file_wide] + by_line.get(line, [])
         for directive in candidates:
             if directive.tokens is None:
                 directive.used.add(diagnostic.code)
@@ -159,7 +195,57 @@ class Suppressions:
         return findings
 
 
+def _match_regions(directives: list[Directive]) -> None:
+    """Pair each `enable` with the `disable` regions it closes, in the order of the file."""
+    open_regions: dict[str, Directive] = {}
+    for directive in directives:
+        if directive.kind == "noqa":
+            continue
+        if directive.tokens is None:
+            codes = ["*"] if directive.kind == "disable" else list(open_regions)
+            if directive.kind == "enable" and not codes:
+                directive.unmatched.append("all")
+        else:
+            codes = [registry.code_of(text) or text for text, _, _ in directive.tokens]
+        for code in codes:
+            if directive.kind == "disable":
+                if code in open_regions or code in directive.opens:
+                    directive.repeated.append(code)
+                else:
+                    directive.opens.append(code)
+                    open_regions[code] = directive
+            else:
+                region = open_regions.pop(code, None)
+                if region is None:
+                    directive.unmatched.append(code)
+                else:
+                    region.ends[code] = directive.line
+
+
+def _report_region(directive: Directive) -> Diagnostic | None:
+    span = directive.source.span(directive.start, directive.end)
+    groups: dict[str, list[str]] = {"unused": [], "unknown": [], "duplicated": directive.repeated,
+                                    "unmatched": directive.unmatched}
+    if directive.kind == "disable":
+        for code in directive.opens:
+            if code != "*" and registry.code_of(code) is None:
+                groups["unknown"].append(code)
+            elif (code == "*" and not directive.used) or (code != "*" and code not in directive.used):
+                groups["unused"].append("all rules" if code == "*" else code)
+    else:
+        groups["unknown"] = [text for text, _, _ in directive.tokens or () if registry.code_of(text) is None]
+        groups["unmatched"] = [c for c in directive.unmatched if c not in groups["unknown"]]
+    if not any(groups.values()):
+        return None
+    detail = "; ".join(f"{label}: {', '.join(f'`{t}`' for t in texts)}" for label, texts in groups.items() if texts)
+    what = "`disable` region" if directive.kind == "disable" else "`enable` that closes no region"
+    message = f"unused {what} ({detail})" if directive.kind == "disable" else f"{what} ({detail})"
+    return Diagnostic(registry.UNUSED_NOQA, message, span, severity="warning")
+
+
 def _report(directive: Directive, enabled: frozenset[str]) -> Diagnostic | None:
+    if directive.kind != "noqa":
+        return _report_region(directive)
     kind = "file-wide `noqa` directive" if directive.file_wide else "`noqa` directive"
     source = directive.source
     span = source.span(directive.start, directive.end)
