@@ -43,6 +43,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     fixing.add_argument("--unsafe-fixes", action="store_true", help="with --fix or --diff, apply the unsafe fixes too")
     fixing.add_argument("--diff", action="store_true",
                         help="show the fixes as a unified diff, change no file (exit 1 if there is a fix to make)")
+    fixing.add_argument("--add-noqa", action="store_true",
+                        help="add a `-- noqa: CODE` comment for every current finding (a baseline), and report how many")
     fixing.add_argument("--exit-non-zero-on-fix", action="store_true", help="exit 1 when --fix changed a file, even if nothing remains")
 
     status = parser.add_argument_group("exit status")
@@ -124,6 +126,8 @@ def run(args) -> int:
         respect_gitignore=args.respect_gitignore,
     )
     stdin = _reads_stdin(args)
+    if args.add_noqa and (stdin or args.fix or args.diff or args.show_files):
+        raise UsageError("--add-noqa works on files: not with standard input, --fix, --diff or --show-files")
     paths = args.paths or ["."]
     data = b""
     try:
@@ -143,6 +147,8 @@ def run(args) -> int:
     except ConfigError as error:
         raise UsageError(str(error)) from None
 
+    if args.add_noqa:
+        return _add_noqa(report, args)
     fmt = args.output_format or report.resolver.root.output_format or "full"
     # --fix on standard input: the fixed text goes to standard output, the findings to
     # standard error (as ruff does)
@@ -186,6 +192,22 @@ def run(args) -> int:
     if args.exit_non_zero_on_fix and report.fixed:
         return EXIT_FINDINGS
     return EXIT_OK
+
+
+def _add_noqa(report, args) -> int:
+    """--add-noqa: write the baseline, say how many directives were added (as ruff does)."""
+    from ..lint.baseline import add_noqa
+
+    baseline = add_noqa(report.findings)
+    for message in [*report.messages, *baseline.messages]:
+        print(f"targetcurves: warning: {message}", file=sys.stderr)
+    for problem in report.internal_errors:
+        print(f"targetcurves: internal error {problem}\n  (please report it)", file=sys.stderr)
+    if not args.silent:
+        added, files = baseline.added, baseline.files
+        where = f" to {files} file{'s' if files != 1 else ''}" if added else ""
+        print(f"Added {added} noqa directive{'s' if added != 1 else ''}{where}.", file=sys.stderr)
+    return EXIT_ERROR if report.internal_errors or report.unreadable or baseline.failed else EXIT_OK
 
 
 def _reads_stdin(args) -> bool:
