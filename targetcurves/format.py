@@ -159,42 +159,15 @@ def _key_text(key: Key, interior) -> str:
 def _layout(body: Body, top: bool):
     """The layout of a body: a list of texts for a table of scalars without comments (printed
     inline or packed), else a Block."""
+    if _has_markers(body):
+        return _layout_with_regions(body)
     members = []
     simple = not top and not body.open and not body.dangling
     for item in body.items:
-        entry = item.entry
-        kind = type(entry)
-        if kind is Keyed:
-            head = _key_text(entry.key, item.interior) + " = "
-            node = entry.value
-        elif kind is Positional:
-            head = ""
-            node = entry.value
-        else:
-            head = "include " + _quoted(entry.path.text, entry.path.value)
-            node = None
-        value_kind = type(node)
-        if value_kind is Number:
-            value = node.text
-        elif value_kind is String:
-            value = _quoted(node.text, node.value)
-        elif value_kind is NumberTable:
-            value = node
-        elif value_kind is TableNode:
-            value = _layout(item.table, False)
-        elif value_kind is Boolean:
-            value = "true" if node.value else "false"
-        elif value_kind is Nil:
-            value = "nil"
-        else:
-            value = None
-        leading = [(comment_text(a.comment), a.blank_before) for a in item.leading]
-        if item.interior:  # a comment inside an entry moves before it, on its own line
-            leading += [(comment_text(a.comment), False) for a in item.interior]
-        trailing = [comment_text(a.comment) for a in item.trailing]
-        if simple and (head or leading or trailing or type(value) is not str):
+        member = _member(item, item.leading)
+        if simple and (member.head or member.leading or member.trailing or type(member.value) is not str):
             simple = False
-        members.append(Member(head, value, leading, item.blank_before, trailing))
+        members.append(member)
     if simple:
         return [member.value for member in members]
     return Block(
@@ -202,6 +175,149 @@ def _layout(body: Body, top: bool):
         [comment_text(a.comment) for a in body.open],
         [(comment_text(a.comment), a.blank_before) for a in body.dangling],
     )
+
+
+def _member(item, leading_comments) -> Member:
+    """One entry laid out (`leading_comments`: those of its leading comments to print)."""
+    entry = item.entry
+    kind = type(entry)
+    if kind is Keyed:
+        head = _key_text(entry.key, item.interior) + " = "
+        node = entry.value
+    elif kind is Positional:
+        head = ""
+        node = entry.value
+    else:
+        head = "include " + _quoted(entry.path.text, entry.path.value)
+        node = None
+    value_kind = type(node)
+    if value_kind is Number:
+        value = node.text
+    elif value_kind is String:
+        value = _quoted(node.text, node.value)
+    elif value_kind is NumberTable:
+        value = node
+    elif value_kind is TableNode:
+        value = _layout(item.table, False)
+    elif value_kind is Boolean:
+        value = "true" if node.value else "false"
+    elif value_kind is Nil:
+        value = "nil"
+    else:
+        value = None
+    leading = [(comment_text(a.comment), a.blank_before) for a in leading_comments]
+    if item.interior:  # a comment inside an entry moves before it, on its own line
+        leading += [(comment_text(a.comment), False) for a in item.interior]
+    trailing = [comment_text(a.comment) for a in item.trailing]
+    return Member(head, value, leading, item.blank_before, trailing)
+
+
+# ---- regions the formatter leaves alone: `-- fmt: off` ... `-- fmt: on`, `-- fmt: skip` ----
+
+_MARKER = re.compile(r"--\s*fmt:\s*(off|on|skip)\s*")
+
+
+class Verbatim:
+    """Text printed exactly as it was written: its lines (`indented`: the first one goes at
+    the printer's indentation, as an entry's own text starts after it)."""
+
+    __slots__ = ("lines", "indented")
+
+    def __init__(self, text: str, indented: bool):
+        self.lines = _LINE_BREAK.split(text)
+        self.indented = indented
+
+
+def _marker(attached) -> str | None:
+    text = attached.comment.text
+    if "fmt" not in text:
+        return None
+    found = _MARKER.fullmatch(text)
+    return found.group(1) if found else None
+
+
+def _has_markers(body: Body) -> bool:
+    for item in body.items:
+        for attached in item.leading:
+            if "fmt" in attached.comment.text and _marker(attached) == "off":
+                return True
+        for attached in item.trailing:
+            if "fmt" in attached.comment.text and _marker(attached) == "skip":
+                return True
+    return False
+
+
+def _find(comments, kind: str) -> int | None:
+    return next((i for i, a in enumerate(comments) if _marker(a) == kind), None)
+
+
+def _layout_with_regions(body: Body) -> Block:
+    """A body holding `-- fmt: off` (on a line of its own, before an entry) or `-- fmt: skip`
+    (after an entry, on its last line): the text from the line of `fmt: off` to the end of
+    `fmt: on` (in the same table; without one, to the end of the table), and an entry marked
+    `fmt: skip`, are kept byte for byte; the rest is laid out as always."""
+    text = body.node.source.text
+    members: list[Member] = []
+    items = body.items
+    dangling = list(body.dangling)
+    index = 0
+    skipped_leading: list | None = None  # an entry's leading comments left after `fmt: on`
+    while index < len(items):
+        item = items[index]
+        leading = item.leading if skipped_leading is None else skipped_leading
+        skipped_leading = None
+        off = _find(leading, "off")
+        if off is None:
+            skip = _find(item.trailing, "skip")
+            member = _member(item, leading)
+            if skip is not None:  # its own comments (inside it, after it) are in the text kept
+                raw = text[item.entry.start : item.trailing[skip].comment.end]
+                kept = [(comment_text(a.comment), a.blank_before) for a in leading]
+                member = Member("", Verbatim(raw, True), kept, member.blank_before)
+            members.append(member)
+            index += 1
+            continue
+        marker = leading[off].comment
+        line_start = max(text.rfind("\n", 0, marker.start), text.rfind("\r", 0, marker.start)) + 1
+        own_line = not text[line_start : marker.start].strip()
+        start = line_start if own_line else marker.start
+        end = None
+        rest = leading[off + 1 :]
+        for later in range(index, len(items)):
+            candidates = rest if later == index else items[later].leading
+            on = _find(candidates, "on")
+            if on is not None:
+                end = candidates[on].comment.end
+                skipped_leading = candidates[on + 1 :]
+                index = later
+                break
+        else:
+            on = _find(dangling, "on")
+            if on is not None:
+                end = dangling[on].comment.end
+                dangling = dangling[on + 1 :]
+            else:
+                end = _body_end(body)
+                dangling = []
+            index = len(items)
+        before = [(comment_text(a.comment), a.blank_before) for a in leading[:off]]
+        members.append(Member("", Verbatim(text[start:end], not own_line), before, leading[off].blank_before))
+    return Block(
+        members,
+        [comment_text(a.comment) for a in body.open],
+        [(comment_text(a.comment), a.blank_before) for a in dangling],
+    )
+
+
+def _body_end(body: Body) -> int:
+    """Where the last thing of a body (entry, comment after it) ends."""
+    end = 0
+    if body.items:
+        last = body.items[-1]
+        end = last.trailing[-1].comment.end if last.trailing else last.entry.end
+    if body.dangling:
+        end = max(end, body.dangling[-1].comment.end)
+    return end
 
 
 # ---- the printer ---------------------------------------------------------------------------
@@ -299,6 +415,9 @@ class _Printer:
             trail = " " + " ".join(member.trailing) if member.trailing else ""
             if type(value) is str:
                 lines.append(pad + member.head + value + trail)
+            elif type(value) is Verbatim:
+                lines.append((pad if value.indented else "") + value.lines[0])
+                lines.extend(value.lines[1:])
             elif value is None:
                 lines.append(pad + member.head + trail)
             else:

@@ -33,11 +33,17 @@ def long_comment(draw) -> str:
 
 
 @st.composite
-def trivia(draw, newline: str, required: bool = False) -> str:
-    """What may stand between two tokens: whitespace, line breaks, comments."""
+def trivia(draw, newline: str, required: bool = False, markers: bool = False) -> str:
+    """What may stand between two tokens: whitespace, line breaks, comments; with `markers`,
+    the formatter's region comments too (`-- fmt: off`, `-- fmt: on`, `-- fmt: skip`)."""
     pieces = []
     for _ in range(draw(st.integers(0, 3))):
-        kind = draw(st.sampled_from(["space", "space", "break", "blank", "line", "long"]))
+        kinds = ["space", "space", "break", "blank", "line", "long"] + (["fmt"] if markers else [])
+        kind = draw(st.sampled_from(kinds))
+        if kind == "fmt":
+            pieces.append(draw(st.sampled_from(["", newline, "  "])) + "-- fmt: "
+                          + draw(st.sampled_from(["off", "on", "skip"])) + newline)
+            continue
         if kind == "space":
             pieces.append(draw(st.sampled_from([" ", "\t", "  ", " \t "])))
         elif kind == "break":
@@ -89,14 +95,15 @@ def _string(draw) -> str:
 class _Writer:
     """Renders a random document token by token, with random trivia between tokens."""
 
-    def __init__(self, draw, newline: str, allow_includes: bool):
+    def __init__(self, draw, newline: str, allow_includes: bool, markers: bool = False):
         self.draw = draw
         self.newline = newline
         self.allow_includes = allow_includes
+        self.markers = markers
         self.out: list[str] = []
 
     def gap(self, required: bool = False) -> None:
-        self.out.append(self.draw(trivia(self.newline, required)))
+        self.out.append(self.draw(trivia(self.newline, required, self.markers)))
 
     def body(self, depth: int) -> None:
         draw = self.draw
@@ -179,11 +186,12 @@ class _Writer:
 
 
 @st.composite
-def documents(draw, allow_includes: bool = True) -> str:
+def documents(draw, allow_includes: bool = True, markers: bool = True) -> str:
     """The text of a random valid document, in a random style (line endings, BOM, separators,
-    spacing), with comments and blank lines anywhere."""
+    spacing), with comments and blank lines anywhere; with `markers`, `-- fmt: off/on/skip`
+    among them (regions the formatter keeps as written)."""
     newline = draw(st.sampled_from(["\n", "\n", "\r\n", "\r"]))
-    writer = _Writer(draw, newline, allow_includes)
+    writer = _Writer(draw, newline, allow_includes, markers)
     writer.body(0)
     text = "".join(writer.out)
     if draw(st.booleans()):

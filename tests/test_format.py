@@ -52,6 +52,8 @@ def test_formatting_keeps_the_data_model_and_the_includes(text, options):
 def test_formatting_keeps_every_comment_in_order(text, options):
     before = [comment_text(c) for c in parse(text).comments]
     after = [c.text for c in parse(format_text(text, options=options)).comments]
+    if "fmt:" in text:  # inside a `fmt: off` region (or a skipped entry) comments keep everything
+        after = [comment_text(c) for c in parse(format_text(text, options=options)).comments]
     # the formatter prints a comment as comment_text gives it (trailing whitespace dropped)
     assert [c.replace("\r\n", "\n").replace("\r", "\n") for c in after] == before
 
@@ -61,7 +63,7 @@ def test_formatting_changes_nothing_but_layout(text, options):
     assert difference(parse(text), parse(format_text(text, options=options))) is None
 
 
-@given(documents(), OPTIONS)
+@given(documents(markers=False), OPTIONS)
 def test_formatted_text_is_tidy(text, options):
     result = format_text(text, options=options)
     newline = line_ending(text.removeprefix("\ufeff"))
@@ -264,3 +266,41 @@ def test_difference_sees_a_changed_numeral_a_lost_comment_and_a_moved_value():
     assert difference(base, parse("a = { 1 } -- c\nb = 2, 2.0")) is not None
     assert difference(parse("x = { {1, 2} }"), parse("x = { { 1, 2 } }")) is None
     assert difference(parse("x = { {1, 2} }"), parse("x = { 1, 2 }")) is not None
+
+
+# ---- regions the formatter leaves alone ---------------------------------------------------------
+
+MESSY = "table = {\n    1,   2,   3,\n    4,   5,   6,\n}\nb  =  2   -- a note   \n"
+
+
+@given(documents(allow_includes=False, markers=False), documents(allow_includes=False, markers=False), OPTIONS)
+def test_a_fmt_off_region_is_kept_byte_for_byte(before, after, options):
+    before, after = before.removeprefix("\ufeff"), after.removeprefix("\ufeff")
+    if not before.endswith(("\n", "\r")):
+        before += "\n"
+    text = before + "-- fmt: off\n" + MESSY + "-- fmt: on\n" + after
+    once = format_text(text, options=options).replace("\r\n", "\n").replace("\r", "\n")
+    assert "-- fmt: off\n" + MESSY + "-- fmt: on" in once
+    assert format_text(once, options=options) == once
+    assert _own_data(once, None, "") == _own_data(text, None, "")
+
+
+def test_fmt_off_inside_a_table_runs_to_its_end_without_fmt_on():
+    text = "f = {\n  -- fmt: off\n  g    = { 1,2 },\n  h    = 3\n}\ni={1,2}\n"
+    assert fmt(text) == "f =\n{\n  -- fmt: off\n  g    = { 1,2 },\n  h    = 3\n}\ni = { 1, 2 }\n"
+
+
+def test_fmt_skip_keeps_one_entry_as_written():
+    text = "a={1,2}\ni = { 1,   2 } -- fmt: skip\nj={3}\n"
+    assert fmt(text) == "a = { 1, 2 }\ni = { 1,   2 } -- fmt: skip\nj = { 3 }\n"
+    nested = "t = {\n  i = {1,   2} -- fmt: skip\n}\n"
+    assert fmt(nested) == "t =\n{\n\ti = {1,   2} -- fmt: skip\n}\n"
+
+
+def test_a_marker_after_an_entry_on_its_line_is_only_a_comment():
+    assert fmt("a={1,2} -- fmt: off\nb  =  2\n") == "a = { 1, 2 } -- fmt: off\nb = 2\n"
+
+
+def test_regions_keep_crlf_files_crlf():
+    text = "a={1,2}\r\n-- fmt: off\r\nb  =  2\r\n-- fmt: on\r\nc  = 3\r\n"
+    assert fmt(text) == "a = { 1, 2 }\r\n-- fmt: off\r\nb  =  2\r\n-- fmt: on\r\nc = 3\r\n"
