@@ -10,7 +10,8 @@ from hypothesis import strategies as st
 
 from targetcurves.curve import Curve
 from targetcurves.curves import curve_from_table
-from targetcurves.edits import apply_edits, meaning_changed, sample_inputs
+from targetcurves.edits import apply_edits
+from targetcurves.meaning import meaning_changed, sample_inputs
 from targetcurves.loader import Loader
 from targetcurves.model import Table
 from targetcurves.rules import check

@@ -7,7 +7,7 @@ wait for the next pass, as in ruff). The result is loaded again (with its includ
 2. have the same data model as before except inside the text the fixes edited: the two models
    are compared key by key, and every value that differs (or key that comes or goes) must be
    written, before and after, where an edit touched the text;
-3. mean the same (`edits.meaning_changed`, for safe fixes): every curve evaluates to exactly
+3. mean the same (`meaning.meaning_changed`, for safe fixes): every curve evaluates to exactly
    the same numbers, on a grid and at every knot, and the data outside the curves is equal;
 4. no longer report the fixed findings (same code and message) at the place they were fixed.
 A pass that fails is retried one fix at a time; a fix that fails alone is not applied, with a
@@ -31,8 +31,9 @@ from dataclasses import dataclass
 
 from ..curves import find_curve_tables
 from ..diagnostics import Diagnostic
-from ..edits import apply_edits, changed_outside, meaning_changed, shifted_offset
+from ..edits import apply_edits, changed_outside, shifted_offset
 from ..fileio import ChangedError, write_atomic
+from ..meaning import meaning_changed
 from ..loader import INCLUDE_ERROR
 from ..syntax import Include, TableNode
 from . import registry
