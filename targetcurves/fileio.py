@@ -63,24 +63,32 @@ def write_atomic(
     `expected` (the bytes read before), refuse with ChangedError when the file holds other
     bytes now. Raises WriteError (an OSError) when the file cannot be written."""
     payload = data.encode(encoding) if isinstance(data, str) else data
-    target = final_target(Path(path))
+    path = Path(path)
     with _temporaries_removed_on_sigterm():
         try:
-            status: os.stat_result | None = os.stat(target)
+            status: os.stat_result | None = os.stat(path)  # through every link, /proc's too
         except FileNotFoundError:
             status = None
         except OSError as error:
-            raise _write_error(error, target) from None
+            raise _write_error(error, path) from None
+        if status is not None and stat.S_ISDIR(status.st_mode):
+            raise WriteError(errno.EISDIR, "is a folder, not a file", path)
+        if status is not None and not stat.S_ISREG(status.st_mode):
+            _write_into(path, payload)  # a device, FIFO, `/dev/stdout`: written into
+            return
+        target = final_target(path)
         if status is None:
             if expected is not None:
-                raise ChangedError(errno.ENOENT, "it was removed while being processed; run again", target)
-            _replace(target, payload, None)
-        elif stat.S_ISDIR(status.st_mode):
-            raise WriteError(errno.EISDIR, "is a folder, not a file", target)
-        elif not stat.S_ISREG(status.st_mode):
-            _write_into(target, payload)
-        else:
-            _write_regular(target, payload, expected)
+                raise ChangedError(errno.ENOENT, "it was removed while being processed; run again", path)
+            _replace(target, payload, None)  # nothing there, or a broken link: the file it names
+            return
+        try:
+            named = os.stat(target)
+            same = (named.st_dev, named.st_ino) == (status.st_dev, status.st_ino)
+        except OSError:
+            same = False
+        # a link whose text names no path (`/proc/self/fd/1` of a deleted file): in place
+        _write_regular(target if same else path, payload, expected, in_place=not same)
 
 
 def final_target(path: Path) -> Path:
@@ -102,8 +110,8 @@ def final_target(path: Path) -> Path:
 # ---- the kinds of target -------------------------------------------------------------------
 
 
-def _write_regular(target: Path, payload: bytes, expected: bytes | None) -> None:
-    with _locked(target) as (fd, status):
+def _write_regular(target: Path, payload: bytes, expected: bytes | None, in_place: bool = False) -> None:
+    with _locked(target, follow=in_place) as (fd, status):
         if not _may_write(target, status):
             raise WriteError(errno.EACCES, "permission denied: the file is read-only", target)
         current = _read_all(fd)
@@ -113,7 +121,7 @@ def _write_regular(target: Path, payload: bytes, expected: bytes | None) -> None
             raise ChangedError(errno.EAGAIN, "changed while formatting; run again", target)
         if current == payload:
             return
-        if status.st_nlink > 1 or not _replace(target, payload, status):
+        if in_place or status.st_nlink > 1 or not _replace(target, payload, status):
             _rewrite_in_place(target, payload, current)
 
 
@@ -204,12 +212,13 @@ def _write_into(target: Path, payload: bytes) -> None:
 
 
 @contextlib.contextmanager
-def _locked(target: Path) -> Iterator[tuple[int, os.stat_result]]:
+def _locked(target: Path, follow: bool = False) -> Iterator[tuple[int, os.stat_result]]:
     """An exclusive advisory lock on the file now at `target` (its fd and status): another run
     that replaced the file while this one waited is noticed, and the new file locked instead."""
+    flags = os.O_RDONLY | os.O_NONBLOCK | (0 if follow else os.O_NOFOLLOW)
     for _ in range(100):
         try:
-            fd = os.open(target, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK)
+            fd = os.open(target, flags)
         except OSError as error:
             raise _write_error(error, target) from None
         try:

@@ -258,3 +258,32 @@ def test_ctrl_c_during_a_write_removes_the_temporary_file(tmp_path, monkeypatch)
         write_atomic(path, "new")
     assert path.read_text() == "old"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.curve"]
+
+
+def test_a_proc_link_to_a_pipe_is_written_into():
+    """`-o /dev/stdout` when standard output is a pipe: /proc/self/fd/N names no path."""
+    read, write = os.pipe()
+    try:
+        write_atomic(f"/proc/self/fd/{write}", b"through the pipe")
+        os.close(write)
+        write = -1
+        with os.fdopen(read, "rb") as handle:
+            read = -1
+            assert handle.read() == b"through the pipe"
+    finally:
+        for fd in (read, write):
+            if fd >= 0:
+                os.close(fd)
+
+
+def test_a_proc_link_to_a_deleted_file_is_written_in_place(tmp_path):
+    path = tmp_path / "gone.json"
+    path.write_bytes(b"old")
+    fd = os.open(path, os.O_RDWR)
+    try:
+        path.unlink()
+        write_atomic(f"/proc/self/fd/{fd}", b"new text")
+        assert os.pread(fd, 100, 0) == b"new text"
+        assert list(tmp_path.iterdir()) == []
+    finally:
+        os.close(fd)
