@@ -382,3 +382,67 @@ def test_a_file_changed_while_fixing_is_not_overwritten(here, capsys, monkeypatc
     assert (here / "a.graphics").read_text() == original + "-- saved by an editor\n"
     assert "changed while formatting; run again" in run.out
     assert run.code == 2
+
+
+def test_fix_writes_through_a_symlink_and_keeps_hard_links(here, capsys):
+    (here / "real").mkdir()
+    write(here, {"real/a.graphics": CYCLING % "", "b.graphics": CYCLING % ""})
+    (here / "link.graphics").symlink_to("real/a.graphics")
+    os.link(here / "b.graphics", here / "other-name.txt")
+    lint(capsys, "--fix", "link.graphics", "b.graphics")
+    assert (here / "link.graphics").is_symlink()
+    assert 'pre_behaviour = "cycle"' in (here / "real" / "a.graphics").read_text()
+    assert 'pre_behaviour = "cycle"' in (here / "other-name.txt").read_text()
+    assert (here / "other-name.txt").stat().st_ino == (here / "b.graphics").stat().st_ino
+
+
+def test_a_read_only_folder_is_cannot_write_not_an_internal_error():
+    """Run as a user who is not root (root may write into any folder): in a forked child."""
+    import contextlib
+    import io
+    import json
+    import shutil
+    import tempfile
+    from pathlib import Path
+
+    from targetcurves.cli import main
+
+    if os.geteuid() != 0:
+        pytest.skip("needs root to run the command as another user")
+    # the child cannot read root's site-packages: a first run here imports all it needs
+    warm = Path(tempfile.mkdtemp())
+    write(warm, {"a.graphics": CYCLING % ""})
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+        main(["lint", "--fix", "--no-cache", str(warm / "a.graphics")])
+    shutil.rmtree(warm)
+    folder = Path(tempfile.mkdtemp(dir="/tmp"))
+    try:
+        write(folder, {"a.graphics": CYCLING % ""})
+        os.chmod(folder / "a.graphics", 0o666)
+        os.chmod(folder, 0o555)
+        read, written = os.pipe()
+        pid = os.fork()
+        if pid == 0:  # pragma: no cover - the child
+            out, err = io.StringIO(), io.StringIO()
+            try:
+                os.chdir(folder)
+                os.setgid(65534)
+                os.setuid(65534)
+                with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+                    code = main(["lint", "--fix", "--no-cache", "a.graphics"])
+            except BaseException as error:  # noqa: BLE001 - reported to the parent
+                code, err = -1, io.StringIO(repr(error))
+            os.write(written, json.dumps([code, out.getvalue(), err.getvalue()]).encode())
+            os._exit(0)
+        os.close(written)
+        with os.fdopen(read, "rb") as handle:
+            code, out, err = json.loads(handle.read())
+        os.waitpid(pid, 0)
+        assert code == 2, (out, err)
+        assert "cannot write the file: the folder . is not writable" in out, (out, err)
+        assert "Traceback" not in err and "internal error" not in err
+        assert "fixed" not in out.splitlines()[-1]
+        assert (folder / "a.graphics").read_text() == CYCLING % ""
+    finally:
+        os.chmod(folder, 0o755)
+        shutil.rmtree(folder)
