@@ -265,3 +265,26 @@ def test_a_write_protected_file_is_reported_and_left(project, capsys):
     assert main(["format", "a.graphics"]) == 2
     assert path.read_text() == UGLY
     assert "a.graphics: cannot write: permission denied: the file is read-only" in capsys.readouterr().err
+
+
+def test_format_and_fix_at_once_on_one_tree_lose_nothing(project):
+    """Each file ends as one run left it (or both, one after the other), never as a write that
+    did not see the other's; a run that lost the race says so."""
+    from targetcurves.format import format_text
+
+    text = 'c={input={0,1},output={0,1},pre_behavior="cycle"}\n'
+    names = [f"f{n}.graphics" for n in range(24)]
+    for name in names:
+        (project / name).write_text(text)
+    fixed = text.replace("pre_behavior", "pre_behaviour")
+    allowed = {format_text(text), fixed, format_text(fixed)}
+    env = dict(os.environ, PYTHONPATH=os.environ.get("PYTHONPATH", str(ROOT)))
+    runs = [
+        subprocess.Popen([sys.executable, "-m", "targetcurves", *command], cwd=project, env=env,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        for command in (["lint", "--fix", "--no-cache", "."], ["format", "."])
+    ]
+    outputs = [run.communicate(timeout=120) for run in runs]
+    for name in names:
+        assert (project / name).read_text() in allowed, name
+    assert all("Traceback" not in err and "internal error" not in err for _, err in outputs)
