@@ -18,7 +18,7 @@ pieces to put each comment where it belongs and to keep blank lines between entr
 
 from __future__ import annotations
 
-from .syntax import Comment, Document, Include, Keyed, TableNode
+from .syntax import Comment, Document, Entry, Include, Keyed, TableNode
 
 
 def has_blank_line(prefix: str) -> bool:
@@ -57,7 +57,7 @@ class Item:
 
     __slots__ = ("entry", "leading", "prefix", "interior", "head", "table", "trailing")
 
-    def __init__(self, entry, leading: list[Attached], prefix: str):
+    def __init__(self, entry: Entry, leading: list[Attached], prefix: str):
         self.entry = entry
         self.leading = leading
         self.prefix = prefix
@@ -111,7 +111,7 @@ class _Builder:
         self.comments = document.comments
         self.next = 0  # the first comment not attached yet
 
-    def body(self, node, entries, start: int, end: int, braced: bool) -> Body:
+    def body(self, node: TableNode | Document, entries: list[Entry], start: int, end: int, braced: bool) -> Body:
         # One frame per nesting level (the parser allows 256), never more.
         text = self.text
         comments = self.comments
@@ -129,17 +129,16 @@ class _Builder:
             item = Item(entry, leading, text[pos:entry_start])
             leading = []
             pos = entry_start
-            kind = type(entry)
-            if kind is Keyed:
+            if isinstance(entry, Keyed):
                 stop = entry.value.start
-            elif kind is Include:
+            elif isinstance(entry, Include):
                 stop = entry.path.start
             else:
                 stop = entry_start
             if self.next < count and comments[self.next].start < stop:
                 pos, _ = self.gap(pos, stop, None, item.interior)
             item.head = text[pos:stop]
-            if kind is not Include and type(entry.value) is TableNode:
+            if not isinstance(entry, Include) and type(entry.value) is TableNode:
                 value = entry.value
                 item.table = self.body(value, value.entries, value.start + 1, value.end - 1, True)
             pos = entry.end
@@ -151,7 +150,9 @@ class _Builder:
         body.suffix = text[pos:end]
         return body
 
-    def gap(self, pos: int, until: int, same_line: list | None, others: list) -> tuple[int, list | None]:
+    def gap(
+        self, pos: int, until: int, same_line: list[Attached] | None, others: list[Attached]
+    ) -> tuple[int, list[Attached] | None]:
         """Attach the comments between `pos` and `until`: those on the line of what stands
         before (no line break since it) to `same_line`, the rest to `others`."""
         text = self.text
@@ -196,7 +197,7 @@ def _emit(body: Body, parts: list[str]) -> None:
             parts += attached.prefix, attached.comment.text
         parts.append(item.head)
         entry = item.entry
-        if type(entry) is Include:
+        if isinstance(entry, Include):
             parts.append(entry.path.text)
         elif item.table is not None:
             parts.append("{")

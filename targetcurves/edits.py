@@ -13,9 +13,13 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Iterable, Sequence
 
-from .diagnostics import Edit, ParseError
+from .diagnostics import Diagnostic, Edit, ParseError
 from .loader import Loader
 from .model import Table, same_value
+from .source import Span
+
+#: A key of the data model: a name or an array position.
+Key = int | str
 
 
 def apply_edits(text: str, edits: Iterable[Edit]) -> tuple[str, list[Edit]]:
@@ -51,7 +55,7 @@ class EditError(ValueError):
     """Edits that would leave a file unparseable or change data they were not meant to;
     `diagnostics` holds the parse errors of the edited text, if that was the trouble."""
 
-    def __init__(self, message: str, diagnostics=()):
+    def __init__(self, message: str, diagnostics: Iterable[Diagnostic] = ()):
         super().__init__(message)
         self.diagnostics = list(diagnostics)
 
@@ -76,14 +80,15 @@ def apply_and_verify(
     before, before_includes = _own_data(text, path, "the text before the edits")
     after, after_includes = _own_data(new_text, path, "the edited text")
     if before_includes != after_includes:
-        raise EditError(f"the edits change the includes of {path or 'the file'}: {before_includes} became {after_includes}")
+        where = path or "the file"
+        raise EditError(f"the edits change the includes of {where}: {before_includes} became {after_includes}")
     problem = (expect or _unchanged)(before, after)
     if problem:
         raise EditError(f"the edits change {problem} in {path or 'the file'}, which they were not meant to")
     return new_text
 
 
-def only_at(*paths: Sequence) -> Expectation:
+def only_at(*paths: Sequence[Key]) -> Expectation:
     """An expectation: the data may change at these key paths (and anything below them) and
     nowhere else. A path is a sequence of keys from the top of the file, e.g.
     `("lights", "beacon", "intensity", "pre_behaviour")`; a key renamed is two paths (the old
@@ -143,7 +148,7 @@ def changed_outside(old: Table, new: Table, edits: list[Edit], top: str, where: 
         return None
     real: dict[str, str] = {}
 
-    def touches(span, regions) -> bool:
+    def touches(span: Span | None, regions: list[tuple[int, int]]) -> bool:
         if span is None:
             return False
         path = real.get(span.path)
@@ -156,7 +161,7 @@ def changed_outside(old: Table, new: Table, edits: list[Edit], top: str, where: 
     stack = [(old, new, where)]
     while stack:
         a, b, prefix = stack.pop()
-        keys = list(a.keys()) + [k for k in b.keys() if k not in a]
+        keys = list(a.keys()) + [k for k in b if k not in a]
         for key in keys:
             dotted = f"{prefix}.{key}" if prefix else str(key)
             if key not in b:
@@ -167,12 +172,12 @@ def changed_outside(old: Table, new: Table, edits: list[Edit], top: str, where: 
                     return dotted
             else:
                 x, y = a.get(key), b.get(key)
+                if same_value(x, y):
+                    continue
                 if type(x) is Table and type(y) is Table:
-                    if not same_value(x, y):
-                        stack.append((x, y, dotted))
-                elif not same_value(x, y):
-                    if not (touches(a.value_span(key), old_regions) and touches(b.value_span(key), new_regions)):
-                        return dotted
+                    stack.append((x, y, dotted))  # compared inside, key by key
+                elif not (touches(a.value_span(key), old_regions) and touches(b.value_span(key), new_regions)):
+                    return dotted
     return None
 
 
@@ -180,7 +185,7 @@ def _unchanged(before: Table, after: Table) -> str | None:
     return None if before == after else _difference(before, after, (), set())
 
 
-def _difference(a, b, path: tuple, allowed: set) -> str | None:
+def _difference(a: object, b: object, path: tuple[Key, ...], allowed: set[tuple[Key, ...]]) -> str | None:
     """The first path (shown dotted, in backticks) where a and b differ outside `allowed`."""
     if path in allowed:
         return None
@@ -200,7 +205,7 @@ def _difference(a, b, path: tuple, allowed: set) -> str | None:
     return None
 
 
-def _shown(path: tuple) -> str:
+def _shown(path: tuple[Key, ...]) -> str:
     return "`" + ".".join(str(k) for k in path) + "`" if path else "the top of the file"
 
 

@@ -14,16 +14,19 @@ from __future__ import annotations
 
 import functools
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Union
 
-from .cst import Body, concrete
+from .cst import Attached, Body, Item, concrete
 from .gcpause import gc_paused as _gc_paused
 from .parser import parse
 from .syntax import (
     Boolean,
     Comment,
     Document,
+    Entry,
     Include,
     Key,
     Keyed,
@@ -33,6 +36,7 @@ from .syntax import (
     Positional,
     String,
     TableNode,
+    Value,
 )
 
 #: How many columns a tab counts for when a line is measured (ruff's default indent width).
@@ -59,6 +63,14 @@ DEFAULT_OPTIONS = FormatOptions()
 
 # ---- the layout every file is described in ------------------------------------------------
 
+#: Comments before something: (text, a blank line before it); comments after it: their texts.
+Leading = Sequence[tuple[str, bool]]
+Trailing = Sequence[str]
+#: What a member holds (see Member).
+MemberValue = Union[str, list[str], "Block", NumberTable, "Verbatim", None]
+#: The layout of a table's body: the texts of its scalars, or a Block.
+Layout = Union[list[str], "Block"]
+
 
 class Member:
     """One entry to print: `head` is `key = `, `include "path"` or empty (a positional value);
@@ -68,7 +80,9 @@ class Member:
 
     __slots__ = ("head", "value", "leading", "blank_before", "trailing")
 
-    def __init__(self, head: str, value, leading=(), blank_before: bool = False, trailing=()):
+    def __init__(
+        self, head: str, value: MemberValue, leading: Leading = (), blank_before: bool = False, trailing: Trailing = ()
+    ):
         self.head = head
         self.value = value
         self.leading = leading
@@ -82,7 +96,7 @@ class Block:
 
     __slots__ = ("members", "open", "dangling")
 
-    def __init__(self, members: list[Member], open=(), dangling=()):
+    def __init__(self, members: list[Member], open: Trailing = (), dangling: Leading = ()):
         self.members = members
         self.open = open
         self.dangling = dangling
@@ -132,14 +146,14 @@ def comment_text(comment: Comment) -> str:
     return text.rstrip()
 
 
-def _key_text(key: Key, interior) -> str:
+def _key_text(key: Key, interior: list[Attached]) -> str:
     form = key.form
     if form == "name":
         return key.text
     if form == "string":
-        return _quoted(key.text, key.value)
+        return _quoted(key.text, str(key.value))
     if form == "bracket-string":
-        return "[" + quote(key.value) + "]"
+        return "[" + quote(str(key.value)) + "]"
     # `[ 12 ]`: the numeral as written, without the spaces (or comments) around it
     text = key.source.text
     pieces = []
@@ -156,7 +170,7 @@ def _key_text(key: Key, interior) -> str:
 # ---- syntax to layout --------------------------------------------------------------------
 
 
-def _layout(body: Body, top: bool):
+def _layout(body: Body, top: bool) -> Layout:
     """The layout of a body: a list of texts for a table of scalars without comments (printed
     inline or packed), else a Block."""
     if _has_markers(body):
@@ -169,7 +183,7 @@ def _layout(body: Body, top: bool):
             simple = False
         members.append(member)
     if simple:
-        return [member.value for member in members]
+        return [member.value for member in members]  # type: ignore[misc]  # each is a str (above)
     return Block(
         members,
         [comment_text(a.comment) for a in body.open],
@@ -177,31 +191,31 @@ def _layout(body: Body, top: bool):
     )
 
 
-def _member(item, leading_comments) -> Member:
+def _member(item: Item, leading_comments: list[Attached]) -> Member:
     """One entry laid out (`leading_comments`: those of its leading comments to print)."""
     entry = item.entry
-    kind = type(entry)
-    if kind is Keyed:
+    node: Value | None
+    if isinstance(entry, Keyed):
         head = _key_text(entry.key, item.interior) + " = "
         node = entry.value
-    elif kind is Positional:
+    elif isinstance(entry, Positional):
         head = ""
         node = entry.value
     else:
         head = "include " + _quoted(entry.path.text, entry.path.value)
         node = None
-    value_kind = type(node)
-    if value_kind is Number:
+    value: MemberValue
+    if isinstance(node, Number):
         value = node.text
-    elif value_kind is String:
+    elif isinstance(node, String):
         value = _quoted(node.text, node.value)
-    elif value_kind is NumberTable:
+    elif isinstance(node, NumberTable):
         value = node
-    elif value_kind is TableNode:
+    elif isinstance(node, TableNode) and item.table is not None:
         value = _layout(item.table, False)
-    elif value_kind is Boolean:
+    elif isinstance(node, Boolean):
         value = "true" if node.value else "false"
-    elif value_kind is Nil:
+    elif isinstance(node, Nil):
         value = "nil"
     else:
         value = None
@@ -228,7 +242,7 @@ class Verbatim:
         self.indented = indented
 
 
-def _marker(attached) -> str | None:
+def _marker(attached: Attached) -> str | None:
     text = attached.comment.text
     if "fmt" not in text:
         return None
@@ -247,7 +261,7 @@ def _has_markers(body: Body) -> bool:
     return False
 
 
-def _find(comments, kind: str) -> int | None:
+def _find(comments: list[Attached], kind: str) -> int | None:
     return next((i for i, a in enumerate(comments) if _marker(a) == kind), None)
 
 
@@ -261,7 +275,7 @@ def _layout_with_regions(body: Body) -> Block:
     items = body.items
     dangling = list(body.dangling)
     index = 0
-    skipped_leading: list | None = None  # an entry's leading comments left after `fmt: on`
+    skipped_leading: list[Attached] | None = None  # an entry's leading comments left after `fmt: on`
     while index < len(items):
         item = items[index]
         leading = item.leading if skipped_leading is None else skipped_leading
@@ -355,7 +369,7 @@ def _matrix_rows(token: str) -> list[str]:
 
 
 @functools.lru_cache(maxsize=64)
-def _packer(width: int) -> re.Pattern:
+def _packer(width: int) -> re.Pattern[str]:
     """Splits `a, b, c, ...` (numerals joined by `, `) into rows of at most `width` characters
     (a longer numeral stands alone), filling each row before the next: the same rows as
     `_pack_items` gives, for text that holds no `,` inside items."""
@@ -425,7 +439,7 @@ class _Printer:
             printed = True
         self.comments(block.dangling, pad, printed)
 
-    def comments(self, comments, pad: str, printed: bool) -> bool:
+    def comments(self, comments: Leading, pad: str, printed: bool) -> bool:
         lines = self.lines
         for text, blank_before in comments:
             if blank_before and printed:
@@ -453,6 +467,7 @@ class _Printer:
             if member.blank_before and printed:
                 lines.append("")
             text = member.value
+            assert isinstance(text, str)  # packed() is only for members that are scalar texts
             if row and size + 2 + len(text) > width:
                 lines.append(pad + ", ".join(row) + ",")
                 row, size = [], -2
@@ -469,21 +484,20 @@ class _Printer:
 
     # -- tables
 
-    def table(self, head: str, value, level: int, trail: str) -> None:
-        kind = type(value)
-        if kind is NumberTable:
+    def table(self, head: str, value: MemberValue, level: int, trail: str) -> None:
+        if isinstance(value, NumberTable):
             if value.nested:
                 self.matrix(head, value.text, level, trail)
             else:
                 self.numbers(head, value.text, level, trail)
-        elif kind is list:
+        elif isinstance(value, list):
             self.scalars(head, value, level, trail)
-        else:
+        elif isinstance(value, Block):
             self.open(head, level, value.open)
             self.block(value, level + 1)
             self.lines.append(self.pad(level) + "}" + trail)
 
-    def open(self, head: str, level: int, comments) -> None:
+    def open(self, head: str, level: int, comments: Trailing) -> None:
         """`key =` and `{` on lines of their own (`{` alone for a positional table)."""
         pad = self.pad(level)
         if head:
@@ -563,6 +577,7 @@ def format_document(document: Document, options: FormatOptions = DEFAULT_OPTIONS
     """A parsed file in the canonical style (keeping its BOM and its line ending)."""
     with _gc_paused():
         block = _layout(concrete(document), True)
+    assert isinstance(block, Block)  # the top of a file is always a Block (`top`)
     source = document.source
     return render(block, options, line_ending(source.text), source.has_bom)
 
@@ -584,43 +599,44 @@ def difference(before: Document, after: Document) -> str | None:
     with _gc_paused():
         old, new = _fingerprint(before.entries), _fingerprint(after.entries)
     if old != new:
-        at = next((i for i, (a, b) in enumerate(zip(old, new)) if a != b), min(len(old), len(new)))
-        shown = lambda items: repr(items[at]) if at < len(items) else "the end of the file"
+        at = next((i for i, (a, b) in enumerate(zip(old, new, strict=False)) if a != b), min(len(old), len(new)))
+
+        def shown(items: list[object]) -> str:
+            return repr(items[at]) if at < len(items) else "the end of the file"
+
         return f"the data differs: {shown(old)} became {shown(new)}"
     old_comments = [comment_text(c) for c in before.comments]
     new_comments = [comment_text(c) for c in after.comments]
     if old_comments != new_comments:
-        lost = next((a for a, b in zip(old_comments, new_comments) if a != b), None)
+        lost = next((a for a, b in zip(old_comments, new_comments, strict=False) if a != b), None)
         if lost is None:
             lost = (old_comments + new_comments)[min(len(old_comments), len(new_comments))]
         return f"the comments differ, from {lost[:60]!r} on"
     return None
 
 
-def _fingerprint(entries) -> list:
+def _fingerprint(entries: list[Entry]) -> list[object]:
     """The entries as a flat list: keys, values (numerals as written), table boundaries. A
     table of numbers (or of rows of numbers) is one string, `{1,2}` / `{{1,2}{3,4}}`, whether
     the lexer read it as one token or not (formatting may turn one kind into the other)."""
-    out: list = []
+    out: list[object] = []
     _fingerprint_into(entries, out)
     return out
 
 
-def _fingerprint_into(entries, out: list) -> None:
+def _fingerprint_into(entries: list[Entry], out: list[object]) -> None:
     for entry in entries:
-        kind = type(entry)
-        if kind is Include:
+        if isinstance(entry, Include):
             out.append(("include", entry.path.value))
             continue
-        if kind is Keyed:
+        if isinstance(entry, Keyed):
             out.append(("key", entry.key.value))
         node = entry.value
-        value_kind = type(node)
-        if value_kind is Number:
+        if isinstance(node, Number):
             out.append(node.text)
-        elif value_kind is NumberTable:
+        elif isinstance(node, NumberTable):
             out.append(_compact(node.text))
-        elif value_kind is TableNode:
+        elif isinstance(node, TableNode):
             numbers = _numbers_only(node)
             if numbers is not None:
                 out.append(numbers)
@@ -629,25 +645,27 @@ def _fingerprint_into(entries, out: list) -> None:
                 _fingerprint_into(node.entries, out)
                 out.append("}")
         else:  # strings by value, booleans, nil
-            out.append((value_kind.__name__, node.value))
+            out.append((type(node).__name__, node.value))
 
 
 def _numbers_only(node: TableNode) -> str | None:
     """`{1,2}` for a table of positional numerals, `{{1,2}{3,4}}` for one of such rows (as
     `_compact` writes a NumberTable token); None for any other table."""
-    entries = node.entries
-    if not all(type(e) is Positional for e in entries):
+    entries = [e for e in node.entries if isinstance(e, Positional)]
+    if len(entries) != len(node.entries):
         return None
-    kinds = {type(e.value) for e in entries}
-    if kinds <= {Number}:
-        return "{" + ",".join(e.value.text for e in entries) + "}"
+    numerals = [e.value for e in entries if isinstance(e.value, Number)]
+    if len(numerals) == len(entries):
+        return "{" + ",".join(n.text for n in numerals) + "}"
     rows = []
     for entry in entries:
         value = entry.value
         if type(value) is NumberTable and not value.nested:
             rows.append(_compact(value.text))
-        elif type(value) is TableNode and all(type(e) is Positional and type(e.value) is Number for e in value.entries):
-            rows.append("{" + ",".join(e.value.text for e in value.entries) + "}")
+        elif type(value) is TableNode and all(
+            isinstance(e, Positional) and type(e.value) is Number for e in value.entries
+        ):
+            rows.append("{" + ",".join(e.value.text for e in value.entries if isinstance(e, Positional)) + "}")
         else:
             return None
     return "{" + "".join(rows) + "}"

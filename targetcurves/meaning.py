@@ -12,8 +12,13 @@ Pure Python at import; numpy (the evaluator) is imported only when a curve's tab
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from .curves import find_curve_tables, format_path, is_curve_table, read_curve
 from .model import Table, same_value
+
+if TYPE_CHECKING:
+    from .curve import Curve
 
 #: Samples on each side of a curve's span, in widths of the span, and steps across the whole.
 _REACH = 2.5
@@ -71,7 +76,7 @@ def curve_changed(path: str, before: Table, after: Table) -> str | None:
     return None
 
 
-def sample_inputs(knots: list) -> list[float]:
+def sample_inputs(knots: list[float]) -> list[float]:
     """Where two versions of a curve are compared: every knot, every midpoint, and an even grid
     from 2.5 spans before the first knot to 2.5 after the last (the behaviours repeat there)."""
     xs = sorted({float(x) for x in knots})
@@ -85,14 +90,15 @@ def sample_inputs(knots: list) -> list[float]:
     return sorted(set(xs + middles + grid))
 
 
-def _evaluated(curve, points: list[float], nu: int) -> list[list[float]] | str:
+def _evaluated(curve: Curve, points: list[float], nu: int) -> list[list[float]] | str:
     """The curve at the points, a row of Python floats per point; the error's text when
     evaluation fails."""
     try:
         values = curve(points, nu=nu)
     except (ValueError, ArithmeticError) as error:
         return f"{type(error).__name__}: {error}"
-    return values.reshape(len(points), -1).tolist()
+    rows: list[list[float]] = values.reshape(len(points), -1).tolist()
+    return rows
 
 
 def _shown_row(row: list[float]) -> str:
@@ -103,7 +109,7 @@ def _difference_outside_curves(a: Table, b: Table) -> str | None:
     """The dotted path of the first difference between two data models outside their curve
     tables ("" for the top), or None. Curve tables are compared by `curve_changed`."""
     missing = object()
-    stack: list[tuple[Table, Table, tuple]] = [(a, b, ())]
+    stack: list[tuple[Table, Table, tuple[int | str, ...]]] = [(a, b, ())]
     while stack:
         x, y, keys = stack.pop()
         if is_curve_table(x) or is_curve_table(y):

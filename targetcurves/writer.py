@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import numbers
 import re
+from typing import cast
 
 from .format import Block, FormatOptions, Member, quote, render
 from .model import Table
@@ -63,7 +64,7 @@ def _block(table: Table, path: str) -> Block:
     return Block(members)
 
 
-def _value(value, path: str, positional: bool):
+def _value(value: object, path: str, positional: bool) -> list[str] | Block | str:
     if isinstance(value, Table):
         if value.is_array and not any(isinstance(v, Table) for v in value.array()):
             return [_scalar(v, _join(path, k), True) for k, v in enumerate(value.array(), 1)]
@@ -71,15 +72,15 @@ def _value(value, path: str, positional: bool):
     return _scalar(value, path, positional)
 
 
-def _scalar(value, path: str, positional: bool) -> str:
-    kind = type(value)
+def _scalar(value: object, path: str, positional: bool) -> str:
+    kind = type(value)  # exact types: a numpy float is a float, but its repr is not a numeral
     if kind is float:
-        if math.isfinite(value):
+        if math.isfinite(cast(float, value)):
             return repr(value)
     elif kind is int:
-        return _integer(value, path)
+        return _integer(cast(int, value), path)
     elif kind is str:
-        return _string(value, path)
+        return _string(cast(str, value), path)
     elif kind is bool:
         return "true" if value else "false"
     elif value is None:
@@ -109,7 +110,7 @@ def _string(value: str, path: str) -> str:
     return quote(value)
 
 
-def _join(path: str, key) -> str:
+def _join(path: str, key: int | str) -> str:
     return f"{path}.{key}" if path else str(key)
 
 

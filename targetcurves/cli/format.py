@@ -10,29 +10,40 @@ is reported with its diagnostics and left as it is (exit 2); the others are stil
 
 from __future__ import annotations
 
+import argparse
+import contextlib
 import os
 import sys
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError
+
+if TYPE_CHECKING:
+    from ..format import FormatOptions
+
+#: One file to format: its absolute path, the name shown, its options, the mode.
+_Job = tuple[str, str, "FormatOptions", str]
 
 #: Below this much work, starting processes costs more than it saves.
 _PARALLEL_FILES = 16
 _PARALLEL_BYTES = 1_000_000
 
 
-def configure(parser) -> None:
+def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("paths", nargs="*", metavar="PATH",
                         help="files or folders to format (default: the current folder); - for standard input")
-    parser.add_argument("--check", action="store_true", help="write nothing; exit 1 if a file would be reformatted")
-    parser.add_argument("--diff", action="store_true", help="write nothing; print a unified diff of the changes, exit 1 if any")
-    parser.add_argument("--stdin-filename", metavar="NAME", help="the name of the file read from standard input (for messages and configuration)")
-    parser.add_argument("--line-length", type=int, metavar="N", help="the line length (default 100, or the configuration's)")
-    parser.add_argument("--indent", metavar="INDENT", help='one level of indentation: "tab" or a number of spaces (default "tab")')
-    parser.add_argument("--config", metavar="PATH", help="use this configuration file for every file")
-    parser.add_argument("--isolated", action="store_true", help="read no configuration file")
-    parser.add_argument("--force-exclude", action="store_true", help="apply `exclude` to files given by name too (for pre-commit)")
+    add = parser.add_argument
+    add("--check", action="store_true", help="write nothing; exit 1 if a file would be reformatted")
+    add("--diff", action="store_true", help="write nothing; print a unified diff of the changes, exit 1 if any")
+    add("--stdin-filename", metavar="NAME",
+        help="the name of the file read from standard input (for messages and configuration)")
+    add("--line-length", type=int, metavar="N", help="the line length (default 100, or the configuration's)")
+    add("--indent", metavar="INDENT", help='one level of indentation: "tab" or a number of spaces (default "tab")')
+    add("--config", metavar="PATH", help="use this configuration file for every file")
+    add("--isolated", action="store_true", help="read no configuration file")
+    add("--force-exclude", action="store_true", help="apply `exclude` to files given by name too (for pre-commit)")
     parser.add_argument("-q", "--quiet", action="store_true", help="print no summary")
 
 
@@ -45,7 +56,7 @@ class _Outcome:
     diff: str = ""
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     from ..format_config import FormatConfig, FormatConfigError
     from ..lint.config import ConfigError, ConfigResolver
 
@@ -77,13 +88,11 @@ def run(args) -> int:
     return _report(outcomes, mode, args.quiet, bool(found.problems))
 
 
-def _format_all(jobs: list) -> list[_Outcome]:
+def _format_all(jobs: list[_Job]) -> list[_Outcome]:
     size = 0
     for path, *_ in jobs:
-        try:
+        with contextlib.suppress(OSError):
             size += os.path.getsize(path)
-        except OSError:
-            pass
     workers = min(os.cpu_count() or 1, len(jobs))
     if workers > 1 and (len(jobs) >= _PARALLEL_FILES or size >= _PARALLEL_BYTES):
         with ProcessPoolExecutor(max_workers=workers) as pool:
@@ -92,7 +101,7 @@ def _format_all(jobs: list) -> list[_Outcome]:
     return [_format_file(job) for job in jobs]
 
 
-def _format_file(job) -> _Outcome:
+def _format_file(job: _Job) -> _Outcome:
     path, display, options, mode = job
     try:
         data = _read_regular(path)
@@ -124,7 +133,7 @@ def _read_regular(path: str) -> bytes:
         return handle.read()
 
 
-def _format_bytes(data: bytes, display: str, options, want_diff: bool) -> _Outcome:
+def _format_bytes(data: bytes, display: str, options: FormatOptions, want_diff: bool) -> _Outcome:
     """Format one file's bytes. A change carries the new text as `message` (and the diff)."""
     from ..diagnostics import ParseError
     from ..format import difference, format_document
@@ -166,7 +175,7 @@ def _unified_diff(before: str, after: str, name: str) -> str:
     return "".join(out)
 
 
-def _run_stdin(name: str, options, args) -> int:
+def _run_stdin(name: str, options: FormatOptions, args: argparse.Namespace) -> int:
     data = sys.stdin.buffer.read()
     outcome = _format_bytes(data, name, options, args.diff)
     if outcome.status == "error":

@@ -27,25 +27,35 @@ from __future__ import annotations
 
 import difflib
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from ..curves import find_curve_tables
-from ..diagnostics import Diagnostic
+from ..diagnostics import Diagnostic, Edit
 from ..edits import apply_edits, changed_outside, shifted_offset
 from ..fileio import ChangedError, write_atomic
-from ..meaning import meaning_changed
 from ..loader import INCLUDE_ERROR
-from ..syntax import Include, TableNode
+from ..meaning import meaning_changed
+from ..syntax import Entry, Include, TableNode
 from . import registry
 from .findings import Finding
 
+if TYPE_CHECKING:  # engine imports this module when it fixes: no import at run time
+    from ..syntax import Document
+    from .config import Settings
+    from .engine import Checked, FileResult
+
 MAX_PASSES = 10
+
+#: How a pass is checked: the text, as the file at the path, with its settings.
+Check = Callable[[str, str, "Settings"], "Checked"]
 
 
 @dataclass
 class _Pass:
     text: str
-    checked: object  # engine.Checked
+    checked: Checked
 
 
 def applicable(diagnostic: Diagnostic, unsafe: bool) -> bool:
@@ -53,14 +63,23 @@ def applicable(diagnostic: Diagnostic, unsafe: bool) -> bool:
     return fix is not None and (fix.applicability == "safe" or (unsafe and fix.applicability == "unsafe"))
 
 
-def fix_file(path: str, data: bytes, checked, settings, result, *, unsafe: bool, output: str = "write",
-             protected: frozenset = frozenset()):
+def fix_file(
+    path: str,
+    data: bytes,
+    checked: Checked,
+    settings: Settings,
+    result: FileResult,
+    *,
+    unsafe: bool,
+    output: str = "write",
+    protected: frozenset[tuple[str, int, str]] = frozenset(),
+) -> Checked:
     """Fix one file; returns the Checked of the final text. Fills result.fixed / messages, and
     with fixes made, by `output`: "write" writes the file, "diff" fills result.diff, "text"
     result.text (standard input). `protected`: noqa directives other files of the run used."""
     from .engine import check_text as check_any
 
-    def check_text(text, path, settings):
+    def check_text(text: str, path: str, settings: Settings) -> Checked:
         return check_any(text, path, settings, protected)
 
     top = os.path.realpath(path)
@@ -93,7 +112,9 @@ def fix_file(path: str, data: bytes, checked, settings, result, *, unsafe: bool,
         if not candidates:
             break
         if number == MAX_PASSES:
-            result.messages.append(f"{path}: fixes did not settle after {MAX_PASSES} passes; the file is written as far as they went")
+            result.messages.append(
+                f"{path}: fixes did not settle after {MAX_PASSES} passes; the file is written as far as they went"
+            )
             break
         chosen = _non_overlapping(candidates)
         outcome = _attempt(text, chosen, current, path, settings, top, check_text)
@@ -108,11 +129,14 @@ def fix_file(path: str, data: bytes, checked, settings, result, *, unsafe: bool,
             if not good:
                 continue
             outcome = _attempt(text, good, current, path, settings, top, check_text)
-            if isinstance(outcome, str):
+            if isinstance(outcome, str):  # each passes alone, not together: one per pass
                 good = good[:1]
                 outcome = _attempt(text, good, current, path, settings, top, check_text)
+            if isinstance(outcome, str):
+                refuse(good[0], outcome)
+                continue
             chosen = good
-        text, current = outcome.text, outcome.checked  # type: ignore[union-attr]
+        text, current = outcome.text, outcome.checked
         result.fixed += len(chosen)
     if text != original:
         new = ("\ufeff" if document.source.has_bom else "") + text
@@ -129,7 +153,7 @@ def fix_file(path: str, data: bytes, checked, settings, result, *, unsafe: bool,
     return current
 
 
-def _not_written(checked, path: str, error: OSError):
+def _not_written(checked: Checked, path: str, error: OSError) -> Checked:
     """The findings before the fixes, and a TC902 saying the file was not written."""
     from .engine import Checked
 
@@ -138,7 +162,7 @@ def _not_written(checked, path: str, error: OSError):
     return Checked(checked.loaded, checked.diagnostics, sorted([*checked.findings, finding], key=Finding.sort_key))
 
 
-def _blocked_regions(checked, top: str) -> list[tuple[int, int, str]] | None:
+def _blocked_regions(checked: Checked, top: str) -> list[tuple[int, int, str]] | None:
     """With load errors: None when the file does not parse (no fix can be made); otherwise the
     regions of the file (curve tables) that a failed include may change, and why."""
     errors = checked.loaded.errors
@@ -169,15 +193,15 @@ def _blocked_regions(checked, top: str) -> list[tuple[int, int, str]] | None:
 def _blocking(diagnostic: Diagnostic, blocked: list[tuple[int, int, str]]) -> str | None:
     """Why a fix cannot be proven (its edits are in a region a failed include may change)."""
     for start, end, reason in blocked:
-        if any(start <= e.start and e.end <= end for e in diagnostic.fix.edits):
+        if any(start <= e.start and e.end <= end for e in _edits(diagnostic)):
             return reason
     return None
 
 
-def _include_spans(document) -> list[tuple[int, int]]:
+def _include_spans(document: Document) -> list[tuple[int, int]]:
     """(offset, line) of every `include` of a syntax document, at any depth."""
     found = []
-    stack = list(document.entries)
+    stack: list[Entry] = list(document.entries)
     while stack:
         entry = stack.pop()
         if isinstance(entry, Include):
@@ -187,45 +211,23 @@ def _include_spans(document) -> list[tuple[int, int]]:
     return found
 
 
-def _report_blocked(checked, unsafe: bool, top: str, rejected: set, result, blocked: dict[int, str]) -> None:
-    """Leave out (and report) the fixes inside curves a failed include may change."""
-    if not blocked:
-        return
-    spans = []
-    for _, table in find_curve_tables(checked.loaded.table):
-        reason = blocked.get(id(table))
-        if reason is not None and table.span is not None:
-            spans.append((table.span.start, table.span.end, reason))
-    for diagnostic in checked.diagnostics:
-        if not (applicable(diagnostic, unsafe) and _in_file(diagnostic, top)):
-            continue
-        for start, end, reason in spans:
-            if any(start <= e.start and e.end <= end for e in diagnostic.fix.edits):
-                rejected.add(_key(diagnostic))
-                result.messages.append(f"{diagnostic.concise()}: its fix was not applied ({reason})")
-                break
-
-
-def _report_unfixed(diagnostics, unsafe: bool, top: str, rejected: set, result, reason: str) -> None:
-    for diagnostic in diagnostics:
-        if applicable(diagnostic, unsafe) and _in_file(diagnostic, top):
-            rejected.add(_key(diagnostic))
-            result.messages.append(f"{diagnostic.concise()}: its fix was not applied ({reason})")
-
-
 def _key(diagnostic: Diagnostic) -> tuple[str, str, int]:
     return (diagnostic.code, diagnostic.message, diagnostic.span.start if diagnostic.span else -1)
 
 
+def _edits(diagnostic: Diagnostic) -> tuple[Edit, ...]:
+    return diagnostic.fix.edits if diagnostic.fix is not None else ()
+
+
 def _in_file(diagnostic: Diagnostic, top: str) -> bool:
-    return all(os.path.realpath(edit.path) == top for edit in diagnostic.fix.edits)
+    return all(os.path.realpath(edit.path) == top for edit in _edits(diagnostic))
 
 
 def _non_overlapping(diagnostics: list[Diagnostic]) -> list[Diagnostic]:
     chosen: list[Diagnostic] = []
     taken: list[tuple[int, int]] = []
-    for diagnostic in sorted(diagnostics, key=lambda d: min(e.start for e in d.fix.edits) if d.fix.edits else 0):
-        edits = diagnostic.fix.edits
+    for diagnostic in sorted(diagnostics, key=lambda d: min((e.start for e in _edits(d)), default=0)):
+        edits = _edits(diagnostic)
         if any(_overlap(e.start, e.end, a, b) for e in edits for a, b in taken):
             continue
         chosen.append(diagnostic)
@@ -239,9 +241,11 @@ def _overlap(start: int, end: int, a: int, b: int) -> bool:
     return start < b and a < end
 
 
-def _attempt(text: str, fixes: list[Diagnostic], before, path: str, settings, top: str, check_text):
+def _attempt(
+    text: str, fixes: list[Diagnostic], before: Checked, path: str, settings: Settings, top: str, check_text: Check
+) -> _Pass | str:
     """Apply the fixes and check the outcome; a _Pass, or the reason it fails."""
-    edits = sorted((e for d in fixes for e in d.fix.edits), key=lambda e: (e.start, e.end))
+    edits = sorted((e for d in fixes for e in _edits(d)), key=lambda e: (e.start, e.end))
     new_text, _ = apply_edits(text, edits)
     after = check_text(new_text, path, settings)
     if _error_kinds(after.loaded.errors) != _error_kinds(before.loaded.errors):
@@ -251,7 +255,7 @@ def _attempt(text: str, fixes: list[Diagnostic], before, path: str, settings, to
     changed = changed_outside(before.loaded.table, after.loaded.table, edits, top)
     if changed is not None:
         return f"it would change `{changed}`, which the fix does not edit"
-    if all(d.fix.applicability == "safe" for d in fixes):
+    if all(d.fix is not None and d.fix.applicability == "safe" for d in fixes):
         meaning = meaning_changed(before.loaded.table, after.loaded.table)
         if meaning is not None:
             return f"it would change {meaning}"
@@ -267,7 +271,7 @@ def _attempt(text: str, fixes: list[Diagnostic], before, path: str, settings, to
     return _Pass(new_text, after)
 
 
-def _error_kinds(errors) -> list[tuple[str, str]]:
+def _error_kinds(errors: list[Diagnostic]) -> list[tuple[str, str]]:
     return sorted((e.code, e.message) for e in errors)
 
 

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 
 from ..diagnostics import Diagnostic, Edit, Fix
 from ..source import SourceFile
+from ..syntax import Document
 from . import registry
 
 _LINE = re.compile(r"(?:^|(?<=\s))--\s*noqa(?![\w-])(?:\s*:)?", re.IGNORECASE)
@@ -68,7 +69,7 @@ class Directive:
         return self.source.line_col(self.start)[0]
 
 
-def parse_directives(document) -> list[Directive]:
+def parse_directives(document: Document) -> list[Directive]:
     """The noqa directives among a document's comments."""
     source = document.source
     found = []
@@ -78,8 +79,8 @@ def parse_directives(document) -> list[Directive]:
         if comment.is_long or ("noqa" not in lowered and "targetcurves" not in lowered):
             continue
         region = _REGION.search(text)
+        tokens: list[tuple[str, int, int]] | None = None
         if region is not None:
-            tokens = None
             end = region.end()
             if region.group(0).endswith("="):
                 tokens, end = _code_list(text, region.end(), comment.start)
@@ -90,7 +91,6 @@ def parse_directives(document) -> list[Directive]:
             match = pattern.search(text)
             if match is None:
                 continue
-            tokens: list[tuple[str, int, int]] | None = None
             end = match.end()
             if match.group(0).endswith(":"):
                 tokens, end = _code_list(text, match.end(), comment.start)
@@ -122,7 +122,7 @@ def _code_list(text: str, position: int, offset: int) -> tuple[list[tuple[str, i
 class Suppressions:
     """The directives of every document of one load, and which of them were used."""
 
-    def __init__(self, documents: dict):
+    def __init__(self, documents: dict[str, Document]):
         self._documents = documents  # real path -> Document
         self._parsed: dict[str, tuple[list[Directive], dict[int, list[Directive]]]] = {}
         self._real: dict[str, str] = {}
@@ -155,7 +155,8 @@ class Suppressions:
         for directive in directives:
             if directive.kind == "disable":
                 for code in directive.opens:
-                    if (code == "*" or code == diagnostic.code) and directive.line <= line <= directive.ends.get(code, _END):
+                    inside = directive.line <= line <= directive.ends.get(code, _END)
+                    if inside and code in ("*", diagnostic.code):
                         directive.used.add(diagnostic.code)
                         return True
         candidates = [d for d in directives if d.file_wide] + by_line.get(line, [])
@@ -181,7 +182,9 @@ class Suppressions:
             for code in directive.used
         )
 
-    def unused(self, real: str, enabled: frozenset[str], protected: frozenset = frozenset()) -> list[Diagnostic]:
+    def unused(
+        self, real: str, enabled: frozenset[str], protected: frozenset[tuple[str, int, str]] = frozenset()
+    ) -> list[Diagnostic]:
         """TC901 findings for the directives of one file (the linted file itself). `protected`
         holds (real path, offset, code) of directives that other files of the run used
         (`used_elsewhere`): they count as used."""

@@ -145,7 +145,7 @@ def settled_handles(
         ix, iy = x1, y1
     interval = x1 - x0
 
-    def shortened(shrink: float):
+    def shortened(shrink: float) -> tuple[tuple[float, float], tuple[float, float]]:
         keep = 1.0 - shrink
         return (x0 + (ox - x0) * keep, y0 + (oy - y0) * keep), (x1 + (ix - x1) * keep, y1 + (iy - y1) * keep)
 
@@ -166,7 +166,7 @@ def settled_handles(
             low, high = (middle, high) if regressive(middle) else (low, middle)
         settled = shortened(high)
     extent = max(y0, y1, used[0][1], used[1][1]) - min(y0, y1, used[0][1], used[1][1])
-    for (sx, sy), (ux, uy) in zip(settled, used):
+    for (sx, sy), (ux, uy) in zip(settled, used, strict=True):
         if abs(sx - ux) > SETTLE_TOLERANCE * interval or abs(sy - uy) > SETTLE_TOLERANCE * extent:
             return None
     return settled
