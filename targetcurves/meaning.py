@@ -18,6 +18,8 @@ from .curves import find_curve_tables, format_path, is_curve_table, read_curve
 from .model import Table, same_value
 
 if TYPE_CHECKING:
+    import numpy as np
+
     from .curve import Curve
 
 #: Samples on each side of a curve's span, in widths of the span, and steps across the whole.
@@ -58,8 +60,18 @@ def curve_changed(path: str, before: Table, after: Table) -> str | None:
         return f"the curve `{path}`, which would no longer evaluate ({new.errors[0].message})"
     if (old.pre, old.post) != (new.pre, new.post):
         return f"the behaviours of the curve `{path}` ({old.pre}/{old.post} would become {new.pre}/{new.post})"
-    points = sample_inputs(list(old.input or []) + list(new.input or []))
+    # Two short cuts, each a proof: the same numbers read (a key renamed, say) evaluate the same
+    # without numpy; the same points, methods and corrected handles (what evaluation is built
+    # from) evaluate the same without building the evaluation tables (a TC114 fix).
+    shape = ("input", "output", "interpolation", "is_scalar")
+    if all(_same_numbers(getattr(old, k), getattr(new, k)) for k in (*shape, "in_tangent", "out_tangent")):
+        return None
     first, second = old.to_curve(), new.to_curve()
+    if all(_same_numbers(getattr(old, k), getattr(new, k)) for k in shape):
+        handles, others = first.corrected_handles(), second.corrected_handles()
+        if handles is not None and others is not None and all(map(_same_array, handles, others)):
+            return None
+    points = sample_inputs(list(old.input or []) + list(new.input or []))
     for nu in (0, 1):
         a = _evaluated(first, points, nu)
         b = _evaluated(second, points, nu)
@@ -74,6 +86,26 @@ def curve_changed(path: str, before: Table, after: Table) -> str | None:
                     f"the curve `{path}`: its {what} at {x!r} would be {_shown_row(other)} instead of {_shown_row(row)}"
                 )
     return None
+
+
+def _same_numbers(a: object, b: object) -> bool:
+    """Equal as evaluation reads them: numbers by value as floats (1 is 1.0; -0.0 is not 0.0),
+    lists item by item, anything else by equality."""
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(map(_same_numbers, a, b))
+    if (
+        isinstance(a, (int, float))
+        and isinstance(b, (int, float))
+        and not isinstance(a, bool)
+        and not isinstance(b, bool)
+    ):
+        return same_value(float(a), float(b))
+    return a == b
+
+
+def _same_array(a: np.ndarray, b: np.ndarray) -> bool:
+    """Two arrays with the same shape, type and bits (-0.0 is not 0.0)."""
+    return a.shape == b.shape and a.dtype == b.dtype and a.tobytes() == b.tobytes()
 
 
 def sample_inputs(knots: list[float]) -> list[float]:

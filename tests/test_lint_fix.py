@@ -446,3 +446,19 @@ def test_a_read_only_folder_is_cannot_write_not_an_internal_error():
     finally:
         os.chmod(folder, 0o755)
         shutil.rmtree(folder)
+
+
+def test_proving_a_rename_needs_no_numpy(here):
+    """The same numbers read evaluate the same: a TC111 fix is proven without the evaluator."""
+    import subprocess
+    import sys
+
+    write(here, {"a.graphics": CYCLING % ""})
+    script = (
+        "import sys\nfrom targetcurves.cli import main\n"
+        "code = main(['lint', '--fix', '--no-cache', '-q', 'a.graphics'])\n"
+        "print('numpy' in sys.modules, code)\n"
+    )
+    done = subprocess.run([sys.executable, "-c", script], cwd=here, capture_output=True, text=True)
+    assert done.stdout.split()[-2:] == ["False", "0"], done
+    assert 'pre_behaviour = "cycle"' in (here / "a.graphics").read_text()
