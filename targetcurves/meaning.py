@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from .curves import find_curve_tables, format_path, is_curve_table, read_curve
+from .curves import CurveRecord, find_curve_tables, format_path, is_curve_table, read_clean_curve, read_curve
 from .model import Table, same_value
 
 if TYPE_CHECKING:
@@ -53,7 +53,7 @@ def meaning_changed(before: Table, after: Table) -> str | None:
 def curve_changed(path: str, before: Table, after: Table) -> str | None:
     """How one curve evaluates differently after, in words (None: exactly the same numbers at
     every knot, midpoint and grid point, for the value and the slope)."""
-    old, new = read_curve(before, path), read_curve(after, path)
+    old, new = _record(before, path), _record(after, path)
     if not old.usable:
         return None
     if not new.usable:
@@ -86,6 +86,11 @@ def curve_changed(path: str, before: Table, after: Table) -> str | None:
                     f"the curve `{path}`: its {what} at {x!r} would be {_shown_row(other)} instead of {_shown_row(row)}"
                 )
     return None
+
+
+def _record(table: Table, path: str) -> CurveRecord:
+    """The curve read: without the rules when it is plainly well formed (the same record)."""
+    return read_clean_curve(table, path) or read_curve(table, path)
 
 
 def _same_numbers(a: object, b: object) -> bool:

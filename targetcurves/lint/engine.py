@@ -142,7 +142,8 @@ def read_error(path: str, error: OSError) -> Finding:
 
 
 def lint_file(path: str, settings: Settings, *, fix: bool = False, unsafe: bool = False,
-              diff: bool = False, protected: frozenset = frozenset()) -> FileResult:
+              diff: bool = False, protected: frozenset = frozenset(),
+              deferred: frozenset = frozenset()) -> FileResult:
     """Lint (and with `fix` or `diff`, fix) one file. Never raises for bad input."""
     result = FileResult(path)
     try:
@@ -152,7 +153,7 @@ def lint_file(path: str, settings: Settings, *, fix: bool = False, unsafe: bool 
         return result
     result.content_hash = content_hash(data)
     checked = _check(data, path, settings, result, fix=fix, unsafe=unsafe, diff=diff,
-                     output="diff" if diff else "write", protected=protected)
+                     output="diff" if diff else "write", protected=protected, deferred=deferred)
     if checked is None:
         return result
     result.dependencies = _dependencies(checked.loaded)
@@ -181,7 +182,8 @@ def lint_text(data: bytes, path: str, settings: Settings, *, fix: bool = False, 
 
 
 def _check(data: bytes, path: str, settings: Settings, result: FileResult, *, fix: bool, unsafe: bool,
-           diff: bool, output: str, protected: frozenset = frozenset()) -> Checked | None:
+           diff: bool, output: str, protected: frozenset = frozenset(),
+           deferred: frozenset = frozenset()) -> Checked | None:
     """Check (and fix) `data` into `result`; None after an internal error (recorded there)."""
     try:
         checked = check_text(data, path, settings, protected)
@@ -189,7 +191,7 @@ def _check(data: bytes, path: str, settings: Settings, result: FileResult, *, fi
             from .fixes import fix_file
 
             checked = fix_file(path, data, checked, settings, result, unsafe=unsafe, output=output,
-                               protected=protected)
+                               protected=protected, deferred=deferred)
     except Exception as error:  # a bug: reported with the file's name, the run goes on
         detail = traceback.format_exc() if os.environ.get("TARGETCURVES_DEBUG") else f"{type(error).__name__}: {error}"
         result.internal_error = f"while linting {path}: {detail}"

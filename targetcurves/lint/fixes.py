@@ -73,10 +73,12 @@ def fix_file(
     unsafe: bool,
     output: str = "write",
     protected: frozenset[tuple[str, int, str]] = frozenset(),
+    deferred: frozenset[str] = frozenset(),
 ) -> Checked:
     """Fix one file; returns the Checked of the final text. Fills result.fixed / messages, and
     with fixes made, by `output`: "write" writes the file, "diff" fills result.diff, "text"
-    result.text (standard input). `protected`: noqa directives other files of the run used."""
+    result.text (standard input). `protected`: noqa directives other files of the run used;
+    `deferred`: codes whose fixes wait (the runner makes them once every file was seen)."""
     from .engine import check_text as check_any
 
     def check_text(text: str, path: str, settings: Settings) -> Checked:
@@ -102,7 +104,7 @@ def fix_file(
         blocked = _blocked_regions(current, top) if current.loaded.errors else []
         candidates = []
         for d in current.diagnostics:
-            if not applicable(d, unsafe) or not _in_file(d, top) or _key(d) in rejected:
+            if not applicable(d, unsafe) or not _in_file(d, top) or _key(d) in rejected or d.code in deferred:
                 continue
             reason = "the file does not parse" if blocked is None else _blocking(d, blocked)
             if reason is not None:

@@ -50,9 +50,10 @@ def _warm_up() -> None:
 
 
 def lint_files(tasks, *, jobs: int, fix: bool = False, unsafe: bool = False, diff: bool = False,
-               protected: frozenset = frozenset()) -> list[FileResult]:
-    """Lint (path, settings) tasks; results in the same order. `protected`: see lint_file."""
-    flags = {"fix": fix, "unsafe": unsafe, "diff": diff, "protected": protected}
+               protected: frozenset = frozenset(), deferred: frozenset = frozenset()) -> list[FileResult]:
+    """Lint (path, settings) tasks; results in the same order. `protected`, `deferred`: see
+    lint_file."""
+    flags = {"fix": fix, "unsafe": unsafe, "diff": diff, "protected": protected, "deferred": deferred}
     workers = min(jobs, len(tasks))
     if workers <= 1:
         return [lint_file(path, settings, **flags) for path, settings in tasks]

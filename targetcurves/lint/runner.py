@@ -110,20 +110,24 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
                 continue
         misses.append(index)
     jobs = options.jobs or default_jobs()
-    # With several files, fixes wait until every file has been looked at once: a noqa in one
-    # file may be used by a file that includes it, and TC901's fix must not remove it then.
-    fix_now = fixing and len(discovered.files) <= 1
-    linted = lint_files([discovered.files[i] for i in misses], jobs=jobs, fix=options.fix and fix_now,
-                        unsafe=options.unsafe_fixes, diff=options.diff and fix_now)
+    # With several files, TC901's fixes wait until every file has been looked at once: a noqa
+    # in one file may be used by a file that includes it, and must not be removed then.
+    deferred = frozenset({registry.UNUSED_NOQA}) if fixing and len(discovered.files) > 1 else frozenset()
+    linted = lint_files([discovered.files[i] for i in misses], jobs=jobs, fix=options.fix,
+                        unsafe=options.unsafe_fixes, diff=options.diff, deferred=deferred)
     for index, result in zip(misses, linted):
         results[index] = result
     done: list[FileResult] = results  # type: ignore[assignment]  # each one a hit or linted
-    again = _second_round(done, absolute, fixing and not fix_now, options.unsafe_fixes)
+    again = _second_round(done, absolute, bool(deferred), options.unsafe_fixes)
     if again:
         protected = frozenset(u for r in done for u in r.noqa_used_elsewhere)
         relinted = lint_files([discovered.files[i] for i in again], jobs=jobs, fix=options.fix,
                               unsafe=options.unsafe_fixes, diff=options.diff, protected=protected)
         for index, result in zip(again, relinted):
+            first = done[index]
+            if options.fix:  # the first round's fixes are written: count them and keep its words
+                result.fixed += first.fixed
+                result.messages[:0] = first.messages
             done[index] = result
     if cache is not None:
         for index in sorted(set(misses) | set(again)):
@@ -159,16 +163,15 @@ def lint_stdin(data: bytes, filename: str | None = None, options: LintOptions | 
 
 
 def _second_round(results: list[FileResult], absolute: list[str], fixing: bool, unsafe: bool) -> list[int]:
-    """The files to lint again once every file was looked at: with fixes waiting, those that
-    have a fix to make; and those whose TC901 names a directive another file of the run used
+    """The files to lint again once every file was looked at: with TC901's fixes waiting, those
+    that have one to make; and those whose TC901 names a directive another file of the run used
     (through an include), now to be counted as used."""
     marked = {(path, start) for r in results for path, start, _ in r.noqa_used_elsewhere}
     again = []
-    for index, (result, top) in enumerate(zip(results, absolute)):
-        own = [f for f in result.findings if os.path.abspath(f.path) == top]
-        if fixing and any(f.fix is not None and f.fix.applies(unsafe) for f in own):
-            again.append(index)
-        elif marked and any(f.code == registry.UNUSED_NOQA and (os.path.realpath(f.path), f.start) in marked for f in own):
+    for index, (result, top) in enumerate(zip(results, absolute, strict=True)):
+        unused = [f for f in result.findings if f.code == registry.UNUSED_NOQA and os.path.abspath(f.path) == top]
+        to_fix = fixing and any(f.fix is not None and f.fix.applies(unsafe) for f in unused)
+        if to_fix or (marked and any((os.path.realpath(f.path), f.start) in marked for f in unused)):
             again.append(index)
     return again
 
