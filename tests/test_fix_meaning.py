@@ -115,3 +115,45 @@ def test_a_curve_unusable_before_may_become_usable():
     mended = _model('c = { input = { 0, 1 }, output = { 0, 1 }, pre_behaviour = "cycle" }\n')
     assert meaning_changed(broken, mended) is None
     assert "no longer evaluate" in meaning_changed(mended, broken)
+
+
+# ---- the whole of `lint --fix`, against the evaluator directly ------------------------------
+
+_SPELLINGS = ['pre_behavior = "cycle"', 'post_behavior = "oscillate"', 'pre_behaviour = "cycle"', ""]
+_LATER = ["", "pre_behaviour = nil", "post_behaviour = nil", 'include "reset.graphics"', 'post_behaviour = "cylce"']
+
+
+@given(
+    st.lists(
+        st.tuples(st.sampled_from(_SPELLINGS), st.sampled_from(_SPELLINGS), st.sampled_from(_LATER)),
+        min_size=1,
+        max_size=4,
+    ),
+    st.sampled_from(["pre_behaviour = nil\n", 'post_behaviour = "constant"\n', ""]),
+)
+def test_lint_fix_never_changes_how_a_curve_evaluates(tmp_path_factory, curves, reset):
+    from targetcurves.lint import LintOptions, lint_paths
+
+    here = tmp_path_factory.mktemp("fix")
+    blocks = []
+    for number, (first, second, later) in enumerate(curves):
+        body = [f"input = {{ 0, 1, {number + 2} }}", "output = { 0, 1, -1 }", first, second, later]
+        blocks.append(f"c{number} = {{\n" + "".join(f"\t{line}\n" for line in body if line) + "}\n")
+    path = here / "a.graphics"
+    path.write_text("".join(blocks))
+    (here / "reset.graphics").write_text(reset)
+
+    def curves_of() -> dict:
+        loaded = Loader().loads(path.read_bytes(), str(path))
+        from targetcurves.curves import read_curves
+
+        return {r.path: r.to_curve() for r in read_curves(loaded.table) if r.usable}
+
+    before = curves_of()
+    lint_paths([str(path)], LintOptions(fix=True, cache=False))
+    after = curves_of()
+    for name, curve in before.items():
+        assert name in after, name
+        points = sample_inputs(list(curve.input))
+        for old, new in zip(_evaluations(curve, points), _evaluations(after[name], points), strict=True):
+            assert np.array_equal(old, new), name
