@@ -11,8 +11,8 @@ from hypothesis import strategies as st
 from targetcurves.curve import Curve
 from targetcurves.curves import curve_from_table
 from targetcurves.edits import apply_edits
-from targetcurves.meaning import meaning_changed, sample_inputs
 from targetcurves.loader import Loader
+from targetcurves.meaning import meaning_changed, sample_inputs
 from targetcurves.model import Table
 from targetcurves.rules import check
 from targetcurves.rules.regression import correct_segment
@@ -66,13 +66,15 @@ def test_safe_tc114_fixes_evaluate_exactly_as_before_and_unsafe_ones_are_seen(te
     if safe:
         new = apply_edits(text, [e for d in safe for e in d.fix.edits])[0]
         after = curve_from_table(_model(new)["c"])
-        for old, fixed in zip(_evaluations(before, points), _evaluations(after, points)):
+        for old, fixed in zip(_evaluations(before, points), _evaluations(after, points), strict=True):
             assert np.array_equal(old, fixed, equal_nan=True)
         assert meaning_changed(_model(text), _model(new)) is None
     if len(safe) < len(found):  # the unsafe ones move the curve by a hair, and the proof sees it
         new = apply_edits(text, [e for d in found for e in d.fix.edits])[0]
         after = curve_from_table(_model(new)["c"])
-        same = all(np.array_equal(a, b) for a, b in zip(_evaluations(before, points), _evaluations(after, points)))
+        same = all(
+            np.array_equal(a, b) for a, b in zip(_evaluations(before, points), _evaluations(after, points), strict=True)
+        )
         assert (meaning_changed(_model(text), _model(new)) is None) == same
 
 
