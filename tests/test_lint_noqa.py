@@ -120,3 +120,99 @@ def test_fix_removes_unused_directives(here, capsys, before, after):
     assert run.code == 0, run.out + run.err
     assert (here / "a.curve").read_bytes().decode() == after
     assert "1 fixed, 0 remaining" in run.out
+
+
+# ---- a directive used through an include, mistyped codes -------------------------------------
+
+INCLUDER = 'c = {\n\tinput = { 0, 1 }\n\toutput = { 0, 1 }\n\tinclude "part.graphics"\n}\n'
+PART = 'pre_behavior = "cycle" -- noqa: TC111\n'
+
+
+def test_a_directive_used_through_an_include_is_not_unused(here, capsys):
+    write(here, {"a.graphics": INCLUDER, "part.graphics": PART})
+    alone = lint(capsys, "--output-format", "concise", "--no-cache", "part.graphics")
+    assert "TC901" in alone.out  # linted alone, nothing there needs it
+    run = lint(capsys, "--output-format", "concise", "--no-cache", ".")
+    assert "TC901" not in run.out and "TC111" not in run.out
+    for jobs in ("1", "2"):
+        run = lint(capsys, "--fix", "--jobs", jobs, "--no-cache", ".")
+        assert (here / "part.graphics").read_text() == PART, run
+        assert "All checks passed!" in run.out
+
+
+def test_the_cache_keeps_the_directive_used_through_an_include(here, capsys):
+    write(here, {"a.graphics": INCLUDER, "part.graphics": PART})
+    for _ in range(2):  # the second run reads the cache
+        run = lint(capsys, "--output-format", "concise", ".")
+        assert "TC901" not in run.out
+
+
+@pytest.mark.parametrize("codes", ["TC1O6", "TC106x", "TC", ",,,", "", " ", "TC106x, input-order"])
+def test_a_mistyped_code_silences_nothing_and_is_reported(here, capsys, codes):
+    write(here, {"a.curve": f"input = {{ 1, 0 }} -- noqa: {codes}\noutput = {{ 0, 1 }}\n"})
+    run = lint(capsys, "--output-format", "concise", "--no-cache", "a.curve")
+    if "input-order" in codes:
+        assert "TC106 " not in run.out  # the valid name still silences
+    else:
+        assert "TC106 " in run.out
+    assert "TC901" in run.out and "unknown" in run.out
+
+
+def test_an_explanation_after_the_codes_is_not_a_code(here, capsys):
+    write(here, {"a.curve": "input = { 1, 0 } -- noqa: TC106 checked by hand\noutput = { 0, 1 }\n"})
+    run = lint(capsys, "--output-format", "concise", "--no-cache", "a.curve")
+    assert run.out.strip() == "All checks passed!"
+
+
+# ---- regions: `-- targetcurves: disable=...` ... `-- targetcurves: enable=...` ----------------
+
+BAD = "{ input = { 1, 0 }, output = { 0, 1 } }"
+
+
+def _regions(here, capsys, lines: list[str]) -> list[str]:
+    write(here, {"r.graphics": "\n".join(lines) + "\n"})
+    run = lint(capsys, "--output-format", "concise", "--no-cache", "r.graphics")
+    return [line.split(": ", 1)[0].split(":")[1] + " " + line.split(": ", 1)[1].split(" ")[0]
+            for line in run.out.splitlines() if line.startswith("r.graphics")]
+
+
+def test_a_region_silences_its_codes_until_enabled(here, capsys):
+    found = _regions(here, capsys, [
+        "-- targetcurves: disable=TC106", f"a = {BAD}", f"b = {BAD}", "-- targetcurves: enable=TC106", f"c = {BAD}",
+    ])
+    assert found == ["5 TC106"]
+
+
+def test_disable_without_codes_silences_everything_until_enable(here, capsys):
+    found = _regions(here, capsys, ["-- targetcurves: disable", f"a = {BAD}", "-- targetcurves: enable", f"b = {BAD}"])
+    assert found == ["4 TC106"]
+
+
+def test_an_open_region_runs_to_the_end_of_the_file(here, capsys):
+    assert _regions(here, capsys, [f"a = {BAD}", "-- targetcurves: disable=input-order", f"b = {BAD}"]) == ["1 TC106"]
+
+
+def test_enable_of_one_code_leaves_the_others_disabled(here, capsys):
+    found = _regions(here, capsys, [
+        "-- targetcurves: disable=TC106, TC116",
+        'a = { input = { 0 }, output = { 0 }, pre_behaviour = "cycle" }', f"b = {BAD}",
+        "-- targetcurves: enable=TC106", f"c = {BAD}",
+        'd = { input = { 0 }, output = { 0 }, pre_behaviour = "cycle" }',
+    ])
+    assert found == ["5 TC106"]
+
+
+def test_unused_unmatched_and_unknown_regions_are_tc901(here, capsys):
+    write(here, {"r.graphics": "\n".join([
+        "-- targetcurves: disable=TC114,TC1O6", f"a = {BAD}", "-- targetcurves: enable=TC115",
+    ]) + "\n"})
+    run = lint(capsys, "--output-format", "concise", "--no-cache", "r.graphics")
+    assert "r.graphics:1:1: TC901 unused `disable` region (unused: `TC114`; unknown: `TC1O6`)" in run.out
+    assert "r.graphics:3:1: TC901 `enable` that closes no region (unmatched: `TC115`)" in run.out
+    assert "r.graphics:2:20: TC106" in run.out
+
+
+def test_a_noqa_on_a_tables_opening_line_covers_that_line_only(here, capsys):
+    write(here, {"a.graphics": "c = { -- noqa: TC106\n\tinput = { 1, 0 },\n\toutput = { 0, 1 }\n}\n"})
+    run = lint(capsys, "--output-format", "concise", "--no-cache", "a.graphics")
+    assert "a.graphics:2:" in run.out and "TC106" in run.out

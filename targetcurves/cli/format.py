@@ -10,30 +10,40 @@ is reported with its diagnostics and left as it is (exit 2); the others are stil
 
 from __future__ import annotations
 
+import argparse
 import contextlib
 import os
 import sys
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
-from pathlib import Path
+from typing import TYPE_CHECKING
 
 from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError
+
+if TYPE_CHECKING:
+    from ..format import FormatOptions
+
+#: One file to format: its absolute path, the name shown, its options, the mode.
+_Job = tuple[str, str, "FormatOptions", str]
 
 #: Below this much work, starting processes costs more than it saves.
 _PARALLEL_FILES = 16
 _PARALLEL_BYTES = 1_000_000
 
 
-def configure(parser) -> None:
-    parser.add_argument("paths", nargs="*", metavar="PATH", help="files or folders to format; - for standard input")
-    parser.add_argument("--check", action="store_true", help="write nothing; exit 1 if a file would be reformatted")
-    parser.add_argument("--diff", action="store_true", help="write nothing; print a unified diff of the changes, exit 1 if any")
-    parser.add_argument("--stdin-filename", metavar="NAME", help="the name of the file read from standard input (for messages and configuration)")
-    parser.add_argument("--line-length", type=int, metavar="N", help="the line length (default 100, or the configuration's)")
-    parser.add_argument("--indent", metavar="INDENT", help='one level of indentation: "tab" or a number of spaces (default "tab")')
-    parser.add_argument("--config", metavar="PATH", help="use this configuration file for every file")
-    parser.add_argument("--isolated", action="store_true", help="read no configuration file")
-    parser.add_argument("--force-exclude", action="store_true", help="apply `exclude` to files given by name too (for pre-commit)")
+def configure(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("paths", nargs="*", metavar="PATH",
+                        help="files or folders to format (default: the current folder); - for standard input")
+    add = parser.add_argument
+    add("--check", action="store_true", help="write nothing; exit 1 if a file would be reformatted")
+    add("--diff", action="store_true", help="write nothing; print a unified diff of the changes, exit 1 if any")
+    add("--stdin-filename", metavar="NAME",
+        help="the name of the file read from standard input (for messages and configuration)")
+    add("--line-length", type=int, metavar="N", help="the line length (default 100, or the configuration's)")
+    add("--indent", metavar="INDENT", help='one level of indentation: "tab" or a number of spaces (default "tab")')
+    add("--config", metavar="PATH", help="use this configuration file for every file")
+    add("--isolated", action="store_true", help="read no configuration file")
+    add("--force-exclude", action="store_true", help="apply `exclude` to files given by name too (for pre-commit)")
     parser.add_argument("-q", "--quiet", action="store_true", help="print no summary")
 
 
@@ -46,7 +56,7 @@ class _Outcome:
     diff: str = ""
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     from ..format_config import FormatConfig, FormatConfigError
     from ..lint.config import ConfigError, ConfigResolver
 
@@ -58,8 +68,7 @@ def run(args) -> int:
     stdin = args.paths == ["-"] or (args.stdin_filename is not None and not args.paths)
     if "-" in args.paths and not stdin:
         raise UsageError("`-` (standard input) cannot be mixed with other paths")
-    if not args.paths and not stdin:
-        raise UsageError("give the files or folders to format (`.` for the current folder), or `-` for standard input")
+    paths = args.paths or ["."]  # no path: the current folder, as `lint`
     try:
         resolver = ConfigResolver(config=args.config, isolated=args.isolated)
         formats = FormatConfig(resolver, overrides)
@@ -68,7 +77,7 @@ def run(args) -> int:
             return _run_stdin(name, formats.for_file(args.stdin_filename or "stdin"), args)
         from ..lint.files import discover
 
-        found = discover(args.paths, resolver, force_exclude=args.force_exclude or None)
+        found = discover(paths, resolver, force_exclude=args.force_exclude or None)
         mode = "diff" if args.diff else "check" if args.check else "write"
         jobs = [(os.path.abspath(display), display, formats.for_file(display), mode) for display, _ in found.files]
     except (ConfigError, FormatConfigError) as error:
@@ -79,7 +88,7 @@ def run(args) -> int:
     return _report(outcomes, mode, args.quiet, bool(found.problems))
 
 
-def _format_all(jobs: list) -> list[_Outcome]:
+def _format_all(jobs: list[_Job]) -> list[_Outcome]:
     size = 0
     for path, *_ in jobs:
         with contextlib.suppress(OSError):
@@ -92,18 +101,20 @@ def _format_all(jobs: list) -> list[_Outcome]:
     return [_format_file(job) for job in jobs]
 
 
-def _format_file(job) -> _Outcome:
+def _format_file(job: _Job) -> _Outcome:
     path, display, options, mode = job
     try:
-        data = Path(path).read_bytes()
+        data = _read_regular(path)
     except OSError as error:
         return _Outcome(display, "error", f"error: {display}: cannot read: {error.strerror or error}")
     outcome = _format_bytes(data, display, options, mode == "diff")
     if outcome.status == "changed" and mode == "write":
-        from ..fileio import write_atomic
+        from ..fileio import ChangedError, write_atomic
 
         try:
-            write_atomic(path, outcome.message)
+            write_atomic(path, outcome.message, expected=data)
+        except ChangedError as error:
+            return _Outcome(display, "error", f"error: {display}: {error}")
         except OSError as error:
             return _Outcome(display, "error", f"error: {display}: cannot write: {error.strerror or error}")
     if outcome.status == "changed":  # the new text stays here: only the diff travels back
@@ -111,7 +122,18 @@ def _format_file(job) -> _Outcome:
     return outcome
 
 
-def _format_bytes(data: bytes, display: str, options, want_diff: bool) -> _Outcome:
+def _read_regular(path: str) -> bytes:
+    """A regular file's bytes; a FIFO or device is refused rather than read (it may never end)."""
+    import stat
+
+    fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
+    with os.fdopen(fd, "rb") as handle:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            raise OSError(0, "not a regular file (a FIFO, device or socket)")
+        return handle.read()
+
+
+def _format_bytes(data: bytes, display: str, options: FormatOptions, want_diff: bool) -> _Outcome:
     """Format one file's bytes. A change carries the new text as `message` (and the diff)."""
     from ..diagnostics import ParseError
     from ..format import difference, format_document
@@ -153,7 +175,7 @@ def _unified_diff(before: str, after: str, name: str) -> str:
     return "".join(out)
 
 
-def _run_stdin(name: str, options, args) -> int:
+def _run_stdin(name: str, options: FormatOptions, args: argparse.Namespace) -> int:
     data = sys.stdin.buffer.read()
     outcome = _format_bytes(data, name, options, args.diff)
     if outcome.status == "error":

@@ -6,10 +6,16 @@
   `-- handles checked by hand -- noqa: TC114`.
 - `-- targetcurves: noqa: TC113` anywhere in a file silences those rules in the whole file; a
   bare `-- targetcurves: noqa` silences everything in it.
+- Regions, as yamllint, ESLint and sqlfluff have them: `-- targetcurves: disable=TC114,TC115`
+  silences those rules from its line on, until `-- targetcurves: enable=TC114` (that rule, on
+  the line of the `enable` too) or `-- targetcurves: enable` (all open regions); `disable`
+  without codes silences every rule. A region left open runs to the end of the file.
 - A directive silences findings in the file that holds it, also when that file is included.
 - TC901 (unused-noqa) reports, in each linted file's own comments, a directive that silenced
   nothing, and codes in it that are unknown, not enabled, given twice or unused; its fix
   removes them. Not reported: a bare file-wide directive (it is how a generated file opts out).
+  Regions are reported the same way: a `disable` whose codes silenced nothing, an `enable`
+  that closes no region (unmatched), unknown or repeated codes (no fix: a person decides).
 - TC001 (syntax-error) and TC902 (io-error) cannot be silenced: without them nothing was linted.
 """
 
@@ -21,13 +27,19 @@ from dataclasses import dataclass, field
 
 from ..diagnostics import Diagnostic, Edit, Fix
 from ..source import SourceFile
+from ..syntax import Document
 from . import registry
 
 _LINE = re.compile(r"(?:^|(?<=\s))--\s*noqa(?![\w-])(?:\s*:)?", re.IGNORECASE)
 _FILE = re.compile(r"(?:^|(?<=\s))--\s*targetcurves\s*:\s*noqa(?![\w-])(?:\s*:)?", re.IGNORECASE)
-# A code (letters then digits) or a kebab-case name (with at least one hyphen): a plain word
-# ends the list, so `-- noqa: TC114 checked by hand` keeps its explanation.
-_TOKEN = re.compile(r"[\s,]*([A-Za-z]+[0-9]+|[a-z0-9]+(?:-[a-z0-9]+)+)(?![\w-])")
+_REGION = re.compile(r"(?:^|(?<=\s))--\s*targetcurves\s*:\s*(disable|enable)(?![\w-])(?:\s*=)?", re.IGNORECASE)
+#: A region that no `enable` closes runs to the end of the file.
+_END = 1 << 62
+# One item of a code list: a run of letters, digits, `_` and `-` (a code, a kebab-case name, or
+# a mistyped code such as `TC1O6`, `TC106x` or `TC`), after separators (commas, spaces).
+_ITEM = re.compile(r"([\s,]*)([\w-]+)")
+# A plain word (letters only, not all capitals): after the codes, it begins an explanation.
+_PLAIN_WORD = re.compile(r"[A-Za-z]*[a-z][A-Za-z]*")
 
 
 @dataclass
@@ -42,48 +54,75 @@ class Directive:
     #: (text, start, end) of each code; None for a bare directive
     tokens: list[tuple[str, int, int]] | None
     used: set[str] = field(default_factory=set)
+    #: "noqa" (a line or file-wide `noqa`), "disable" or "enable" (a region's ends)
+    kind: str = "noqa"
+    #: a `disable`: the code of each region it opens ("*" for every rule), and the line its
+    #: `enable` closes it on (absent: the end of the file)
+    opens: list[str] = field(default_factory=list)
+    ends: dict[str, int] = field(default_factory=dict)
+    #: codes this directive names again (`disable`) or closes without a region (`enable`)
+    repeated: list[str] = field(default_factory=list)
+    unmatched: list[str] = field(default_factory=list)
 
     @property
     def line(self) -> int:
         return self.source.line_col(self.start)[0]
 
 
-def parse_directives(document) -> list[Directive]:
+def parse_directives(document: Document) -> list[Directive]:
     """The noqa directives among a document's comments."""
     source = document.source
     found = []
     for comment in document.comments:
         text = comment.text
-        if "noqa" not in text.lower() or comment.is_long:
+        lowered = text.lower()
+        if comment.is_long or ("noqa" not in lowered and "targetcurves" not in lowered):
+            continue
+        region = _REGION.search(text)
+        tokens: list[tuple[str, int, int]] | None = None
+        if region is not None:
+            end = region.end()
+            if region.group(0).endswith("="):
+                tokens, end = _code_list(text, region.end(), comment.start)
+            found.append(Directive(source, comment.start, comment.end, comment.start + region.start(),
+                                   comment.start + end, False, tokens, kind=region.group(1).lower()))
             continue
         for pattern, file_wide in ((_FILE, True), (_LINE, False)):
             match = pattern.search(text)
             if match is None:
                 continue
-            tokens: list[tuple[str, int, int]] | None = None
             end = match.end()
             if match.group(0).endswith(":"):
-                tokens = []
-                position = match.end()
-                while True:
-                    token = _TOKEN.match(text, position)
-                    if token is None:
-                        break
-                    tokens.append((token.group(1), comment.start + token.start(1), comment.start + token.end(1)))
-                    position = end = token.end()
-                if not tokens:  # `-- noqa:` with nothing after: a bare directive, as flake8 reads it
-                    tokens = None
-                    end = match.end()
+                tokens, end = _code_list(text, match.end(), comment.start)
             found.append(Directive(source, comment.start, comment.end, comment.start + match.start(),
                                    comment.start + end, file_wide, tokens))
             break
     return found
 
 
+def _code_list(text: str, position: int, offset: int) -> tuple[list[tuple[str, int, int]], int]:
+    """The items of the list after `noqa:` ((text, start, end) with `offset` added) and where
+    the list ends. Every item is kept, valid or not: a mistyped code silences nothing and is
+    reported as unknown. The list ends at the comment's end, or at a plain word (letters, not
+    all capitals) that follows another item after a space only (`-- noqa: TC114 checked by
+    hand`: an explanation)."""
+    tokens: list[tuple[str, int, int]] = []
+    end = position
+    while True:
+        item = _ITEM.match(text, position)
+        if item is None:
+            return tokens, end
+        separator, word = item.group(1), item.group(2)
+        if tokens and "," not in separator and _PLAIN_WORD.fullmatch(word):
+            return tokens, end  # a plain word after the codes: the explanation begins
+        tokens.append((word, offset + item.start(2), offset + item.end(2)))
+        position = end = item.end()
+
+
 class Suppressions:
     """The directives of every document of one load, and which of them were used."""
 
-    def __init__(self, documents: dict):
+    def __init__(self, documents: dict[str, Document]):
         self._documents = documents  # real path -> Document
         self._parsed: dict[str, tuple[list[Directive], dict[int, list[Directive]]]] = {}
         self._real: dict[str, str] = {}
@@ -95,8 +134,9 @@ class Suppressions:
             directives = parse_directives(document) if document is not None else []
             by_line: dict[int, list[Directive]] = {}
             for directive in directives:
-                if not directive.file_wide:
+                if directive.kind == "noqa" and not directive.file_wide:
                     by_line.setdefault(directive.line, []).append(directive)
+            _match_regions(directives)
             parsed = self._parsed[real] = (directives, by_line)
         return parsed
 
@@ -111,7 +151,15 @@ class Suppressions:
         directives, by_line = self.directives(real)
         if not directives:
             return False
-        candidates = [d for d in directives if d.file_wide] + by_line.get(span.line, [])
+        line = span.line
+        for directive in directives:
+            if directive.kind == "disable":
+                for code in directive.opens:
+                    inside = directive.line <= line <= directive.ends.get(code, _END)
+                    if inside and code in ("*", diagnostic.code):
+                        directive.used.add(diagnostic.code)
+                        return True
+        candidates = [d for d in directives if d.file_wide] + by_line.get(line, [])
         for directive in candidates:
             if directive.tokens is None:
                 directive.used.add(diagnostic.code)
@@ -122,17 +170,85 @@ class Suppressions:
                     return True
         return False
 
-    def unused(self, real: str, enabled: frozenset[str]) -> list[Diagnostic]:
-        """TC901 findings for the directives of one file (the linted file itself)."""
+    def used_elsewhere(self, top: str) -> list[tuple[str, int, str]]:
+        """(real path, offset, code) of the directives of the other files of this load (the
+        included ones) that silenced a finding: such a directive is used, even when the
+        file that holds it, linted alone, has no finding there."""
+        return sorted(
+            (real, directive.start, code)
+            for real, (directives, _) in self._parsed.items()
+            if real != top
+            for directive in directives
+            for code in directive.used
+        )
+
+    def unused(
+        self, real: str, enabled: frozenset[str], protected: frozenset[tuple[str, int, str]] = frozenset()
+    ) -> list[Diagnostic]:
+        """TC901 findings for the directives of one file (the linted file itself). `protected`
+        holds (real path, offset, code) of directives that other files of the run used
+        (`used_elsewhere`): they count as used."""
         findings = []
         for directive in self.directives(real)[0]:
+            if protected:
+                directive.used.update(c for p, start, c in protected if p == real and start == directive.start)
             finding = _report(directive, enabled)
             if finding is not None:
                 findings.append(finding)
         return findings
 
 
+def _match_regions(directives: list[Directive]) -> None:
+    """Pair each `enable` with the `disable` regions it closes, in the order of the file."""
+    open_regions: dict[str, Directive] = {}
+    for directive in directives:
+        if directive.kind == "noqa":
+            continue
+        if directive.tokens is None:
+            codes = ["*"] if directive.kind == "disable" else list(open_regions)
+            if directive.kind == "enable" and not codes:
+                directive.unmatched.append("all")
+        else:
+            codes = [registry.code_of(text) or text for text, _, _ in directive.tokens]
+        for code in codes:
+            if directive.kind == "disable":
+                if code in open_regions or code in directive.opens:
+                    directive.repeated.append(code)
+                else:
+                    directive.opens.append(code)
+                    open_regions[code] = directive
+            else:
+                region = open_regions.pop(code, None)
+                if region is None:
+                    directive.unmatched.append(code)
+                else:
+                    region.ends[code] = directive.line
+
+
+def _report_region(directive: Directive) -> Diagnostic | None:
+    span = directive.source.span(directive.start, directive.end)
+    groups: dict[str, list[str]] = {"unused": [], "unknown": [], "duplicated": directive.repeated,
+                                    "unmatched": directive.unmatched}
+    if directive.kind == "disable":
+        for code in directive.opens:
+            if code != "*" and registry.code_of(code) is None:
+                groups["unknown"].append(code)
+            elif (code == "*" and not directive.used) or (code != "*" and code not in directive.used):
+                groups["unused"].append("all rules" if code == "*" else code)
+    else:
+        groups["unknown"] = [text for text, _, _ in directive.tokens or () if registry.code_of(text) is None]
+        groups["unmatched"] = [c for c in directive.unmatched if c not in groups["unknown"]]
+    if not any(groups.values()):
+        return None
+    detail = "; ".join(f"{label}: {', '.join(f'`{t}`' for t in texts)}" for label, texts in groups.items() if texts)
+    what = "`disable` region" if directive.kind == "disable" else "`enable` that closes no region"
+    message = f"unused {what} ({detail})" if directive.kind == "disable" else f"{what} ({detail})"
+    return Diagnostic(registry.UNUSED_NOQA, message, span, severity="warning")
+
+
 def _report(directive: Directive, enabled: frozenset[str]) -> Diagnostic | None:
+    if directive.kind != "noqa":
+        return _report_region(directive)
     kind = "file-wide `noqa` directive" if directive.file_wide else "`noqa` directive"
     source = directive.source
     span = source.span(directive.start, directive.end)
@@ -142,6 +258,11 @@ def _report(directive: Directive, enabled: frozenset[str]) -> Diagnostic | None:
         return Diagnostic(
             registry.UNUSED_NOQA, f"unused blanket {kind}", span, severity="warning",
             fix=Fix("remove the unused `noqa` directive", (_remove_directive(directive),)),
+        )
+    if not directive.tokens:
+        return Diagnostic(
+            registry.UNUSED_NOQA, f"{kind} with an empty code list silences nothing (unknown: no code)", span,
+            severity="warning", fix=Fix("remove the empty `noqa` directive", (_remove_directive(directive),)),
         )
     groups: dict[str, list[str]] = {"unused": [], "non-enabled": [], "unknown": [], "duplicated": []}
     keep: list[str] = []

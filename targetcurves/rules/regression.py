@@ -102,7 +102,7 @@ def settled_handles(
         ix, iy = x1, y1
     interval = x1 - x0
 
-    def shortened(shrink: float):
+    def shortened(shrink: float) -> tuple[tuple[float, float], tuple[float, float]]:
         keep = 1.0 - shrink
         return (x0 + (ox - x0) * keep, y0 + (oy - y0) * keep), (x1 + (ix - x1) * keep, y1 + (iy - y1) * keep)
 
@@ -110,7 +110,7 @@ def settled_handles(
         out_handle, in_handle = shortened(shrink)
         return widths_regressive((out_handle[0] - x0) / interval, (x1 - in_handle[0]) / interval)
 
-    if not regressive(0.0):
+    if not widths_regressive((ox - x0) / interval, (x1 - ix) / interval):  # as evaluation tests them
         settled = (ox, oy), (ix, iy)
     else:
         low, high = 0.0, 1e-7
