@@ -14,7 +14,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from .curves import CurveRecord, find_curve_tables, format_path, is_curve_table, read_clean_curve, read_curve
+from .curvepaths import find_curve_tables, format_path, is_curve_table
+from .curves import CurveRecord, read_curve
 from .model import Table, same_value
 
 if TYPE_CHECKING:
@@ -89,8 +90,8 @@ def curve_changed(path: str, before: Table, after: Table) -> str | None:
 
 
 def _record(table: Table, path: str) -> CurveRecord:
-    """The curve read: without the rules when it is plainly well formed (the same record)."""
-    return read_clean_curve(table, path) or read_curve(table, path)
+    """The curve read for evaluation (the rules' fast path when it is plainly well formed)."""
+    return read_curve(table, path, warnings=False)
 
 
 def _same_numbers(a: object, b: object) -> bool:
