@@ -52,4 +52,51 @@ class Unrepresentable(Code):
     reporter = _REPORTER
 
 
-__all__ = ["InvalidJsonStructure", "Unrepresentable", "UsdUnsupported"]
+class UsdTooManySamples(Code):
+    """Samples mode would write more than 10⁶ time samples for one curve.
+
+    `--animation samples` (or `both`, or `--bake RATE`) samples every curve at every frame over
+    its range or `--bake-range`: a rate or a range that large is refused, naming the curve,
+    rather than writing a layer no pipeline can open. See [docs/usd.md](../usd.md#messages).
+    """
+
+    code = "TC804"
+    name = "usd-too-many-samples"
+    reporter = _REPORTER
+
+
+class UsdBadMetadata(Code):
+    """customData of ours in a USD layer that is out of range or of the wrong type.
+
+    Every value read from `customData.targetcurves` (dimension, component, fps, behaviours,
+    path, the stored document) is checked before use; a value that fails is named with its
+    attribute and key, and ignored: the conversion goes on with what is sound. See
+    [docs/usd.md](../usd.md#hostile-and-damaged-files).
+    """
+
+    code = "TC805"
+    name = "usd-bad-metadata"
+    severity = "warning"
+    reporter = _REPORTER
+
+
+class UsdNoCurves(Code):
+    """A USD layer that has animation gave no curve at all.
+
+    An error (exit status 1) rather than a silent empty document: the warnings before it say
+    why each animated attribute could not be converted. See [docs/usd.md](../usd.md#the-way-back).
+    """
+
+    code = "TC806"
+    name = "usd-no-curves"
+    reporter = _REPORTER
+
+
+__all__ = [
+    "InvalidJsonStructure",
+    "Unrepresentable",
+    "UsdBadMetadata",
+    "UsdNoCurves",
+    "UsdTooManySamples",
+    "UsdUnsupported",
+]

@@ -28,8 +28,9 @@ import os
 from functools import lru_cache
 from pathlib import Path
 
-from .engine import FileResult, content_hash
+from .engine import content_hash
 from .findings import Finding
+from .results import FileResult
 
 CACHE_DIR_NAME = ".targetcurves_cache"
 _FORMAT = 3

@@ -12,7 +12,6 @@ import os
 import time
 import traceback
 from collections.abc import Callable
-from dataclasses import dataclass, field
 
 from ..diagnostics import Diagnostic
 from ..loader import INCLUDE_ERROR, Loaded, Loader
@@ -22,6 +21,7 @@ from . import registry
 from .config import Settings
 from .findings import Finding
 from .noqa import Suppressions
+from .results import Checked, FileResult
 
 
 def content_hash(data: bytes) -> str:
@@ -36,51 +36,6 @@ def read_stamped(path: str) -> tuple[bytes, list[int]]:
         status = os.fstat(handle.fileno())
         stamp = [status.st_size, status.st_mtime_ns, time.time_ns(), status.st_ctime_ns, status.st_ino]
         return handle.read(), stamp
-
-
-@dataclass
-class FileResult:
-    path: str
-    findings: list[Finding] = field(default_factory=list)
-    #: the hash and stamp of the bytes linted, and [hash, *stamp] of each included file (by real path)
-    content_hash: str | None = None
-    dependencies: dict[str, list] = field(default_factory=dict)
-    #: the places includes looked in and found no file (Loaded.probes): the result holds only
-    #: while they are still not files
-    probes: list[str] = field(default_factory=list)
-    #: each place an include was found at -> its real path (Loaded.places): the result holds
-    #: only while each place still leads there (a linked folder re-pointed does not)
-    places: dict[str, str] = field(default_factory=dict)
-    cacheable: bool = False
-    #: --fix / --diff: fixes applied, the diff, and why some fixes were not applied
-    fixed: int = 0
-    diff: str | None = None
-    messages: list[str] = field(default_factory=list)
-    #: a bug of ours (or of a rule) met while linting this file
-    internal_error: str | None = None
-    #: lint_text: the text the findings' positions are in (not on disk), when it decodes
-    source: SourceFile | None = None
-    #: lint_text with `fix`: the fixed text, when fixes changed it (standard input)
-    text: str | None = None
-    from_cache: bool = False
-    stamp: list[int] | None = None
-    #: (real path, offset, code) of noqa directives in included files that silenced findings
-    #: here (Suppressions.used_elsewhere): TC901 of those files counts them as used
-    noqa_used_elsewhere: list = field(default_factory=list)
-
-    @property
-    def unreadable(self) -> bool:
-        return any(f.code == registry.IO_ERROR for f in self.findings)
-
-
-@dataclass
-class Checked:
-    """One file's text, checked."""
-
-    loaded: Loaded
-    diagnostics: list[Diagnostic]
-    findings: list[Finding]
-    noqa_used_elsewhere: list = field(default_factory=list)
 
 
 def _rule_check() -> tuple[Callable[..., list[Diagnostic]], frozenset[str]]:

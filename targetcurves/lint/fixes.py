@@ -40,11 +40,11 @@ from ..meaning import meaning_changed
 from ..syntax import Entry, Include, TableNode
 from . import registry
 from .findings import Finding
+from .results import Checked, FileResult
 
-if TYPE_CHECKING:  # engine imports this module when it fixes: no import at run time
+if TYPE_CHECKING:
     from ..syntax import Document
     from .config import Settings
-    from .engine import Checked, FileResult
 
 MAX_PASSES = 10
 
@@ -157,7 +157,6 @@ def fix_file(
 
 def _not_written(checked: Checked, path: str, error: OSError) -> Checked:
     """The findings before the fixes, and a TC902 saying the file was not written."""
-    from .engine import Checked
 
     what = str(error) if isinstance(error, ChangedError) else f"cannot write the file: {error.strerror or error}"
     finding = Finding.for_path(registry.IO_ERROR, "io-error", path, f"{what}; no fix was applied")

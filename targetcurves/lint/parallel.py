@@ -11,7 +11,8 @@ import contextlib
 import os
 import sys
 
-from .engine import FileResult, lint_file
+from .engine import lint_file
+from .results import FileResult
 
 _state: dict = {}
 

@@ -15,10 +15,10 @@ from pathlib import Path
 from ..loader import find_project_root
 from . import registry
 from .config import ConfigResolver
-from .engine import FileResult
 from .files import discover
 from .findings import Finding
 from .parallel import default_jobs, lint_files
+from .results import FileResult
 
 
 @dataclass
