@@ -2,6 +2,8 @@
 
     python bench/lint.py                 # 5,000 files, about 50 MB
     python bench/lint.py --files 500     # a smaller repository, for a quick look
+    python bench/lint.py --legacy        # the legacy repository of issue 15 (1,000 files, 43 MB)
+    python bench/lint.py --legacy --files 200 --megabytes 8.6   # the same mix, smaller
 
 Measured, each as the wall time of the real command in a fresh subprocess (best of --repeat):
 - cold, 1 process and 2 processes (`--no-cache --jobs N`): files per second, and their ratio;
@@ -103,6 +105,60 @@ def make_repository(root: Path, files: int, total_mb: float, seed: int = 4) -> i
     return written
 
 
+def legacy_curve_text(rng: random.Random, name: str, points: int) -> str:
+    """A bezier curve as a DCC exported it years ago: about one segment in three has handles
+    that overreach (TC114, regressive tangent), a few have a handle on the wrong side."""
+    xs = [float(v) for v in _numbers(rng, points, True)]
+    ys = [float(v) for v in _numbers(rng, points, False)]
+    ins, outs = [], []
+    for i, (x, y) in enumerate(zip(xs, ys)):
+        before = xs[i] - xs[i - 1] if i else 1.0
+        after = xs[i + 1] - xs[i] if i + 1 < points else 1.0
+        reach_in, reach_out = 0.3, 0.3
+        roll = rng.random()
+        if roll < 0.36:
+            reach_out = rng.uniform(1.1, 1.6)  # overreach into the next segment
+        elif roll < 0.39:
+            reach_in = -0.2  # on the wrong side of its point
+        ins.append(f"{{ {x - reach_in * before:.6g}, {y - rng.uniform(-5, 5):.6g} }}")
+        outs.append(f"{{ {x + reach_out * after:.6g}, {y + rng.uniform(-5, 5):.6g} }}")
+    return "\n".join([
+        f"\t{name} =", "\t{",
+        f"\t\tinput = {{ {', '.join(f'{x:.6g}' for x in xs)} }}",
+        f"\t\toutput = {{ {', '.join(f'{y:.6g}' for y in ys)} }}",
+        '\t\tinterpolation = "bezier"',
+        f"\t\tin_tangent = {{ {', '.join(ins)} }}",
+        f"\t\tout_tangent = {{ {', '.join(outs)} }}",
+        f'\t\tpre_behaviour = "{rng.choice(["constant", "cycle", "gradient"])}"',
+        "\t}",
+    ])
+
+
+def make_legacy_repository(root: Path, files: int, total_mb: float, seed: int = 15) -> int:
+    """The legacy asset repository of issue 15: most curves have findings (~150 per 43 KB)."""
+    rng = random.Random(seed)
+    size = int(total_mb * 1_000_000 / files)
+    written = 0
+    for index in range(files):
+        folder = root / f"area{index % 20:02}" / f"set{index % 7}"
+        folder.mkdir(parents=True, exist_ok=True)
+        parts = [f"-- exported asset {index}", f'model = "legacy{index}.mesh"', "parts =", "{"]
+        total = 0
+        curve = 0
+        while total < size:
+            text = legacy_curve_text(rng, f"curve_{curve}", rng.randint(40, 90))
+            parts.append(text)
+            total += len(text)
+            curve += 1
+        parts.append("}")
+        text = "\n".join(parts) + "\n"
+        suffix = (".graphics", ".particles", ".curves")[index % 3]
+        (folder / f"legacy{index:05}{suffix}").write_text(text)
+        written += len(text)
+    (root / ".git").mkdir()
+    return written
+
+
 # ---- measuring -------------------------------------------------------------------------------------
 
 
@@ -124,6 +180,62 @@ def wall(argv: list[str], cwd: Path) -> tuple[float, float]:
         raise SystemExit(f"{' '.join(argv)} met an internal error: {done.stderr.decode()[-2000:]}")
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     return elapsed, cpu
+
+
+def peak(argv: list[str], cwd: Path) -> tuple[float, float, int]:
+    """(wall seconds, peak resident memory in MB of that one process, lines it printed),
+    measured with wait4 on that process alone."""
+    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
+        started = time.perf_counter()
+        process = subprocess.Popen(argv, cwd=cwd, env=ENV, stdout=out, stderr=err)
+        _, status, usage = os.wait4(process.pid, 0)
+        elapsed = time.perf_counter() - started
+        process.returncode = os.waitstatus_to_exitcode(status)
+        out.seek(0)
+        lines = out.read().count(b"\n")
+        if process.returncode not in (0, 1):
+            err.seek(0)
+            raise SystemExit(f"{' '.join(argv)} failed ({process.returncode}): {err.read().decode()[-2000:]}")
+    return elapsed, usage.ru_maxrss / 1024, lines
+
+
+def legacy_main(args) -> None:
+    """Issue 15's three figures on the legacy repository, side by side in one run."""
+    folder = Path(tempfile.mkdtemp(prefix="targetcurves-legacy-bench-"))
+    ENV["PYTHONPYCACHEPREFIX"] = str(folder / "pycache")
+    try:
+        repo = folder / "repo"
+        repo.mkdir()
+        size = make_legacy_repository(repo, args.files, args.megabytes)
+        print(f"legacy repository: {args.files} files, {size / 1e6:.1f} MB in {repo}", flush=True)
+        lint = [*COMMAND, "--no-cache", "--output-format", "concise", "-q", "--exit-zero"]
+        convert = [sys.executable, "-m", "targetcurves", "convert", ".", "--to", "json", "-o", str(folder / "out"), "--force"]
+        wall([*lint, "--jobs", "1", "area00/set0"], repo)  # bytecode caches
+        _, rss, lines = peak([*lint, "--jobs", "1", "."], repo)
+        print(f"peak memory, 1 process: {rss:.0f} MB ({lines} findings)", flush=True)
+        runs: dict[str, list[float]] = {"convert": [], "1": [], "2": []}
+        for _ in range(args.repeat):  # interleaved, best of each: the machine is shared
+            shutil.rmtree(folder / "out", ignore_errors=True)
+            runs["convert"].append(wall(convert, repo)[0])
+            runs["1"].append(wall([*lint, "--jobs", "1", "."], repo)[0])
+            runs["2"].append(wall([*lint, "--jobs", "2", "."], repo)[0])
+            print(f"convert {runs['convert'][-1]:.2f} s, lint 1 process {runs['1'][-1]:.2f} s, "
+                  f"2 processes {runs['2'][-1]:.2f} s", flush=True)
+        convert_s, one, two = min(runs["convert"]), min(runs["1"]), min(runs["2"])
+        print()
+        print("| measurement (legacy repository) | value | target |")
+        print("|---|---|---|")
+        print(f"| files, size, findings | {args.files}, {size / 1e6:.1f} MB, {lines} | |")
+        print(f"| convert --to json / lint, 1 process | {convert_s:.2f} s / {one:.2f} s | |")
+        print(f"| lint, 1 process / convert --to json | {one / convert_s:.2f}x | <= 2x |")
+        print(f"| peak memory, 1 process | {rss:.0f} MB ({rss * 43e6 / size:.0f} MB scaled to 43 MB) | <= 400 MB at 43 MB |")
+        print(f"| speed-up, 2 processes / 1 | {one / two:.2f}x | >= 1.7x |")
+        print(f"| machine load (1-min average) | {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores | |")
+    finally:
+        if args.keep:
+            print(f"kept {folder}")
+        else:
+            shutil.rmtree(folder, ignore_errors=True)
 
 
 def profile_one_process(root: Path, sample: int) -> dict[str, float]:
@@ -172,12 +284,21 @@ def parallel_split(root: Path) -> tuple[float, float]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--files", type=int, default=5000)
-    parser.add_argument("--megabytes", type=float, default=50.0)
+    parser.add_argument("--legacy", action="store_true",
+                        help="the legacy repository of issue 15: lint against convert, peak memory, 2 processes")
+    parser.add_argument("--files", type=int, default=None, help="default: 5,000 (legacy: 1,000)")
+    parser.add_argument("--megabytes", type=float, default=None, help="default: 50 (legacy: 43)")
     parser.add_argument("--repeat", type=int, default=2, help="rounds of the repository measurements (best is kept)")
     parser.add_argument("--small-runs", type=int, default=15, help="runs of the one-small-file case (median)")
     parser.add_argument("--keep", action="store_true", help="keep the generated repository")
     args = parser.parse_args()
+    if args.legacy:
+        args.files = args.files or 1000
+        args.megabytes = args.megabytes or 43.0
+        legacy_main(args)
+        return
+    args.files = args.files or 5000
+    args.megabytes = args.megabytes or 50.0
 
     folder = Path(tempfile.mkdtemp(prefix="targetcurves-lint-bench-"))
     ENV["PYTHONPYCACHEPREFIX"] = str(folder / "pycache")

@@ -111,7 +111,7 @@ class NumberTable(Node):
     found again from the text by `element_span`, only when something asks.
     """
 
-    __slots__ = ("values", "nested", "_offsets", "_row_spans")
+    __slots__ = ("values", "nested", "_offsets", "_row_spans", "_row_offsets")
 
     def __init__(self, source, start, end, values: list, nested: bool):
         super().__init__(source, start, end)
@@ -119,6 +119,7 @@ class NumberTable(Node):
         self.nested = nested
         self._offsets: list[list[tuple[int, int]]] | list[tuple[int, int]] | None = None
         self._row_spans: list[tuple[int, int]] | None = None
+        self._row_offsets: list[list[tuple[int, int]]] | None = None
 
     def _numeral_offsets(self, start: int, end: int) -> list[tuple[int, int]]:
         text = self.source.text
@@ -140,8 +141,21 @@ class NumberTable(Node):
             if self._offsets is None:
                 self._offsets = self._numeral_offsets(self.start, self.end)
             return self._offsets  # type: ignore[return-value]
-        start, end = self.row_offsets()[row]
-        return self._numeral_offsets(start, end)
+        if self._row_offsets is None:
+            # every row at once, in one pass over the table: findings in a big table ask
+            # for many rows, and scanning a row per question made lint cost per finding
+            numerals = self.element_offsets()
+            rows: list[list[tuple[int, int]]] = []
+            index = 0
+            for row_start, row_end in self.row_offsets():
+                while index < len(numerals) and numerals[index][0] < row_start:
+                    index += 1
+                first = index
+                while index < len(numerals) and numerals[index][1] <= row_end:
+                    index += 1
+                rows.append(numerals[first:index])
+            self._row_offsets = rows
+        return self._row_offsets[row]
 
     def element_span(self, index: int, row: int | None = None) -> Span:
         start, end = self.element_offsets(row)[index]

@@ -74,12 +74,13 @@ def test_json_is_ruffs_shape(here, capsys):
         "name": "input-order",
         "severity": "error",
         "message": "input 2 (0) is less than input 1 (1): inputs must be strictly increasing",
+        "url": None,  # no `docs-url` set
         "filename": str(here / "m.curve"),
         "location": {"row": 1, "column": 14},
         "end_location": {"row": 1, "column": 15},
         "fix": None,
     }
-    assert list(items[1]) == ["code", "name", "severity", "message", "filename", "location", "end_location", "fix"]
+    assert list(items[1]) == ["code", "name", "severity", "message", "url", "filename", "location", "end_location", "fix"]
     assert items[1]["fix"] == {
         "message": "rename the key to `pre_behaviour`",
         "applicability": "safe",

@@ -22,6 +22,7 @@ COMMANDS = {
     "curves": ("targetcurves.cli.curves", "list the curves of a file"),
     "plot": ("targetcurves.cli.plot", "draw curves with their knots, handles and behaviours"),
     "rule": ("targetcurves.cli.rule", "show the documentation of a lint rule"),
+    "completion": ("targetcurves.cli.completion", "print a shell completion script (bash, zsh, fish)"),
 }
 
 EXIT_OK, EXIT_FINDINGS, EXIT_ERROR = 0, 1, 2
@@ -37,7 +38,8 @@ def _version() -> str:
     return __version__
 
 
-def build_parser(command: str | None) -> argparse.ArgumentParser:
+def build_parser(command: str | None, *, every_command: bool = False) -> argparse.ArgumentParser:
+    """The parser, with the options of `command` (or of every command: shell completion)."""
     parser = argparse.ArgumentParser(
         prog="targetcurves",
         description="Parse, lint, evaluate and convert the curves of Targetware configuration files.",
@@ -46,7 +48,7 @@ def build_parser(command: str | None) -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name, (module_name, help_text) in COMMANDS.items():
         sub_parser = sub.add_parser(name, help=help_text, description=help_text[0].upper() + help_text[1:] + ".")
-        if name == command:
+        if name == command or every_command:
             module = importlib.import_module(module_name)
             module.configure(sub_parser)
             sub_parser.set_defaults(_run=module.run)

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from . import EXIT_ERROR, EXIT_OK, UsageError
-from .common import print_diagnostics
+from .common import Progress, print_diagnostics
 
 STDIN = "-"
 
@@ -189,36 +189,6 @@ def _check_targets(jobs: list[Job], force: bool) -> None:
     if existing:
         shown = ", ".join(existing[:5]) + (f" and {len(existing) - 5} more" if len(existing) > 5 else "")
         raise UsageError(f"{shown} exist{'s' if len(existing) == 1 else ''}; pass --force to overwrite")
-
-
-class Progress:
-    """`[#####.....] 12/40 name` on the terminal's stderr, redrawn in place; silent elsewhere."""
-
-    WIDTH = 24
-
-    def __init__(self, total: int, stream=None):
-        self.stream = stream or sys.stderr
-        self.total = total
-        try:
-            self.enabled = total > 1 and self.stream.isatty()
-        except (AttributeError, ValueError):
-            self.enabled = False
-        self._shown = 0
-
-    def show(self, done: int, name: str) -> None:
-        if not self.enabled:
-            return
-        filled = self.WIDTH * done // self.total
-        line = f"[{'#' * filled}{'.' * (self.WIDTH - filled)}] {done}/{self.total} {name}"[:100]
-        self.stream.write("\r" + line.ljust(self._shown))
-        self.stream.flush()
-        self._shown = len(line)
-
-    def clear(self) -> None:
-        if self.enabled and self._shown:
-            self.stream.write("\r" + " " * self._shown + "\r")
-            self.stream.flush()
-            self._shown = 0
 
 
 def _option_values(args) -> dict:

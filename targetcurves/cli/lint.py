@@ -15,7 +15,7 @@ import sys
 
 from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError
 
-FORMATS = ("full", "concise", "json", "sarif", "github")
+FORMATS = ("full", "concise", "json", "sarif", "github", "gitlab", "junit", "rdjson", "pylint")
 
 
 def _codes(text: str) -> list[str]:
@@ -36,6 +36,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
     output.add_argument("-q", "--quiet", action="store_true", help="show the findings, nothing else (no summary)")
     output.add_argument("-s", "--silent", action="store_true", help="show nothing; only the exit status speaks")
     output.add_argument("--show-files", action="store_true", help="list the files that would be linted, and stop")
+    output.add_argument("--show-settings", action="store_true",
+                        help="show the settings that apply to the first file (where each comes from), and stop")
+    output.add_argument("--color", choices=("auto", "always", "never"), default="auto",
+                        help="colour the text formats: auto (a terminal, unless NO_COLOR; FORCE_COLOR forces), always, never")
     output.add_argument("--plot", metavar="DIR", help="write a plot of each curve with findings into DIR (needs the plot extra)")
 
     fixing = parser.add_argument_group("fixes")
@@ -50,7 +54,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
     status.add_argument("--max-warnings", type=int, metavar="N", help="exit 1 when there are more than N warnings (as ESLint)")
 
     config = parser.add_argument_group("configuration")
-    config.add_argument("--config", metavar="PATH", help="use this pyproject.toml or targetcurves.toml for every file")
+    config.add_argument("--config", action="append", metavar="PATH|KEY=VALUE",
+                        help="a configuration file for every file, or one setting as TOML (`select = [\"TC1\"]`) "
+                             "over the configuration (repeatable)")
     config.add_argument("--isolated", action="store_true", help="read no configuration file")
     config.add_argument("--select", action="append", type=_codes, metavar="CODES",
                         help="the rules to enable, replacing the configuration's (codes, names, prefixes, ALL; comma-separated)")
@@ -65,7 +71,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="skip files that .gitignore ignores when searching folders (default: yes)")
 
     run = parser.add_argument_group("running")
-    run.add_argument("-j", "--jobs", type=int, metavar="N", help="lint with N processes (default: one per core)")
+    run.add_argument("-j", "--jobs", type=int, metavar="N",
+                     help="lint with N processes (default: one per core; never more than the files or cores)")
+    run.add_argument("--watch", action="store_true", help="lint again whenever a file changes (needs the watch extra)")
     run.add_argument("--no-cache", action="store_true", help="neither read nor write the cache")
     run.add_argument("--cache-dir", metavar="DIR", help="where the cache lives (default: .targetcurves_cache at the project root)")
 
@@ -91,7 +99,9 @@ def _overrides(args) -> dict:
     return overrides
 
 
-def _colour(stream) -> bool:
+def _colour(stream, choice: str = "auto") -> bool:
+    if choice != "auto":
+        return choice == "always"
     if os.environ.get("NO_COLOR"):
         return False
     if os.environ.get("FORCE_COLOR") or os.environ.get("CLICOLOR_FORCE"):
@@ -102,14 +112,56 @@ def _colour(stream) -> bool:
         return False
 
 
+def _split_config(values: list[str] | None) -> tuple[str | None, dict]:
+    """--config values: one configuration file, and settings in TOML (`key = value`), as ruff
+    reads them: an existing file is a file, anything else must be a setting."""
+    from ..lint.config import ConfigError, parse_override
+
+    path = None
+    settings: dict = {}
+    for value in values or ():
+        if "=" not in value or os.path.isfile(value):
+            if path is not None:
+                raise UsageError(f"--config names two configuration files ({path}, {value}); give one")
+            path = value
+            continue
+        try:
+            settings.update(parse_override(value))
+        except ConfigError as error:
+            raise UsageError(str(error)) from None
+    return path, settings
+
+
 def run(args) -> int:
-    from ..lint import ConfigError, LintOptions, lint_paths
-    from ..lint import output
+    from ..lint import ConfigError
 
     if args.jobs is not None and args.jobs < 1:
         raise UsageError("--jobs must be 1 or more")
     if args.max_warnings is not None and args.max_warnings < 0:
         raise UsageError("--max-warnings must be 0 or more")
+    config_path, config_settings = _split_config(args.config)
+    args.config_path = config_path
+    args.overrides = {**config_settings, **_overrides(args)}  # dedicated flags win, as in ruff
+    if args.watch:
+        if _reads_stdin(args) or args.fix or args.diff:
+            raise UsageError("--watch lints files: not with standard input, --fix or --diff")
+        import importlib.util
+
+        if importlib.util.find_spec("watchfiles") is None:
+            raise UsageError("--watch needs watchfiles: pip install 'targetcurves[watch]'")
+        from ..lint.watch import watch
+
+        try:
+            return watch(args.paths or ["."], lambda: _run_once(args))
+        except ConfigError as error:
+            raise UsageError(str(error)) from None
+    return _run_once(args)
+
+
+def _run_once(args) -> int:
+    from ..lint import ConfigError, LintOptions, lint_paths
+    from ..lint import output
+
     options = LintOptions(
         fix=args.fix and not args.diff,
         unsafe_fixes=args.unsafe_fixes,
@@ -117,12 +169,25 @@ def run(args) -> int:
         jobs=args.jobs,
         cache=not args.no_cache,
         cache_dir=args.cache_dir,
-        config=args.config,
+        config=args.config_path,
         isolated=args.isolated,
-        overrides=_overrides(args),
+        overrides=args.overrides,
         force_exclude=args.force_exclude,
         respect_gitignore=args.respect_gitignore,
     )
+    from .common import Progress
+
+    shown: list[Progress] = []
+    if not (args.silent or args.quiet):
+
+        def progress(done: int, total: int, path: str) -> None:
+            if not shown:  # on a terminal only, and only for runs longer than a few seconds
+                shown.append(Progress(total, sys.stderr, delay=3.0))
+            shown[0].show(done, path)
+            if done == total:
+                shown[0].clear()
+
+        options.progress = progress
     stdin = _reads_stdin(args)
     paths = args.paths or ["."]
     data = b""
@@ -132,6 +197,8 @@ def run(args) -> int:
                 print(args.stdin_filename or "-")
                 return EXIT_OK
             return _show_files(paths, options)
+        if args.show_settings:
+            return _show_settings(args.stdin_filename if stdin else paths[0], options)
         if stdin:
             from ..lint import lint_stdin
 
@@ -221,8 +288,8 @@ def _write(report, fmt: str, stream, args, output) -> None:
         stream.write(output.render_statistics(findings, "json" if fmt == "json" else "text", unsafe=unsafe))
     else:
         successful = not (report.internal_errors or report.unreadable)
-        stream.write(output.render(findings, fmt, unsafe=unsafe, color=_colour(stream), successful=successful,
-                                   sources=report.sources))
+        output.write(findings, fmt, stream, unsafe=unsafe, color=_colour(stream, args.color),
+                     successful=successful, sources=report.sources, docs_url=report.resolver.root.docs_url)
     if text_format and not args.quiet:
         stream.write(output.summary(findings, fixed=report.fixed, fixing=args.fix, unsafe=unsafe) + "\n")
 
@@ -238,6 +305,21 @@ def _show_files(paths, options) -> int:
     for path, message in found.problems:
         print(f"{path}: {message}", file=sys.stderr)
     return EXIT_ERROR if found.problems else EXIT_OK
+
+
+def _show_settings(path: str | None, options) -> int:
+    """The settings that apply to one file (or folder), and where each comes from."""
+    import json
+
+    from ..lint.config import ConfigResolver, shown_settings
+
+    resolver = ConfigResolver(config=options.config, isolated=options.isolated, overrides=options.overrides)
+    target = path or "."
+    settings = resolver.for_folder(target) if os.path.isdir(target) else resolver.for_file(target)
+    print(f"Resolved settings for: {target}")
+    for name, value, origin in shown_settings(settings):
+        print(f"{name} = {json.dumps(value, ensure_ascii=False)}  # {origin}")
+    return EXIT_OK
 
 
 def _plot(report, out_dir: str) -> None:

@@ -6,6 +6,10 @@ without `[tool.targetcurves]` does not count). Relative paths and globs in a fil
 to its folder. `--config PATH` uses one file for everything, its paths relative to the current
 folder (as ruff does); `--isolated` reads no file. Options given on the command line form a
 second layer over the file's (see registry.resolve_selection).
+
+`extend = "../base.toml"` (ruff's semantics): the extended file's settings first, then the
+file's own over them; each file's relative paths and globs stay relative to its own folder; an
+extended file may extend another; a cycle is a configuration error.
 """
 
 from __future__ import annotations
@@ -18,7 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import registry
-from .globs import GlobSet
+from .globs import GlobSet, glob_problem
 
 CONFIG_NAMES = ("targetcurves.toml", "pyproject.toml")
 DEFAULT_INCLUDE = ("*.graphics", "*.particles", "*.curve", "*.curves")
@@ -28,12 +32,13 @@ DEFAULT_EXCLUDE = (
     ".ruff_cache", ".svn", ".targetcurves_cache", ".tox", ".venv", ".vscode", "__pycache__",
     "__pypackages__", "_build", "buck-out", "build", "dist", "node_modules", "site-packages", "venv",
 )
-OUTPUT_FORMATS = ("full", "concise", "json", "sarif", "github")
+OUTPUT_FORMATS = ("full", "concise", "json", "sarif", "github", "gitlab", "junit", "rdjson", "pylint")
 
 _LISTS = ("select", "extend-select", "ignore", "include", "extend-include", "exclude", "extend-exclude", "include-roots")
 _TABLES = ("per-file-ignores", "extend-per-file-ignores", "severity")
 _BOOLS = ("allow-outside-roots", "respect-gitignore", "force-exclude")
-_STRINGS = ("output-format", "cache-dir")
+_STRINGS = ("output-format", "cache-dir", "docs-url", "extend")
+_GLOB_LISTS = ("include", "extend-include", "exclude", "extend-exclude")
 #: the formatter's section, `[tool.targetcurves.format]` (targetcurves/format_config.py checks it)
 _SECTIONS = ("format",)
 SETTINGS = _LISTS + _TABLES + _BOOLS + _STRINGS + _SECTIONS
@@ -65,6 +70,7 @@ def _close(word: str, choices) -> str:
 def check_options(values: dict, source: str, section: str) -> Options:
     """Check names and types of settings; raise ConfigError naming the file and setting."""
     where = f"{source}: " if source else ""
+    _refuse_nul(values, where, section)
     for key, value in values.items():
         if key == "format" and source and isinstance(value, dict):
             continue  # the formatter's section: checked by targetcurves.format_config
@@ -104,11 +110,53 @@ def check_options(values: dict, source: str, section: str) -> Options:
                 _check_selector(selector, f"{where}`{key}` ({pattern!r}) in {section}")
     for selector in values.get("severity", {}):
         _check_selector(selector, f"{where}`severity` in {section}")
+    for key in _GLOB_LISTS:
+        for pattern in values.get(key, ()):
+            _check_glob(pattern, f"{where}`{key}` in {section}")
+    for key in ("per-file-ignores", "extend-per-file-ignores"):
+        for pattern in values.get(key, {}):
+            _check_glob(pattern[1:] if pattern.startswith("!") else pattern, f"{where}`{key}` in {section}")
+    if "extend" in values and not source:
+        raise ConfigError("`extend` names a file to extend: it belongs in a configuration file")
     if "output-format" in values and values["output-format"] not in OUTPUT_FORMATS:
         raise ConfigError(
             f"{where}`output-format` in {section} must be one of {', '.join(OUTPUT_FORMATS)}, not {values['output-format']!r}"
         )
     return Options(dict(values), source)
+
+
+def _refuse_nul(value, where: str, section: str, key: str | None = None) -> None:
+    """A NUL byte cannot be in a path or a glob (the system's calls stop at it)."""
+    if isinstance(value, str):
+        if "\0" in value:
+            raise ConfigError(f"{where}`{key}` in {section} holds a NUL byte")
+    elif isinstance(value, dict):
+        for name, item in value.items():
+            _refuse_nul(name, where, section, key or name)
+            _refuse_nul(item, where, section, key or name)
+    elif isinstance(value, list):
+        for item in value:
+            _refuse_nul(item, where, section, key)
+
+
+def _check_glob(pattern: str, where: str) -> None:
+    problem = glob_problem(pattern)
+    if problem is not None:
+        raise ConfigError(f"{where}: invalid glob {pattern!r}: {problem}")
+
+
+def parse_override(text: str) -> dict:
+    """A `--config KEY=VALUE` setting, in TOML as in a configuration file (ruff's syntax):
+    `select = ["TC1"]`, `docs-url = "https://..."`, `format.line-length = 100`."""
+    import tomllib
+
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise ConfigError(
+            f"--config {text!r}: neither a configuration file nor a setting in TOML (`key = value`): {error}"
+        ) from None
+    return data
 
 
 def _check_format_section(value, where: str, section: str) -> None:
@@ -168,6 +216,11 @@ class Settings:
     force_exclude: bool
     output_format: str | None = None
     cache_dir: str | None = None
+    docs_url: str | None = None
+    #: setting -> where its value comes from (a file, "extended from ...", the command line)
+    origins: dict[str, str] = field(default_factory=dict, repr=False)
+    #: the configuration files read for these settings, extended ones first
+    chain: tuple[str, ...] = ()
     _enabled_for: dict = field(default_factory=dict, repr=False)
     _globs: dict = field(default_factory=dict, repr=False)
 
@@ -252,9 +305,12 @@ class Settings:
         return hashlib.blake2b(json.dumps(data).encode(), digest_size=16).hexdigest()
 
 
-def build_settings(layers: list[Options], base: Path, config: str | None, cli_base: Path) -> Settings:
-    """Settings from the file's options (first layer, relative to `base`) and the command
-    line's (second layer, relative to `cli_base`)."""
+def build_settings(layers, base: Path, config: str | None, cli_base: Path | None = None) -> Settings:
+    """Settings from layers of options, each (Options, the folder its relative paths resolve
+    against), later layers over earlier ones: extended files, the file, the command line.
+    (The older form, `[file options, command-line options]` with `cli_base`, still works.)"""
+    if cli_base is not None:
+        layers = list(zip(layers, [base, cli_base]))
     selection = []
     severity: dict[str, str] = {}
     per_file: dict[str, list[str]] = {}
@@ -262,9 +318,13 @@ def build_settings(layers: list[Options], base: Path, config: str | None, cli_ba
     exclude = list(DEFAULT_EXCLUDE)
     include_roots: list[str] = []
     flags = {"allow-outside-roots": False, "respect-gitignore": True, "force-exclude": False}
-    strings: dict[str, str | None] = {"output-format": None, "cache-dir": None}
-    for options, folder in zip(layers, [base, cli_base]):
+    strings: dict[str, str | None] = {"output-format": None, "cache-dir": None, "docs-url": None}
+    origins: dict[str, str] = {}
+    for options, folder in layers:
         get = options.get
+        for key in options.values:
+            if key != "extend":
+                origins[key] = options.source or "the command line"
         selection.append(registry.SelectionLayer(
             tuple(get("select")) if get("select") is not None else None,
             tuple(get("extend-select", ())),
@@ -300,7 +360,40 @@ def build_settings(layers: list[Options], base: Path, config: str | None, cli_ba
         force_exclude=flags["force-exclude"],
         output_format=strings["output-format"],
         cache_dir=strings["cache-dir"],
+        docs_url=strings["docs-url"],
+        origins=origins,
+        chain=tuple(o.source for o, _ in layers if o.source),
     )
+
+
+def shown_settings(settings: Settings) -> list[tuple[str, object, str]]:
+    """(setting, value as resolved, where it comes from) for `--show-settings`."""
+    rows: list[tuple[str, object, str]] = [
+        ("configuration", settings.config, "found upward" if settings.config else "none found"),
+        ("extends", list(settings.chain[:-1]) if settings.config else [], "extend"),
+        ("base", str(settings.base), "the configuration's folder" if settings.config else "the current folder"),
+    ]
+
+    def origin(*keys: str) -> str:
+        found = [settings.origins[k] for k in keys if k in settings.origins]
+        return found[-1] if found else "default"
+
+    rows += [
+        ("select (enabled rules)", sorted(settings.enabled), origin("select", "extend-select", "ignore")),
+        ("severity", dict(sorted(settings.severity.items())), origin("severity")),
+        ("per-file-ignores", {p: sorted(c) for p, c in settings.per_file_ignores},
+         origin("per-file-ignores", "extend-per-file-ignores")),
+        ("include", list(settings.include), origin("include", "extend-include")),
+        ("exclude", list(settings.exclude), origin("exclude", "extend-exclude")),
+        ("include-roots", list(settings.include_roots), origin("include-roots")),
+        ("allow-outside-roots", settings.allow_outside_roots, origin("allow-outside-roots")),
+        ("respect-gitignore", settings.respect_gitignore, origin("respect-gitignore")),
+        ("force-exclude", settings.force_exclude, origin("force-exclude")),
+        ("output-format", settings.output_format or "full", origin("output-format")),
+        ("cache-dir", settings.cache_dir, origin("cache-dir")),
+        ("docs-url", settings.docs_url, origin("docs-url")),
+    ]
+    return rows
 
 
 class ConfigResolver:
@@ -322,13 +415,42 @@ class ConfigResolver:
             path = Path(config)
             if not path.is_file():
                 raise ConfigError(f"{config}: the configuration file does not exist")
-            options = read_config_file(path)
-            if options is None:  # a pyproject.toml without our section, given on purpose
-                options = Options({}, str(path))
-            self._fixed = self._build(options, self.cwd, str(path))
+            self._fixed = self._build_chain(path, self.cwd)
 
     def _build(self, options: Options, base: Path, config: str | None) -> Settings:
-        return build_settings([options, self.overrides], base, config, self.cwd)
+        return build_settings([(options, base), (self.overrides, self.cwd)], base, config)
+
+    def _build_chain(self, path: Path, base: Path) -> Settings:
+        layers = self.chain(path)
+        layers[-1] = (layers[-1][0], base)  # the file's own paths: relative to `base`
+        return build_settings([*layers, (self.overrides, self.cwd)], base, str(path))
+
+    def chain(self, path: Path) -> list[tuple[Options, Path]]:
+        """The options of a configuration file and of the files it extends, the most basic
+        first, each with its own folder. Raises ConfigError for a cycle or a missing file."""
+        found: list[tuple[Options, Path]] = []
+        seen: list[Path] = []
+        current: Path | None = path
+        while current is not None:
+            real = Path(os.path.realpath(current))
+            if real in seen:
+                names = " -> ".join(str(p) for p in [*seen, real])
+                raise ConfigError(f"{current}: `extend` makes a cycle: {names}")
+            seen.append(real)
+            if not current.is_file():
+                raise ConfigError(f"{found[0][0].source if found else current}: the configuration file "
+                                  f"{current} does not exist")
+            options = self.read(current)
+            if options is None:  # a pyproject.toml without our section
+                options = Options({}, str(current))
+            found.insert(0, (options, current.parent))
+            extend = options.get("extend")
+            current = None
+            if extend is not None:
+                current = Path(os.path.expandvars(os.path.expanduser(extend)))
+                if not current.is_absolute():
+                    current = found[0][1] / current  # relative to the file that names it
+        return found
 
     def find_config(self, folder: Path) -> Path | None:
         """The closest configuration file at or above `folder`."""
@@ -381,8 +503,7 @@ class ConfigResolver:
             else:
                 settings = self._by_file.get(config)
                 if settings is None:
-                    options = self.read(config)
-                    settings = self._by_file[config] = self._build(options, config.parent, str(config))
+                    settings = self._by_file[config] = self._build_chain(config, config.parent)
             self._by_folder[folder] = settings
         return settings
 

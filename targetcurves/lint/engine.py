@@ -105,13 +105,12 @@ def check_text(data: bytes | str, path: str, settings: Settings) -> Checked:
         enabled = settings.enabled_for(path)
         if registry.UNUSED_NOQA in enabled:
             kept += suppressions.unused(top, enabled)
-    sources = {real: document.source for real, document in loaded.documents.items()}
     findings = []
     for diagnostic in kept:
         code = diagnostic.code
         rule = registry.info(code)
         severity = settings.severity.get(code, diagnostic.severity or rule.severity)
-        findings.append(Finding.from_diagnostic(diagnostic, diagnostic.name or rule.name, severity, sources))
+        findings.append(Finding.from_diagnostic(diagnostic, diagnostic.name or rule.name, severity))
     findings.sort(key=Finding.sort_key)
     return Checked(loaded, kept, findings)
 

@@ -18,14 +18,17 @@ NO_OFFSET = -1
 
 @dataclass(frozen=True, slots=True)
 class EditRecord:
+    """An edit of a fix: character offsets; line and column (0: not worked out) are found
+    from the file's text only by the outputs that show them (json, sarif)."""
+
     path: str
     start: int
     end: int
     content: str
-    line: int
-    column: int
-    end_line: int
-    end_column: int
+    line: int = 0
+    column: int = 0
+    end_line: int = 0
+    end_column: int = 0
 
 
 @dataclass(frozen=True, slots=True)
@@ -55,35 +58,24 @@ class Finding:
     fix: FixRecord | None = None
 
     @classmethod
-    def from_diagnostic(cls, diagnostic: Diagnostic, name: str, severity: str, sources=None) -> Finding:
-        """`sources`: real path -> SourceFile, to place the edits of a fix."""
+    def from_diagnostic(cls, diagnostic: Diagnostic, name: str, severity: str) -> Finding:
         span = diagnostic.span
         fix = None
         if diagnostic.fix is not None:
-            edits = []
-            for edit in diagnostic.fix.edits:
-                source = span.source if span is not None and _same(edit.path, span.path) else None
-                if source is None and sources is not None:
-                    source = sources.get(os.path.realpath(edit.path))
-                line, column = source.line_col(edit.start) if source else (0, 0)
-                end_line, end_column = source.line_col(edit.end) if source else (0, 0)
-                edits.append(EditRecord(edit.path, edit.start, edit.end, edit.text, line, column, end_line, end_column))
-            fix = FixRecord(diagnostic.fix.message, diagnostic.fix.applicability, tuple(edits))
-        return cls(
-            diagnostic.code,
-            name,
-            severity,
-            diagnostic.message,
-            diagnostic.filename,
-            span.start if span is not None else NO_OFFSET,
-            span.end if span is not None else NO_OFFSET,
-            diagnostic.line,
-            diagnostic.column,
-            diagnostic.end_line,
-            diagnostic.end_column,
-            tuple(diagnostic.notes),
-            fix,
-        )
+            edits = tuple(EditRecord(e.path, e.start, e.end, e.text) for e in diagnostic.fix.edits)
+            fix = FixRecord(diagnostic.fix.message, diagnostic.fix.applicability, edits)
+        if span is not None:
+            # one bisection per end, not one per property as Span's line/column would
+            line, column = span.source.line_col(span.start)
+            end_line, end_column = span.source.line_col(span.end) if span.end != span.start else (line, column)
+            start, end, path = span.start, span.end, span.source.path
+        else:
+            line, column = diagnostic.line, diagnostic.column
+            end_line, end_column = line, column
+            start = end = NO_OFFSET
+            path = diagnostic.filename
+        return cls(diagnostic.code, name, severity, diagnostic.message, path, start, end, line, column,
+                   end_line, end_column, tuple(diagnostic.notes), fix)
 
     @classmethod
     def for_path(cls, code: str, name: str, path: str, message: str, severity: str = "error") -> Finding:
@@ -111,7 +103,7 @@ class Finding:
         fix = None
         if self.fix is not None:
             fix = [self.fix.message, self.fix.applicability, [
-                [e.path, e.start, e.end, e.content, e.line, e.column, e.end_line, e.end_column] for e in self.fix.edits
+                [e.path, e.start, e.end, e.content] for e in self.fix.edits
             ]]
         return [self.code, self.name, self.severity, self.message, self.path, self.start, self.end,
                 self.line, self.column, self.end_line, self.end_column, list(self.notes), fix]
@@ -134,6 +126,3 @@ class Finding:
         """Two findings with the same identity are one (a file included by several files)."""
         return (self.code, os.path.normpath(os.path.abspath(self.path)), self.start, self.end, self.message)
 
-
-def _same(a: str, b: str) -> bool:
-    return a == b or os.path.realpath(a) == os.path.realpath(b)

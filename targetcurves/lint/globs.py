@@ -4,6 +4,12 @@ One dialect serves them all, gitignore's: `*` and `?` stop at `/`, `**` crosses 
 `[abc]` / `[!abc]` are classes, `{a,b}` alternatives (as ruff's globset), `\\` escapes.
 A pattern without a `/` (other than a trailing one) matches a name at any depth; one with a
 `/` is anchored to the folder it is relative to (the configuration's folder).
+
+Matching takes time linear in the path, whatever the pattern: a pattern with several stars
+(`**/**/**/x`, `*a*a*a*b`), which a backtracking regular expression can take exponential or
+high-polynomial time on, is matched by simulating its automaton (`_Automaton`: a set of
+positions in the pattern advanced one character at a time, as Thompson's construction does).
+Patterns with at most one star keep the regular expression (one C call per path).
 """
 
 from __future__ import annotations
@@ -81,12 +87,207 @@ def _class_end(pattern: str, start: int) -> int:
     return -1
 
 
+def glob_problem(pattern: str) -> str | None:
+    """Why a glob written in a setting cannot be used, or None. (In .gitignore files an
+    unclosed `[` or `{` is text, as git reads it; in settings it is a mistake to report.)"""
+    if "\0" in pattern:
+        return "it holds a NUL byte"
+    if not pattern.strip():
+        return "it is empty"
+    depth = 0
+    i = 0
+    while i < len(pattern):
+        c = pattern[i]
+        if c == "\\":
+            i += 2
+            continue
+        if c == "[":
+            end = _class_end(pattern, i)
+            if end < 0:
+                return f"`[` at {i + 1} is never closed"
+            i = end + 1
+            continue
+        if c == "{":
+            depth += 1
+            if depth > 1:
+                return f"`{{` at {i + 1} is inside another `{{...}}` (alternatives do not nest)"
+        elif c == "}" and depth:
+            depth -= 1
+        i += 1
+    if depth:
+        return "a `{` is never closed"
+    return None
+
+
+def _star_count(pattern: str) -> int:
+    return len(re.findall(r"\*+", pattern))
+
+
+# ---- the automaton ------------------------------------------------------------------------
+# A pattern is a list of steps; a state is an index into it (len(steps): matched).
+_ANY_RUN = "*"  # any run of characters but `/`
+_SEGMENTS = "**/"  # any run of whole folders: empty, or anything ending with `/`
+_REST = "**"  # anything at all (a trailing `**`)
+
+
+def _expand_braces(pattern: str, limit: int = 256) -> list[str]:
+    """`a{b,c}d` -> [abd, acd] (alternatives do not nest: see glob_problem)."""
+    start = _unescaped(pattern, "{")
+    if start < 0:
+        return [pattern]
+    end = _unescaped(pattern, "}", start)
+    if end < 0:
+        return [pattern]
+    options = _split_commas(pattern[start + 1 : end])
+    out: list[str] = []
+    for option in options:
+        for tail in _expand_braces(pattern[end + 1 :], limit):
+            out.append(pattern[:start] + option + tail)
+            if len(out) > limit:
+                raise ValueError(f"more than {limit} alternatives")
+    return out
+
+
+def _unescaped(text: str, char: str, start: int = 0) -> int:
+    i = start
+    while i < len(text):
+        if text[i] == "\\":
+            i += 2
+            continue
+        if text[i] == "[":
+            end = _class_end(text, i)
+            if end > 0:
+                i = end + 1
+                continue
+        if text[i] == char:
+            return i
+        i += 1
+    return -1
+
+
+def _split_commas(body: str) -> list[str]:
+    parts, current, i = [], [], 0
+    while i < len(body):
+        if body[i] == "\\" and i + 1 < len(body):
+            current.append(body[i : i + 2])
+            i += 2
+            continue
+        if body[i] == ",":
+            parts.append("".join(current))
+            current = []
+        else:
+            current.append(body[i])
+        i += 1
+    parts.append("".join(current))
+    return parts
+
+
+class _Automaton:
+    """A brace-free glob as steps: ("char", c), ("one",), ("class", regex), or a star kind."""
+
+    __slots__ = ("steps",)
+
+    def __init__(self, pattern: str):
+        steps: list[tuple] = []
+        i, n = 0, len(pattern)
+        while i < n:
+            c = pattern[i]
+            if pattern.startswith("**/", i) and (i == 0 or pattern[i - 1] == "/"):
+                if not (steps and steps[-1][0] == _SEGMENTS):  # `**/**/` is `**/`
+                    steps.append((_SEGMENTS,))
+                i += 3
+            elif pattern.startswith("**", i) and (i == 0 or pattern[i - 1] == "/") and i + 2 == n:
+                steps.append((_REST,))
+                i += 2
+            elif c == "*":
+                while i + 1 < n and pattern[i + 1] == "*":
+                    i += 1
+                if not (steps and steps[-1][0] == _ANY_RUN):
+                    steps.append((_ANY_RUN,))
+                i += 1
+            elif c == "?":
+                steps.append(("one",))
+                i += 1
+            elif c == "[" and _class_end(pattern, i) > 0:
+                end = _class_end(pattern, i)
+                steps.append(("class", re.compile(glob_to_regex(pattern[i : end + 1]))))
+                i = end + 1
+            elif c == "\\" and i + 1 < n:
+                steps.append(("char", pattern[i + 1]))
+                i += 2
+            else:
+                steps.append(("char", c))
+                i += 1
+        self.steps = steps
+
+    def _close(self, states: set[int]) -> set[int]:
+        """Add the states reachable without reading (every star may match nothing)."""
+        stack = list(states)
+        while stack:
+            state = stack.pop()
+            if state < len(self.steps) and self.steps[state][0] in (_ANY_RUN, _SEGMENTS, _REST):
+                if state + 1 not in states:
+                    states.add(state + 1)
+                    stack.append(state + 1)
+        return states
+
+    def matches(self, text: str) -> bool:
+        steps = self.steps
+        end = len(steps)
+        states = self._close({0})
+        for c in text:
+            following: set[int] = set()
+            for state in states:
+                if state == end:
+                    continue
+                kind = steps[state][0]
+                if kind == "char":
+                    if steps[state][1] == c:
+                        following.add(state + 1)
+                elif kind == "one":
+                    if c != "/":
+                        following.add(state + 1)
+                elif kind == "class":
+                    if steps[state][1].fullmatch(c):  # as the regular expression reads it
+                        following.add(state + 1)
+                elif kind == _ANY_RUN:
+                    if c != "/":
+                        following.add(state)
+                elif kind == _SEGMENTS:
+                    following.add(state)
+                    if c == "/":
+                        following.add(state + 1)
+                else:  # _REST
+                    following.add(state)
+            if not following:
+                return False
+            states = self._close(following)
+        return end in states
+
+
+class _LinearPattern:
+    """The `match(text)` of a compiled regex, for a pattern matched by automata instead."""
+
+    __slots__ = ("automata", "pattern")
+
+    def __init__(self, text: str):
+        self.pattern = text
+        try:
+            self.automata = [_Automaton(p) for p in _expand_braces(text)]
+        except ValueError:
+            self.automata = [_Automaton(text)]
+
+    def match(self, subject: str) -> bool | None:
+        return True if any(a.matches(subject) for a in self.automata) else None
+
+
 @dataclass(frozen=True, slots=True)
 class Glob:
     """One compiled pattern: matched against a name, or against a path relative to its base."""
 
     pattern: str
-    regex: re.Pattern
+    #: a compiled regular expression, or a _LinearPattern (several stars)
+    regex: re.Pattern | _LinearPattern
     anchored: bool
     directory_only: bool
 
@@ -99,7 +300,12 @@ class Glob:
             text = text[2:]
         anchored = "/" in text
         text = text.lstrip("/")
-        return cls(pattern, re.compile(f"(?s:{glob_to_regex(text)})\\Z"), anchored, directory_only)
+        matcher: re.Pattern | _LinearPattern
+        if _star_count(text) > 1:
+            matcher = _LinearPattern(text)
+        else:
+            matcher = re.compile(f"(?s:{glob_to_regex(text)})\\Z")
+        return cls(pattern, matcher, anchored, directory_only)
 
     def matches(self, relative: str | None, name: str, is_dir: bool = False) -> bool:
         """Does the pattern match this entry? `relative` is its `/`-joined path from the base
@@ -117,14 +323,16 @@ class GlobSet:
     The patterns are joined into one regular expression per kind (name or anchored, any entry
     or folders only): a folder search asks this once per entry, thousands of times."""
 
-    __slots__ = ("globs", "_combined")
+    __slots__ = ("globs", "_combined", "_linear")
 
     def __init__(self, patterns):
         self.globs = tuple(Glob.compile(p) for p in patterns)
         groups: dict[tuple[bool, bool], list[str]] = {}
         for glob in self.globs:
-            groups.setdefault((glob.anchored, glob.directory_only), []).append(glob.regex.pattern)
+            if isinstance(glob.regex, re.Pattern):
+                groups.setdefault((glob.anchored, glob.directory_only), []).append(glob.regex.pattern)
         self._combined = {key: re.compile("|".join(f"(?:{p})" for p in parts)) for key, parts in groups.items()}
+        self._linear = tuple(g for g in self.globs if not isinstance(g.regex, re.Pattern))
 
     def __bool__(self) -> bool:
         return bool(self.globs)
@@ -136,7 +344,7 @@ class GlobSet:
             subject = relative if anchored else name
             if subject is not None and regex.match(subject) is not None:
                 return True
-        return False
+        return any(glob.matches(relative, name, is_dir) for glob in self._linear)
 
     def matches_path(self, parts: list[str], inside: bool, is_dir: bool = False) -> bool:
         """The entry or any folder above it matches. `parts`: the names from the base down to

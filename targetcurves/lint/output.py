@@ -8,6 +8,14 @@ summary line.
 - sarif: SARIF 2.1.0, paths relative to `%SRCROOT%` (the current folder) where they can be,
   columns in Unicode code points, fixes as artifact changes.
 - github: GitHub Actions workflow commands (`::error file=...::message`), one per line.
+- gitlab: GitLab Code Quality (a JSON array); the fingerprint hashes the path, code, message
+  and the flagged text (and its rank among equal ones), not the line: it survives line moves.
+- junit: JUnit XML, a test suite per file and a failing test case per finding (as ruff's).
+- rdjson: reviewdog's Diagnostic JSON (rdjson), with a fix's edits as suggestions.
+- pylint: `path:line: [CODE] message`, one line each.
+
+json and sarif carry each rule's documentation URL (`url`, SARIF `helpUri`): the setting
+`docs-url` is a base URL (`{docs-url}TC114.md`, or `{code}` in it is replaced).
 """
 
 from __future__ import annotations
@@ -16,13 +24,33 @@ import json
 import os
 from collections import Counter
 from pathlib import Path
+from typing import TextIO
 
 from ..diagnostics import render_excerpt
 from ..source import DecodeError, SourceFile, decode
 from . import registry
-from .findings import Finding
+from .findings import EditRecord, Finding
 
-FORMATS = ("full", "concise", "json", "sarif", "github")
+FORMATS = ("full", "concise", "json", "sarif", "github", "gitlab", "junit", "rdjson", "pylint")
+
+
+def rule_url(code: str, docs_url: str | None) -> str | None:
+    """The documentation page of a code under the base URL `docs_url` (None: not known)."""
+    if not docs_url:
+        return None
+    if "{code}" in docs_url:
+        return docs_url.replace("{code}", code)
+    return f"{docs_url if docs_url.endswith('/') else docs_url + '/'}{code}.md"
+
+
+def _shown_path(path: str) -> str:
+    """A path as text any output can carry: bytes that are not UTF-8 (held as surrogates
+    since the file system gave them) become `\\xff`, as ruff and git show them."""
+    try:
+        path.encode("utf-8")
+        return path
+    except UnicodeEncodeError:
+        return path.encode("utf-8", "surrogateescape").decode("utf-8", "backslashreplace")
 
 
 class _Paint:
@@ -70,7 +98,7 @@ def render_full(findings: list[Finding], *, unsafe: bool = False, color: bool = 
         tone = "red" if finding.severity == "error" else "yellow"
         marker = paint("[*] ", "cyan") if _fixable(finding, unsafe) else ""
         head = (
-            f"{paint(finding.path, 'bold')}:{finding.line}:{finding.column}: "
+            f"{paint(_shown_path(finding.path), 'bold')}:{finding.line}:{finding.column}: "
             f"{paint(finding.code, 'bold', tone)} {marker}{finding.message}"
         )
         lines = [head]
@@ -101,7 +129,7 @@ def render_concise(findings: list[Finding], *, color: bool = False) -> str:
     lines = []
     for f in findings:
         tone = "red" if f.severity == "error" else "yellow"
-        lines.append(f"{paint(f.path, 'bold')}:{f.line}:{f.column}: {paint(f.code, 'bold', tone)} {f.message}")
+        lines.append(f"{paint(_shown_path(f.path), 'bold')}:{f.line}:{f.column}: {paint(f.code, 'bold', tone)} {f.message}")
     return "".join(line + "\n" for line in lines)
 
 
@@ -109,55 +137,82 @@ def _location(line: int, column: int) -> dict:
     return {"row": line, "column": column}
 
 
-def json_items(findings: list[Finding]) -> list[dict]:
-    items = []
+def edit_positions(edit: EditRecord, texts: SourceCache) -> tuple[int, int, int, int]:
+    """(line, column, end line, end column) of an edit, from its file's text; zeros when the
+    text cannot be read (findings keep offsets only, see findings.EditRecord)."""
+    if edit.line > 0:
+        return edit.line, edit.column, edit.end_line, edit.end_column
+    source = texts.get(edit.path)
+    if source is None or not 0 <= edit.start <= edit.end <= len(source.text):
+        return 0, 0, 0, 0
+    return (*source.line_col(edit.start), *source.line_col(edit.end))
+
+
+def json_item(f: Finding, texts: SourceCache, docs_url: str | None = None) -> dict:
+    fix = None
+    if f.fix is not None:
+        edits = []
+        for e in f.fix.edits:
+            line, column, end_line, end_column = edit_positions(e, texts)
+            edits.append({"content": e.content, "location": _location(line, column),
+                          "end_location": _location(end_line, end_column)})
+        fix = {"message": f.fix.message, "applicability": f.fix.applicability, "edits": edits}
+    return {
+        "code": f.code,
+        "name": f.name,
+        "severity": f.severity,
+        "message": f.message,
+        "url": rule_url(f.code, docs_url),
+        "filename": _shown_path(os.path.abspath(f.path)),
+        "location": _location(f.line, f.column),
+        "end_location": _location(f.end_line, f.end_column),
+        "fix": fix,
+    }
+
+
+def json_items(findings: list[Finding], *, docs_url: str | None = None,
+               sources: dict[str, SourceFile] | None = None) -> list[dict]:
+    texts = SourceCache(sources)
+    return [json_item(f, texts, docs_url) for f in findings]
+
+
+def render_json(findings: list[Finding], *, docs_url: str | None = None,
+                sources: dict[str, SourceFile] | None = None) -> str:
+    return "".join(stream_json(findings, docs_url=docs_url, sources=sources))
+
+
+def stream_json(findings, *, docs_url: str | None = None, sources: dict[str, SourceFile] | None = None):
+    """The json output piece by piece: an array written as the findings come."""
+    texts = SourceCache(sources)
+    first = True
     for f in findings:
-        fix = None
-        if f.fix is not None:
-            fix = {
-                "message": f.fix.message,
-                "applicability": f.fix.applicability,
-                "edits": [
-                    {"content": e.content, "location": _location(e.line, e.column),
-                     "end_location": _location(e.end_line, e.end_column)}
-                    for e in f.fix.edits
-                ],
-            }
-        items.append({
-            "code": f.code,
-            "name": f.name,
-            "severity": f.severity,
-            "message": f.message,
-            "filename": os.path.abspath(f.path),
-            "location": _location(f.line, f.column),
-            "end_location": _location(f.end_line, f.end_column),
-            "fix": fix,
-        })
-    return items
-
-
-def render_json(findings: list[Finding]) -> str:
-    return json.dumps(json_items(findings), indent=2, ensure_ascii=False) + "\n"
+        item = json.dumps(json_item(f, texts, docs_url), indent=2, ensure_ascii=False)
+        yield ("[\n  " if first else ",\n  ") + item.replace("\n", "\n  ")
+        first = False
+    yield "[]\n" if first else "\n]\n"
 
 
 def _uri(path: str, cwd: str) -> dict:
+    from urllib.parse import quote
+
     absolute = os.path.abspath(path)
     if absolute.startswith(cwd.rstrip(os.sep) + os.sep):
-        from urllib.parse import quote
-
         relative = absolute[len(cwd.rstrip(os.sep)) + 1 :].replace(os.sep, "/")
-        return {"uri": quote(relative), "uriBaseId": "%SRCROOT%"}
-    return {"uri": Path(absolute).as_uri()}
+        # bytes that are not UTF-8 are percent-encoded as the bytes they are
+        return {"uri": quote(relative, errors="surrogateescape"), "uriBaseId": "%SRCROOT%"}
+    return {"uri": "file://" + quote(absolute.replace(os.sep, "/"), errors="surrogateescape")}
 
 
 def _region(line: int, column: int, end_line: int, end_column: int) -> dict:
     return {"startLine": line, "startColumn": column, "endLine": end_line, "endColumn": end_column}
 
 
-def sarif_log(findings: list[Finding], *, successful: bool = True, cwd: str | None = None) -> dict:
+def sarif_log(findings: list[Finding], *, successful: bool = True, cwd: str | None = None,
+              docs_url: str | None = None, sources: dict[str, SourceFile] | None = None) -> dict:
     from .. import __version__
 
     cwd = cwd or os.getcwd()
+    texts = SourceCache(sources)
     rules = registry.rules()
     index = {code: i for i, code in enumerate(rules)}
     descriptors = []
@@ -169,6 +224,9 @@ def sarif_log(findings: list[Finding], *, successful: bool = True, cwd: str | No
             "defaultConfiguration": {"level": rule.severity},
             "properties": {"fixable": rule.fixable},
         }
+        url = rule_url(code, docs_url)
+        if url:
+            descriptor["helpUri"] = url
         if rule.doc:
             descriptor["fullDescription"] = {"text": rule.doc.strip()}
             descriptor["help"] = {"text": rule.doc.strip(), "markdown": rule.doc.strip()}
@@ -189,8 +247,9 @@ def sarif_log(findings: list[Finding], *, successful: bool = True, cwd: str | No
         if f.fix is not None and f.fix.edits:
             changes: dict[str, list] = {}
             for e in f.fix.edits:
-                if e.line > 0:
-                    deleted = _region(e.line, e.column, e.end_line, e.end_column)
+                line, column, end_line, end_column = edit_positions(e, texts)
+                if line > 0:
+                    deleted = _region(line, column, end_line, end_column)
                 else:
                     deleted = {"charOffset": e.start, "charLength": e.end - e.start}
                 changes.setdefault(e.path, []).append({"deletedRegion": deleted, "insertedContent": {"text": e.content}})
@@ -215,8 +274,10 @@ def sarif_log(findings: list[Finding], *, successful: bool = True, cwd: str | No
     }
 
 
-def render_sarif(findings: list[Finding], *, successful: bool = True) -> str:
-    return json.dumps(sarif_log(findings, successful=successful), indent=2, ensure_ascii=False) + "\n"
+def render_sarif(findings: list[Finding], *, successful: bool = True, docs_url: str | None = None,
+                 sources: dict[str, SourceFile] | None = None) -> str:
+    log = sarif_log(findings, successful=successful, docs_url=docs_url, sources=sources)
+    return json.dumps(log, indent=2, ensure_ascii=False) + "\n"
 
 
 def _escape_data(text: str) -> str:
@@ -232,25 +293,167 @@ def render_github(findings: list[Finding]) -> str:
     for f in findings:
         level = "error" if f.severity == "error" else "warning"
         properties = (
-            f"file={_escape_property(f.path)},line={f.line},col={f.column},"
+            f"file={_escape_property(_shown_path(f.path))},line={f.line},col={f.column},"
             f"endLine={f.end_line},endColumn={f.end_column},title={_escape_property(f.code)}"
         )
         lines.append(f"::{level} {properties}::{_escape_data(f.message)}")
     return "".join(line + "\n" for line in lines)
 
 
+def _relative(path: str, cwd: str) -> str:
+    absolute = os.path.abspath(path)
+    prefix = cwd.rstrip(os.sep) + os.sep
+    shown = absolute[len(prefix):] if absolute.startswith(prefix) else absolute
+    return _shown_path(shown.replace(os.sep, "/"))
+
+
+_GITLAB_SEVERITY = {"error": "major", "warning": "minor"}
+
+
+def gitlab_items(findings: list[Finding], *, cwd: str | None = None,
+                 sources: dict[str, SourceFile] | None = None) -> list[dict]:
+    """GitLab Code Quality issues. The fingerprint is the same from run to run and when lines
+    move: it hashes the path, the code, the message and the text flagged, with a count for
+    findings that agree on all of these (the second of two equal ones stays the second)."""
+    import hashlib
+
+    cwd = cwd or os.getcwd()
+    texts = SourceCache(sources)
+    seen: Counter[tuple] = Counter()
+    items = []
+    for f in findings:
+        path = _relative(f.path, cwd)
+        source = texts.get(f.path) if f.start >= 0 else None
+        flagged = source.text[f.start:f.end] if source is not None and f.end <= len(source.text) else ""
+        key = (path, f.code, f.message, flagged)
+        seen[key] += 1
+        digest = hashlib.md5(json.dumps([*key, seen[key]]).encode("utf-8", "surrogateescape"),
+                             usedforsecurity=False).hexdigest()
+        items.append({
+            "description": f"{f.code} {f.message}",
+            "check_name": f"{f.code} {f.name}" if f.name else f.code,
+            "fingerprint": digest,
+            "severity": _GITLAB_SEVERITY.get(f.severity, "minor"),
+            "location": {"path": path, "lines": {"begin": f.line, "end": f.end_line}},
+        })
+    return items
+
+
+def render_junit(findings: list[Finding]) -> str:
+    """JUnit XML: one test suite per file with findings, one failing test case per finding."""
+    from xml.etree import ElementTree as ET
+
+    root = ET.Element("testsuites", name="targetcurves", tests=str(len(findings)), failures=str(len(findings)),
+                      errors="0")
+    by_path: dict[str, list[Finding]] = {}
+    for f in findings:
+        by_path.setdefault(f.path, []).append(f)
+    if not findings:
+        suite = ET.SubElement(root, "testsuite", name="targetcurves", tests="1", failures="0", errors="0")
+        ET.SubElement(suite, "testcase", name="No findings", classname="targetcurves")
+    for path, group in by_path.items():
+        shown = _shown_path(path)
+        suite = ET.SubElement(root, "testsuite", name=shown, tests=str(len(group)), failures=str(len(group)),
+                              errors="0")
+        for f in group:
+            case = ET.SubElement(suite, "testcase", name=f"{f.code} {f.name}".strip(),
+                                 classname=shown.replace("/", "."), file=shown, line=str(f.line))
+            failure = ET.SubElement(case, "failure", message=f.message, type=f.severity)
+            failure.text = f"{shown}:{f.line}:{f.column}: {f.code} {f.message}"
+    return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+
+
+def _byte_column(source: SourceFile | None, line: int, column: int) -> int:
+    """reviewdog counts columns in UTF-8 bytes; ours count characters."""
+    if source is None or line < 1 or line > len(source.line_starts):
+        return column
+    return len(source.line_text(line)[: column - 1].encode("utf-8", "surrogatepass")) + 1
+
+
+def rdjson_log(findings: list[Finding], *, docs_url: str | None = None,
+               sources: dict[str, SourceFile] | None = None) -> dict:
+    texts = SourceCache(sources)
+    diagnostics = []
+    for f in findings:
+        source = texts.get(f.path) if f.start >= 0 else None
+
+        def position(line: int, column: int, source: SourceFile | None = source) -> dict:
+            return {"line": line, "column": _byte_column(source, line, column)}
+
+        diagnostic: dict = {
+            "message": f.message,
+            "location": {"path": _shown_path(f.path),
+                         "range": {"start": position(f.line, f.column), "end": position(f.end_line, f.end_column)}},
+            "severity": "ERROR" if f.severity == "error" else "WARNING",
+            "code": {"value": f.code},
+        }
+        url = rule_url(f.code, docs_url)
+        if url:
+            diagnostic["code"]["url"] = url
+        if f.fix is not None and f.fix.applies(False):
+            suggestions = []
+            for e in f.fix.edits:
+                if os.path.abspath(e.path) != os.path.abspath(f.path):
+                    continue  # reviewdog suggests changes to the file of the finding only
+                line, column, end_line, end_column = edit_positions(e, texts)
+                if line > 0:
+                    suggestions.append({"range": {"start": position(line, column), "end": position(end_line, end_column)},
+                                        "text": e.content})
+            if suggestions:
+                diagnostic["suggestions"] = suggestions
+        diagnostics.append(diagnostic)
+    return {"source": {"name": "targetcurves"}, "severity": "WARNING", "diagnostics": diagnostics}
+
+
+def render_pylint(findings: list[Finding]) -> str:
+    return "".join(f"{_shown_path(f.path)}:{f.line}: [{f.code}] {f.message}\n" for f in findings)
+
+
+#: the formats whose text is a concatenation of one piece per finding, written as they come
+STREAMED = ("concise", "github", "pylint", "json")
+
+
+def write(findings, output_format: str, stream: TextIO, *, unsafe: bool = False, color: bool = False,
+          successful: bool = True, sources: dict[str, SourceFile] | None = None, docs_url: str | None = None) -> None:
+    """Write the findings in a format to `stream`; the formats in STREAMED take any iterable
+    and write piece by piece, the others need the list."""
+    if output_format == "concise":
+        for f in findings:
+            stream.write(render_concise([f], color=color))
+    elif output_format == "github":
+        for f in findings:
+            stream.write(render_github([f]))
+    elif output_format == "pylint":
+        for f in findings:
+            stream.write(render_pylint([f]))
+    elif output_format == "json":
+        for piece in stream_json(findings, docs_url=docs_url, sources=sources):
+            stream.write(piece)
+    else:
+        stream.write(render(list(findings), output_format, unsafe=unsafe, color=color, successful=successful,
+                            sources=sources, docs_url=docs_url))
+
+
 def render(findings: list[Finding], output_format: str, *, unsafe: bool = False, color: bool = False,
-           successful: bool = True, sources: dict[str, SourceFile] | None = None) -> str:
+           successful: bool = True, sources: dict[str, SourceFile] | None = None, docs_url: str | None = None) -> str:
     if output_format == "full":
         return render_full(findings, unsafe=unsafe, color=color, sources=sources)
     if output_format == "concise":
         return render_concise(findings, color=color)
     if output_format == "json":
-        return render_json(findings)
+        return render_json(findings, docs_url=docs_url, sources=sources)
     if output_format == "sarif":
-        return render_sarif(findings, successful=successful)
+        return render_sarif(findings, successful=successful, docs_url=docs_url, sources=sources)
     if output_format == "github":
         return render_github(findings)
+    if output_format == "gitlab":
+        return json.dumps(gitlab_items(findings, sources=sources), indent=2, ensure_ascii=False) + "\n"
+    if output_format == "junit":
+        return render_junit(findings)
+    if output_format == "rdjson":
+        return json.dumps(rdjson_log(findings, docs_url=docs_url, sources=sources), indent=2, ensure_ascii=False) + "\n"
+    if output_format == "pylint":
+        return render_pylint(findings)
     raise ValueError(f"unknown output format {output_format!r}")
 
 

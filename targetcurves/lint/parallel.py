@@ -11,6 +11,7 @@ import os
 import sys
 
 from .engine import FileResult, lint_file
+from .findings import Finding
 
 _state: dict = {}
 
@@ -27,9 +28,27 @@ def _initialise(settings_table, flags) -> None:
     _state["flags"] = flags
 
 
-def _lint_task(task) -> FileResult:
+def _lint_task(task) -> tuple:
     index, path = task
-    return lint_file(path, _state["settings"][index], **_state["flags"])
+    return compact(lint_file(path, _state["settings"][index], **_state["flags"]))
+
+
+def compact(result: FileResult) -> tuple:
+    """A result as plain lists and strings, for the pipe back to the parent: pickling them
+    costs a fraction of pickling a dataclass per finding, and the parent rebuilds findings
+    only as it needs them."""
+    return tuple([f.to_record() for f in result.findings] if name == "findings" else getattr(result, name)
+                 for name in _FIELDS)
+
+
+def expand(data: tuple) -> FileResult:
+    result = FileResult.__new__(FileResult)
+    result.__dict__.update(zip(_FIELDS, data))
+    result.findings = [Finding.from_record(record) for record in result.findings]
+    return result
+
+
+_FIELDS = tuple(FileResult.__dataclass_fields__)
 
 
 def _warm_up() -> None:
@@ -49,12 +68,20 @@ def _warm_up() -> None:
     gc.freeze()
 
 
-def lint_files(tasks, *, jobs: int, fix: bool = False, unsafe: bool = False, diff: bool = False) -> list[FileResult]:
-    """Lint (path, settings) tasks; results in the same order."""
+def lint_files(tasks, *, jobs: int, fix: bool = False, unsafe: bool = False, diff: bool = False,
+               progress=None) -> list[FileResult]:
+    """Lint (path, settings) tasks; results in the same order. `progress(done, total, path)`
+    is called after each."""
     flags = {"fix": fix, "unsafe": unsafe, "diff": diff}
     workers = min(jobs, len(tasks))
+    total = len(tasks)
     if workers <= 1:
-        return [lint_file(path, settings, **flags) for path, settings in tasks]
+        done = []
+        for path, settings in tasks:
+            done.append(lint_file(path, settings, **flags))
+            if progress is not None:
+                progress(len(done), total, path)
+        return done
     table: list = []
     index_of: dict[int, int] = {}
     numbered = []
@@ -77,8 +104,10 @@ def lint_files(tasks, *, jobs: int, fix: bool = False, unsafe: bool = False, dif
     results: list[FileResult] = []
     try:
         with ProcessPoolExecutor(workers, mp_context=context, initializer=_initialise, initargs=(table, flags)) as pool:
-            for result in pool.map(_lint_task, numbered, chunksize=chunksize):
-                results.append(result)
+            for data in pool.map(_lint_task, numbered, chunksize=chunksize):
+                results.append(expand(data))
+                if progress is not None:
+                    progress(len(results), total, results[-1].path)
     except BrokenProcessPool:
         # A worker died (out of memory, killed): finish here rather than lose the run.
         for path, settings in tasks[len(results):]:

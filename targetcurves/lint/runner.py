@@ -9,6 +9,7 @@ left to that file's own run (which fixes it, or reports it).
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -35,6 +36,8 @@ class LintOptions:
     overrides: dict = field(default_factory=dict)
     force_exclude: bool | None = None
     respect_gitignore: bool | None = None
+    #: called as progress(done, total, path) after each file linted (a progress display)
+    progress: Callable[[int, int, str], None] | None = None
 
 
 @dataclass
@@ -109,9 +112,10 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
                 results[index] = hit
                 continue
         misses.append(index)
-    jobs = options.jobs or default_jobs()
+    # never more processes than files to lint or cores to run them (`--jobs 100000`)
+    jobs = max(1, min(options.jobs or default_jobs(), default_jobs(), len(misses)))
     linted = lint_files([discovered.files[i] for i in misses], jobs=jobs, fix=options.fix,
-                        unsafe=options.unsafe_fixes, diff=options.diff)
+                        unsafe=options.unsafe_fixes, diff=options.diff, progress=options.progress)
     for index, result in zip(misses, linted):
         results[index] = result
         if cache is not None:
