@@ -68,11 +68,13 @@ class FormatConfig:
         if found is None:
             base = DEFAULT_OPTIONS
             if config is not None:
-                options = self.resolver.read(Path(config))
-                section = options.get("format", {}) if options is not None else {}
-                name = "[tool.targetcurves.format]" if Path(config).name == "pyproject.toml" else "[format]"
-                if not isinstance(section, dict):
-                    raise FormatConfigError(f"{config}: `{name[1:-1]}` must be a table")
-                base = format_options(section, f"{config}: {name}")
+                # the extended files' sections first, then the file's own (`extend`)
+                for options, _folder in self.resolver.chain(Path(config)):
+                    source = options.source
+                    section = options.get("format", {})
+                    name = "[tool.targetcurves.format]" if Path(source).name == "pyproject.toml" else "[format]"
+                    if not isinstance(section, dict):
+                        raise FormatConfigError(f"{source}: `{name[1:-1]}` must be a table")
+                    base = format_options(section, f"{source}: {name}", base)
             found = self._cache[config] = format_options(self.overrides, "the command line", base)
         return found

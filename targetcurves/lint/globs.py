@@ -221,11 +221,12 @@ class _Automaton:
         self.steps = steps
 
     def _close(self, states: set[int]) -> set[int]:
-        """Add the states reachable without reading (every star may match nothing)."""
+        """Add the states reachable without reading (every star may match nothing). A state
+        -(i + 1) is "inside the folders of `**/` step i": it reaches i + 1 only through a `/`."""
         stack = list(states)
         while stack:
             state = stack.pop()
-            if state < len(self.steps) and self.steps[state][0] in (_ANY_RUN, _SEGMENTS, _REST):
+            if 0 <= state < len(self.steps) and self.steps[state][0] in (_ANY_RUN, _SEGMENTS, _REST):
                 if state + 1 not in states:
                     states.add(state + 1)
                     stack.append(state + 1)
@@ -239,6 +240,11 @@ class _Automaton:
             following: set[int] = set()
             for state in states:
                 if state == end:
+                    continue
+                if state < 0:  # inside `**/`: any character; a `/` may end the folders
+                    following.add(state)
+                    if c == "/":
+                        following.add(-state)
                     continue
                 kind = steps[state][0]
                 if kind == "char":
@@ -254,7 +260,7 @@ class _Automaton:
                     if c != "/":
                         following.add(state)
                 elif kind == _SEGMENTS:
-                    following.add(state)
+                    following.add(-(state + 1))
                     if c == "/":
                         following.add(state + 1)
                 else:  # _REST
