@@ -8,6 +8,7 @@ import shlex
 from pathlib import Path
 
 from oracle import need_module
+
 from targetcurves.cli import build_parser
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -36,8 +37,11 @@ def test_the_lint_commands_of_the_action_parse():
     assert any("--output-format sarif" in run for run in runs)
     for run in runs:
         # the inputs stand in as plausible values: paths, extra options, a file name
-        command = (run.replace("${{ inputs.paths }}", "assets/").replace("${{ inputs.args }}", "--select TC1")
-                   .replace("${{ inputs.sarif-file }}", "out.sarif"))
+        command = (
+            run.replace("${{ inputs.paths }}", "assets/")
+            .replace("${{ inputs.args }}", "--select TC1")
+            .replace("${{ inputs.sarif-file }}", "out.sarif")
+        )
         argv = shlex.split(command)[1:]
         args = build_parser("lint").parse_args(argv)  # SystemExit (a test failure) on a bad flag
         assert args.command == "lint" and args.paths == ["assets/"] and args.select == [["TC1"]]

@@ -11,9 +11,9 @@ import threading
 import time
 
 import pytest
-
 from lint_support import BAD_ORDER, GOOD, lint, write
 from oracle import need_executable, need_module
+
 from targetcurves.cli import COMMANDS, main
 from targetcurves.cli.common import Progress
 
@@ -106,9 +106,14 @@ def test_watch_through_the_command_line(tmp_path):
     need_module("watchfiles")
     write(tmp_path, {"a.curve": GOOD})
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
-    process = subprocess.Popen([sys.executable, "-m", "targetcurves", "lint", "--no-cache", "--watch",
-                                "--output-format", "concise", "."], cwd=tmp_path, env=env,
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen(
+        [sys.executable, "-m", "targetcurves", "lint", "--no-cache", "--watch", "--output-format", "concise", "."],
+        cwd=tmp_path,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     guard = threading.Timer(30, process.kill)  # the bound: a killed process ends the reads below
     guard.start()
     try:

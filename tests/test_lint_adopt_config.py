@@ -5,8 +5,8 @@
 from __future__ import annotations
 
 import pytest
-
 from lint_support import BAD_ORDER, MISSPELT, lint, write
+
 from targetcurves.format_config import FormatConfig
 from targetcurves.lint.config import ConfigError, ConfigResolver
 
@@ -18,14 +18,17 @@ def here(tmp_path, monkeypatch):
 
 
 def test_extend_takes_the_base_then_ours(here, capsys):
-    write(here, {
-        "base.toml": 'ignore = ["TC111"]\nextend-exclude = ["vendor"]\n[format]\nindent = 2\nline-length = 80\n',
-        "proj/targetcurves.toml": 'extend = "../base.toml"\nextend-select = ["TC111"]\nignore = ["TC106"]\n'
-                                  '[format]\nline-length = 100\n',
-        "proj/a.curve": BAD_ORDER,
-        "proj/b.curve": MISSPELT,
-        "proj/vendor/c.curve": MISSPELT,
-    })
+    write(
+        here,
+        {
+            "base.toml": 'ignore = ["TC111"]\nextend-exclude = ["vendor"]\n[format]\nindent = 2\nline-length = 80\n',
+            "proj/targetcurves.toml": 'extend = "../base.toml"\nextend-select = ["TC111"]\nignore = ["TC106"]\n'
+            "[format]\nline-length = 100\n",
+            "proj/a.curve": BAD_ORDER,
+            "proj/b.curve": MISSPELT,
+            "proj/vendor/c.curve": MISSPELT,
+        },
+    )
     run = lint(capsys, "--output-format", "json", "proj")
     # ours: TC106 ignored; the base's `ignore = [TC111]` comes first, our extend-select over it
     assert run.codes == ["TC111"]  # b.curve's; vendor/ is excluded by the base's extend-exclude
@@ -35,15 +38,25 @@ def test_extend_takes_the_base_then_ours(here, capsys):
 
 
 def test_extend_paths_are_relative_to_each_file(here):
-    write(here, {"shared/base.toml": 'include-roots = ["lib"]\n', "proj/targetcurves.toml": 'extend = "../shared/base.toml"\n'})
+    write(
+        here,
+        {"shared/base.toml": 'include-roots = ["lib"]\n', "proj/targetcurves.toml": 'extend = "../shared/base.toml"\n'},
+    )
     settings = ConfigResolver().for_folder(here / "proj")
     assert settings.include_roots == (str((here / "shared" / "lib").resolve()),)
     assert settings.chain == (str(here / "proj" / "../shared/base.toml"), str(here / "proj" / "targetcurves.toml"))
 
 
 def test_an_extend_cycle_is_an_error(here, capsys):
-    write(here, {"a.toml": 'extend = "b.toml"\n', "b.toml": 'extend = "a.toml"\n',
-                 "p/targetcurves.toml": 'extend = "../a.toml"\n', "p/x.curve": BAD_ORDER})
+    write(
+        here,
+        {
+            "a.toml": 'extend = "b.toml"\n',
+            "b.toml": 'extend = "a.toml"\n',
+            "p/targetcurves.toml": 'extend = "../a.toml"\n',
+            "p/x.curve": BAD_ORDER,
+        },
+    )
     run = lint(capsys, "p")
     assert run.code == 2 and "`extend` makes a cycle" in run.err and "a.toml" in run.err
 
@@ -70,14 +83,17 @@ def test_config_path_and_settings_together(here, capsys):
     assert run.codes == ["TC111"]
 
 
-@pytest.mark.parametrize("value, message", [
-    ("select = [", "neither a configuration file nor a setting in TOML"),
-    ("no-such-setting = 1", "unknown setting `no-such-setting`"),
-    ('extend = "x.toml"', "belongs in a configuration file"),
-    ('exclude = ["a\\u0000b"]', "NUL byte"),
-    ('exclude = ["[abc"]', "invalid glob '[abc'"),
-    ('per-file-ignores = { "x{a,{b}}" = ["TC106"] }', "alternatives do not nest"),
-])
+@pytest.mark.parametrize(
+    "value, message",
+    [
+        ("select = [", "neither a configuration file nor a setting in TOML"),
+        ("no-such-setting = 1", "unknown setting `no-such-setting`"),
+        ('extend = "x.toml"', "belongs in a configuration file"),
+        ('exclude = ["a\\u0000b"]', "NUL byte"),
+        ('exclude = ["[abc"]', "invalid glob '[abc'"),
+        ('per-file-ignores = { "x{a,{b}}" = ["TC106"] }', "alternatives do not nest"),
+    ],
+)
 def test_bad_config_settings_are_usage_errors(here, capsys, value, message):
     write(here, {"a.curve": BAD_ORDER})
     run = lint(capsys, "--config", value, ".")
@@ -94,8 +110,14 @@ def test_nul_and_bad_globs_in_a_file_name_the_setting(here, capsys):
 
 
 def test_show_settings_says_where_each_comes_from(here, capsys):
-    write(here, {"base.toml": 'ignore = ["TC111"]\n', "targetcurves.toml": 'extend = "base.toml"\ndocs-url = "https://x/"\n',
-                 "a.curve": BAD_ORDER})
+    write(
+        here,
+        {
+            "base.toml": 'ignore = ["TC111"]\n',
+            "targetcurves.toml": 'extend = "base.toml"\ndocs-url = "https://x/"\n',
+            "a.curve": BAD_ORDER,
+        },
+    )
     run = lint(capsys, "--show-settings", "--config", 'output-format = "pylint"', "a.curve")
     assert run.code == 0
     lines = {line.split(" = ")[0]: line for line in run.out.splitlines()[1:]}
@@ -108,7 +130,15 @@ def test_show_settings_says_where_each_comes_from(here, capsys):
 
 
 def test_show_files_lists_what_would_be_linted(here, capsys):
-    write(here, {"a.curve": BAD_ORDER, "vendor/b.curve": BAD_ORDER, "c.txt": "x", "targetcurves.toml": 'extend-exclude = ["vendor"]\n'})
+    write(
+        here,
+        {
+            "a.curve": BAD_ORDER,
+            "vendor/b.curve": BAD_ORDER,
+            "c.txt": "x",
+            "targetcurves.toml": 'extend-exclude = ["vendor"]\n',
+        },
+    )
     run = lint(capsys, "--show-files", ".")
     assert run.out.splitlines() == ["a.curve"] and run.code == 0
 

@@ -11,7 +11,6 @@ from pathlib import Path
 
 import jsonschema
 import pytest
-
 from lint_support import lint, write
 from oracle import need_module
 
@@ -66,8 +65,13 @@ def test_gitlab_fingerprints_survive_runs_and_line_moves(here, capsys):
 
 
 def test_gitlab_tells_equal_findings_apart(here, capsys):
-    write(here, {"two.curve": "colour = 1\ninput = { 0, 1 }\noutput = { 0, 1 }\n", "other/two.curve": "colour = 1\n"
-                 "input = { 0, 1 }\noutput = { 0, 1 }\n"})
+    write(
+        here,
+        {
+            "two.curve": "colour = 1\ninput = { 0, 1 }\noutput = { 0, 1 }\n",
+            "other/two.curve": "colour = 1\ninput = { 0, 1 }\noutput = { 0, 1 }\n",
+        },
+    )
     items = lint(capsys, "--output-format", "gitlab", ".").json()
     assert len({i["fingerprint"] for i in items}) == len(items)
 
@@ -108,8 +112,11 @@ def test_rdjson_follows_reviewdogs_schema(here, capsys):
     for suggestion in tc114["suggestions"]:
         start, end = suggestion["range"]["start"], suggestion["range"]["end"]
         assert start["line"] == end["line"] and text[start["line"] - 1][start["column"] - 1 : end["column"] - 1]
-    assert _errors(RDJSON, {"diagnostics": [{"message": "x", "location": {"path": "a", "range": {"start": {"line": "1"}}}}]},
-                   jsonschema.Draft4Validator)  # the schema does check something
+    assert _errors(
+        RDJSON,
+        {"diagnostics": [{"message": "x", "location": {"path": "a", "range": {"start": {"line": "1"}}}}]},
+        jsonschema.Draft4Validator,
+    )  # the schema does check something
 
 
 def test_rdjson_columns_count_utf8_bytes(tmp_path, monkeypatch, capsys):
@@ -127,10 +134,13 @@ def test_pylint_is_path_line_code_message(here, capsys):
 
 
 def test_json_and_sarif_carry_rule_urls(here, capsys):
-    write(here, {"targetcurves.toml": 'docs-url = "https://git.example.org/team/targetcurves/-/blob/main/docs/rules/"\n'})
+    write(
+        here, {"targetcurves.toml": 'docs-url = "https://git.example.org/team/targetcurves/-/blob/main/docs/rules/"\n'}
+    )
     items = lint(capsys, "--output-format", "json", ".").json()
     assert {i["url"] for i in items if i["code"] == "TC106"} == {
-        "https://git.example.org/team/targetcurves/-/blob/main/docs/rules/TC106.md"}
+        "https://git.example.org/team/targetcurves/-/blob/main/docs/rules/TC106.md"
+    }
     log = lint(capsys, "--output-format", "sarif", ".").json()
     assert _errors(SARIF, log) == []
     rules = {r["id"]: r for r in log["runs"][0]["tool"]["driver"]["rules"]}
@@ -157,7 +167,10 @@ def test_a_file_name_that_is_not_utf8(tmp_path, monkeypatch, capsys, fmt):
     if fmt == "sarif":
         log = run.json()
         assert _errors(SARIF, log) == []
-        assert log["runs"][0]["results"][0]["locations"][0]["physicalLocation"]["artifactLocation"]["uri"] == "bad%FF.curve"
+        assert (
+            log["runs"][0]["results"][0]["locations"][0]["physicalLocation"]["artifactLocation"]["uri"]
+            == "bad%FF.curve"
+        )
     else:
         shown = run.out.replace("\\\\", "\\")  # JSON doubles the backslash
         assert "bad\\xff.curve" in shown  # escaped as every format shows it

@@ -159,8 +159,7 @@ def run(args) -> int:
 
 
 def _run_once(args) -> int:
-    from ..lint import ConfigError, LintOptions, lint_paths
-    from ..lint import output
+    from ..lint import ConfigError, LintOptions, lint_paths, output
 
     options = LintOptions(
         fix=args.fix and not args.diff,

@@ -310,7 +310,7 @@ def build_settings(layers, base: Path, config: str | None, cli_base: Path | None
     against), later layers over earlier ones: extended files, the file, the command line.
     (The older form, `[file options, command-line options]` with `cli_base`, still works.)"""
     if cli_base is not None:
-        layers = list(zip(layers, [base, cli_base]))
+        layers = list(zip(layers, [base, cli_base], strict=True))
     selection = []
     severity: dict[str, str] = {}
     per_file: dict[str, list[str]] = {}

@@ -15,7 +15,9 @@ Patterns with at most one star keep the regular expression (one C call per path)
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import Any
 
 
 def glob_to_regex(pattern: str) -> str:
@@ -188,7 +190,7 @@ class _Automaton:
     __slots__ = ("steps",)
 
     def __init__(self, pattern: str):
-        steps: list[tuple] = []
+        steps: list[tuple[Any, ...]] = []
         i, n = 0, len(pattern)
         while i < n:
             c = pattern[i]
@@ -226,10 +228,10 @@ class _Automaton:
         stack = list(states)
         while stack:
             state = stack.pop()
-            if 0 <= state < len(self.steps) and self.steps[state][0] in (_ANY_RUN, _SEGMENTS, _REST):
-                if state + 1 not in states:
-                    states.add(state + 1)
-                    stack.append(state + 1)
+            starred = 0 <= state < len(self.steps) and self.steps[state][0] in (_ANY_RUN, _SEGMENTS, _REST)
+            if starred and state + 1 not in states:
+                states.add(state + 1)
+                stack.append(state + 1)
         return states
 
     def matches(self, text: str) -> bool:
@@ -293,7 +295,7 @@ class Glob:
 
     pattern: str
     #: a compiled regular expression, or a _LinearPattern (several stars)
-    regex: re.Pattern | _LinearPattern
+    regex: re.Pattern[str] | _LinearPattern
     anchored: bool
     directory_only: bool
 
@@ -306,11 +308,9 @@ class Glob:
             text = text[2:]
         anchored = "/" in text
         text = text.lstrip("/")
-        matcher: re.Pattern | _LinearPattern
-        if _star_count(text) > 1:
-            matcher = _LinearPattern(text)
-        else:
-            matcher = re.compile(f"(?s:{glob_to_regex(text)})\\Z")
+        matcher: re.Pattern[str] | _LinearPattern = (
+            _LinearPattern(text) if _star_count(text) > 1 else re.compile(f"(?s:{glob_to_regex(text)})\\Z")
+        )
         return cls(pattern, matcher, anchored, directory_only)
 
     def matches(self, relative: str | None, name: str, is_dir: bool = False) -> bool:
@@ -331,7 +331,7 @@ class GlobSet:
 
     __slots__ = ("globs", "_combined", "_linear")
 
-    def __init__(self, patterns):
+    def __init__(self, patterns: Iterable[str]) -> None:
         self.globs = tuple(Glob.compile(p) for p in patterns)
         groups: dict[tuple[bool, bool], list[str]] = {}
         for glob in self.globs:

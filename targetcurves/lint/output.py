@@ -129,7 +129,8 @@ def render_concise(findings: list[Finding], *, color: bool = False) -> str:
     lines = []
     for f in findings:
         tone = "red" if f.severity == "error" else "yellow"
-        lines.append(f"{paint(_shown_path(f.path), 'bold')}:{f.line}:{f.column}: {paint(f.code, 'bold', tone)} {f.message}")
+        where = f"{paint(_shown_path(f.path), 'bold')}:{f.line}:{f.column}"
+        lines.append(f"{where}: {paint(f.code, 'bold', tone)} {f.message}")
     return "".join(line + "\n" for line in lines)
 
 
@@ -397,8 +398,8 @@ def rdjson_log(findings: list[Finding], *, docs_url: str | None = None,
                     continue  # reviewdog suggests changes to the file of the finding only
                 line, column, end_line, end_column = edit_positions(e, texts)
                 if line > 0:
-                    suggestions.append({"range": {"start": position(line, column), "end": position(end_line, end_column)},
-                                        "text": e.content})
+                    where = {"start": position(line, column), "end": position(end_line, end_column)}
+                    suggestions.append({"range": where, "text": e.content})
             if suggestions:
                 diagnostic["suggestions"] = suggestions
         diagnostics.append(diagnostic)

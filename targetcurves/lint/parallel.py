@@ -43,7 +43,7 @@ def compact(result: FileResult) -> tuple:
 
 def expand(data: tuple) -> FileResult:
     result = FileResult.__new__(FileResult)
-    result.__dict__.update(zip(_FIELDS, data))
+    result.__dict__.update(zip(_FIELDS, data, strict=True))
     result.findings = [Finding.from_record(record) for record in result.findings]
     return result
 

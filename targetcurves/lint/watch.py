@@ -12,6 +12,7 @@ import os
 import sys
 import threading
 from collections.abc import Callable, Iterable
+from typing import TextIO
 
 from .config import CONFIG_NAMES, DEFAULT_INCLUDE
 from .globs import GlobSet
@@ -25,22 +26,35 @@ def relevant(path: str) -> bool:
     return _RELEVANT.matches_entry(None, name, False)
 
 
-def watch(paths: Iterable[str], lint_once: Callable[[], int], *, stop: threading.Event | None = None,
-          out=None, debounce_ms: int = 200) -> int:
+def watch(
+    paths: Iterable[str],
+    lint_once: Callable[[], int],
+    *,
+    stop: threading.Event | None = None,
+    out: TextIO | None = None,
+    debounce_ms: int = 200,
+) -> int:
     """Run `lint_once` now and after each relevant change; the last exit status is returned."""
     from watchfiles import watch as changes  # the watch extra; the command checks it is there
 
     out = out or sys.stderr
-    folders = sorted({os.path.abspath(p) if os.path.isdir(p) else os.path.dirname(os.path.abspath(p))
-                      for p in paths})
+    folders = sorted({os.path.abspath(p) if os.path.isdir(p) else os.path.dirname(os.path.abspath(p)) for p in paths})
     status = lint_once()
     print("targetcurves: watching for changes (Ctrl-C to stop)", file=out, flush=True)
     try:
-        for batch in changes(*folders, stop_event=stop, debounce=debounce_ms, watch_filter=lambda _c, p: relevant(p),
-                             raise_interrupt=False):
+        for batch in changes(
+            *folders,
+            stop_event=stop,
+            debounce=debounce_ms,
+            watch_filter=lambda _c, p: relevant(p),
+            raise_interrupt=False,
+        ):
             changed = sorted({os.path.relpath(path) for _, path in batch})
-            print(f"targetcurves: changed: {', '.join(changed[:5])}{' ...' if len(changed) > 5 else ''}",
-                  file=out, flush=True)
+            print(
+                f"targetcurves: changed: {', '.join(changed[:5])}{' ...' if len(changed) > 5 else ''}",
+                file=out,
+                flush=True,
+            )
             status = lint_once()
     except KeyboardInterrupt:
         pass
