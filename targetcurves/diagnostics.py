@@ -7,6 +7,7 @@ full view the source line with a caret under the offending text.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from .source import MAX_SHOWN_LINE, Span
@@ -45,6 +46,16 @@ class Diagnostic:
     #: 1-based position when there is no span (a decoding error knows only these).
     position: tuple[int, int] | None = None
     name: str = field(default="")
+    #: how to build `fix` when someone asks (`resolve_fix`): a rule whose fixes cost more than
+    #: finding the problem (TC114) builds them only for the runs that use them (docs/lint.md)
+    fix_later: Callable[[], Fix | None] | None = field(default=None, repr=False, compare=False)
+
+    def resolve_fix(self) -> Fix | None:
+        """`fix`, built now if it was left for later."""
+        if self.fix_later is not None:
+            self.fix = self.fix_later()
+            self.fix_later = None
+        return self.fix
 
     @property
     def filename(self) -> str:

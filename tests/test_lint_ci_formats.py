@@ -174,3 +174,33 @@ def test_a_file_name_that_is_not_utf8(tmp_path, monkeypatch, capsys, fmt):
     else:
         shown = run.out.replace("\\\\", "\\")  # JSON doubles the backslash
         assert "bad\\xff.curve" in shown  # escaped as every format shows it
+
+
+def test_fixes_are_built_only_for_the_runs_that_show_them(here, capsys, monkeypatch):
+    from targetcurves.rules.tangents import RegressiveTangent
+
+    built = []
+    real = RegressiveTangent._fix
+
+    def counting(self, *args):
+        built.append(1)
+        return real(self, *args)
+
+    monkeypatch.setattr(RegressiveTangent, "_fix", counting)
+    for fmt in ("github", "pylint", "gitlab", "junit"):
+        run = lint(capsys, "--output-format", fmt, "sub/r.graphics")
+        assert run.code == 0 and "TC114" in run.out
+    assert lint(capsys, "--output-format", "concise", "-q", "sub/r.graphics").out.count("TC114") == 1
+    assert built == []  # none of these shows a fix or counts the fixable ones
+    concise = lint(capsys, "--output-format", "concise", "sub/r.graphics").out
+    assert "1 fixable with `--fix`" in concise and built == [1]
+    items = lint(capsys, "--output-format", "json", "sub/r.graphics").json()
+    assert items[0]["fix"]["edits"] and len(built) == 2
+
+
+def test_results_cached_without_fixes_never_serve_a_run_that_shows_fixes(here, capsys):
+    cache = ["--cache-dir", str(here / "cache")]
+    assert "TC114" in lint(capsys, *cache, "--output-format", "github", "sub/r.graphics").out
+    assert "TC114" in lint(capsys, *cache, "--output-format", "github", "sub/r.graphics").out  # from the cache
+    items = lint(capsys, *cache, "--output-format", "json", "sub/r.graphics").json()
+    assert items[0]["fix"] is not None and items[0]["fix"]["edits"]

@@ -174,6 +174,8 @@ def _run_once(args) -> int:
         force_exclude=args.force_exclude,
         respect_gitignore=args.respect_gitignore,
     )
+    fmt = args.output_format  # the configuration's output-format is known after the run: see _needs_fixes
+    options.fixes = _needs_fixes(args, fmt)
     from .common import Progress
 
     shown: list[Progress] = []
@@ -252,6 +254,21 @@ def _run_once(args) -> int:
     if args.exit_non_zero_on_fix and report.fixed:
         return EXIT_FINDINGS
     return EXIT_OK
+
+
+def _needs_fixes(args, fmt: str | None) -> bool:
+    """Whether the findings must carry their fixes: for --fix and --diff, the formats that show
+    fixes (full's `[*]` and help, json, sarif, rdjson), --statistics, and the summary line's
+    fixable count (full and concise). The CI formats print no fix: their runs skip building them."""
+    if args.fix or args.diff or args.statistics:
+        return True
+    if args.silent:
+        return False
+    if fmt is None:  # the configuration's output-format decides, known only after the run
+        return True
+    if fmt in ("full", "json", "sarif", "rdjson"):
+        return True
+    return fmt == "concise" and not (args.quiet or args.silent)
 
 
 def _reads_stdin(args) -> bool:

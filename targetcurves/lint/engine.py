@@ -82,15 +82,17 @@ def _rule_check():
     return check, frozenset(rule.code for rule in all_rules())
 
 
-def check_text(data: bytes | str, path: str, settings: Settings) -> Checked:
-    """Lint the text of the file at `path` (its includes are read from disk)."""
+def check_text(data: bytes | str, path: str, settings: Settings, *, fixes: bool = True) -> Checked:
+    """Lint the text of the file at `path` (its includes are read from disk). Without
+    `fixes`, the findings carry no fix: the rules do not build the fixes that cost (TC114's)."""
     loader = Loader(settings.include_roots, None, settings.allow_outside_roots)
     loaded = loader.loads(data, path)
     diagnostics = list(loaded.errors) + list(loaded.notes)
     check, known = _rule_check()
     if check is not None:
         # only the rules that can report here (per-file-ignores only take codes away)
-        diagnostics += check(loaded, sorted(known & settings.enabled))
+        codes = sorted(known & settings.enabled)
+        diagnostics += check(loaded, codes) if fixes else check(loaded, codes, lazy_fixes=True)
     diagnostics = _unique(diagnostics)
     suppressions = Suppressions(loaded.documents)
     kept = []
@@ -136,8 +138,9 @@ def read_error(path: str, error: OSError) -> Finding:
 
 
 def lint_file(path: str, settings: Settings, *, fix: bool = False, unsafe: bool = False,
-              diff: bool = False) -> FileResult:
-    """Lint (and with `fix` or `diff`, fix) one file. Never raises for bad input."""
+              diff: bool = False, fixes: bool = True) -> FileResult:
+    """Lint (and with `fix` or `diff`, fix) one file. Never raises for bad input. `fixes`:
+    whether the findings carry their fixes (always with `fix` or `diff`)."""
     result = FileResult(path)
     try:
         data, result.stamp = read_stamped(path)
@@ -145,7 +148,8 @@ def lint_file(path: str, settings: Settings, *, fix: bool = False, unsafe: bool 
         result.findings.append(read_error(path, error))
         return result
     result.content_hash = content_hash(data)
-    checked = _check(data, path, settings, result, fix=fix, unsafe=unsafe, diff=diff, output="diff" if diff else "write")
+    checked = _check(data, path, settings, result, fix=fix, unsafe=unsafe, diff=diff,
+                     output="diff" if diff else "write", fixes=fixes or fix or diff)
     if checked is None:
         return result
     result.dependencies = _dependencies(checked.loaded)
@@ -170,10 +174,10 @@ def lint_text(data: bytes, path: str, settings: Settings, *, fix: bool = False, 
 
 
 def _check(data: bytes, path: str, settings: Settings, result: FileResult, *, fix: bool, unsafe: bool,
-           diff: bool, output: str) -> Checked | None:
+           diff: bool, output: str, fixes: bool = True) -> Checked | None:
     """Check (and fix) `data` into `result`; None after an internal error (recorded there)."""
     try:
-        checked = check_text(data, path, settings)
+        checked = check_text(data, path, settings, fixes=fixes)
         if fix or diff:
             from .fixes import fix_file
 

@@ -69,10 +69,10 @@ def _warm_up() -> None:
 
 
 def lint_files(tasks, *, jobs: int, fix: bool = False, unsafe: bool = False, diff: bool = False,
-               progress=None) -> list[FileResult]:
+               fixes: bool = True, progress=None) -> list[FileResult]:
     """Lint (path, settings) tasks; results in the same order. `progress(done, total, path)`
     is called after each."""
-    flags = {"fix": fix, "unsafe": unsafe, "diff": diff}
+    flags = {"fix": fix, "unsafe": unsafe, "diff": diff, "fixes": fixes}
     workers = min(jobs, len(tasks))
     total = len(tasks)
     if workers <= 1:

@@ -36,6 +36,10 @@ class LintOptions:
     overrides: dict = field(default_factory=dict)
     force_exclude: bool | None = None
     respect_gitignore: bool | None = None
+    #: whether findings carry their fixes: the command asks for them only when what it prints
+    #: or counts shows them (TC114's fixes cost more than finding the problem); always with
+    #: `fix` or `diff`
+    fixes: bool = True
     #: called as progress(done, total, path) after each file linted (a progress display)
     progress: Callable[[int, int, str], None] | None = None
 
@@ -95,6 +99,7 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     discovered = discover(paths, resolver, force_exclude=options.force_exclude,
                           respect_gitignore=options.respect_gitignore)
     fixing = options.fix or options.diff
+    fixes = options.fixes or fixing
     cache = None
     if options.cache:
         from .cache import LintCache
@@ -103,9 +108,13 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     results: list[FileResult | None] = [None] * len(discovered.files)
     absolute = [os.path.abspath(path) for path, _ in discovered.files]
     misses = []
+    def fingerprint(settings) -> str:
+        # results without fixes are kept apart: they serve only runs that need no fixes
+        return settings.fingerprint if fixes else settings.fingerprint + "/without-fixes"
+
     for index, (path, settings) in enumerate(discovered.files):
         if cache is not None:
-            hit = cache.lookup(path, settings.fingerprint, absolute[index])
+            hit = cache.lookup(path, fingerprint(settings), absolute[index])
             if hit is not None and not (fixing and any(
                 f.fix is not None and f.fix.applies(options.unsafe_fixes) for f in hit.findings
             )):
@@ -115,11 +124,11 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     # never more processes than files to lint or cores to run them (`--jobs 100000`)
     jobs = max(1, min(options.jobs or default_jobs(), default_jobs(), len(misses)))
     linted = lint_files([discovered.files[i] for i in misses], jobs=jobs, fix=options.fix,
-                        unsafe=options.unsafe_fixes, diff=options.diff, progress=options.progress)
+                        unsafe=options.unsafe_fixes, diff=options.diff, fixes=fixes, progress=options.progress)
     for index, result in zip(misses, linted):
         results[index] = result
         if cache is not None:
-            cache.store(result, discovered.files[index][1].fingerprint)
+            cache.store(result, fingerprint(discovered.files[index][1]))
     if cache is not None:
         cache.save()
     done: list[FileResult] = results  # type: ignore[assignment]  # each one a hit or linted

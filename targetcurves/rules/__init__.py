@@ -64,9 +64,10 @@ def _curve_checks(rules: list[type[Rule]]) -> list:
 _ALL_CURVE_CHECKS: list = []
 
 
-def check_curve(facts: CurveFacts, rules: Iterable[str | type[Rule]] | None = None) -> list[Diagnostic]:
+def check_curve(facts: CurveFacts, rules: Iterable[str | type[Rule]] | None = None, *,
+                lazy_fixes: bool = False) -> list[Diagnostic]:
     """Every finding of the curve rules (or of those named in `rules`) in one curve, in rule
-    order."""
+    order. With `lazy_fixes`, fixes that cost to build are left to `Diagnostic.resolve_fix`."""
     if rules is None:
         if not _ALL_CURVE_CHECKS:
             _ALL_CURVE_CHECKS.extend(_curve_checks(all_rules()))
@@ -76,12 +77,17 @@ def check_curve(facts: CurveFacts, rules: Iterable[str | type[Rule]] | None = No
     found: list[Diagnostic] = []
     for run in checks:
         found.extend(run(facts))
+    if not lazy_fixes:
+        for diagnostic in found:
+            diagnostic.resolve_fix()
     return found
 
 
-def check(loaded: Loaded, rules: Iterable[str | type[Rule]] | None = None) -> list[Diagnostic]:
+def check(loaded: Loaded, rules: Iterable[str | type[Rule]] | None = None, *,
+          lazy_fixes: bool = False) -> list[Diagnostic]:
     """Every finding in a loaded document: the loader's, then each curve's, sorted by
-    position. Pure Python."""
+    position. Pure Python. With `lazy_fixes`, fixes that cost to build are left to
+    `Diagnostic.resolve_fix` (the lint engine builds them only for runs that use them)."""
     from ..curves import CurveFacts, find_curve_tables
 
     selected = _selected(rules)
@@ -103,6 +109,9 @@ def check(loaded: Loaded, rules: Iterable[str | type[Rule]] | None = None) -> li
             if diagnostic.span is None or (diagnostic.code, diagnostic.filename, diagnostic.span.start) not in reported:
                 found.append(diagnostic)
     found.sort(key=lambda d: (d.filename, d.span.start if d.span is not None else -1, d.code))
+    if not lazy_fixes:
+        for diagnostic in found:
+            diagnostic.resolve_fix()
     return found
 
 

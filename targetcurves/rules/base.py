@@ -8,7 +8,7 @@ look at a `Loaded` document; curve rules look at one curve (`targetcurves.curves
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, ClassVar
 
@@ -59,9 +59,11 @@ class Rule:
         notes: Sequence[str] = (),
         fix: Fix | None = None,
         path: str | None = None,
+        fix_later: Callable[[], Fix | None] | None = None,
     ) -> Diagnostic:
-        """A Diagnostic of this rule at `span`."""
-        return Diagnostic(self.code, message, span, self.severity, tuple(notes), fix, path=path, name=self.name)
+        """A Diagnostic of this rule at `span`; `fix_later` builds its fix when asked for."""
+        return Diagnostic(self.code, message, span, self.severity, tuple(notes), fix, path=path, name=self.name,
+                          fix_later=fix_later)
 
     @classmethod
     def documentation(cls) -> RuleDoc:
@@ -74,9 +76,10 @@ class CurveRule(Rule):
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:  # pragma: no cover - abstract
         raise NotImplementedError
 
-    def at(self, facts: CurveFacts, message: str, span: Span | None, fix: Fix | None = None) -> Diagnostic:
+    def at(self, facts: CurveFacts, message: str, span: Span | None, fix: Fix | None = None, *,
+           fix_later: Callable[[], Fix | None] | None = None) -> Diagnostic:
         """A finding in a curve: at `span`, or at the curve when the value has no position."""
-        return self.finding(message, span or facts.curve_span, notes=facts.notes, fix=fix)
+        return self.finding(message, span or facts.curve_span, notes=facts.notes, fix=fix, fix_later=fix_later)
 
 
 class DocumentRule(Rule):

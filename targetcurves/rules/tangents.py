@@ -290,7 +290,7 @@ class RegressiveTangent(CurveRule):
         if settled is None:
             message += "; no fix is offered: handles written there would not evaluate the same"
             return self.at(facts, message, span)
-        return self.at(facts, message, span, self._fix(facts, i, d, settled, xs, ys))
+        return self.at(facts, message, span, fix_later=lambda: self._fix(facts, i, d, settled, xs, ys))
 
     def _fix(self, facts: CurveFacts, i: int, d: int, settled, xs: list, ys: dict) -> Fix | None:
         """Edits that write the settled handles (see `settled_handles`) over the handles."""
