@@ -199,6 +199,22 @@ def peak(argv: list[str], cwd: Path) -> tuple[float, float, int]:
     return elapsed, usage.ru_maxrss / 1024, lines
 
 
+def legacy_memory(files: int, megabytes: float) -> None:
+    """Only the peak memory of one process on the legacy repository (`--legacy --memory-only`)."""
+    folder = Path(tempfile.mkdtemp(prefix="targetcurves-legacy-memory-"))
+    ENV["PYTHONPYCACHEPREFIX"] = str(folder / "pycache")
+    try:
+        repo = folder / "repo"
+        repo.mkdir()
+        size = make_legacy_repository(repo, files, megabytes)
+        lint = [*COMMAND, "--no-cache", "--output-format", "concise", "--exit-zero", "--jobs", "1", "."]
+        seconds, rss, lines = peak(lint, repo)
+        print(f"legacy repository: {files} files, {size / 1e6:.1f} MB: peak memory of one process {rss:.0f} MB"
+              f" ({lines - 1} findings, {seconds:.1f} s)")
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
 def legacy_main(args) -> None:
     """Issue 15's three figures on the legacy repository, side by side in one run."""
     folder = Path(tempfile.mkdtemp(prefix="targetcurves-legacy-bench-"))
@@ -213,21 +229,26 @@ def legacy_main(args) -> None:
         wall([*lint, "--jobs", "1", "area00/set0"], repo)  # bytecode caches
         _, rss, lines = peak([*lint, "--jobs", "1", "."], repo)
         print(f"peak memory, 1 process: {rss:.0f} MB ({lines} findings)", flush=True)
-        runs: dict[str, list[float]] = {"convert": [], "1": [], "2": []}
+        runs: dict[str, list[float]] = {"convert": [], "1": [], "2": [], "counted": []}
         for _ in range(args.repeat):  # interleaved, best of each: the machine is shared
             shutil.rmtree(folder / "out", ignore_errors=True)
             runs["convert"].append(wall(convert, repo)[0])
             runs["1"].append(wall([*lint, "--jobs", "1", "."], repo)[0])
             runs["2"].append(wall([*lint, "--jobs", "2", "."], repo)[0])
+            # with the summary line, whose fixable count makes every fix be built
+            runs["counted"].append(wall([a for a in lint if a != "-q"] + ["--jobs", "1", "."], repo)[0])
             print(f"convert {runs['convert'][-1]:.2f} s, lint 1 process {runs['1'][-1]:.2f} s, "
-                  f"2 processes {runs['2'][-1]:.2f} s", flush=True)
+                  f"2 processes {runs['2'][-1]:.2f} s, 1 process with the fixable count "
+                  f"{runs['counted'][-1]:.2f} s", flush=True)
         convert_s, one, two = min(runs["convert"]), min(runs["1"]), min(runs["2"])
+        counted = min(runs["counted"])
         print()
         print("| measurement (legacy repository) | value | target |")
         print("|---|---|---|")
         print(f"| files, size, findings | {args.files}, {size / 1e6:.1f} MB, {lines} | |")
         print(f"| convert --to json / lint, 1 process | {convert_s:.2f} s / {one:.2f} s | |")
         print(f"| lint, 1 process / convert --to json | {one / convert_s:.2f}x | <= 2x |")
+        print(f"| the same with the summary's fixable count (every fix built) | {counted / convert_s:.2f}x | |")
         print(f"| peak memory, 1 process | {rss:.0f} MB ({rss * 43e6 / size:.0f} MB scaled to 43 MB) | <= 400 MB at 43 MB |")
         print(f"| speed-up, 2 processes / 1 | {one / two:.2f}x | >= 1.7x |")
         print(f"| machine load (1-min average) | {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores | |")
@@ -286,6 +307,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--legacy", action="store_true",
                         help="the legacy repository of issue 15: lint against convert, peak memory, 2 processes")
+    parser.add_argument("--memory-only", action="store_true", help="with --legacy: measure only the peak memory")
     parser.add_argument("--files", type=int, default=None, help="default: 5,000 (legacy: 1,000)")
     parser.add_argument("--megabytes", type=float, default=None, help="default: 50 (legacy: 43)")
     parser.add_argument("--repeat", type=int, default=2, help="rounds of the repository measurements (best is kept)")
@@ -295,7 +317,10 @@ def main() -> None:
     if args.legacy:
         args.files = args.files or 1000
         args.megabytes = args.megabytes or 43.0
-        legacy_main(args)
+        if args.memory_only:
+            legacy_memory(args.files, args.megabytes)
+        else:
+            legacy_main(args)
         return
     args.files = args.files or 5000
     args.megabytes = args.megabytes or 50.0

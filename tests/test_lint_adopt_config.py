@@ -7,7 +7,7 @@ from __future__ import annotations
 import pytest
 from lint_support import BAD_ORDER, MISSPELT, lint, write
 
-from targetcurves.format_config import FormatConfig
+from targetcurves.settings.format import FormatConfig
 from targetcurves.lint.config import ConfigError, ConfigResolver
 
 
@@ -164,3 +164,20 @@ def test_config_resolver_refuses_a_cycle_directly(here):
     write(here, {"targetcurves.toml": 'extend = "targetcurves.toml"\n'})
     with pytest.raises(ConfigError, match="cycle"):
         ConfigResolver().for_folder(here)
+
+
+def test_format_reads_the_shared_settings_without_the_linter(tmp_path):
+    """The configuration lint and format share is targetcurves.settings: `format` imports no
+    part of the linter (issue 12)."""
+    import subprocess
+    import sys
+
+    write(tmp_path, {"a.curve": "input = { 0, 1 }\noutput = { 0, 1 }\n", "targetcurves.toml": "[format]\nindent = 2\n"})
+    probe = (
+        "import sys\nfrom targetcurves.cli import main\ncode = main(['format', '--check', '.'])\n"
+        "print(sorted(m for m in sys.modules if m.startswith('targetcurves.lint')))\nprint(code)\n"
+    )
+    done = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path, capture_output=True, text=True)
+    lines = done.stdout.splitlines()
+    assert lines[-2] == "[]", done.stdout + done.stderr
+    assert lines[-1] in ("0", "1")

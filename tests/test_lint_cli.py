@@ -12,10 +12,11 @@ import tempfile
 from pathlib import Path
 
 import pytest
-
 from lint_support import BAD_ORDER, GOOD, MISSPELT, lint, write
+
 from targetcurves.cli import main
-from targetcurves.lint import engine, files, runner
+from targetcurves.lint import engine, runner
+from targetcurves.settings import files
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -12,8 +12,8 @@ from hypothesis import strategies as st
 
 from lint_support import GOOD, lint, write
 from targetcurves.lint.config import ConfigResolver
-from targetcurves.lint.files import discover
-from targetcurves.lint.globs import Glob, GlobSet
+from targetcurves.settings.files import discover
+from targetcurves.settings.globs import Glob, GlobSet
 
 
 def found(root, *paths, **kwargs) -> list[str]:

@@ -10,7 +10,7 @@ import time
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from targetcurves.lint.globs import Glob, GlobSet, _Automaton, _expand_braces, glob_problem, glob_to_regex
+from targetcurves.settings.globs import Glob, GlobSet, _Automaton, _expand_braces, glob_problem, glob_to_regex
 
 PIECES = st.sampled_from(["a", "b", "/", "*", "**/", "?", "[ab]", "[!a]", ".", "{a,b}", "x"])
 PATHS = st.text(alphabet="ab/x.", max_size=14)

@@ -46,8 +46,8 @@ class _Outcome:
 
 
 def run(args) -> int:
-    from ..format_config import FormatConfig, FormatConfigError
-    from ..lint.config import ConfigError, ConfigResolver
+    from ..settings.format import FormatConfig, FormatConfigError
+    from ..settings.project import ConfigError, ConfigResolver
 
     overrides = {}
     if args.line_length is not None:
@@ -65,7 +65,7 @@ def run(args) -> int:
         if stdin:
             name = args.stdin_filename or "<stdin>"
             return _run_stdin(name, formats.for_file(args.stdin_filename or "stdin"), args)
-        from ..lint.files import discover
+        from ..settings.files import discover
 
         found = discover(args.paths, resolver, force_exclude=args.force_exclude or None)
         mode = "diff" if args.diff else "check" if args.check else "write"

@@ -115,7 +115,7 @@ def _colour(stream, choice: str = "auto") -> bool:
 def _split_config(values: list[str] | None) -> tuple[str | None, dict]:
     """--config values: one configuration file, and settings in TOML (`key = value`), as ruff
     reads them: an existing file is a file, anything else must be a setting."""
-    from ..lint.config import ConfigError, parse_override
+    from ..settings.project import ConfigError, parse_override
 
     path = None
     settings: dict = {}
@@ -312,7 +312,7 @@ def _write(report, fmt: str, stream, args, output) -> None:
 
 def _show_files(paths, options) -> int:
     from ..lint.config import ConfigResolver
-    from ..lint.files import discover
+    from ..settings.files import discover
 
     resolver = ConfigResolver(config=options.config, isolated=options.isolated, overrides=options.overrides)
     found = discover(paths, resolver, force_exclude=options.force_exclude, respect_gitignore=options.respect_gitignore)

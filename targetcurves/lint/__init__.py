@@ -5,7 +5,8 @@ fixes and output formats. The rules themselves live in `targetcurves.rules`.
     report = lint_paths(["assets/"], LintOptions(fix=True))
     for finding in report.findings: ...
 
-Modules: `config` (settings files), `files` (which files), `engine` (one file), `noqa`
+Modules: `config` (the rule settings, over targetcurves.settings: configuration files and
+which files to lint), `engine` (one file), `noqa`
 (suppression), `fixes` (--fix), `cache`, `parallel`, `runner` (many files), `output` (formats).
 """
 
@@ -13,8 +14,8 @@ from __future__ import annotations
 
 import importlib
 
-# Loaded on first use: `targetcurves format` imports lint.config and lint.files only, and
-# should not pay for the runner and the rules at start-up.
+# Loaded on first use: importing the package should not pay for the runner and the rules.
+# (`targetcurves format` does not import the linter at all: its settings are targetcurves.settings.)
 _EXPORTS = {
     "ConfigError": "config",
     "Finding": "findings",

@@ -17,7 +17,7 @@ from ..loader import find_project_root
 from . import registry
 from .config import ConfigResolver
 from .engine import FileResult
-from .files import discover
+from ..settings.files import discover
 from .findings import Finding
 from .parallel import default_jobs, lint_files
 
@@ -150,7 +150,7 @@ def lint_stdin(data: bytes, filename: str | None = None, options: LintOptions | 
     settings = resolver.for_file(filename) if filename else resolver.for_folder(resolver.cwd)
     forced = settings.force_exclude if options.force_exclude is None else options.force_exclude
     if filename and forced:
-        from .files import is_excluded
+        from ..settings.files import is_excluded
 
         if is_excluded(os.path.abspath(filename), settings):
             return LintReport([], [FileResult(display)], resolver)

@@ -14,8 +14,8 @@ import threading
 from collections.abc import Callable, Iterable
 from typing import TextIO
 
-from .config import CONFIG_NAMES, DEFAULT_INCLUDE
-from .globs import GlobSet
+from ..settings.globs import GlobSet
+from ..settings.project import CONFIG_NAMES, DEFAULT_INCLUDE
 
 _RELEVANT = GlobSet([*DEFAULT_INCLUDE, *CONFIG_NAMES, ".gitignore"])
 

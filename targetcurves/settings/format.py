@@ -1,8 +1,8 @@
 """The formatter's settings: `[tool.targetcurves.format]` in pyproject.toml, `[format]` in a
 targetcurves.toml (as ruff has `[tool.ruff.format]` and `[format]` in ruff.toml).
 
-Which file governs a folder, and reading it, is the linter's business (targetcurves/lint/
-config.py: the closest configuration file upward); this module checks its format section:
+Which file governs a folder, and reading it, is settings/project.py's (the closest
+configuration file upward, `extend`); this module checks its format section:
 
     [tool.targetcurves.format]
     indent = "tab"        # or a number of spaces: indent = 4
@@ -14,7 +14,7 @@ from __future__ import annotations
 import difflib
 from pathlib import Path
 
-from .format import DEFAULT_OPTIONS, FormatOptions
+from ..format import DEFAULT_OPTIONS, FormatOptions
 
 SETTINGS = ("indent", "line-length")
 
@@ -53,8 +53,9 @@ def _indent(value, where: str) -> str:
 
 
 class FormatConfig:
-    """The format options for each file: the format section of the configuration file the
-    linter's resolver finds for it (read once each), with the command line's settings over it."""
+    """The format options for each file: the format sections of the configuration file the
+    project's resolver finds for it and of the files it extends (read once each), with the
+    command line's settings over them."""
 
     def __init__(self, resolver, overrides: dict | None = None):
         self.resolver = resolver

@@ -19,11 +19,9 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, field
-from pathlib import Path
 
-from .config import ConfigResolver, Settings
 from .globs import Glob
-
+from .project import ConfigResolver, ProjectSettings
 
 NEVER_SEARCHED = frozenset({".git", ".hg", ".svn", ".targetcurves_cache"})
 
@@ -31,7 +29,7 @@ NEVER_SEARCHED = frozenset({".git", ".hg", ".svn", ".targetcurves_cache"})
 @dataclass
 class Discovered:
     #: (path as shown, its settings), in a stable order, each file once
-    files: list[tuple[str, Settings]] = field(default_factory=list)
+    files: list[tuple[str, ProjectSettings]] = field(default_factory=list)
     #: (path, message) of paths that could not be read
     problems: list[tuple[str, str]] = field(default_factory=list)
 
@@ -113,14 +111,14 @@ def _work_tree(folder: str) -> str | None:
         current = parent
 
 
-def _relative(path: str, settings: Settings) -> str | None:
+def _relative(path: str, settings: ProjectSettings) -> str | None:
     base = str(settings.base)
     if path.startswith(base + os.sep):
         return path[len(base) + 1 :].replace(os.sep, "/")
     return None
 
 
-def is_excluded(path: str, settings: Settings) -> bool:
+def is_excluded(path: str, settings: ProjectSettings) -> bool:
     """Is a path, or a folder above it, excluded by the settings (for `--force-exclude`)?"""
     parts, inside = settings.relative_parts(path)
     return settings.globs("exclude").matches_path(parts, inside, os.path.isdir(path))
@@ -140,7 +138,7 @@ def discover(paths, resolver: ConfigResolver, *, force_exclude: bool | None = No
             return absolute[len(cwd) + 1 :]
         return absolute if os.path.isabs(given) else os.path.normpath(given)
 
-    def add(absolute: str, display: str, settings: Settings) -> None:
+    def add(absolute: str, display: str, settings: ProjectSettings) -> None:
         if absolute not in seen:
             seen.add(absolute)
             found.files.append((display, settings))
