@@ -108,11 +108,14 @@ def check_text(data: bytes | str, path: str, settings: Settings, *, fixes: bool 
         if registry.UNUSED_NOQA in enabled:
             kept += suppressions.unused(top, enabled)
     findings = []
+    notes: dict[tuple[str, ...], tuple[str, ...]] = {}  # one tuple per curve, not per finding
     for diagnostic in kept:
         code = diagnostic.code
         rule = registry.info(code)
         severity = settings.severity.get(code, diagnostic.severity or rule.severity)
-        findings.append(Finding.from_diagnostic(diagnostic, diagnostic.name or rule.name, severity))
+        finding = Finding.from_diagnostic(diagnostic, diagnostic.name or rule.name, severity)
+        finding.notes = notes.setdefault(finding.notes, finding.notes)
+        findings.append(finding)
     findings.sort(key=Finding.sort_key)
     return Checked(loaded, kept, findings)
 

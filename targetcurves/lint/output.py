@@ -67,21 +67,33 @@ class _Paint:
 
 
 class SourceCache:
-    """The text of files, read again to show their lines (None when it cannot be read)."""
+    """The text of files, read again to show their lines (None when it cannot be read).
+
+    Only the last few files read are kept: findings come sorted by file, and a run over a
+    big repository should not hold every file's text at once."""
+
+    KEPT = 8
 
     def __init__(self, known: dict[str, SourceFile] | None = None):
         #: `known`: texts not to read from disk (standard input), by the path findings give
-        self._sources: dict[str, SourceFile | None] = dict(known or {})
+        self._known: dict[str, SourceFile] = dict(known or {})
+        self._sources: dict[str, SourceFile | None] = {}
 
     def get(self, path: str) -> SourceFile | None:
-        if path not in self._sources:
-            try:
-                with open(path, "rb") as handle:
-                    text, has_bom = decode(handle.read())
-                self._sources[path] = SourceFile(text, path, has_bom=has_bom)
-            except (OSError, DecodeError):
-                self._sources[path] = None
-        return self._sources[path]
+        if path in self._known:
+            return self._known[path]
+        if path in self._sources:
+            return self._sources[path]
+        try:
+            with open(path, "rb") as handle:
+                text, has_bom = decode(handle.read())
+            found: SourceFile | None = SourceFile(text, path, has_bom=has_bom)
+        except (OSError, DecodeError):
+            found = None
+        if len(self._sources) >= self.KEPT:
+            del self._sources[next(iter(self._sources))]
+        self._sources[path] = found
+        return found
 
 
 def _fixable(finding: Finding, unsafe: bool) -> bool:
@@ -91,9 +103,14 @@ def _fixable(finding: Finding, unsafe: bool) -> bool:
 def render_full(findings: list[Finding], *, unsafe: bool = False, color: bool = False,
                 sources: dict[str, SourceFile] | None = None) -> str:
     """`sources`: the texts of files not to read again from disk (standard input)."""
+    return "".join(stream_full(findings, unsafe=unsafe, color=color, sources=sources))
+
+
+def stream_full(findings, *, unsafe: bool = False, color: bool = False,
+                sources: dict[str, SourceFile] | None = None):
+    """The full view, one finding's block at a time."""
     paint = _Paint(color)
     texts = SourceCache(sources)
-    blocks = []
     for finding in findings:
         tone = "red" if finding.severity == "error" else "yellow"
         marker = paint("[*] ", "cyan") if _fixable(finding, unsafe) else ""
@@ -120,8 +137,7 @@ def render_full(findings: list[Finding], *, unsafe: bool = False, color: bool = 
         if extra and diagnostic.span is not None:
             lines.append(paint(excerpt[0], "blue"))
         lines += extra
-        blocks.append("\n".join(lines))
-    return "".join(block + "\n\n" for block in blocks)
+        yield "\n".join(lines) + "\n\n"
 
 
 def render_concise(findings: list[Finding], *, color: bool = False) -> str:
@@ -411,14 +427,17 @@ def render_pylint(findings: list[Finding]) -> str:
 
 
 #: the formats whose text is a concatenation of one piece per finding, written as they come
-STREAMED = ("concise", "github", "pylint", "json")
+STREAMED = ("full", "concise", "github", "pylint", "json")
 
 
 def write(findings, output_format: str, stream: TextIO, *, unsafe: bool = False, color: bool = False,
           successful: bool = True, sources: dict[str, SourceFile] | None = None, docs_url: str | None = None) -> None:
     """Write the findings in a format to `stream`; the formats in STREAMED take any iterable
     and write piece by piece, the others need the list."""
-    if output_format == "concise":
+    if output_format == "full":
+        for block in stream_full(findings, unsafe=unsafe, color=color, sources=sources):
+            stream.write(block)
+    elif output_format == "concise":
         for f in findings:
             stream.write(render_concise([f], color=color))
     elif output_format == "github":

@@ -45,6 +45,9 @@ def expand(data: tuple) -> FileResult:
     result = FileResult.__new__(FileResult)
     result.__dict__.update(zip(_FIELDS, data, strict=True))
     result.findings = [Finding.from_record(record) for record in result.findings]
+    notes: dict[tuple[str, ...], tuple[str, ...]] = {}  # one tuple per curve, not per finding
+    for finding in result.findings:
+        finding.notes = notes.setdefault(finding.notes, finding.notes)
     return result
 
 
