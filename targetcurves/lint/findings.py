@@ -122,7 +122,9 @@ class Finding:
     def sort_key(self) -> tuple:
         return (self.path, self.line, self.column, self.code, self.message)
 
-    def identity(self) -> tuple:
-        """Two findings with the same identity are one (a file included by several files)."""
-        return (self.code, os.path.normpath(os.path.abspath(self.path)), self.start, self.end, self.message)
+    def identity(self, absolute: str | None = None) -> tuple:
+        """Two findings with the same identity are one (a file included by several files).
+        `absolute`: the finding's path made absolute, when the caller knows it."""
+        where = absolute if absolute is not None else os.path.normpath(os.path.abspath(self.path))
+        return (self.code, where, self.start, self.end, self.message)
 

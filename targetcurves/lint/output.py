@@ -142,12 +142,12 @@ def stream_full(findings, *, unsafe: bool = False, color: bool = False,
 
 def render_concise(findings: list[Finding], *, color: bool = False) -> str:
     paint = _Paint(color)
-    lines = []
-    for f in findings:
-        tone = "red" if f.severity == "error" else "yellow"
-        where = f"{paint(_shown_path(f.path), 'bold')}:{f.line}:{f.column}"
-        lines.append(f"{where}: {paint(f.code, 'bold', tone)} {f.message}")
-    return "".join(line + "\n" for line in lines)
+    return "".join(_concise_line(f, paint) + "\n" for f in findings)
+
+
+def _concise_line(f: Finding, paint: _Paint) -> str:
+    tone = "red" if f.severity == "error" else "yellow"
+    return f"{paint(_shown_path(f.path), 'bold')}:{f.line}:{f.column}: {paint(f.code, 'bold', tone)} {f.message}"
 
 
 def _location(line: int, column: int) -> dict:
@@ -438,8 +438,9 @@ def write(findings, output_format: str, stream: TextIO, *, unsafe: bool = False,
         for block in stream_full(findings, unsafe=unsafe, color=color, sources=sources):
             stream.write(block)
     elif output_format == "concise":
+        paint = _Paint(color)
         for f in findings:
-            stream.write(render_concise([f], color=color))
+            stream.write(_concise_line(f, paint) + "\n")
     elif output_format == "github":
         for f in findings:
             stream.write(render_github([f]))

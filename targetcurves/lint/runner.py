@@ -14,10 +14,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..loader import find_project_root
+from ..settings.files import discover
 from . import registry
 from .config import ConfigResolver
 from .engine import FileResult
-from ..settings.files import discover
 from .findings import Finding
 from .parallel import default_jobs, lint_files
 
@@ -165,13 +165,21 @@ def _merge(results: list[FileResult], absolute: list[str], fixing: bool, unsafe:
     linted = set(absolute)
     seen: set[tuple] = set()
     merged = []
+    places: dict[str, str] = {}  # path -> its absolute form, worked out once per file
+
+    def place(path: str) -> str:
+        found = places.get(path)
+        if found is None:
+            found = places[path] = os.path.normpath(os.path.abspath(path))
+        return found
+
     for result, top in zip(results, absolute):
         for finding in result.findings:
             if fixing and finding.fix is not None and finding.fix.applies(unsafe):
-                where = os.path.abspath(finding.path)
+                where = place(finding.path)
                 if where != top and where in linted:
                     continue
-            identity = finding.identity()
+            identity = finding.identity(place(finding.path))
             if identity not in seen:
                 seen.add(identity)
                 merged.append(finding)
