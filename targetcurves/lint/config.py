@@ -1,11 +1,7 @@
-"""Lint configuration: `[tool.targetcurves]` in pyproject.toml, or a targetcurves.toml.
-
-Found like ruff finds its own: for each linted file, the closest configuration file in its
-folder or above wins (in one folder, targetcurves.toml before pyproject.toml; a pyproject.toml
-without `[tool.targetcurves]` does not count). Relative paths and globs in a file are relative
-to its folder. `--config PATH` uses one file for everything, its paths relative to the current
-folder (as ruff does); `--isolated` reads no file. Options given on the command line form a
-second layer over the file's (see registry.resolve_selection).
+"""The linter's own settings, over the project's configuration (targetcurves/settings/):
+rule selection (`select`, `extend-select`, `ignore`), `severity` and `per-file-ignores`,
+checked against the rules and resolved as ruff resolves them (see registry.resolve_selection).
+Which file governs which folder, `extend`, files and excludes are settings/project.py's.
 """
 
 from __future__ import annotations
@@ -13,88 +9,29 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
-import os
-from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
-from . import registry
-from .globs import GlobSet
-
-CONFIG_NAMES = ("targetcurves.toml", "pyproject.toml")
-DEFAULT_INCLUDE = ("*.graphics", "*.particles", "*.curve", "*.curves")
-#: As ruff's: folders of tools and environments, never assets.
-DEFAULT_EXCLUDE = (
-    ".bzr", ".direnv", ".eggs", ".git", ".git-rewrite", ".hg", ".mypy_cache", ".nox", ".pytest_cache",
-    ".ruff_cache", ".svn", ".targetcurves_cache", ".tox", ".venv", ".vscode", "__pycache__",
-    "__pypackages__", "_build", "buck-out", "build", "dist", "node_modules", "site-packages", "venv",
+from ..settings.project import (
+    ConfigError,
+    Options,
+    ProjectSettings,
+    _close,
+    build_settings,
+    check_options,
 )
-OUTPUT_FORMATS = ("full", "concise", "json", "sarif", "github")
+from ..settings.project import ConfigResolver as ProjectResolver
+from . import registry
 
-_LISTS = ("select", "extend-select", "ignore", "include", "extend-include", "exclude", "extend-exclude", "include-roots")
-_TABLES = ("per-file-ignores", "extend-per-file-ignores", "severity")
-_BOOLS = ("allow-outside-roots", "respect-gitignore", "force-exclude")
-_STRINGS = ("output-format", "cache-dir")
-#: the formatter's section, `[tool.targetcurves.format]` (targetcurves/format_config.py checks it)
-_SECTIONS = ("format",)
-SETTINGS = _LISTS + _TABLES + _BOOLS + _STRINGS + _SECTIONS
+__all__ = ["ConfigError", "ConfigResolver", "Options", "Settings", "build_settings", "shown_settings"]
+
 _SELECTOR_SETTINGS = ("select", "extend-select", "ignore")
 
 
-class ConfigError(Exception):
-    """A configuration that cannot be used; the message names the file and the setting."""
-
-
-@dataclass(frozen=True)
-class Options:
-    """Settings as written (kebab-case keys), checked, from one source."""
-
-    values: dict
-    source: str  # the file, or "the command line"
-
-    def get(self, key, default=None):
-        return self.values.get(key, default)
-
-
-def _close(word: str, choices) -> str:
-    import difflib
-
-    match = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
-    return f" (did you mean `{match[0]}`?)" if match else ""
-
-
-def check_options(values: dict, source: str, section: str) -> Options:
-    """Check names and types of settings; raise ConfigError naming the file and setting."""
+def check_lint_options(values: dict[str, Any], source: str, section: str) -> Options:
+    """The project's checks, then the rule settings' selectors and severities."""
+    options = check_options(values, source, section)
     where = f"{source}: " if source else ""
-    for key, value in values.items():
-        if key == "format" and source and isinstance(value, dict):
-            continue  # the formatter's section: checked by targetcurves.format_config
-        if key not in SETTINGS:
-            hint = _close(key.replace("_", "-"), SETTINGS)
-            raise ConfigError(f"{where}unknown setting `{key}` in {section}{hint}")
-        if key in _LISTS:
-            if not (isinstance(value, list) and all(isinstance(v, str) for v in value)):
-                raise ConfigError(f"{where}`{key}` in {section} must be a list of strings")
-        elif key in _BOOLS:
-            if not isinstance(value, bool):
-                raise ConfigError(f"{where}`{key}` in {section} must be true or false")
-        elif key in _STRINGS:
-            if not isinstance(value, str):
-                raise ConfigError(f"{where}`{key}` in {section} must be a string")
-        elif key == "format":
-            _check_format_section(value, where, section)
-        elif key == "severity":
-            if not isinstance(value, dict):
-                raise ConfigError(f"{where}`severity` in {section} must be a table of rule = \"error\" or \"warning\"")
-            for rule, level in value.items():
-                if level not in registry.SEVERITIES:
-                    raise ConfigError(
-                        f"{where}severity of `{rule}` in {section} must be \"error\" or \"warning\", not {level!r}"
-                    )
-        else:  # per-file-ignores
-            if not (isinstance(value, dict) and all(
-                isinstance(v, list) and all(isinstance(c, str) for c in v) for v in value.values()
-            )):
-                raise ConfigError(f"{where}`{key}` in {section} must be a table of glob = [codes]")
     for key in _SELECTOR_SETTINGS:
         for selector in values.get(key, ()):
             _check_selector(selector, f"{where}`{key}` in {section}")
@@ -102,20 +39,11 @@ def check_options(values: dict, source: str, section: str) -> Options:
         for pattern, codes in values.get(key, {}).items():
             for selector in codes:
                 _check_selector(selector, f"{where}`{key}` ({pattern!r}) in {section}")
-    for selector in values.get("severity", {}):
-        _check_selector(selector, f"{where}`severity` in {section}")
-    if "output-format" in values and values["output-format"] not in OUTPUT_FORMATS:
-        raise ConfigError(
-            f"{where}`output-format` in {section} must be one of {', '.join(OUTPUT_FORMATS)}, not {values['output-format']!r}"
-        )
-    return Options(dict(values), source)
-
-
-def _check_format_section(value, where: str, section: str) -> None:
-    # What is inside is the formatter's to check (targetcurves format names the file and the
-    # setting too); importing it here would cost every lint run the formatter's start-up.
-    if not isinstance(value, dict):
-        raise ConfigError(f"{where}`format` in {section} must be a table")
+    for rule, level in values.get("severity", {}).items():
+        if level not in registry.SEVERITIES:
+            raise ConfigError(f'{where}severity of `{rule}` in {section} must be "error" or "warning", not {level!r}')
+        _check_selector(rule, f"{where}`severity` in {section}")
+    return options
 
 
 def _check_selector(selector: str, where: str) -> None:
@@ -126,54 +54,13 @@ def _check_selector(selector: str, where: str) -> None:
         raise ConfigError(f"{where}: unknown rule or prefix `{selector}`{_close(selector, known)}") from None
 
 
-def read_config_file(path: Path) -> Options | None:
-    """The settings of a configuration file; None for a pyproject.toml without our section."""
-    import tomllib
-
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as error:
-        raise ConfigError(f"{path}: cannot read the configuration: {error.strerror or error}") from None
-    except UnicodeDecodeError as error:
-        raise ConfigError(f"{path}: the configuration is not UTF-8 ({error.reason} at byte {error.start})") from None
-    except tomllib.TOMLDecodeError as error:
-        raise ConfigError(f"{path}: invalid TOML: {error}") from None
-    if path.name == "pyproject.toml":
-        tool = data.get("tool", {})
-        if not isinstance(tool, dict) or "targetcurves" not in tool:
-            return None
-        section = tool["targetcurves"]
-        if not isinstance(section, dict):
-            raise ConfigError(f"{path}: `tool.targetcurves` must be a table")
-        return check_options(section, str(path), "[tool.targetcurves]")
-    return check_options(data, str(path), "the file")
-
-
-@dataclass(eq=False)
-class Settings:
-    """What governs the linting of the files under one configuration."""
-
-    config: str | None
-    #: relative paths and globs resolve against this folder
-    base: Path
-    #: (selection layers, severity selectors, per-file-ignores) as written: resolved against
-    #: the rules only when a lint asks (`targetcurves format` shares these settings and should
-    #: not import every rule at start-up)
-    rule_settings: tuple
-    include: tuple[str, ...]
-    exclude: tuple[str, ...]
-    include_roots: tuple[str, ...]
-    allow_outside_roots: bool
-    respect_gitignore: bool
-    force_exclude: bool
-    output_format: str | None = None
-    cache_dir: str | None = None
-    _enabled_for: dict = field(default_factory=dict, repr=False)
-    _globs: dict = field(default_factory=dict, repr=False)
+class Settings(ProjectSettings):
+    """The project's settings for one configuration, with the rules they enable (resolved
+    against the rules only when a lint asks)."""
 
     @functools.cached_property
     def enabled(self) -> frozenset[str]:
-        return registry.resolve_selection(self.rule_settings[0])
+        return registry.resolve_selection([registry.SelectionLayer(*layer) for layer in self.rule_settings[0]])
 
     @functools.cached_property
     def severity(self) -> dict[str, str]:
@@ -189,37 +76,11 @@ class Settings:
             resolved.append((pattern, frozenset(expanded)))
         return tuple(resolved)
 
-    def __getstate__(self):  # compiled globs and memos are rebuilt on the other side
-        state = dict(self.__dict__)
-        state["_enabled_for"] = {}
-        state["_globs"] = {}
-        return state
-
-    def globs(self, which: str) -> GlobSet:
-        found = self._globs.get(which)
-        if found is None:
-            if which == "include":
-                found = GlobSet(self.include)
-            elif which == "exclude":
-                found = GlobSet(self.exclude)
-            else:
-                found = GlobSet([which])
-            self._globs[which] = found
-        return found
-
-    def relative_parts(self, path: str | Path) -> tuple[list[str], bool]:
-        """(names from `base` down to path, True) or (all the names of path, False)."""
-        absolute = os.path.abspath(path)
-        base = str(self.base)
-        relative = os.path.relpath(absolute, base) if absolute.startswith(base) else ""
-        if relative and not relative.startswith(".."):
-            return relative.replace(os.sep, "/").split("/"), True
-        return [p for p in absolute.replace(os.sep, "/").split("/") if p], False
-
     def enabled_for(self, path: str) -> frozenset[str]:
         """The codes enabled for a file, after per-file-ignores (matched to its path relative
         to the configuration's folder, or to its name; `!glob` matches the files that don't)."""
-        found = self._enabled_for.get(path)
+        key = ("enabled", path)
+        found = self._memo.get(key)
         if found is None:
             found = self.enabled
             if self.per_file_ignores:
@@ -229,15 +90,15 @@ class Settings:
                     hit = self.globs(pattern[1:] if negated else pattern).matches_path(parts, inside)
                     if hit != negated:
                         found = found - (codes - registry.ALWAYS_ON)
-            self._enabled_for[path] = found
+            self._memo[key] = found
         return found
 
     @property
     def fingerprint(self) -> str:
         """What a cached result depends on, as a digest."""
-        found = self._globs.get("<fingerprint>")
+        found = self._memo.get("fingerprint")
         if found is None:
-            found = self._globs["<fingerprint>"] = self._digest()
+            found = self._memo["fingerprint"] = self._digest()
         return found
 
     def _digest(self) -> str:
@@ -252,146 +113,53 @@ class Settings:
         return hashlib.blake2b(json.dumps(data).encode(), digest_size=16).hexdigest()
 
 
-def build_settings(layers: list[Options], base: Path, config: str | None, cli_base: Path) -> Settings:
-    """Settings from the file's options (first layer, relative to `base`) and the command
-    line's (second layer, relative to `cli_base`)."""
-    selection = []
-    severity: dict[str, str] = {}
-    per_file: dict[str, list[str]] = {}
-    include = list(DEFAULT_INCLUDE)
-    exclude = list(DEFAULT_EXCLUDE)
-    include_roots: list[str] = []
-    flags = {"allow-outside-roots": False, "respect-gitignore": True, "force-exclude": False}
-    strings: dict[str, str | None] = {"output-format": None, "cache-dir": None}
-    for options, folder in zip(layers, [base, cli_base], strict=False):
-        get = options.get
-        selection.append(registry.SelectionLayer(
-            tuple(get("select")) if get("select") is not None else None,
-            tuple(get("extend-select", ())),
-            tuple(get("ignore", ())),
-        ))
-        severity.update(get("severity", {}))
-        if get("per-file-ignores") is not None:
-            per_file = dict(get("per-file-ignores"))
-        for pattern, codes in get("extend-per-file-ignores", {}).items():
-            per_file[pattern] = per_file.get(pattern, []) + list(codes)
-        if get("include") is not None:
-            include = list(get("include"))
-        include += get("extend-include", [])
-        if get("exclude") is not None:
-            exclude = list(get("exclude"))
-        exclude += get("extend-exclude", [])
-        include_roots += [str((folder / root).resolve()) for root in get("include-roots", [])]
-        for key in flags:
-            if get(key) is not None:
-                flags[key] = get(key)
-        for key in strings:
-            if get(key) is not None:
-                strings[key] = get(key) if key != "cache-dir" else str(folder / get(key))
-    return Settings(
-        config=config,
-        base=base,
-        rule_settings=(selection, severity, per_file),
-        include=tuple(include),
-        exclude=tuple(exclude),
-        include_roots=tuple(include_roots),
-        allow_outside_roots=flags["allow-outside-roots"],
-        respect_gitignore=flags["respect-gitignore"],
-        force_exclude=flags["force-exclude"],
-        output_format=strings["output-format"],
-        cache_dir=strings["cache-dir"],
-    )
+class ConfigResolver(ProjectResolver):
+    """The project's resolver, building the linter's Settings and checking rule settings."""
 
+    settings_class = Settings
 
-class ConfigResolver:
-    """Which settings govern which folder: the closest configuration file, found once per
-    folder; or one fixed configuration (`--config`, `--isolated`)."""
-
-    def __init__(self, *, config: str | Path | None = None, isolated: bool = False,
-                 overrides: dict | None = None, cwd: Path | None = None):
-        self.cwd = Path(os.path.abspath(cwd or os.getcwd()))
-        self.overrides = check_options(dict(overrides or {}), "", "the command-line options")
-        self._by_folder: dict[Path, Settings] = {}
-        self._by_file: dict[Path, Settings] = {}
-        self._found: dict[Path, Path | None] = {}
-        self._read: dict[Path, Options | None] = {}
-        self._fixed: Settings | None = None
-        if isolated:
-            self._fixed = self._build(Options({}, ""), self.cwd, None)
-        elif config is not None:
-            path = Path(config)
-            if not path.is_file():
-                raise ConfigError(f"{config}: the configuration file does not exist")
-            options = read_config_file(path)
-            if options is None:  # a pyproject.toml without our section, given on purpose
-                options = Options({}, str(path))
-            self._fixed = self._build(options, self.cwd, str(path))
-
-    def _build(self, options: Options, base: Path, config: str | None) -> Settings:
-        return build_settings([options, self.overrides], base, config, self.cwd)
-
-    def find_config(self, folder: Path) -> Path | None:
-        """The closest configuration file at or above `folder`."""
-        chain = []
-        current = folder
-        result = None
-        while True:
-            if current in self._found:
-                result = self._found[current]
-                break
-            chain.append(current)
-            hit = self._config_in(current)
-            if hit is not None:
-                result = hit
-                break
-            if current.parent == current:
-                break
-            current = current.parent
-        for visited in chain:
-            self._found[visited] = result
-        return result
-
-    def _config_in(self, folder: Path) -> Path | None:
-        for name in CONFIG_NAMES:
-            candidate = folder / name
-            if candidate.is_file():
-                if name == "pyproject.toml" and self.read(candidate) is None:
-                    continue
-                return candidate
-        return None
-
-    def read(self, path: Path) -> Options | None:
-        if path not in self._read:
-            self._read[path] = read_config_file(path)
-        return self._read[path]
+    def check(self, values: dict[str, Any], source: str, section: str) -> Options:
+        return check_lint_options(values, source, section)
 
     def for_folder(self, folder: str | Path) -> Settings:
-        """The settings for the files in `folder`."""
-        if self._fixed is not None:
-            return self._fixed
-        folder = Path(os.path.abspath(folder))
-        settings = self._by_folder.get(folder)
-        if settings is None:
-            config = self.find_config(folder)
-            if config is None:
-                key = Path("")
-                settings = self._by_file.get(key)
-                if settings is None:
-                    settings = self._by_file[key] = self._build(Options({}, ""), self.cwd, None)
-            else:
-                settings = self._by_file.get(config)
-                if settings is None:
-                    options = self.read(config)
-                    assert options is not None  # found because it holds our settings
-                    settings = self._by_file[config] = self._build(options, config.parent, str(config))
-            self._by_folder[folder] = settings
-        return settings
+        return super().for_folder(folder)  # type: ignore[return-value]  # settings_class
 
     def for_file(self, path: str | Path) -> Settings:
-        return self.for_folder(os.path.dirname(os.path.abspath(path)))
+        return super().for_file(path)  # type: ignore[return-value]
 
     @property
     def root(self) -> Settings:
-        """The settings for the current folder: they decide the run's own options (output
-        format, cache folder), as ruff takes them from the configuration of the project root."""
-        return self.for_folder(self.cwd)
+        return super().root  # type: ignore[return-value]
+
+
+def shown_settings(settings: Settings) -> list[tuple[str, object, str]]:
+    """(setting, value as resolved, where it comes from) for `--show-settings`."""
+    rows: list[tuple[str, object, str]] = [
+        ("configuration", settings.config, "found upward" if settings.config else "none found"),
+        ("extends", list(settings.chain[:-1]) if settings.config else [], "extend"),
+        ("base", str(settings.base), "the configuration's folder" if settings.config else "the current folder"),
+    ]
+
+    def origin(*keys: str) -> str:
+        found = [settings.origins[k] for k in keys if k in settings.origins]
+        return found[-1] if found else "default"
+
+    rows += [
+        ("select (enabled rules)", sorted(settings.enabled), origin("select", "extend-select", "ignore")),
+        ("severity", dict(sorted(settings.severity.items())), origin("severity")),
+        (
+            "per-file-ignores",
+            {p: sorted(c) for p, c in settings.per_file_ignores},
+            origin("per-file-ignores", "extend-per-file-ignores"),
+        ),
+        ("include", list(settings.include), origin("include", "extend-include")),
+        ("exclude", list(settings.exclude), origin("exclude", "extend-exclude")),
+        ("include-roots", list(settings.include_roots), origin("include-roots")),
+        ("allow-outside-roots", settings.allow_outside_roots, origin("allow-outside-roots")),
+        ("respect-gitignore", settings.respect_gitignore, origin("respect-gitignore")),
+        ("force-exclude", settings.force_exclude, origin("force-exclude")),
+        ("output-format", settings.output_format or "full", origin("output-format")),
+        ("cache-dir", settings.cache_dir, origin("cache-dir")),
+        ("docs-url", settings.docs_url, origin("docs-url")),
+    ]
+    return rows

@@ -44,15 +44,18 @@ def _rule_check() -> tuple[Callable[..., list[Diagnostic]], frozenset[str]]:
     return check, frozenset(rule.code for rule in all_rules())
 
 
-def check_text(data: bytes | str, path: str, settings: Settings, protected: frozenset = frozenset()) -> Checked:
+def check_text(data: bytes | str, path: str, settings: Settings, protected: frozenset = frozenset(), *,
+               fixes: bool = True) -> Checked:
     """Lint the text of the file at `path` (its includes are read from disk); `protected`:
-    noqa directives other files of the run used (Suppressions.unused)."""
+    noqa directives other files of the run used (Suppressions.unused). Without `fixes`, the
+    findings carry no fix: the rules do not build the fixes that cost (TC114's)."""
     loader = Loader(settings.include_roots, None, settings.allow_outside_roots)
     loaded = loader.loads(data, path)
     diagnostics = list(loaded.errors) + list(loaded.notes)
     check, known = _rule_check()
     # only the rules that can report here (per-file-ignores only take codes away)
-    diagnostics += check(loaded, sorted(known & settings.enabled))
+    codes = sorted(known & settings.enabled)
+    diagnostics += check(loaded, codes) if fixes else check(loaded, codes, lazy_fixes=True)
     diagnostics = _unique(diagnostics)
     suppressions = Suppressions(loaded.documents)
     kept = []
@@ -67,13 +70,15 @@ def check_text(data: bytes | str, path: str, settings: Settings, protected: froz
         enabled = settings.enabled_for(path)
         if registry.UNUSED_NOQA in enabled:
             kept += suppressions.unused(top, enabled, protected)
-    sources = {real: document.source for real, document in loaded.documents.items()}
     findings = []
+    notes: dict[tuple[str, ...], tuple[str, ...]] = {}  # one tuple per curve, not per finding
     for diagnostic in kept:
         code = diagnostic.code
         rule = registry.info(code)
         severity = settings.severity.get(code, diagnostic.severity or rule.severity)
-        findings.append(Finding.from_diagnostic(diagnostic, diagnostic.name or rule.name, severity, sources))
+        finding = Finding.from_diagnostic(diagnostic, diagnostic.name or rule.name, severity)
+        finding.notes = notes.setdefault(finding.notes, finding.notes)
+        findings.append(finding)
     findings.sort(key=Finding.sort_key)
     return Checked(loaded, kept, findings, suppressions.used_elsewhere(top) if top is not None else [])
 
@@ -100,8 +105,9 @@ def read_error(path: str, error: OSError) -> Finding:
 
 def lint_file(path: str, settings: Settings, *, fix: bool = False, unsafe: bool = False,
               diff: bool = False, protected: frozenset = frozenset(),
-              deferred: frozenset = frozenset()) -> FileResult:
-    """Lint (and with `fix` or `diff`, fix) one file. Never raises for bad input."""
+              deferred: frozenset = frozenset(), fixes: bool = True) -> FileResult:
+    """Lint (and with `fix` or `diff`, fix) one file. Never raises for bad input. `fixes`:
+    whether the findings carry their fixes (always with `fix` or `diff`)."""
     result = FileResult(path)
     try:
         data, result.stamp = read_stamped(path)
@@ -110,7 +116,8 @@ def lint_file(path: str, settings: Settings, *, fix: bool = False, unsafe: bool 
         return result
     result.content_hash = content_hash(data)
     checked = _check(data, path, settings, result, fix=fix, unsafe=unsafe, diff=diff,
-                     output="diff" if diff else "write", protected=protected, deferred=deferred)
+                     output="diff" if diff else "write", protected=protected, deferred=deferred,
+                     fixes=fixes or fix or diff)
     if checked is None:
         return result
     result.dependencies = _dependencies(checked.loaded)
@@ -141,10 +148,10 @@ def lint_text(data: bytes, path: str, settings: Settings, *, fix: bool = False, 
 
 def _check(data: bytes, path: str, settings: Settings, result: FileResult, *, fix: bool, unsafe: bool,
            diff: bool, output: str, protected: frozenset = frozenset(),
-           deferred: frozenset = frozenset()) -> Checked | None:
+           deferred: frozenset = frozenset(), fixes: bool = True) -> Checked | None:
     """Check (and fix) `data` into `result`; None after an internal error (recorded there)."""
     try:
-        checked = check_text(data, path, settings, protected)
+        checked = check_text(data, path, settings, protected, fixes=fixes)
         if fix or diff:
             from .fixes import fix_file
 

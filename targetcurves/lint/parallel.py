@@ -12,6 +12,7 @@ import os
 import sys
 
 from .engine import lint_file
+from .findings import Finding
 from .results import FileResult
 
 _state: dict = {}
@@ -29,9 +30,30 @@ def _initialise(settings_table, flags) -> None:
     _state["flags"] = flags
 
 
-def _lint_task(task) -> FileResult:
+def _lint_task(task) -> tuple:
     index, path = task
-    return lint_file(path, _state["settings"][index], **_state["flags"])
+    return compact(lint_file(path, _state["settings"][index], **_state["flags"]))
+
+
+def compact(result: FileResult) -> tuple:
+    """A result as plain lists and strings, for the pipe back to the parent: pickling them
+    costs a fraction of pickling a dataclass per finding, and the parent rebuilds findings
+    only as it needs them."""
+    return tuple([f.to_record() for f in result.findings] if name == "findings" else getattr(result, name)
+                 for name in _FIELDS)
+
+
+def expand(data: tuple) -> FileResult:
+    result = FileResult.__new__(FileResult)
+    result.__dict__.update(zip(_FIELDS, data, strict=True))
+    result.findings = [Finding.from_record(record) for record in result.findings]
+    notes: dict[tuple[str, ...], tuple[str, ...]] = {}  # one tuple per curve, not per finding
+    for finding in result.findings:
+        finding.notes = notes.setdefault(finding.notes, finding.notes)
+    return result
+
+
+_FIELDS = tuple(FileResult.__dataclass_fields__)
 
 
 def _warm_up() -> None:
@@ -50,13 +72,20 @@ def _warm_up() -> None:
 
 
 def lint_files(tasks, *, jobs: int, fix: bool = False, unsafe: bool = False, diff: bool = False,
-               protected: frozenset = frozenset(), deferred: frozenset = frozenset()) -> list[FileResult]:
-    """Lint (path, settings) tasks; results in the same order. `protected`, `deferred`: see
-    lint_file."""
-    flags = {"fix": fix, "unsafe": unsafe, "diff": diff, "protected": protected, "deferred": deferred}
+               protected: frozenset = frozenset(), deferred: frozenset = frozenset(),
+               fixes: bool = True, progress=None) -> list[FileResult]:
+    """Lint (path, settings) tasks; results in the same order. `protected`, `deferred`, `fixes`:
+    see lint_file. `progress(done, total, path)` is called after each."""
+    flags = {"fix": fix, "unsafe": unsafe, "diff": diff, "protected": protected, "deferred": deferred, "fixes": fixes}
     workers = min(jobs, len(tasks))
+    total = len(tasks)
     if workers <= 1:
-        return [lint_file(path, settings, **flags) for path, settings in tasks]
+        done = []
+        for path, settings in tasks:
+            done.append(lint_file(path, settings, **flags))
+            if progress is not None:
+                progress(len(done), total, path)
+        return done
     table: list = []
     index_of: dict[int, int] = {}
     numbered = []
@@ -79,8 +108,10 @@ def lint_files(tasks, *, jobs: int, fix: bool = False, unsafe: bool = False, dif
     results: list[FileResult] = []
     try:
         with ProcessPoolExecutor(workers, mp_context=context, initializer=_initialise, initargs=(table, flags)) as pool:
-            for result in pool.map(_lint_task, numbered, chunksize=chunksize):
-                results.append(result)
+            for data in pool.map(_lint_task, numbered, chunksize=chunksize):
+                results.append(expand(data))
+                if progress is not None:
+                    progress(len(results), total, results[-1].path)
     except BrokenProcessPool:
         # A worker died (out of memory, killed): finish here rather than lose the run.
         for path, settings in tasks[len(results):]:

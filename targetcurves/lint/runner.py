@@ -9,13 +9,14 @@ left to that file's own run (which fixes it, or reports it).
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..loader import find_project_root
+from ..settings.files import discover
 from . import registry
 from .config import ConfigResolver
-from .files import discover
 from .findings import Finding
 from .parallel import default_jobs, lint_files
 from .results import FileResult
@@ -35,6 +36,12 @@ class LintOptions:
     overrides: dict = field(default_factory=dict)
     force_exclude: bool | None = None
     respect_gitignore: bool | None = None
+    #: whether findings carry their fixes: the command asks for them only when what it prints
+    #: or counts shows them (TC114's fixes cost more than finding the problem); always with
+    #: `fix` or `diff`
+    fixes: bool = True
+    #: called as progress(done, total, path) after each file linted (a progress display)
+    progress: Callable[[int, int, str], None] | None = None
 
 
 @dataclass
@@ -92,6 +99,7 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     discovered = discover(paths, resolver, force_exclude=options.force_exclude,
                           respect_gitignore=options.respect_gitignore)
     fixing = options.fix or options.diff
+    fixes = options.fixes or fixing
     cache = None
     if options.cache:
         from .cache import LintCache
@@ -100,21 +108,27 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     results: list[FileResult | None] = [None] * len(discovered.files)
     absolute = [os.path.abspath(path) for path, _ in discovered.files]
     misses = []
+    def fingerprint(settings) -> str:
+        # results without fixes are kept apart: they serve only runs that need no fixes
+        return settings.fingerprint if fixes else settings.fingerprint + "/without-fixes"
+
     for index, (path, settings) in enumerate(discovered.files):
         if cache is not None:
-            hit = cache.lookup(path, settings.fingerprint, absolute[index])
+            hit = cache.lookup(path, fingerprint(settings), absolute[index])
             if hit is not None and not (fixing and any(
                 f.fix is not None and f.fix.applies(options.unsafe_fixes) for f in hit.findings
             )):
                 results[index] = hit
                 continue
         misses.append(index)
-    jobs = options.jobs or default_jobs()
+    # never more processes than files to lint or cores to run them (`--jobs 100000`)
+    jobs = max(1, min(options.jobs or default_jobs(), default_jobs(), len(misses)))
     # With several files, TC901's fixes wait until every file has been looked at once: a noqa
     # in one file may be used by a file that includes it, and must not be removed then.
     deferred = frozenset({registry.UNUSED_NOQA}) if fixing and len(discovered.files) > 1 else frozenset()
     linted = lint_files([discovered.files[i] for i in misses], jobs=jobs, fix=options.fix,
-                        unsafe=options.unsafe_fixes, diff=options.diff, deferred=deferred)
+                        unsafe=options.unsafe_fixes, diff=options.diff, deferred=deferred, fixes=fixes,
+                        progress=options.progress)
     for index, result in zip(misses, linted, strict=True):
         results[index] = result
     done: list[FileResult] = results  # type: ignore[assignment]  # each one a hit or linted
@@ -122,7 +136,7 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     if again:
         protected = frozenset(u for r in done for u in r.noqa_used_elsewhere)
         relinted = lint_files([discovered.files[i] for i in again], jobs=jobs, fix=options.fix,
-                              unsafe=options.unsafe_fixes, diff=options.diff, protected=protected)
+                              unsafe=options.unsafe_fixes, diff=options.diff, protected=protected, fixes=fixes)
         for index, result in zip(again, relinted, strict=True):
             first = done[index]
             if options.fix:  # the first round's fixes are written: count them and keep its words
@@ -131,7 +145,7 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
             done[index] = result
     if cache is not None:
         for index in sorted(set(misses) | set(again)):
-            cache.store(done[index], discovered.files[index][1].fingerprint)
+            cache.store(done[index], fingerprint(discovered.files[index][1]))
         cache.save()
     findings = [Finding.for_path(registry.IO_ERROR, "io-error", path, message) for path, message in discovered.problems]
     findings += _merge(done, absolute, fixing, options.unsafe_fixes)
@@ -151,7 +165,7 @@ def lint_stdin(data: bytes, filename: str | None = None, options: LintOptions | 
     settings = resolver.for_file(filename) if filename else resolver.for_folder(resolver.cwd)
     forced = settings.force_exclude if options.force_exclude is None else options.force_exclude
     if filename and forced:
-        from .files import is_excluded
+        from ..settings.files import is_excluded
 
         if is_excluded(os.path.abspath(filename), settings):
             return LintReport([], [FileResult(display)], resolver)
@@ -180,13 +194,21 @@ def _merge(results: list[FileResult], absolute: list[str], fixing: bool, unsafe:
     linted = set(absolute)
     seen: set[tuple] = set()
     merged = []
+    places: dict[str, str] = {}  # path -> its absolute form, worked out once per file
+
+    def place(path: str) -> str:
+        found = places.get(path)
+        if found is None:
+            found = places[path] = os.path.normpath(os.path.abspath(path))
+        return found
+
     for result, top in zip(results, absolute, strict=True):
         for finding in result.findings:
             if fixing and finding.fix is not None and finding.fix.applies(unsafe):
-                where = os.path.abspath(finding.path)
+                where = place(finding.path)
                 if where != top and where in linted:
                     continue
-            identity = finding.identity()
+            identity = finding.identity(place(finding.path))
             if identity not in seen:
                 seen.add(identity)
                 merged.append(finding)

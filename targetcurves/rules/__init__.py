@@ -97,19 +97,25 @@ def plainly_fine(curve: Table | PlainCurve) -> bool:
     return all(fine(plain) for fine in _error_predicates())
 
 
-def check_curve(facts: CurveFacts, rules: Iterable[str | type[Rule]] | None = None) -> list[Diagnostic]:
+def check_curve(facts: CurveFacts, rules: Iterable[str | type[Rule]] | None = None, *,
+                lazy_fixes: bool = False) -> list[Diagnostic]:
     """Every finding of the curve rules (or of those named in `rules`) in one curve, in rule
-    order."""
+    order. With `lazy_fixes`, fixes that cost to build are left to `Diagnostic.resolve_fix`."""
     checks = _all_curve_checks() if rules is None else _curve_checks(_selected(rules))
     found: list[Diagnostic] = []
     for run in checks:
         found.extend(run(facts))
+    if not lazy_fixes:
+        for diagnostic in found:
+            diagnostic.resolve_fix()
     return found
 
 
-def check(loaded: Loaded, rules: Iterable[str | type[Rule]] | None = None) -> list[Diagnostic]:
+def check(loaded: Loaded, rules: Iterable[str | type[Rule]] | None = None, *,
+          lazy_fixes: bool = False) -> list[Diagnostic]:
     """Every finding in a loaded document: the loader's, then each curve's, sorted by
-    position. Pure Python."""
+    position. Pure Python. With `lazy_fixes`, fixes that cost to build are left to
+    `Diagnostic.resolve_fix` (the lint engine builds them only for runs that use them)."""
     selected = _selected(rules)
     found: list[Diagnostic] = []
     for rule in selected:
@@ -129,6 +135,9 @@ def check(loaded: Loaded, rules: Iterable[str | type[Rule]] | None = None) -> li
             if diagnostic.span is None or (diagnostic.code, diagnostic.filename, diagnostic.span.start) not in reported:
                 found.append(diagnostic)
     found.sort(key=lambda d: (d.filename, d.span.start if d.span is not None else -1, d.code))
+    if not lazy_fixes:
+        for diagnostic in found:
+            diagnostic.resolve_fix()
     return found
 
 

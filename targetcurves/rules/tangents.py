@@ -315,7 +315,10 @@ class RegressiveTangent(CurveRule):
         # Safe only when the written handles are exactly those evaluation uses now (then the
         # curve evaluates to the same numbers); on the fringe they are a little shorter: unsafe.
         exact = settled == (tuple(c.out_handle), tuple(c.in_handle))
-        return self.at(facts, message, span, self._fix(facts, i, d, settled, xs, ys, "safe" if exact else "unsafe"))
+        applicability = "safe" if exact else "unsafe"
+        return self.at(
+            facts, message, span, fix_later=lambda: self._fix(facts, i, d, settled, xs, ys, applicability)
+        )
 
     def _fix(
         self, facts: CurveFacts, i: int, d: int, settled, xs: list, ys: dict, applicability: str = "safe"

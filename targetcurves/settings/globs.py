@@ -1,0 +1,364 @@
+"""Glob patterns for `include`, `exclude`, `per-file-ignores` and `.gitignore` files.
+
+One dialect serves them all, gitignore's: `*` and `?` stop at `/`, `**` crosses folders,
+`[abc]` / `[!abc]` are classes, `{a,b}` alternatives (as ruff's globset), `\\` escapes.
+A pattern without a `/` (other than a trailing one) matches a name at any depth; one with a
+`/` is anchored to the folder it is relative to (the configuration's folder).
+
+Matching takes time linear in the path, whatever the pattern: a pattern with several stars
+(`**/**/**/x`, `*a*a*a*b`), which a backtracking regular expression can take exponential or
+high-polynomial time on, is matched by simulating its automaton (`_Automaton`: a set of
+positions in the pattern advanced one character at a time, as Thompson's construction does).
+Patterns with at most one star keep the regular expression (one C call per path).
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable
+from dataclasses import dataclass
+from typing import Any
+
+
+def glob_to_regex(pattern: str) -> str:
+    """The regular expression (no anchors) for a glob matched against a `/`-joined path."""
+    out: list[str] = []
+    i, n = 0, len(pattern)
+    depth = 0  # inside `{...}`
+    while i < n:
+        c = pattern[i]
+        if pattern.startswith("**/", i) and (i == 0 or pattern[i - 1] == "/"):
+            out.append("(?:.*/)?")
+            i += 3
+        elif pattern.startswith("**", i) and (i == 0 or pattern[i - 1] == "/") and i + 2 == n:
+            out.append(".*")
+            i += 2
+        elif c == "*":
+            while i + 1 < n and pattern[i + 1] == "*":  # `a**b` is two stars, as in git
+                i += 1
+            out.append("[^/]*")
+            i += 1
+        elif c == "?":
+            out.append("[^/]")
+            i += 1
+        elif c == "[":
+            end = _class_end(pattern, i)
+            if end < 0:
+                out.append(re.escape(c))
+                i += 1
+            else:
+                body = pattern[i + 1 : end]
+                negate = body[:1] in ("!", "^")
+                if negate:
+                    body = body[1:]
+                body = re.sub(r"([\\\[&~|])", r"\\\1", body)  # literal inside a class
+                out.append(f"[{'^' if negate else ''}{body}]")
+                i = end + 1
+        elif c == "{":
+            depth += 1
+            out.append("(?:")
+            i += 1
+        elif c == "}" and depth:
+            depth -= 1
+            out.append(")")
+            i += 1
+        elif c == "," and depth:
+            out.append("|")
+            i += 1
+        elif c == "\\" and i + 1 < n:
+            out.append(re.escape(pattern[i + 1]))
+            i += 2
+        else:
+            out.append(re.escape(c))
+            i += 1
+    if depth:  # an unclosed `{` is text, like an unclosed `[`
+        return re.escape(pattern)
+    return "".join(out)
+
+
+def _class_end(pattern: str, start: int) -> int:
+    i = start + 1
+    if i < len(pattern) and pattern[i] in "!^":
+        i += 1
+    if i < len(pattern) and pattern[i] == "]":
+        i += 1
+    while i < len(pattern):
+        if pattern[i] == "]":
+            return i
+        i += 1
+    return -1
+
+
+def glob_problem(pattern: str) -> str | None:
+    """Why a glob written in a setting cannot be used, or None. (In .gitignore files an
+    unclosed `[` or `{` is text, as git reads it; in settings it is a mistake to report.)"""
+    if "\0" in pattern:
+        return "it holds a NUL byte"
+    if not pattern.strip():
+        return "it is empty"
+    depth = 0
+    i = 0
+    while i < len(pattern):
+        c = pattern[i]
+        if c == "\\":
+            i += 2
+            continue
+        if c == "[":
+            end = _class_end(pattern, i)
+            if end < 0:
+                return f"`[` at {i + 1} is never closed"
+            i = end + 1
+            continue
+        if c == "{":
+            depth += 1
+            if depth > 1:
+                return f"`{{` at {i + 1} is inside another `{{...}}` (alternatives do not nest)"
+        elif c == "}" and depth:
+            depth -= 1
+        i += 1
+    if depth:
+        return "a `{` is never closed"
+    return None
+
+
+def _star_count(pattern: str) -> int:
+    return len(re.findall(r"\*+", pattern))
+
+
+# ---- the automaton ------------------------------------------------------------------------
+# A pattern is a list of steps; a state is an index into it (len(steps): matched).
+_ANY_RUN = "*"  # any run of characters but `/`
+_SEGMENTS = "**/"  # any run of whole folders: empty, or anything ending with `/`
+_REST = "**"  # anything at all (a trailing `**`)
+
+
+def _expand_braces(pattern: str, limit: int = 256) -> list[str]:
+    """`a{b,c}d` -> [abd, acd] (alternatives do not nest: see glob_problem)."""
+    start = _unescaped(pattern, "{")
+    if start < 0:
+        return [pattern]
+    end = _unescaped(pattern, "}", start)
+    if end < 0:
+        return [pattern]
+    options = _split_commas(pattern[start + 1 : end])
+    out: list[str] = []
+    for option in options:
+        for tail in _expand_braces(pattern[end + 1 :], limit):
+            out.append(pattern[:start] + option + tail)
+            if len(out) > limit:
+                raise ValueError(f"more than {limit} alternatives")
+    return out
+
+
+def _unescaped(text: str, char: str, start: int = 0) -> int:
+    i = start
+    while i < len(text):
+        if text[i] == "\\":
+            i += 2
+            continue
+        if text[i] == "[":
+            end = _class_end(text, i)
+            if end > 0:
+                i = end + 1
+                continue
+        if text[i] == char:
+            return i
+        i += 1
+    return -1
+
+
+def _split_commas(body: str) -> list[str]:
+    parts, current, i = [], [], 0
+    while i < len(body):
+        if body[i] == "\\" and i + 1 < len(body):
+            current.append(body[i : i + 2])
+            i += 2
+            continue
+        if body[i] == ",":
+            parts.append("".join(current))
+            current = []
+        else:
+            current.append(body[i])
+        i += 1
+    parts.append("".join(current))
+    return parts
+
+
+class _Automaton:
+    """A brace-free glob as steps: ("char", c), ("one",), ("class", regex), or a star kind."""
+
+    __slots__ = ("steps",)
+
+    def __init__(self, pattern: str):
+        steps: list[tuple[Any, ...]] = []
+        i, n = 0, len(pattern)
+        while i < n:
+            c = pattern[i]
+            if pattern.startswith("**/", i) and (i == 0 or pattern[i - 1] == "/"):
+                if not (steps and steps[-1][0] == _SEGMENTS):  # `**/**/` is `**/`
+                    steps.append((_SEGMENTS,))
+                i += 3
+            elif pattern.startswith("**", i) and (i == 0 or pattern[i - 1] == "/") and i + 2 == n:
+                steps.append((_REST,))
+                i += 2
+            elif c == "*":
+                while i + 1 < n and pattern[i + 1] == "*":
+                    i += 1
+                if not (steps and steps[-1][0] == _ANY_RUN):
+                    steps.append((_ANY_RUN,))
+                i += 1
+            elif c == "?":
+                steps.append(("one",))
+                i += 1
+            elif c == "[" and _class_end(pattern, i) > 0:
+                end = _class_end(pattern, i)
+                steps.append(("class", re.compile(glob_to_regex(pattern[i : end + 1]))))
+                i = end + 1
+            elif c == "\\" and i + 1 < n:
+                steps.append(("char", pattern[i + 1]))
+                i += 2
+            else:
+                steps.append(("char", c))
+                i += 1
+        self.steps = steps
+
+    def _close(self, states: set[int]) -> set[int]:
+        """Add the states reachable without reading (every star may match nothing). A state
+        -(i + 1) is "inside the folders of `**/` step i": it reaches i + 1 only through a `/`."""
+        stack = list(states)
+        while stack:
+            state = stack.pop()
+            starred = 0 <= state < len(self.steps) and self.steps[state][0] in (_ANY_RUN, _SEGMENTS, _REST)
+            if starred and state + 1 not in states:
+                states.add(state + 1)
+                stack.append(state + 1)
+        return states
+
+    def matches(self, text: str) -> bool:
+        steps = self.steps
+        end = len(steps)
+        states = self._close({0})
+        for c in text:
+            following: set[int] = set()
+            for state in states:
+                if state == end:
+                    continue
+                if state < 0:  # inside `**/`: any character; a `/` may end the folders
+                    following.add(state)
+                    if c == "/":
+                        following.add(-state)
+                    continue
+                kind = steps[state][0]
+                if kind == "char":
+                    if steps[state][1] == c:
+                        following.add(state + 1)
+                elif kind == "one":
+                    if c != "/":
+                        following.add(state + 1)
+                elif kind == "class":
+                    if steps[state][1].fullmatch(c):  # as the regular expression reads it
+                        following.add(state + 1)
+                elif kind == _ANY_RUN:
+                    if c != "/":
+                        following.add(state)
+                elif kind == _SEGMENTS:
+                    following.add(-(state + 1))
+                    if c == "/":
+                        following.add(state + 1)
+                else:  # _REST
+                    following.add(state)
+            if not following:
+                return False
+            states = self._close(following)
+        return end in states
+
+
+class _LinearPattern:
+    """The `match(text)` of a compiled regex, for a pattern matched by automata instead."""
+
+    __slots__ = ("automata", "pattern")
+
+    def __init__(self, text: str):
+        self.pattern = text
+        try:
+            self.automata = [_Automaton(p) for p in _expand_braces(text)]
+        except ValueError:
+            self.automata = [_Automaton(text)]
+
+    def match(self, subject: str) -> bool | None:
+        return True if any(a.matches(subject) for a in self.automata) else None
+
+
+@dataclass(frozen=True, slots=True)
+class Glob:
+    """One compiled pattern: matched against a name, or against a path relative to its base."""
+
+    pattern: str
+    #: a compiled regular expression, or a _LinearPattern (several stars)
+    regex: re.Pattern[str] | _LinearPattern
+    anchored: bool
+    directory_only: bool
+
+    @classmethod
+    def compile(cls, pattern: str) -> Glob:
+        text = pattern.strip()
+        directory_only = text.endswith("/") and not text.endswith("\\/")
+        text = text.rstrip("/") if directory_only else text
+        while text.startswith("./"):
+            text = text[2:]
+        anchored = "/" in text
+        text = text.lstrip("/")
+        matcher: re.Pattern[str] | _LinearPattern = (
+            _LinearPattern(text) if _star_count(text) > 1 else re.compile(f"(?s:{glob_to_regex(text)})\\Z")
+        )
+        return cls(pattern, matcher, anchored, directory_only)
+
+    def matches(self, relative: str | None, name: str, is_dir: bool = False) -> bool:
+        """Does the pattern match this entry? `relative` is its `/`-joined path from the base
+        (None when the entry is outside the base: then only name patterns can match)."""
+        if self.directory_only and not is_dir:
+            return False
+        if self.anchored:
+            return relative is not None and self.regex.match(relative) is not None
+        return self.regex.match(name) is not None
+
+
+class GlobSet:
+    """Several patterns; a path matches when any pattern matches it or one of its folders.
+
+    The patterns are joined into one regular expression per kind (name or anchored, any entry
+    or folders only): a folder search asks this once per entry, thousands of times."""
+
+    __slots__ = ("globs", "_combined", "_linear")
+
+    def __init__(self, patterns: Iterable[str]) -> None:
+        self.globs = tuple(Glob.compile(p) for p in patterns)
+        groups: dict[tuple[bool, bool], list[str]] = {}
+        for glob in self.globs:
+            if isinstance(glob.regex, re.Pattern):
+                groups.setdefault((glob.anchored, glob.directory_only), []).append(glob.regex.pattern)
+        self._combined = {key: re.compile("|".join(f"(?:{p})" for p in parts)) for key, parts in groups.items()}
+        self._linear = tuple(g for g in self.globs if not isinstance(g.regex, re.Pattern))
+
+    def __bool__(self) -> bool:
+        return bool(self.globs)
+
+    def matches_entry(self, relative: str | None, name: str, is_dir: bool) -> bool:
+        for (anchored, directory_only), regex in self._combined.items():
+            if directory_only and not is_dir:
+                continue
+            subject = relative if anchored else name
+            if subject is not None and regex.match(subject) is not None:
+                return True
+        return any(glob.matches(relative, name, is_dir) for glob in self._linear)
+
+    def matches_path(self, parts: list[str], inside: bool, is_dir: bool = False) -> bool:
+        """The entry or any folder above it matches. `parts`: the names from the base down to
+        the entry when it is `inside` the base; else all the names of its path (then only
+        name patterns can match)."""
+        for index, name in enumerate(parts):
+            folder = is_dir or index < len(parts) - 1
+            relative = "/".join(parts[: index + 1]) if inside else None
+            if self.matches_entry(relative, name, folder):
+                return True
+        return False
