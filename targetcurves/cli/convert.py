@@ -14,7 +14,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from . import EXIT_ERROR, EXIT_OK, UsageError
+from . import EXIT_OK, UsageError
 from .common import Progress, print_diagnostics
 
 STDIN = "-"
