@@ -1,0 +1,246 @@
+"""Lint findings as LSP diagnostics.
+
+A finding in the document itself is placed at its span. A finding in a file the document
+includes (lint reports those too) is placed on the `include` statement that brings that file in,
+as clangd does for headers, with the real place as related information. Each finding's notes
+(the curve it is in, the include chain, where a duplicate key was first given) become related
+information pointing at that place.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+
+from lsprotocol import types
+
+from ..curves import parse_path
+from ..lint.findings import NO_OFFSET, Finding
+from ..loader import Loader
+from ..model import Table
+from ..syntax import Include, Keyed, Positional, TableNode
+from .documents import LintState, same_file
+from .positions import LineIndex, offset_of_line_column
+
+SOURCE = "targetcurves"
+
+_SEVERITY = {"error": types.DiagnosticSeverity.Error, "warning": types.DiagnosticSeverity.Warning}
+
+#: findings an editor can fade out (they name something that does nothing) or strike through
+_UNNECESSARY = frozenset({"TC901", "TC115", "TC116"})
+_DEPRECATED = frozenset({"TC111"})
+
+_CURVE_NOTE = re.compile(r"in the curve `(?P<path>.+)`\Z")
+_INCLUDED_AT = re.compile(r"in the file included at (?P<path>.+):(?P<line>\d+):(?P<column>\d+)\Z")
+_SAME_FILE_AT = re.compile(r"line (?P<line>\d+), column (?P<column>\d+)")
+
+
+def default_docs_url() -> str | None:
+    """`{code}` → the rule's page: the checkout's docs/rules/ when there is one."""
+    folder = Path(__file__).resolve().parents[2] / "docs" / "rules"
+    return folder.as_uri() + "/{code}.md" if folder.is_dir() else None
+
+
+def path_uri(path: str) -> str:
+    return Path(os.path.abspath(path)).as_uri()
+
+
+class _Places:
+    """Line indexes of the files a lint read (their texts are in the `Loaded`), in the
+    client's encoding."""
+
+    def __init__(self, state: LintState, index: LineIndex):
+        self.state = state
+        self.index = index
+        self._indexes: dict[str, LineIndex | None] = {}
+
+    def index_of(self, path: str) -> LineIndex | None:
+        real = os.path.realpath(path)
+        if real not in self._indexes:
+            loaded = self.state.loaded
+            document = loaded.documents.get(real) if loaded is not None else None
+            self._indexes[real] = LineIndex(document.source.text, self.index.encoding) if document else None
+        return self._indexes[real]
+
+    def location(self, path: str, start: int, end: int) -> types.Location | None:
+        index = self.index_of(path)
+        if index is None:
+            return None
+        return types.Location(uri=path_uri(path), range=index.range(start, end))
+
+    def at_line_column(self, path: str, line: int, column: int) -> types.Location | None:
+        index = self.index_of(path)
+        if index is None:
+            return None
+        offset = offset_of_line_column(index, line, column)
+        return types.Location(uri=path_uri(path), range=index.range(offset, offset))
+
+
+def finding_range(finding: Finding, index: LineIndex, bom: int = 0) -> types.Range:
+    """Where a finding of the document itself is, in the client's positions."""
+    if finding.start == NO_OFFSET:
+        start = offset_of_line_column(index, finding.line, finding.column)
+        return index.range(start, start)
+    return index.range(finding.start + bom, finding.end + bom)
+
+
+def to_lsp(state: LintState, path: str, uri: str, index: LineIndex, docs_url: str | None) -> list[types.Diagnostic]:
+    """The LSP diagnostics of a lint of the document `uri`, linted as `path` (`index`: its text)."""
+    if state.problem is not None:
+        return [
+            types.Diagnostic(
+                range=types.Range(start=types.Position(line=0, character=0), end=types.Position(line=0, character=0)),
+                message=state.problem,
+                severity=types.DiagnosticSeverity.Error,
+                source=SOURCE,
+            )
+        ]
+    places = _Places(state, index)
+    includes: _IncludeMap | None = None
+    out = []
+    for number, finding in enumerate(state.findings):
+        if same_file(finding.path, path):
+            where = finding_range(finding, index, state.bom)
+            message = finding.message
+        else:
+            if includes is None:
+                includes = _IncludeMap(state, path)
+            where = includes.range_of(finding.path, index, state.bom)
+            message = (
+                f"in the included file {_shown(finding.path, path)}:{finding.line}:{finding.column}: {finding.message}"
+            )
+        here = types.Location(uri=uri, range=where)
+        out.append(_diagnostic(finding, number, where, here, message, places, state, docs_url))
+    return out
+
+
+def _shown(path: str, relative_to: str) -> str:
+    try:
+        return os.path.relpath(path, os.path.dirname(os.path.abspath(relative_to)))
+    except ValueError:
+        return path
+
+
+def _diagnostic(
+    finding: Finding,
+    number: int,
+    where: types.Range,
+    here: types.Location,
+    message: str,
+    places: _Places,
+    state: LintState,
+    docs_url: str | None,
+) -> types.Diagnostic:
+    related = []
+    own = places.location(finding.path, finding.start, finding.end) if finding.start != NO_OFFSET else None
+    if own is not None and message != finding.message:
+        related.append(types.DiagnosticRelatedInformation(location=own, message=finding.message))
+    for note in finding.notes:
+        location = _note_location(note, finding, places, state) or own or here
+        related.append(types.DiagnosticRelatedInformation(location=location, message=note))
+    tags = []
+    if finding.code in _UNNECESSARY:
+        tags.append(types.DiagnosticTag.Unnecessary)
+    if finding.code in _DEPRECATED:
+        tags.append(types.DiagnosticTag.Deprecated)
+    return types.Diagnostic(
+        range=where,
+        message=message,
+        severity=_SEVERITY.get(finding.severity, types.DiagnosticSeverity.Information),
+        code=finding.code,
+        code_description=types.CodeDescription(href=docs_url.format(code=finding.code, name=finding.name))
+        if docs_url
+        else None,
+        source=SOURCE,
+        related_information=related or None,
+        tags=tags or None,
+        data={"name": finding.name, "fixable": finding.fix is not None, "index": number, "version": state.version},
+    )
+
+
+def _note_location(note: str, finding: Finding, places: _Places, state: LintState) -> types.Location | None:
+    match = _CURVE_NOTE.match(note)
+    if match:
+        span = curve_key_span(state, match["path"])
+        return places.location(span.path, span.start, span.end) if span is not None else None
+    match = _INCLUDED_AT.match(note)
+    if match:
+        return places.at_line_column(match["path"], int(match["line"]), int(match["column"]))
+    match = _SAME_FILE_AT.search(note)
+    if match:
+        return places.at_line_column(finding.path, int(match["line"]), int(match["column"]))
+    return None
+
+
+def curve_key_span(state: LintState, dotted: str):
+    """The span of the key a curve is written under (None for the top of the file)."""
+    if state.loaded is None:
+        return None
+    try:
+        keys = parse_path(dotted)
+    except ValueError:
+        return None
+    table = state.loaded.table
+    for key in keys[:-1]:
+        table = table.get(key)
+        if type(table) is not Table:
+            return None
+    if not keys:
+        return None
+    return table.key_span(keys[-1]) or table.entry_span(keys[-1])
+
+
+class _IncludeMap:
+    """Which `include` statement of the document brings in which files (for findings in them)."""
+
+    def __init__(self, state: LintState, path: str):
+        self.entries: list[tuple[int, int, frozenset[str]]] = []
+        document = state.document
+        settings = state.settings
+        if document is None or settings is None:
+            return
+        for include in includes_of(document.entries):
+            reached = files_reached(include, path, settings)
+            self.entries.append((include.start, include.end, reached))
+
+    def range_of(self, path: str, index: LineIndex, bom: int) -> types.Range:
+        real = os.path.realpath(path)
+        for start, end, reached in self.entries:
+            if real in reached:
+                return index.range(start + bom, end + bom)
+        return index.range(0, 0)
+
+
+def includes_of(entries) -> list[Include]:
+    """Every `include` statement, at any depth, in source order."""
+    found: list[Include] = []
+    stack = [iter(entries)]
+    while stack:
+        entry = next(stack[-1], None)
+        if entry is None:
+            stack.pop()
+            continue
+        if isinstance(entry, Include):
+            found.append(entry)
+        elif isinstance(entry, Keyed | Positional) and isinstance(entry.value, TableNode):
+            stack.append(iter(entry.value.entries_after_head))
+    return found
+
+
+def files_reached(include: Include, path: str, settings) -> frozenset[str]:
+    """The real paths of the files one `include` statement loads (it and what it includes),
+    resolved as the loader resolves them (beside the file, then the include roots)."""
+    loader = Loader(settings.include_roots, None, settings.allow_outside_roots)
+    loaded = loader.loads(f"include {include.path.text}\n", path)
+    return frozenset(list(loaded.documents)[1:])
+
+
+def dependencies(state: LintState) -> frozenset[str]:
+    """Every file the lint read besides the document itself (real paths)."""
+    if state.loaded is None:
+        return frozenset()
+    return frozenset(list(state.loaded.documents)[1:])
+
+
+__all__ = ["SOURCE", "curve_key_span", "default_docs_url", "dependencies", "finding_range", "includes_of", "to_lsp"]

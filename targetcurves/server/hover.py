@@ -1,0 +1,148 @@
+"""Hovers: a curve's facts and picture on its key, the meaning of a behaviour or interpolation
+name on its string, and a rule's summary on a code in a `noqa` comment."""
+
+from __future__ import annotations
+
+import os
+import re
+from dataclasses import dataclass
+
+from ..curves import BEHAVIOURS, INTERPOLATIONS, find_curve_tables, parse_path, read_curve
+from ..lint import registry
+from ..model import Table
+from .documents import LintState
+
+#: what each name means (docs/curves.md, "Interpolation" and "Outside the range: behaviours")
+MEANINGS = {
+    "step": "interpolation `step`: the value of a point holds until the next point is reached (right-continuous)",
+    "linear": "interpolation `linear`: a straight line from each point to the next",
+    "bezier": "interpolation `bezier`: a cubic Bezier from each point to the next, through the out handle of the "
+    "point and the in handle of the next (`out_tangent`, `in_tangent`: absolute positions)",
+    "constant": "behaviour `constant`: the first value before the curve, the last value after it",
+    "gradient": "behaviour `gradient`: the straight line through the first two points (before) or the last two "
+    "(after), whatever their interpolation; with one point, constant",
+    "cycle": "behaviour `cycle`: the curve repeats, period x_(n-1) - x_0",
+    "oscillate": "behaviour `oscillate`: as `cycle`, but every other period runs backwards",
+    "cycle_relative": "behaviour `cycle_relative`: the curve repeats, each period offset by y_(n-1) - y_0 "
+    "(an angle that keeps turning)",
+}
+
+_STRING = re.compile(r'"(?:[^"\\\r\n]|\\.)*"')
+_NOQA_CODES = re.compile(r"--\s*(?:targetcurves\s*:\s*)?noqa\s*:(?P<codes>[^\r\n]*)", re.IGNORECASE)
+_TOKEN = re.compile(r"[A-Za-z]+[0-9]+|[a-z0-9]+(?:-[a-z0-9]+)+")
+
+
+@dataclass(frozen=True)
+class CurveKey:
+    """A curve of the document, by the span of the key it is written under."""
+
+    start: int
+    end: int
+    path: str
+    table: Table
+
+
+def curve_keys(state: LintState) -> list[CurveKey]:
+    """The curves written in the document itself, with their keys' offsets (kept per version)."""
+    found = state.cache.get("curve_keys")
+    if found is None:
+        found = []
+        loaded = state.loaded
+        if loaded is not None and loaded.documents:
+            top = next(iter(loaded.documents))
+            for path, table in find_curve_tables(loaded.table):
+                span = _key_span(loaded.table, path)
+                if span is not None and os.path.realpath(span.path) == top:
+                    found.append(CurveKey(span.start, span.end, path, table))
+        state.cache["curve_keys"] = found
+    return found
+
+
+def _key_span(top: Table, dotted: str):
+    try:
+        keys = parse_path(dotted)
+    except ValueError:
+        return None
+    if not keys:
+        return None
+    table = top
+    for key in keys[:-1]:
+        table = table.get(key)
+        if type(table) is not Table:
+            return None
+    return table.key_span(keys[-1]) or table.entry_span(keys[-1])
+
+
+def _g(value: float) -> str:
+    return f"{value:.6g}"
+
+
+def curve_hover(curve_key: CurveKey) -> str:
+    """Markdown: path, points, dimension, interpolation, behaviours, ranges, and the picture."""
+    record = read_curve(curve_key.table, curve_key.path)
+    lines = [f"**curve** `{curve_key.path}`", ""]
+    points = record.point_count
+    lines.append(f"- points: {points if points is not None else '?'}")
+    if record.dimension is not None:
+        lines.append(f"- dimension: {record.dimension}{' (scalar)' if record.is_scalar else ''}")
+    methods = record.interpolation
+    if isinstance(methods, list):
+        shown = ", ".join(sorted(set(map(str, methods[: max((points or 1) - 1, 1)]))))
+        lines.append(f"- interpolation: per point ({shown})")
+    else:
+        lines.append(f"- interpolation: {methods}")
+    lines.append(f"- behaviours: {record.pre} before, {record.post} after")
+    if not record.usable:
+        first = record.errors[0]
+        lines += ["", f"not drawn: {first.code} {first.message}"]
+        return "\n".join(lines)
+    from .picture import draw
+
+    curve = record.to_curve()
+    picture = draw(curve)
+    x0, x1 = (float(v) for v in curve.domain)
+    lines.append(f"- input range: {_g(x0)} … {_g(x1)}")
+    inside = [row for x, row in zip(picture.xs, picture.ys, strict=True) if x0 <= x <= x1]
+    for d in range(curve.dim):
+        values = [row[d] for row in inside]
+        label = "output range" if curve.dim == 1 else f"output range [{d + 1}]"
+        lines.append(f"- {label}: {_g(min(values))} … {_g(max(values))}")
+    lines += ["", f"![the curve {curve_key.path}]({picture.data_uri()})"]
+    return "\n".join(lines)
+
+
+def string_at(line: str, column: int) -> tuple[int, int, str] | None:
+    """(start, end, value) of the one-line string literal around a column of a line."""
+    for match in _STRING.finditer(line):
+        if match.start() <= column <= match.end():
+            return match.start(), match.end(), match.group()[1:-1]
+    return None
+
+
+def name_hover(value: str) -> str | None:
+    meaning = MEANINGS.get(value)
+    if meaning is None:
+        return None
+    kind = "interpolations" if value in INTERPOLATIONS else "behaviours"
+    names = INTERPOLATIONS if value in INTERPOLATIONS else BEHAVIOURS
+    return f"{meaning}\n\nThe {kind}: {', '.join(f'`{n}`' for n in names)}."
+
+
+def noqa_code_at(line: str, column: int) -> tuple[int, int, str] | None:
+    """(start, end, code) of a rule code or name under a column, inside a `noqa` comment."""
+    match = _NOQA_CODES.search(line)
+    if match is None:
+        return None
+    base = match.start("codes")
+    for token in _TOKEN.finditer(match["codes"]):
+        start, end = base + token.start(), base + token.end()
+        if start <= column <= end:
+            code = registry.code_of(token.group())
+            return (start, end, code) if code is not None else None
+    return None
+
+
+def rule_hover(code: str) -> str:
+    info = registry.info(code)
+    fixable = " · fixable" if info.fixable else ""
+    return f"**{code}** `{info.name}` ({info.severity}{fixable})\n\n{info.summary}"
