@@ -22,7 +22,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--tcp", metavar="HOST:PORT", type=_address, help="listen on a TCP address instead")
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     try:
         import lsprotocol  # noqa: F401
         import pygls  # noqa: F401

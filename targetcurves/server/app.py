@@ -46,7 +46,7 @@ class TargetcurvesServer(LanguageServer):
         #: the client resolves code actions' edits lazily (codeAction/resolve)
         self.resolves_edits = False
         self.linter = ThreadPoolExecutor(max_workers=1, thread_name_prefix="lint")
-        self._pending: dict[str, asyncio.Task] = {}
+        self._pending: dict[str, asyncio.Task[None]] = {}
 
     # ---- logging ----------------------------------------------------------------------------
 
@@ -192,7 +192,7 @@ def shutdown(ls: TargetcurvesServer, params: None) -> None:
 
 
 @server.feature(STATUS_REQUEST)
-def status(ls: TargetcurvesServer, params: Any) -> dict:
+def status(ls: TargetcurvesServer, params: Any) -> dict[str, Any]:
     return {
         "version": __version__,
         "positionEncoding": ls.encoding,
@@ -257,17 +257,21 @@ def did_change_configuration(ls: TargetcurvesServer, params: types.DidChangeConf
     types.TEXT_DOCUMENT_DIAGNOSTIC,
     types.DiagnosticOptions(identifier=NAME, inter_file_dependencies=True, workspace_diagnostics=True),
 )
-async def document_diagnostic(ls: TargetcurvesServer, params: types.DocumentDiagnosticParams):
+async def document_diagnostic(
+    ls: TargetcurvesServer, params: types.DocumentDiagnosticParams
+) -> types.DocumentDiagnosticReport:
     doc = ls.document(params.text_document.uri)
     state = await ls.linted(doc)
     result_id = f"{doc.version}:{id(state)}"
     if params.previous_result_id == result_id:
-        return types.UnchangedDocumentDiagnosticReport(result_id=result_id)
-    return types.FullDocumentDiagnosticReport(items=ls.diagnostics_of(doc, state), result_id=result_id)
+        return types.RelatedUnchangedDocumentDiagnosticReport(result_id=result_id)
+    return types.RelatedFullDocumentDiagnosticReport(items=ls.diagnostics_of(doc, state), result_id=result_id)
 
 
 @server.feature(types.WORKSPACE_DIAGNOSTIC)
-async def workspace_diagnostic(ls: TargetcurvesServer, params: types.WorkspaceDiagnosticParams):
+async def workspace_diagnostic(
+    ls: TargetcurvesServer, params: types.WorkspaceDiagnosticParams
+) -> types.WorkspaceDiagnosticReport:
     from .workspace import workspace_reports
 
     folders = [f.uri for f in ls.workspace.folders.values()] or (
@@ -298,7 +302,7 @@ def _overlaps(a: types.Range, b: types.Range) -> bool:
         resolve_provider=True,
     ),
 )
-async def code_action(ls: TargetcurvesServer, params: types.CodeActionParams):
+async def code_action(ls: TargetcurvesServer, params: types.CodeActionParams) -> list[types.CodeAction]:
     doc = ls.document(params.text_document.uri)
     state = await ls.linted(doc)
     if state.loaded is None:
@@ -420,7 +424,7 @@ async def _resolve(ls: TargetcurvesServer, action: types.CodeAction) -> types.Co
 
 
 @server.feature(types.TEXT_DOCUMENT_FORMATTING)
-def formatting(ls: TargetcurvesServer, params: types.DocumentFormattingParams):
+def formatting(ls: TargetcurvesServer, params: types.DocumentFormattingParams) -> list[types.TextEdit] | None:
     doc, index = ls.state_for_request(params.text_document.uri)
     shift = 1 if doc.text.startswith("\ufeff") else 0
     body = doc.text[shift:]
@@ -433,7 +437,9 @@ def formatting(ls: TargetcurvesServer, params: types.DocumentFormattingParams):
 
 
 @server.feature(types.TEXT_DOCUMENT_RANGE_FORMATTING)
-def range_formatting(ls: TargetcurvesServer, params: types.DocumentRangeFormattingParams):
+def range_formatting(
+    ls: TargetcurvesServer, params: types.DocumentRangeFormattingParams
+) -> list[types.TextEdit] | None:
     doc, index = ls.state_for_request(params.text_document.uri)
     shift = 1 if doc.text.startswith("\ufeff") else 0
     body = doc.text[shift:]
@@ -452,7 +458,7 @@ def range_formatting(ls: TargetcurvesServer, params: types.DocumentRangeFormatti
 
 
 @server.feature(types.TEXT_DOCUMENT_HOVER)
-async def on_hover(ls: TargetcurvesServer, params: types.HoverParams):
+async def on_hover(ls: TargetcurvesServer, params: types.HoverParams) -> types.Hover | None:
     doc = ls.document(params.text_document.uri)
     index = doc.index(ls.encoding)
     offset = index.offset(params.position)
@@ -486,21 +492,21 @@ async def on_hover(ls: TargetcurvesServer, params: types.HoverParams):
 
 
 @server.feature(types.TEXT_DOCUMENT_DOCUMENT_SYMBOL)
-async def document_symbol(ls: TargetcurvesServer, params: types.DocumentSymbolParams):
+async def document_symbol(ls: TargetcurvesServer, params: types.DocumentSymbolParams) -> list[types.DocumentSymbol]:
     doc = ls.document(params.text_document.uri)
     state = await ls.linted(doc)
     return outline.symbols(state, LineIndex(state.text, ls.encoding))
 
 
 @server.feature(types.TEXT_DOCUMENT_FOLDING_RANGE)
-async def folding_range(ls: TargetcurvesServer, params: types.FoldingRangeParams):
+async def folding_range(ls: TargetcurvesServer, params: types.FoldingRangeParams) -> list[types.FoldingRange]:
     doc = ls.document(params.text_document.uri)
     state = await ls.linted(doc)
     return outline.folding_ranges(state, LineIndex(state.text, ls.encoding))
 
 
 @server.feature(types.TEXT_DOCUMENT_DEFINITION)
-async def definition(ls: TargetcurvesServer, params: types.DefinitionParams):
+async def definition(ls: TargetcurvesServer, params: types.DefinitionParams) -> types.Location | None:
     doc = ls.document(params.text_document.uri)
     state = await ls.linted(doc)
     index = LineIndex(state.text, ls.encoding)
@@ -518,7 +524,7 @@ async def definition(ls: TargetcurvesServer, params: types.DefinitionParams):
     types.TEXT_DOCUMENT_COMPLETION,
     types.CompletionOptions(trigger_characters=['"']),
 )
-def on_completion(ls: TargetcurvesServer, params: types.CompletionParams):
+def on_completion(ls: TargetcurvesServer, params: types.CompletionParams) -> types.CompletionList:
     doc, index = ls.state_for_request(params.text_document.uri)
     return types.CompletionList(is_incomplete=False, items=completion.complete(index, index.offset(params.position)))
 

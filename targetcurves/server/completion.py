@@ -8,6 +8,7 @@ a string (strings and comments are skipped, so their braces do not count).
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
 
 from lsprotocol import types
 
@@ -65,7 +66,9 @@ def _table_keys(text: str, brace: int) -> set[str]:
     return keys
 
 
-def _items(names, kind: types.CompletionItemKind, edit_range: types.Range | None) -> list[types.CompletionItem]:
+def _items(
+    names: Iterable[str], kind: types.CompletionItemKind, edit_range: types.Range | None
+) -> list[types.CompletionItem]:
     items = []
     for order, name in enumerate(names):
         item = types.CompletionItem(
@@ -89,6 +92,7 @@ def complete(index: LineIndex, offset: int) -> list[types.CompletionItem]:
         key = _key_before(text, string_start)
         if key is None and stack:
             key = _key_before(text, stack[-1])  # a string in `interpolation = { "linear", ... }`
+        names: tuple[str, ...]
         if key in _BEHAVIOUR_KEYS:
             names = BEHAVIOURS
         elif key == "interpolation":

@@ -11,15 +11,18 @@ from __future__ import annotations
 
 import os
 import re
+from collections.abc import Iterable
 from pathlib import Path
 
 from lsprotocol import types
 
 from ..curves import parse_path
+from ..lint.config import Settings
 from ..lint.findings import NO_OFFSET, Finding
 from ..loader import Loader
 from ..model import Table
-from ..syntax import Include, Keyed, Positional, TableNode
+from ..source import Span
+from ..syntax import Entry, Include, Keyed, Positional, TableNode
 from .documents import LintState, same_file
 from .positions import LineIndex, offset_of_line_column
 
@@ -173,7 +176,7 @@ def _note_location(note: str, finding: Finding, places: _Places, state: LintStat
     return None
 
 
-def curve_key_span(state: LintState, dotted: str):
+def curve_key_span(state: LintState, dotted: str) -> Span | None:
     """The span of the key a curve is written under (None for the top of the file)."""
     if state.loaded is None:
         return None
@@ -212,7 +215,7 @@ class _IncludeMap:
         return index.range(0, 0)
 
 
-def includes_of(entries) -> list[Include]:
+def includes_of(entries: Iterable[Entry]) -> list[Include]:
     """Every `include` statement, at any depth, in source order."""
     found: list[Include] = []
     stack = [iter(entries)]
@@ -228,7 +231,7 @@ def includes_of(entries) -> list[Include]:
     return found
 
 
-def files_reached(include: Include, path: str, settings) -> frozenset[str]:
+def files_reached(include: Include, path: str, settings: Settings) -> frozenset[str]:
     """The real paths of the files one `include` statement loads (it and what it includes),
     resolved as the loader resolves them (beside the file, then the include roots)."""
     loader = Loader(settings.include_roots, None, settings.allow_outside_roots)

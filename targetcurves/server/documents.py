@@ -48,7 +48,7 @@ class LintSettings:
     #: read no configuration file (`lint --isolated`)
     isolated: bool = False
     #: select / extend-select / ignore, as on the command line (kebab-case keys)
-    overrides: dict = field(default_factory=dict)
+    overrides: dict[str, list[str]] = field(default_factory=dict)
     #: offer and apply unsafe fixes in "fix all" (quick fixes always show them, marked)
     unsafe_fixes: bool = False
 
@@ -71,7 +71,7 @@ class LintState:
     problem: str | None = None
     excluded: bool = False
     #: what requests worked out from this version (the curves and their keys, ...), kept
-    cache: dict = field(default_factory=dict)
+    cache: dict[str, object] = field(default_factory=dict)
 
     @property
     def bom(self) -> int:

@@ -9,6 +9,8 @@ is left alone, with the reason.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from ..diagnostics import ParseError
 from ..format import difference, format_text
 from ..format_config import FormatConfig, FormatConfigError
@@ -27,7 +29,7 @@ def formatted(body: str, path: str, options: LintSettings) -> str:
     try:
         resolver = options.resolver()
         formats = FormatConfig(resolver)
-        settings = formats.for_file(path) if path != UNTITLED else formats.for_file(resolver.cwd + "/-")
+        settings = formats.for_file(path) if path != UNTITLED else formats.for_file(Path(resolver.cwd) / UNTITLED)
         return format_text(body, None if path == UNTITLED else path, settings)
     except ParseError as error:
         first = error.diagnostics[0] if error.diagnostics else None

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from ..curves import BEHAVIOURS, INTERPOLATIONS, find_curve_tables, parse_path, read_curve
 from ..lint import registry
 from ..model import Table
+from ..source import Span
 from .documents import LintState
 
 #: what each name means (docs/curves.md, "Interpolation" and "Outside the range: behaviours")
@@ -44,21 +45,22 @@ class CurveKey:
 
 def curve_keys(state: LintState) -> list[CurveKey]:
     """The curves written in the document itself, with their keys' offsets (kept per version)."""
-    found = state.cache.get("curve_keys")
-    if found is None:
-        found = []
-        loaded = state.loaded
-        if loaded is not None and loaded.documents:
-            top = next(iter(loaded.documents))
-            for path, table in find_curve_tables(loaded.table):
-                span = _key_span(loaded.table, path)
-                if span is not None and os.path.realpath(span.path) == top:
-                    found.append(CurveKey(span.start, span.end, path, table))
-        state.cache["curve_keys"] = found
+    cached = state.cache.get("curve_keys")
+    if isinstance(cached, list):
+        return cached
+    found: list[CurveKey] = []
+    loaded = state.loaded
+    if loaded is not None and loaded.documents:
+        top = next(iter(loaded.documents))
+        for path, table in find_curve_tables(loaded.table):
+            span = _key_span(loaded.table, path)
+            if span is not None and os.path.realpath(span.path) == top:
+                found.append(CurveKey(span.start, span.end, path, table))
+    state.cache["curve_keys"] = found
     return found
 
 
-def _key_span(top: Table, dotted: str):
+def _key_span(top: Table, dotted: str) -> Span | None:
     try:
         keys = parse_path(dotted)
     except ValueError:

@@ -13,7 +13,7 @@ from lsprotocol import types
 
 from ..curves import KNOWN_KEYS
 from ..loader import Loader
-from ..syntax import Include, Keyed, NumberTable, Positional, TableNode
+from ..syntax import Entry, Include, Keyed, Node, NumberTable, Positional, TableNode
 from .diagnostics import includes_of
 from .documents import LintState
 from .positions import LineIndex
@@ -22,11 +22,11 @@ from .positions import LineIndex
 MAX_SYMBOLS = 20000
 
 
-def _children(table: TableNode) -> list:
+def _children(table: TableNode) -> list[Entry]:
     return table.entries_after_head if table.head is not None else table.entries
 
 
-def _members(table: TableNode) -> tuple[list, int]:
+def _members(table: TableNode) -> tuple[list[Entry], int]:
     """The entries to outline, and how many positional values come before them."""
     return table.entries_after_head, len(table.head.values) if table.head is not None else 0
 
@@ -58,10 +58,10 @@ def symbols(state: LintState, index: LineIndex) -> list[types.DocumentSymbol]:
     shift = state.bom
     budget = [MAX_SYMBOLS]
 
-    def rng(node) -> types.Range:
+    def rng(node: Node) -> types.Range:
         return index.range(node.start + shift, node.end + shift)
 
-    def walk(entries, position: int = 0) -> list[types.DocumentSymbol]:
+    def walk(entries: list[Entry], position: int = 0) -> list[types.DocumentSymbol]:
         out = []
         for entry in entries:
             if budget[0] <= 0:
@@ -77,6 +77,7 @@ def symbols(state: LintState, index: LineIndex) -> list[types.DocumentSymbol]:
                     )
                 )
                 continue
+            selection: Node
             if isinstance(entry, Positional):
                 position += 1
                 name, selection = f"[{position}]", entry

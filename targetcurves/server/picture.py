@@ -13,6 +13,10 @@ from __future__ import annotations
 import base64
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ..curve import Curve
 
 WIDTH, HEIGHT, PAD = 240, 120, 8
 #: the SVG stays under this many bytes (the data URI under 4/3 of it)
@@ -36,7 +40,7 @@ def _number(value: float) -> str:
     return text[:-2] if text.endswith(".0") else text
 
 
-def sample_inputs(curve, count: int) -> list[float]:
+def sample_inputs(curve: Curve, count: int) -> list[float]:
     """Inputs over the range and its margins, with every knot and the step edges."""
     x0, x1 = (float(v) for v in curve.domain)
     span = x1 - x0 if x1 > x0 else 1.0
@@ -53,7 +57,7 @@ def sample_inputs(curve, count: int) -> list[float]:
     return sorted(xs)
 
 
-def draw(curve, count: int = 96) -> Picture:
+def draw(curve: Curve, count: int = 96) -> Picture:
     """The picture of a curve (a `targetcurves.Curve`)."""
     while True:
         picture = _draw(curve, count)
@@ -62,7 +66,7 @@ def draw(curve, count: int = 96) -> Picture:
         count = max(12, count * 2 // 3)
 
 
-def _draw(curve, count: int) -> Picture:
+def _draw(curve: Curve, count: int) -> Picture:
     import numpy as np
 
     dims = curve.dim
@@ -118,7 +122,7 @@ def _draw(curve, count: int) -> Picture:
     return Picture("".join(parts), xs, values.tolist())
 
 
-def _handles(curve, dims: int) -> list[tuple[tuple[int, int], float, float, float]]:
+def _handles(curve: Curve, dims: int) -> list[tuple[tuple[int, int], float, float, float]]:
     """((dimension, knot), knot x, handle x, handle y) of every handle of a Bezier segment."""
     if curve.in_tangent is None or "bezier" not in curve.segment_interpolation:
         return []
