@@ -31,7 +31,8 @@ ROOT = Path(__file__).resolve().parent.parent
 ENV = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])}
 SERVER = [sys.executable, "-m", "targetcurves", "server"]
 
-pytestmark = pytest.mark.asyncio(loop_scope="function")
+#: the tests that talk to the server run in an event loop of their own
+lsp_test = pytest.mark.asyncio(loop_scope="function")
 
 CURVE = """\
 lights =
@@ -191,6 +192,7 @@ def _action_edits(action: types.CodeAction) -> list[types.TextEdit]:
 # ---- diagnostics --------------------------------------------------------------------------------
 
 
+@lsp_test
 async def test_diagnostics_are_the_findings_of_lint(client: LanguageClient, root: Path):
     result = await _start(client, root)
     assert result.capabilities.position_encoding == types.PositionEncodingKind.Utf16
@@ -232,6 +234,7 @@ async def test_diagnostics_are_the_findings_of_lint(client: LanguageClient, root
     assert list(by_code["TC111"].tags) == [types.DiagnosticTag.Deprecated]
 
 
+@lsp_test
 async def test_unsaved_change_is_linted_not_the_file_on_disk(client: LanguageClient, root: Path):
     await _start(client, root)
     path = root / "ramp.curves"
@@ -253,6 +256,7 @@ async def test_unsaved_change_is_linted_not_the_file_on_disk(client: LanguageCli
 
 
 @pytest.mark.parametrize("encoding", ["utf-16", "utf-8", "utf-32"])
+@lsp_test
 async def test_positions_in_the_negotiated_encoding(client: LanguageClient, root: Path, encoding: str):
     result = await _start(client, root, encodings=[encoding])
     assert result.capabilities.position_encoding == encoding
@@ -268,6 +272,7 @@ async def test_positions_in_the_negotiated_encoding(client: LanguageClient, root
     assert _text_at(text_bad, bad.range, encoding) == '"cycel"'
 
 
+@lsp_test
 async def test_broken_file_gives_diagnostics_and_the_server_lives(client: LanguageClient, root: Path):
     await _start(client, root)
     text = "a = { 1, 2\nb = = 3\n"
@@ -290,6 +295,7 @@ async def test_broken_file_gives_diagnostics_and_the_server_lives(client: Langua
     assert await _diagnostics(client, uri2) == []
 
 
+@lsp_test
 async def test_config_in_a_parent_folder_is_honoured(client: LanguageClient, tmp_path: Path):
     (tmp_path / "pyproject.toml").write_text(
         '[tool.targetcurves]\nignore = ["TC111"]\n[tool.targetcurves.severity]\nTC106 = "warning"\n', encoding="utf-8"
@@ -306,6 +312,7 @@ async def test_config_in_a_parent_folder_is_honoured(client: LanguageClient, tmp
     assert [d.code for d in got] == [e["code"] for e in _lint_cli(path, CURVE, tmp_path)]
 
 
+@lsp_test
 async def test_noqa_and_included_files(client: LanguageClient, root: Path):
     await _start(client, root)
     (root / "shared.graphics").write_text("bad = { input = { 1, 0 }, output = { 0, 1 } }\n", encoding="utf-8")
@@ -330,6 +337,7 @@ async def test_noqa_and_included_files(client: LanguageClient, root: Path):
     assert await _diagnostics(client, uri) == []
 
 
+@lsp_test
 async def test_pull_diagnostics_and_workspace(client: LanguageClient, root: Path):
     await _start(client, root, pull=True)
     (root / "closed.graphics").write_text(CURVE, encoding="utf-8")
@@ -369,6 +377,7 @@ async def _actions(client: LanguageClient, uri: str, diagnostics: list[types.Dia
     )
 
 
+@lsp_test
 async def test_each_quick_fix_applied_and_linted_again(client: LanguageClient, root: Path):
     await _start(client, root)
     path = root / "lights.graphics"
@@ -390,6 +399,7 @@ async def test_each_quick_fix_applied_and_linted_again(client: LanguageClient, r
         assert resolved.is_preferred == ("unsafe" not in resolved.title)
 
 
+@lsp_test
 async def test_fix_all_equals_lint_fix(client: LanguageClient, root: Path):
     await _start(client, root)
     path = root / "lights.graphics"
@@ -412,6 +422,7 @@ async def test_fix_all_equals_lint_fix(client: LanguageClient, root: Path):
     assert fixed != CURVE
 
 
+@lsp_test
 async def test_noqa_insertion_silences_the_finding(client: LanguageClient, root: Path):
     await _start(client, root, resolve=False)  # a client that wants the edits at once
     path = root / "lights.graphics"
@@ -429,6 +440,7 @@ async def test_noqa_insertion_silences_the_finding(client: LanguageClient, root:
         assert "TC901" not in codes
 
 
+@lsp_test
 async def test_stale_action_is_refused(client: LanguageClient, root: Path):
     await _start(client, root)
     uri = _open(client, root / "lights.graphics", CURVE)
@@ -447,6 +459,7 @@ async def test_stale_action_is_refused(client: LanguageClient, root: Path):
 # ---- formatting, hover, outline -----------------------------------------------------------------
 
 
+@lsp_test
 async def test_formatting_equals_the_cli(client: LanguageClient, root: Path):
     await _start(client, root)
     (root / "targetcurves.toml").write_text("[format]\nindent = 2\n", encoding="utf-8")
@@ -464,6 +477,7 @@ async def test_formatting_equals_the_cli(client: LanguageClient, root: Path):
     assert _apply(text, edits) == path.read_text(encoding="utf-8") != text
 
 
+@lsp_test
 async def test_hover_on_a_curve_key_shows_facts_and_picture(client: LanguageClient, root: Path):
     await _start(client, root)
     text = '-- ü😀\nramp =\n{\n\tinput = { 0, 1, 2 }\n\toutput = { 0, 10, 5 }\n\tpost_behaviour = "cycle"\n}\n'
@@ -499,6 +513,7 @@ async def test_hover_on_a_curve_key_shows_facts_and_picture(client: LanguageClie
     assert "repeats" in behaviour.contents.value
 
 
+@lsp_test
 async def test_hover_on_a_noqa_code(client: LanguageClient, root: Path):
     await _start(client, root)
     text = 'c = { input = { 0, 1 }, output = { 0, 1 }, post_behavior = "cycle" } -- noqa: TC111\n'
@@ -512,6 +527,7 @@ async def test_hover_on_a_noqa_code(client: LanguageClient, root: Path):
     assert "behaviour-spelling" in hover.contents.value
 
 
+@lsp_test
 async def test_symbols_folding_definition_completion(client: LanguageClient, root: Path):
     await _start(client, root)
     (root / "common").mkdir()
@@ -557,6 +573,7 @@ async def test_symbols_folding_definition_completion(client: LanguageClient, roo
 # ---- robustness ----------------------------------------------------------------------------------
 
 
+@lsp_test
 async def test_start_up_imports_no_usd_and_no_matplotlib(client: LanguageClient, root: Path):
     await _start(client, root)
     status = await client.protocol.send_request_async("targetcurves/status", None)
@@ -566,6 +583,7 @@ async def test_start_up_imports_no_usd_and_no_matplotlib(client: LanguageClient,
     assert any("language server ready" in m.message for m in client.log_messages)
 
 
+@lsp_test
 async def test_a_ten_megabyte_file_answers(client: LanguageClient, root: Path):
     await _start(client, root)
     row = 'c{0} = {{ input = {{ 0, 1, 2, 3 }}, output = {{ 0, 1, 4, 9 }}, interpolation = "linear" }}\n'
@@ -582,3 +600,143 @@ async def test_a_ten_megabyte_file_answers(client: LanguageClient, root: Path):
         )
     )
     assert "points: 4" in hover.contents.value
+
+
+@lsp_test
+async def test_range_formatting_touches_only_the_range(client: LanguageClient, root: Path):
+    await _start(client, root)
+    text = "a={b=1}\nc={d=2}\n"
+    uri = _open(client, root / "two.graphics", text)
+    edits = await client.text_document_range_formatting_async(
+        types.DocumentRangeFormattingParams(
+            text_document=types.TextDocumentIdentifier(uri=uri),
+            range=types.Range(start=types.Position(line=0, character=0), end=types.Position(line=0, character=3)),
+            options=types.FormattingOptions(tab_size=4, insert_spaces=False),
+        )
+    )
+    result = _apply(text, edits)
+    whole = subprocess.run(
+        [sys.executable, "-m", "targetcurves", "format", "-"],
+        input=text.encode(),
+        capture_output=True,
+        cwd=root,
+        env=ENV,
+        check=False,
+    ).stdout.decode()
+    assert result.endswith("c={d=2}\n") and result != text
+    assert result.replace("c={d=2}\n", "") in whole
+
+
+# ---- the process: start-up, transport, exit ------------------------------------------------------
+
+
+def _message(payload: dict) -> bytes:
+    body = json.dumps(payload).encode("utf-8")
+    return b"Content-Length: %d\r\n\r\n" % len(body) + body
+
+
+def _read_message(stream) -> dict:
+    length = 0
+    while True:
+        line = stream.readline()
+        assert line, "the server closed the connection"
+        if line in (b"\r\n", b"\n"):
+            break
+        name, _, value = line.decode("ascii").partition(":")
+        if name.lower() == "content-length":
+            length = int(value)
+    return json.loads(stream.read(length))
+
+
+def _session(write, stream) -> dict:
+    """initialize, initialized, shutdown, exit; the initialize result."""
+    write(
+        _message(
+            {
+                "jsonrpc": "2.0",
+                "id": 1,
+                "method": "initialize",
+                "params": {"processId": None, "rootUri": None, "capabilities": {}},
+            }
+        )
+    )
+    result = None
+    while result is None:
+        message = _read_message(stream)
+        if message.get("id") == 1:
+            result = message["result"]
+    write(_message({"jsonrpc": "2.0", "method": "initialized", "params": {}}))
+    write(_message({"jsonrpc": "2.0", "id": 2, "method": "shutdown", "params": None}))
+    while _read_message(stream).get("id") != 2:
+        pass
+    write(_message({"jsonrpc": "2.0", "method": "exit", "params": None}))
+    return result
+
+
+def test_shutdown_and_exit_end_the_process_cleanly(tmp_path: Path):
+    process = subprocess.Popen(
+        SERVER, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=tmp_path, env=ENV
+    )
+    assert process.stdin is not None and process.stdout is not None
+
+    def write(data: bytes) -> None:
+        process.stdin.write(data)
+        process.stdin.flush()
+
+    try:
+        result = _session(write, process.stdout)
+        assert result["serverInfo"]["name"] == "targetcurves"
+        assert process.wait(timeout=30) == 0
+    finally:
+        if process.poll() is None:
+            process.kill()
+
+
+def test_tcp_transport(tmp_path: Path):
+    import socket
+
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    process = subprocess.Popen(
+        [*SERVER, "--tcp", f"127.0.0.1:{port}"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=tmp_path, env=ENV
+    )
+    try:
+        for _ in range(300):
+            try:
+                connection = socket.create_connection(("127.0.0.1", port), timeout=30)
+                break
+            except OSError:
+                assert process.poll() is None, process.communicate()[1].decode()
+                import time
+
+                time.sleep(0.05)
+        else:
+            raise AssertionError("the server did not listen")
+        with connection, connection.makefile("rb") as stream:
+            result = _session(connection.sendall, stream)
+        assert "hoverProvider" in result["capabilities"]
+    finally:
+        process.kill()
+        process.wait(timeout=30)
+
+
+def test_without_pygls_the_command_says_what_to_install():
+    script = "import sys\nsys.modules['pygls'] = None\nfrom targetcurves.cli import main\nsys.exit(main(['server']))\n"
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=ENV, check=False)
+    assert done.returncode == 2
+    assert "pip install 'targetcurves[lsp]'" in done.stderr
+
+
+def test_lint_and_format_never_import_pygls():
+    script = (
+        "import sys, json\nfrom targetcurves.cli import main\n"
+        "for argv in (['lint', '--no-cache', 'examples/'], ['format', '--check', 'examples/']):\n"
+        "    try:\n        main(argv)\n    except SystemExit:\n        pass\n"
+        "print('\\n@@' + json.dumps(sorted({m.split('.')[0] for m in sys.modules})))\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, cwd=ROOT, env=ENV, check=False
+    )
+    modules = set(json.loads(done.stdout.rsplit("@@", 1)[1]))
+    assert not modules & {"pygls", "lsprotocol"}

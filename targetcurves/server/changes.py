@@ -44,8 +44,3 @@ def text_edits(index: LineIndex, before: str, after: str, shift: int = 0) -> lis
         edits.append(types.TextEdit(range=index.range(start, end), new_text="".join(new_mid[j1:j2])))
     return edits
 
-
-def line_blocks(before: str, after: str) -> list[tuple[int, int, int, int]]:
-    """(i1, i2, j1, j2) of each differing block of lines (0-based, end exclusive)."""
-    matcher = difflib.SequenceMatcher(None, _lines(before), _lines(after), autojunk=False)
-    return [(i1, i2, j1, j2) for tag, i1, i2, j1, j2 in matcher.get_opcodes() if tag != "equal"]

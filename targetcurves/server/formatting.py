@@ -1,9 +1,9 @@
 """Formatting a document, or a range of it, exactly as `targetcurves format` would.
 
 The whole document is `format.format_text` with the format options the configuration gives the
-file (`[tool.targetcurves.format]`). A range takes the blocks of lines of that result which
-touch the range, and only when the text they give still holds the same entries, values and
-comments (`format.difference`); otherwise it declines, saying so. A file that does not parse
+file (`[tool.targetcurves.format]`). A range formats the top-level entries it touches (each
+replaced by its text in the formatted whole), and only when the result still holds the same
+entries, values and comments (`format.difference`); otherwise it declines, saying so. A file that does not parse
 is left alone, with the reason.
 """
 
@@ -11,13 +11,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..diagnostics import ParseError
+from ..diagnostics import Edit, ParseError
+from ..edits import apply_edits
 from ..format import difference, format_text
 from ..format_config import FormatConfig, FormatConfigError
 from ..lint.config import ConfigError
 from ..parser import parse
-from .changes import line_blocks
-from .documents import UNTITLED, LintSettings
+from .documents import BOM, UNTITLED, LintSettings
+from .positions import LineIndex
 
 
 class NotFormatted(Exception):
@@ -40,24 +41,21 @@ def formatted(body: str, path: str, options: LintSettings) -> str:
 
 
 def formatted_range(body: str, path: str, options: LintSettings, first_line: int, last_line: int) -> str:
-    """The text with only the formatted blocks of lines that touch lines first..last (0-based)."""
+    """The text with the top-level entries that touch lines first..last (0-based) formatted,
+    and everything else as it was."""
     whole = formatted(body, path, options)
-    before_lines = body.splitlines(keepends=True)
-    after_lines = whole.splitlines(keepends=True)
-    pieces: list[str] = []
-    position = 0
-    for i1, i2, j1, j2 in line_blocks(body, whole):
-        touches = i1 <= last_line and (i2 - 1 >= first_line if i2 > i1 else i1 >= first_line)
-        if not touches:
-            continue
-        pieces.extend(before_lines[position:i1])
-        pieces.extend(after_lines[j1:j2])
-        position = i2
-    pieces.extend(before_lines[position:])
-    result = "".join(pieces)
+    display = None if path == UNTITLED else path
+    before, after = parse(body, display), parse(whole.lstrip(BOM), display)
+    if len(before.entries) != len(after.entries):
+        raise NotFormatted("not formatted: the entries could not be matched; format the whole document")
+    lines = LineIndex(body)
+    edits = []
+    for old, new in zip(before.entries, after.entries, strict=True):
+        if lines.line_of(old.start) <= last_line and lines.line_of(max(old.start, old.end - 1)) >= first_line:
+            edits.append(Edit(path, old.start, old.end, new.source.text[new.start : new.end]))
+    result, _ = apply_edits(body, edits)
     if result != body:
-        display = None if path == UNTITLED else path
-        changed = difference(parse(body, display), parse(result, display)) if _parses(result, display) else "the syntax"
+        changed = difference(before, parse(result, display)) if _parses(result, display) else "the syntax"
         if changed is not None:
             raise NotFormatted(
                 f"not formatted: formatting only this range would change {changed}; format the whole document"
