@@ -1,0 +1,179 @@
+"""The editor set-ups of docs/editors.md, tried with real editors where one is installed:
+Neovim (headless) and Emacs (batch, eglot) run their snippet against `targetcurves server` and
+read the diagnostics back; Helix's `languages.toml` is checked as TOML and its command run.
+The VS Code extension's grammar tests and package are `.ci/vscode.sh`."""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from oracle import need_executable, need_module
+
+ROOT = Path(__file__).resolve().parent.parent
+DOC = (ROOT / "docs" / "editors.md").read_text(encoding="utf-8")
+FILE = "lights =\n{\n\tbeacon =\n\t{\n\t\tinput = { 0, 1, 0.5 }\n\t\toutput = { 0, 1, 0 }\n\t}\n}\n"
+
+
+def snippet(name: str) -> str:
+    match = re.search(rf"<!-- {name} -->\n```\w+\n(.*?)```\n<!-- /{name} -->", DOC, re.DOTALL)
+    assert match, f"docs/editors.md has no {name} block"
+    return match.group(1)
+
+
+@pytest.fixture
+def project(tmp_path: Path) -> tuple[Path, dict[str, str]]:
+    """A project with a file with a finding, and an environment whose `targetcurves` on PATH
+    is this checkout's."""
+    need_module("pygls", "the language server")
+    (tmp_path / "targetcurves.toml").write_text("", encoding="utf-8")
+    (tmp_path / "lights.graphics").write_text(FILE, encoding="utf-8")
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    wrapper = bin_dir / "targetcurves"
+    wrapper.write_text(f'#!/bin/sh\nexec "{sys.executable}" -m targetcurves "$@"\n', encoding="utf-8")
+    wrapper.chmod(0o755)
+    env = {
+        **os.environ,
+        "PATH": f"{bin_dir}{os.pathsep}{os.environ.get('PATH', '')}",
+        "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]),
+        "HOME": str(tmp_path),
+    }
+    return tmp_path, env
+
+
+# Neovim 0.7 (Debian 12) lacks vim.lsp.start and vim.fs (0.8): defined here from 0.7's API, so
+# that the snippet itself runs unchanged.
+NEOVIM_SHIM = """
+vim.g.do_filetype_lua = 1
+if not vim.fs then
+  vim.fs = {}
+  function vim.fs.dirname(p) return vim.fn.fnamemodify(p, ":h") end
+  function vim.fs.find(names, opts)
+    local dir = opts.path
+    while dir and dir ~= "" do
+      for _, name in ipairs(names) do
+        if vim.loop.fs_stat(dir .. "/" .. name) then return { dir .. "/" .. name } end
+      end
+      local parent = vim.fn.fnamemodify(dir, ":h")
+      if parent == dir then break end
+      dir = parent
+    end
+    return {}
+  end
+end
+if not vim.lsp.start then
+  function vim.lsp.start(config)
+    local id = vim.lsp.start_client(config)
+    vim.lsp.buf_attach_client(0, id)
+    return id
+  end
+end
+"""
+
+NEOVIM_DRIVER = """
+vim.api.nvim_create_autocmd("VimEnter", { callback = function()
+  vim.wait(60000, function() return #vim.diagnostic.get(0) > 0 end, 100)
+  local out = { "filetype " .. vim.bo.filetype }
+  for _, d in ipairs(vim.diagnostic.get(0)) do
+    table.insert(out, string.format("%d:%d %s", d.lnum + 1, d.col + 1, d.message))
+  end
+  vim.fn.writefile(out, "OUT")
+  vim.cmd("qa!")
+end })
+"""
+
+
+def test_neovim_snippet_gets_the_diagnostics(project: tuple[Path, dict[str, str]]):
+    nvim = need_executable("nvim", "docs/editors.md's Neovim set-up")
+    folder, env = project
+    out = folder / "out.txt"
+    init = folder / "init.lua"
+    init.write_text(NEOVIM_SHIM + snippet("neovim") + NEOVIM_DRIVER.replace("OUT", str(out)), encoding="utf-8")
+    subprocess.run(
+        [nvim, "--headless", "-n", "-u", str(init), "lights.graphics"],
+        cwd=folder,
+        env=env,
+        timeout=120,
+        capture_output=True,
+        check=False,
+    )
+    lines = out.read_text(encoding="utf-8").splitlines()
+    assert lines[0] == "filetype targetware"
+    assert any(line.startswith("5:19 input 3 (0.5) is less than input 2 (1)") for line in lines[1:]), lines
+
+
+def test_helix_languages_toml(project: tuple[Path, dict[str, str]]):
+    folder, env = project
+    config = tomllib.loads(snippet("helix"))
+    server = config["language-server"]["targetcurves"]
+    (language,) = config["language"]
+    assert language["name"] == "targetware" and language["language-servers"] == ["targetcurves"]
+    assert set(language["file-types"]) == {"graphics", "particles", "curve", "curves"}
+    assert language["comment-token"] == "--"
+    from test_server import _session
+
+    process = subprocess.Popen(
+        [server["command"], *server["args"]],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        cwd=folder,
+        env=env,
+    )
+    assert process.stdin is not None and process.stdout is not None
+
+    def write(data: bytes) -> None:
+        process.stdin.write(data)
+        process.stdin.flush()
+
+    try:
+        result = _session(write, process.stdout)
+        assert result["serverInfo"]["name"] == "targetcurves"
+        assert process.wait(timeout=30) == 0
+    finally:
+        if process.poll() is None:
+            process.kill()
+
+
+EMACS_DRIVER = """
+(require 'eglot)
+(load-file "SNIPPET")
+(find-file "lights.graphics")
+(run-hooks 'post-command-hook)
+(with-timeout (60 (princ "timeout\\n"))
+  (while (null (flymake-diagnostics))
+    (accept-process-output nil 0.2)))
+(princ (format "mode %s\\n" major-mode))
+(dolist (d (flymake-diagnostics))
+  (princ (format "%d %s\\n" (line-number-at-pos (flymake-diagnostic-beg d)) (flymake-diagnostic-text d))))
+(kill-emacs 0)
+"""
+
+
+def test_emacs_eglot_snippet_gets_the_diagnostics(project: tuple[Path, dict[str, str]]):
+    emacs = need_executable("emacs", "docs/editors.md's Emacs set-up")
+    folder, env = project
+    (folder / "snippet.el").write_text(snippet("emacs"), encoding="utf-8")
+    driver = folder / "driver.el"
+    driver.write_text(EMACS_DRIVER.replace("SNIPPET", str(folder / "snippet.el")), encoding="utf-8")
+    done = subprocess.run(
+        [emacs, "--batch", "-l", str(driver)],
+        cwd=folder,
+        env=env,
+        timeout=120,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    lines = done.stdout.splitlines()
+    assert "mode targetware-mode" in lines, done.stdout + done.stderr
+    assert any(line.startswith("5 ") and "input 3 (0.5) is less than input 2 (1)" in line for line in lines), (
+        done.stdout + done.stderr
+    )
