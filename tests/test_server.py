@@ -496,8 +496,8 @@ async def test_hover_on_a_curve_key_shows_facts_and_picture(client: LanguageClie
     assert len(uri_data) < 4096
     svg = ET.fromstring(base64.b64decode(uri_data))
     assert svg.tag.endswith("svg")
-    circles = [e for e in svg.iter() if e.tag.endswith("circle")]
-    assert len(circles) == 3  # the knots
+    (knots,) = [e for e in svg.iter() if e.get("class") == "knots"]
+    assert knots.get("d").count("M") == 3  # a dot per knot
     from targetcurves import Curve
     from targetcurves.server.picture import draw
 

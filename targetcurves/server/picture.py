@@ -4,7 +4,8 @@ The curve (`targetcurves.Curve`) is evaluated over its input range and a margin 
 (wider where a behaviour other than `constant` continues it), with the knots added so that
 every key-frame value is on the line, and the places just before each knot of a step segment so
 that steps show as steps. Knots are dots, Bezier handles short lines ending in squares, the
-input range is marked by dashed lines. No matplotlib: the SVG is written by hand, a few KB at
+input range is marked by dashed lines; a curve too big for all that in MAX_BYTES loses the
+handles, then the dots, then line points (evenly). No matplotlib: the SVG is written by hand, a few KB at
 most, and travels as a data URI in the hover's markdown.
 """
 
@@ -40,8 +41,9 @@ def _number(value: float) -> str:
     return text[:-2] if text.endswith(".0") else text
 
 
-def sample_inputs(curve: Curve, count: int) -> list[float]:
-    """Inputs over the range and its margins, with every knot and the step edges."""
+def sample_inputs(curve: Curve, count: int, limit: int) -> list[float]:
+    """Inputs over the range and its margins, with every knot and the step edges (at most
+    `limit` of them, evenly chosen, the ends kept, when a curve has more knots than that)."""
     x0, x1 = (float(v) for v in curve.domain)
     span = x1 - x0 if x1 > x0 else 1.0
     before = 0.35 * span if curve.pre != "constant" else 0.1 * span
@@ -54,27 +56,45 @@ def sample_inputs(curve: Curve, count: int) -> list[float]:
     for i, method in enumerate(methods):
         if method == "step":
             xs.add(knots[i + 1] - 1e-9 * span)
-    return sorted(xs)
+    ordered = sorted(xs)
+    if len(ordered) > limit:
+        step = (len(ordered) - 1) / (limit - 1)
+        ordered = [ordered[round(i * step)] for i in range(limit)]
+    return ordered
 
 
-def draw(curve: Curve, count: int = 96) -> Picture:
-    """The picture of a curve (a `targetcurves.Curve`)."""
-    while True:
-        picture = _draw(curve, count)
-        if len(picture.svg.encode("utf-8")) <= MAX_BYTES or count <= 12:
-            return picture
-        count = max(12, count * 2 // 3)
+#: (samples, at most this many line points, what is marked) from the richest picture down;
+#: the first that fits in MAX_BYTES is drawn
+_LEVELS = (
+    (96, 400, "handles"),
+    (48, 400, "handles"),
+    (96, 400, "knots"),
+    (48, 200, "knots"),
+    (48, 200, "line"),
+    (24, 100, "line"),
+)
 
 
-def _draw(curve: Curve, count: int) -> Picture:
+def draw(curve: Curve) -> Picture:
+    """The picture of a curve (a `targetcurves.Curve`), as rich as fits in MAX_BYTES."""
+    picture = None
+    for samples, limit, marks in _LEVELS:
+        picture = _draw(curve, max(12, samples // curve.dim), max(24, limit // curve.dim), marks)
+        if len(picture.svg.encode("utf-8")) <= MAX_BYTES:
+            break
+    assert picture is not None
+    return picture
+
+
+def _draw(curve: Curve, count: int, limit: int, marks: str) -> Picture:
     import numpy as np
 
     dims = curve.dim
-    xs = sample_inputs(curve, max(12, count // dims))
+    xs = sample_inputs(curve, count, limit)
     values = np.asarray(curve(np.asarray(xs, dtype=float)), dtype=float).reshape(len(xs), dims)
     knots_x = [float(v) for v in curve.input]
     knots_y = np.asarray(curve.output, dtype=float).reshape(len(knots_x), dims)
-    handles = _handles(curve, dims)
+    handles = _handles(curve, dims) if marks == "handles" else []
     finite = values[np.isfinite(values)]
     extra = [hy for *_, hy in handles]
     lo_y = float(min(finite.min(initial=math.inf), *extra, knots_y.min())) if finite.size else float(knots_y.min())
@@ -87,37 +107,36 @@ def _draw(curve: Curve, count: int) -> Picture:
     if not hi_x > lo_x:
         lo_x, hi_x = lo_x - 1.0, hi_x + 1.0
 
-    def px(x: float) -> str:
-        return _number(PAD + (x - lo_x) / (hi_x - lo_x) * (WIDTH - 2 * PAD))
-
-    def py(y: float) -> str:
-        return _number(HEIGHT - PAD - (y - lo_y) / (hi_y - lo_y) * (HEIGHT - 2 * PAD))
+    def at(x: float, y: float) -> str:
+        sx = PAD + (x - lo_x) / (hi_x - lo_x) * (WIDTH - 2 * PAD)
+        sy = HEIGHT - PAD - (y - lo_y) / (hi_y - lo_y) * (HEIGHT - 2 * PAD)
+        return f"{_number(sx)} {_number(sy)}"
 
     parts = [
         f'<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT}" viewBox="0 0 {WIDTH} {HEIGHT}">',
         f'<rect width="{WIDTH}" height="{HEIGHT}" fill="#fff" stroke="#ccc"/>',
     ]
-    top, bottom = _number(PAD / 2), _number(HEIGHT - PAD / 2)
-    for x in {knots_x[0], knots_x[-1]}:
-        parts.append(f'<line x1="{px(x)}" y1="{top}" x2="{px(x)}" y2="{bottom}" stroke="#999" stroke-dasharray="3 3"/>')
+    edges = "".join(f"M{at(x, lo_y)}V{_number(PAD / 2)}" for x in sorted({knots_x[0], knots_x[-1]}))
+    parts.append(f'<path class="range" d="{edges}" stroke="#999" stroke-dasharray="3 3"/>')
     for d in range(dims):
         colour = _COLOURS[d % len(_COLOURS)]
-        points = " ".join(f"{px(x)},{py(y)}" for x, y in zip(xs, values[:, d], strict=True) if math.isfinite(y))
-        parts.append(f'<polyline fill="none" stroke="{colour}" stroke-width="1.5" points="{points}"/>')
-    for d_handle, kx, hx, hy in handles:
-        colour = _COLOURS[d_handle[0] % len(_COLOURS)]
-        ky = float(knots_y[d_handle[1], d_handle[0]])
-        parts.append(
-            f'<line x1="{px(kx)}" y1="{py(ky)}" x2="{px(hx)}" y2="{py(hy)}" stroke="{colour}" stroke-opacity=".5"/>'
-        )
-        parts.append(
-            f'<rect x="{_number(float(px(hx)) - 2)}" y="{_number(float(py(hy)) - 2)}" '
-            f'width="4" height="4" fill="{colour}"/>'
-        )
-    for d in range(dims):
-        colour = _COLOURS[d % len(_COLOURS)]
-        for x, y in zip(knots_x, knots_y[:, d], strict=True):
-            parts.append(f'<circle cx="{px(x)}" cy="{py(float(y))}" r="2.5" fill="{colour}"/>')
+        line = "L".join(at(x, y) for x, y in zip(xs, values[:, d], strict=True) if math.isfinite(y))
+        parts.append(f'<path class="curve" d="M{line}" fill="none" stroke="{colour}" stroke-width="1.5"/>')
+    if handles:
+        for d in range(dims):
+            colour = _COLOURS[d % len(_COLOURS)]
+            mine = [(i, kx, hx, hy) for (dim, i), kx, hx, hy in handles if dim == d]
+            sticks = "".join(f"M{at(kx, float(knots_y[i, d]))}L{at(hx, hy)}" for i, kx, hx, hy in mine)
+            ends = "".join(f"M{at(hx, hy)}h0" for _, _, hx, hy in mine)
+            parts.append(f'<path class="handles" d="{sticks}" stroke="{colour}" stroke-opacity=".5"/>')
+            parts.append(
+                f'<path class="handle-ends" d="{ends}" stroke="{colour}" stroke-width="4" stroke-linecap="square"/>'
+            )
+    if marks in ("handles", "knots"):
+        for d in range(dims):
+            colour = _COLOURS[d % len(_COLOURS)]
+            dots = "".join(f"M{at(x, float(y))}h0" for x, y in zip(knots_x, knots_y[:, d], strict=True))
+            parts.append(f'<path class="knots" d="{dots}" stroke="{colour}" stroke-width="5" stroke-linecap="round"/>')
     parts.append("</svg>")
     return Picture("".join(parts), xs, values.tolist())
 
