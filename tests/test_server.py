@@ -690,6 +690,7 @@ def test_shutdown_and_exit_end_the_process_cleanly(tmp_path: Path):
     finally:
         if process.poll() is None:
             process.kill()
+        process.communicate(timeout=30)
 
 
 def test_tcp_transport(tmp_path: Path):
@@ -699,7 +700,11 @@ def test_tcp_transport(tmp_path: Path):
         probe.bind(("127.0.0.1", 0))
         port = probe.getsockname()[1]
     process = subprocess.Popen(
-        [*SERVER, "--tcp", f"127.0.0.1:{port}"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=tmp_path, env=ENV
+        [*SERVER, "--tcp", f"127.0.0.1:{port}"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        cwd=tmp_path,
+        env=ENV,
     )
     try:
         for _ in range(300):
@@ -707,7 +712,7 @@ def test_tcp_transport(tmp_path: Path):
                 connection = socket.create_connection(("127.0.0.1", port), timeout=30)
                 break
             except OSError:
-                assert process.poll() is None, process.communicate()[1].decode()
+                assert process.poll() is None, "the server ended"
                 import time
 
                 time.sleep(0.05)
@@ -740,3 +745,38 @@ def test_lint_and_format_never_import_pygls():
     )
     modules = set(json.loads(done.stdout.rsplit("@@", 1)[1]))
     assert not modules & {"pygls", "lsprotocol"}
+
+
+@lsp_test
+async def test_watched_files_registered_when_the_client_can(client: LanguageClient, root: Path):
+    registered: list[types.RegistrationParams] = []
+
+    @client.feature(types.CLIENT_REGISTER_CAPABILITY)
+    def register(params: types.RegistrationParams) -> None:
+        registered.append(params)
+
+    capabilities = _capabilities()
+    capabilities.workspace = types.WorkspaceClientCapabilities(
+        did_change_watched_files=types.DidChangeWatchedFilesClientCapabilities(dynamic_registration=True)
+    )
+    await client.initialize_session(types.InitializeParams(capabilities=capabilities, root_uri=root.as_uri()))
+    for _ in range(500):
+        if any("watching configuration" in m.message for m in client.log_messages):
+            break
+        await asyncio.sleep(0.02)
+    else:
+        raise AssertionError([m.message for m in client.log_messages])
+    (registration,) = registered[0].registrations
+    assert registration.method == "workspace/didChangeWatchedFiles"
+    # a configuration file changing on disk checks the open documents again, with it
+    path = root / "lights.graphics"
+    uri = _open(client, path, CURVE)
+    assert "TC111" in {d.code for d in await _diagnostics(client, uri)}
+    client.diagnostics.pop(uri)
+    (root / "targetcurves.toml").write_text('ignore = ["TC111"]\n', encoding="utf-8")
+    client.workspace_did_change_watched_files(
+        types.DidChangeWatchedFilesParams(
+            changes=[types.FileEvent(uri=(root / "targetcurves.toml").as_uri(), type=types.FileChangeType.Changed)]
+        )
+    )
+    assert "TC111" not in {d.code for d in await _diagnostics(client, uri)}

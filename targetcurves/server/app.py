@@ -19,6 +19,7 @@ from pygls.exceptions import JsonRpcContentModified
 from pygls.lsp.server import LanguageServer
 
 from .. import __version__
+from ..lint import registry
 from . import actions, completion, hover, outline
 from .changes import text_edits
 from .diagnostics import default_docs_url, dependencies, finding_range, path_uri, to_lsp
@@ -32,6 +33,10 @@ CONFIG_FILES = ("pyproject.toml", "targetcurves.toml")
 DEFAULT_DEBOUNCE = 0.15
 #: the custom request that reports the server's state (tests read its modules from it)
 STATUS_REQUEST = "targetcurves/status"
+#: codes a `noqa` comment cannot silence: no "silence" action for them
+UNSILENCEABLE = registry.ALWAYS_ON | {registry.UNUSED_NOQA}
+#: what the server asks clients that can to watch for it
+WATCHED = (*CONFIG_FILES, "*.graphics", "*.particles", "*.curve", "*.curves")
 
 
 class TargetcurvesServer(LanguageServer):
@@ -101,8 +106,18 @@ class TargetcurvesServer(LanguageServer):
         if state is not None:
             return state
         text, version = doc.text, doc.version
+        running = doc.running
+        if running is not None and running[0] == version and running[1] is text:
+            # a lint of this very text is under way (a debounced check, a hover): share it
+            return await asyncio.shield(running[2])
         loop = asyncio.get_running_loop()
-        state = await loop.run_in_executor(self.linter, lint_document, text, doc.lint_path, version, self.options)
+        future = loop.run_in_executor(self.linter, lint_document, text, doc.lint_path, version, self.options)
+        doc.running = (version, text, future)
+        try:
+            state = await asyncio.shield(future)
+        finally:
+            if doc.running is not None and doc.running[2] is future:
+                doc.running = None
         if doc.text is text and doc.version == version:
             doc.lint = state
             doc.dependencies = dependencies(state)
@@ -149,7 +164,7 @@ class TargetcurvesServer(LanguageServer):
         reals = {os.path.realpath(p) for p in paths}
         for doc in list(self.open.values()):
             if everything or doc.dependencies & reals:
-                doc.lint = None
+                doc.lint = doc.running = None
                 self.schedule(doc, 0)
         if self.pull:
             self.workspace_diagnostic_refresh(None)
@@ -176,11 +191,27 @@ def initialize(ls: TargetcurvesServer, params: types.InitializeParams) -> None:
 
 
 @server.feature(types.INITIALIZED)
-def initialized(ls: TargetcurvesServer, params: types.InitializedParams) -> None:
+async def initialized(ls: TargetcurvesServer, params: types.InitializedParams) -> None:
     ls.log(
         f"targetcurves {__version__} language server ready (positions in {ls.encoding}, "
         f"diagnostics {'pulled' if ls.pull else 'pushed'})"
     )
+    workspace = ls.client_capabilities.workspace
+    watched = workspace.did_change_watched_files if workspace is not None else None
+    if watched is not None and watched.dynamic_registration:
+        # configuration files and the files documents include change outside the editor
+        watchers = [types.FileSystemWatcher(glob_pattern=f"**/{pattern}") for pattern in WATCHED]
+        registration = types.Registration(
+            id="targetcurves-watched-files",
+            method=types.WORKSPACE_DID_CHANGE_WATCHED_FILES,
+            register_options=types.DidChangeWatchedFilesRegistrationOptions(watchers=watchers),
+        )
+        try:
+            await ls.client_register_capability_async(types.RegistrationParams(registrations=[registration]))
+        except Exception as error:  # the client refused: it watches what it watches
+            ls.log(f"could not register file watching: {error}", types.MessageType.Warning)
+            return
+        ls.log("watching configuration and included files for changes")
 
 
 @server.feature(types.SHUTDOWN)
@@ -334,7 +365,7 @@ async def code_action(ls: TargetcurvesServer, params: types.CodeActionParams) ->
                         data={"uri": doc.uri, "version": doc.version, "action": "fix", "finding": number},
                     )
                 )
-            if finding.code != "TC001":
+            if finding.code not in UNSILENCEABLE:
                 found.append(
                     types.CodeAction(
                         title=f"Silence {finding.code} with `-- noqa: {finding.code}`",

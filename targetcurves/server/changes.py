@@ -43,4 +43,3 @@ def text_edits(index: LineIndex, before: str, after: str, shift: int = 0) -> lis
         start, end = starts[head + i1] + shift, starts[head + i2] + shift
         edits.append(types.TextEdit(range=index.range(start, end), new_text="".join(new_mid[j1:j2])))
     return edits
-

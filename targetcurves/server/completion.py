@@ -75,9 +75,7 @@ def _items(
             label=name,
             kind=kind,
             sort_text=f"{order:02d}",
-            documentation=types.MarkupContent(kind=types.MarkupKind.Markdown, value=MEANINGS[name])
-            if name in MEANINGS
-            else None,
+            documentation=MEANINGS.get(name),
         )
         if edit_range is not None:
             item.text_edit = types.TextEdit(range=edit_range, new_text=name)

@@ -10,6 +10,7 @@ version answers everything.
 
 from __future__ import annotations
 
+import asyncio
 import os
 import traceback
 from dataclasses import dataclass, field
@@ -103,6 +104,8 @@ class OpenDocument:
         self.lint: LintState | None = None
         #: real paths of the files this document includes (directly or not), at its last lint
         self.dependencies: frozenset[str] = frozenset()
+        #: (version, text, future) of a lint under way
+        self.running: tuple[int | None, str, asyncio.Future[LintState]] | None = None
         self._index: LineIndex | None = None
 
     @property
