@@ -176,3 +176,20 @@ def test_emacs_eglot_snippet_gets_the_diagnostics(project: tuple[Path, dict[str,
     assert any(line.startswith("5 ") and "input 3 (0.5) is less than input 2 (1)" in line for line in lines), (
         done.stdout + done.stderr
     )
+
+
+def test_the_vscode_extension_claims_the_files_lint_reads():
+    import json
+
+    from targetcurves.lint.config import DEFAULT_INCLUDE
+
+    extension = ROOT / "editors" / "vscode"
+    manifest = json.loads((extension / "package.json").read_text(encoding="utf-8"))
+    (language,) = manifest["contributes"]["languages"]
+    assert language["id"] == "targetware"
+    assert sorted(language["extensions"]) == sorted(pattern.lstrip("*") for pattern in DEFAULT_INCLUDE)
+    configuration = json.loads((extension / "language-configuration.json").read_text(encoding="utf-8"))
+    assert configuration["comments"]["lineComment"] == "--"
+    assert (extension / "package-lock.json").is_file()  # `npm ci` needs it
+    grammar = json.loads((extension / "syntaxes" / "targetware.tmLanguage.json").read_text(encoding="utf-8"))
+    assert grammar["scopeName"] == manifest["contributes"]["grammars"][0]["scopeName"]

@@ -3,7 +3,6 @@
 "use strict";
 
 const vscode = require("vscode");
-const { LanguageClient } = require("vscode-languageclient/node");
 const childProcess = require("child_process");
 
 let client = null;
@@ -71,6 +70,8 @@ async function start(context) {
       ),
     },
   };
+  // loaded here, not at the top: the unit test runs this file without VS Code
+  const { LanguageClient } = require("vscode-languageclient/node");
   client = new LanguageClient("targetcurves", "targetcurves", serverOptions, clientOptions);
   await client.start();
 }
