@@ -780,3 +780,18 @@ async def test_watched_files_registered_when_the_client_can(client: LanguageClie
         )
     )
     assert "TC111" not in {d.code for d in await _diagnostics(client, uri)}
+
+
+@lsp_test
+async def test_byte_order_mark_and_crlf_lines(client: LanguageClient, root: Path):
+    await _start(client, root)
+    text = "\ufeff" + GOOD.replace("{ 0, 1, 2 }", "{ 0, 2, 1 }").replace("\n", "\r\n")
+    uri = _open(client, root / "bom.curves", text)
+    (order,) = await _diagnostics(client, uri)
+    assert order.code == "TC106" and order.range.start.line == 2
+    assert _text_at(text.replace("\r\n", "\n"), order.range) == "1"
+    diagnostics = await _diagnostics(client, uri)
+    silence = next(a for a in await _actions(client, uri, diagnostics) if a.title.startswith("Silence"))
+    resolved = await client.code_action_resolve_async(silence)
+    silenced = _apply(text.replace("\r\n", "\n"), _action_edits(resolved))
+    assert silenced.splitlines()[2].endswith("-- noqa: TC106") and silenced.startswith("\ufeff")
