@@ -505,6 +505,13 @@ async def test_hover_on_a_curve_key_shows_facts_and_picture(client: LanguageClie
     assert [round(y[0], 9) for y in picture.ys] == [
         round(float(Curve([0, 1, 2], [0, 10, 5], post="cycle")(x)), 9) for x in picture.xs
     ]
+    hints = await client.text_document_inlay_hint_async(
+        types.InlayHintParams(
+            text_document=types.TextDocumentIdentifier(uri=uri),
+            range=types.Range(start=types.Position(line=0, character=0), end=types.Position(line=99, character=0)),
+        )
+    )
+    assert [(h.position.line, h.position.character, h.label) for h in hints] == [(1, 4, "3 points · 0…2 → 0…10")]
     behaviour = await client.text_document_hover_async(
         types.HoverParams(
             text_document=types.TextDocumentIdentifier(uri=uri), position=types.Position(line=5, character=20)

@@ -6,12 +6,16 @@ from __future__ import annotations
 import os
 import re
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from ..curves import BEHAVIOURS, INTERPOLATIONS, find_curve_tables, parse_path, read_curve
 from ..lint import registry
 from ..model import Table
 from ..source import Span
 from .documents import LintState
+
+if TYPE_CHECKING:
+    from ..curve import Curve
 
 #: what each name means (docs/curves.md, "Interpolation" and "Outside the range: behaviours")
 MEANINGS = {
@@ -104,13 +108,39 @@ def curve_hover(curve_key: CurveKey) -> str:
     picture = draw(curve)
     x0, x1 = (float(v) for v in curve.domain)
     lines.append(f"- input range: {_g(x0)} … {_g(x1)}")
-    inside = [row for x, row in zip(picture.xs, picture.ys, strict=True) if x0 <= x <= x1]
-    for d in range(curve.dim):
-        values = [row[d] for row in inside]
+    for d, (low, high) in enumerate(output_ranges(curve)):
         label = "output range" if curve.dim == 1 else f"output range [{d + 1}]"
-        lines.append(f"- {label}: {_g(min(values))} … {_g(max(values))}")
+        lines.append(f"- {label}: {_g(low)} … {_g(high)}")
     lines += ["", f"![the curve {curve_key.path}]({picture.data_uri()})"]
     return "\n".join(lines)
+
+
+#: how many evenly spaced inputs (besides the knots) an output range is taken over
+RANGE_SAMPLES = 512
+
+
+def output_ranges(curve: Curve) -> list[tuple[float, float]]:
+    """(lowest, highest) value of each output dimension over the input range, from the
+    evaluator at the knots and RANGE_SAMPLES inputs between them."""
+    import numpy as np
+
+    x0, x1 = (float(v) for v in curve.domain)
+    xs = np.union1d(np.linspace(x0, x1, RANGE_SAMPLES), np.asarray(curve.input, dtype=float))
+    ys = np.asarray(curve(xs), dtype=float).reshape(len(xs), curve.dim)
+    return [(float(ys[:, d].min()), float(ys[:, d].max())) for d in range(curve.dim)]
+
+
+def inlay_label(curve_key: CurveKey) -> str | None:
+    """` 3 points · 0…2 → 0…10`: what a curve spans, shown after its key; None when it is
+    not usable (its findings say why)."""
+    record = read_curve(curve_key.table, curve_key.path)
+    if not record.usable:
+        return None
+    curve = record.to_curve()
+    x0, x1 = (float(v) for v in curve.domain)
+    outputs = ", ".join(f"{_g(low)}…{_g(high)}" for low, high in output_ranges(curve))
+    points = curve.n_points
+    return f"{points} point{'s' if points != 1 else ''} · {_g(x0)}…{_g(x1)} → {outputs}"
 
 
 def string_at(line: str, column: int) -> tuple[int, int, str] | None:
