@@ -802,3 +802,23 @@ async def test_byte_order_mark_and_crlf_lines(client: LanguageClient, root: Path
     resolved = await client.code_action_resolve_async(silence)
     silenced = _apply(text.replace("\r\n", "\n"), _action_edits(resolved))
     assert silenced.splitlines()[2].endswith("-- noqa: TC106") and silenced.startswith("\ufeff")
+
+
+@lsp_test
+async def test_incremental_changes_after_a_form_feed_and_a_line_separator(client: LanguageClient, root: Path):
+    await _start(client, root)
+    text = "-- a\fb\u2028c\n" + GOOD
+    uri = _open(client, root / "ff.curves", text)
+    assert await _diagnostics(client, uri) == []
+    client.diagnostics.pop(uri)
+    line = 3  # `\tinput = { 0, 1, 2 }`: LSP counts no line break at \f or U+2028
+    assert text.split("\n")[line] == "\tinput = { 0, 1, 2 }"
+    start, end = types.Position(line=line, character=14), types.Position(line=line, character=15)
+    client.text_document_did_change(
+        types.DidChangeTextDocumentParams(
+            text_document=types.VersionedTextDocumentIdentifier(uri=uri, version=2),
+            content_changes=[types.TextDocumentContentChangePartial(range=types.Range(start=start, end=end), text="5")],
+        )
+    )
+    got = await _diagnostics(client, uri)
+    assert [(d.code, d.range.start.line, d.range.start.character) for d in got] == [("TC106", line, 17)], got

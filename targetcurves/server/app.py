@@ -9,6 +9,7 @@ while a big file is checked; a result for a version that is no longer current is
 from __future__ import annotations
 
 import asyncio
+import copy
 import os
 import sys
 from concurrent.futures import ThreadPoolExecutor
@@ -17,6 +18,7 @@ from typing import Any
 from lsprotocol import types
 from pygls.exceptions import JsonRpcContentModified
 from pygls.lsp.server import LanguageServer
+from pygls.protocol import LanguageServerProtocol, lsp_method
 
 from .. import __version__
 from ..lint import registry
@@ -39,9 +41,23 @@ UNSILENCEABLE = registry.ALWAYS_ON | {registry.UNUSED_NOQA}
 WATCHED = (*CONFIG_FILES, "*.graphics", "*.particles", "*.curve", "*.curves")
 
 
+class Protocol(LanguageServerProtocol):
+    @lsp_method(types.TEXT_DOCUMENT_DID_CHANGE)
+    def lsp_text_document__did_change(self, params: types.DidChangeTextDocumentParams) -> Any:
+        # pygls keeps a copy of the text too, and moves the ranges it is given while applying
+        # them (to its own idea of lines): it gets a copy, our handler the ranges as sent
+        for change in copy.deepcopy(params.content_changes):
+            self.workspace.update_text_document(params.text_document, change)
+        handler = self.fm.features.get(types.TEXT_DOCUMENT_DID_CHANGE)
+        if handler is not None:
+            yield handler, (params,), None
+
+
 class TargetcurvesServer(LanguageServer):
     def __init__(self) -> None:
-        super().__init__(NAME, __version__, text_document_sync_kind=types.TextDocumentSyncKind.Incremental)
+        super().__init__(
+            NAME, __version__, text_document_sync_kind=types.TextDocumentSyncKind.Incremental, protocol_cls=Protocol
+        )
         self.open: dict[str, OpenDocument] = {}
         self.options = LintSettings()
         self.docs_url = default_docs_url()
@@ -92,13 +108,26 @@ class TargetcurvesServer(LanguageServer):
         return encoding_name(self.workspace.position_encoding or UTF16)
 
     def document(self, uri: str) -> OpenDocument:
+        """An open document; for one that is not open, its file as it is on disk."""
         doc = self.open.get(uri)
-        text_document = self.workspace.get_text_document(uri)
         if doc is None:
-            doc = self.open[uri] = OpenDocument(uri, text_document.source, text_document.version)
-        elif doc.text != text_document.source or doc.version != text_document.version:
-            doc.update(text_document.source, text_document.version)
+            text_document = self.workspace.get_text_document(uri)
+            doc = OpenDocument(uri, text_document.source, text_document.version)
         return doc
+
+    def change(self, doc: OpenDocument, params: types.DidChangeTextDocumentParams) -> None:
+        """Apply the client's changes to our copy of the text. Ranges are found with our own
+        line index: lines end at LF, CRLF or CR only, as LSP says (pygls's copy splits lines
+        where Python's `str.splitlines` does, at form feeds and U+2028 too)."""
+        text = doc.text
+        for change in params.content_changes:
+            if isinstance(change, types.TextDocumentContentChangePartial):
+                index = LineIndex(text, self.encoding)
+                start, end = index.offset(change.range.start), index.offset(change.range.end)
+                text = text[:start] + change.text + text[max(start, end) :]
+            else:
+                text = change.text
+        doc.update(text, params.text_document.version)
 
     async def linted(self, doc: OpenDocument) -> LintState:
         """The lint of the document's current version (linting it if need be)."""
@@ -238,14 +267,19 @@ def status(ls: TargetcurvesServer, params: Any) -> dict[str, Any]:
 
 @server.feature(types.TEXT_DOCUMENT_DID_OPEN)
 def did_open(ls: TargetcurvesServer, params: types.DidOpenTextDocumentParams) -> None:
-    doc = ls.document(params.text_document.uri)
-    doc.language_id = params.text_document.language_id
+    item = params.text_document
+    doc = ls.open[item.uri] = OpenDocument(item.uri, item.text, item.version, item.language_id)
     ls.schedule(doc, 0)
 
 
 @server.feature(types.TEXT_DOCUMENT_DID_CHANGE)
 def did_change(ls: TargetcurvesServer, params: types.DidChangeTextDocumentParams) -> None:
-    ls.schedule(ls.document(params.text_document.uri), ls.debounce)
+    doc = ls.open.get(params.text_document.uri)
+    if doc is None:
+        ls.log(f"a change to {params.text_document.uri}, which is not open: ignored", types.MessageType.Warning)
+        return
+    ls.change(doc, params)
+    ls.schedule(doc, ls.debounce)
 
 
 @server.feature(types.TEXT_DOCUMENT_DID_SAVE)
