@@ -361,6 +361,24 @@ async def test_pull_diagnostics_and_workspace(client: LanguageClient, root: Path
         e["code"] for e in _lint_cli(root / "closed.graphics", CURVE, root)
     )
     assert uri not in uris
+    # a file the open document depends on changes: the client is asked to pull again
+    (root / "targetcurves.toml").write_text('ignore = ["TC111"]\n', encoding="utf-8")
+    client.workspace_did_change_watched_files(
+        types.DidChangeWatchedFilesParams(
+            changes=[types.FileEvent(uri=(root / "targetcurves.toml").as_uri(), type=types.FileChangeType.Changed)]
+        )
+    )
+    for _ in range(500):
+        if client.diagnostic_refresh_count:
+            break
+        await asyncio.sleep(0.02)
+    assert client.diagnostic_refresh_count == 1
+    report = await client.text_document_diagnostic_async(
+        types.DocumentDiagnosticParams(
+            text_document=types.TextDocumentIdentifier(uri=uri), previous_result_id=report.result_id
+        )
+    )
+    assert "TC111" not in {d.code for d in report.items}
 
 
 # ---- code actions ---------------------------------------------------------------------------------
@@ -385,10 +403,9 @@ async def test_each_quick_fix_applied_and_linted_again(client: LanguageClient, r
     diagnostics = await _diagnostics(client, uri)
     offered = await _actions(client, uri, diagnostics)
     fixes = [a for a in offered if a.kind == "quickfix" and not a.title.startswith(("Silence", "Fix all"))]
-    assert {a.diagnostics[0].code for a in fixes} == {"TC107", "TC108", "TC111"} & {d.code for d in diagnostics} | {
-        "TC108",
-        "TC111",
-    }
+    fixable = [d for d in diagnostics if d.data["fixable"]]
+    assert sorted(a.diagnostics[0].code for a in fixes) == sorted(d.code for d in fixable)
+    assert {"TC108", "TC111"} <= {d.code for d in fixable}
     for action in fixes:
         resolved = await client.code_action_resolve_async(action)
         fixed = _apply(CURVE, _action_edits(resolved))
@@ -586,7 +603,7 @@ async def test_start_up_imports_no_usd_and_no_matplotlib(client: LanguageClient,
     status = await client.protocol.send_request_async("targetcurves/status", None)
     modules = set(status["modules"] if isinstance(status, dict) else status.modules)
     assert "pygls" in modules
-    assert not modules & {"pxr", "matplotlib"}
+    assert not modules & {"pxr", "matplotlib", "numpy"}  # numpy comes with the first picture
     assert any("language server ready" in m.message for m in client.log_messages)
 
 
