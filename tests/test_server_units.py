@@ -7,7 +7,7 @@ from __future__ import annotations
 import re
 import xml.etree.ElementTree as ET
 
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from oracle import need_module
 
@@ -96,3 +96,73 @@ def test_completion_contexts():
     assert "input" not in keys and "pre_behaviour" not in keys
     assert _complete("c = {\n name = 1,\n |\n}") == []  # not a curve
     assert _complete('-- { input = "|"\nx = 1') == []  # in a comment
+
+
+# ---- the server's lint against the CLI's, on generated curve files ----------------------------
+
+NAMES = ["constant", "cycle", "cycel", "gradient", "linear", "bezier", "lineer", "step", "oscillate"]
+KEYS = [
+    "input",
+    "output",
+    "in_tangent",
+    "out_tangent",
+    "interpolation",
+    "pre_behaviour",
+    "post_behavior",
+    "post_behaviour",
+    "inptu",
+]
+
+
+@st.composite
+def curve_files(draw) -> str:
+    numbers = st.lists(st.sampled_from(["0", "1", "0.5", "2", "-1", "1e3", "0x10"]), max_size=4)
+    values = st.one_of(
+        numbers.map(lambda xs: "{ " + ", ".join(xs) + " }"),
+        st.sampled_from(NAMES).map(lambda n: f'"{n}"'),
+        st.lists(numbers.map(lambda xs: "{ " + ", ".join(xs) + " }"), max_size=3).map(
+            lambda r: "{ " + ", ".join(r) + " }"
+        ),
+    )
+    lines = []
+    for name in draw(st.lists(st.sampled_from(["a", "b", "ü", "c_1"]), min_size=1, max_size=3, unique=True)):
+        keys = draw(st.lists(st.sampled_from(KEYS), max_size=6))
+        parts = [f"{key} = {draw(values)}" for key in keys]
+        separator = draw(st.sampled_from([", ", "\n\t", " ; "]))
+        comment = draw(st.sampled_from(["", " -- ü😀", " -- noqa", " -- noqa: TC106", " -- noqa: TC999"]))
+        prefix = draw(st.sampled_from(["", "-- 😀 ü\n", 'x = "😀"\n']))
+        key = name if name.isascii() else f'["{name}"]'
+        lines.append(f"{prefix}{key} = {{ {separator.join(parts)} }}{comment}")
+    return "\n".join(lines) + "\n"
+
+
+@settings(max_examples=40)
+@given(curve_files())
+def test_the_servers_findings_are_the_clis_and_fixes_are_proved(tmp_path_factory, text: str):
+    from targetcurves.lint import LintOptions, lint_stdin
+    from targetcurves.server import actions
+    from targetcurves.server.diagnostics import to_lsp
+    from targetcurves.server.documents import LintSettings, lint_document
+
+    folder = tmp_path_factory.mktemp("lsp")
+    (folder / "targetcurves.toml").write_text("", encoding="utf-8")
+    path = str(folder / "gen.graphics")
+    cli = lint_stdin(text.encode("utf-8"), path, LintOptions(cache=False)).findings
+    state = lint_document(text, path, 1, LintSettings())
+    assert [(f.code, f.message, f.start, f.end) for f in state.findings] == [
+        (f.code, f.message, f.start, f.end) for f in cli
+    ]
+    index = LineIndex(text, "utf-16")
+    for diagnostic, finding in zip(to_lsp(state, path, "file:///gen", index, None), state.findings, strict=True):
+        if finding.start >= 0:
+            assert index.offset(diagnostic.range.start) == finding.start
+            assert index.offset(diagnostic.range.end) == finding.end
+    for finding in state.findings:
+        for make in (actions.fix_change, actions.noqa_change):
+            try:
+                change = make(state, path, finding)
+            except actions.Refused:
+                continue
+            after = lint_stdin(change.text.encode("utf-8"), path, LintOptions(cache=False)).findings
+            same = [f for f in after if f.code == finding.code]
+            assert len(same) < sum(1 for f in state.findings if f.code == finding.code), (make.__name__, change.text)

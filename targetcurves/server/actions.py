@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 from ..diagnostics import Edit
 from ..edits import apply_edits, changed_outside, shifted_offset
+from ..lint import registry
 from ..lint.engine import check_text, lint_text
 from ..lint.findings import NO_OFFSET, Finding
 from ..model import same_value
@@ -23,6 +24,9 @@ from .positions import LineIndex
 
 FIX_ALL_KIND = "source.fixAll.targetcurves"
 FIX_ALL_TITLE = "Fix all targetcurves problems"
+#: codes a `noqa` comment cannot silence (docs/lint.md): a syntax error, an unreadable file,
+#: an unused `noqa` itself
+UNSILENCEABLE = registry.ALWAYS_ON | {registry.UNUSED_NOQA}
 
 #: a line's `-- noqa: A, B` (not the file-wide `-- targetcurves: noqa`), to add a code to
 _NOQA = re.compile(r"(?:^|(?<=\s))--\s*noqa(?![\w-])\s*:(?P<codes>\s*[\w-]+(?:[\s,]+[\w-]+)*)", re.IGNORECASE)
@@ -88,6 +92,8 @@ def noqa_change(state: LintState, path: str, finding: Finding) -> Change:
     """Add `-- noqa: CODE` to the line the finding starts on (or the code to its noqa)."""
     if not same_file(finding.path, path):
         raise Refused("the finding is in another file")
+    if finding.code in UNSILENCEABLE:
+        raise Refused(f"a `noqa` comment cannot silence {finding.code}")
     lines = LineIndex(state.body)
     row = min(max(finding.line, 1), lines.line_count) - 1
     line_start, line_end = lines.line_starts[row], lines.line_end(row)

@@ -21,7 +21,6 @@ from pygls.lsp.server import LanguageServer
 from pygls.protocol import LanguageServerProtocol, lsp_method
 
 from .. import __version__
-from ..lint import registry
 from . import actions, completion, hover, outline
 from .changes import text_edits
 from .diagnostics import default_docs_url, dependencies, finding_range, path_uri, to_lsp
@@ -35,8 +34,6 @@ CONFIG_FILES = ("pyproject.toml", "targetcurves.toml")
 DEFAULT_DEBOUNCE = 0.15
 #: the custom request that reports the server's state (tests read its modules from it)
 STATUS_REQUEST = "targetcurves/status"
-#: codes a `noqa` comment cannot silence: no "silence" action for them
-UNSILENCEABLE = registry.ALWAYS_ON | {registry.UNUSED_NOQA}
 #: what the server asks clients that can to watch for it
 WATCHED = (*CONFIG_FILES, "*.graphics", "*.particles", "*.curve", "*.curves")
 
@@ -399,7 +396,7 @@ async def code_action(ls: TargetcurvesServer, params: types.CodeActionParams) ->
                         data={"uri": doc.uri, "version": doc.version, "action": "fix", "finding": number},
                     )
                 )
-            if finding.code not in UNSILENCEABLE:
+            if finding.code not in actions.UNSILENCEABLE:
                 found.append(
                     types.CodeAction(
                         title=f"Silence {finding.code} with `-- noqa: {finding.code}`",
