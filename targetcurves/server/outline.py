@@ -11,7 +11,6 @@ import os
 
 from lsprotocol import types
 
-from ..curves import KNOWN_KEYS
 from ..loader import Loader
 from ..syntax import Entry, Include, Keyed, Node, NumberTable, Positional, TableNode
 from .diagnostics import includes_of
@@ -184,4 +183,4 @@ def include_target(state: LintState, include: Include, path: str) -> str | None:
     return reached[0] if reached and os.path.isfile(reached[0]) else None
 
 
-__all__ = ["KNOWN_KEYS", "folding_ranges", "include_at", "include_target", "is_curve_node", "symbols"]
+__all__ = ["folding_ranges", "include_at", "include_target", "is_curve_node", "symbols"]
