@@ -755,6 +755,8 @@ def test_without_pygls_the_command_says_what_to_install():
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=ENV, check=False)
     assert done.returncode == 2
     assert "pip install 'targetcurves[lsp]'" in done.stderr
+    ready = subprocess.run([*SERVER, "--check"], capture_output=True, text=True, env=ENV, check=False)
+    assert ready.returncode == 0 and ready.stdout.startswith("targetcurves server: ready (pygls 2.")
 
 
 def test_lint_and_format_never_import_pygls():

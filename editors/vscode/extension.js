@@ -36,7 +36,7 @@ function serverSettings(config) {
 
 /** Does the command run at all? A clear message instead of a silent failure. */
 function checkCommand(server) {
-  const probe = childProcess.spawnSync(server.command, [...server.args.slice(0, -1), "--version"], {
+  const probe = childProcess.spawnSync(server.command, [...server.args, "--check"], {
     encoding: "utf8",
     timeout: 20000,
   });

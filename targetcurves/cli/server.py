@@ -20,6 +20,11 @@ def _address(text: str) -> tuple[str, int]:
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--stdio", action="store_true", help="talk over standard input and output (the default)")
     parser.add_argument("--tcp", metavar="HOST:PORT", type=_address, help="listen on a TCP address instead")
+    parser.add_argument(
+        "--check",
+        action="store_true",
+        help="check that the server can start (its dependencies are installed), and exit",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -32,6 +37,11 @@ def run(args: argparse.Namespace) -> int:
         ) from None
     if args.stdio and args.tcp:
         raise UsageError("give --stdio or --tcp, not both")
+    if args.check:
+        from importlib.metadata import version
+
+        print(f"targetcurves server: ready (pygls {version('pygls')}, lsprotocol {version('lsprotocol')})")
+        return EXIT_OK
     from ..server.app import serve
 
     serve(args.tcp)
