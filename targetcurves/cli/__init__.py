@@ -25,6 +25,7 @@ COMMANDS = {
     "plot": ("targetcurves.cli.plot", "draw curves with their knots, handles and behaviours"),
     "rule": ("targetcurves.cli.rule", "show the documentation of a lint rule"),
     "completion": ("targetcurves.cli.completion", "print a shell completion script (bash, zsh, fish)"),
+    "server": ("targetcurves.cli.server", "run the language server for editors (LSP, needs the lsp extra)"),
 }
 
 EXIT_OK, EXIT_FINDINGS, EXIT_ERROR = 0, 1, 2

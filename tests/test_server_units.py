@@ -1,0 +1,168 @@
+"""The language server's pure parts, with properties: positions in each encoding (against
+Python's own codecs), the curve picture (against the evaluator, and its size), completion
+contexts."""
+
+from __future__ import annotations
+
+import re
+import xml.etree.ElementTree as ET
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from oracle import need_module
+
+need_module("lsprotocol", "the language server's types")
+
+from lsprotocol import types  # noqa: E402
+
+from targetcurves.server.completion import complete  # noqa: E402
+from targetcurves.server.picture import MAX_BYTES, draw  # noqa: E402
+from targetcurves.server.positions import LineIndex  # noqa: E402
+
+CODECS = {"utf-8": ("utf-8", 1), "utf-16": ("utf-16-le", 2), "utf-32": ("utf-32-le", 4)}
+texts = st.text(alphabet=st.sampled_from(list("ab ü😀\t\r\n€𝄞=")), max_size=60)
+
+
+@given(texts, st.data(), st.sampled_from(sorted(CODECS)))
+def test_positions_agree_with_the_codecs(text: str, data: st.DataObject, encoding: str):
+    index = LineIndex(text, encoding)
+    offset = data.draw(st.integers(0, len(text)))
+    position = index.position(offset)
+    line_start = index.line_starts[position.line]
+    codec, width = CODECS[encoding]
+    assert position.character == len(text[line_start:offset].encode(codec)) // width
+    assert index.offset(position) == offset
+    # lines end at LF, CRLF or CR, as the library (and LSP) count them
+    assert position.line == len(re.findall(r"\r\n|\r|\n", text[:offset]))
+
+
+def test_a_position_inside_a_surrogate_pair_or_past_the_line_end():
+    index = LineIndex("😀x\nab", "utf-16")
+    assert index.offset(types.Position(line=0, character=1)) == 1  # inside 😀: after it
+    assert index.offset(types.Position(line=0, character=99)) == 2  # the end of the line
+    assert index.offset(types.Position(line=9, character=0)) == len(index.text)
+
+
+curves = st.integers(1, 300).flatmap(
+    lambda n: st.tuples(
+        st.just(n),
+        st.integers(1, 3),
+        st.sampled_from(["linear", "step", "bezier"]),
+        st.sampled_from(["constant", "cycle", "oscillate", "gradient", "cycle_relative"]),
+        st.lists(st.floats(-1e6, 1e6), min_size=n * 3, max_size=n * 3),
+    )
+)
+
+
+@given(curves)
+def test_the_picture_is_the_evaluator_and_small(spec):
+    from targetcurves import Curve
+
+    n, dims, method, post, numbers = spec
+    xs = [float(i) + 0.5 * (i % 2) for i in range(n)]
+    ys = [numbers[i * dims : (i + 1) * dims] for i in range(n)] if dims > 1 else numbers[:n]
+    tangents = {}
+    if method == "bezier":
+        tangents = {
+            "in_tangent": [[x - 0.1, *([0.0] * (2 * dims - 1))] for x in xs],
+            "out_tangent": [[x + 0.1, *([0.0] * (2 * dims - 1))] for x in xs],
+        }
+    curve = Curve(xs, ys, interpolation=method, post=post, **tangents)
+    picture = draw(curve)
+    assert len(picture.svg.encode()) <= MAX_BYTES
+    assert ET.fromstring(picture.svg).tag.endswith("svg")
+    values = curve(picture.xs)
+    for got, row in zip(picture.ys, values.reshape(len(picture.xs), -1).tolist(), strict=True):
+        assert got == row
+
+
+def _complete(text: str) -> list[str]:
+    offset = text.index("|")
+    return [item.label for item in complete(LineIndex(text.replace("|", "")), offset)]
+
+
+def test_completion_contexts():
+    assert _complete('c = { input = { 0 }, output = { 1 }, post_behaviour = "|" }') == [
+        "constant",
+        "gradient",
+        "cycle",
+        "oscillate",
+        "cycle_relative",
+    ]
+    assert _complete('c = { interpolation = { "linear", "b|" } }') == ["step", "linear", "bezier"]
+    assert _complete('c = { name = "|" }') == []
+    keys = _complete('c = {\n input = { 0 },\n pre_behavior = "cycle",\n in|\n}')
+    assert "in_tangent" in keys and "output" in keys
+    assert "input" not in keys and "pre_behaviour" not in keys
+    assert _complete("c = {\n name = 1,\n |\n}") == []  # not a curve
+    assert _complete('-- { input = "|"\nx = 1') == []  # in a comment
+
+
+# ---- the server's lint against the CLI's, on generated curve files ----------------------------
+
+NAMES = ["constant", "cycle", "cycel", "gradient", "linear", "bezier", "lineer", "step", "oscillate"]
+KEYS = [
+    "input",
+    "output",
+    "in_tangent",
+    "out_tangent",
+    "interpolation",
+    "pre_behaviour",
+    "post_behavior",
+    "post_behaviour",
+    "inptu",
+]
+
+
+@st.composite
+def curve_files(draw) -> str:
+    numbers = st.lists(st.sampled_from(["0", "1", "0.5", "2", "-1", "1e3", "0x10"]), max_size=4)
+    values = st.one_of(
+        numbers.map(lambda xs: "{ " + ", ".join(xs) + " }"),
+        st.sampled_from(NAMES).map(lambda n: f'"{n}"'),
+        st.lists(numbers.map(lambda xs: "{ " + ", ".join(xs) + " }"), max_size=3).map(
+            lambda r: "{ " + ", ".join(r) + " }"
+        ),
+    )
+    lines = []
+    for name in draw(st.lists(st.sampled_from(["a", "b", "ü", "c_1"]), min_size=1, max_size=3, unique=True)):
+        keys = draw(st.lists(st.sampled_from(KEYS), max_size=6))
+        parts = [f"{key} = {draw(values)}" for key in keys]
+        separator = draw(st.sampled_from([", ", "\n\t", " ; "]))
+        comment = draw(st.sampled_from(["", " -- ü😀", " -- noqa", " -- noqa: TC106", " -- noqa: TC999"]))
+        prefix = draw(st.sampled_from(["", "-- 😀 ü\n", 'x = "😀"\n']))
+        key = name if name.isascii() else f'["{name}"]'
+        lines.append(f"{prefix}{key} = {{ {separator.join(parts)} }}{comment}")
+    return "\n".join(lines) + "\n"
+
+
+@settings(max_examples=40)
+@given(curve_files())
+def test_the_servers_findings_are_the_clis_and_fixes_are_proved(tmp_path_factory, text: str):
+    from targetcurves.lint import LintOptions, lint_stdin
+    from targetcurves.server import actions
+    from targetcurves.server.diagnostics import to_lsp
+    from targetcurves.server.documents import LintSettings, lint_document
+
+    folder = tmp_path_factory.mktemp("lsp")
+    (folder / "targetcurves.toml").write_text("", encoding="utf-8")
+    path = str(folder / "gen.graphics")
+    cli = lint_stdin(text.encode("utf-8"), path, LintOptions(cache=False)).findings
+    state = lint_document(text, path, 1, LintSettings())
+    assert [(f.code, f.message, f.start, f.end) for f in state.findings] == [
+        (f.code, f.message, f.start, f.end) for f in cli
+    ]
+    index = LineIndex(text, "utf-16")
+    for diagnostic, finding in zip(to_lsp(state, path, "file:///gen", index, None), state.findings, strict=True):
+        if finding.start >= 0:
+            assert index.offset(diagnostic.range.start) == finding.start
+            assert index.offset(diagnostic.range.end) == finding.end
+    for finding in state.findings:
+        for make in (actions.fix_change, actions.noqa_change):
+            try:
+                change = make(state, path, finding)
+            except actions.Refused:
+                continue
+            after = lint_stdin(change.text.encode("utf-8"), path, LintOptions(cache=False)).findings
+            same = [f for f in after if f.code == finding.code]
+            assert len(same) < sum(1 for f in state.findings if f.code == finding.code), (make.__name__, change.text)
