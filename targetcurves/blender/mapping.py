@@ -1,0 +1,733 @@
+"""Curves ↔ Blender F-curves, as plain data (no bpy): what the add-on writes and reads back.
+
+A curve of D components becomes D F-curves (array index = component) of keys with `FREE`
+handles at the curve's handles, corrected the way the evaluator corrects regressive ones (so
+Blender, which clamps differently, finds nothing to correct), frame = input × fps. Behaviours:
+the loops are the Cycles modifier (`cycle` REPEAT, `cycle_relative` REPEAT_OFFSET, `oscillate`
+MIRROR, before and after separately); `gradient` is a Generator (a line through the two end
+keys) restricted to the frames beyond the end key; extrapolation stays CONSTANT. Then
+`fcurve.evaluate(frame)` equals the curve before, inside and after its range (docs/blender.md).
+
+The way back starts from the document the import kept: a curve whose F-curves are as the import
+left them (its *snapshot*) is written back untouched; in an edited curve every key and segment
+the user did not touch keeps its original numbers (full precision, uncorrected handles), the
+rest comes from Blender (the shortest decimals that give Blender's float32 numbers). Whatever
+the format cannot hold is named in the messages and written as the nearest exact form.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+from array import array
+from dataclasses import dataclass, field
+from typing import Any
+
+from targetcurves.curves import CurveRecord, find_curve_tables, parse_path, read_curve
+from targetcurves.jsonform import encode_key, from_json_value, to_json_value
+from targetcurves.model import Table
+from targetcurves.writer import write_table
+
+#: a document JSON object (targetcurves.jsonform) or a plain settings dict
+Json = dict[str, Any]
+
+#: Blender's frame range (MINAFRAMEF, MAXFRAMEF): a Generator's restricted range can't reach beyond
+FRAME_MIN = -1048574.0
+FRAME_MAX = 1048574.0
+#: an ID property or action group name holds at most 63 bytes (MAX_IDPROP_NAME)
+MAX_NAME_BYTES = 63
+#: the custom property of the imported object holding the document and the snapshots
+STATE_PROPERTY = "_targetcurves"
+STATE_VERSION = 1
+#: the property name of a file that is itself one curve (its path is "")
+WHOLE_FILE_CURVE = "curve"
+
+IPO_OF_METHOD = {"step": "CONSTANT", "linear": "LINEAR", "bezier": "BEZIER"}
+METHOD_OF_IPO = {ipo: method for method, ipo in IPO_OF_METHOD.items()}
+LOOP_MODES = {"cycle": "REPEAT", "cycle_relative": "REPEAT_OFFSET", "oscillate": "MIRROR"}
+BEHAVIOUR_OF_LOOP = {mode: behaviour for behaviour, mode in LOOP_MODES.items()}
+CANONICAL_BEHAVIOUR_KEYS = {"pre": "pre_behaviour", "post": "post_behaviour"}
+COMMON_MODIFIER_FIELDS = (
+    "mute",
+    "use_restricted_range",
+    "frame_start",
+    "frame_end",
+    "blend_in",
+    "blend_out",
+    "use_influence",
+    "influence",
+)
+MODIFIER_FIELDS = {
+    "CYCLES": ("mode_before", "mode_after", "cycles_before", "cycles_after"),
+    "GENERATOR": ("mode", "poly_order", "use_additive", "coefficients"),
+}
+
+
+# ---- plain F-curve data ---------------------------------------------------------------------
+
+
+@dataclass
+class Key:
+    """One keyframe: `co` and the absolute handles in frames; `interpolation` as Blender's enum."""
+
+    frame: float
+    value: float
+    interpolation: str
+    left: tuple[float, float]
+    right: tuple[float, float]
+    easing: str = "AUTO"
+
+    def to_json(self) -> list[Any]:
+        return [self.frame, self.value, self.interpolation, *self.left, *self.right, self.easing]
+
+    @classmethod
+    def from_json(cls, item: list[Any]) -> Key:
+        frame, value, ipo, lx, ly, rx, ry, easing = item
+        return cls(frame, value, ipo, (lx, ly), (rx, ry), easing)
+
+
+@dataclass
+class Modifier:
+    """An F-curve modifier: its type (`CYCLES`, `GENERATOR`, `NOISE`, ...) and settings by RNA name."""
+
+    type: str
+    settings: dict[str, Any] = field(default_factory=dict)
+
+    def to_json(self) -> Json:
+        return {"type": self.type, **self.settings}
+
+    @classmethod
+    def from_json(cls, item: Json) -> Modifier:
+        settings = dict(item)
+        return cls(settings.pop("type"), settings)
+
+
+@dataclass
+class FCurveData:
+    """One F-curve: array index (the curve's component), keys, extrapolation, modifiers."""
+
+    index: int
+    keys: list[Key]
+    extrapolation: str = "CONSTANT"
+    modifiers: list[Modifier] = field(default_factory=list)
+    mute: bool = False
+
+    def to_json(self) -> Json:
+        return {
+            "index": self.index,
+            "keys": [key.to_json() for key in self.keys],
+            "extrapolation": self.extrapolation,
+            "modifiers": [m.to_json() for m in self.modifiers],
+            "mute": self.mute,
+        }
+
+    @classmethod
+    def from_json(cls, item: Json) -> FCurveData:
+        return cls(
+            item["index"],
+            [Key.from_json(k) for k in item["keys"]],
+            item["extrapolation"],
+            [Modifier.from_json(m) for m in item["modifiers"]],
+            item["mute"],
+        )
+
+
+# ---- names ----------------------------------------------------------------------------------
+
+
+def property_name(path: str, used: set[str]) -> str:
+    """The custom property of a curve: its dotted path, shortened (with `~N`) to Blender's 63 bytes."""
+    name = path or WHOLE_FILE_CURVE
+    if len(name.encode("utf-8")) <= MAX_NAME_BYTES and name not in used:
+        used.add(name)
+        return name
+    stem = name.encode("utf-8")[: MAX_NAME_BYTES - 6].decode("utf-8", "ignore")
+    number = 1
+    while f"{stem}~{number}" in used:
+        number += 1
+    used.add(f"{stem}~{number}")
+    return f"{stem}~{number}"
+
+
+_ESCAPES = {"\\": "\\\\", '"': '\\"', "\t": "\\t", "\n": "\\n", "\r": "\\r", "\a": "\\a", "\b": "\\b", "\f": "\\f"}
+
+
+def data_path(name: str) -> str:
+    """The RNA path of a custom property, escaped as Blender's BLI_str_escape does: `["a.b"]`."""
+    return '["' + "".join(_ESCAPES.get(c, c) for c in name) + '"]'
+
+
+# ---- float32, and the shortest decimals that are Blender's numbers ----------------------------
+
+
+def float32(value: float) -> float:
+    """The float32 nearest to value (what Blender stores), as a Python float."""
+    return array("f", [value])[0]
+
+
+def shortest(value: float, target: float | None = None, scale: float = 1.0) -> float:
+    """The shortest decimal d with float32(d * scale) == float32(target) (target defaults to
+    value * scale): a number read from Blender, written without float32 noise."""
+    wanted = float32(value * scale if target is None else target)
+    for digits in range(1, 18):
+        candidate = float(f"{value:.{digits}g}")
+        if float32(candidate * scale) == wanted:
+            return candidate
+    return value
+
+
+# ---- curves to F-curves ---------------------------------------------------------------------
+
+
+def point_methods(record: CurveRecord) -> list[str]:
+    n = len(record.input or [])
+    return [record.interpolation] * n if isinstance(record.interpolation, str) else list(record.interpolation)
+
+
+def component(record: CurveRecord, d: int) -> list[float]:
+    """The outputs of component d (a scalar curve has one)."""
+    return [float(row[d]) for row in record.outputs]
+
+
+def default_handles(xs: list[float], ys: list[float]) -> tuple[list[tuple[float, float]], list[tuple[float, float]]]:
+    """Handles at a third of each neighbouring segment along its chord (a curve without tangents):
+    switching a key to Bezier in Blender then keeps the segment straight."""
+    n = len(xs)
+    left, right = [], []
+    for i in range(n):
+        if n == 1:
+            left.append((xs[i] - 1.0, ys[i]))
+            right.append((xs[i] + 1.0, ys[i]))
+            continue
+        a = i - 1 if i > 0 else 0
+        b = i + 1 if i < n - 1 else n - 1
+        dx_in, dy_in = (xs[i] - xs[a], ys[i] - ys[a]) if i > 0 else (xs[1] - xs[0], ys[1] - ys[0])
+        dx_out, dy_out = (xs[b] - xs[i], ys[b] - ys[i]) if i < n - 1 else (xs[i] - xs[i - 1], ys[i] - ys[i - 1])
+        left.append((xs[i] - dx_in / 3.0, ys[i] - dy_in / 3.0))
+        right.append((xs[i] + dx_out / 3.0, ys[i] + dy_out / 3.0))
+    return left, right
+
+
+def gradient_line(xs: list[float], ys: list[float], side: str, fps: float) -> tuple[float, float]:
+    """(c0, c1) of the Generator value = c0 + c1 · frame through the two end keys of a side."""
+    a, b = (0, 1) if side == "pre" else (-2, -1)
+    slope = (ys[b] - ys[a]) / ((xs[b] - xs[a]) * fps)
+    anchor = a if side == "pre" else b
+    return ys[anchor] - slope * xs[anchor] * fps, slope
+
+
+def behaviour_modifiers(record: CurveRecord, d: int, fps: float) -> list[Modifier]:
+    """The modifiers that give a component its behaviours: Cycles first (Blender applies it only
+    there), then one Generator per `gradient` side (a single-point curve needs none)."""
+    modifiers = []
+    if record.pre in LOOP_MODES or record.post in LOOP_MODES:
+        modes = {"mode_before": LOOP_MODES.get(record.pre, "NONE"), "mode_after": LOOP_MODES.get(record.post, "NONE")}
+        modifiers.append(Modifier("CYCLES", {**modes, "cycles_before": 0, "cycles_after": 0}))
+    xs = [float(x) for x in record.input or []]
+    ys = component(record, d)
+    for side in ("pre", "post"):
+        if getattr(record, side) != "gradient" or len(xs) < 2:
+            continue
+        c0, c1 = gradient_line(xs, ys, side, fps)
+        start, end = (FRAME_MIN, xs[0] * fps) if side == "pre" else (xs[-1] * fps, FRAME_MAX)
+        settings: Json = {"mode": "POLYNOMIAL", "poly_order": 1, "use_additive": False, "coefficients": [c0, c1]}
+        modifiers.append(
+            Modifier("GENERATOR", {**settings, "use_restricted_range": True, "frame_start": start, "frame_end": end})
+        )
+    return modifiers
+
+
+def fcurves_of(record: CurveRecord, fps: float) -> list[FCurveData]:
+    """The F-curves of a usable curve, one per component."""
+    curve = record.to_curve()
+    xs = [float(x) for x in record.input or []]
+    methods = point_methods(record)
+    corrected = curve.corrected_handles()
+    result = []
+    for d in range(record.dimension or 1):
+        ys = component(record, d)
+        if corrected is None:
+            left, right = default_handles(xs, ys)
+        else:
+            tin, tout = corrected
+            left = [(float(row[2 * d]), float(row[2 * d + 1])) for row in tin]
+            right = [(float(row[2 * d]), float(row[2 * d + 1])) for row in tout]
+        keys = [
+            Key(x * fps, y, IPO_OF_METHOD[m], (lh[0] * fps, lh[1]), (rh[0] * fps, rh[1]))
+            for x, y, m, lh, rh in zip(xs, ys, methods, left, right, strict=True)
+        ]
+        result.append(FCurveData(d, keys, "CONSTANT", behaviour_modifiers(record, d, fps)))
+    return result
+
+
+# ---- the import: a document's curves and what rides along ------------------------------------
+
+
+@dataclass
+class ImportedCurve:
+    """A curve as the add-on creates it: its property (a float, or D floats) and F-curves."""
+
+    path: str
+    property: str
+    data_path: str
+    default: float | list[float]
+    fcurves: list[FCurveData]
+
+
+@dataclass
+class ImportPlan:
+    curves: list[ImportedCurve]
+    #: the object's state property without snapshots (add them with `state_json`)
+    state: Json
+    #: messages for the info area: (level, text), level "INFO" / "WARNING"
+    messages: list[tuple[str, str]]
+
+
+def plan_import(table: Table, fps: float, source: str) -> ImportPlan:
+    """What importing a document creates. Unusable curves (error-level findings) are reported and
+    ride along in the document untouched."""
+    used: set[str] = set()
+    curves, messages, entries = [], [], []
+    for path, curve_table in find_curve_tables(table):
+        record = read_curve(curve_table, path)
+        shown = path or WHOLE_FILE_CURVE
+        if not record.usable:
+            findings = "; ".join(d.concise() for d in record.errors)
+            messages.append(("WARNING", f"curve `{shown}` is not imported ({findings}); it is kept in the document"))
+            continue
+        name = property_name(path, used)
+        dim = record.dimension or 1
+        first = component(record, 0) if record.is_scalar else [float(v) for v in record.outputs[0]]
+        default: float | list[float] = first[0] if record.is_scalar else first
+        curves.append(ImportedCurve(path, name, data_path(name), default, fcurves_of(record, fps)))
+        entries.append({"path": path, "property": name, "dimension": dim, "scalar": record.is_scalar})
+    state = {
+        "version": STATE_VERSION,
+        "source": source,
+        "fps": fps,
+        "document": to_json_value(table),
+        "curves": entries,
+    }
+    messages.append(("INFO", f"imported {len(curves)} curve(s) from {source} at {fps:g} frames per unit"))
+    return ImportPlan(curves, state, messages)
+
+
+def state_json(state: Json, snapshots: dict[str, list[FCurveData]]) -> str:
+    """The state property's text, with each curve's F-curves as Blender holds them after the import."""
+    entries = [{**entry, "snapshot": [f.to_json() for f in snapshots[entry["path"]]]} for entry in state["curves"]]
+    return json.dumps({**state, "curves": entries}, ensure_ascii=False, allow_nan=False)
+
+
+# ---- F-curves back to curves ------------------------------------------------------------------
+
+
+class ExportRefused(ValueError):
+    """The F-curves can't be written as a Targetware curve at all (the message says why)."""
+
+
+def _close(a: float, b: float, scale: float) -> bool:
+    return abs(a - b) <= 1e-6 * max(scale, abs(a), abs(b), 1e-30)
+
+
+@dataclass
+class _Side:
+    behaviour: str
+    notes: list[str]
+
+
+def _generator_side(m: Modifier) -> str | None:
+    """`pre`/`post` when a modifier is a gradient Generator as the import writes them."""
+    s = m.settings
+    if m.type != "GENERATOR" or s.get("mode") != "POLYNOMIAL" or s.get("poly_order") != 1 or s.get("use_additive"):
+        return None
+    if not s.get("use_restricted_range"):
+        return None
+    if s.get("frame_start", 0.0) <= FRAME_MIN + 0.5:
+        return "pre"
+    if s.get("frame_end", 0.0) >= FRAME_MAX - 0.5:
+        return "post"
+    return None
+
+
+def _extrapolated(fc: FCurveData, side: str, where: str) -> _Side:
+    """A side without a loop or Generator: Blender's own extrapolation."""
+    keys = fc.keys
+    if fc.extrapolation != "LINEAR" or len(keys) < 2:
+        return _Side("constant", [])
+    end, other = (keys[0], keys[1]) if side == "pre" else (keys[-1], keys[-2])
+    if end.interpolation == "CONSTANT":
+        return _Side("constant", [])
+    chord = (other.value - end.value) / (other.frame - end.frame)
+    if end.interpolation == "LINEAR":
+        return _Side("gradient", [])
+    handle = end.left if side == "pre" else end.right
+    if handle[0] == end.frame:
+        return _Side("constant", [])
+    slope = (end.value - handle[1]) / (end.frame - handle[0])
+    if _close(slope, chord, abs(chord)):
+        return _Side("gradient", [])
+    note = (
+        f"{where}: the {side} extrapolation follows the end key's handle (slope {slope:.6g} per frame); "
+        f"Targetware's `gradient` is the line through the two end keys (slope {chord:.6g}): written as `gradient`"
+    )
+    return _Side("gradient", [note])
+
+
+def read_behaviours(fc: FCurveData, where: str, messages: list[str]) -> tuple[str, str]:
+    """(pre, post) of one F-curve from its modifiers and extrapolation; whatever has no
+    Targetware form is named in `messages` (and left out)."""
+    sides: dict[str, str | None] = {"pre": None, "post": None}
+    generators: dict[str, Modifier] = {}
+    for position, m in enumerate(fc.modifiers):
+        s = m.settings
+        label = f"{where}: the {m.type.title()} modifier"
+        if s.get("mute"):
+            messages.append(f"{label} is muted: left out")
+            continue
+        if m.type == "CYCLES":
+            if position != 0:
+                messages.append(f"{label} is not first in the stack (Blender ignores it there): left out")
+                continue
+            for extra in ("use_restricted_range", "use_influence"):
+                if s.get(extra):
+                    messages.append(
+                        f"{label}'s {extra.replace('use_', '').replace('_', ' ')} has no Targetware form: ignored"
+                    )
+            for side, mode_key, count_key in (
+                ("pre", "mode_before", "cycles_before"),
+                ("post", "mode_after", "cycles_after"),
+            ):
+                mode = s.get(mode_key, "NONE")
+                if mode == "NONE":
+                    continue
+                sides[side] = BEHAVIOUR_OF_LOOP[mode]
+                if s.get(count_key):
+                    messages.append(
+                        f"{label} repeats {s[count_key]} times {'before' if side == 'pre' else 'after'}; "
+                        "Targetware loops are endless: written endless"
+                    )
+            continue
+        generator_side = _generator_side(m)
+        if generator_side is None or generator_side in generators:
+            messages.append(f"{label} has no Targetware form: left out")
+            continue
+        if s.get("use_influence") or s.get("blend_in") or s.get("blend_out"):
+            messages.append(f"{label}'s influence or blending has no Targetware form: ignored")
+        generators[generator_side] = m
+    result = []
+    for side in ("pre", "post"):
+        loop = sides[side]
+        if loop is not None:
+            if side in generators:
+                messages.append(f"{where}: a {side} Generator after the loop has no Targetware form: left out")
+            result.append(loop)
+        elif side in generators:
+            result.append("gradient")
+            _check_gradient(fc, side, generators[side], where, messages)
+        else:
+            found = _extrapolated(fc, side, where)
+            messages.extend(found.notes)
+            result.append(found.behaviour)
+    return result[0], result[1]
+
+
+def _check_gradient(fc: FCurveData, side: str, m: Modifier, where: str, messages: list[str]) -> None:
+    """A gradient Generator whose line no longer runs through the end keys (they were moved)."""
+    keys = fc.keys
+    if len(keys) < 2:
+        return
+    a, b = (keys[0], keys[1]) if side == "pre" else (keys[-2], keys[-1])
+    c0, c1 = m.settings.get("coefficients", [0.0, 0.0])[:2]
+    width = b.frame - a.frame
+    chord = (b.value - a.value) / width
+    end = a if side == "pre" else b
+    span = max(abs(k.value) for k in keys) or 1.0
+    level = max(span, abs(c0), abs(c1 * end.frame))
+    if not (_close(c1, chord, span / width) and _close(c0 + c1 * end.frame, end.value, level)):
+        messages.append(
+            f"{where}: the {side} Generator's line no longer runs through the end keys; written as `gradient` "
+            "(the line through the two end keys)"
+        )
+
+
+@dataclass
+class _Component:
+    fc: FCurveData
+    snapshot: FCurveData | None
+
+
+def _edited(current: Key, original: Key | None) -> bool:
+    return original is None or current != original
+
+
+def _method_of(key: Key, where: str, messages: list[str]) -> str:
+    method = METHOD_OF_IPO.get(key.interpolation)
+    if method is None:
+        messages.append(
+            f"{where}: the key at frame {key.frame:g} has {key.interpolation.title()} interpolation"
+            f" ({key.easing.lower().replace('_', '-')}), which Targetware doesn't have: written as `linear`"
+        )
+        return "linear"
+    return method
+
+
+def rebuild_curve(
+    original: CurveRecord | None,
+    fcurves: list[FCurveData],
+    snapshots: list[FCurveData] | None,
+    fps: float,
+    where: str,
+    messages: list[str],
+) -> Json | None:
+    """The curve table (as document JSON) the F-curves of one curve stand for; None when they
+    are exactly what the import wrote (the document's copy stays). ExportRefused when no curve
+    can hold them (components with keys at different frames, no keys, two keys on one frame)."""
+    fcurves = sorted(fcurves, key=lambda f: f.index)
+    if snapshots is not None and [f.to_json() for f in fcurves] == [
+        s.to_json() for s in sorted(snapshots, key=lambda f: f.index)
+    ]:
+        return None
+    dim = len(fcurves)
+    if any(f.index != d for d, f in enumerate(fcurves)):
+        raise ExportRefused(
+            f"{where}: components {[f.index for f in fcurves]} are animated; a curve needs 0..{dim - 1}"
+        )
+    frames = [k.frame for k in fcurves[0].keys]
+    if not frames:
+        raise ExportRefused(f"{where}: the F-curve has no keys")
+    for f in fcurves[1:]:
+        if [k.frame for k in f.keys] != frames:
+            raise ExportRefused(
+                f"{where}: component {f.index} has keys at other frames than component 0; one curve can't hold them"
+            )
+    if len(set(frames)) != len(frames):
+        raise ExportRefused(f"{where}: two keys sit on the same frame; a curve's inputs must increase")
+    for f in fcurves:
+        if f.mute:
+            messages.append(f"{where}[{f.index}]: the F-curve is muted; written as if it were not")
+    comps = [_Component(f, None) for f in fcurves]
+    if snapshots is not None:
+        by_index = {s.index: s for s in snapshots}
+        for c in comps:
+            c.snapshot = by_index.get(c.fc.index)
+    n = len(frames)
+    # the original key (index) at each frame, where a snapshot key sat on that exact frame
+    origin: list[int | None] = [None] * n
+    if original is not None and comps[0].snapshot is not None:
+        at = {k.frame: j for j, k in enumerate(comps[0].snapshot.keys)}
+        origin = [at.get(frame) for frame in frames]
+
+    def snapshot_key(c: _Component, i: int) -> Key | None:
+        j = origin[i]
+        return None if j is None or c.snapshot is None else c.snapshot.keys[j]
+
+    untouched = [[not _edited(c.fc.keys[i], snapshot_key(c, i)) for i in range(n)] for c in comps]
+    xs: list[float] = []
+    for i, frame in enumerate(frames):
+        j = origin[i]
+        known = original is not None and original.input is not None and j is not None
+        xs.append(original.input[j] if known else shortest(frame / fps, frame, fps))  # type: ignore[index,union-attr]
+    methods = []
+    orig_methods = point_methods(original) if original is not None else []
+    for i in range(n):
+        j = origin[i]
+        if j is not None and all(untouched[d][i] for d in range(dim)):
+            methods.append(orig_methods[j])
+            continue
+        found = [_method_of(c.fc.keys[i], f"{where}[{c.fc.index}]", messages) for c in comps]
+        if len(set(found)) > 1:
+            messages.append(
+                f"{where}: the components' keys at frame {frames[i]:g} differ in interpolation; "
+                "component 0's is written"
+            )
+        methods.append(found[0])
+    outputs: list[list[float]] = []
+    orig_rows = original.outputs if original is not None else []
+    for i in range(n):
+        row = []
+        for d, c in enumerate(comps):
+            j = origin[i]
+            row.append(orig_rows[j][d] if j is not None and untouched[d][i] else shortest(c.fc.keys[i].value))
+        outputs.append(row)
+    tangents = _rebuild_tangents(original, comps, origin, untouched, methods, fps)
+    pre, post = _rebuild_behaviours(original, comps, where, messages)
+    scalar = original.is_scalar if original is not None and original.dimension == dim else dim == 1
+    return _curve_json(original, xs, outputs, scalar, methods, tangents, pre, post)
+
+
+def _rebuild_tangents(
+    original: CurveRecord | None,
+    comps: list[_Component],
+    origin: list[int | None],
+    untouched: list[list[bool]],
+    methods: list[str],
+    fps: float,
+) -> tuple[list[list[Any]], list[list[Any]]] | None:
+    """(in rows, out rows), or None when the curve keeps having none."""
+    n = len(origin)
+    given: tuple[list[Any], list[Any]] | None = None
+    if original is not None and original.in_tangent is not None and original.out_tangent is not None:
+        given = (original.in_tangent, original.out_tangent)
+    if given is None and "bezier" not in methods[:-1]:
+        return None
+    tin, tout = [], []
+    for i in range(n):
+        in_row: list[Any] = []
+        out_row: list[Any] = []
+        for d, c in enumerate(comps):
+            key = c.fc.keys[i]
+            j = origin[i]
+            for side, rows in (("in", in_row), ("out", out_row)):
+                neighbour = i - 1 if side == "in" else i + 1
+                used = 0 <= neighbour < n and methods[min(i, neighbour)] == "bezier"
+                # a handle keeps its original numbers when its key is untouched and so is the
+                # segment it shapes (the same two keys, both untouched): Blender shows the
+                # corrected handle, which evaluates as the original does
+                keep = given is not None and j is not None and untouched[d][i]
+                if keep and used:
+                    k = origin[neighbour]
+                    keep = k is not None and j is not None and untouched[d][neighbour] and k == j + (neighbour - i)
+                if keep and given is not None and j is not None:
+                    source = given[0] if side == "in" else given[1]
+                    rows += source[j][2 * d : 2 * d + 2]
+                else:
+                    hx, hy = key.left if side == "in" else key.right
+                    rows += [shortest(hx / fps, hx, fps), shortest(hy)]
+        tin.append(in_row)
+        tout.append(out_row)
+    return tin, tout
+
+
+def _rebuild_behaviours(
+    original: CurveRecord | None, comps: list[_Component], where: str, messages: list[str]
+) -> tuple[str, str]:
+    same = original is not None and all(
+        c.snapshot is not None
+        and [m.to_json() for m in c.fc.modifiers] == [m.to_json() for m in c.snapshot.modifiers]
+        and c.fc.extrapolation == c.snapshot.extrapolation
+        for c in comps
+    )
+    if same and original is not None:
+        # the user left the loops and extrapolation alone; moved end keys may have left a
+        # gradient Generator off the end keys: say so
+        for c in comps:
+            for m in c.fc.modifiers:
+                side = _generator_side(m)
+                if side is not None:
+                    _check_gradient(c.fc, side, m, f"{where}[{c.fc.index}]", messages)
+        return original.pre, original.post
+    found = [read_behaviours(c.fc, f"{where}[{c.fc.index}]", messages) for c in comps]
+    if len(set(found)) > 1:
+        messages.append(f"{where}: the components have different extrapolations or loops; component 0's are written")
+    return found[0]
+
+
+def _curve_json(
+    original: CurveRecord | None,
+    xs: list[Any],
+    outputs: list[list[Any]],
+    scalar: bool,
+    methods: list[str],
+    tangents: tuple[list[list[Any]], list[list[Any]]] | None,
+    pre: str,
+    post: str,
+) -> Json:
+    """The curve's document JSON: the original table with the curve keys that changed replaced
+    (other keys, key spellings, and unchanged values as they were)."""
+    old: Json = {}
+    if original is not None:
+        value = to_json_value(original.table)
+        old = value if isinstance(value, dict) else {}
+    new = dict(old)
+    new["input"] = list(xs)
+    new["output"] = [row[0] for row in outputs] if scalar else [list(row) for row in outputs]
+    if tangents is not None:
+        new["in_tangent"], new["out_tangent"] = tangents
+    old_methods = point_methods(original) if original is not None else None
+    if methods != old_methods:
+        new["interpolation"] = methods[0] if len(set(methods)) == 1 else methods
+    for side, behaviour in (("pre", pre), ("post", post)):
+        key = (getattr(original, f"{side}_key", None) if original is not None else None) or CANONICAL_BEHAVIOUR_KEYS[
+            side
+        ]
+        was = getattr(original, side) if original is not None else "constant"
+        if behaviour != was or (original is None and behaviour != "constant"):
+            new[key] = behaviour
+    return new
+
+
+# ---- the export: the document with the F-curves' curves in it ---------------------------------
+
+
+@dataclass
+class ExportResult:
+    text: str
+    document: Table
+    #: messages for the info area: what had no Targetware form, how it was written
+    messages: list[str]
+    edited: list[str]
+
+
+def _json_get(container: Any, key: int | str) -> Any:
+    if isinstance(container, list):
+        return container[key - 1] if type(key) is int and 1 <= key <= len(container) else None
+    if isinstance(container, dict):
+        return container.get(encode_key(key))
+    return None
+
+
+def _json_set(document: Any, keys: tuple[int | str, ...], value: Any) -> Any:
+    """The document JSON with `value` at `keys` (the curve's place exists: it was read there)."""
+    if not keys:
+        return value
+    parent = document
+    for key in keys[:-1]:
+        parent = _json_get(parent, key)
+    last = keys[-1]
+    if isinstance(parent, list) and type(last) is int:
+        parent[last - 1] = value
+    else:
+        parent[encode_key(last)] = value
+    return document
+
+
+def export_document(state: Json, fcurves: dict[str, list[FCurveData]], foreign: list[str]) -> ExportResult:
+    """The document of an imported object, with its F-curves (by property name) written back.
+
+    `foreign`: the data paths of the object's other F-curves (named in the messages, not exported).
+    ExportRefused when a curve's F-curves can't be a curve, or the result isn't a valid document."""
+    fps = float(state["fps"])
+    document_json = copy.deepcopy(state["document"])
+    stored = from_json_value(document_json)
+    originals = {path: read_curve(table, path) for path, table in find_curve_tables(stored)}
+    messages = [f"F-curve {path} animates nothing this file holds: not exported" for path in foreign]
+    edited = []
+    for entry in state["curves"]:
+        path, name = entry["path"], entry["property"]
+        shown = path or WHOLE_FILE_CURVE
+        current = fcurves.get(name)
+        if not current:
+            messages.append(f"curve `{shown}` has no F-curves any more: written as imported")
+            continue
+        snapshots = [FCurveData.from_json(s) for s in entry.get("snapshot", [])] or None
+        original = originals.get(path)
+        if len(current) != entry["dimension"]:
+            raise ExportRefused(f"curve `{shown}` has {entry['dimension']} component(s) but {len(current)} F-curve(s)")
+        value = rebuild_curve(original, current, snapshots, fps, f"`{shown}`", messages)
+        if value is None:
+            continue
+        checked = read_curve(from_json_value(value), path)
+        if not checked.usable:
+            raise ExportRefused(f"curve `{shown}`: " + "; ".join(d.message for d in checked.errors))
+        document_json = _json_set(document_json, parse_path(path), value)
+        edited.append(shown)
+    document = from_json_value(document_json)
+    return ExportResult(write_table(document), document, messages, edited)
+
+
+def parse_state(text: str) -> Json:
+    """The state property of an imported object (ValueError when it isn't one)."""
+    state = json.loads(text)
+    if not isinstance(state, dict) or state.get("version") != STATE_VERSION:
+        raise ValueError("not a targetcurves state (or one of another version)")
+    return state
