@@ -111,6 +111,9 @@ class FCurveData:
     extrapolation: str = "CONSTANT"
     modifiers: list[Modifier] = field(default_factory=list)
     mute: bool = False
+    #: positions of the keys the import added to split a segment Blender would clamp (not stored
+    #: with the keys: the state keeps their frames)
+    helpers: list[int] = field(default_factory=list, compare=False)
 
     def to_json(self) -> Json:
         return {
@@ -256,8 +259,59 @@ def fcurves_of(record: CurveRecord, fps: float) -> list[FCurveData]:
             Key(x * fps, y, IPO_OF_METHOD[m], (lh[0] * fps, lh[1]), (rh[0] * fps, rh[1]))
             for x, y, m, lh, rh in zip(xs, ys, methods, left, right, strict=True)
         ]
-        result.append(FCurveData(d, keys, "CONSTANT", behaviour_modifiers(record, d, fps)))
+        keys, helpers = split_wide_segments(keys)
+        result.append(FCurveData(d, keys, "CONSTANT", behaviour_modifiers(record, d, fps), helpers=helpers))
     return result
+
+
+# ---- Bezier segments Blender would clamp --------------------------------------------------------
+#
+# Blender scales back a handle wider than its segment (BKE_fcurve_correct_bezpart); Ts, and so the
+# curve, keeps it while X(t) stays monotonic (a handle up to 4/3 of the width). Such a segment is
+# imported as pieces of the same cubic (de Casteljau), each with handles within its width: the
+# extra keys are *helpers*, left out again on export while their segment is untouched.
+
+Point = tuple[float, float]
+
+
+def _lerp(p: Point, q: Point, t: float) -> Point:
+    return (p[0] + (q[0] - p[0]) * t, p[1] + (q[1] - p[1]) * t)
+
+
+def subdivide(p0: Point, p1: Point, p2: Point, p3: Point, t: float) -> tuple[Point, Point, Point, Point, Point]:
+    """de Casteljau at t: (new out handle of p0, in handle of the middle point, the middle point,
+    its out handle, new in handle of p3); both pieces trace the same curve."""
+    a, b, c = _lerp(p0, p1, t), _lerp(p1, p2, t), _lerp(p2, p3, t)
+    ab, bc = _lerp(a, b, t), _lerp(b, c, t)
+    return a, ab, _lerp(ab, bc, t), bc, c
+
+
+def _too_wide(a: Key, b: Key) -> bool:
+    width = b.frame - a.frame
+    return a.right[0] - a.frame > width * (1 + 1e-7) or b.frame - b.left[0] > width * (1 + 1e-7)
+
+
+def split_wide_segments(keys: list[Key], depth: int = 8) -> tuple[list[Key], list[int]]:
+    """The keys with every Bezier segment whose handles Blender would clamp split in halves
+    (again, up to `depth` times) until none would be; and the positions of the added keys."""
+    out = [keys[0]] if keys else []
+    for b in keys[1:]:
+        pending = [(b, depth)]
+        while pending:
+            target, left = pending.pop()
+            a = out[-1]
+            if a.interpolation != "BEZIER" or left == 0 or not _too_wide(a, target):
+                out.append(target)
+                continue
+            h1, h2, mid, h3, h4 = subdivide((a.frame, a.value), a.right, target.left, (target.frame, target.value), 0.5)
+            out[-1] = Key(a.frame, a.value, a.interpolation, a.left, h1, a.easing)
+            middle = Key(mid[0], mid[1], "BEZIER", h2, h3)
+            end = Key(target.frame, target.value, target.interpolation, h4, target.right, target.easing)
+            pending.append((end, left - 1))
+            pending.append((middle, left - 1))
+    real = {k.frame for k in keys}
+    helpers = [position for position, key in enumerate(out) if key.frame not in real]
+    return out, helpers
 
 
 # ---- the import: a document's curves and what rides along ------------------------------------
@@ -313,8 +367,16 @@ def plan_import(table: Table, fps: float, source: str) -> ImportPlan:
 
 
 def state_json(state: Json, snapshots: dict[str, list[FCurveData]]) -> str:
-    """The state property's text, with each curve's F-curves as Blender holds them after the import."""
-    entries = [{**entry, "snapshot": [f.to_json() for f in snapshots[entry["path"]]]} for entry in state["curves"]]
+    """The state property's text, with each curve's F-curves as Blender holds them after the import
+    (and the frames of the helper keys, `helpers` set on them)."""
+    entries = [
+        {
+            **entry,
+            "snapshot": [f.to_json() for f in snapshots[entry["path"]]],
+            "helpers": [[f.keys[i].frame for i in f.helpers] for f in snapshots[entry["path"]]],
+        }
+        for entry in state["curves"]
+    ]
     return json.dumps({**state, "curves": entries}, ensure_ascii=False, allow_nan=False)
 
 
@@ -471,6 +533,80 @@ def _method_of(key: Key, where: str, messages: list[str]) -> str:
     return method
 
 
+def insert_key_at(keys: list[Key], frame: float) -> list[Key]:
+    """The keys with one more at `frame` (inside their range) that changes nothing Blender shows:
+    a Bezier segment split by de Casteljau where X(t) = frame, a step or straight one cut."""
+    i = max(p for p, k in enumerate(keys) if k.frame < frame)
+    a, b = keys[i], keys[i + 1]
+    if a.interpolation == "BEZIER":
+        lefts, rights = blender_handles([a, b], ["bezier", "bezier"])
+        ra, lb = rights[0], lefts[1]
+        p0, p3 = (a.frame, a.value), (b.frame, b.value)
+        lo, hi = 0.0, 1.0
+        for _ in range(80):  # X(t) is monotonic once Blender's clamp is applied
+            t = 0.5 * (lo + hi)
+            if subdivide(p0, ra, lb, p3, t)[2][0] < frame:
+                lo = t
+            else:
+                hi = t
+        h1, h2, mid, h3, h4 = subdivide(p0, ra, lb, p3, 0.5 * (lo + hi))
+        new = [Key(a.frame, a.value, a.interpolation, a.left, h1, a.easing), Key(frame, mid[1], "BEZIER", h2, h3)]
+        return [*keys[:i], *new, Key(b.frame, b.value, b.interpolation, h4, b.right, b.easing), *keys[i + 2 :]]
+    if a.interpolation == "CONSTANT":
+        value = a.value
+    else:
+        value = a.value + (b.value - a.value) * (frame - a.frame) / (b.frame - a.frame)
+    third = (b.frame - a.frame) / 3.0
+    key = Key(
+        frame,
+        value,
+        "CONSTANT" if a.interpolation == "CONSTANT" else "LINEAR",
+        (frame - third, value),
+        (frame + third, value),
+    )
+    return [*keys[: i + 1], key, *keys[i + 1 :]]
+
+
+def _resolve_helpers(
+    fcurves: list[FCurveData], snapshots: list[FCurveData], helper_frames: list[list[float]], where: str
+) -> tuple[list[FCurveData], list[FCurveData]]:
+    """Leave out the helper keys of untouched segments; keep the others as points of the curve
+    (then every component gets a key at their frames, changing nothing Blender shows). Returns the
+    F-curves and the snapshots without helpers."""
+    by_index = {s.index: s for s in snapshots}
+    result, clean = [], []
+    for fc in fcurves:
+        snap = by_index.get(fc.index)
+        frames = set(helper_frames[fc.index]) if snap is not None and fc.index < len(helper_frames) else set()
+        if snap is None or not frames:
+            result.append(fc)
+            if snap is not None:
+                clean.append(snap)
+            continue
+        real = [k for k in snap.keys if k.frame not in frames]
+        keys = list(fc.keys)
+        for r in range(len(real) - 1):
+            inside = [k for k in snap.keys if real[r].frame < k.frame < real[r + 1].frame]
+            if not inside:
+                continue
+            try:
+                start = keys.index(real[r])
+            except ValueError:
+                continue
+            run = keys[start : start + len(inside) + 2]
+            if run == [real[r], *inside, real[r + 1]]:
+                del keys[start + 1 : start + 1 + len(inside)]
+        result.append(FCurveData(fc.index, keys, fc.extrapolation, fc.modifiers, fc.mute))
+        clean.append(FCurveData(snap.index, real, snap.extrapolation, snap.modifiers, snap.mute))
+    everywhere = sorted({k.frame for fc in result for k in fc.keys})
+    for fc in result:
+        have = {k.frame for k in fc.keys}
+        for frame in everywhere:
+            if frame not in have and fc.keys and fc.keys[0].frame < frame < fc.keys[-1].frame:
+                fc.keys = insert_key_at(fc.keys, frame)
+    return result, clean
+
+
 def rebuild_curve(
     original: CurveRecord | None,
     fcurves: list[FCurveData],
@@ -478,6 +614,7 @@ def rebuild_curve(
     fps: float,
     where: str,
     messages: list[str],
+    helper_frames: list[list[float]] | None = None,
 ) -> Json | None:
     """The curve table (as document JSON) the F-curves of one curve stand for; None when they
     are exactly what the import wrote (the document's copy stays). ExportRefused when no curve
@@ -487,6 +624,8 @@ def rebuild_curve(
         s.to_json() for s in sorted(snapshots, key=lambda f: f.index)
     ]:
         return None
+    if snapshots is not None and helper_frames:
+        fcurves, snapshots = _resolve_helpers(fcurves, snapshots, helper_frames, where)
     dim = len(fcurves)
     if any(f.index != d for d, f in enumerate(fcurves)):
         raise ExportRefused(
@@ -555,6 +694,28 @@ def rebuild_curve(
     return _curve_json(original, xs, outputs, scalar, methods, tangents, pre, post)
 
 
+def blender_handles(keys: list[Key], methods: list[str]) -> tuple[list[tuple[float, float]], list[tuple[float, float]]]:
+    """The handles (left, right per key) as Blender evaluates its Bezier segments: a handle reaching
+    beyond the segment's width is scaled back along itself (BKE_fcurve_correct_bezpart). Written so,
+    the curve evaluates as Blender shows it and needs no correction of its own."""
+    left = [k.left for k in keys]
+    right = [k.right for k in keys]
+    for i in range(len(keys) - 1):
+        if methods[i] != "bezier":
+            continue
+        a, b = keys[i], keys[i + 1]
+        width = b.frame - a.frame
+        out_dx, out_dy = a.frame - right[i][0], a.value - right[i][1]
+        in_dx, in_dy = b.frame - left[i + 1][0], b.value - left[i + 1][1]
+        if abs(out_dx) > width:
+            fac = width / abs(out_dx)
+            right[i] = (a.frame - fac * out_dx, a.value - fac * out_dy)
+        if abs(in_dx) > width:
+            fac = width / abs(in_dx)
+            left[i + 1] = (b.frame - fac * in_dx, b.value - fac * in_dy)
+    return left, right
+
+
 def _rebuild_tangents(
     original: CurveRecord | None,
     comps: list[_Component],
@@ -570,12 +731,12 @@ def _rebuild_tangents(
         given = (original.in_tangent, original.out_tangent)
     if given is None and "bezier" not in methods[:-1]:
         return None
+    shown = [blender_handles(c.fc.keys, methods) for c in comps]
     tin, tout = [], []
     for i in range(n):
         in_row: list[Any] = []
         out_row: list[Any] = []
-        for d, c in enumerate(comps):
-            key = c.fc.keys[i]
+        for d in range(len(comps)):
             j = origin[i]
             for side, rows in (("in", in_row), ("out", out_row)):
                 neighbour = i - 1 if side == "in" else i + 1
@@ -591,7 +752,7 @@ def _rebuild_tangents(
                     source = given[0] if side == "in" else given[1]
                     rows += source[j][2 * d : 2 * d + 2]
                 else:
-                    hx, hy = key.left if side == "in" else key.right
+                    hx, hy = shown[d][0][i] if side == "in" else shown[d][1][i]
                     rows += [shortest(hx / fps, hx, fps), shortest(hy)]
         tin.append(in_row)
         tout.append(out_row)
@@ -615,7 +776,17 @@ def _rebuild_behaviours(
                 side = _generator_side(m)
                 if side is not None:
                     _check_gradient(c.fc, side, m, f"{where}[{c.fc.index}]", messages)
-        return original.pre, original.post
+        behaviours = [original.pre, original.post]
+        if len(original.input or []) == 1 and len(comps[0].fc.keys) > 1:
+            # a single point's `gradient` is constant and got no Generator: what Blender shows now
+            for k, side in enumerate(("pre", "post")):
+                if behaviours[k] == "gradient":
+                    behaviours[k] = "constant"
+                    messages.append(
+                        f"{where}: the single point's {side} `gradient` had no line to follow; with the keys "
+                        "added it is written `constant`, as Blender shows it"
+                    )
+        return behaviours[0], behaviours[1]
     found = [read_behaviours(c.fc, f"{where}[{c.fc.index}]", messages) for c in comps]
     if len(set(found)) > 1:
         messages.append(f"{where}: the components have different extrapolations or loops; component 0's are written")
@@ -713,7 +884,7 @@ def export_document(state: Json, fcurves: dict[str, list[FCurveData]], foreign: 
         original = originals.get(path)
         if len(current) != entry["dimension"]:
             raise ExportRefused(f"curve `{shown}` has {entry['dimension']} component(s) but {len(current)} F-curve(s)")
-        value = rebuild_curve(original, current, snapshots, fps, f"`{shown}`", messages)
+        value = rebuild_curve(original, current, snapshots, fps, f"`{shown}`", messages, entry.get("helpers"))
         if value is None:
             continue
         checked = read_curve(from_json_value(value), path)

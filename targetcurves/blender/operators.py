@@ -122,7 +122,9 @@ def import_file(context: Any, filepath: str, fps: float = 0.0) -> tuple[Any, lis
         for data in curve.fcurves:
             fc = action.fcurves.new(curve.data_path, index=data.index, action_group=curve.property)
             write_fcurve(fc, data)
-            read_back.append(read_fcurve(fc))
+            back = read_fcurve(fc)
+            back.helpers = data.helpers
+            read_back.append(back)
         snapshots[curve.path] = read_back
     obj[STATE_PROPERTY] = state_json(plan.state, snapshots)
     for other in context.view_layer.objects.selected:
