@@ -291,6 +291,22 @@ def _too_wide(a: Key, b: Key) -> bool:
     return a.right[0] - a.frame > width * (1 + 1e-7) or b.frame - b.left[0] > width * (1 + 1e-7)
 
 
+#: the narrowest piece a split makes (frames): no helper key sits closer than this to another key
+MIN_PIECE_FRAMES = 1e-3
+
+
+def _split_point(p0: Point, p1: Point, p2: Point, p3: Point) -> float:
+    """Where X'(t) is least (a near-vertical tangent: both pieces then end with a handle of no
+    width there), else the middle."""
+    a0, a1, a2 = p1[0] - p0[0], p2[0] - p1[0], p3[0] - p2[0]
+    curvature = a0 - 2 * a1 + a2
+    if curvature > 0:
+        t = (a0 - a1) / curvature
+        if 0.02 < t < 0.98:
+            return t
+    return 0.5
+
+
 def split_wide_segments(keys: list[Key], depth: int = 8) -> tuple[list[Key], list[int]]:
     """The keys with every Bezier segment whose handles Blender would clamp split in halves
     (again, up to `depth` times) until none would be; and the positions of the added keys."""
@@ -303,7 +319,11 @@ def split_wide_segments(keys: list[Key], depth: int = 8) -> tuple[list[Key], lis
             if a.interpolation != "BEZIER" or left == 0 or not _too_wide(a, target):
                 out.append(target)
                 continue
-            h1, h2, mid, h3, h4 = subdivide((a.frame, a.value), a.right, target.left, (target.frame, target.value), 0.5)
+            p0, p3 = (a.frame, a.value), (target.frame, target.value)
+            h1, h2, mid, h3, h4 = subdivide(p0, a.right, target.left, p3, _split_point(p0, a.right, target.left, p3))
+            if min(mid[0] - a.frame, target.frame - mid[0]) < MIN_PIECE_FRAMES:
+                out.append(target)  # a sliver at a vertical tangent: Blender's clamp can't matter there
+                continue
             out[-1] = Key(a.frame, a.value, a.interpolation, a.left, h1, a.easing)
             middle = Key(mid[0], mid[1], "BEZIER", h2, h3)
             end = Key(target.frame, target.value, target.interpolation, h4, target.right, target.easing)
@@ -505,7 +525,10 @@ def _check_gradient(fc: FCurveData, side: str, m: Modifier, where: str, messages
     end = a if side == "pre" else b
     span = max(abs(k.value) for k in keys) or 1.0
     level = max(span, abs(c0), abs(c1 * end.frame))
-    if not (_close(c1, chord, span / width) and _close(c0 + c1 * end.frame, end.value, level)):
+    # float32 frames: the width itself is known to a few ulps of the frame numbers
+    width_error = 4 * 2.0**-24 * max(abs(a.frame), abs(b.frame)) / width
+    slope_ok = abs(c1 - chord) <= abs(chord) * (1e-5 + 4 * width_error) + 1e-6 * span / width
+    if not (slope_ok and _close(c0 + c1 * end.frame, end.value, level)):
         messages.append(
             f"{where}: the {side} Generator's line no longer runs through the end keys; written as `gradient` "
             "(the line through the two end keys)"
