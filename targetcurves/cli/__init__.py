@@ -22,6 +22,7 @@ COMMANDS = {
     "curves": ("targetcurves.cli.curves", "list the curves of a file"),
     "plot": ("targetcurves.cli.plot", "draw curves with their knots, handles and behaviours"),
     "rule": ("targetcurves.cli.rule", "show the documentation of a lint rule"),
+    "blender-addon": ("targetcurves.cli.blender_addon", "write the Blender add-on as an installable zip"),
 }
 
 EXIT_OK, EXIT_FINDINGS, EXIT_ERROR = 0, 1, 2
