@@ -170,6 +170,8 @@ def boundary_mask(curve, x: np.ndarray) -> np.ndarray:
     return distance * FPS > 2e-3
 
 
+#: (largest error / output range, file, curve) of every compared F-curve, for the summary printed
+WORST: list[tuple[float, str, str]] = []
 STALE = re.compile(r"`(.*)`\[(\d+)\]: the (pre|post) Generator's line no longer runs through the end keys")
 
 
@@ -211,6 +213,8 @@ def compare(samples: list[dict], curves: dict, paths: dict[str, str], where: str
         allowed = TOLERANCE * span + 4 * FLOAT32_EPSILON * float(np.max(np.abs(expected))) + slope * time_error
         allowed = allowed[keep]
         error = np.abs(got - expected)[keep] / max(span, 1e-300)
+        if error.size and span > 0:
+            WORST.append((float(error.max()), where, path))
         if error.size and (np.abs(got - expected)[keep] > np.nan_to_num(allowed, nan=0.0, posinf=np.inf)).any():
             worst = int(np.flatnonzero(keep)[np.argmax(error)])
             failures.append(
@@ -229,6 +233,11 @@ def test_fcurve_evaluate_equals_curve_everywhere(session):
         checked |= {(curves[p].pre, curves[p].post) for p in case["curves"].values()}
     assert not failures, "\n".join(failures[:20])
     assert set(PAIRS) <= checked
+    errors = sorted(WORST)
+    print(
+        f"\n{len(errors)} F-curves: median error {errors[len(errors) // 2][0]:.2g} of the output range, "
+        f"largest {errors[-1]}"
+    )
 
 
 def test_every_curve_imported_with_its_name(session):
