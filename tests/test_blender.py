@@ -37,6 +37,7 @@ PAIRS = list(product(BEHAVIOURS, BEHAVIOURS))
 CURVES_PER_PAIR = 2
 CURVES_PER_FILE = 5
 FLOAT32_EPSILON = 2.0**-23
+FLOAT32_TINY = 1e-30
 LOOP_OF_MODE = {"REPEAT": "cycle", "REPEAT_OFFSET": "cycle_relative", "MIRROR": "oscillate", "NONE": None}
 
 
@@ -172,14 +173,23 @@ def boundary_mask(curve, x: np.ndarray) -> np.ndarray:
 
 #: (largest error / output range, file, curve) of every compared F-curve, for the summary printed
 WORST: list[tuple[float, str, str]] = []
-STALE = re.compile(r"`(.*)`\[(\d+)\]: the (pre|post) Generator's line no longer runs through the end keys")
+MIXED_METHODS = re.compile(r"`(.*)`: the components' keys at frame \S+ differ in interpolation")
+MIXED = re.compile(r"`(.*)`: the components have different extrapolations or loops")
+STALE = re.compile(r"`(.*)`\[(\d+)\]: the (pre|post) (?:Generator's|extrapolation follows the end key's handle)")
 
 
 def stale_sides(messages: list[str]) -> set[tuple[str, int, str]]:
-    """(curve, component, side) of the gradient Generators an edit of an end key left behind: the
-    export writes `gradient` (the line through the new end keys) and says so (docs/blender.md)."""
+    """(curve, component, side) where an edit left Blender's extrapolation off the end keys (a
+    Generator, or a Bezier end handle, does not follow a moved key): the export writes the
+    behaviour through the new end keys and says so (docs/blender.md)."""
     found = set()
     for message in messages:
+        split = MIXED.search(message)
+        if split:  # one curve has one pre and one post behaviour: the other components' are lost
+            found |= {(split.group(1), d, side) for d in range(8) for side in ("pre", "post")}
+        split = MIXED_METHODS.search(message)
+        if split:  # one method per point for all components: the others' are lost
+            found |= {(split.group(1), d, "all") for d in range(8)}
         match = STALE.search(message)
         if match:
             found.add((match.group(1), int(match.group(2)), match.group(3)))
@@ -200,6 +210,8 @@ def compare(samples: list[dict], curves: dict, paths: dict[str, str], where: str
         got = np.asarray(sample["values"], dtype=float)
         keep = boundary_mask(curve, x)
         shown = path or "curve"
+        if (shown, sample["index"], "all") in stale:
+            continue
         if (shown, sample["index"], "pre") in stale:
             keep &= x >= curve.domain[0]
         if (shown, sample["index"], "post") in stale:
@@ -211,6 +223,7 @@ def compare(samples: list[dict], curves: dict, paths: dict[str, str], where: str
         slope = np.abs(slope[:, sample["index"]] if slope.ndim > 1 else slope)
         time_error = 8 * FLOAT32_EPSILON * np.maximum(np.abs(frames), np.max(np.abs(frames))) / FPS
         allowed = TOLERANCE * span + 4 * FLOAT32_EPSILON * float(np.max(np.abs(expected))) + slope * time_error
+        allowed += FLOAT32_TINY  # far below float32's normal range (1.2e-38) digits are lost
         allowed = allowed[keep]
         error = np.abs(got - expected)[keep] / max(span, 1e-300)
         if error.size and span > 0:

@@ -101,7 +101,11 @@ def test_behaviours_read_back_from_modifiers(table, pre, post):
         stored.keys = [k for i, k in enumerate(stored.keys) if i not in fc.helpers]  # as the export sees them
         found = read_behaviours(stored, "thing", messages)
         if len(record.input) > 1:
-            assert found == (pre, post)
+            for k, (want, side) in enumerate(((pre, "pre"), (post, "post"))):
+                rows = record.outputs[:2] if side == "pre" else record.outputs[-2:]
+                flat = float32(rows[0][fc.index]) == float32(rows[1][fc.index])
+                # a flat end's `gradient` is constant (in float32), and may read back as either
+                assert found[k] == want or (flat and {found[k], want} == {"gradient", "constant"})
         else:  # a single point: `gradient` is constant (no Generator), the loops stay
             assert found == tuple("constant" if b == "gradient" else b for b in (pre, post))
         assert messages == [], [(k.frame, k.value) for k in stored.keys] + [m.settings for m in stored.modifiers]
@@ -129,7 +133,11 @@ def test_an_edited_key_reaches_the_document_and_nothing_else_changes(table):
         assert at.pop(float32(x * FPS)) == row
     helpers = {frame for frames in state["curves"][0]["helpers"] for frame in frames}
     assert set(at) - {float32(before.input[0] * FPS)} <= helpers
-    assert (after.pre, after.post) == (before.pre, before.post)
+    for side in ("pre", "post"):
+        # an edit can leave Blender's extrapolation off the keys (a Generator stays where it was):
+        # then the export says so and writes the behaviour through the new keys
+        if not any(f"the {side} " in m for m in result.messages):
+            assert getattr(after, side) == getattr(before, side)
 
 
 @given(curve_tables().filter(lambda t: len(t["input"]) > 1))
@@ -211,7 +219,7 @@ def test_what_the_format_cannot_hold_is_named():
 def test_linear_extrapolation_off_the_chord_is_named():
     table = targetcurves.loads(
         'c = { input = {0, 1}, output = {0, 1}, interpolation = "bezier",'
-        " in_tangent = {{0, 0}, {0.7, 1}}, out_tangent = {{0.3, 0}, {1.5, 1}} }"
+        " in_tangent = {{0, 0}, {0.7, 1}}, out_tangent = {{0.3, 0}, {1.5, 1.4}} }"
     )
     state, fcurves = imported(table)
     fcurves["c"][0].extrapolation = "LINEAR"
@@ -219,7 +227,7 @@ def test_linear_extrapolation_off_the_chord_is_named():
     after = read_curve(targetcurves.loads(result.text)["c"], "c")
     # before: the first key's left handle is (0, 0): on its key, Blender holds the value
     assert after.pre == "constant"
-    # after: the handle (1.5, 1) is flat, not the chord: named, written as `gradient`
+    # after: the handle (1.5, 1.4) runs at 0.8, the chord at 1: named, written as `gradient`
     assert after.post == "gradient"
     assert any("post extrapolation follows the end key's handle" in m for m in result.messages)
 

@@ -211,33 +211,43 @@ def default_handles(xs: list[float], ys: list[float]) -> tuple[list[tuple[float,
     return left, right
 
 
-def gradient_line(xs: list[float], ys: list[float], side: str, fps: float) -> tuple[float, float]:
-    """(c0, c1) of the Generator value = c0 + c1 · frame through the two end keys of a side."""
-    a, b = (0, 1) if side == "pre" else (-2, -1)
-    slope = (ys[b] - ys[a]) / ((xs[b] - xs[a]) * fps)
-    anchor = a if side == "pre" else b
-    return ys[anchor] - slope * xs[anchor] * fps, slope
+def _generator(side: str, c0: float, c1: float, start: float, end: float) -> Modifier:
+    """A line value = c0 + c1 · frame on the frames beyond one end (Blender's whole range)."""
+    settings: Json = {"mode": "POLYNOMIAL", "poly_order": 1, "use_additive": False, "coefficients": [c0, c1]}
+    return Modifier("GENERATOR", {**settings, "use_restricted_range": True, "frame_start": start, "frame_end": end})
 
 
-def behaviour_modifiers(record: CurveRecord, d: int, fps: float) -> list[Modifier]:
-    """The modifiers that give a component its behaviours: Cycles first (Blender applies it only
-    there), then one Generator per `gradient` side (a single-point curve needs none)."""
+def apply_behaviours(record: CurveRecord, d: int, fps: float, keys: list[Key]) -> tuple[str, list[Modifier]]:
+    """(extrapolation, modifiers) of one component, adjusting what the format never uses (the
+    last key's interpolation, the first key's left handle) so that Blender's own extrapolation
+    follows the keys when they are edited.
+
+    Loops: the Cycles modifier, first in the stack (Blender applies it nowhere else). With a
+    `gradient` side the extrapolation is LINEAR: after the last key it follows that key's
+    interpolation, set to LINEAR (`gradient`: the line through the two end keys) or CONSTANT;
+    before the first key it follows the first segment's: a linear one is the gradient, a step
+    one is constant, a Bezier one follows the first key's left handle, put on the line or flat.
+    Where the first segment disagrees (`gradient` before a step, `constant` before a straight
+    line) a Generator restricted to the frames before the first key draws the line.
+    """
     modifiers = []
-    if record.pre in LOOP_MODES or record.post in LOOP_MODES:
-        modes = {"mode_before": LOOP_MODES.get(record.pre, "NONE"), "mode_after": LOOP_MODES.get(record.post, "NONE")}
+    pre, post = record.pre, record.post
+    if pre in LOOP_MODES or post in LOOP_MODES:
+        modes = {"mode_before": LOOP_MODES.get(pre, "NONE"), "mode_after": LOOP_MODES.get(post, "NONE")}
         modifiers.append(Modifier("CYCLES", {**modes, "cycles_before": 0, "cycles_after": 0}))
-    xs = [float(x) for x in record.input or []]
-    ys = component(record, d)
-    for side in ("pre", "post"):
-        if getattr(record, side) != "gradient" or len(xs) < 2:
-            continue
-        c0, c1 = gradient_line(xs, ys, side, fps)
-        start, end = (FRAME_MIN, xs[0] * fps) if side == "pre" else (xs[-1] * fps, FRAME_MAX)
-        settings: Json = {"mode": "POLYNOMIAL", "poly_order": 1, "use_additive": False, "coefficients": [c0, c1]}
-        modifiers.append(
-            Modifier("GENERATOR", {**settings, "use_restricted_range": True, "frame_start": start, "frame_end": end})
-        )
-    return modifiers
+    if len(keys) < 2 or "gradient" not in (pre, post):
+        return "CONSTANT", modifiers
+    first, second, last = keys[0], keys[1], keys[-1]
+    if post in ("gradient", "constant"):
+        last.interpolation = "LINEAR" if post == "gradient" else "CONSTANT"
+    if pre in ("gradient", "constant"):
+        width = second.frame - first.frame
+        slope = (second.value - first.value) / width if pre == "gradient" else 0.0
+        if first.interpolation == "BEZIER":
+            first.left = (first.frame - width / 3.0, first.value - slope * width / 3.0)
+        elif (first.interpolation == "CONSTANT") != (pre == "constant"):
+            modifiers.append(_generator("pre", first.value - slope * first.frame, slope, FRAME_MIN, first.frame))
+    return "LINEAR", modifiers
 
 
 def fcurves_of(record: CurveRecord, fps: float) -> list[FCurveData]:
@@ -259,8 +269,9 @@ def fcurves_of(record: CurveRecord, fps: float) -> list[FCurveData]:
             Key(x * fps, y, IPO_OF_METHOD[m], (lh[0] * fps, lh[1]), (rh[0] * fps, rh[1]))
             for x, y, m, lh, rh in zip(xs, ys, methods, left, right, strict=True)
         ]
+        extrapolation, modifiers = apply_behaviours(record, d, fps, keys)
         keys, helpers = split_wide_segments(keys)
-        result.append(FCurveData(d, keys, "CONSTANT", behaviour_modifiers(record, d, fps), helpers=helpers))
+        result.append(FCurveData(d, keys, extrapolation, modifiers, helpers=helpers))
     return result
 
 
@@ -431,6 +442,13 @@ def _generator_side(m: Modifier) -> str | None:
     return None
 
 
+def _slopes_agree(slope: float, chord: float, a: Key, b: Key, span: float) -> bool:
+    """Two slopes (per frame) equal to float32 precision: the keys' frames and values are float32."""
+    width = abs(b.frame - a.frame)
+    width_error = 4 * 2.0**-24 * max(abs(a.frame), abs(b.frame)) / width
+    return abs(slope - chord) <= abs(chord) * (1e-5 + 4 * width_error) + 1e-6 * span / width
+
+
 def _extrapolated(fc: FCurveData, side: str, where: str) -> _Side:
     """A side without a loop or Generator: Blender's own extrapolation."""
     keys = fc.keys
@@ -439,14 +457,15 @@ def _extrapolated(fc: FCurveData, side: str, where: str) -> _Side:
     end, other = (keys[0], keys[1]) if side == "pre" else (keys[-1], keys[-2])
     if end.interpolation == "CONSTANT":
         return _Side("constant", [])
-    chord = (other.value - end.value) / (other.frame - end.frame)
     if end.interpolation == "LINEAR":
         return _Side("gradient", [])
+    chord = (other.value - end.value) / (other.frame - end.frame)
     handle = end.left if side == "pre" else end.right
-    if handle[0] == end.frame:
-        return _Side("constant", [])
+    if handle[0] == end.frame or handle[1] == end.value:
+        return _Side("constant", [])  # Blender holds the value along a flat or zero-width handle
     slope = (end.value - handle[1]) / (end.frame - handle[0])
-    if _close(slope, chord, abs(chord)):
+    span = max(abs(k.value) for k in keys) or 1.0
+    if _slopes_agree(slope, chord, end, other, span):
         return _Side("gradient", [])
     note = (
         f"{where}: the {side} extrapolation follows the end key's handle (slope {slope:.6g} per frame); "
@@ -504,8 +523,7 @@ def read_behaviours(fc: FCurveData, where: str, messages: list[str]) -> tuple[st
                 messages.append(f"{where}: a {side} Generator after the loop has no Targetware form: left out")
             result.append(loop)
         elif side in generators:
-            result.append("gradient")
-            _check_gradient(fc, side, generators[side], where, messages)
+            result.append(_generator_behaviour(fc, side, generators[side], where, messages))
         else:
             found = _extrapolated(fc, side, where)
             messages.extend(found.notes)
@@ -513,26 +531,27 @@ def read_behaviours(fc: FCurveData, where: str, messages: list[str]) -> tuple[st
     return result[0], result[1]
 
 
-def _check_gradient(fc: FCurveData, side: str, m: Modifier, where: str, messages: list[str]) -> None:
-    """A gradient Generator whose line no longer runs through the end keys (they were moved)."""
+def _generator_behaviour(fc: FCurveData, side: str, m: Modifier, where: str, messages: list[str]) -> str:
+    """`gradient` for a sloped Generator line, `constant` for a flat one; a line that no longer
+    runs through the end keys (they were moved: Blender does not move it along) is named."""
     keys = fc.keys
-    if len(keys) < 2:
-        return
-    a, b = (keys[0], keys[1]) if side == "pre" else (keys[-2], keys[-1])
     c0, c1 = m.settings.get("coefficients", [0.0, 0.0])[:2]
-    width = b.frame - a.frame
-    chord = (b.value - a.value) / width
+    behaviour = "constant" if c1 == 0.0 else "gradient"
+    if len(keys) < 2:
+        return behaviour
+    a, b = (keys[0], keys[1]) if side == "pre" else (keys[-2], keys[-1])
+    chord = (b.value - a.value) / (b.frame - a.frame) if behaviour == "gradient" else 0.0
     end = a if side == "pre" else b
     span = max(abs(k.value) for k in keys) or 1.0
     level = max(span, abs(c0), abs(c1 * end.frame))
-    # float32 frames: the width itself is known to a few ulps of the frame numbers
-    width_error = 4 * 2.0**-24 * max(abs(a.frame), abs(b.frame)) / width
-    slope_ok = abs(c1 - chord) <= abs(chord) * (1e-5 + 4 * width_error) + 1e-6 * span / width
-    if not (slope_ok and _close(c0 + c1 * end.frame, end.value, level)):
-        messages.append(
-            f"{where}: the {side} Generator's line no longer runs through the end keys; written as `gradient` "
-            "(the line through the two end keys)"
+    if not (_slopes_agree(c1, chord, a, b, span) and _close(c0 + c1 * end.frame, end.value, level)):
+        what = (
+            "line no longer runs through the end keys"
+            if behaviour == "gradient"
+            else "no longer holds the end key's value"
         )
+        messages.append(f"{where}: the {side} Generator's {what}; written as `{behaviour}`")
+    return behaviour
 
 
 @dataclass
@@ -708,11 +727,26 @@ def rebuild_curve(
     for i in range(n):
         row = []
         for d, c in enumerate(comps):
-            j = origin[i]
-            row.append(orig_rows[j][d] if j is not None and untouched[d][i] else shortest(c.fc.keys[i].value))
+            # the original number wherever Blender still holds it (its handles may have changed)
+            was, j = snapshot_key(c, i), origin[i]
+            if was is not None and j is not None and was.value == c.fc.keys[i].value:
+                row.append(orig_rows[j][d])
+            else:
+                row.append(shortest(c.fc.keys[i].value))
         outputs.append(row)
     tangents = _rebuild_tangents(original, comps, origin, untouched, methods, fps)
-    pre, post = _rebuild_behaviours(original, comps, where, messages)
+    pre, post = _rebuild_behaviours(comps, where, messages)
+    untouched_setup = all(
+        c.snapshot is not None
+        and c.fc.extrapolation == c.snapshot.extrapolation
+        and [m.to_json() for m in c.fc.modifiers] == [m.to_json() for m in c.snapshot.modifiers]
+        for c in comps
+    )
+    if original is not None and untouched_setup:
+        # loops and extrapolation as imported: a behaviour Blender can't tell from the original's,
+        # for these points, stays as written
+        pre = original.pre if _same_effect(original.pre, pre, n, outputs[:2]) else pre
+        post = original.post if _same_effect(original.post, post, n, outputs[-2:]) else post
     scalar = original.is_scalar if original is not None and original.dimension == dim else dim == 1
     return _curve_json(original, xs, outputs, scalar, methods, tangents, pre, post)
 
@@ -782,38 +816,38 @@ def _rebuild_tangents(
     return tin, tout
 
 
-def _rebuild_behaviours(
-    original: CurveRecord | None, comps: list[_Component], where: str, messages: list[str]
-) -> tuple[str, str]:
-    same = original is not None and all(
-        c.snapshot is not None
-        and [m.to_json() for m in c.fc.modifiers] == [m.to_json() for m in c.snapshot.modifiers]
-        and c.fc.extrapolation == c.snapshot.extrapolation
-        for c in comps
-    )
-    if same and original is not None:
-        # the user left the loops and extrapolation alone; moved end keys may have left a
-        # gradient Generator off the end keys: say so
-        for c in comps:
-            for m in c.fc.modifiers:
-                side = _generator_side(m)
-                if side is not None:
-                    _check_gradient(c.fc, side, m, f"{where}[{c.fc.index}]", messages)
-        behaviours = [original.pre, original.post]
-        if len(original.input or []) == 1 and len(comps[0].fc.keys) > 1:
-            # a single point's `gradient` is constant and got no Generator: what Blender shows now
-            for k, side in enumerate(("pre", "post")):
-                if behaviours[k] == "gradient":
-                    behaviours[k] = "constant"
-                    messages.append(
-                        f"{where}: the single point's {side} `gradient` had no line to follow; with the keys "
-                        "added it is written `constant`, as Blender shows it"
-                    )
-        return behaviours[0], behaviours[1]
+def _same_effect(written: str, shown: str, n: int, end_rows: list[list[Any]]) -> bool:
+    """Whether two behaviours give the same curve: any two for a single point; `gradient` and
+    `constant` where the end points have the same outputs."""
+    if written == shown or n == 1:
+        return True
+    flat = len(end_rows) == 2 and all(float(a) == float(b) for a, b in zip(end_rows[0], end_rows[1], strict=True))
+    return {written, shown} == {"gradient", "constant"} and flat
+
+
+def _rebuild_behaviours(comps: list[_Component], where: str, messages: list[str]) -> tuple[str, str]:
+    """The behaviours Blender shows (the import's set-up reads back as the original ones)."""
     found = [read_behaviours(c.fc, f"{where}[{c.fc.index}]", messages) for c in comps]
-    if len(set(found)) > 1:
-        messages.append(f"{where}: the components have different extrapolations or loops; component 0's are written")
-    return found[0]
+    chosen = []
+    for k, side in enumerate(("pre", "post")):
+        shown = {f[k] for f in found}
+        if shown == {"gradient", "constant"} and all(
+            f[k] == "gradient" or _flat_end(c.fc.keys, side) for f, c in zip(found, comps, strict=True)
+        ):
+            shown = {"gradient"}  # a flat end is both: the components agree on `gradient`
+        if len(shown) > 1:
+            messages.append(
+                f"{where}: the components have different extrapolations or loops; component 0's are written"
+            )
+        chosen.append(found[0][k] if len(shown) > 1 else shown.pop())
+    return chosen[0], chosen[1]
+
+
+def _flat_end(keys: list[Key], side: str) -> bool:
+    if len(keys) < 2:
+        return True
+    a, b = (keys[0], keys[1]) if side == "pre" else (keys[-2], keys[-1])
+    return a.value == b.value
 
 
 def _curve_json(
