@@ -26,6 +26,7 @@ COMMANDS = {
     "rule": ("targetcurves.cli.rule", "show the documentation of a lint rule"),
     "completion": ("targetcurves.cli.completion", "print a shell completion script (bash, zsh, fish)"),
     "server": ("targetcurves.cli.server", "run the language server for editors (LSP, needs the lsp extra)"),
+    "blender-addon": ("targetcurves.cli.blender_addon", "write the Blender add-on as an installable zip"),
 }
 
 EXIT_OK, EXIT_FINDINGS, EXIT_ERROR = 0, 1, 2
