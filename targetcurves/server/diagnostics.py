@@ -16,7 +16,7 @@ from pathlib import Path
 
 from lsprotocol import types
 
-from ..curves import parse_path
+from ..curvepaths import parse_path
 from ..lint.config import Settings
 from ..lint.findings import NO_OFFSET, Finding
 from ..loader import Loader

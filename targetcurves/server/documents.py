@@ -18,7 +18,7 @@ from urllib.parse import unquote, urlparse
 
 from ..lint.config import ConfigError, ConfigResolver, Settings
 from ..lint.engine import check_text
-from ..lint.files import is_excluded
+from ..settings.files import is_excluded
 from ..lint.findings import Finding
 from ..loader import Loaded
 from ..syntax import Document

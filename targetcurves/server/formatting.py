@@ -14,7 +14,7 @@ from pathlib import Path
 from ..diagnostics import Edit, ParseError
 from ..edits import apply_edits
 from ..format import difference, format_text
-from ..format_config import FormatConfig, FormatConfigError
+from ..settings.format import FormatConfig, FormatConfigError
 from ..lint.config import ConfigError
 from ..parser import parse
 from .documents import BOM, UNTITLED, LintSettings

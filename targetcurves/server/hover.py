@@ -8,7 +8,9 @@ import re
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from ..curves import BEHAVIOURS, INTERPOLATIONS, find_curve_tables, parse_path, read_curve
+from ..constants import BEHAVIOURS, INTERPOLATIONS
+from ..curvepaths import find_curve_tables, parse_path
+from ..curves import read_curve
 from ..lint import registry
 from ..model import Table
 from ..source import Span
