@@ -181,7 +181,7 @@ def test_emacs_eglot_snippet_gets_the_diagnostics(project: tuple[Path, dict[str,
 def test_the_vscode_extension_claims_the_files_lint_reads():
     import json
 
-    from targetcurves.lint.config import DEFAULT_INCLUDE
+    from targetcurves.settings.project import DEFAULT_INCLUDE
 
     extension = ROOT / "editors" / "vscode"
     manifest = json.loads((extension / "package.json").read_text(encoding="utf-8"))
