@@ -158,8 +158,9 @@ def test_a_mistyped_code_silences_nothing_and_is_reported(here, capsys, codes):
     assert "TC901" in run.out and "unknown" in run.out
 
 
-def test_an_explanation_after_the_codes_is_not_a_code(here, capsys):
-    write(here, {"a.curve": "input = { 1, 0 } -- noqa: TC106 checked by hand\noutput = { 0, 1 }\n"})
+@pytest.mark.parametrize("tail", ["checked by hand", "- checked", "(by hand)", "— see the wiki", "Checked"])
+def test_an_explanation_after_the_codes_is_not_a_code(here, capsys, tail):
+    write(here, {"a.curve": f"input = {{ 1, 0 }} -- noqa: TC106 {tail}\noutput = {{ 0, 1 }}\n"})
     run = lint(capsys, "--output-format", "concise", "--no-cache", "a.curve")
     assert run.out.strip() == "All checks passed!"
 

@@ -37,7 +37,7 @@ _REGION = re.compile(r"(?:^|(?<=\s))--\s*targetcurves\s*:\s*(disable|enable)(?![
 _END = 1 << 62
 # One item of a code list: a run of letters, digits, `_` and `-` (a code, a kebab-case name, or
 # a mistyped code such as `TC1O6`, `TC106x` or `TC`), after separators (commas, spaces).
-_ITEM = re.compile(r"([\s,]*)([\w-]+)")
+_ITEM = re.compile(r"([\s,]*)(\w[\w-]*)")
 # A plain word (letters only, not all capitals): after the codes, it begins an explanation.
 _PLAIN_WORD = re.compile(r"[A-Za-z]*[a-z][A-Za-z]*")
 
