@@ -70,8 +70,13 @@ def _add_to_file(path: str, lines: dict[int, set[str]], outcome: Baseline) -> No
         if directive.kind == "noqa" and not directive.file_wide and directive.tokens is not None:
             existing.setdefault(directive.line, directive)
     edits = {line: _edit(source, line, sorted(codes), existing.get(line)) for line, codes in sorted(lines.items())}
+    # a line that ends inside a long comment has no place for a directive: left out at once
+    # (the proof below would find it too, one line at a time)
+    long_comments = [(c.start, c.end) for c in document.comments if c.is_long]
+    if long_comments:
+        edits = {line: edit for line, edit in edits.items() if not any(a < edit.start < b for a, b in long_comments)}
     new_text, kept = _verified(text, path, edits, lines)
-    for line in sorted(set(edits) - set(kept)):
+    for line in sorted(set(lines) - set(kept)):
         outcome.messages.append(f"{path}:{line}: no `noqa` added (the line ends inside a long comment)")
     if not kept:
         return

@@ -126,6 +126,8 @@ class Suppressions:
         self._documents = documents  # real path -> Document
         self._parsed: dict[str, tuple[list[Directive], dict[int, list[Directive]]]] = {}
         self._real: dict[str, str] = {}
+        #: per file, the directives that apply beyond their own line: file-wide, regions
+        self._wide: dict[str, list[Directive]] = {}
 
     def directives(self, real: str) -> tuple[list[Directive], dict[int, list[Directive]]]:
         parsed = self._parsed.get(real)
@@ -137,6 +139,7 @@ class Suppressions:
                 if directive.kind == "noqa" and not directive.file_wide:
                     by_line.setdefault(directive.line, []).append(directive)
             _match_regions(directives)
+            self._wide[real] = [d for d in directives if d.file_wide or d.kind == "disable"]
             parsed = self._parsed[real] = (directives, by_line)
         return parsed
 
@@ -152,14 +155,15 @@ class Suppressions:
         if not directives:
             return False
         line = span.line
-        for directive in directives:
+        wide = self._wide[real]
+        for directive in wide:
             if directive.kind == "disable":
                 for code in directive.opens:
                     inside = directive.line <= line <= directive.ends.get(code, _END)
                     if inside and code in ("*", diagnostic.code):
                         directive.used.add(diagnostic.code)
                         return True
-        candidates = [d for d in directives if d.file_wide] + by_line.get(line, [])
+        candidates = [d for d in wide if d.file_wide] + by_line.get(line, []) if wide else by_line.get(line, [])
         for directive in candidates:
             if directive.tokens is None:
                 directive.used.add(diagnostic.code)
