@@ -168,7 +168,12 @@ def check_unsupported(case: dict) -> dict:
     obj.keyframe_insert("location", index=0, frame=1)
     result = operators.export_object(obj)
     operator = bpy.ops.export_anim.targetware(filepath=case["target"])
-    return {"messages": result.messages, "text": result.text, "operator": sorted(operator)}
+    try:  # a file that does not parse: the operator reports the error with its place, imports nothing
+        bpy.ops.import_anim.targetware(filepath=case["broken"])
+        broken = "imported"
+    except RuntimeError as error:
+        broken = str(error)
+    return {"messages": result.messages, "text": result.text, "operator": sorted(operator), "broken": broken}
 
 
 def main() -> None:

@@ -127,6 +127,8 @@ def session(tmp_path_factory) -> dict:
     blender = need_executable("blender", "Debian's blender package: apt-get install -y blender python3-numpy")
     folder = tmp_path_factory.mktemp("blender")
     files = [EXAMPLES / "aircraft.graphics", *write_documents(folder)]
+    broken = folder / "broken.graphics"
+    broken.write_text("a = { input = {0, 1}, output = {0, 1}\n", encoding="utf-8")
     job = {
         "cases": [{"file": str(path), "fps": FPS} for path in files],
         "unsupported": {
@@ -134,6 +136,7 @@ def session(tmp_path_factory) -> dict:
             "fps": FPS,
             "bezier_curve": '["parts.2.deflection"]',
             "target": str(folder / "unsupported.graphics"),
+            "broken": str(broken),
         },
     }
     (folder / "job.json").write_text(json.dumps(job), encoding="utf-8")
@@ -341,5 +344,6 @@ def test_what_the_format_cannot_hold_is_reported_by_name(session):
     assert "extrapolation" in text
     assert unsupported["operator"] == ["FINISHED"]
     assert Path(session["target"]).is_file()
+    assert "broken.graphics:2:1: TC001" in unsupported["broken"], unsupported["broken"]
     # the operator puts the same messages in the info area (printed by a headless Blender)
     assert "Warning: `parts.2.deflection`[0]: the key at frame" in session["stdout"]
