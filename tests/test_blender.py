@@ -243,12 +243,20 @@ def compare(samples: list[dict], curves: dict, paths: dict[str, str], where: str
 def test_fcurve_evaluate_equals_curve_everywhere(session):
     failures = []
     checked = set()
+    shapes: set[str] = set()
     for case in session["cases"]:
         curves = find_curves(targetcurves.load(case["file"]))
         failures += compare(case["samples"], curves, case["curves"], Path(case["file"]).name)
         checked |= {(curves[p].pre, curves[p].post) for p in case["curves"].values()}
+        for path in case["curves"].values():
+            curve = curves[path]
+            shapes.add("scalar" if curve.is_scalar else f"dim {curve.dim}")
+            shapes.add("mixed" if len(set(curve.segment_interpolation)) > 1 else "one method")
+            shapes.add("regressive" if curve.regressive_segments() else "regular")
     assert not failures, "\n".join(failures[:20])
+    # every behaviour pair, dimension, interpolation mix and regressive handles were compared
     assert set(PAIRS) <= checked
+    assert {"scalar", "dim 1", "dim 2", "dim 3", "mixed", "regressive"} <= shapes
     errors = sorted(WORST)
     print(
         f"\n{len(errors)} F-curves: median error {errors[len(errors) // 2][0]:.2g} of the output range, "

@@ -85,3 +85,8 @@ def test_blender_installs_the_zip_and_imports_an_example(addon_zip, tmp_path):
     assert result["export"] == ["FINISHED"]
     assert {"menu_import", "menu_export"} <= set(result["menus"])
     assert targetcurves.load(exported) == targetcurves.load(EXAMPLE)
+
+
+def test_an_unwritable_target_is_exit_2(tmp_path, capsys):
+    assert main(["blender-addon", "-o", str(tmp_path / "missing" / "addon.zip")]) == 2
+    assert "cannot write" in capsys.readouterr().err

@@ -251,3 +251,12 @@ def test_every_curve_becomes_a_property_and_fcurves(table):
         assert len(curve.fcurves) == (record.dimension or 1)
         assert curve.data_path == data_path(curve.property)
         assert isinstance(curve.default, float) == record.is_scalar
+
+
+def test_the_addon_module_imports_without_blender():
+    import subprocess
+    import sys
+
+    code = "import sys, targetcurves.blender as a, targetcurves.blender.mapping; print(a.bl_info['name'], 'bpy' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "Targetware curves False"
