@@ -257,6 +257,9 @@ def test_the_addon_module_imports_without_blender():
     import subprocess
     import sys
 
-    code = "import sys, targetcurves.blender as a, targetcurves.blender.mapping; print(a.bl_info['name'], 'bpy' in sys.modules)"
+    code = (
+        "import sys, targetcurves.blender as a, targetcurves.blender.mapping; "
+        "print(a.bl_info['name'], 'bpy' in sys.modules)"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "Targetware curves False"
