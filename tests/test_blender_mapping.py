@@ -263,3 +263,25 @@ def test_the_addon_module_imports_without_blender():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "Targetware curves False"
+
+
+@given(curve_tables().filter(lambda t: len(t["input"]) > 1), st.sampled_from(["CONSTANT", "LINEAR", "BEZIER"]))
+def test_an_added_key_and_a_changed_interpolation_reach_the_document(table, ipo):
+    document = one_curve(table)
+    state, fcurves = imported(document)
+    real = sorted(set.intersection(*({k.frame for k in fc.keys} for fc in fcurves["thing"])))
+    frame = float32((real[0] + real[1]) / 2)
+    for fc in fcurves["thing"]:
+        at = next(i for i, k in enumerate(fc.keys) if k.frame > frame)
+        value = float32(fc.keys[at - 1].value + 0.5)
+        fc.keys.insert(at, Key(frame, value, "LINEAR", (frame - 1.0, value), (frame + 1.0, value)))
+        fc.keys[0].interpolation = ipo
+    result = export_document(state, fcurves, [])
+    after = read_curve(targetcurves.loads(result.text)["thing"], "thing")
+    frames = [float32(x * FPS) for x in after.input]
+    assert frame in frames
+    assert after.segment_interpolation[0] == mapping.METHOD_OF_IPO[ipo]
+    i = frames.index(frame)
+    assert [float32(v) for v in after.outputs[i]] == [
+        k.value for fc in fcurves["thing"] for k in fc.keys if k.frame == frame
+    ]
