@@ -5,8 +5,10 @@ importable by Blender's Python (docs/blender.md):
     PYTHONPATH=.:LARK_DIR xvfb-run -s "-screen 0 1600x900x24" blender --factory-startup BLANK.blend \\
         --python docs/images/make_blender.py
 
-(a .blend file named on the command line keeps Blender's splash screen away: save an empty one
-first with `blender -b --factory-startup --python-expr "import bpy; bpy.ops.wm.save_as_mainfile(filepath='BLANK.blend')"`).
+(a .blend file named on the command line keeps Blender's splash screen away; save an empty one
+first: `blender -b --factory-startup --python-expr "import bpy; bpy.ops.wm.save_as_mainfile(filepath='BLANK.blend')"`.
+With pyenv or a venv first on PATH, give Blender `PATH=/usr/bin:/bin`: its Python finds its
+home along PATH.)
 """
 
 import os
