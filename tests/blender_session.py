@@ -176,6 +176,16 @@ def check_unsupported(case: dict) -> dict:
     return {"messages": result.messages, "text": result.text, "operator": sorted(operator), "broken": broken}
 
 
+def check_reload(case: dict) -> dict:
+    """The state survives a save and a reload of the .blend file: export from the reloaded file."""
+    obj = import_file(case["file"], case["fps"])
+    name = obj.name
+    bpy.ops.wm.save_as_mainfile(filepath=case["blend"])
+    bpy.ops.wm.open_mainfile(filepath=case["blend"])
+    result = operators.export_object(bpy.data.objects[name])
+    return {"text": result.text, "messages": result.messages, "edited": result.edited}
+
+
 def main() -> None:
     job_path, result_path = sys.argv[sys.argv.index("--") + 1 :]
     with open(job_path, encoding="utf-8") as handle:
@@ -192,6 +202,11 @@ def main() -> None:
             results["unsupported"] = check_unsupported(job["unsupported"])
         except Exception:  # noqa: BLE001
             results["errors"].append(f"unsupported: {traceback.format_exc()}")
+    if "reload" in job:
+        try:
+            results["reload"] = check_reload(job["reload"])
+        except Exception:  # noqa: BLE001
+            results["errors"].append(f"reload: {traceback.format_exc()}")
     with open(result_path, "w", encoding="utf-8") as handle:
         json.dump(results, handle)
 

@@ -138,6 +138,7 @@ def session(tmp_path_factory) -> dict:
             "target": str(folder / "unsupported.graphics"),
             "broken": str(broken),
         },
+        "reload": {"file": str(EXAMPLES / "aircraft.graphics"), "fps": FPS, "blend": str(folder / "saved.blend")},
     }
     (folder / "job.json").write_text(json.dumps(job), encoding="utf-8")
     env = blender_environment(ROOT, lark_folder(folder), cache=folder / "cache")
@@ -355,3 +356,9 @@ def test_what_the_format_cannot_hold_is_reported_by_name(session):
     assert "broken.graphics:2:1: TC001" in unsupported["broken"], unsupported["broken"]
     # the operator puts the same messages in the info area (printed by a headless Blender)
     assert "Warning: `parts.2.deflection`[0]: the key at frame" in session["stdout"]
+
+
+def test_a_saved_and_reloaded_blend_file_exports_the_same_document(session):
+    reload = session["reload"]
+    assert reload["edited"] == [] and reload["messages"] == []
+    assert targetcurves.loads(reload["text"]) == targetcurves.load(EXAMPLES / "aircraft.graphics")

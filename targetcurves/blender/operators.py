@@ -126,7 +126,8 @@ def import_file(context: Any, filepath: str, fps: float = 0.0) -> tuple[Any, lis
             back.helpers = data.helpers
             read_back.append(back)
         snapshots[curve.path] = read_back
-    obj[STATE_PROPERTY] = state_json(plan.state, snapshots)
+    # where the file came from: the export's file browser starts there
+    obj[STATE_PROPERTY] = state_json({**plan.state, "path": os.path.abspath(filepath)}, snapshots)
     for other in context.view_layer.objects.selected:
         other.select_set(False)
     context.view_layer.objects.active = obj
@@ -229,7 +230,7 @@ class ExportTargetware(bpy.types.Operator, ExportHelper):  # type: ignore[misc]
         if not self.filepath:  # type: ignore[has-type]
             try:
                 state = parse_state(imported_object(context, self.object_name)[STATE_PROPERTY])
-                self.filepath = state["source"]
+                self.filepath = state.get("path") or state["source"]
             except (TargetcurvesError, ValueError, KeyError):
                 pass
         return ExportHelper.invoke(self, context, event)  # type: ignore[no-any-return]
