@@ -1,18 +1,19 @@
 """Curves ↔ Blender F-curves, as plain data (no bpy): what the add-on writes and reads back.
 
 A curve of D components becomes D F-curves (array index = component) of keys with `FREE`
-handles at the curve's handles, corrected the way the evaluator corrects regressive ones (so
-Blender, which clamps differently, finds nothing to correct), frame = input × fps. Behaviours:
-the loops are the Cycles modifier (`cycle` REPEAT, `cycle_relative` REPEAT_OFFSET, `oscillate`
-MIRROR, before and after separately); `gradient` is a Generator (a line through the two end
-keys) restricted to the frames beyond the end key; extrapolation stays CONSTANT. Then
+handles at the handles the evaluator uses (regressive ones corrected the Ts way; a segment whose
+handles Blender would clamp is split into pieces of the same cubic), frame = input × fps.
+Behaviours: the loops are the Cycles modifier (`cycle` REPEAT, `cycle_relative` REPEAT_OFFSET,
+`oscillate` MIRROR, before and after separately); `gradient` is Blender's LINEAR extrapolation
+carried by the parts the format never uses (the last key's interpolation, the first key's left
+handle), or a Generator where the first segment can't carry it (`apply_behaviours`). Then
 `fcurve.evaluate(frame)` equals the curve before, inside and after its range (docs/blender.md).
 
 The way back starts from the document the import kept: a curve whose F-curves are as the import
-left them (its *snapshot*) is written back untouched; in an edited curve every key and segment
-the user did not touch keeps its original numbers (full precision, uncorrected handles), the
-rest comes from Blender (the shortest decimals that give Blender's float32 numbers). Whatever
-the format cannot hold is named in the messages and written as the nearest exact form.
+left them (its *snapshot*) is written back untouched; in an edited curve every number Blender
+still holds keeps its original value (full precision, uncorrected handles where the segment is
+untouched), the rest comes from Blender (the shortest decimals that give its float32 numbers).
+Whatever the format cannot hold is named in the messages and written as the nearest exact form.
 """
 
 from __future__ import annotations
