@@ -127,6 +127,8 @@ def session(tmp_path_factory) -> dict:
     blender = need_executable("blender", "Debian's blender package: apt-get install -y blender python3-numpy")
     folder = tmp_path_factory.mktemp("blender")
     files = [EXAMPLES / "aircraft.graphics", *write_documents(folder)]
+    broken = folder / "broken.graphics"
+    broken.write_text("a = { input = {0, 1}, output = {0, 1}\n", encoding="utf-8")
     job = {
         "cases": [{"file": str(path), "fps": FPS} for path in files],
         "unsupported": {
@@ -134,7 +136,9 @@ def session(tmp_path_factory) -> dict:
             "fps": FPS,
             "bezier_curve": '["parts.2.deflection"]',
             "target": str(folder / "unsupported.graphics"),
+            "broken": str(broken),
         },
+        "reload": {"file": str(EXAMPLES / "aircraft.graphics"), "fps": FPS, "blend": str(folder / "saved.blend")},
     }
     (folder / "job.json").write_text(json.dumps(job), encoding="utf-8")
     env = blender_environment(ROOT, lark_folder(folder), cache=folder / "cache")
@@ -240,12 +244,20 @@ def compare(samples: list[dict], curves: dict, paths: dict[str, str], where: str
 def test_fcurve_evaluate_equals_curve_everywhere(session):
     failures = []
     checked = set()
+    shapes: set[str] = set()
     for case in session["cases"]:
         curves = find_curves(targetcurves.load(case["file"]))
         failures += compare(case["samples"], curves, case["curves"], Path(case["file"]).name)
         checked |= {(curves[p].pre, curves[p].post) for p in case["curves"].values()}
+        for path in case["curves"].values():
+            curve = curves[path]
+            shapes.add("scalar" if curve.is_scalar else f"dim {curve.dim}")
+            shapes.add("mixed" if len(set(curve.segment_interpolation)) > 1 else "one method")
+            shapes.add("regressive" if curve.regressive_segments() else "regular")
     assert not failures, "\n".join(failures[:20])
+    # every behaviour pair, dimension, interpolation mix and regressive handles were compared
     assert set(PAIRS) <= checked
+    assert {"scalar", "dim 1", "dim 2", "dim 3", "mixed", "regressive"} <= shapes
     errors = sorted(WORST)
     print(
         f"\n{len(errors)} F-curves: median error {errors[len(errors) // 2][0]:.2g} of the output range, "
@@ -341,5 +353,12 @@ def test_what_the_format_cannot_hold_is_reported_by_name(session):
     assert "extrapolation" in text
     assert unsupported["operator"] == ["FINISHED"]
     assert Path(session["target"]).is_file()
+    assert "broken.graphics:2:1: TC001" in unsupported["broken"], unsupported["broken"]
     # the operator puts the same messages in the info area (printed by a headless Blender)
     assert "Warning: `parts.2.deflection`[0]: the key at frame" in session["stdout"]
+
+
+def test_a_saved_and_reloaded_blend_file_exports_the_same_document(session):
+    reload = session["reload"]
+    assert reload["edited"] == [] and reload["messages"] == []
+    assert targetcurves.loads(reload["text"]) == targetcurves.load(EXAMPLES / "aircraft.graphics")
