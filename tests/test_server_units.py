@@ -141,7 +141,7 @@ def curve_files(draw) -> str:
 def test_the_servers_findings_are_the_clis_and_fixes_are_proved(tmp_path_factory, text: str):
     from targetcurves.lint import LintOptions, lint_stdin
     from targetcurves.server import actions
-    from targetcurves.server.diagnostics import to_lsp
+    from targetcurves.server.diagnostics import RulePages, to_lsp
     from targetcurves.server.documents import LintSettings, lint_document
 
     folder = tmp_path_factory.mktemp("lsp")
@@ -153,7 +153,7 @@ def test_the_servers_findings_are_the_clis_and_fixes_are_proved(tmp_path_factory
         (f.code, f.message, f.start, f.end) for f in cli
     ]
     index = LineIndex(text, "utf-16")
-    for diagnostic, finding in zip(to_lsp(state, path, "file:///gen", index, None), state.findings, strict=True):
+    for diagnostic, finding in zip(to_lsp(state, path, "file:///gen", index, RulePages()), state.findings, strict=True):
         if finding.start >= 0:
             assert index.offset(diagnostic.range.start) == finding.start
             assert index.offset(diagnostic.range.end) == finding.end
@@ -166,3 +166,19 @@ def test_the_servers_findings_are_the_clis_and_fixes_are_proved(tmp_path_factory
             after = lint_stdin(change.text.encode("utf-8"), path, LintOptions(cache=False)).findings
             same = [f for f in after if f.code == finding.code]
             assert len(same) < sum(1 for f in state.findings if f.code == finding.code), (make.__name__, change.text)
+
+
+def test_rule_pages_without_a_checkout(tmp_path, monkeypatch):
+    import tempfile
+
+    from targetcurves.server import diagnostics
+
+    monkeypatch.setattr(tempfile, "gettempdir", lambda: str(tmp_path))
+    pages = diagnostics.RulePages()
+    pages._folder = diagnostics._written_pages()  # as an installed wheel, which has no docs/
+    assert pages.href("TC106", "input-order").endswith("/TC106.md")
+    assert (pages.folder() / "TC106.md").read_text(encoding="utf-8").startswith("<!--")
+    assert pages.href("TC901", "unused-noqa").endswith("/README.md")  # no page of its own
+    assert diagnostics.RulePages("https://example.org/{name}").href("TC106", "input-order") == (
+        "https://example.org/input-order"
+    )

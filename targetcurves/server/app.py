@@ -23,7 +23,7 @@ from pygls.protocol import LanguageServerProtocol, lsp_method
 from .. import __version__
 from . import actions, completion, hover, outline
 from .changes import text_edits
-from .diagnostics import default_docs_url, dependencies, finding_range, path_uri, to_lsp
+from .diagnostics import RulePages, dependencies, finding_range, path_uri, to_lsp
 from .documents import LintSettings, LintState, OpenDocument, lint_document, same_file
 from .formatting import NotFormatted, formatted, formatted_range
 from .positions import UTF16, LineIndex, encoding_name
@@ -57,7 +57,7 @@ class TargetcurvesServer(LanguageServer):
         )
         self.open: dict[str, OpenDocument] = {}
         self.options = LintSettings()
-        self.docs_url = default_docs_url()
+        self.docs = RulePages()
         self.debounce = DEFAULT_DEBOUNCE
         #: the client pulls diagnostics (textDocument/diagnostic): no pushing then
         self.pull = False
@@ -94,7 +94,7 @@ class TargetcurvesServer(LanguageServer):
             unsafe_fixes=bool(raw.get("unsafeFixes", False)),
         )
         if isinstance(raw.get("ruleDocsUrl"), str):
-            self.docs_url = raw["ruleDocsUrl"] or None
+            self.docs = RulePages(raw["ruleDocsUrl"] or None)
         if isinstance(raw.get("debounce"), int | float):
             self.debounce = max(0.0, float(raw["debounce"]) / 1000)
 
@@ -152,7 +152,7 @@ class TargetcurvesServer(LanguageServer):
         return state
 
     def diagnostics_of(self, doc: OpenDocument, state: LintState) -> list[types.Diagnostic]:
-        return to_lsp(state, doc.lint_path, doc.uri, LineIndex(state.text, self.encoding), self.docs_url)
+        return to_lsp(state, doc.lint_path, doc.uri, LineIndex(state.text, self.encoding), self.docs)
 
     async def check(self, doc: OpenDocument) -> None:
         """Lint and (push model) publish; a lint overtaken by a newer version publishes nothing."""
@@ -342,7 +342,7 @@ async def workspace_diagnostic(
     loop = asyncio.get_running_loop()
     open_paths = {doc.path for doc in ls.open.values() if doc.path}
     reports = await loop.run_in_executor(
-        ls.linter, workspace_reports, folders, ls.options, ls.encoding, ls.docs_url, open_paths
+        ls.linter, workspace_reports, folders, ls.options, ls.encoding, ls.docs, open_paths
     )
     return types.WorkspaceDiagnosticReport(items=reports)
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 import re
+import tempfile
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -39,10 +40,41 @@ _INCLUDED_AT = re.compile(r"in the file included at (?P<path>.+):(?P<line>\d+):(
 _SAME_FILE_AT = re.compile(r"line (?P<line>\d+), column (?P<column>\d+)")
 
 
-def default_docs_url() -> str | None:
-    """`{code}` → the rule's page: the checkout's docs/rules/ when there is one."""
-    folder = Path(__file__).resolve().parents[2] / "docs" / "rules"
-    return folder.as_uri() + "/{code}.md" if folder.is_dir() else None
+class RulePages:
+    """Where each rule's page is, for `codeDescription.href`: a URL template given by the client
+    (`{code}`, `{name}`), else the checkout's docs/rules/, else the pages written once (by the
+    generator of docs/rules, `rules.docs.pages`) into a folder of the temporary directory. A
+    code without a page of its own (the engine's TC9xx) links to the index of the rules."""
+
+    def __init__(self, template: str | None = None):
+        self.template = template
+        self._folder: Path | None = None
+
+    def folder(self) -> Path:
+        if self._folder is None:
+            checkout = Path(__file__).resolve().parents[2] / "docs" / "rules"
+            self._folder = checkout if (checkout / "README.md").is_file() else _written_pages()
+        return self._folder
+
+    def href(self, code: str, name: str) -> str:
+        if self.template:
+            return self.template.format(code=code, name=name)
+        folder = self.folder()
+        page = folder / f"{code}.md"
+        return (page if page.is_file() else folder / "README.md").as_uri()
+
+
+def _written_pages() -> Path:
+    from .. import __version__
+    from ..fileio import write_atomic
+    from ..rules.docs import pages
+
+    folder = Path(tempfile.gettempdir()) / f"targetcurves-{__version__}-rules"
+    folder.mkdir(parents=True, exist_ok=True)
+    for name, text in pages().items():
+        if not (folder / name).is_file():
+            write_atomic(folder / name, text)
+    return folder
 
 
 def path_uri(path: str) -> str:
@@ -88,7 +120,7 @@ def finding_range(finding: Finding, index: LineIndex, bom: int = 0) -> types.Ran
     return index.range(finding.start + bom, finding.end + bom)
 
 
-def to_lsp(state: LintState, path: str, uri: str, index: LineIndex, docs_url: str | None) -> list[types.Diagnostic]:
+def to_lsp(state: LintState, path: str, uri: str, index: LineIndex, docs: RulePages) -> list[types.Diagnostic]:
     """The LSP diagnostics of a lint of the document `uri`, linted as `path` (`index`: its text)."""
     if state.problem is not None:
         return [
@@ -114,7 +146,7 @@ def to_lsp(state: LintState, path: str, uri: str, index: LineIndex, docs_url: st
                 f"in the included file {_shown(finding.path, path)}:{finding.line}:{finding.column}: {finding.message}"
             )
         here = types.Location(uri=uri, range=where)
-        out.append(_diagnostic(finding, number, where, here, message, places, state, docs_url))
+        out.append(_diagnostic(finding, number, where, here, message, places, state, docs))
     return out
 
 
@@ -133,7 +165,7 @@ def _diagnostic(
     message: str,
     places: _Places,
     state: LintState,
-    docs_url: str | None,
+    docs: RulePages,
 ) -> types.Diagnostic:
     related = []
     own = places.location(finding.path, finding.start, finding.end) if finding.start != NO_OFFSET else None
@@ -152,9 +184,7 @@ def _diagnostic(
         message=message,
         severity=_SEVERITY.get(finding.severity, types.DiagnosticSeverity.Information),
         code=finding.code,
-        code_description=types.CodeDescription(href=docs_url.format(code=finding.code, name=finding.name))
-        if docs_url
-        else None,
+        code_description=types.CodeDescription(href=docs.href(finding.code, finding.name)),
         source=SOURCE,
         related_information=related or None,
         tags=tags or None,
@@ -246,4 +276,4 @@ def dependencies(state: LintState) -> frozenset[str]:
     return frozenset(list(state.loaded.documents)[1:])
 
 
-__all__ = ["SOURCE", "curve_key_span", "default_docs_url", "dependencies", "finding_range", "includes_of", "to_lsp"]
+__all__ = ["SOURCE", "curve_key_span", "RulePages", "dependencies", "finding_range", "includes_of", "to_lsp"]

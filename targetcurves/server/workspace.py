@@ -11,13 +11,13 @@ from lsprotocol import types
 from ..lint.config import ConfigError
 from ..lint.findings import Finding
 from ..lint.runner import LintOptions, lint_paths
-from .diagnostics import path_uri, to_lsp
+from .diagnostics import RulePages, path_uri, to_lsp
 from .documents import LintSettings, LintState, uri_to_path
 from .positions import LineIndex
 
 
 def workspace_reports(
-    folder_uris: list[str], options: LintSettings, encoding: str, docs_url: str | None, skip: set[str]
+    folder_uris: list[str], options: LintSettings, encoding: str, docs: RulePages, skip: set[str]
 ) -> list[types.WorkspaceDocumentDiagnosticReport]:
     """A full report for each file with findings (the open documents in `skip` are reported
     by their own pulls)."""
@@ -46,6 +46,6 @@ def workspace_reports(
             text = ""
         state = LintState(None, text, findings, None, None)
         uri = path_uri(path)
-        items = to_lsp(state, path, uri, LineIndex(text, encoding), docs_url)
+        items = to_lsp(state, path, uri, LineIndex(text, encoding), docs)
         reports.append(types.WorkspaceFullDocumentDiagnosticReport(uri=uri, items=items, version=None))
     return reports
