@@ -841,3 +841,34 @@ async def test_incremental_changes_after_a_form_feed_and_a_line_separator(client
     )
     got = await _diagnostics(client, uri)
     assert [(d.code, d.range.start.line, d.range.start.character) for d in got] == [("TC106", line, 17)], got
+
+
+@lsp_test
+async def test_semantic_tokens(client: LanguageClient, root: Path):
+    result = await _start(client, root)
+    legend = result.capabilities.semantic_tokens_provider.legend.token_types
+    text = '-- 😀\n["ü😀"] = { post_behaviour = "cycle", name = "cycle", input = { 0, 1 } }\n'
+    uri = _open(client, root / "tokens.curves", text)
+    got = await client.text_document_semantic_tokens_full_async(
+        types.SemanticTokensParams(text_document=types.TextDocumentIdentifier(uri=uri))
+    )
+    line = char = 0
+    seen = []
+    for i in range(0, len(got.data), 5):
+        delta_line, delta_char, length, kind, _ = got.data[i : i + 5]
+        line += delta_line
+        char = delta_char if delta_line else char + delta_char
+        start = types.Position(line=line, character=char)
+        end = types.Position(line=line, character=char + length)
+        seen.append((legend[kind], _text_at(text, types.Range(start=start, end=end))))
+    assert seen == [
+        ("comment", "-- 😀"),
+        ("property", '["ü😀"]'),
+        ("property", "post_behaviour"),
+        ("enumMember", '"cycle"'),
+        ("property", "name"),
+        ("string", '"cycle"'),
+        ("property", "input"),
+        ("number", "0"),
+        ("number", "1"),
+    ]

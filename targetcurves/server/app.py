@@ -21,7 +21,7 @@ from pygls.lsp.server import LanguageServer
 from pygls.protocol import LanguageServerProtocol, lsp_method
 
 from .. import __version__
-from . import actions, completion, hover, outline
+from . import actions, completion, hover, outline, tokens
 from .changes import text_edits
 from .diagnostics import RulePages, dependencies, finding_range, path_uri, to_lsp
 from .documents import LintSettings, LintState, OpenDocument, lint_document, same_file
@@ -581,6 +581,22 @@ async def inlay_hint(ls: TargetcurvesServer, params: types.InlayHintParams) -> l
         return found
 
     return await asyncio.get_running_loop().run_in_executor(None, hints)
+
+
+@server.feature(types.TEXT_DOCUMENT_SEMANTIC_TOKENS_FULL, tokens.LEGEND)
+async def semantic_tokens_full(ls: TargetcurvesServer, params: types.SemanticTokensParams) -> types.SemanticTokens:
+    doc = ls.document(params.text_document.uri)
+    state = await ls.linted(doc)
+    return types.SemanticTokens(data=tokens.semantic_tokens(state, LineIndex(state.text, ls.encoding)))
+
+
+@server.feature(types.TEXT_DOCUMENT_SEMANTIC_TOKENS_RANGE, tokens.LEGEND)
+async def semantic_tokens_range(
+    ls: TargetcurvesServer, params: types.SemanticTokensRangeParams
+) -> types.SemanticTokens:
+    doc = ls.document(params.text_document.uri)
+    state = await ls.linted(doc)
+    return types.SemanticTokens(data=tokens.semantic_tokens(state, LineIndex(state.text, ls.encoding), params.range))
 
 
 @server.feature(types.TEXT_DOCUMENT_DOCUMENT_SYMBOL)
