@@ -79,7 +79,7 @@ end
 NEOVIM_DRIVER = """
 vim.api.nvim_create_autocmd("VimEnter", { callback = function()
   vim.wait(60000, function() return #vim.diagnostic.get(0) > 0 end, 100)
-  local out = { "filetype " .. vim.bo.filetype }
+  local out = { "filetype " .. vim.bo.filetype, "commentstring " .. vim.bo.commentstring }
   for _, d in ipairs(vim.diagnostic.get(0)) do
     table.insert(out, string.format("%d:%d %s", d.lnum + 1, d.col + 1, d.message))
   end
@@ -104,8 +104,8 @@ def test_neovim_snippet_gets_the_diagnostics(project: tuple[Path, dict[str, str]
         check=False,
     )
     lines = out.read_text(encoding="utf-8").splitlines()
-    assert lines[0] == "filetype targetware"
-    assert any(line.startswith("5:19 input 3 (0.5) is less than input 2 (1)") for line in lines[1:]), lines
+    assert lines[:2] == ["filetype targetware", "commentstring -- %s"]
+    assert any(line.startswith("5:19 input 3 (0.5) is less than input 2 (1)") for line in lines[2:]), lines
 
 
 def test_helix_languages_toml(project: tuple[Path, dict[str, str]]):
