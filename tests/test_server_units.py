@@ -182,3 +182,20 @@ def test_rule_pages_without_a_checkout(tmp_path, monkeypatch):
     assert diagnostics.RulePages("https://example.org/{name}").href("TC106", "input-order") == (
         "https://example.org/input-order"
     )
+
+
+def test_the_picture_of_extreme_curves_has_only_numbers():
+    from targetcurves import Curve
+
+    cases = [
+        ([0, 1], [0, 1e308]),
+        ([0, 1], [-1e308, 1e308]),
+        ([0, 1], [5e-324, 0]),
+        ([0, 1e-300], [1e-300, 2e-300]),
+        ([-1.7e308, 1.7e308], [0, 1]),
+        ([3], [7]),
+    ]
+    for xs, ys in cases:
+        svg = draw(Curve(xs, ys, post="cycle")).svg
+        assert "nan" not in svg and "inf" not in svg, (xs, ys)
+        ET.fromstring(svg)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import base64
 import math
+import sys
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -45,11 +46,11 @@ def sample_inputs(curve: Curve, count: int, limit: int) -> list[float]:
     """Inputs over the range and its margins, with every knot and the step edges (at most
     `limit` of them, evenly chosen, the ends kept, when a curve has more knots than that)."""
     x0, x1 = (float(v) for v in curve.domain)
-    span = x1 - x0 if x1 > x0 else 1.0
+    span = 2 * (x1 / 2 - x0 / 2) if x1 > x0 else 1.0  # halves first: ±1e308 do not overflow
     before = 0.35 * span if curve.pre != "constant" else 0.1 * span
     after = 0.35 * span if curve.post != "constant" else 0.1 * span
-    lo, hi = x0 - before, x1 + after
-    xs = {lo + (hi - lo) * i / (count - 1) for i in range(count)}
+    lo, hi = _clamp(x0 - before), _clamp(x1 + after)
+    xs = {lo * (1 - i / (count - 1)) + hi * (i / (count - 1)) for i in range(count)}
     knots = [float(v) for v in curve.input]
     xs.update(knots)
     methods = curve.segment_interpolation
@@ -101,15 +102,15 @@ def _draw(curve: Curve, count: int, limit: int, marks: str) -> Picture:
     hi_y = float(max(finite.max(initial=-math.inf), *extra, knots_y.max())) if finite.size else float(knots_y.max())
     if not hi_y > lo_y:
         lo_y, hi_y = lo_y - 1.0, hi_y + 1.0
-    margin = 0.06 * (hi_y - lo_y)
-    lo_y, hi_y = lo_y - margin, hi_y + margin
+    margin = 0.12 * (hi_y / 2 - lo_y / 2)
+    lo_y, hi_y = _clamp(lo_y - margin), _clamp(hi_y + margin)
     lo_x, hi_x = xs[0], xs[-1]
     if not hi_x > lo_x:
         lo_x, hi_x = lo_x - 1.0, hi_x + 1.0
 
     def at(x: float, y: float) -> str:
-        sx = PAD + (x - lo_x) / (hi_x - lo_x) * (WIDTH - 2 * PAD)
-        sy = HEIGHT - PAD - (y - lo_y) / (hi_y - lo_y) * (HEIGHT - 2 * PAD)
+        sx = PAD + _fraction(x, lo_x, hi_x) * (WIDTH - 2 * PAD)
+        sy = HEIGHT - PAD - _fraction(y, lo_y, hi_y) * (HEIGHT - 2 * PAD)
         return f"{_number(sx)} {_number(sy)}"
 
     parts = [
@@ -139,6 +140,19 @@ def _draw(curve: Curve, count: int, limit: int, marks: str) -> Picture:
             parts.append(f'<path class="knots" d="{dots}" stroke="{colour}" stroke-width="5" stroke-linecap="round"/>')
     parts.append("</svg>")
     return Picture("".join(parts), xs, values.tolist())
+
+
+def _clamp(value: float) -> float:
+    return max(-sys.float_info.max, min(sys.float_info.max, value))
+
+
+def _fraction(value: float, low: float, high: float) -> float:
+    """Where `value` is between `low` and `high` (0 to 1), without overflow: halves first."""
+    width = high / 2 - low / 2
+    if width <= 0 or not math.isfinite(width):
+        return 0.5
+    fraction = (_clamp(value) / 2 - low / 2) / width
+    return fraction if math.isfinite(fraction) else 0.5
 
 
 def _handles(curve: Curve, dims: int) -> list[tuple[tuple[int, int], float, float, float]]:
