@@ -6,9 +6,11 @@
 set -eu
 missing=""
 command -v nvim >/dev/null 2>&1 || missing="$missing neovim"
-command -v emacs >/dev/null 2>&1 || missing="$missing emacs-nox"
-[ -d /usr/share/emacs/site-lisp/elpa/eglot-1.9 ] || ls -d /usr/share/emacs/site-lisp/elpa/eglot-* >/dev/null 2>&1 \
-    || emacs --batch --eval "(require 'eglot)" >/dev/null 2>&1 || missing="$missing elpa-eglot"
+if ! command -v emacs >/dev/null 2>&1; then
+    missing="$missing emacs-nox elpa-eglot"
+elif ! emacs --batch --eval "(require 'eglot)" >/dev/null 2>&1; then
+    missing="$missing elpa-eglot"  # Emacs 29 has it built in; 28 needs the package
+fi
 if [ -z "$missing" ]; then
     echo ".ci/editors.sh: neovim, emacs and eglot are installed"
     exit 0
