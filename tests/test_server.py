@@ -872,3 +872,28 @@ async def test_semantic_tokens(client: LanguageClient, root: Path):
         ("number", "0"),
         ("number", "1"),
     ]
+
+
+@lsp_test
+async def test_hover_on_quoted_curve_keys_include_paths_and_names_in_place(client: LanguageClient, root: Path):
+    await _start(client, root)
+    (root / "fx.graphics").write_text("fx = 1\n", encoding="utf-8")
+    text = (
+        'include "fx.graphics"\n["my curve"] = { input = { 0, 1 }, output = { 0, 1 }, '
+        'interpolation = { "linear", "step" } }\nname = "linear"\n'
+    )
+    uri = _open(client, root / "q.graphics", text)
+
+    async def hover_at(line: int, character: int) -> str | None:
+        found = await client.text_document_hover_async(
+            types.HoverParams(
+                text_document=types.TextDocumentIdentifier(uri=uri),
+                position=types.Position(line=line, character=character),
+            )
+        )
+        return found.contents.value if found is not None else None
+
+    assert '`"my curve"`' in await hover_at(1, 3)  # the path as lint's notes spell it
+    assert "fx.graphics" in await hover_at(0, 12)
+    assert "straight line" in await hover_at(1, text.splitlines()[1].index('"linear"') + 2)
+    assert await hover_at(2, 10) is None  # "linear", but not an interpolation

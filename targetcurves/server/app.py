@@ -152,7 +152,15 @@ class TargetcurvesServer(LanguageServer):
         return state
 
     def diagnostics_of(self, doc: OpenDocument, state: LintState) -> list[types.Diagnostic]:
-        return to_lsp(state, doc.lint_path, doc.uri, LineIndex(state.text, self.encoding), self.docs)
+        """The state's findings as LSP diagnostics (worked out once: code actions ask on every
+        move of the cursor)."""
+        key = f"lsp:{self.encoding}:{id(self.docs)}:{doc.uri}"
+        found = state.cache.get(key)
+        if not isinstance(found, list):
+            found = state.cache[key] = to_lsp(
+                state, doc.lint_path, doc.uri, LineIndex(state.text, self.encoding), self.docs
+            )
+        return found
 
     async def check(self, doc: OpenDocument) -> None:
         """Lint and (push model) publish; a lint overtaken by a newer version publishes nothing."""
@@ -538,10 +546,18 @@ async def on_hover(ls: TargetcurvesServer, params: types.HoverParams) -> types.H
     if code is not None:
         return answer(hover.rule_hover(code[2]), code[0], code[1])
     string = hover.string_at(line, column)
-    if string is not None:
-        text = hover.name_hover(string[2])
-        return answer(text, string[0], string[1]) if text else None
     state = await ls.linted(doc)
+    if string is not None:
+        text = hover.name_hover(string[2], line[: string[0]])
+        if text:
+            return answer(text, string[0], string[1])
+        include = outline.include_at(state, offset - state.bom)
+        if include is not None:
+            target = outline.include_target(state, include, doc.lint_path)
+            text = (
+                f"include → `{target}`" if target else "include: no such file beside this one or in the include roots"
+            )
+            return answer(text, string[0], string[1])
     for key in hover.curve_keys(state):
         if key.start + state.bom <= offset <= key.end + state.bom:
             loop = asyncio.get_running_loop()

@@ -34,6 +34,8 @@ MEANINGS = {
 
 _STRING = re.compile(r'"(?:[^"\\\r\n]|\\.)*"')
 _NOQA_CODES = re.compile(r"--\s*(?:targetcurves\s*:\s*)?noqa\s*:(?P<codes>[^\r\n]*)", re.IGNORECASE)
+_BEHAVIOUR_VALUE = re.compile(r"\b(?:pre|post)_behaviou?r\s*=\s*\Z")
+_INTERPOLATION_VALUE = re.compile(r"\binterpolation\s*=\s*(?:\{[^{}]*)?\Z")
 _TOKEN = re.compile(r"[A-Za-z]+[0-9]+|[a-z0-9]+(?:-[a-z0-9]+)+")
 
 
@@ -151,9 +153,14 @@ def string_at(line: str, column: int) -> tuple[int, int, str] | None:
     return None
 
 
-def name_hover(value: str) -> str | None:
+def name_hover(value: str, before: str) -> str | None:
+    """What a behaviour or interpolation name means, when the string is the value of such a
+    key (`before`: the line up to the string)."""
     meaning = MEANINGS.get(value)
     if meaning is None:
+        return None
+    pattern = _BEHAVIOUR_VALUE if value in BEHAVIOURS else _INTERPOLATION_VALUE
+    if not pattern.search(before):
         return None
     kind = "interpolations" if value in INTERPOLATIONS else "behaviours"
     names = INTERPOLATIONS if value in INTERPOLATIONS else BEHAVIOURS
