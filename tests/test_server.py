@@ -897,3 +897,25 @@ async def test_hover_on_quoted_curve_keys_include_paths_and_names_in_place(clien
     assert "fx.graphics" in await hover_at(0, 12)
     assert "straight line" in await hover_at(1, text.splitlines()[1].index('"linear"') + 2)
     assert await hover_at(2, 10) is None  # "linear", but not an interpolation
+
+
+@lsp_test
+async def test_an_unsaved_untitled_buffer(client: LanguageClient, root: Path):
+    await _start(client, root)
+    uri = "untitled:Untitled-1"
+    client.text_document_did_open(
+        types.DidOpenTextDocumentParams(
+            text_document=types.TextDocumentItem(uri=uri, language_id="targetware", version=1, text=CURVE)
+        )
+    )
+    got = await _diagnostics(client, uri)
+    assert {d.code for d in got} >= {"TC106", "TC108"}
+    related = [r for d in got for r in d.related_information or []]
+    assert related and all(r.location.uri == uri for r in related)
+    edits = await client.text_document_formatting_async(
+        types.DocumentFormattingParams(
+            text_document=types.TextDocumentIdentifier(uri=uri),
+            options=types.FormattingOptions(tab_size=4, insert_spaces=False),
+        )
+    )
+    assert edits is not None

@@ -82,12 +82,13 @@ def path_uri(path: str) -> str:
 
 
 class _Places:
-    """Line indexes of the files a lint read (their texts are in the `Loaded`), in the
-    client's encoding."""
+    """Locations in the files a lint read (their texts are in the `Loaded`), in the client's
+    encoding; the document itself by its own URI and text (an unsaved buffer, a BOM)."""
 
-    def __init__(self, state: LintState, index: LineIndex):
+    def __init__(self, state: LintState, index: LineIndex, top_path: str, top_uri: str):
         self.state = state
         self.index = index
+        self.top_path, self.top_uri = top_path, top_uri
         self._indexes: dict[str, LineIndex | None] = {}
 
     def index_of(self, path: str) -> LineIndex | None:
@@ -98,18 +99,24 @@ class _Places:
             self._indexes[real] = LineIndex(document.source.text, self.index.encoding) if document else None
         return self._indexes[real]
 
+    def _target(self, path: str) -> tuple[str, LineIndex | None, int]:
+        """(URI, line index, shift of library offsets into it) of a file."""
+        if same_file(path, self.top_path):
+            return self.top_uri, self.index, self.state.bom
+        return path_uri(path), self.index_of(path), 0
+
     def location(self, path: str, start: int, end: int) -> types.Location | None:
-        index = self.index_of(path)
+        uri, index, shift = self._target(path)
         if index is None:
             return None
-        return types.Location(uri=path_uri(path), range=index.range(start, end))
+        return types.Location(uri=uri, range=index.range(start + shift, end + shift))
 
     def at_line_column(self, path: str, line: int, column: int) -> types.Location | None:
-        index = self.index_of(path)
+        uri, index, shift = self._target(path)
         if index is None:
             return None
         offset = offset_of_line_column(index, line, column)
-        return types.Location(uri=path_uri(path), range=index.range(offset, offset))
+        return types.Location(uri=uri, range=index.range(offset, offset))
 
 
 def finding_range(finding: Finding, index: LineIndex, bom: int = 0) -> types.Range:
@@ -131,7 +138,7 @@ def to_lsp(state: LintState, path: str, uri: str, index: LineIndex, docs: RulePa
                 source=SOURCE,
             )
         ]
-    places = _Places(state, index)
+    places = _Places(state, index, path, uri)
     includes: _IncludeMap | None = None
     out = []
     for number, finding in enumerate(state.findings):
