@@ -919,3 +919,24 @@ async def test_an_unsaved_untitled_buffer(client: LanguageClient, root: Path):
         )
     )
     assert edits is not None
+
+
+@lsp_test
+async def test_a_configuration_that_cannot_be_used_is_a_diagnostic(client: LanguageClient, tmp_path: Path):
+    (tmp_path / "targetcurves.toml").write_text('selct = ["TC1"]\n', encoding="utf-8")
+    await _start(client, tmp_path)
+    path = tmp_path / "c.graphics"
+    uri = _open(client, path, GOOD)
+    (problem,) = await _diagnostics(client, uri)
+    cli = subprocess.run(
+        [sys.executable, "-m", "targetcurves", "lint", str(path)],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        env=ENV,
+        check=False,
+    )
+    assert cli.returncode == 2
+    assert problem.severity == types.DiagnosticSeverity.Error and problem.message.startswith("configuration error: ")
+    assert "selct" in problem.message and "selct" in cli.stderr
+    assert any("configuration error" in m.message for m in client.log_messages)
