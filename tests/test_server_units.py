@@ -27,6 +27,8 @@ texts = st.text(alphabet=st.sampled_from(list("ab ü😀\t\r\n€𝄞=")), max_s
 def test_positions_agree_with_the_codecs(text: str, data: st.DataObject, encoding: str):
     index = LineIndex(text, encoding)
     offset = data.draw(st.integers(0, len(text)))
+    if text[offset - 1 : offset + 1] == "\r\n":
+        offset -= 1  # between the two characters of one line break: no position of its own
     position = index.position(offset)
     line_start = index.line_starts[position.line]
     codec, width = CODECS[encoding]
