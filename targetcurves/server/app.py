@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import asyncio
 import copy
+import gc
 import os
 import sys
 from concurrent.futures import ThreadPoolExecutor
@@ -654,6 +655,9 @@ def on_completion(ls: TargetcurvesServer, params: types.CompletionParams) -> typ
 
 
 def serve(tcp: tuple[str, int] | None = None) -> None:
+    # The thousands of classes of lsprotocol and pygls live as long as the server: out of the
+    # collector's sight, a lint (which allocates a great deal) does not pay to scan them again.
+    gc.freeze()
     if tcp is not None:
         server.start_tcp(*tcp)
     else:
