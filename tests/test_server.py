@@ -841,3 +841,102 @@ async def test_incremental_changes_after_a_form_feed_and_a_line_separator(client
     )
     got = await _diagnostics(client, uri)
     assert [(d.code, d.range.start.line, d.range.start.character) for d in got] == [("TC106", line, 17)], got
+
+
+@lsp_test
+async def test_semantic_tokens(client: LanguageClient, root: Path):
+    result = await _start(client, root)
+    legend = result.capabilities.semantic_tokens_provider.legend.token_types
+    text = '-- 😀\n["ü😀"] = { post_behaviour = "cycle", name = "cycle", input = { 0, 1 } }\n'
+    uri = _open(client, root / "tokens.curves", text)
+    got = await client.text_document_semantic_tokens_full_async(
+        types.SemanticTokensParams(text_document=types.TextDocumentIdentifier(uri=uri))
+    )
+    line = char = 0
+    seen = []
+    for i in range(0, len(got.data), 5):
+        delta_line, delta_char, length, kind, _ = got.data[i : i + 5]
+        line += delta_line
+        char = delta_char if delta_line else char + delta_char
+        start = types.Position(line=line, character=char)
+        end = types.Position(line=line, character=char + length)
+        seen.append((legend[kind], _text_at(text, types.Range(start=start, end=end))))
+    assert seen == [
+        ("comment", "-- 😀"),
+        ("property", '["ü😀"]'),
+        ("property", "post_behaviour"),
+        ("enumMember", '"cycle"'),
+        ("property", "name"),
+        ("string", '"cycle"'),
+        ("property", "input"),
+        ("number", "0"),
+        ("number", "1"),
+    ]
+
+
+@lsp_test
+async def test_hover_on_quoted_curve_keys_include_paths_and_names_in_place(client: LanguageClient, root: Path):
+    await _start(client, root)
+    (root / "fx.graphics").write_text("fx = 1\n", encoding="utf-8")
+    text = (
+        'include "fx.graphics"\n["my curve"] = { input = { 0, 1 }, output = { 0, 1 }, '
+        'interpolation = { "linear", "step" } }\nname = "linear"\n'
+    )
+    uri = _open(client, root / "q.graphics", text)
+
+    async def hover_at(line: int, character: int) -> str | None:
+        found = await client.text_document_hover_async(
+            types.HoverParams(
+                text_document=types.TextDocumentIdentifier(uri=uri),
+                position=types.Position(line=line, character=character),
+            )
+        )
+        return found.contents.value if found is not None else None
+
+    assert '`"my curve"`' in await hover_at(1, 3)  # the path as lint's notes spell it
+    assert "fx.graphics" in await hover_at(0, 12)
+    assert "straight line" in await hover_at(1, text.splitlines()[1].index('"linear"') + 2)
+    assert await hover_at(2, 10) is None  # "linear", but not an interpolation
+
+
+@lsp_test
+async def test_an_unsaved_untitled_buffer(client: LanguageClient, root: Path):
+    await _start(client, root)
+    uri = "untitled:Untitled-1"
+    client.text_document_did_open(
+        types.DidOpenTextDocumentParams(
+            text_document=types.TextDocumentItem(uri=uri, language_id="targetware", version=1, text=CURVE)
+        )
+    )
+    got = await _diagnostics(client, uri)
+    assert {d.code for d in got} >= {"TC106", "TC108"}
+    related = [r for d in got for r in d.related_information or []]
+    assert related and all(r.location.uri == uri for r in related)
+    edits = await client.text_document_formatting_async(
+        types.DocumentFormattingParams(
+            text_document=types.TextDocumentIdentifier(uri=uri),
+            options=types.FormattingOptions(tab_size=4, insert_spaces=False),
+        )
+    )
+    assert edits is not None
+
+
+@lsp_test
+async def test_a_configuration_that_cannot_be_used_is_a_diagnostic(client: LanguageClient, tmp_path: Path):
+    (tmp_path / "targetcurves.toml").write_text('selct = ["TC1"]\n', encoding="utf-8")
+    await _start(client, tmp_path)
+    path = tmp_path / "c.graphics"
+    uri = _open(client, path, GOOD)
+    (problem,) = await _diagnostics(client, uri)
+    cli = subprocess.run(
+        [sys.executable, "-m", "targetcurves", "lint", str(path)],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        env=ENV,
+        check=False,
+    )
+    assert cli.returncode == 2
+    assert problem.severity == types.DiagnosticSeverity.Error and problem.message.startswith("configuration error: ")
+    assert "selct" in problem.message and "selct" in cli.stderr
+    assert any("configuration error" in m.message for m in client.log_messages)

@@ -27,6 +27,8 @@ texts = st.text(alphabet=st.sampled_from(list("ab ü😀\t\r\n€𝄞=")), max_s
 def test_positions_agree_with_the_codecs(text: str, data: st.DataObject, encoding: str):
     index = LineIndex(text, encoding)
     offset = data.draw(st.integers(0, len(text)))
+    if text[offset - 1 : offset + 1] == "\r\n":
+        offset -= 1  # between the two characters of one line break: no position of its own
     position = index.position(offset)
     line_start = index.line_starts[position.line]
     codec, width = CODECS[encoding]
@@ -141,7 +143,7 @@ def curve_files(draw) -> str:
 def test_the_servers_findings_are_the_clis_and_fixes_are_proved(tmp_path_factory, text: str):
     from targetcurves.lint import LintOptions, lint_stdin
     from targetcurves.server import actions
-    from targetcurves.server.diagnostics import to_lsp
+    from targetcurves.server.diagnostics import RulePages, to_lsp
     from targetcurves.server.documents import LintSettings, lint_document
 
     folder = tmp_path_factory.mktemp("lsp")
@@ -153,7 +155,7 @@ def test_the_servers_findings_are_the_clis_and_fixes_are_proved(tmp_path_factory
         (f.code, f.message, f.start, f.end) for f in cli
     ]
     index = LineIndex(text, "utf-16")
-    for diagnostic, finding in zip(to_lsp(state, path, "file:///gen", index, None), state.findings, strict=True):
+    for diagnostic, finding in zip(to_lsp(state, path, "file:///gen", index, RulePages()), state.findings, strict=True):
         if finding.start >= 0:
             assert index.offset(diagnostic.range.start) == finding.start
             assert index.offset(diagnostic.range.end) == finding.end
@@ -166,3 +168,36 @@ def test_the_servers_findings_are_the_clis_and_fixes_are_proved(tmp_path_factory
             after = lint_stdin(change.text.encode("utf-8"), path, LintOptions(cache=False)).findings
             same = [f for f in after if f.code == finding.code]
             assert len(same) < sum(1 for f in state.findings if f.code == finding.code), (make.__name__, change.text)
+
+
+def test_rule_pages_without_a_checkout(tmp_path, monkeypatch):
+    import tempfile
+
+    from targetcurves.server import diagnostics
+
+    monkeypatch.setattr(tempfile, "gettempdir", lambda: str(tmp_path))
+    pages = diagnostics.RulePages()
+    pages._folder = diagnostics._written_pages()  # as an installed wheel, which has no docs/
+    assert pages.href("TC106", "input-order").endswith("/TC106.md")
+    assert (pages.folder() / "TC106.md").read_text(encoding="utf-8").startswith("<!--")
+    assert pages.href("TC901", "unused-noqa").endswith("/README.md")  # no page of its own
+    assert diagnostics.RulePages("https://example.org/{name}").href("TC106", "input-order") == (
+        "https://example.org/input-order"
+    )
+
+
+def test_the_picture_of_extreme_curves_has_only_numbers():
+    from targetcurves import Curve
+
+    cases = [
+        ([0, 1], [0, 1e308]),
+        ([0, 1], [-1e308, 1e308]),
+        ([0, 1], [5e-324, 0]),
+        ([0, 1e-300], [1e-300, 2e-300]),
+        ([-1.7e308, 1.7e308], [0, 1]),
+        ([3], [7]),
+    ]
+    for xs, ys in cases:
+        svg = draw(Curve(xs, ys, post="cycle")).svg
+        assert "nan" not in svg and "inf" not in svg, (xs, ys)
+        ET.fromstring(svg)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import asyncio
 import copy
+import gc
 import os
 import sys
 from concurrent.futures import ThreadPoolExecutor
@@ -21,9 +22,9 @@ from pygls.lsp.server import LanguageServer
 from pygls.protocol import LanguageServerProtocol, lsp_method
 
 from .. import __version__
-from . import actions, completion, hover, outline
+from . import actions, completion, hover, outline, tokens
 from .changes import text_edits
-from .diagnostics import default_docs_url, dependencies, finding_range, path_uri, to_lsp
+from .diagnostics import RulePages, dependencies, finding_range, path_uri, to_lsp
 from .documents import LintSettings, LintState, OpenDocument, lint_document, same_file
 from .formatting import NotFormatted, formatted, formatted_range
 from .positions import UTF16, LineIndex, encoding_name
@@ -57,7 +58,7 @@ class TargetcurvesServer(LanguageServer):
         )
         self.open: dict[str, OpenDocument] = {}
         self.options = LintSettings()
-        self.docs_url = default_docs_url()
+        self.docs = RulePages()
         self.debounce = DEFAULT_DEBOUNCE
         #: the client pulls diagnostics (textDocument/diagnostic): no pushing then
         self.pull = False
@@ -94,7 +95,7 @@ class TargetcurvesServer(LanguageServer):
             unsafe_fixes=bool(raw.get("unsafeFixes", False)),
         )
         if isinstance(raw.get("ruleDocsUrl"), str):
-            self.docs_url = raw["ruleDocsUrl"] or None
+            self.docs = RulePages(raw["ruleDocsUrl"] or None)
         if isinstance(raw.get("debounce"), int | float):
             self.debounce = max(0.0, float(raw["debounce"]) / 1000)
 
@@ -152,7 +153,15 @@ class TargetcurvesServer(LanguageServer):
         return state
 
     def diagnostics_of(self, doc: OpenDocument, state: LintState) -> list[types.Diagnostic]:
-        return to_lsp(state, doc.lint_path, doc.uri, LineIndex(state.text, self.encoding), self.docs_url)
+        """The state's findings as LSP diagnostics (worked out once: code actions ask on every
+        move of the cursor)."""
+        key = f"lsp:{self.encoding}:{id(self.docs)}:{doc.uri}"
+        found = state.cache.get(key)
+        if not isinstance(found, list):
+            found = state.cache[key] = to_lsp(
+                state, doc.lint_path, doc.uri, LineIndex(state.text, self.encoding), self.docs
+            )
+        return found
 
     async def check(self, doc: OpenDocument) -> None:
         """Lint and (push model) publish; a lint overtaken by a newer version publishes nothing."""
@@ -342,7 +351,7 @@ async def workspace_diagnostic(
     loop = asyncio.get_running_loop()
     open_paths = {doc.path for doc in ls.open.values() if doc.path}
     reports = await loop.run_in_executor(
-        ls.linter, workspace_reports, folders, ls.options, ls.encoding, ls.docs_url, open_paths
+        ls.linter, workspace_reports, folders, ls.options, ls.encoding, ls.docs, open_paths
     )
     return types.WorkspaceDiagnosticReport(items=reports)
 
@@ -538,10 +547,18 @@ async def on_hover(ls: TargetcurvesServer, params: types.HoverParams) -> types.H
     if code is not None:
         return answer(hover.rule_hover(code[2]), code[0], code[1])
     string = hover.string_at(line, column)
-    if string is not None:
-        text = hover.name_hover(string[2])
-        return answer(text, string[0], string[1]) if text else None
     state = await ls.linted(doc)
+    if string is not None:
+        text = hover.name_hover(string[2], line[: string[0]])
+        if text:
+            return answer(text, string[0], string[1])
+        include = outline.include_at(state, offset - state.bom)
+        if include is not None:
+            target = outline.include_target(state, include, doc.lint_path)
+            text = (
+                f"include → `{target}`" if target else "include: no such file beside this one or in the include roots"
+            )
+            return answer(text, string[0], string[1])
     for key in hover.curve_keys(state):
         if key.start + state.bom <= offset <= key.end + state.bom:
             loop = asyncio.get_running_loop()
@@ -583,6 +600,22 @@ async def inlay_hint(ls: TargetcurvesServer, params: types.InlayHintParams) -> l
     return await asyncio.get_running_loop().run_in_executor(None, hints)
 
 
+@server.feature(types.TEXT_DOCUMENT_SEMANTIC_TOKENS_FULL, tokens.LEGEND)
+async def semantic_tokens_full(ls: TargetcurvesServer, params: types.SemanticTokensParams) -> types.SemanticTokens:
+    doc = ls.document(params.text_document.uri)
+    state = await ls.linted(doc)
+    return types.SemanticTokens(data=tokens.semantic_tokens(state, LineIndex(state.text, ls.encoding)))
+
+
+@server.feature(types.TEXT_DOCUMENT_SEMANTIC_TOKENS_RANGE, tokens.LEGEND)
+async def semantic_tokens_range(
+    ls: TargetcurvesServer, params: types.SemanticTokensRangeParams
+) -> types.SemanticTokens:
+    doc = ls.document(params.text_document.uri)
+    state = await ls.linted(doc)
+    return types.SemanticTokens(data=tokens.semantic_tokens(state, LineIndex(state.text, ls.encoding), params.range))
+
+
 @server.feature(types.TEXT_DOCUMENT_DOCUMENT_SYMBOL)
 async def document_symbol(ls: TargetcurvesServer, params: types.DocumentSymbolParams) -> list[types.DocumentSymbol]:
     doc = ls.document(params.text_document.uri)
@@ -622,6 +655,9 @@ def on_completion(ls: TargetcurvesServer, params: types.CompletionParams) -> typ
 
 
 def serve(tcp: tuple[str, int] | None = None) -> None:
+    # The thousands of classes of lsprotocol and pygls live as long as the server: out of the
+    # collector's sight, a lint (which allocates a great deal) does not pay to scan them again.
+    gc.freeze()
     if tcp is not None:
         server.start_tcp(*tcp)
     else:
