@@ -21,6 +21,7 @@ machine is shared: compare the ratios, which are measured side by side, more tha
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import random
 import shutil
@@ -215,6 +216,36 @@ def legacy_memory(files: int, megabytes: float) -> None:
         shutil.rmtree(folder, ignore_errors=True)
 
 
+_SPLIT = """
+import dataclasses, json, resource, time
+from targetcurves.lint import LintOptions, lint_paths
+extra = {"fixes": False} if "fixes" in {f.name for f in dataclasses.fields(LintOptions)} else {}
+own = time.process_time()
+lint_paths(["."], LintOptions(jobs=2, cache=False, **extra))
+children = resource.getrusage(resource.RUSAGE_CHILDREN)
+print(json.dumps([time.process_time() - own, children.ru_utime + children.ru_stime]))
+"""
+
+
+def cpu(argv: list[str], cwd: Path) -> float:
+    """CPU seconds (user + system) of one process that starts no other: far steadier than wall
+    time on a shared machine."""
+    with tempfile.TemporaryFile() as err:
+        process = subprocess.Popen(argv, cwd=cwd, env=ENV, stdout=subprocess.DEVNULL, stderr=err)
+        _, status, usage = os.wait4(process.pid, 0)
+        if os.waitstatus_to_exitcode(status) not in (0, 1):
+            err.seek(0)
+            raise SystemExit(f"{' '.join(argv)} failed: {err.read().decode()[-2000:]}")
+    return usage.ru_utime + usage.ru_stime
+
+
+def split(cwd: Path) -> tuple[float, float]:
+    """(CPU of the coordinating process, CPU of its 2 workers) of a 2-process lint."""
+    done = subprocess.run([sys.executable, "-c", _SPLIT], cwd=cwd, env=ENV, capture_output=True, text=True, check=True)
+    parent, workers = json.loads(done.stdout.splitlines()[-1])
+    return parent, workers
+
+
 def legacy_main(args) -> None:
     """Issue 15's three figures on the legacy repository, side by side in one run."""
     folder = Path(tempfile.mkdtemp(prefix="targetcurves-legacy-bench-"))
@@ -229,7 +260,8 @@ def legacy_main(args) -> None:
         wall([*lint, "--jobs", "1", "area00/set0"], repo)  # bytecode caches
         _, rss, lines = peak([*lint, "--jobs", "1", "."], repo)
         print(f"peak memory, 1 process: {rss:.0f} MB ({lines} findings)", flush=True)
-        runs: dict[str, list[float]] = {"convert": [], "1": [], "2": [], "counted": []}
+        runs: dict[str, list[float]] = {"convert": [], "1": [], "2": [], "counted": [],
+                                        "convert cpu": [], "1 cpu": [], "parent": [], "workers": []}
         for _ in range(args.repeat):  # interleaved, best of each: the machine is shared
             shutil.rmtree(folder / "out", ignore_errors=True)
             runs["convert"].append(wall(convert, repo)[0])
@@ -237,11 +269,20 @@ def legacy_main(args) -> None:
             runs["2"].append(wall([*lint, "--jobs", "2", "."], repo)[0])
             # with the summary line, whose fixable count makes every fix be built
             runs["counted"].append(wall([a for a in lint if a != "-q"] + ["--jobs", "1", "."], repo)[0])
+            runs["convert cpu"].append(cpu(convert, repo))
+            runs["1 cpu"].append(cpu([*lint, "--jobs", "1", "."], repo))
+            parent, workers = split(repo)
+            runs["parent"].append(parent)
+            runs["workers"].append(workers)
             print(f"convert {runs['convert'][-1]:.2f} s, lint 1 process {runs['1'][-1]:.2f} s, "
                   f"2 processes {runs['2'][-1]:.2f} s, 1 process with the fixable count "
                   f"{runs['counted'][-1]:.2f} s", flush=True)
         convert_s, one, two = min(runs["convert"]), min(runs["1"]), min(runs["2"])
         counted = min(runs["counted"])
+        convert_cpu, one_cpu = min(runs["convert cpu"]), min(runs["1 cpu"])
+        best = min(range(len(runs["parent"])), key=lambda i: runs["parent"][i] + runs["workers"][i])
+        parent, workers = runs["parent"][best], runs["workers"][best]
+        implied = (parent + workers) / (parent + workers / 2)
         print()
         print("| measurement (legacy repository) | value | target |")
         print("|---|---|---|")
@@ -249,8 +290,12 @@ def legacy_main(args) -> None:
         print(f"| convert --to json / lint, 1 process | {convert_s:.2f} s / {one:.2f} s | |")
         print(f"| lint, 1 process / convert --to json | {one / convert_s:.2f}x | <= 2x |")
         print(f"| the same with the summary's fixable count (every fix built) | {counted / convert_s:.2f}x | |")
+        print(f"| lint / convert in CPU time of the one process (steadier under load) | "
+              f"{one_cpu:.2f} s / {convert_cpu:.2f} s = {one_cpu / convert_cpu:.2f}x | <= 2x |")
         print(f"| peak memory, 1 process | {rss:.0f} MB ({rss * 43e6 / size:.0f} MB scaled to 43 MB) | <= 400 MB at 43 MB |")
-        print(f"| speed-up, 2 processes / 1 | {one / two:.2f}x | >= 1.7x |")
+        print(f"| speed-up, 2 processes / 1 (wall) | {one / two:.2f}x | >= 1.7x |")
+        print(f"| 2 processes: CPU of the coordinating process / of the workers | {parent:.2f} s / {workers:.2f} s | |")
+        print(f"| speed-up on two free cores implied by that split (Amdahl) | {implied:.2f}x | >= 1.7x |")
         print(f"| machine load (1-min average) | {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores | |")
     finally:
         if args.keep:
