@@ -119,7 +119,7 @@ class NumberTable(Node):
         self.nested = nested
         self._offsets: list[list[tuple[int, int]]] | list[tuple[int, int]] | None = None
         self._row_spans: list[tuple[int, int]] | None = None
-        self._row_offsets: list[list[tuple[int, int]]] | None = None
+        self._row_offsets: dict[int, list[tuple[int, int]]] | None = None
 
     def _numeral_offsets(self, start: int, end: int) -> list[tuple[int, int]]:
         text = self.source.text
@@ -141,21 +141,15 @@ class NumberTable(Node):
             if self._offsets is None:
                 self._offsets = self._numeral_offsets(self.start, self.end)
             return self._offsets  # type: ignore[return-value]
+        # each row scanned once, when first asked for: findings in a big table ask for the
+        # same rows again and again (a TC114 finding and its fix, four times)
         if self._row_offsets is None:
-            # every row at once, in one pass over the table: findings in a big table ask
-            # for many rows, and scanning a row per question made lint cost per finding
-            numerals = self.element_offsets()
-            rows: list[list[tuple[int, int]]] = []
-            index = 0
-            for row_start, row_end in self.row_offsets():
-                while index < len(numerals) and numerals[index][0] < row_start:
-                    index += 1
-                first = index
-                while index < len(numerals) and numerals[index][1] <= row_end:
-                    index += 1
-                rows.append(numerals[first:index])
-            self._row_offsets = rows
-        return self._row_offsets[row]
+            self._row_offsets = {}
+        found = self._row_offsets.get(row)
+        if found is None:
+            start, end = self.row_offsets()[row]
+            found = self._row_offsets[row] = self._numeral_offsets(start, end)
+        return found
 
     def element_span(self, index: int, row: int | None = None) -> Span:
         start, end = self.element_offsets(row)[index]
