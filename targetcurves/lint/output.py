@@ -23,8 +23,9 @@ from __future__ import annotations
 import json
 import os
 from collections import Counter
+from collections.abc import Iterable, Iterator
 from pathlib import Path
-from typing import TextIO
+from typing import Any, TextIO
 
 from ..diagnostics import render_excerpt
 from ..source import DecodeError, SourceFile, decode
@@ -106,8 +107,8 @@ def render_full(findings: list[Finding], *, unsafe: bool = False, color: bool = 
     return "".join(stream_full(findings, unsafe=unsafe, color=color, sources=sources))
 
 
-def stream_full(findings, *, unsafe: bool = False, color: bool = False,
-                sources: dict[str, SourceFile] | None = None):
+def stream_full(findings: Iterable[Finding], *, unsafe: bool = False, color: bool = False,
+                sources: dict[str, SourceFile] | None = None) -> Iterator[str]:
     """The full view, one finding's block at a time."""
     paint = _Paint(color)
     texts = SourceCache(sources)
@@ -165,7 +166,7 @@ def edit_positions(edit: EditRecord, texts: SourceCache) -> tuple[int, int, int,
     return (*source.line_col(edit.start), *source.line_col(edit.end))
 
 
-def json_item(f: Finding, texts: SourceCache, docs_url: str | None = None) -> dict:
+def json_item(f: Finding, texts: SourceCache, docs_url: str | None = None) -> dict[str, Any]:
     fix = None
     if f.fix is not None:
         edits = []
@@ -198,7 +199,8 @@ def render_json(findings: list[Finding], *, docs_url: str | None = None,
     return "".join(stream_json(findings, docs_url=docs_url, sources=sources))
 
 
-def stream_json(findings, *, docs_url: str | None = None, sources: dict[str, SourceFile] | None = None):
+def stream_json(findings: Iterable[Finding], *, docs_url: str | None = None,
+                sources: dict[str, SourceFile] | None = None) -> Iterator[str]:
     """The json output piece by piece: an array written as the findings come."""
     texts = SourceCache(sources)
     first = True
@@ -328,7 +330,7 @@ _GITLAB_SEVERITY = {"error": "major", "warning": "minor"}
 
 
 def gitlab_items(findings: list[Finding], *, cwd: str | None = None,
-                 sources: dict[str, SourceFile] | None = None) -> list[dict]:
+                 sources: dict[str, SourceFile] | None = None) -> list[dict[str, Any]]:
     """GitLab Code Quality issues. The fingerprint is the same from run to run and when lines
     move: it hashes the path, the code, the message and the text flagged, with a count for
     findings that agree on all of these (the second of two equal ones stays the second)."""
@@ -336,7 +338,7 @@ def gitlab_items(findings: list[Finding], *, cwd: str | None = None,
 
     cwd = cwd or os.getcwd()
     texts = SourceCache(sources)
-    seen: Counter[tuple] = Counter()
+    seen: Counter[tuple[str, ...]] = Counter()
     items = []
     for f in findings:
         path = _relative(f.path, cwd)
@@ -388,16 +390,16 @@ def _byte_column(source: SourceFile | None, line: int, column: int) -> int:
 
 
 def rdjson_log(findings: list[Finding], *, docs_url: str | None = None,
-               sources: dict[str, SourceFile] | None = None) -> dict:
+               sources: dict[str, SourceFile] | None = None) -> dict[str, Any]:
     texts = SourceCache(sources)
     diagnostics = []
     for f in findings:
         source = texts.get(f.path) if f.start >= 0 else None
 
-        def position(line: int, column: int, source: SourceFile | None = source) -> dict:
+        def position(line: int, column: int, source: SourceFile | None = source) -> dict[str, int]:
             return {"line": line, "column": _byte_column(source, line, column)}
 
-        diagnostic: dict = {
+        diagnostic: dict[str, Any] = {
             "message": f.message,
             "location": {"path": _shown_path(f.path),
                          "range": {"start": position(f.line, f.column), "end": position(f.end_line, f.end_column)}},
@@ -430,7 +432,7 @@ def render_pylint(findings: list[Finding]) -> str:
 STREAMED = ("full", "concise", "github", "pylint", "json")
 
 
-def write(findings, output_format: str, stream: TextIO, *, unsafe: bool = False, color: bool = False,
+def write(findings: Iterable[Finding], output_format: str, stream: TextIO, *, unsafe: bool = False, color: bool = False,
           successful: bool = True, sources: dict[str, SourceFile] | None = None, docs_url: str | None = None) -> None:
     """Write the findings in a format to `stream`; the formats in STREAMED take any iterable
     and write piece by piece, the others need the list."""
