@@ -133,8 +133,6 @@ def _split_config(values: list[str] | None) -> tuple[str | None, dict]:
 
 
 def run(args) -> int:
-    from ..lint import ConfigError
-
     if args.jobs is not None and args.jobs < 1:
         raise UsageError("--jobs must be 1 or more")
     if args.max_warnings is not None and args.max_warnings < 0:
@@ -151,11 +149,17 @@ def run(args) -> int:
             raise UsageError("--watch needs watchfiles: pip install 'targetcurves[watch]'")
         from ..lint.watch import watch
 
-        try:
-            return watch(args.paths or ["."], lambda: _run_once(args))
-        except ConfigError as error:
-            raise UsageError(str(error)) from None
+        return watch(args.paths or ["."], lambda: _run_watched(args))
     return _run_once(args)
+
+
+def _run_watched(args) -> int:
+    """One run of --watch: a configuration broken by an edit is reported, and watching goes on."""
+    try:
+        return _run_once(args)
+    except UsageError as error:
+        print(f"targetcurves: error: {error}", file=sys.stderr, flush=True)
+        return EXIT_ERROR
 
 
 def _run_once(args) -> int:
