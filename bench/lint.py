@@ -208,10 +208,11 @@ def legacy_memory(files: int, megabytes: float) -> None:
         repo = folder / "repo"
         repo.mkdir()
         size = make_legacy_repository(repo, files, megabytes)
-        lint = [*COMMAND, "--no-cache", "--output-format", "concise", "--exit-zero", "--jobs", "1", "."]
-        seconds, rss, lines = peak(lint, repo)
-        print(f"legacy repository: {files} files, {size / 1e6:.1f} MB: peak memory of one process {rss:.0f} MB"
-              f" ({lines - 1} findings, {seconds:.1f} s)")
+        print(f"legacy repository: {files} files, {size / 1e6:.1f} MB; peak memory of one process:")
+        for fmt in ("full", "concise"):  # full: the default, and a team's first run
+            lint = [*COMMAND, "--no-cache", "--output-format", fmt, "--exit-zero", "--jobs", "1", "."]
+            seconds, rss, lines = peak(lint, repo)
+            print(f"  --output-format {fmt}: {rss:.0f} MB ({lines} lines of output, {seconds:.1f} s)", flush=True)
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 
