@@ -67,7 +67,7 @@ class RulePages:
 def _written_pages() -> Path:
     from .. import __version__
     from ..fileio import write_atomic
-    from ..rules.docs import pages
+    from ..catalogue import pages
 
     folder = Path(tempfile.gettempdir()) / f"targetcurves-{__version__}-rules"
     folder.mkdir(parents=True, exist_ok=True)
