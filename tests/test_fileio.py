@@ -16,11 +16,11 @@ from pathlib import Path
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+from users import IS_ROOT, NOBODY, as_unprivileged
 
 from targetcurves.fileio import ChangedError, WriteError, final_target, write_atomic
 
-ROOT = os.geteuid() == 0
-NOBODY = 65534
+ROOT = IS_ROOT
 
 KINDS = [
     "missing",
@@ -44,39 +44,17 @@ contents = st.binary(max_size=200)
 modes = st.sampled_from([0o600, 0o644, 0o640, 0o664, 0o755])
 
 
-def _as_nobody(action) -> str:
-    """Run `action()` in a child process with the ids of `nobody` (root can write anything);
-    returns "ok", or the WriteError's text."""
-    read, write = os.pipe()
-    pid = os.fork()
-    if pid == 0:  # pragma: no cover - the child
-        os.close(read)
-        try:
-            os.setgid(NOBODY)
-            os.setuid(NOBODY)
-            action()
-            os.write(write, b"ok")
-        except WriteError as error:
-            os.write(write, str(error).encode())
-        except BaseException as error:
-            os.write(write, f"UNEXPECTED {type(error).__name__}: {error}".encode())
-        os._exit(0)
-    os.close(write)
-    with os.fdopen(read, "rb") as handle:
-        answer = handle.read().decode()
-    os.waitpid(pid, 0)
-    return answer
-
-
 def _as_a_user(action) -> str:
     """`action()` as a user who is not root: "ok", or the WriteError's text."""
-    if ROOT:
-        return _as_nobody(action)
-    try:
-        action()
-    except WriteError as error:
-        return str(error)
-    return "ok"
+
+    def outcome() -> str:
+        try:
+            action()
+        except WriteError as error:
+            return str(error)
+        return "ok"
+
+    return as_unprivileged(outcome)
 
 
 def _check_kind(kind: str, old: bytes, new: bytes, mode: int) -> None:

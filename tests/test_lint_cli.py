@@ -3,6 +3,8 @@ print what serial runs print, internal errors, start-up imports, --plot."""
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 import os
 import shutil
@@ -12,6 +14,8 @@ import tempfile
 from pathlib import Path
 
 import pytest
+from users import as_unprivileged
+
 from lint_support import BAD_ORDER, GOOD, MISSPELT, lint, write
 from oracle import need_module
 from targetcurves.cli import main
@@ -129,7 +133,7 @@ def test_an_unreadable_file_simulated(here, capsys, monkeypatch):
 
 def test_an_unreadable_file_for_real(capsys):
     """A mode-000 file really is unreadable: for a normal user directly, and for root (CI's
-    containers) in a forked child that drops to `nobody`. Never skipped."""
+    machines) as `nobody` (tests/users.py). Never skipped."""
     folder = Path(tempfile.mkdtemp(prefix="tc-unreadable-", dir="/tmp"))
     try:
         os.chmod(folder, 0o755)
@@ -138,40 +142,20 @@ def test_an_unreadable_file_for_real(capsys):
         os.chmod(folder / "bad.curve", 0o644)
         main(["lint", "--no-cache", "-q", str(folder / "bad.curve")])  # import everything first
         capsys.readouterr()
-        if not hasattr(os, "geteuid") or os.geteuid() != 0:
+
+        def lint_there() -> tuple[int, str]:
+            out = io.StringIO()
             here = os.getcwd()
             try:
                 os.chdir(folder)
-                code = main(["lint", "--no-cache", "--output-format", "concise", "."])
+                with contextlib.redirect_stdout(out), contextlib.redirect_stderr(out):
+                    code = main(["lint", "--no-cache", "--output-format", "concise", "."])
             finally:
                 os.chdir(here)
-            out = capsys.readouterr().out
-            assert code == 2, out
-            assert out.splitlines()[:2] == [
-                "bad.curve:1:14: TC106 input 2 (0) is less than input 1 (1): inputs must be strictly increasing",
-                "locked.curve:1:1: TC902 cannot read the file: Permission denied",
-            ]
-            return
-        read, write_end = os.pipe()
-        pid = os.fork()
-        if pid == 0:  # the child: never returns into pytest
-            code = 99
-            try:
-                os.close(read)
-                os.chdir(folder)
-                os.setgid(65534)
-                os.setuid(65534)
-                with os.fdopen(write_end, "w") as out:
-                    sys.stdout = sys.stderr = out
-                    code = main(["lint", "--no-cache", "--output-format", "concise", "."])
-                    out.flush()
-            finally:
-                os._exit(code)
-        os.close(write_end)
-        with os.fdopen(read) as source:
-            text = source.read()
-        _, status = os.waitpid(pid, 0)
-        assert os.waitstatus_to_exitcode(status) == 2, text
+            return code, out.getvalue()
+
+        code, text = as_unprivileged(lint_there)
+        assert code == 2, text
         assert text.splitlines()[:2] == [
             "bad.curve:1:14: TC106 input 2 (0) is less than input 1 (1): inputs must be strictly increasing",
             "locked.curve:1:1: TC902 cannot read the file: Permission denied",

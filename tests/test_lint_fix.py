@@ -9,6 +9,7 @@ import re
 import stat
 
 import pytest
+from users import as_unprivileged
 
 from lint_support import BAD_ORDER, GOOD, MISSPELT, lint, write
 from targetcurves.diagnostics import Diagnostic, Edit, Fix
@@ -397,47 +398,39 @@ def test_fix_writes_through_a_symlink_and_keeps_hard_links(here, capsys):
 
 
 def test_a_read_only_folder_is_cannot_write_not_an_internal_error():
-    """Run as a user who is not root (root may write into any folder): in a forked child."""
+    """Run as a user who is not root (root may write into any folder): tests/users.py."""
     import contextlib
     import io
-    import json
     import shutil
     import tempfile
     from pathlib import Path
 
     from targetcurves.cli import main
 
-    if os.geteuid() != 0:
-        pytest.skip("needs root to run the command as another user")
-    # the child cannot read root's site-packages: a first run here imports all it needs
+    # as root the child cannot read root's site-packages: a first run here imports all it needs
     warm = Path(tempfile.mkdtemp())
     write(warm, {"a.graphics": CYCLING % ""})
     with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
         main(["lint", "--fix", "--no-cache", str(warm / "a.graphics")])
     shutil.rmtree(warm)
     folder = Path(tempfile.mkdtemp(dir="/tmp"))
+
+    def fix_there() -> tuple[int, str, str]:
+        out, err = io.StringIO(), io.StringIO()
+        here = os.getcwd()
+        try:
+            os.chdir(folder)
+            with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+                code = main(["lint", "--fix", "--no-cache", "a.graphics"])
+        finally:
+            os.chdir(here)
+        return code, out.getvalue(), err.getvalue()
+
     try:
         write(folder, {"a.graphics": CYCLING % ""})
         os.chmod(folder / "a.graphics", 0o666)
         os.chmod(folder, 0o555)
-        read, written = os.pipe()
-        pid = os.fork()
-        if pid == 0:  # pragma: no cover - the child
-            out, err = io.StringIO(), io.StringIO()
-            try:
-                os.chdir(folder)
-                os.setgid(65534)
-                os.setuid(65534)
-                with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-                    code = main(["lint", "--fix", "--no-cache", "a.graphics"])
-            except BaseException as error:  # noqa: BLE001 - reported to the parent
-                code, err = -1, io.StringIO(repr(error))
-            os.write(written, json.dumps([code, out.getvalue(), err.getvalue()]).encode())
-            os._exit(0)
-        os.close(written)
-        with os.fdopen(read, "rb") as handle:
-            code, out, err = json.loads(handle.read())
-        os.waitpid(pid, 0)
+        code, out, err = as_unprivileged(fix_there)
         assert code == 2, (out, err)
         assert "cannot write the file: the folder . is not writable" in out, (out, err)
         assert "Traceback" not in err and "internal error" not in err
