@@ -22,6 +22,7 @@ usd-core is imported only when a USD file is read or written.
 from __future__ import annotations
 
 import fnmatch
+import functools
 import io
 import json
 import math
@@ -162,6 +163,7 @@ def frame_rate(options: Options) -> float | None:
 # ---- names ----------------------------------------------------------------------------------
 
 
+@functools.lru_cache(maxsize=4096)
 def _is_identifier(text: str) -> bool:
     """USD's own rule (Sdf.Path.IsValidIdentifier: UTF-8, XID_Start or `_` then XID_Continue),
     by USD's Unicode tables, which can be newer than Python's."""
@@ -257,6 +259,8 @@ def time_code(x: float, fps: float) -> float:
     an ulp of the true product; the short one keeps loop periods exact in Ts, which fails a
     verification evaluating a loop boundary of an inexact period (Ts 26.11)."""
     product = x * fps
+    if len(repr(product)) < 16:
+        return product  # already short: nothing shorter is within an ulp
     try:
         decimal = float(Decimal(repr(float(x))) * Decimal(repr(float(fps))))
     except (InvalidOperation, ValueError):
@@ -267,6 +271,8 @@ def time_code(x: float, fps: float) -> float:
 def seconds(code: float, fps: float) -> float:
     """The input of a time code, the inverse of time_code: 2.4 at 24 fps is 0.1 again."""
     quotient = code / fps
+    if code.is_integer() and fps.is_integer() or len(repr(quotient)) < 16:
+        return quotient  # a whole frame: the float quotient is the correctly rounded one
     try:
         decimal = float(Decimal(repr(float(code))) / Decimal(repr(float(fps))))
     except (InvalidOperation, ValueError, ZeroDivisionError):
@@ -860,31 +866,30 @@ def _stage_rate(stage, roots: dict[str, _DocumentRoot], options: Options, report
     return DEFAULT_FPS
 
 
-def _sample_rows(attribute, report) -> tuple[list[float], list[list[float]]] | None:
+def _sample_rows(attribute: Any, report: Any) -> tuple[list[float], list[list[float]]] | None:
     """The time samples of an attribute as (time codes, rows of numbers); None (reported) for
-    values that are not numbers or vectors of numbers."""
+    values that are not numbers or vectors of numbers of one length, or not finite."""
     where = str(attribute.GetPath())
     codes = [float(t) for t in attribute.GetTimeSamples()]
-    rows = []
-    width = None
-    for code in codes:
-        value = attribute.Get(code)
-        if type(value) in (bool, int, float):
-            row = [float(value)]
-        else:
-            try:
-                row = [float(v) for v in value]
-            except (TypeError, ValueError):
-                report(where, f"time samples of type {attribute.GetTypeName()} are not numbers or vectors of numbers; not converted")
-                return None
-        if not row or len(row) > MAX_DIMENSION or (width is not None and len(row) != width):
-            report(where, f"time samples of type {attribute.GetTypeName()} vary in length or are empty or too long; not converted")
+    get = attribute.Get
+    values = [get(code) for code in codes]
+    kind = f"time samples of type {attribute.GetTypeName()}"
+    if all(type(v) in (float, int, bool) for v in values):
+        rows = [[float(v)] for v in values]
+    else:
+        try:
+            rows = [[float(c) for c in v] for v in values]
+        except (TypeError, ValueError):
+            report(where, f"{kind} are not numbers or vectors of numbers; not converted")
             return None
-        if not all(math.isfinite(v) for v in row):
-            report(where, f"the sample at time {code!r} is not finite; not converted")
+        width = len(rows[0]) if rows else 0
+        if not 0 < width <= MAX_DIMENSION or any(len(row) != width for row in rows):
+            report(where, f"{kind} vary in length or are empty or too long; not converted")
             return None
-        width = len(row)
-        rows.append(row)
+    finite = [all(map(math.isfinite, row)) for row in rows]
+    if not all(finite):
+        report(where, f"the sample at time {codes[finite.index(False)]!r} is not finite; not converted")
+        return None
     return codes, rows
 
 
