@@ -33,6 +33,7 @@ import tempfile
 from dataclasses import dataclass, field
 from decimal import Decimal, InvalidOperation
 from pathlib import Path
+from collections.abc import Callable
 from typing import Any
 
 from targetcurves.converter import ConversionError, Converter, Option, Options
@@ -157,7 +158,9 @@ OPTIONS = (
 def frame_rate(options: Options) -> float | None:
     """--fps, or its former name --time-scale; None when neither is given."""
     value = options.get("fps")
-    return options.get("time_scale") if value is None else value
+    if value is None:
+        value = options.get("time_scale")
+    return None if value is None else float(value)
 
 
 # ---- names ----------------------------------------------------------------------------------
@@ -177,6 +180,8 @@ def identifier(key: int | str) -> str:
     characters become `_`, and a name that can't start an identifier gets a leading `_`."""
     if type(key) is int:
         return f"_{key}" if key >= 0 else f"_m{-key}"
+    if type(key) is not str:
+        raise TypeError(f"a key is a string or an integer, not {type(key).__name__}")
     if _is_identifier(key):
         return key
     name = "".join(c if _is_identifier("_" + c) else "_" for c in key)
@@ -185,7 +190,7 @@ def identifier(key: int | str) -> str:
     return name
 
 
-def name_parts(keys: tuple, element_names: dict[tuple, str] | None = None) -> list[tuple[str, int]]:
+def name_parts(keys: Keys, element_names: dict[Keys, str] | None = None) -> list[tuple[str, int]]:
     """The names of a key path, each with the number of keys it stands for so far: an array
     position joins the name before it (`parts_3`, or `parts_propeller` when the element has a
     unique `name`, given in `element_names` by its keys); one at the top of the document is
@@ -201,11 +206,11 @@ def name_parts(keys: tuple, element_names: dict[tuple, str] | None = None) -> li
     return names
 
 
-def element_names(document: Table, key_paths: list[tuple]) -> dict[tuple, str]:
+def element_names(document: Table, key_paths: list[Keys]) -> dict[Keys, str]:
     """For every array element on the way to a curve: its `name` field, where the array's
     elements all have distinct string names."""
-    out: dict[tuple, str] = {}
-    arrays: set[tuple] = {keys[:end] for keys in key_paths for end, key in enumerate(keys) if type(key) is int}
+    out: dict[Keys, str] = {}
+    arrays: set[Keys] = {keys[:end] for keys in key_paths for end, key in enumerate(keys) if type(key) is int}
     for parent_keys in arrays:
         parent = get_path(document, parent_keys) if parent_keys else document
         if type(parent) is not Table:
@@ -246,6 +251,13 @@ class _Names:
         return name
 
 
+def _points(record: CurveRecord) -> tuple[list[Any], list[Any]]:
+    """The inputs and outputs of a usable record (read_curve fills both)."""
+    if record.input is None or record.output is None:
+        raise ValueError(f"curve `{record.path}` has no points to convert")
+    return record.input, record.output
+
+
 # ---- time ----------------------------------------------------------------------------------
 
 
@@ -282,8 +294,12 @@ def seconds(code: float, fps: float) -> float:
 
 # ---- curves to knots ------------------------------------------------------------------------
 
+#: a curve's keys (targetcurves.curves.parse_path)
+Keys = tuple[int | str, ...]
+#: report(attribute path, message): a warning naming the attribute
+Report = Callable[[str, str], None]
 #: (time, value, method, pre width, pre slope, post width, post slope), widths in time codes
-KnotRow = tuple
+KnotRow = tuple[float, float, str, float, float, float, float]
 
 
 def knot_rows(record: CurveRecord, d: int, scale: float, problems: list[str] | None = None) -> list[KnotRow]:
@@ -291,9 +307,10 @@ def knot_rows(record: CurveRecord, d: int, scale: float, problems: list[str] | N
     uses are written (USD keeps no others: usda drops them). A handle behind its point
     collapses onto it (as evaluation does); a vertical handle (no width, some height) can't
     be a Ts tangent: it is written flat, and said in `problems`."""
-    xs, methods = record.input, point_methods(record)
-    ys = record.output if record.is_scalar else [row[d] for row in record.output]
-    tin, tout = record.in_tangent, record.out_tangent
+    xs, outputs = _points(record)
+    methods = point_methods(record)
+    ys = outputs if record.is_scalar else [row[d] for row in outputs]
+    tin, tout = record.in_tangent or [], record.out_tangent or []  # a Bezier segment has both
     last = len(xs) - 1
     hx_at, hy_at = 2 * d, 2 * d + 1
     rows: list[KnotRow] = []
@@ -340,7 +357,7 @@ def used_tangents_only(rows: list[KnotRow]) -> list[KnotRow]:
 
 def extrapolations(record: CurveRecord, d: int, scale: float) -> tuple[tuple[str, float], tuple[str, float]]:
     """(mode, slope) before and after the knots (docs/usd.md, the spline mapping)."""
-    xs, ys = record.input, record.output
+    xs, ys = _points(record)
     out = []
     for side, behaviour in (("pre", record.pre), ("post", record.post)):
         if behaviour == "constant":
@@ -361,7 +378,7 @@ class _SplineMaker:
     """Ts splines from knot rows with little Python per knot: one `Ts.Knot` is reused (SetKnot
     copies it) through setters bound once, and the extrapolations without a slope are made once."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         from pxr import Ts
 
         self.Ts = Ts
@@ -378,7 +395,7 @@ class _SplineMaker:
         )
         self.fixed = {mode: Ts.Extrapolation(getattr(Ts, "Extrap" + mode)) for mode in ("Held", *_LOOPS.values())}
 
-    def __call__(self, rows: list[KnotRow], pre: tuple[str, float], post: tuple[str, float]):
+    def __call__(self, rows: list[KnotRow], pre: tuple[str, float], post: tuple[str, float]) -> Any:
         Ts, interp, knot = self.Ts, self.interp, self.knot
         set_time, set_value, set_interp, set_pre_w, set_pre_s, set_post_w, set_post_s = self.setters
         spline = Ts.Spline("double")
@@ -423,7 +440,7 @@ class _Placed:
     record: CurveRecord
     prim_parts: tuple[str, ...]
     name: str
-    info: dict
+    info: dict[str, Any]
     timed: bool
 
 
@@ -439,7 +456,7 @@ def _is_untimed(path: str, patterns: list[str]) -> bool:
     return any(fnmatch.fnmatchcase(path, pattern) for pattern in patterns)
 
 
-def build_layer(table: Table, options: Options, extension: str):
+def build_layer(table: Table, options: Options, extension: str) -> Any:
     """An anonymous Sdf layer with the curves of `table` (and the document, unless told not)."""
     # many small objects, no cycles: the collector's passes over a large document's tables
     # would cost more than the authoring
@@ -479,7 +496,7 @@ def _place(records: list[CurveRecord], table: Table, patterns: list[str]) -> lis
     return placed
 
 
-def _build_layer(table: Table, options: Options, extension: str):
+def _build_layer(table: Table, options: Options, extension: str) -> Any:
     from pxr import Sdf, Ts
 
     fps = frame_rate(options) or DEFAULT_FPS
@@ -511,7 +528,8 @@ def _build_layer(table: Table, options: Options, extension: str):
         for place in placed:
             if not place.timed:
                 continue  # a stick deflection, not a time: it doesn't stretch the shot
-            x0, x1 = time_code(place.record.input[0], fps), time_code(place.record.input[-1], fps)
+            xs = _points(place.record)[0]
+            x0, x1 = time_code(xs[0], fps), time_code(xs[-1], fps)
             if mode != "splines" and window:
                 x0, x1 = min(x0, time_code(min(window), fps)), max(x1, time_code(max(window), fps))
             start = x0 if start is None else min(start, x0)
@@ -559,10 +577,10 @@ def _attribute_names(place: _Placed) -> list[str]:
     base = f"{NAMESPACE}:{place.name}"
     if place.record.is_scalar:
         return [base]
-    return [f"{base}:{suffix}" for suffix in component_names(place.record.dimension)]
+    return [f"{base}:{suffix}" for suffix in component_names(len(place.record.outputs[0]))]
 
 
-def _write_splines(Sdf, placed: list[_Placed], prim_spec, fps: float, options: Options) -> None:
+def _write_splines(Sdf: Any, placed: list[_Placed], prim_spec: _PrimSpecs, fps: float, options: Options) -> None:
     make_spline = _SplineMaker()
     attribute_spec, double, varying = Sdf.AttributeSpec, Sdf.ValueTypeNames.Double, Sdf.VariabilityVarying
     for place in placed:
@@ -605,7 +623,9 @@ def sample_times(xs: list[float], fps: float, rate: float, window: tuple[float, 
     return sorted(samples.items())
 
 
-def _write_samples(Sdf, placed: list[_Placed], prim_spec, fps: float, rate: float, window, options: Options) -> None:
+def _write_samples(
+    Sdf: Any, placed: list[_Placed], prim_spec: _PrimSpecs, fps: float, rate: float, window: tuple[float, float] | None, options: Options
+) -> None:
     import numpy as np
     from pxr import Gf, Vt
 
@@ -615,7 +635,7 @@ def _write_samples(Sdf, placed: list[_Placed], prim_spec, fps: float, rate: floa
         record, info = place.record, dict(place.info)
         info["samples"] = True
         try:
-            samples = sample_times(list(record.input), fps, rate, window)
+            samples = sample_times(list(_points(record)[0]), fps, rate, window)
         except ValueError as error:
             raise ConversionError(
                 [Diagnostic(USD_TOO_MANY_SAMPLES, f"curve `{record.path}`: {error}; give a lower --bake or a shorter --bake-range", record.table.span, path=options.source_name)]
@@ -633,7 +653,7 @@ def _write_samples(Sdf, placed: list[_Placed], prim_spec, fps: float, rate: floa
             path = attribute.path
             for code, row in zip(codes, rows, strict=True):
                 set_sample(path, code, row[d])
-        dim = record.dimension
+        dim = len(rows[0])
         if not record.is_scalar and dim > 1:
             # the vector as one attribute too, as a DCC wants a position or a colour
             type_name, make = vector_types.get(dim, (Sdf.ValueTypeNames.DoubleArray, None))
@@ -706,12 +726,12 @@ class _Quiet:
     #: the most bytes of USD's own printing kept for the messages
     CAPTURE_LIMIT = 64 * 1024
 
-    def __init__(self, name: str, report=None):
+    def __init__(self, name: str, report: Callable[[Diagnostic], None] | None = None):
         self.name = name
         self.report = report
         self._saved: int | None = None
 
-    def __enter__(self):
+    def __enter__(self) -> _Quiet:
         from pxr import Tf
 
         if self.report is not None:
@@ -728,7 +748,9 @@ class _Quiet:
     def _printed(self) -> list[str]:
         if self._saved is None:
             return []
-        python_text, sys.stderr = sys.stderr.getvalue(), self._python_stderr
+        captured = sys.stderr
+        python_text = captured.getvalue() if isinstance(captured, io.StringIO) else ""
+        sys.stderr = self._python_stderr
         os.dup2(self._saved, 2)
         os.close(self._saved)
         self._saved = None
@@ -738,7 +760,7 @@ class _Quiet:
         text = data.decode("utf-8", "backslashreplace") + python_text[: self.CAPTURE_LIMIT]
         return [clean_text(line) for line in text.splitlines() if line.strip() and not any(q in line for q in _QUIET)]
 
-    def __exit__(self, kind, error, traceback):
+    def __exit__(self, kind: type[BaseException] | None, error: BaseException | None, traceback: Any) -> None:
         trap = self.trap
         try:
             trap.EraseMatching(lambda d: any(q in commentary(d) for q in _QUIET))
@@ -753,7 +775,6 @@ class _Quiet:
                 self.report(Diagnostic(USD_UNSUPPORTED, f"USD: {warning}", severity="warning", path=self.name))
         if errors and kind is None:
             raise ConversionError([Diagnostic("TC001", f"USD: {errors[0]}", path=self.name)])
-        return False
 
 
 # ---- reading --------------------------------------------------------------------------------
@@ -765,7 +786,7 @@ MAX_DIMENSION = 1024
 @dataclass
 class _Component:
     attribute_path: str
-    info: dict
+    info: dict[str, Any]
     spline: Any = None
     #: (time codes, one row of numbers per time) of a time-sampled attribute
     samples: tuple[list[float], list[list[float]]] | None = None
@@ -774,11 +795,11 @@ class _Component:
 @dataclass
 class _DocumentRoot:
     prim_path: str
-    info: dict
+    info: dict[str, Any]
     curves: dict[str, dict[int, _Component]] = field(default_factory=dict)
 
 
-def _open_stage(path: str, name: str, report=None):
+def _open_stage(path: str, name: str, report: Callable[[Diagnostic], None] | None = None) -> Any:
     from pxr import Tf, Usd
 
     if not os.path.isfile(path):
@@ -823,7 +844,7 @@ _ROOT_KEYS: dict[str, tuple[Any, str]] = {
 }
 
 
-def checked_info(raw: Any, keys: dict[str, tuple[Any, str]], where: str, report) -> dict:
+def checked_info(raw: Any, keys: dict[str, tuple[Any, str]], where: str, report: Report) -> dict[str, Any]:
     """The entries of a customData dictionary of ours that have the type and range they must
     have; each other one is reported (naming the attribute and the key) and left out."""
     if not isinstance(raw, dict):
@@ -846,7 +867,7 @@ def checked_info(raw: Any, keys: dict[str, tuple[Any, str]], where: str, report)
     return info
 
 
-def _stage_rate(stage, roots: dict[str, _DocumentRoot], options: Options, report) -> float:
+def _stage_rate(stage: Any, roots: dict[str, _DocumentRoot], options: Options, report: Report) -> float:
     """Time codes per second of the stage: --fps if given, else its timeCodesPerSecond, else
     (a file of format 1) the time scale it recorded, else USD's default 24 (said once)."""
     given = frame_rate(options)
@@ -866,7 +887,7 @@ def _stage_rate(stage, roots: dict[str, _DocumentRoot], options: Options, report
     return DEFAULT_FPS
 
 
-def _sample_rows(attribute: Any, report: Any) -> tuple[list[float], list[list[float]]] | None:
+def _sample_rows(attribute: Any, report: Report) -> tuple[list[float], list[list[float]]] | None:
     """The time samples of an attribute as (time codes, rows of numbers); None (reported) for
     values that are not numbers or vectors of numbers of one length, or not finite."""
     where = str(attribute.GetPath())
@@ -893,7 +914,7 @@ def _sample_rows(attribute: Any, report: Any) -> tuple[list[float], list[list[fl
     return codes, rows
 
 
-def read_stage(stage, options: Options) -> Table:
+def read_stage(stage: Any, options: Options) -> Table:
     """The document of a stage's animated attributes (see the module docstring)."""
     from pxr import Usd
 
@@ -970,9 +991,9 @@ class _Reading:
     rate: float
     interpolation: str
     fit: float | None
-    report: Any
+    report: Report
 
-    def record(self, components: list[_Component], keys: tuple, info: dict) -> CurveRecord | None:
+    def record(self, components: list[_Component], keys: Keys, info: dict[str, Any]) -> CurveRecord | None:
         if all(c.spline is not None for c in components):
             return _record_from_splines(components, keys, info, self.rate, self.report)
         if all(c.samples is not None for c in components):
@@ -980,15 +1001,16 @@ class _Reading:
         self.report(components[0].attribute_path, "the components mix splines and time samples; not converted")
         return None
 
-    def sampled(self, components: list[_Component], keys: tuple, info: dict) -> CurveRecord | None:
+    def sampled(self, components: list[_Component], keys: Keys, info: dict[str, Any]) -> CurveRecord | None:
         """A `step` or `linear` curve through the samples (per the stage's interpolation),
         exactly, in seconds; with a fit tolerance, through as few of them as stay within it."""
         where = components[0].attribute_path
-        codes = components[0].samples[0]
-        if any(c.samples[0] != codes for c in components):
+        samples = [c.samples for c in components if c.samples is not None]
+        codes = samples[0][0]
+        if len(samples) != len(components) or any(s[0] != codes for s in samples):
             self.report(where, "the components' samples are at different times; one Targetware curve can't hold them; not converted")
             return None
-        rows = [[v for c in components for v in c.samples[1][i]] for i in range(len(codes))]
+        rows = [[v for s in samples for v in s[1][i]] for i in range(len(codes))]
         xs = [seconds(code, self.rate) for code in codes]
         if len(set(xs)) != len(xs):
             self.report(where, "samples closer than the time resolution; not converted")
@@ -1025,7 +1047,7 @@ def fit_indices(xs: list[float], rows: list[list[float]], tolerance: float, step
     return sorted(keep)
 
 
-def _owning_root(roots: dict[str, _DocumentRoot], prim_path) -> _DocumentRoot | None:
+def _owning_root(roots: dict[str, _DocumentRoot], prim_path: Any) -> _DocumentRoot | None:
     for path in prim_path.GetPrefixes()[::-1]:
         root = roots.get(str(path))
         if root is not None:
@@ -1033,7 +1055,7 @@ def _owning_root(roots: dict[str, _DocumentRoot], prim_path) -> _DocumentRoot | 
     return None
 
 
-def _foreign_keys(attribute_path: str, below: str | None = None) -> tuple:
+def _foreign_keys(attribute_path: str, below: str | None = None) -> Keys:
     """The keys of a spline from another tool: its prim path's names and its attribute name,
     from the root prim `below` on when given."""
     prim_path, _, attribute = attribute_path.rpartition(".")
@@ -1058,7 +1080,7 @@ def _read_document(root: _DocumentRoot, reading: _Reading, use_stored: bool = Tr
         except ValueError as error:
             report(root.prim_path, f"the stored document can't be read ({error}); only the curves are converted")
     document = stored if stored is not None else Table()
-    found: list[tuple[int, CurveRecord]] = []
+    found: list[tuple[int, CurveRecord | None]] = []
     for path, components in root.curves.items():
         first = components[min(components)]
         try:
@@ -1104,7 +1126,7 @@ def _read_document(root: _DocumentRoot, reading: _Reading, use_stored: bool = Tr
     return document
 
 
-def _unchanged(stored: Table, keys: tuple, record: CurveRecord, scale: float, components) -> bool:
+def _unchanged(stored: Table, keys: Keys, record: CurveRecord, scale: float, components: dict[int, _Component]) -> bool:
     """Whether the splines are exactly what writing the stored curve gives."""
     old = get_path(stored, keys)
     if type(old) is not Table:
@@ -1143,7 +1165,7 @@ def _same_samples(record: CurveRecord, scale: float, components: dict[int, _Comp
     return True
 
 
-def _knot_row(knot) -> KnotRow:
+def _knot_row(knot: Any) -> KnotRow:
     return (
         knot.GetTime(),
         float(knot.GetValue()),
@@ -1155,11 +1177,11 @@ def _knot_row(knot) -> KnotRow:
     )
 
 
-def _spline_rows(spline) -> list[KnotRow]:
+def _spline_rows(spline: Any) -> list[KnotRow]:
     return [_knot_row(knot) for knot in spline.GetKnots().values()]
 
 
-def _extrapolation(extrapolation) -> tuple[str, float]:
+def _extrapolation(extrapolation: Any) -> tuple[str, float]:
     mode = extrapolation.mode.name[6:]  # ExtrapLoopReset -> LoopReset
     return (mode, float(extrapolation.slope) if mode == "Sloped" else 0.0)
 
@@ -1177,7 +1199,7 @@ def _end_slope(rows: list[KnotRow], side: str) -> float:
     return (b[1] - a[1]) / (b[0] - a[0])
 
 
-def _behaviour(side: str, extrapolation, rows: list[KnotRow], stored: str | None, where: str, report) -> str:
+def _behaviour(side: str, extrapolation: Any, rows: list[KnotRow], stored: str | None, where: str, report: Report) -> str:
     mode, slope = _extrapolation(extrapolation)
     loop = _BEHAVIOUR_OF_LOOP.get(mode)
     if loop is not None:
@@ -1204,7 +1226,7 @@ def _behaviour(side: str, extrapolation, rows: list[KnotRow], stored: str | None
     return "gradient"
 
 
-def _record_from_splines(components: list[_Component], keys: tuple, info: dict, scale: float, report) -> CurveRecord | None:
+def _record_from_splines(components: list[_Component], keys: Keys, info: dict[str, Any], scale: float, report: Report) -> CurveRecord | None:
     """The curve of one spline per component (knot times must agree)."""
     where = components[0].attribute_path
     per_component = []
@@ -1252,7 +1274,7 @@ def _record_from_splines(components: list[_Component], keys: tuple, info: dict, 
     )
 
 
-def _knots_of(component: _Component, report):
+def _knots_of(component: _Component, report: Report) -> tuple[list[KnotRow], Any, Any] | None:
     """(knot rows, pre extrapolation, post extrapolation) of a spline, with what Targetware
     has no word for reported: inner loops (baked into knots), dual values, value blocks.
     Hermite tangents come with their widths (a third of the segment): Bezier handles, exactly."""
@@ -1325,7 +1347,7 @@ class _UsdConverter(Converter):
             return table
 
     def write(self, table: Table, target: Path, options: Options) -> None:
-        extension = self.default_extension
+        extension = self.default_extension or ".usda"
         with _Quiet(options.source_name or str(target)):
             layer = build_layer(table, options, extension)
             # Sdf writes to a path: export next to nothing, then move the bytes in atomically
@@ -1347,7 +1369,7 @@ class UsdaConverter(_UsdConverter):
 
     def dumps(self, table: Table, options: Options) -> str:
         with _Quiet(options.source_name or "<output>"):
-            return build_layer(table, options, ".usda").ExportToString()
+            return str(build_layer(table, options, ".usda").ExportToString())
 
 
 class UsdcConverter(_UsdConverter):

@@ -106,7 +106,7 @@ class Option:
     direction: str = "write"
     #: argparse nargs (e.g. 2 for a range), None for a single value
     nargs: int | None = None
-    metavar: str | None = None
+    metavar: str | tuple[str, ...] | None = None
     #: a flag without a value (store_true)
     flag: bool = False
     #: may be given several times (the values make a list)
