@@ -11,25 +11,31 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, TextIO
 
 from . import EXIT_OK, UsageError
 from .common import print_diagnostics
 
+if TYPE_CHECKING:  # the registry is imported when the command runs, not for `--help` of others
+    from ..converter import Converter, Option
+    from ..diagnostics import Diagnostic
+
 STDIN = "-"
 
 
-def _converters():
+def _converters() -> list[Converter]:
     from ..converter import all_converters
 
     return all_converters()
 
 
-def _checked(convert):
+def _checked(convert: Callable[[str], Any]) -> Callable[[str], Any]:
     """An argparse `type` that shows the converter's own message for a bad value."""
 
-    def parse(text: str):
+    def parse(text: str) -> Any:
         try:
             return convert(text)
         except ValueError as error:
@@ -39,7 +45,7 @@ def _checked(convert):
     return parse
 
 
-def configure(parser) -> None:
+def configure(parser: argparse.ArgumentParser) -> None:
     converters = _converters()
     readers = [c.name for c in converters if c.can_read()]
     writers = [c.name for c in converters if c.can_write()]
@@ -49,11 +55,11 @@ def configure(parser) -> None:
     parser.add_argument("-o", "--output", metavar="OUT", help="output file, or folder for several inputs (default: standard output)")
     parser.add_argument("--force", action="store_true", help="overwrite outputs that exist")
     # each option once, in a group named after the formats that declare it ("usda, usdc options")
-    declared: dict[str, tuple[object, list[str]]] = {}
+    declared: dict[str, tuple[Option, list[str]]] = {}
     for converter in converters:
         for option in converter.options:
             declared.setdefault(option.name, (option, []))[1].append(converter.name)
-    groups: dict[str, object] = {}
+    groups: dict[str, Any] = {}
     for option, owners in declared.values():
         title = f"{', '.join(owners)} options"
         group = groups.get(title)
@@ -71,7 +77,7 @@ def configure(parser) -> None:
 @dataclass
 class Job:
     source: Path | None  # None: standard input
-    reader: object
+    reader: Converter
     target: Path | None  # None: standard output
 
     @property
@@ -87,7 +93,7 @@ def _head(path: Path) -> bytes:
         return b""
 
 
-def _reader_for(path: Path, args):
+def _reader_for(path: Path, args: argparse.Namespace) -> Converter:
     from ..converter import converter_for_path, get_converter
 
     if args.from_format:
@@ -97,7 +103,7 @@ def _reader_for(path: Path, args):
     return found or get_converter("targetware")
 
 
-def _folder_files(folder: Path, args) -> list[Path]:
+def _folder_files(folder: Path, args: argparse.Namespace) -> list[Path]:
     """The files in a folder (recursively, hidden ones left out) that some reader claims by
     their name, or all of them with --from."""
     from ..converter import converter_for_path
@@ -114,7 +120,7 @@ def _folder_files(folder: Path, args) -> list[Path]:
     return files
 
 
-def plan(args) -> tuple[list[Job], object]:
+def plan(args: argparse.Namespace) -> tuple[list[Job], Converter]:
     """The conversions to make, and the writer; UsageError for anything inconsistent."""
     from ..converter import converter_for_path, get_converter
 
@@ -125,9 +131,10 @@ def plan(args) -> tuple[list[Job], object]:
     if args.to:
         writer = get_converter(args.to)
     elif out is not None and not batch and not out_is_folder:
-        writer = converter_for_path(out, reading=False)
-        if writer is None:
+        found = converter_for_path(out, reading=False)
+        if found is None:
             raise UsageError(f"can't tell the output format from the name {out}; give --to FORMAT")
+        writer = found
     else:
         raise UsageError("give the output format with --to FORMAT")
     if batch:
@@ -146,10 +153,10 @@ def plan(args) -> tuple[list[Job], object]:
             continue
         path = Path(text)
         if path.is_dir():
-            found = _folder_files(path, args)
-            if not found:
+            files = _folder_files(path, args)
+            if not files:
                 raise UsageError(f"{path}: no file to convert in this folder")
-            sources.extend((f, path) for f in found)
+            sources.extend((f, path) for f in files)
         elif not path.exists():
             raise UsageError(f"{path}: no such file or folder")
         else:
@@ -159,7 +166,8 @@ def plan(args) -> tuple[list[Job], object]:
         reader = get_converter(args.from_format) if source is None else _reader_for(source, args)
         if not reader.can_read():
             raise UsageError(f"{reader.name} can't be read")
-        if batch:
+        target: Path | None
+        if batch and source is not None and out is not None:  # (standard input is never a batch)
             relative = source.relative_to(folder).parent if folder is not None else Path()
             target = out / relative / writer.output_name(source, reader)
         elif out is not None and out_is_folder:
@@ -198,7 +206,7 @@ class Progress:
 
     WIDTH = 24
 
-    def __init__(self, total: int, stream=None):
+    def __init__(self, total: int, stream: TextIO | None = None):
         self.stream = stream or sys.stderr
         self.total = total
         try:
@@ -223,7 +231,7 @@ class Progress:
             self._shown = 0
 
 
-def _option_values(args) -> dict:
+def _option_values(args: argparse.Namespace) -> dict[str, Any]:
     values = {}
     for converter in _converters():
         for option in converter.options:
@@ -231,7 +239,7 @@ def _option_values(args) -> dict:
     return values
 
 
-def convert_one(job: Job, writer, values: dict):
+def convert_one(job: Job, writer: Converter, values: dict[str, Any]) -> list[Diagnostic]:
     """Convert one file; returns the diagnostics (warnings) it gave. ConversionError on failure."""
     from ..converter import Options
 
@@ -250,7 +258,7 @@ def convert_one(job: Job, writer, values: dict):
     return options.diagnostics + write_options.diagnostics
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     from ..converter import ConversionError
 
     jobs, writer = plan(args)
