@@ -7,7 +7,7 @@ import json
 import re
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 from targetcurves.converter import ConversionError, Options
 from targetcurves.diagnostics import Diagnostic
@@ -85,7 +85,7 @@ def load_json(source: Path | bytes, options: Options) -> tuple[Any, str]:
         raise ConversionError([Diagnostic("TC001", f"invalid JSON: {error}", path=name)]) from None
 
 
-def _refuse_constant(name: str):
+def _refuse_constant(name: str) -> NoReturn:
     raise ValueError(f"`{name}` is not a JSON number")
 
 
@@ -101,6 +101,7 @@ def structure_error(options: Options, message: str, text: str | None = None, one
 _STEP = re.compile(r"\.([^.\[]*)|\[(-?[0-9]+)\]")
 _SPACE = re.compile(r"[ \t\n\r]*")
 _DECODER = json.JSONDecoder()
+_scanstring: Callable[[str, int], tuple[str, int]] = getattr(json.decoder, "scanstring")  # noqa: B009 (untyped in typeshed)
 
 
 def locate(text: str, path: str, one_based: bool = False) -> tuple[int, int] | None:
@@ -116,17 +117,17 @@ def locate(text: str, path: str, one_based: bool = False) -> tuple[int, int] | N
         steps.append(match.group(1) if match.group(1) is not None else int(match.group(2)))
         position = match.end()
     try:
-        offset = _SPACE.match(text, 0).end()
+        offset = _skip(text, 0)
         for step in steps:
             opener = text[offset]
+            found: int | None = None
             if opener == "{":
-                offset = _member(text, offset, step if type(step) is str else f"[{step}]")
+                found = _member(text, offset, step if type(step) is str else f"[{step}]")
             elif opener == "[" and type(step) is int:
-                offset = _element(text, offset, step - 1 if one_based else step)
-            else:
+                found = _element(text, offset, step - 1 if one_based else step)
+            if found is None:
                 return None
-            if offset is None:
-                return None
+            offset = found
     except (IndexError, ValueError):
         return None
     line = text.count("\n", 0, offset) + 1
@@ -134,12 +135,18 @@ def locate(text: str, path: str, one_based: bool = False) -> tuple[int, int] | N
     return line, column
 
 
+def _skip(text: str, offset: int) -> int:
+    """Past the white space at offset."""
+    match = _SPACE.match(text, offset)
+    return match.end() if match else offset
+
+
 def _member(text: str, offset: int, wanted: str) -> int | None:
-    offset = _SPACE.match(text, offset + 1).end()
+    offset = _skip(text, offset + 1)
     while text[offset] == '"':
-        key, offset = json.decoder.scanstring(text, offset + 1)
-        offset = _SPACE.match(text, offset).end() + 1  # past the colon
-        offset = _SPACE.match(text, offset).end()
+        key, offset = _scanstring(text, offset + 1)
+        offset = _skip(text, offset) + 1  # past the colon
+        offset = _skip(text, offset)
         if key == wanted:
             return offset
         offset = _next(text, offset)
@@ -147,7 +154,7 @@ def _member(text: str, offset: int, wanted: str) -> int | None:
 
 
 def _element(text: str, offset: int, index: int) -> int | None:
-    offset = _SPACE.match(text, offset + 1).end()
+    offset = _skip(text, offset + 1)
     for _ in range(index):
         if text[offset] == "]":
             return None
@@ -158,13 +165,13 @@ def _element(text: str, offset: int, index: int) -> int | None:
 def _next(text: str, offset: int) -> int:
     """Past the value at offset and its comma: the next member or element (or the closer)."""
     _, offset = _DECODER.raw_decode(text, offset)
-    offset = _SPACE.match(text, offset).end()
+    offset = _skip(text, offset)
     if text[offset] == ",":
-        offset = _SPACE.match(text, offset + 1).end()
+        offset = _skip(text, offset + 1)
     return offset
 
 
-def read_json_document(source: Path | bytes, options: Options, convert: Callable[[Any], Any], one_based: bool = False):
+def read_json_document(source: Path | bytes, options: Options, convert: Callable[[Any], Any], one_based: bool = False) -> Any:
     """Load JSON and convert it with `convert(value)`, which raises ValueError("$.path: ...")."""
     value, text = load_json(source, options)
     try:
