@@ -14,6 +14,8 @@ from targetcurves.curves import CurveRecord, find_curve_tables, format_path, par
 from targetcurves.model import Table
 
 CANONICAL_KEYS = {"pre": "pre_behaviour", "post": "post_behaviour"}
+#: a curve's keys (targetcurves.curves.parse_path)
+Keys = tuple[int | str, ...]
 
 
 def curve_records(table: Table) -> list[CurveRecord]:
@@ -34,7 +36,7 @@ def curve_records(table: Table) -> list[CurveRecord]:
     return records
 
 
-def keys_of(record: CurveRecord) -> tuple:
+def keys_of(record: CurveRecord) -> Keys:
     """The keys of a record's dotted path."""
     return parse_path(record.path)
 
@@ -42,18 +44,18 @@ def keys_of(record: CurveRecord) -> tuple:
 def point_methods(record: CurveRecord) -> list[str]:
     """The method of every point (n entries; the last point's is never used)."""
     if isinstance(record.interpolation, str):
-        return [record.interpolation] * len(record.input)
+        return [record.interpolation] * len(record.input or ())
     return list(record.interpolation)
 
 
 def make_record(
-    keys: tuple,
-    inputs: list,
-    rows: list[list],
+    keys: Keys,
+    inputs: list[Any],
+    rows: list[list[Any]],
     scalar: bool,
     methods: list[str],
-    in_tangent: list | None,
-    out_tangent: list | None,
+    in_tangent: list[Any] | None,
+    out_tangent: list[Any] | None,
     pre: str,
     post: str,
     pre_key: str | None = None,
@@ -82,8 +84,9 @@ def make_record(
 def curve_table(record: CurveRecord) -> Table:
     """The Targetware table of a record, keys in canonical order, tangents where it has them."""
     table = Table()
-    table._set("input", Table(list(record.input)))
-    table._set("output", Table(list(record.output) if record.is_scalar else [Table(list(r)) for r in record.output]))
+    inputs, outputs = record.input or [], record.output or []
+    table._set("input", Table(list(inputs)))
+    table._set("output", Table(list(outputs) if record.is_scalar else [Table(list(r)) for r in outputs]))
     for key in ("in_tangent", "out_tangent"):
         rows = getattr(record, key)
         if rows is not None:
@@ -101,7 +104,7 @@ def check_record(record: CurveRecord) -> list[str]:
     return [d.message for d in checked.errors]
 
 
-def get_path(table: Table, keys: tuple) -> Any:
+def get_path(table: Table, keys: Keys) -> Any:
     value: Any = table
     for key in keys:
         if type(value) is not Table:
@@ -110,7 +113,7 @@ def get_path(table: Table, keys: tuple) -> Any:
     return value
 
 
-def set_path(document: Table, keys: tuple, value: Any) -> None:
+def set_path(document: Table, keys: Keys, value: Any) -> None:
     """Put `value` at `keys` in `document`, making the tables on the way (replacing any
     non-table in the way)."""
     table = document

@@ -16,7 +16,7 @@ from targetcurves.curves import CurveRecord
 from targetcurves.fileio import write_atomic
 from targetcurves.model import Table
 
-from .curvedata import check_record, curve_records, curve_table, keys_of, make_record, set_path
+from .curvedata import Keys, check_record, curve_records, curve_table, keys_of, make_record, set_path
 from .jsoninput import MAX_JSON_DEPTH, read_json_document
 
 FORMAT = "targetcurves-curves"
@@ -27,14 +27,15 @@ MAX_KEYS = MAX_JSON_DEPTH - 2
 _NUMBER_ARRAY = re.compile(r"\[\s+((?:-?[0-9][0-9.eE+-]*,?\s+)*-?[0-9][0-9.eE+-]*)\s+\]")
 
 
-def schema() -> dict:
+def schema() -> dict[str, Any]:
     """The JSON Schema of the curves JSON (draft 2020-12)."""
     from importlib.resources import files
 
-    return json.loads(files("targetcurves").joinpath("schemas", "curves.schema.json").read_text("utf-8"))
+    value: dict[str, Any] = json.loads(files("targetcurves").joinpath("schemas", "curves.schema.json").read_text("utf-8"))
+    return value
 
 
-def _span(table: Table) -> dict | None:
+def _span(table: Table) -> dict[str, Any] | None:
     span = table.span
     if span is None or span.path is None:
         return None
@@ -47,13 +48,15 @@ def _span(table: Table) -> dict | None:
     }
 
 
-def _floats(rows: list) -> list[list[float]]:
+def _floats(rows: list[Any] | None) -> list[list[float]]:
+    if rows is None:
+        raise ValueError("a curve without its rows")
     return [[float(v) for v in row] for row in rows]
 
 
-def curve_json(record: CurveRecord) -> dict:
+def curve_json(record: CurveRecord) -> dict[str, Any]:
     """The curves JSON object of one curve."""
-    xs = [float(x) for x in record.input]
+    xs = [float(x) for x in record.input or ()]
     rows = _floats(record.outputs)
     at_points = [[c for y in row for c in (x, y)] for x, row in zip(xs, rows, strict=True)]
     has_tangents = record.in_tangent is not None
@@ -74,7 +77,7 @@ def curve_json(record: CurveRecord) -> dict:
     }
 
 
-def curves_document(table: Table, source: str | None) -> dict:
+def curves_document(table: Table, source: str | None) -> dict[str, Any]:
     return {
         "format": FORMAT,
         "version": VERSION,
@@ -96,7 +99,7 @@ def _number_rows(value: Any, where: str, width: int | None) -> list[list[float]]
     rows = []
     for i, row in enumerate(value):
         at = f"{where}[{i}]"
-        _expect(isinstance(row, list) and row, at, "expected a non-empty array of numbers")
+        _expect(isinstance(row, list) and bool(row), at, "expected a non-empty array of numbers")
         for j, item in enumerate(row):
             _expect(type(item) in (int, float), f"{at}[{j}]", "expected a number")
         _expect(width is None or len(row) == width, at, f"expected {width} numbers, got {len(row)}")
@@ -115,7 +118,7 @@ def record_from_json(obj: Any, where: str) -> CurveRecord:
     for i, key in enumerate(keys):
         _expect(type(key) in (int, str), f"{where}.keys[{i}]", "expected a string or an integer")
     xs = obj["input"]
-    _expect(isinstance(xs, list) and xs, f"{where}.input", "expected a non-empty array of numbers")
+    _expect(isinstance(xs, list) and bool(xs), f"{where}.input", "expected a non-empty array of numbers")
     for i, x in enumerate(xs):
         _expect(type(x) in (int, float), f"{where}.input[{i}]", "expected a number")
     ys = _number_rows(obj["output"], f"{where}.output", None)
@@ -165,8 +168,8 @@ def table_from_curves_json(value: Any) -> Table:
     curves = value.get("curves")
     _expect(isinstance(curves, list), "$.curves", "expected an array of curves")
     document = Table()
-    seen: dict[tuple, int] = {}
-    prefixes: dict[tuple, int] = {}
+    seen: dict[Keys, int] = {}
+    prefixes: dict[Keys, int] = {}
     for i, obj in enumerate(curves):
         where = f"$.curves[{i}]"
         record = record_from_json(obj, where)
@@ -195,7 +198,8 @@ class CurvesJsonConverter(Converter):
         return f'"format": "{FORMAT}"'.encode() in head or f'"format":"{FORMAT}"'.encode() in head
 
     def read(self, source: Path | bytes, options: Options) -> Table:
-        return read_json_document(source, options, table_from_curves_json)
+        table: Table = read_json_document(source, options, table_from_curves_json)
+        return table
 
     def dumps(self, table: Table, options: Options) -> str:
         document = curves_document(table, options.source_name)

@@ -21,7 +21,8 @@ class DocumentJsonConverter(Converter):
         from targetcurves.jsonform import from_json_value
 
         # its error paths name Targetware keys: array positions from 1
-        return read_json_document(source, options, from_json_value, one_based=True)
+        table: Table = read_json_document(source, options, from_json_value, one_based=True)
+        return table
 
     def dumps(self, table: Table, options: Options) -> str:
         from targetcurves.jsonform import dumps
