@@ -139,9 +139,8 @@ def _old_python() -> Path:
             env={**os.environ, "TARGETCURVES_USD_OLD": str(OLD_USD)},
         )
         if run.returncode != 0 or not python.exists():
-            missing(
-                f"usd-core 24.3 could not be installed in {OLD_USD} (.ci/usd-old.sh): {run.stdout.strip()} {run.stderr.strip()[-300:]}"
-            )
+            reason = f"{run.stdout.strip()} {run.stderr.strip()[-300:]}"
+            missing(f"usd-core 24.3 could not be installed in {OLD_USD} (.ci/usd-old.sh): {reason}")
     return python
 
 

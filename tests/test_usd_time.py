@@ -135,7 +135,8 @@ def test_loops_evaluate_at_every_frame_of_a_shot_even_on_their_boundaries(tmp_pa
     # codes, and Ts fails evaluating a loop boundary of an inexact period (2.4000000000000004)
     from targetcurves.curves import find_curves
 
-    rotation = '{ input = { 0, 0.1 }, output = { 0, 360 }, pre_behaviour = "cycle_relative", post_behaviour = "cycle_relative" }'
+    loops = 'pre_behaviour = "cycle_relative", post_behaviour = "cycle_relative"'
+    rotation = f"{{ input = {{ 0, 0.1 }}, output = {{ 0, 360 }}, {loops} }}"
     source = loads(f'parts = {{ {{ name = "propeller", rotation = {rotation} }} }}\n')
     layer = tmp_path / "prop.usda"
     write(source, layer, fps=24.0)

@@ -119,7 +119,13 @@ def test_names_that_are_schema_attributes_dont_clash(tmp_path):
 
 
 def test_utf8_names_stay_and_named_elements_name_their_prim(tmp_path):
-    text = '"größe" = { input = { 0, 1 }, output = { 0, 1 } }\n"名前" = { input = { 0, 1 }, output = { 0, 1 } }\n"muzzle flash" = { input = { 0 }, output = { 1 } }\nparts = { { name = "propeller", spin = { input = { 0, 1 }, output = { 0, 360 } } }, { name = "rotor", spin = { input = { 0, 1 }, output = { 0, 90 } } } }\n'
+    text = (
+        '"größe" = { input = { 0, 1 }, output = { 0, 1 } }\n'
+        '"名前" = { input = { 0, 1 }, output = { 0, 1 } }\n'
+        '"muzzle flash" = { input = { 0 }, output = { 1 } }\n'
+        'parts = { { name = "propeller", spin = { input = { 0, 1 }, output = { 0, 360 } } },'
+        ' { name = "rotor", spin = { input = { 0, 1 }, output = { 0, 90 } } } }\n'
+    )
     path = tmp_path / "names.usda"
     document = loads(text)
     write(document, path)
