@@ -258,18 +258,44 @@ def test_the_fit_stays_within_the_tolerance_and_says_how_many_knots_remain(tmp_p
         assert any(f"{len(record.input)} of {len(codes)} samples kept" in d.message for d in options.diagnostics)
 
 
-@settings(max_examples=30, deadline=None)
-@given(values=st.lists(st.floats(-1e6, 1e6), min_size=3, max_size=60), tolerance=st.floats(0, 10))
-def test_the_fit_property(values, tolerance):
-    from targetcurves.converters.usd import fit_indices
+def _fitted_curve(xs, rows, tolerance, step):
+    from targetcurves.converters.curvedata import make_record
+    from targetcurves.converters.usd import fit_bezier, fit_held
 
-    xs = [float(i) for i in range(len(values))]
-    kept = fit_indices(xs, [[v] for v in values], tolerance)
-    assert kept[0] == 0 and kept[-1] == len(values) - 1
-    interpolated = np.interp(xs, [xs[i] for i in kept], [values[i] for i in kept])
-    assert np.max(np.abs(interpolated - np.asarray(values))) <= tolerance * (1 + 1e-9) + 1e-9 * max(
-        1.0, max(map(abs, values))
+    if step:
+        kept, method, tin, tout = fit_held(rows, tolerance), "step", None, None
+    else:
+        fit = fit_bezier(xs, rows, tolerance)
+        kept, method = fit.kept, "bezier"
+        tin, tout = fit.tangents(xs, rows)
+    knots = [xs[i] for i in kept]
+    record = make_record(
+        ("c",), knots, [rows[i] for i in kept], False, [method] * len(knots), tin, tout, "constant", "constant"
     )
+    return kept, record.to_curve()
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    values=st.lists(st.lists(st.floats(-1e6, 1e6), min_size=2, max_size=2), min_size=3, max_size=80),
+    tolerance=st.floats(0, 10),
+    step=st.booleans(),
+)
+def test_the_fit_stays_within_the_tolerance_of_every_sample(values, tolerance, step):
+    xs = [i / 24 for i in range(len(values))]
+    kept, curve = _fitted_curve(xs, values, tolerance, step)
+    assert kept[0] == 0 and kept[-1] == len(values) - 1
+    got = np.asarray(curve(np.asarray(xs)), dtype=float)
+    scale = max(1.0, float(np.max(np.abs(values))))
+    assert np.max(np.abs(got - np.asarray(values))) <= tolerance + 1e-9 * scale
+
+
+def test_a_smooth_motion_needs_few_bezier_knots():
+    xs = [i / 24 for i in range(241)]
+    rows = [[np.sin(x * 2), np.cos(x * 3)] for x in xs]
+    kept, curve = _fitted_curve(xs, rows, 1e-3, False)
+    assert len(kept) <= 30  # linear segments would need nearly every sample (h <= 0.03 s here)
+    assert np.max(np.abs(np.asarray(curve(np.asarray(xs))) - np.asarray(rows))) <= 1e-3
 
 
 def test_animation_that_gives_no_curve_is_an_error_with_exit_1(tmp_path, capsys):
