@@ -1381,6 +1381,60 @@ def _knots_of(component: _Component, report: Report) -> tuple[list[KnotRow], Any
     return rows, spline.GetPreExtrapolation(), spline.GetPostExtrapolation()
 
 
+#: seconds a crate file may take to read in the checking process
+CRATE_CHECK_SECONDS = 120.0
+_checker: Any = None
+
+
+def _read_whole_layer(path: str) -> None:
+    """In the checking process: read every value of the layer (crate values unpack lazily),
+    saying nothing (the reading itself, in the parent, reports USD's messages)."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 1)
+    os.dup2(devnull, 2)
+    from pxr import Sdf
+
+    layer = Sdf.Layer.OpenAsAnonymous(path)
+    if layer is not None:
+        layer.ExportToString()
+
+
+def crate_crashes(path: str) -> str | None:
+    """Why reading the crate file at `path` would crash this process, or None. usd-core's crate
+    reader can crash (SIGSEGV) on a damaged file (about 1 in 400 byte-flipped copies of ours):
+    a crate file is read whole in a child process first, forked from a server started once with
+    pxr loaded (multiprocessing's forkserver), so the check costs a fork, not a Python start.
+    Text layers and files that are not crates are not checked."""
+    import multiprocessing
+    import signal
+
+    global _checker
+    try:
+        with open(path, "rb") as handle:
+            if handle.read(8) != b"PXR-USDC":
+                return None
+    except OSError:
+        return None
+    if _checker is None:
+        _checker = multiprocessing.get_context("forkserver")
+        _checker.set_forkserver_preload(["pxr.Sdf", "pxr.Ts"])
+    child = _checker.Process(target=_read_whole_layer, args=(path,), daemon=True)
+    child.start()
+    child.join(CRATE_CHECK_SECONDS)
+    if child.is_alive():
+        child.kill()
+        child.join()
+        return f"usd-core did not finish reading this crate file in {CRATE_CHECK_SECONDS:g} s: it is damaged"
+    code = child.exitcode
+    if code is not None and code < 0:
+        try:
+            reason = signal.Signals(-code).name
+        except ValueError:
+            reason = f"signal {-code}"
+        return f"usd-core crashes ({reason}) reading this crate file: it is damaged"
+    return None
+
+
 def _rename(diagnostics: list[Diagnostic], path: str, name: str) -> None:
     """Messages name the input as the user gave it, never a temporary copy."""
     if path != name:
@@ -1411,6 +1465,9 @@ class _UsdConverter(Converter):
             if isinstance(source, bytes):  # standard input: USD opens files by name
                 path = os.path.join(folder, "input" + (".usdc" if source.startswith(b"PXR-USDC") else ".usda"))
                 Path(path).write_bytes(source)
+            crashed = crate_crashes(path)
+            if crashed:
+                raise ConversionError([Diagnostic("TC001", f"not a USD file USD can open: {crashed}", path=name)])
             try:
                 # reading a crate file authors its splines' knots: keep the handles as they are stored
                 with Ts.AntiRegressionAuthoringSelector(Ts.AntiRegressionNone):

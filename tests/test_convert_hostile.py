@@ -40,6 +40,8 @@ EXPECTED = {
     "empty.usdc": (2, "TC001"),
     "garbage.usdc": (2, "Sdf crate file corrupt"),
     "truncated.usdc": (2, "possibly truncated"),
+    # a byte-flipped copy of the example that crashes usd-core 26.11's crate reader (SIGSEGV)
+    "segfault.usdc": (2, "usd-core crashes (SIGSEGV) reading this crate file: it is damaged"),
 }
 
 
