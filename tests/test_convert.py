@@ -267,3 +267,25 @@ def test_curve_and_curves_files_are_targetware_and_found_in_folders(tmp_path):
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["a.curve.json", "b.curves.json"]
     assert main(["convert", str(tmp_path / "out" / "a.curve.json"), "--to", "targetware", "-o", str(tmp_path / "back") + "/"]) == 0
     assert (tmp_path / "back" / "a.curve").read_text().startswith("c =")
+
+
+@pytest.mark.parametrize("kind", ["fifo", "device"])
+def test_fifos_and_devices_are_tc902_never_a_hang(tmp_path, capsys, kind):
+    import os
+
+    if kind == "fifo":
+        source = tmp_path / "pipe.graphics"
+        os.mkfifo(source)
+        argv = ["convert", str(source), "--to", "json"]
+    else:
+        source = Path("/dev/zero")
+        argv = ["convert", str(source), "--from", "json", "--to", "targetware"]
+    assert main(argv) == 2
+    captured = capsys.readouterr()
+    assert "TC902" in captured.out + captured.err and "not a regular file" in captured.out + captured.err
+    folder = tmp_path / "assets"
+    folder.mkdir()
+    (folder / "a.graphics").write_text(CURVE)
+    os.mkfifo(folder / "b.graphics")
+    assert main(["convert", str(folder), "--to", "json", "-o", str(tmp_path / "out")]) == 2
+    assert (tmp_path / "out" / "a.graphics.json").is_file()  # the rest is converted

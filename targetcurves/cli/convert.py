@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import stat
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -85,7 +86,16 @@ class Job:
         return str(self.source) if self.source is not None else "<stdin>"
 
 
+def _is_regular(path: Path) -> bool:
+    try:
+        return stat.S_ISREG(path.stat().st_mode)
+    except OSError:
+        return False
+
+
 def _head(path: Path) -> bytes:
+    if not _is_regular(path):  # a FIFO would block here, a device never end
+        return b""
     try:
         with open(path, "rb") as handle:
             return handle.read(512)
@@ -241,9 +251,13 @@ def _option_values(args: argparse.Namespace) -> dict[str, Any]:
 
 def convert_one(job: Job, writer: Converter, values: dict[str, Any]) -> list[Diagnostic]:
     """Convert one file; returns the diagnostics (warnings) it gave. ConversionError on failure."""
-    from ..converter import Options
+    from ..converter import ConversionError, Options
+    from ..diagnostics import Diagnostic
 
     options = Options(values, source_name=job.name)
+    if job.source is not None and job.source.exists() and not _is_regular(job.source):
+        message = "cannot read the file: not a regular file (a FIFO, device or socket); nothing was read"
+        raise ConversionError([Diagnostic("TC902", message, path=job.name)])
     source = job.source if job.source is not None else sys.stdin.buffer.read()
     table = job.reader.read(source, options)
     write_options = Options(values, source_name=job.name)
