@@ -120,10 +120,29 @@ def _tolerance(text: str) -> float:
     return value
 
 
+#: Maya-USD's names for the same (`-animationType curves|timesamples`)
+_ANIMATION_ALIASES = {"curves": "splines", "timesamples": "samples"}
+
+
 def _animation(text: str) -> str:
+    text = _ANIMATION_ALIASES.get(text, text)
     if text not in ANIMATION_MODES:
         raise ValueError(f"expected one of {', '.join(ANIMATION_MODES)}, got {text!r}")
     return text
+
+
+def _frames(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value) or abs(value) > 1e12:
+        raise ValueError(f"expected a finite frame number, got {text}")
+    return value
+
+
+def _stride(text: str) -> float:
+    value = float(text)
+    if not (math.isfinite(value) and 1 / MAX_RATE <= value <= 1e6):
+        raise ValueError(f"expected a stride from {1 / MAX_RATE:g} to 1e6 frames, got {text}")
+    return value
 
 
 def _axis(text: str) -> str:
@@ -145,6 +164,8 @@ OPTIONS = (
     Option("animation", "splines (Ts splines, default), samples (time samples at every frame: any USD reads them) or both (a variant set `animation`: splines selected, samples beside)", _animation, None, metavar="MODE"),
     Option("bake", "samples per second for samples/both (default: FPS, one per frame); given alone it means --animation both", _rate, None, metavar="RATE"),
     Option("bake_range", "the range to sample, in seconds of curve input (default: each curve's own range)", _seconds, None, nargs=2, metavar=("A", "B")),
+    Option("frame_stride", "as Maya-USD's frameStride: a sample every N frames (0.5: two per frame); instead of --bake", _stride, None, metavar="N"),
+    Option("frame_range", "as Maya-USD's frameRange: the range to sample in frames (at --fps); instead of --bake-range", _frames, None, nargs=2, metavar=("START", "END")),
     Option("untimed", "a curve whose input is not time (glob over curve paths, repeatable): converted alike, but not counted in the stage's start/endTimeCode", str, None, repeat=True, metavar="PATTERN"),
     Option("meters_per_unit", "the layer's metersPerUnit (default 1)", _positive, None, metavar="M"),
     Option("up_axis", "the layer's upAxis, Y or Z (default Y)", _axis, None, metavar="AXIS"),
@@ -447,8 +468,9 @@ class _Placed:
 def _animation_mode(options: Options) -> str:
     mode = options.get("animation")
     if mode is None:
-        # --bake alone: the splines and samples beside them, as --bake always wrote
-        mode = "both" if options.get("bake") else "splines"
+        # a sampling option alone: the splines and samples beside them, as --bake always wrote
+        sampling = options.get("bake") or options.get("frame_stride") or options.get("frame_range")
+        mode = "both" if sampling else "splines"
     return str(mode)
 
 
@@ -501,8 +523,14 @@ def _build_layer(table: Table, options: Options, extension: str) -> Any:
 
     fps = frame_rate(options) or DEFAULT_FPS
     mode = _animation_mode(options)
-    rate = options.get("bake") or fps
+    stride = options.get("frame_stride")
+    rate = options.get("bake") or (fps / stride if stride else fps)
     window = options.get("bake_range")
+    frames = options.get("frame_range")
+    if window is None and frames is not None:
+        window = [frames[0] / fps, frames[1] / fps]
+    if rate > MAX_RATE:
+        raise ConversionError([Diagnostic(USD_TOO_MANY_SAMPLES, f"{rate:g} samples per second; at most {MAX_RATE:g}", path=options.source_name)])
     source = options.source_name
     records = curve_records(table)
     placed = _place(records, table, list(options.get("untimed") or []))

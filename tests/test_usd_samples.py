@@ -313,3 +313,17 @@ def test_animation_that_gives_no_curve_is_an_error_with_exit_1(tmp_path, capsys)
     text = captured.out + captured.err
     assert "/World.caption" in text and "TC806" in text
     assert not (tmp_path / "out.json").exists()
+
+
+def test_maya_usd_names_frame_stride_and_frame_range(tmp_path):
+    source = tmp_path / "s.graphics"
+    source.write_text("spin = { input = { 0, 1 }, output = { 0, 10 } }\n")
+    out = tmp_path / "s.usda"
+    argv = ["convert", str(source), "-o", str(out), "--fps", "10", "--animation", "timesamples"]
+    assert main([*argv, "--frame-stride", "5", "--frame-range", "-10", "20"]) == 0
+    stage = Usd.Stage.Open(str(out))
+    attribute = stage.GetDefaultPrim().GetAttribute("targetcurves:spin")
+    assert attribute.GetTimeSamples() == [-10.0, -5.0, 0.0, 5.0, 10.0, 15.0, 20.0]
+    assert not attribute.HasSpline()
+    assert main(["convert", str(source), "-o", str(tmp_path / "c.usda"), "--animation", "curves"]) == 0
+    assert ".spline" in (tmp_path / "c.usda").read_text()
