@@ -27,7 +27,7 @@ import importlib
 import json
 import sys
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from typing import Any, ClassVar
@@ -60,7 +60,6 @@ class ManifestEntry:
     write: bool = True
     description: str = ""
     builtin: bool = True
-    fields: dict[str, Any] = field(default_factory=dict, compare=False)
 
 
 def read_manifest(text: str) -> list[ManifestEntry]:
