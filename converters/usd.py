@@ -22,6 +22,7 @@ usd-core is imported only when a USD file is read or written.
 from __future__ import annotations
 
 import fnmatch
+import functools
 import io
 import json
 import math
@@ -29,6 +30,7 @@ import os
 import re
 import sys
 import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from decimal import Decimal, InvalidOperation
 from pathlib import Path
@@ -118,10 +120,29 @@ def _tolerance(text: str) -> float:
     return value
 
 
+#: Maya-USD's names for the same (`-animationType curves|timesamples`)
+_ANIMATION_ALIASES = {"curves": "splines", "timesamples": "samples"}
+
+
 def _animation(text: str) -> str:
+    text = _ANIMATION_ALIASES.get(text, text)
     if text not in ANIMATION_MODES:
         raise ValueError(f"expected one of {', '.join(ANIMATION_MODES)}, got {text!r}")
     return text
+
+
+def _frames(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value) or abs(value) > 1e12:
+        raise ValueError(f"expected a finite frame number, got {text}")
+    return value
+
+
+def _stride(text: str) -> float:
+    value = float(text)
+    if not (math.isfinite(value) and 1 / MAX_RATE <= value <= 1e6):
+        raise ValueError(f"expected a stride from {1 / MAX_RATE:g} to 1e6 frames, got {text}")
+    return value
 
 
 def _axis(text: str) -> str:
@@ -143,6 +164,8 @@ OPTIONS = (
     Option("animation", "splines (Ts splines, default), samples (time samples at every frame: any USD reads them) or both (a variant set `animation`: splines selected, samples beside)", _animation, None, metavar="MODE"),
     Option("bake", "samples per second for samples/both (default: FPS, one per frame); given alone it means --animation both", _rate, None, metavar="RATE"),
     Option("bake_range", "the range to sample, in seconds of curve input (default: each curve's own range)", _seconds, None, nargs=2, metavar=("A", "B")),
+    Option("frame_stride", "as Maya-USD's frameStride: a sample every N frames (0.5: two per frame); instead of --bake", _stride, None, metavar="N"),
+    Option("frame_range", "as Maya-USD's frameRange: the range to sample in frames (at --fps); instead of --bake-range", _frames, None, nargs=2, metavar=("START", "END")),
     Option("untimed", "a curve whose input is not time (glob over curve paths, repeatable): converted alike, but not counted in the stage's start/endTimeCode", str, None, repeat=True, metavar="PATTERN"),
     Option("meters_per_unit", "the layer's metersPerUnit (default 1)", _positive, None, metavar="M"),
     Option("up_axis", "the layer's upAxis, Y or Z (default Y)", _axis, None, metavar="AXIS"),
@@ -156,12 +179,15 @@ OPTIONS = (
 def frame_rate(options: Options) -> float | None:
     """--fps, or its former name --time-scale; None when neither is given."""
     value = options.get("fps")
-    return options.get("time_scale") if value is None else value
+    if value is None:
+        value = options.get("time_scale")
+    return None if value is None else float(value)
 
 
 # ---- names ----------------------------------------------------------------------------------
 
 
+@functools.lru_cache(maxsize=4096)
 def _is_identifier(text: str) -> bool:
     """USD's own rule (Sdf.Path.IsValidIdentifier: UTF-8, XID_Start or `_` then XID_Continue),
     by USD's Unicode tables, which can be newer than Python's."""
@@ -175,6 +201,8 @@ def identifier(key: int | str) -> str:
     characters become `_`, and a name that can't start an identifier gets a leading `_`."""
     if type(key) is int:
         return f"_{key}" if key >= 0 else f"_m{-key}"
+    if type(key) is not str:
+        raise TypeError(f"a key is a string or an integer, not {type(key).__name__}")
     if _is_identifier(key):
         return key
     name = "".join(c if _is_identifier("_" + c) else "_" for c in key)
@@ -183,7 +211,7 @@ def identifier(key: int | str) -> str:
     return name
 
 
-def name_parts(keys: tuple, element_names: dict[tuple, str] | None = None) -> list[tuple[str, int]]:
+def name_parts(keys: Keys, element_names: dict[Keys, str] | None = None) -> list[tuple[str, int]]:
     """The names of a key path, each with the number of keys it stands for so far: an array
     position joins the name before it (`parts_3`, or `parts_propeller` when the element has a
     unique `name`, given in `element_names` by its keys); one at the top of the document is
@@ -199,11 +227,11 @@ def name_parts(keys: tuple, element_names: dict[tuple, str] | None = None) -> li
     return names
 
 
-def element_names(document: Table, key_paths: list[tuple]) -> dict[tuple, str]:
+def element_names(document: Table, key_paths: list[Keys]) -> dict[Keys, str]:
     """For every array element on the way to a curve: its `name` field, where the array's
     elements all have distinct string names."""
-    out: dict[tuple, str] = {}
-    arrays: set[tuple] = {keys[:end] for keys in key_paths for end, key in enumerate(keys) if type(key) is int}
+    out: dict[Keys, str] = {}
+    arrays: set[Keys] = {keys[:end] for keys in key_paths for end, key in enumerate(keys) if type(key) is int}
     for parent_keys in arrays:
         parent = get_path(document, parent_keys) if parent_keys else document
         if type(parent) is not Table:
@@ -244,6 +272,13 @@ class _Names:
         return name
 
 
+def _points(record: CurveRecord) -> tuple[list[Any], list[Any]]:
+    """The inputs and outputs of a usable record (read_curve fills both)."""
+    if record.input is None or record.output is None:
+        raise ValueError(f"curve `{record.path}` has no points to convert")
+    return record.input, record.output
+
+
 # ---- time ----------------------------------------------------------------------------------
 
 
@@ -257,6 +292,8 @@ def time_code(x: float, fps: float) -> float:
     an ulp of the true product; the short one keeps loop periods exact in Ts, which fails a
     verification evaluating a loop boundary of an inexact period (Ts 26.11)."""
     product = x * fps
+    if len(repr(product)) < 16:
+        return product  # already short: nothing shorter is within an ulp
     try:
         decimal = float(Decimal(repr(float(x))) * Decimal(repr(float(fps))))
     except (InvalidOperation, ValueError):
@@ -267,6 +304,8 @@ def time_code(x: float, fps: float) -> float:
 def seconds(code: float, fps: float) -> float:
     """The input of a time code, the inverse of time_code: 2.4 at 24 fps is 0.1 again."""
     quotient = code / fps
+    if code.is_integer() and fps.is_integer() or len(repr(quotient)) < 16:
+        return quotient  # a whole frame: the float quotient is the correctly rounded one
     try:
         decimal = float(Decimal(repr(float(code))) / Decimal(repr(float(fps))))
     except (InvalidOperation, ValueError, ZeroDivisionError):
@@ -276,8 +315,12 @@ def seconds(code: float, fps: float) -> float:
 
 # ---- curves to knots ------------------------------------------------------------------------
 
+#: a curve's keys (targetcurves.curves.parse_path)
+Keys = tuple[int | str, ...]
+#: report(attribute path, message): a warning naming the attribute
+Report = Callable[[str, str], None]
 #: (time, value, method, pre width, pre slope, post width, post slope), widths in time codes
-KnotRow = tuple
+KnotRow = tuple[float, float, str, float, float, float, float]
 
 
 def knot_rows(record: CurveRecord, d: int, scale: float, problems: list[str] | None = None) -> list[KnotRow]:
@@ -285,9 +328,10 @@ def knot_rows(record: CurveRecord, d: int, scale: float, problems: list[str] | N
     uses are written (USD keeps no others: usda drops them). A handle behind its point
     collapses onto it (as evaluation does); a vertical handle (no width, some height) can't
     be a Ts tangent: it is written flat, and said in `problems`."""
-    xs, methods = record.input, point_methods(record)
-    ys = record.output if record.is_scalar else [row[d] for row in record.output]
-    tin, tout = record.in_tangent, record.out_tangent
+    xs, outputs = _points(record)
+    methods = point_methods(record)
+    ys = outputs if record.is_scalar else [row[d] for row in outputs]
+    tin, tout = record.in_tangent or [], record.out_tangent or []  # a Bezier segment has both
     last = len(xs) - 1
     hx_at, hy_at = 2 * d, 2 * d + 1
     rows: list[KnotRow] = []
@@ -334,7 +378,7 @@ def used_tangents_only(rows: list[KnotRow]) -> list[KnotRow]:
 
 def extrapolations(record: CurveRecord, d: int, scale: float) -> tuple[tuple[str, float], tuple[str, float]]:
     """(mode, slope) before and after the knots: docs/usd.md#the-spline-mapping."""
-    xs, ys = record.input, record.output
+    xs, ys = _points(record)
     out = []
     for side, behaviour in (("pre", record.pre), ("post", record.post)):
         if behaviour == "constant":
@@ -355,7 +399,7 @@ class _SplineMaker:
     """Ts splines from knot rows with little Python per knot: one `Ts.Knot` is reused (SetKnot
     copies it) through setters bound once, and the extrapolations without a slope are made once."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         from pxr import Ts
 
         self.Ts = Ts
@@ -372,7 +416,7 @@ class _SplineMaker:
         )
         self.fixed = {mode: Ts.Extrapolation(getattr(Ts, "Extrap" + mode)) for mode in ("Held", *_LOOPS.values())}
 
-    def __call__(self, rows: list[KnotRow], pre: tuple[str, float], post: tuple[str, float]):
+    def __call__(self, rows: list[KnotRow], pre: tuple[str, float], post: tuple[str, float]) -> Any:
         Ts, interp, knot = self.Ts, self.interp, self.knot
         set_time, set_value, set_interp, set_pre_w, set_pre_s, set_post_w, set_post_s = self.setters
         spline = Ts.Spline("double")
@@ -417,15 +461,16 @@ class _Placed:
     record: CurveRecord
     prim_parts: tuple[str, ...]
     name: str
-    info: dict
+    info: dict[str, Any]
     timed: bool
 
 
 def _animation_mode(options: Options) -> str:
     mode = options.get("animation")
     if mode is None:
-        # --bake alone: the splines and samples beside them, as --bake always wrote
-        mode = "both" if options.get("bake") else "splines"
+        # a sampling option alone: the splines and samples beside them, as --bake always wrote
+        sampling = options.get("bake") or options.get("frame_stride") or options.get("frame_range")
+        mode = "both" if sampling else "splines"
     return str(mode)
 
 
@@ -433,7 +478,7 @@ def _is_untimed(path: str, patterns: list[str]) -> bool:
     return any(fnmatch.fnmatchcase(path, pattern) for pattern in patterns)
 
 
-def build_layer(table: Table, options: Options, extension: str):
+def build_layer(table: Table, options: Options, extension: str) -> Any:
     """An anonymous Sdf layer with the curves of `table` (and the document, unless told not)."""
     # many small objects, no cycles: the collector's passes over a large document's tables
     # would cost more than the authoring
@@ -473,13 +518,19 @@ def _place(records: list[CurveRecord], table: Table, patterns: list[str]) -> lis
     return placed
 
 
-def _build_layer(table: Table, options: Options, extension: str):
+def _build_layer(table: Table, options: Options, extension: str) -> Any:
     from pxr import Sdf, Ts
 
     fps = frame_rate(options) or DEFAULT_FPS
     mode = _animation_mode(options)
-    rate = options.get("bake") or fps
+    stride = options.get("frame_stride")
+    rate = options.get("bake") or (fps / stride if stride else fps)
     window = options.get("bake_range")
+    frames = options.get("frame_range")
+    if window is None and frames is not None:
+        window = [frames[0] / fps, frames[1] / fps]
+    if rate > MAX_RATE:
+        raise ConversionError([Diagnostic(USD_TOO_MANY_SAMPLES, f"{rate:g} samples per second; at most {MAX_RATE:g}", path=options.source_name)])
     source = options.source_name
     records = curve_records(table)
     placed = _place(records, table, list(options.get("untimed") or []))
@@ -505,7 +556,8 @@ def _build_layer(table: Table, options: Options, extension: str):
         for place in placed:
             if not place.timed:
                 continue  # a stick deflection, not a time: it doesn't stretch the shot
-            x0, x1 = time_code(place.record.input[0], fps), time_code(place.record.input[-1], fps)
+            xs = _points(place.record)[0]
+            x0, x1 = time_code(xs[0], fps), time_code(xs[-1], fps)
             if mode != "splines" and window:
                 x0, x1 = min(x0, time_code(min(window), fps)), max(x1, time_code(max(window), fps))
             start = x0 if start is None else min(start, x0)
@@ -553,10 +605,10 @@ def _attribute_names(place: _Placed) -> list[str]:
     base = f"{NAMESPACE}:{place.name}"
     if place.record.is_scalar:
         return [base]
-    return [f"{base}:{suffix}" for suffix in component_names(place.record.dimension)]
+    return [f"{base}:{suffix}" for suffix in component_names(len(place.record.outputs[0]))]
 
 
-def _write_splines(Sdf, placed: list[_Placed], prim_spec, fps: float, options: Options) -> None:
+def _write_splines(Sdf: Any, placed: list[_Placed], prim_spec: _PrimSpecs, fps: float, options: Options) -> None:
     make_spline = _SplineMaker()
     attribute_spec, double, varying = Sdf.AttributeSpec, Sdf.ValueTypeNames.Double, Sdf.VariabilityVarying
     for place in placed:
@@ -599,7 +651,9 @@ def sample_times(xs: list[float], fps: float, rate: float, window: tuple[float, 
     return sorted(samples.items())
 
 
-def _write_samples(Sdf, placed: list[_Placed], prim_spec, fps: float, rate: float, window, options: Options) -> None:
+def _write_samples(
+    Sdf: Any, placed: list[_Placed], prim_spec: _PrimSpecs, fps: float, rate: float, window: tuple[float, float] | None, options: Options
+) -> None:
     import numpy as np
     from pxr import Gf, Vt
 
@@ -609,7 +663,7 @@ def _write_samples(Sdf, placed: list[_Placed], prim_spec, fps: float, rate: floa
         record, info = place.record, dict(place.info)
         info["samples"] = True
         try:
-            samples = sample_times(list(record.input), fps, rate, window)
+            samples = sample_times(list(_points(record)[0]), fps, rate, window)
         except ValueError as error:
             raise ConversionError(
                 [Diagnostic(USD_TOO_MANY_SAMPLES, f"curve `{record.path}`: {error}; give a lower --bake or a shorter --bake-range", record.table.span, path=options.source_name)]
@@ -627,7 +681,7 @@ def _write_samples(Sdf, placed: list[_Placed], prim_spec, fps: float, rate: floa
             path = attribute.path
             for code, row in zip(codes, rows, strict=True):
                 set_sample(path, code, row[d])
-        dim = record.dimension
+        dim = len(rows[0])
         if not record.is_scalar and dim > 1:
             # the vector as one attribute too, as a DCC wants a position or a colour
             type_name, make = vector_types.get(dim, (Sdf.ValueTypeNames.DoubleArray, None))
@@ -700,12 +754,12 @@ class _Quiet:
     #: the most bytes of USD's own printing kept for the messages
     CAPTURE_LIMIT = 64 * 1024
 
-    def __init__(self, name: str, report=None):
+    def __init__(self, name: str, report: Callable[[Diagnostic], None] | None = None):
         self.name = name
         self.report = report
         self._saved: int | None = None
 
-    def __enter__(self):
+    def __enter__(self) -> _Quiet:
         from pxr import Tf
 
         if self.report is not None:
@@ -722,7 +776,9 @@ class _Quiet:
     def _printed(self) -> list[str]:
         if self._saved is None:
             return []
-        python_text, sys.stderr = sys.stderr.getvalue(), self._python_stderr
+        captured = sys.stderr
+        python_text = captured.getvalue() if isinstance(captured, io.StringIO) else ""
+        sys.stderr = self._python_stderr
         os.dup2(self._saved, 2)
         os.close(self._saved)
         self._saved = None
@@ -732,7 +788,7 @@ class _Quiet:
         text = data.decode("utf-8", "backslashreplace") + python_text[: self.CAPTURE_LIMIT]
         return [clean_text(line) for line in text.splitlines() if line.strip() and not any(q in line for q in _QUIET)]
 
-    def __exit__(self, kind, error, traceback):
+    def __exit__(self, kind: type[BaseException] | None, error: BaseException | None, traceback: Any) -> None:
         trap = self.trap
         try:
             trap.EraseMatching(lambda d: any(q in commentary(d) for q in _QUIET))
@@ -747,7 +803,6 @@ class _Quiet:
                 self.report(Diagnostic(USD_UNSUPPORTED, f"USD: {warning}", severity="warning", path=self.name))
         if errors and kind is None:
             raise ConversionError([Diagnostic("TC001", f"USD: {errors[0]}", path=self.name)])
-        return False
 
 
 # ---- reading --------------------------------------------------------------------------------
@@ -759,7 +814,7 @@ MAX_DIMENSION = 1024
 @dataclass
 class _Component:
     attribute_path: str
-    info: dict
+    info: dict[str, Any]
     spline: Any = None
     #: (time codes, one row of numbers per time) of a time-sampled attribute
     samples: tuple[list[float], list[list[float]]] | None = None
@@ -768,11 +823,11 @@ class _Component:
 @dataclass
 class _DocumentRoot:
     prim_path: str
-    info: dict
+    info: dict[str, Any]
     curves: dict[str, dict[int, _Component]] = field(default_factory=dict)
 
 
-def _open_stage(path: str, name: str, report=None):
+def _open_stage(path: str, name: str, report: Callable[[Diagnostic], None] | None = None) -> Any:
     from pxr import Tf, Usd
 
     if not os.path.isfile(path):
@@ -817,7 +872,7 @@ _ROOT_KEYS: dict[str, tuple[Any, str]] = {
 }
 
 
-def checked_info(raw: Any, keys: dict[str, tuple[Any, str]], where: str, report) -> dict:
+def checked_info(raw: Any, keys: dict[str, tuple[Any, str]], where: str, report: Report) -> dict[str, Any]:
     """The entries of a customData dictionary of ours that have the type and range they must
     have; each other one is reported (naming the attribute and the key) and left out."""
     if not isinstance(raw, dict):
@@ -840,7 +895,7 @@ def checked_info(raw: Any, keys: dict[str, tuple[Any, str]], where: str, report)
     return info
 
 
-def _stage_rate(stage, roots: dict[str, _DocumentRoot], options: Options, report) -> float:
+def _stage_rate(stage: Any, roots: dict[str, _DocumentRoot], options: Options, report: Report) -> float:
     """Time codes per second of the stage: --fps if given, else its timeCodesPerSecond, else
     (a file of format 1) the time scale it recorded, else USD's default 24 (said once)."""
     given = frame_rate(options)
@@ -860,35 +915,34 @@ def _stage_rate(stage, roots: dict[str, _DocumentRoot], options: Options, report
     return DEFAULT_FPS
 
 
-def _sample_rows(attribute, report) -> tuple[list[float], list[list[float]]] | None:
+def _sample_rows(attribute: Any, report: Report) -> tuple[list[float], list[list[float]]] | None:
     """The time samples of an attribute as (time codes, rows of numbers); None (reported) for
-    values that are not numbers or vectors of numbers."""
+    values that are not numbers or vectors of numbers of one length, or not finite."""
     where = str(attribute.GetPath())
     codes = [float(t) for t in attribute.GetTimeSamples()]
-    rows = []
-    width = None
-    for code in codes:
-        value = attribute.Get(code)
-        if type(value) in (bool, int, float):
-            row = [float(value)]
-        else:
-            try:
-                row = [float(v) for v in value]
-            except (TypeError, ValueError):
-                report(where, f"time samples of type {attribute.GetTypeName()} are not numbers or vectors of numbers; not converted")
-                return None
-        if not row or len(row) > MAX_DIMENSION or (width is not None and len(row) != width):
-            report(where, f"time samples of type {attribute.GetTypeName()} vary in length or are empty or too long; not converted")
+    get = attribute.Get
+    values = [get(code) for code in codes]
+    kind = f"time samples of type {attribute.GetTypeName()}"
+    if all(type(v) in (float, int, bool) for v in values):
+        rows = [[float(v)] for v in values]
+    else:
+        try:
+            rows = [[float(c) for c in v] for v in values]
+        except (TypeError, ValueError):
+            report(where, f"{kind} are not numbers or vectors of numbers; not converted")
             return None
-        if not all(math.isfinite(v) for v in row):
-            report(where, f"the sample at time {code!r} is not finite; not converted")
+        width = len(rows[0]) if rows else 0
+        if not 0 < width <= MAX_DIMENSION or any(len(row) != width for row in rows):
+            report(where, f"{kind} vary in length or are empty or too long; not converted")
             return None
-        width = len(row)
-        rows.append(row)
+    finite = [all(map(math.isfinite, row)) for row in rows]
+    if not all(finite):
+        report(where, f"the sample at time {codes[finite.index(False)]!r} is not finite; not converted")
+        return None
     return codes, rows
 
 
-def read_stage(stage, options: Options) -> Table:
+def read_stage(stage: Any, options: Options) -> Table:
     """The document of a stage's animated attributes (see the module docstring)."""
     from pxr import Usd
 
@@ -965,9 +1019,9 @@ class _Reading:
     rate: float
     interpolation: str
     fit: float | None
-    report: Any
+    report: Report
 
-    def record(self, components: list[_Component], keys: tuple, info: dict) -> CurveRecord | None:
+    def record(self, components: list[_Component], keys: Keys, info: dict[str, Any]) -> CurveRecord | None:
         if all(c.spline is not None for c in components):
             return _record_from_splines(components, keys, info, self.rate, self.report)
         if all(c.samples is not None for c in components):
@@ -975,52 +1029,134 @@ class _Reading:
         self.report(components[0].attribute_path, "the components mix splines and time samples; not converted")
         return None
 
-    def sampled(self, components: list[_Component], keys: tuple, info: dict) -> CurveRecord | None:
+    def sampled(self, components: list[_Component], keys: Keys, info: dict[str, Any]) -> CurveRecord | None:
         """A `step` or `linear` curve through the samples (per the stage's interpolation),
         exactly, in seconds; with a fit tolerance, through as few of them as stay within it."""
         where = components[0].attribute_path
-        codes = components[0].samples[0]
-        if any(c.samples[0] != codes for c in components):
+        samples = [c.samples for c in components if c.samples is not None]
+        codes = samples[0][0]
+        if len(samples) != len(components) or any(s[0] != codes for s in samples):
             self.report(where, "the components' samples are at different times; one Targetware curve can't hold them; not converted")
             return None
-        rows = [[v for c in components for v in c.samples[1][i]] for i in range(len(codes))]
+        rows = [[v for s in samples for v in s[1][i]] for i in range(len(codes))]
         xs = [seconds(code, self.rate) for code in codes]
         if len(set(xs)) != len(xs):
             self.report(where, "samples closer than the time resolution; not converted")
             return None
-        if self.fit is not None and len(xs) > 2:
-            kept = fit_indices(xs, rows, self.fit, self.interpolation == "step")
-            self.report(where, f"fitted within {self.fit:g}: {len(kept)} of {len(xs)} samples kept as knots")
-            xs, rows = [xs[i] for i in kept], [rows[i] for i in kept]
         dim = len(rows[0])
         scalar = bool(info.get("scalar", dim == 1)) and dim == 1
-        return make_record(keys, xs, rows, scalar, [self.interpolation] * len(xs), None, None, "constant", "constant")
+        method, tin, tout = self.interpolation, None, None
+        if self.fit is not None and len(xs) > 2:
+            if method == "step":
+                kept = fit_held(rows, self.fit)
+            else:
+                fit = fit_bezier(xs, rows, self.fit)
+                kept, method = fit.kept, "bezier"
+                tin, tout = fit.tangents(xs, rows)
+            shape = "held" if method == "step" else "Bezier"
+            self.report(where, f"fitted within {self.fit:g}: {len(kept)} of {len(xs)} samples kept as knots ({shape} segments)")
+            xs, rows = [xs[i] for i in kept], [rows[i] for i in kept]
+        return make_record(keys, xs, rows, scalar, [method] * len(xs), tin, tout, "constant", "constant")
 
 
-def fit_indices(xs: list[float], rows: list[list[float]], tolerance: float, step: bool = False) -> list[int]:
-    """The samples to keep so that the linear (or, with `step`, held) curve through them stays
-    within `tolerance` of every sample (Ramer-Douglas-Peucker on the value, without recursion)."""
+def fit_held(rows: list[list[float]], tolerance: float) -> list[int]:
+    """The samples to keep so that the held (step) curve through them stays within `tolerance`
+    of every sample: each one that moved further than that from the last kept, and the last."""
+    kept = [0]
+    for i in range(1, len(rows)):
+        held = rows[kept[-1]]
+        if i == len(rows) - 1 or max(abs(a - b) for a, b in zip(rows[i], held, strict=True)) > tolerance:
+            kept.append(i)
+    return kept
+
+
+@dataclass
+class BezierFit:
+    """A sparse Bezier curve through some of the samples: the kept sample indices and, per
+    segment, its two inner control values per component (handles at a third and two thirds of
+    the segment's width, so that the segment is a cubic in time, evaluated exactly)."""
+
+    kept: list[int]
+    controls: list[tuple[list[float], list[float]]]
+
+    def tangents(self, xs: list[float], rows: list[list[float]]) -> tuple[list[list[float]], list[list[float]]]:
+        """in_tangent and out_tangent rows (absolute handles) at the kept samples."""
+        knots = [xs[i] for i in self.kept]
+        values = [rows[i] for i in self.kept]
+        tin = [[c for y in row for c in (x, y)] for x, row in zip(knots, values, strict=True)]
+        tout = [list(row) for row in tin]
+        for s, (first, second) in enumerate(self.controls):
+            x0, x1 = knots[s], knots[s + 1]
+            third = (x1 - x0) / 3
+            tout[s] = [c for y in first for c in (x0 + third, y)]
+            tin[s + 1] = [c for y in second for c in (x1 - third, y)]
+        return tin, tout
+
+
+def _cubic_fit(xs: Any, ys: Any, i: int, j: int) -> tuple[float, list[float], list[float]]:
+    """The least-squares cubic Bezier segment from sample i to j (ends on them, handles at the
+    thirds): (worst error at the samples, first controls, second controls) per component."""
+    import numpy as np
+
+    t = (xs[i : j + 1] - xs[i]) / (xs[j] - xs[i])
+    y0, y1 = ys[i], ys[j]
+    b0, b1, b2, b3 = (1 - t) ** 3, 3 * (1 - t) ** 2 * t, 3 * (1 - t) * t**2, t**3
+    # relative to the straight line (controls at its thirds): a segment with one inner sample
+    # bends no more than it must
+    line1, line2 = y0 + (y1 - y0) / 3, y0 + 2 * (y1 - y0) / 3
+    base = np.outer(b0, y0) + np.outer(b1, line1) + np.outer(b2, line2) + np.outer(b3, y1)
+    if j - i > 1:
+        design = np.stack([b1[1:-1], b2[1:-1]], axis=1)
+        offsets, *_ = np.linalg.lstsq(design, ys[i + 1 : j] - base[1:-1], rcond=None)
+    else:
+        offsets = np.zeros((2, ys.shape[1]))
+    curve = base + np.outer(b1, offsets[0]) + np.outer(b2, offsets[1])
+    worst = float(np.max(np.abs(curve - ys[i : j + 1])))
+    return worst, (line1 + offsets[0]).tolist(), (line2 + offsets[1]).tolist()
+
+
+def fit_bezier(xs: list[float], rows: list[list[float]], tolerance: float) -> BezierFit:
+    """A sparse Bezier curve within `tolerance` of every sample (the Omniverse "time samples
+    to curve" idea): from each kept sample, the longest segment whose least-squares cubic stays
+    within the tolerance (found by doubling, then bisection; every segment taken is checked)."""
+    import numpy as np
+
+    x, y = np.asarray(xs, dtype=float), np.asarray(rows, dtype=float)
     n = len(xs)
-    if step:
-        return [0] + [i for i in range(1, n) if max(abs(a - b) for a, b in zip(rows[i], rows[i - 1], strict=True)) > tolerance or i == n - 1]
-    keep = {0, n - 1}
-    stack = [(0, n - 1)]
-    while stack:
-        a, b = stack.pop()
-        worst, at = -1.0, -1
-        xa, xb = xs[a], xs[b]
-        for i in range(a + 1, b):
-            u = (xs[i] - xa) / (xb - xa)
-            error = max(abs(ra + u * (rb - ra) - r) for ra, rb, r in zip(rows[a], rows[b], rows[i], strict=True))
-            if error > worst:
-                worst, at = error, i
-        if worst > tolerance:
-            keep.add(at)
-            stack += [(a, at), (at, b)]
-    return sorted(keep)
+    kept, controls = [0], []
+    i = 0
+    while i < n - 1:
+        good = (i + 1, *_cubic_fit(x, y, i, i + 1)[1:])  # two samples: always exact
+        step = 2
+        bad = None
+        while i + step < n:
+            worst, first, second = _cubic_fit(x, y, i, i + step)
+            if worst > tolerance:
+                bad = i + step
+                break
+            good = (i + step, first, second)
+            step *= 2
+        if bad is None and good[0] < n - 1:
+            worst, first, second = _cubic_fit(x, y, i, n - 1)
+            if worst <= tolerance:
+                good = (n - 1, first, second)
+            else:
+                bad = n - 1
+        lo, hi = good[0], bad
+        while hi is not None and hi - lo > 1:
+            mid = (lo + hi) // 2
+            worst, first, second = _cubic_fit(x, y, i, mid)
+            if worst <= tolerance:
+                good, lo = (mid, first, second), mid
+            else:
+                hi = mid
+        i = good[0]
+        kept.append(i)
+        controls.append((good[1], good[2]))
+    return BezierFit(kept, controls)
 
 
-def _owning_root(roots: dict[str, _DocumentRoot], prim_path) -> _DocumentRoot | None:
+def _owning_root(roots: dict[str, _DocumentRoot], prim_path: Any) -> _DocumentRoot | None:
     for path in prim_path.GetPrefixes()[::-1]:
         root = roots.get(str(path))
         if root is not None:
@@ -1028,7 +1164,7 @@ def _owning_root(roots: dict[str, _DocumentRoot], prim_path) -> _DocumentRoot | 
     return None
 
 
-def _foreign_keys(attribute_path: str, below: str | None = None) -> tuple:
+def _foreign_keys(attribute_path: str, below: str | None = None) -> Keys:
     """The keys of a spline from another tool: its prim path's names and its attribute name,
     from the root prim `below` on when given."""
     prim_path, _, attribute = attribute_path.rpartition(".")
@@ -1053,7 +1189,7 @@ def _read_document(root: _DocumentRoot, reading: _Reading, use_stored: bool = Tr
         except ValueError as error:
             report(root.prim_path, f"the stored document can't be read ({error}); only the curves are converted")
     document = stored if stored is not None else Table()
-    found: list[tuple[int, CurveRecord]] = []
+    found: list[tuple[int, CurveRecord | None]] = []
     for path, components in root.curves.items():
         first = components[min(components)]
         try:
@@ -1099,7 +1235,7 @@ def _read_document(root: _DocumentRoot, reading: _Reading, use_stored: bool = Tr
     return document
 
 
-def _unchanged(stored: Table, keys: tuple, record: CurveRecord, scale: float, components) -> bool:
+def _unchanged(stored: Table, keys: Keys, record: CurveRecord, scale: float, components: dict[int, _Component]) -> bool:
     """Whether the splines are exactly what writing the stored curve gives."""
     old = get_path(stored, keys)
     if type(old) is not Table:
@@ -1138,7 +1274,7 @@ def _same_samples(record: CurveRecord, scale: float, components: dict[int, _Comp
     return True
 
 
-def _knot_row(knot) -> KnotRow:
+def _knot_row(knot: Any) -> KnotRow:
     return (
         knot.GetTime(),
         float(knot.GetValue()),
@@ -1150,11 +1286,11 @@ def _knot_row(knot) -> KnotRow:
     )
 
 
-def _spline_rows(spline) -> list[KnotRow]:
+def _spline_rows(spline: Any) -> list[KnotRow]:
     return [_knot_row(knot) for knot in spline.GetKnots().values()]
 
 
-def _extrapolation(extrapolation) -> tuple[str, float]:
+def _extrapolation(extrapolation: Any) -> tuple[str, float]:
     mode = extrapolation.mode.name[6:]  # ExtrapLoopReset -> LoopReset
     return (mode, float(extrapolation.slope) if mode == "Sloped" else 0.0)
 
@@ -1172,7 +1308,7 @@ def _end_slope(rows: list[KnotRow], side: str) -> float:
     return (b[1] - a[1]) / (b[0] - a[0])
 
 
-def _behaviour(side: str, extrapolation, rows: list[KnotRow], stored: str | None, where: str, report) -> str:
+def _behaviour(side: str, extrapolation: Any, rows: list[KnotRow], stored: str | None, where: str, report: Report) -> str:
     mode, slope = _extrapolation(extrapolation)
     loop = _BEHAVIOUR_OF_LOOP.get(mode)
     if loop is not None:
@@ -1199,7 +1335,7 @@ def _behaviour(side: str, extrapolation, rows: list[KnotRow], stored: str | None
     return "gradient"
 
 
-def _record_from_splines(components: list[_Component], keys: tuple, info: dict, scale: float, report) -> CurveRecord | None:
+def _record_from_splines(components: list[_Component], keys: Keys, info: dict[str, Any], scale: float, report: Report) -> CurveRecord | None:
     """The curve of one spline per component (knot times must agree)."""
     where = components[0].attribute_path
     per_component = []
@@ -1247,7 +1383,7 @@ def _record_from_splines(components: list[_Component], keys: tuple, info: dict, 
     )
 
 
-def _knots_of(component: _Component, report):
+def _knots_of(component: _Component, report: Report) -> tuple[list[KnotRow], Any, Any] | None:
     """(knot rows, pre extrapolation, post extrapolation) of a spline, with what Targetware
     has no word for reported: inner loops (baked into knots), dual values, value blocks.
     Hermite tangents come with their widths (a third of the segment): Bezier handles, exactly."""
@@ -1271,6 +1407,106 @@ def _knots_of(component: _Component, report):
             report(where, f"the segment after time {knot.GetTime()!r} is a value block (no value); read as `step`")
     rows = used_tangents_only([_knot_row(knot) for knot in knots.values()])
     return rows, spline.GetPreExtrapolation(), spline.GetPostExtrapolation()
+
+
+#: seconds a crate file may take to read in the checking process
+CRATE_CHECK_SECONDS = 120.0
+
+# The checking server: a Python with pxr imported (and not used, so no worker threads yet) that
+# forks a child per crate file; the child reads every value of the layer (crate values unpack
+# lazily) and exits, saying nothing; the server answers with the child's wait status.
+_CHECK_SERVER = r"""
+import json, os, sys
+from pxr import Sdf
+for line in sys.stdin:
+    path = json.loads(line)
+    pid = os.fork()
+    if pid == 0:
+        try:
+            quiet = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(quiet, 1)
+            os.dup2(quiet, 2)
+            layer = Sdf.Layer.OpenAsAnonymous(path)
+            if layer is not None:
+                layer.ExportToString()
+        finally:
+            os._exit(0)
+    _, status = os.waitpid(pid, 0)
+    sys.stdout.write(f"{status}\n")
+    sys.stdout.flush()
+"""
+
+
+class _CrateChecker:
+    """The checking server, started on first use and kept for the run."""
+
+    def __init__(self) -> None:
+        self.process: Any = None
+
+    def _start(self) -> Any:
+        import subprocess
+
+        if self.process is None or self.process.poll() is not None:
+            self.process = subprocess.Popen(
+                [sys.executable, "-c", _CHECK_SERVER],
+                stdin=subprocess.PIPE,
+                stdout=subprocess.PIPE,
+                stderr=subprocess.DEVNULL,
+                text=True,
+            )
+        return self.process
+
+    def status(self, path: str) -> int | None:
+        """The wait status of a child that read `path`; None when it took too long."""
+        import selectors
+
+        process = self._start()
+        process.stdin.write(json.dumps(os.path.abspath(path)) + "\n")
+        process.stdin.flush()
+        with selectors.DefaultSelector() as selector:
+            selector.register(process.stdout, selectors.EVENT_READ)
+            if not selector.select(CRATE_CHECK_SECONDS):
+                process.kill()  # its child, stuck in the damaged file, goes with it
+                process.wait()
+                self.process = None
+                return None
+        answer = process.stdout.readline()
+        if not answer:  # the server itself died: start afresh next time, and say so
+            self.process = None
+            raise OSError("the crate checking process ended unexpectedly")
+        return int(answer)
+
+
+_checker = _CrateChecker()
+
+
+def crate_crashes(path: str) -> str | None:
+    """Why reading the crate file at `path` would crash this process, or None. usd-core's crate
+    reader can crash (SIGSEGV) on a damaged file (about 1 in 400 byte-flipped copies of ours),
+    which no Python code can catch: so a crate file is first read whole in a forked child of a
+    checking server started once per run (a fork per file, not a Python start). Text layers,
+    files that are not crates, and systems without fork are not checked."""
+    import signal
+
+    try:
+        with open(path, "rb") as handle:
+            if handle.read(8) != b"PXR-USDC":
+                return None
+    except OSError:
+        return None
+    if not hasattr(os, "fork"):
+        return None
+    status = _checker.status(path)
+    if status is None:
+        return f"usd-core did not finish reading this crate file in {CRATE_CHECK_SECONDS:g} s: it is damaged"
+    if os.WIFSIGNALED(status):
+        number = os.WTERMSIG(status)
+        try:
+            reason = signal.Signals(number).name
+        except ValueError:
+            reason = f"signal {number}"
+        return f"usd-core crashes ({reason}) reading this crate file: it is damaged"
+    return None
 
 
 def _rename(diagnostics: list[Diagnostic], path: str, name: str) -> None:
@@ -1303,6 +1539,9 @@ class _UsdConverter(Converter):
             if isinstance(source, bytes):  # standard input: USD opens files by name
                 path = os.path.join(folder, "input" + (".usdc" if source.startswith(b"PXR-USDC") else ".usda"))
                 Path(path).write_bytes(source)
+            crashed = crate_crashes(path)
+            if crashed:
+                raise ConversionError([Diagnostic("TC001", f"not a USD file USD can open: {crashed}", path=name)])
             try:
                 # reading a crate file authors its splines' knots: keep the handles as they are stored
                 with Ts.AntiRegressionAuthoringSelector(Ts.AntiRegressionNone):
@@ -1320,7 +1559,7 @@ class _UsdConverter(Converter):
             return table
 
     def write(self, table: Table, target: Path, options: Options) -> None:
-        extension = self.default_extension
+        extension = self.default_extension or ".usda"
         with _Quiet(options.source_name or str(target)):
             layer = build_layer(table, options, extension)
             # Sdf writes to a path: export next to nothing, then move the bytes in atomically
@@ -1342,7 +1581,7 @@ class UsdaConverter(_UsdConverter):
 
     def dumps(self, table: Table, options: Options) -> str:
         with _Quiet(options.source_name or "<output>"):
-            return build_layer(table, options, ".usda").ExportToString()
+            return str(build_layer(table, options, ".usda").ExportToString())
 
 
 class UsdcConverter(_UsdConverter):

@@ -27,7 +27,7 @@ import importlib
 import json
 import sys
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from typing import Any, ClassVar
@@ -60,7 +60,6 @@ class ManifestEntry:
     write: bool = True
     description: str = ""
     builtin: bool = True
-    fields: dict[str, Any] = field(default_factory=dict, compare=False)
 
 
 def read_manifest(text: str) -> list[ManifestEntry]:
@@ -106,7 +105,7 @@ class Option:
     direction: str = "write"
     #: argparse nargs (e.g. 2 for a range), None for a single value
     nargs: int | None = None
-    metavar: str | None = None
+    metavar: str | tuple[str, ...] | None = None
     #: a flag without a value (store_true)
     flag: bool = False
     #: may be given several times (the values make a list)
