@@ -220,6 +220,9 @@ REUSE_PEER = "peer: Sdf loop, one reused Ts.Knot"
 
 
 def main() -> None:
+    from deps import require
+
+    require("bench/convert.py", "pxr")
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="best of 2")
     parser.add_argument("--repeats", type=int, default=None, help="best of N (default 7)")

@@ -84,6 +84,9 @@ def ts_spline(curve: Curve):
 
 
 def main(argv=None) -> int:
+    from deps import missing_peers
+
+    missing_peers("bench/evaluate.py", "pxr", "scipy")  # their columns are then nan
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--points", type=int, default=100)
     ap.add_argument("--queries", type=int, default=1_000_000)

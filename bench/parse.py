@@ -321,7 +321,11 @@ def main() -> None:
         memory_table(int(args.memory * 1_000_000))
         return
     sizes = [float(s) for s in (args.sizes or ("1" if args.quick else "1,10")).split(",")]
+    from deps import missing_peers
+
+    absent = missing_peers("bench/parse.py", "lupa", "slpp")
     tools = ["json.loads", "targetcurves", "targetcurves+to_python", "lupa (Lua 5.4)", "slpp"]
+    tools = [t for t in tools if not ({"lupa (Lua 5.4)": "lupa", "slpp": "slpp"}.get(t) in absent)]
     with tempfile.TemporaryDirectory() as folder:
         for mb in sizes:
             doc = generate(int(mb * 1_000_000))
