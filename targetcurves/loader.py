@@ -39,7 +39,8 @@ IO_ERROR = "TC902"
 #: Includes nested deeper than this are an error (SPEC §1).
 MAX_INCLUDE_DEPTH = 64
 #: At most this many entries are spliced from included files into one document, counting every
-#: entry of every table of an included file each time it is built (docs/format.md, Limits).
+#: entry of every table of an included file each time it is spliced, shared or built
+#: (docs/format.md, Limits): what walks the data model (rules, converters) sees at most this many.
 MAX_SPLICED_ENTRIES = 200_000
 PROJECT_MARKERS = ("targetcurves.toml", "pyproject.toml", ".git")
 #: At most this many lines of an include chain are shown under a message.
@@ -199,9 +200,10 @@ class _Job:
         #: entries spliced from included files so far (MAX_SPLICED_ENTRIES)
         self.spliced = 0
         self.exploded = False
-        #: (id of a TableNode of an included file, depth) -> the Table built from it, shared
-        #: wherever the file is spliced again (only tables built without an error)
-        self._built: dict[tuple[int, int], Table] = {}
+        #: (id of a TableNode of an included file, depth) -> (the Table built from it, the
+        #: entries it holds at every depth), shared wherever the file is spliced again (only
+        #: tables built without an error); a shared table counts its entries again each time
+        self._built: dict[tuple[int, int], tuple[Table, int]] = {}
         #: (table, real path, counter) right after splicing a file that added no positional
         #: entry: the same file spliced again at once changes nothing
         self._last_splice: tuple[Table, str, int] | None = None
@@ -293,8 +295,15 @@ class _Job:
         if shared:
             built = self._built.get((id(node), depth))
             if built is not None:
-                return built
+                table, size = built
+                # Shared, not copied; but whoever walks the model sees it again: it counts.
+                self.spliced += size
+                if self.spliced > MAX_SPLICED_ENTRIES:
+                    self.explode()
+                    return Table()
+                return table
             errors_before = len(self.loaded.errors)
+            spliced_before = self.spliced
         table = Table()
         table.node = node
         head = node.head
@@ -307,7 +316,7 @@ class _Job:
         if shared and len(self.loaded.errors) == errors_before and not self.exploded:
             # Built without an error, it is what the same node gives at this depth anywhere:
             # no include below it can meet a file on the stack (that would have been a cycle).
-            self._built[(id(node), depth)] = table
+            self._built[(id(node), depth)] = (table, self.spliced - spliced_before)
         return table
 
     def _duplicate(self, table: Table, key, entry) -> None:
@@ -346,6 +355,8 @@ class _Job:
     def explode(self) -> None:
         """The expansion limit is reached: say so once, at the include being spliced, naming
         the chain of files; nothing more is spliced from any include."""
+        if self.exploded:
+            return
         self.exploded = True
         names = " → ".join(os.path.basename(real) for real, _ in self.stack)
         include = self.stack[-1][1]

@@ -78,6 +78,19 @@ def read_file_bytes(
         os.close(fd)
 
 
+def read_file_head(path: str | os.PathLike[str], size: int) -> bytes:
+    """The first `size` bytes of a regular file (to tell its format); OSError for anything else,
+    without blocking on a FIFO or reading a device."""
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_BINARY", 0)
+    fd = os.open(path, flags)
+    try:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            raise OSError(errno.EINVAL, _NOT_REGULAR, str(path))
+        return os.read(fd, size)
+    finally:
+        os.close(fd)
+
+
 def _too_large(limit: int) -> str:
     size = f"{limit // (1024 * 1024)} MiB" if limit % (1024 * 1024) == 0 else f"{limit:,} bytes"
     return f"larger than {size}, the most read from one file"

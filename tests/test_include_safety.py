@@ -323,15 +323,28 @@ def test_thirty_files_of_two_includes_finish(tree):
     assert not loaded.errors and loaded.table.to_python() == {"a": 1, "b": [1, 2]}
 
 
-def test_a_bomb_of_nested_tables_shares_what_it_builds(tree):
-    # 2**30 tables if each were built: each table of an included file is built once and shared
-    loaded = Loader().load(_chain(tree, 30, 2, "a = 1", nested=True))
+def test_nested_tables_of_an_included_file_are_built_once_and_shared(tree):
+    loaded = Loader().load(_chain(tree, 10, 2, "a = 1", nested=True))
     assert not loaded.errors
     table = loaded.table
     assert table["t0"] is not table["t1"] and table["t0"]["t0"] is table["t1"]["t0"]
-    for _ in range(29):
+    for _ in range(9):
         table = table["t1"]
     assert table["t0"].to_python() == {"a": 1}
+
+
+def test_a_bomb_of_nested_tables_stops_at_the_limit_since_walking_it_would_not(tree):
+    # 2**30 tables for whoever walks the model (rules, converters), shared or not
+    loaded = Loader().load(_chain(tree, 30, 2, "a = 1", nested=True))
+    [error] = loaded.errors
+    assert error.message.startswith(f"includes splice more than {MAX_SPLICED_ENTRIES:,} entries")
+    seen = 0
+    stack = [loaded.table]
+    while stack:
+        table = stack.pop()
+        seen += len(table)
+        stack.extend(v for v in table.values() if isinstance(v, type(table)))
+    assert seen <= MAX_SPLICED_ENTRIES + 100
 
 
 def test_a_bomb_of_positional_entries_stops_at_the_limit_naming_the_chain(tree):

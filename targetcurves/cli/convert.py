@@ -80,9 +80,10 @@ class Job:
 
 
 def _head(path: Path) -> bytes:
-    try:
-        with open(path, "rb") as handle:
-            return handle.read(512)
+    from ..source import read_file_head
+
+    try:  # a FIFO or a device is not opened for reading here (it would block): TC902 later
+        return read_file_head(path, 512)
     except OSError:
         return b""
 
