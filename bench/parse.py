@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import random
 import statistics
 import subprocess
@@ -325,7 +324,7 @@ def main() -> None:
 
     absent = missing_peers("bench/parse.py", "lupa", "slpp")
     tools = ["json.loads", "targetcurves", "targetcurves+to_python", "lupa (Lua 5.4)", "slpp"]
-    tools = [t for t in tools if not ({"lupa (Lua 5.4)": "lupa", "slpp": "slpp"}.get(t) in absent)]
+    tools = [t for t in tools if {"lupa (Lua 5.4)": "lupa", "slpp": "slpp"}.get(t) not in absent]
     with tempfile.TemporaryDirectory() as folder:
         for mb in sizes:
             doc = generate(int(mb * 1_000_000))

@@ -84,14 +84,14 @@ class Diagnostic:
         lines.extend(f"  = {note}" for note in self.notes)
         return "\n".join(lines)
 
-    def sort_key(self) -> tuple:
+    def sort_key(self) -> tuple[str, int, int, str]:
         return (self.filename, self.line, self.column, self.code)
 
     def __str__(self) -> str:
         return self.render()
 
 
-_VISIBLE = {code: 0x2400 + code for code in range(32)} | {9: " ", 0x7F: 0x2421}
+_VISIBLE: dict[int, str | int] = {**{code: 0x2400 + code for code in range(32)}, 9: " ", 0x7F: 0x2421}
 
 
 def render_excerpt(span: Span) -> list[str]:
@@ -154,7 +154,7 @@ class UnreadableFileError(OSError, ParseError):
         return self.diagnostics[0].concise() if self.diagnostics else OSError.__str__(self)
 
 
-_UNREADABLE_KINDS: dict[type, type] = {
+_UNREADABLE_KINDS: dict[type[OSError], type[UnreadableFileError]] = {
     kind: type(kind.__name__, (UnreadableFileError, kind), {"__module__": __name__})
     for kind in (FileNotFoundError, PermissionError, IsADirectoryError, NotADirectoryError)
 }

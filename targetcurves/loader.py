@@ -23,13 +23,16 @@ from __future__ import annotations
 import errno
 import os
 import stat
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from .diagnostics import Diagnostic, ParseError, unreadable_file_error
 from .gcpause import gc_paused
+from .lexer import MAX_DEPTH
 from .model import Table
-from .parser import MAX_DEPTH, parse
+from .parser import parse
 from .source import read_file_bytes
 from .syntax import Boolean, Document, Include, Keyed, Nil, Node, Number, NumberTable, Positional, String
 
@@ -129,11 +132,11 @@ class Loader:
 
     def __init__(
         self,
-        include_roots=(),
+        include_roots: Iterable[str | os.PathLike[str]] = (),
         project_root: str | Path | None = None,
         allow_outside_roots: bool = False,
         follow_includes: bool = True,
-    ):
+    ) -> None:
         self.include_roots = [Path(r) for r in include_roots]
         #: False: a file's own entries only, its includes noted in `Loaded.includes` (what a
         #: check of an edit to one file compares)
@@ -167,7 +170,7 @@ class Loader:
 
     # ---- the work ---------------------------------------------------------------------------
 
-    def _load_text(self, text, display: str | None, folder: Path) -> Loaded:
+    def _load_text(self, text: str | bytes, display: str | None, folder: Path) -> Loaded:
         root = self.project_root or find_project_root(folder)
         job = _Job(self, root)
         try:
@@ -195,7 +198,7 @@ class _Job:
         self.loaded = Loaded(Table())
         self.stack: list[tuple[str, Include | None]] = []
         self._probed: set[str] = set()
-        self._noted: set[tuple] = set()
+        self._noted: set[tuple[str, str, str, int, int]] = set()
         self._real_roots: list[Path] | None = None
         #: entries spliced from included files so far (MAX_SPLICED_ENTRIES)
         self.spliced = 0
@@ -242,7 +245,7 @@ class _Job:
             self._noted.add(key)
         self.loaded.notes.append(diagnostic)
 
-    def fill(self, table: Table, entries, folder: Path, counter: list[int], depth: int) -> None:
+    def fill(self, table: Table, entries: Sequence[Any], folder: Path, counter: list[int], depth: int) -> None:
         """Add `entries` to `table`; `counter` is the last positional index used (shared with
         the entries of included files, which continue the numbering)."""
         if len(self.stack) > 1:
@@ -274,7 +277,7 @@ class _Job:
             else:
                 self.include(table, entry, folder, counter, depth)
 
-    def value(self, node, folder: Path, depth: int):
+    def value(self, node: Any, folder: Path, depth: int) -> Any:
         kind = type(node)
         if kind is Number or kind is String or kind is Boolean:
             return node.value
@@ -319,7 +322,7 @@ class _Job:
             self._built[(id(node), depth)] = (table, self.spliced - spliced_before)
         return table
 
-    def _duplicate(self, table: Table, key, entry) -> None:
+    def _duplicate(self, table: Table, key: int | str, entry: Keyed | Positional) -> None:
         first = table.entry(key)
         if first is None:
             span = table.value_span(key)  # a number of a table's leading run, if anything
@@ -340,7 +343,7 @@ class _Job:
             )
         )
 
-    def error(self, node, message: str, brace: bool = False) -> Diagnostic:
+    def error(self, node: Node, message: str, brace: bool = False) -> Diagnostic:
         """An include error at `node` (with `brace`, at the opening brace of a table); the
         entries it stands for are missing (`Loaded.failures`)."""
         span = node.source.span(node.start, node.start + 1) if brace else node.span
@@ -349,7 +352,7 @@ class _Job:
         self.loaded.failures.append((self.chain_nodes(node), diagnostic))
         return diagnostic
 
-    def too_deep(self, node) -> None:
+    def too_deep(self, node: Node) -> None:
         self.error(node, f"tables nested deeper than {MAX_DEPTH} levels (counting included files)", brace=True)
 
     def explode(self) -> None:
@@ -523,13 +526,20 @@ class _Job:
 # ---- the public functions ---------------------------------------------------------------------
 
 
-def loads(text: str | bytes, path: str | Path | None = None, include_roots=()) -> Table:
+def loads(
+    text: str | bytes, path: str | Path | None = None, include_roots: Iterable[str | os.PathLike[str]] = ()
+) -> Table:
     """Parse a document from text; includes resolve against `path`'s folder (or the current one).
     Raises ParseError carrying every error found."""
     return Loader(include_roots).loads(text, path).raise_errors()
 
 
-def load(path: str | Path, include_roots=(), project_root=None, allow_outside_roots=False) -> Table:
+def load(
+    path: str | Path,
+    include_roots: Iterable[str | os.PathLike[str]] = (),
+    project_root: str | Path | None = None,
+    allow_outside_roots: bool = False,
+) -> Table:
     """Read a file with its includes. Raises ParseError carrying every error found; a file that
     cannot be read raises UnreadableFileError, which is also the OSError the system gave
     (FileNotFoundError, PermissionError, IsADirectoryError...) and a ParseError."""

@@ -31,7 +31,7 @@ class Table:
         #: key -> the syntax entry it came from; None for a table read as one number token
         self._origins: dict | None = {}
         #: the TableNode / NumberTable / Document this table was written as (None if made in code)
-        self.node = None
+        self.node: Any = None
         self._row: int | None = None
         #: the rows of a number matrix whose row Tables are not made yet (see _of_matrix)
         self._rows: list | None = None

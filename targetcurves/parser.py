@@ -405,10 +405,10 @@ def _describe_token(token) -> str:
 def _describe_expected(expected) -> str:
     names = set(expected)
     parts: list[str] = []
-    if _ENTRY_START <= names:
+    if names >= _ENTRY_START:
         parts.append("an entry")
         names -= _ENTRY_START
-    elif _VALUE_START <= names:
+    elif names >= _VALUE_START:
         parts.append("a value")
         names -= _VALUE_START
     for name in ("EQUAL", "RBRACE", "RSQB", "STRING", "NUMBER", "NAME", "_SEP", "$END"):

@@ -5,7 +5,6 @@ from __future__ import annotations
 import importlib.util
 
 import pytest
-
 from conftest import ROOT
 
 _spec = importlib.util.spec_from_file_location("bench_deps", ROOT / "bench" / "deps.py")

@@ -9,8 +9,8 @@ import subprocess
 import sys
 
 import pytest
-
 from oracle import need_module
+
 from targetcurves.cli import main
 
 CURVES = (
@@ -125,3 +125,9 @@ def test_curves_json_keeps_the_notes_of_findings(folder, capsys):
     assert entries["a"]["usable"] and not entries["b"]["usable"]
     [finding] = entries["b"]["findings"]
     assert finding["code"] == "TC002" and "notes" in finding
+
+
+def test_a_curve_the_evaluator_refuses_is_exit_1_with_its_reason(folder, capsys):
+    (folder / "huge.curve").write_text("input = { -1e308, 1e308 }\noutput = { 0, 1 }\n")
+    assert main(["eval", "huge.curve", "--at", "0"]) == 1
+    assert "cannot be evaluated: input spans more than the largest float" in capsys.readouterr().err

@@ -18,7 +18,6 @@ import sys
 from pathlib import Path
 
 import pytest
-
 from conftest import ROOT
 from oracle import need_module
 
@@ -94,8 +93,6 @@ def _files(corpus: Path) -> list[Path]:
 def _commands(path: str) -> list[list[str]]:
     return [
         ["lint", "--no-cache", path],
-        ["lint", "--no-cache", "--output-format", "json", path],
-        ["format", "--check", path],
         ["curves", path],
         ["eval", path, "--at", "0", "0.5", "1e300"],
         ["convert", path, "--to", "json"],

@@ -274,7 +274,8 @@ def test_files_larger_than_the_limit_are_refused_unread(tree, monkeypatch):
     assert errors_of(loaded) == [
         (
             "TC002",
-            f"cannot read included file `{tree / 'big.graphics'}`: larger than 1,024 bytes, the most read from one file",
+            f"cannot read included file `{tree / 'big.graphics'}`: "
+            "larger than 1,024 bytes, the most read from one file",
         )
     ]
     assert loaded.table.to_python() == {"b": 2}

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import pytest
-
 from lint_support import lint, write
 from oracle import need_module
 

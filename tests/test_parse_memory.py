@@ -7,9 +7,9 @@ import importlib.util
 import tracemalloc
 
 import pytest
+from conftest import ROOT
 
 import targetcurves
-from conftest import ROOT
 
 #: docs/format.md, Limits: "peak memory at most 200 × the size of the file".
 BOUND = 200

@@ -148,7 +148,8 @@ def run(args) -> int:
         return found
     records = found.records
     if args.format == "json":
-        json.dump([_json_entry(r, found.lacking.get(r.path)) for r in records], sys.stdout, indent=2, ensure_ascii=False)
+        entries = [_json_entry(r, found.lacking.get(r.path)) for r in records]
+        json.dump(entries, sys.stdout, indent=2, ensure_ascii=False)
         sys.stdout.write("\n")
         return EXIT_OK if records else no_curves(args.input)
     if not records:

@@ -61,7 +61,8 @@ def choose(records: list, name: str | None, path: str):
     if name is None:
         if len(records) == 1:
             return records[0]
-        raise UsageError(f"{path} has {len(records)} curves; choose one with --curve: {listing([r.path for r in records])}")
+        names = listing([r.path for r in records])
+        raise UsageError(f"{path} has {len(records)} curves; choose one with --curve: {names}")
     wanted = resolve_curve(name, [r.path for r in records], path)
     return next(r for r in records if r.path == wanted)
 
@@ -90,7 +91,11 @@ def run(args) -> int:
         print_diagnostics(record.warnings, full=False)
     import numpy as np
 
-    curve = record.to_curve()
+    try:
+        curve = record.to_curve()
+    except ValueError as error:  # the rules passed what the evaluator refuses (a span beyond floats)
+        print(f"targetcurves: the curve `{label(record.path)}` cannot be evaluated: {error}", file=sys.stderr)
+        return EXIT_FINDINGS
     try:
         values = curve(np.asarray(xs, dtype=float))
     except ValueError as error:  # the values overflow a float there

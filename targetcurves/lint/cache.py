@@ -27,6 +27,7 @@ import json
 import os
 from functools import lru_cache
 from pathlib import Path
+from typing import Any
 
 from .engine import FileResult, content_hash
 from .findings import Finding
@@ -61,7 +62,7 @@ def linter_fingerprint() -> str:
     return hashlib.blake2b("\n".join(parts).encode(), digest_size=16).hexdigest()
 
 
-def _unnamed(record: list, top: str) -> list:
+def _unnamed(record: list[Any], top: str) -> list[Any]:
     """A finding's record with its paths stored as None (the linted file) or absolute."""
     def store(path: str) -> str | None:
         absolute = os.path.abspath(path)
@@ -74,7 +75,7 @@ def _unnamed(record: list, top: str) -> list:
     return record
 
 
-def _named(record: list, path: str) -> list:
+def _named(record: list[Any], path: str) -> list[Any]:
     """The reverse of _unnamed, naming the linted file as it is named in this run."""
     cwd = os.getcwd() + os.sep
 
@@ -93,8 +94,8 @@ def _named(record: list, path: str) -> list:
 class LintCache:
     def __init__(self, folder: Path):
         self.folder = Path(folder)
-        self.entries: dict[str, dict] = {}
-        self.changed: dict[str, dict] = {}
+        self.entries: dict[str, dict[str, Any]] = {}
+        self.changed: dict[str, dict[str, Any]] = {}
         self._hashes: dict[str, str] = {}
         #: the places known to be still without a file, in this run
         self._absent: dict[str, bool] = {}
@@ -107,7 +108,7 @@ class LintCache:
     def _load(self) -> None:
         self.entries = self._read()
 
-    def _read(self) -> dict[str, dict]:
+    def _read(self) -> dict[str, dict[str, Any]]:
         try:
             with open(self.folder / _FILE, encoding="utf-8") as handle:
                 data = json.load(handle)
@@ -122,7 +123,7 @@ class LintCache:
     def key(settings_fingerprint: str) -> str:
         return f"{linter_fingerprint()}:{settings_fingerprint}"
 
-    def _same_content(self, path: str, expected: str, stamp) -> bool:
+    def _same_content(self, path: str, expected: str, stamp: list[int]) -> bool:
         """Does the file still hold the bytes hashed as `expected`? Its stamp answers without
         reading it when the size and time are unchanged and the time was at least RACY_NS
         before the bytes were read (git's rule against a change within one clock tick)."""
