@@ -32,6 +32,7 @@ HEAD_MIN = 1024
 # What the grammar ignores between tokens, besides comments (which are kept).
 _SPACE = "[ \t\n\r\f\v]*+"
 _KEPT_IGNORED = "COMMENT"
+_LINE_SPACE = frozenset(" \t\n\r")
 
 
 class TooDeep(Exception):
@@ -101,6 +102,18 @@ class Lexer:
         self.token_class = _token_class()
         self.state = None
 
+    def find_unclosed_suspect(self, state) -> tuple[int, int] | None:
+        """Lex the text of `state` (a fresh ParseState) once more, looking for the `{` most
+        likely left open (closes_an_outer_table): done only after a table was left open."""
+        state.find_suspect = True
+        try:
+            for _ in self._tokens(state):
+                if state.unclosed_suspect is not None:
+                    break
+        except (TooDeep, TooManyErrors):
+            pass
+        return state.unclosed_suspect
+
     def lex(self, lexer_state, parser_state):
         # Lark calls this again to resume after a syntax error: go on from the same generator,
         # which stands just after the offending token.
@@ -121,6 +134,7 @@ class Lexer:
         comments = state.comments
         open_braces = state.open_braces
         head_match = self.head.match
+        find_suspect = state.find_suspect
         pos = 0
         while True:
             found = match(text, pos)
@@ -167,7 +181,10 @@ class Lexer:
                 state.closed_unopened = not open_braces
                 if open_braces:
                     opened = open_braces.pop()
-                    if state.unclosed_suspect is None:
+                    # (looked for only in a second pass, after a table was left open: see
+                    # parser._unclosed_table; only a `}` after a line break or indentation
+                    # can start its line)
+                    if find_suspect and state.unclosed_suspect is None and text[start - 1] in _LINE_SPACE:
                         state.unclosed_suspect = closes_an_outer_table(text, opened, start)
             # The token's own string stays empty: its text is `value` (a large table of numbers
             # is not copied twice).

@@ -189,6 +189,10 @@ class Loader:
         return job.loaded
 
 
+#: (table, real path, counter before) of a splice that added no positional entry
+_Splice = tuple[Table, str, int]
+
+
 class _Job:
     """One load: its result, the stack of files being included, and the resolver's settings."""
 
@@ -207,9 +211,6 @@ class _Job:
         #: entries it holds at every depth), shared wherever the file is spliced again (only
         #: tables built without an error); a shared table counts its entries again each time
         self._built: dict[tuple[int, int], tuple[Table, int]] = {}
-        #: (table, real path, counter) right after splicing a file that added no positional
-        #: entry: the same file spliced again at once changes nothing
-        self._last_splice: tuple[Table, str, int] | None = None
         #: real path -> the error of a file that could not be read, for its later includes
         self._unreadable: dict[str, str] = {}
         #: (folder, path as written) -> what it resolved to (each include resolved once a load)
@@ -255,10 +256,13 @@ class _Job:
             if self.spliced > MAX_SPLICED_ENTRIES:
                 self.explode()
                 return
+        # (table, real path, counter) right after splicing a file that added no positional
+        # entry: the same file spliced again at once changes nothing (see include)
+        last: _Splice | None = None
         for entry in entries:
             kind = type(entry)
             if kind is Keyed:
-                self._last_splice = None
+                last = None
                 key = entry.key.value
                 if key in table:
                     self._duplicate(table, key, entry)
@@ -268,14 +272,14 @@ class _Job:
                 else:
                     table._set(key, value, entry)
             elif kind is Positional:
-                self._last_splice = None
+                last = None
                 counter[0] += 1
                 index = counter[0]
                 if index in table:
                     self._duplicate(table, index, entry)
                 table._set(index, self.value(entry.value, folder, depth), entry)
             else:
-                self.include(table, entry, folder, counter, depth)
+                last = self.include(table, entry, folder, counter, depth, last)
 
     def value(self, node: Any, folder: Path, depth: int) -> Any:
         kind = type(node)
@@ -377,42 +381,44 @@ class _Job:
 
     # ---- includes ---------------------------------------------------------------------------
 
-    def include(self, table: Table, entry: Include, folder: Path, counter: list[int], depth: int) -> None:
+    def include(
+        self, table: Table, entry: Include, folder: Path, counter: list[int], depth: int, last: _Splice | None
+    ) -> _Splice | None:
+        """Splice the file `entry` names into `table`. `last`: what the entry before was, when it
+        spliced a file that added no positional entry; returns the same for this one."""
         target = entry.path.value
         if not self.loader.follow_includes:
             self.loaded.includes.append(target)
-            return
+            return None
         if self.exploded:
-            return
+            return None
         if len(self.stack) > MAX_INCLUDE_DEPTH:
             self.error(entry, f"includes nested deeper than {MAX_INCLUDE_DEPTH} files")
-            return
+            return None
         found = self._resolved.get((str(folder), target))
         if found is None:
             found = self.resolve(entry, target, folder)
             if found is None:
-                return
+                return None
             self._resolved[(str(folder), target)] = found
         display, real, identity = found
         chain = [p for p, _ in self.stack]
         if real in chain:
             names = [os.path.basename(p) for p in chain[chain.index(real) :]] + [os.path.basename(real)]
             self.error(entry, "include cycle: " + " → ".join(names))
-            return
-        if self._last_splice is not None:
-            last_table, last_real, last_counter = self._last_splice
-            if last_table is table and last_real == real and last_counter == counter[0]:
-                return  # the same keys set to the same values again: later wins, nothing changes
+            return None
+        if last is not None and last[0] is table and last[1] == real and last[2] == counter[0]:
+            return last  # the same keys set to the same values again: later wins, nothing changes
         document = self.document(entry, display, real, identity)
         if document is None:
-            return
+            return None
         before = counter[0]
         self.stack.append((real, entry))
         try:
             self.fill(table, document.entries, Path(display).parent, counter, depth)
         finally:
             self.stack.pop()
-        self._last_splice = (table, real, before) if counter[0] == before and not self.exploded else None
+        return (table, real, before) if counter[0] == before and not self.exploded else None
 
     def resolve(self, entry: Include, target: str, folder: Path) -> tuple[str, str, tuple[int, int]] | None:
         """(the path to name the file by, its real path, its (device, inode)), or None after

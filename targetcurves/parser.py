@@ -141,8 +141,11 @@ class ParseState:
         self.comments: list[Comment] = []
         self.open_braces: list[int] = []
         #: (`{`, `}`) offsets of the first `}` indented less than the line of the `{` it closed
-        #: (lexer.closes_an_outer_table): that `{` is the likely culprit of an unclosed table
+        #: (lexer.closes_an_outer_table): that `{` is the likely culprit of an unclosed table;
+        #: looked for (`find_suspect`) only in a second pass of the lexer, after one is found
         self.unclosed_suspect: tuple[int, int] | None = None
+        self.find_suspect = False
+        self.lexer: Lexer | None = None
         #: the lexer's token generator (Lark resumes it after an error)
         self.tokens = None
         self.last = None
@@ -150,8 +153,8 @@ class ParseState:
         self.error_lines: set[int] = set()
         self.closed_unopened = False
         self.last_error_line = 0
-        #: each distinct string value and key once: real files repeat a few names thousands of
-        #: times (`input`, `"bezier"`), and a file of strings then costs a pointer per repeat
+        #: each distinct string value once: real files repeat a few thousands of times
+        #: (`"bezier"`, `"cycle"`), and a file of strings then costs a pointer per repeat
         self.strings: dict[str, str] = {}
 
     def error(self, start: int, end: int, message: str, code: str = SYNTAX_ERROR) -> None:
@@ -257,9 +260,7 @@ class _Builder:
     # -- keys
     def name_key(self, children):
         t = children[0]
-        st = self.state
-        name = st.strings.setdefault(t.value, t.value)
-        return Key(st.source, t.start_pos, t.end_pos, name, "name")
+        return Key(self.state.source, t.start_pos, t.end_pos, t.value, "name")
 
     def string_key(self, children):
         t = children[0]
@@ -474,7 +475,7 @@ def _unclosed_table(state: ParseState, end: int) -> Diagnostic:
     Python's "'{' was never closed"): the first one a `}` indented like an outer table closed
     instead, else the innermost one still open. Says where the file ends."""
     source = state.source
-    suspect = state.unclosed_suspect
+    suspect = state.lexer.find_unclosed_suspect(ParseState(source)) if state.lexer is not None else None
     culprit = suspect[0] if suspect is not None else state.open_braces[-1]
     end_line, end_column = source.line_col(end)
     still_open = len(state.open_braces)
@@ -594,6 +595,7 @@ def parse(text: str | bytes, path: str | Path | None = None) -> Document:
     state = ParseState(source)
     builder.state = state
     lexer.state = state
+    state.lexer = lexer
     entries: list = []
     try:
         with gc_paused():
