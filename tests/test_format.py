@@ -243,7 +243,7 @@ def test_deep_nesting_formats_without_recursion_errors():
 def test_a_file_that_does_not_parse_raises_with_its_diagnostics():
     with pytest.raises(ParseError) as error:
         format_text("a = {\n", "broken.graphics")
-    assert "broken.graphics:2:1" in error.value.render()
+    assert "broken.graphics:1:5" in error.value.render()  # the `{` never closed
 
 
 def test_options_are_checked():

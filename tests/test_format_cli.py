@@ -118,7 +118,7 @@ def test_standard_input_check_and_errors(project, monkeypatch, capsys):
     monkeypatch.setattr(sys, "stdin", _Stdin(b"a = {"))
     assert main(["format", "--stdin-filename", "x.graphics"]) == 2
     captured = capsys.readouterr()
-    assert captured.out == "" and "x.graphics:1:6: TC001" in captured.err
+    assert captured.out == "" and "x.graphics:1:5: TC001" in captured.err  # at the `{` never closed
 
 
 def test_configuration_in_pyproject_and_targetcurves_toml(project, capsys):
