@@ -17,25 +17,32 @@ that fails on them), 1 when it has no curves, 2 when it could not be read.
 
 from __future__ import annotations
 
+import argparse
 import difflib
 import json
 import sys
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError
 from .common import print_diagnostics
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..curves import CurveRecord
+    from ..diagnostics import Diagnostic
 
 #: How the file itself is shown when it is a curve (its dotted path is empty).
 FILE_CURVE_LABEL = "(the file)"
 
 
-def configure(parser) -> None:
+def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("input", metavar="FILE", help="a Targetware file")
     parser.add_argument("--format", choices=("text", "json"), default="text", help="output format (default: text)")
     add_include_root(parser)
 
 
-def add_include_root(parser) -> None:
+def add_include_root(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--include-root", action="append", default=[], metavar="DIR", help="a folder to resolve includes against (repeatable)"
     )
@@ -45,15 +52,15 @@ def add_include_root(parser) -> None:
 class FileCurves:
     """The curves of one file, read."""
 
-    records: list = field(default_factory=list)
+    records: list[CurveRecord] = field(default_factory=list)
     #: curve path -> the include error whose entries the curve lacks (it is unusable)
-    lacking: dict = field(default_factory=dict)
+    lacking: dict[str, Diagnostic] = field(default_factory=dict)
 
-    def usable(self, record) -> bool:
+    def usable(self, record: CurveRecord) -> bool:
         return record.usable and record.path not in self.lacking
 
 
-def read_file_curves(path: str, include_roots) -> FileCurves | int:
+def read_file_curves(path: str, include_roots: Iterable[str]) -> FileCurves | int:
     """The curves of a file; or the exit code after reporting why the file can't be read."""
     from ..curves import read_curves
     from ..loader import Loader
@@ -122,7 +129,7 @@ def label(path: str) -> str:
     return path if path else FILE_CURVE_LABEL
 
 
-def interpolation_summary(record) -> str:
+def interpolation_summary(record: CurveRecord) -> str:
     """`linear`, `bezier`, or `mixed (bezier, step)` for a per-point table."""
     if isinstance(record.interpolation, str):
         return record.interpolation
@@ -132,7 +139,7 @@ def interpolation_summary(record) -> str:
     return f"mixed ({', '.join(methods)})" if methods else "-"
 
 
-def status(record, lacking=None) -> str:
+def status(record: CurveRecord, lacking: Diagnostic | None = None) -> str:
     if lacking is not None:
         return f"unusable: {lacking.code} (an include it holds failed)"
     codes = sorted({d.code for d in record.errors})
@@ -142,7 +149,7 @@ def status(record, lacking=None) -> str:
     return "ok" + (f" (warnings: {', '.join(warnings)})" if warnings else "")
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     found = read_file_curves(args.input, args.include_root)
     if isinstance(found, int):
         return found
@@ -171,18 +178,18 @@ def run(args) -> int:
     return EXIT_OK
 
 
-def _count(value) -> str:
+def _count(value: int | None) -> str:
     return "?" if value is None else str(value)
 
 
-def print_table(rows: list[tuple[str, ...]], right_aligned=frozenset()) -> None:
+def print_table(rows: Sequence[tuple[str, ...]], right_aligned: Iterable[int] = frozenset()) -> None:
     widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
     for row in rows:
-        cells = [cell.rjust(w) if i in right_aligned else cell.ljust(w) for i, (cell, w) in enumerate(zip(row, widths))]
+        cells = [cell.rjust(w) if i in right_aligned else cell.ljust(w) for i, (cell, w) in enumerate(zip(row, widths, strict=True))]
         print("  ".join(cells).rstrip())
 
 
-def _json_entry(record, lacking=None) -> dict:
+def _json_entry(record: CurveRecord, lacking: Diagnostic | None = None) -> dict[str, Any]:
     diagnostics = list(record.diagnostics) + ([lacking] if lacking is not None else [])
     return {
         "curve": record.path,

@@ -12,14 +12,19 @@ be read whole). Warnings of a usable curve go to standard error.
 
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import re
 import sys
+from typing import TYPE_CHECKING, Any
 
 from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError
 from .common import print_diagnostics
 from .curves import add_include_root, label, listing, no_curves, print_table, read_file_curves, resolve_curve
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..curves import CurveRecord
 
 #: The most inputs `--range A B --samples N` evaluates at (as `plot`'s --samples).
 MAX_SAMPLES = 1_000_000
@@ -28,7 +33,7 @@ MAX_SAMPLES = 1_000_000
 _NEGATIVE_NUMBER = re.compile(r"^-(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?$")
 
 
-def configure(parser) -> None:
+def configure(parser: argparse.ArgumentParser) -> None:
     parser._negative_number_matcher = _NEGATIVE_NUMBER  # a private hook, stable since argparse began
     parser.add_argument("input", metavar="FILE", help="a Targetware file")
     parser.add_argument("--curve", metavar="NAME", help="the curve's dotted path (`targetcurves curves FILE` lists them)")
@@ -40,7 +45,7 @@ def configure(parser) -> None:
     add_include_root(parser)
 
 
-def inputs(args) -> list[float]:
+def inputs(args: argparse.Namespace) -> list[float]:
     if args.at is not None:
         xs = list(args.at)
     else:
@@ -56,7 +61,7 @@ def inputs(args) -> list[float]:
     return xs
 
 
-def choose(records: list, name: str | None, path: str):
+def choose(records: list[CurveRecord], name: str | None, path: str) -> CurveRecord:
     """The record the user asked for, or a UsageError that lists what the file has."""
     if name is None:
         if len(records) == 1:
@@ -67,7 +72,7 @@ def choose(records: list, name: str | None, path: str):
     return next(r for r in records if r.path == wanted)
 
 
-def run(args) -> int:
+def run(args: argparse.Namespace) -> int:
     xs = inputs(args)
     found = read_file_curves(args.input, args.include_root)
     if isinstance(found, int):
@@ -105,19 +110,19 @@ def run(args) -> int:
     return EXIT_OK
 
 
-def _number(value) -> float | None:
+def _number(value: Any) -> float | None:
     value = float(value)
     return value if math.isfinite(value) else None
 
 
-def write(form: str, name: str, xs: list[float], outputs: list) -> None:
+def write(form: str, name: str, xs: list[float], outputs: list[Any]) -> None:
     if form == "json":
         json.dump({"curve": name, "input": xs, "output": outputs}, sys.stdout)
         sys.stdout.write("\n")
         return
     scalar = not outputs or not isinstance(outputs[0], list)
     header = ["input", "output"] if scalar else ["input", *(f"output_{d}" for d in range(1, len(outputs[0]) + 1))]
-    rows = [[_text(x), *([_text(y)] if scalar else [_text(v) for v in y])] for x, y in zip(xs, outputs)]
+    rows = [[_text(x), *([_text(y)] if scalar else [_text(v) for v in y])] for x, y in zip(xs, outputs, strict=True)]
     if form == "csv":
         import csv
 
