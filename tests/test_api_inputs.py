@@ -61,6 +61,7 @@ def test_spans_that_overflow_are_a_value_error(kwargs):
 _huge = st.floats(-1.7e308, 1.7e308, allow_nan=False, allow_infinity=False)
 
 
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # numpy's overflow warning; the ValueError is checked
 @given(
     st.lists(_huge, min_size=2, max_size=4, unique=True).map(sorted),
     st.data(),
@@ -80,3 +81,10 @@ def test_huge_curves_compute_or_refuse_never_a_silent_nan_or_infinity(xs, data, 
         except ValueError:
             continue
         assert np.isfinite(value), (x, value)
+
+
+def test_load_of_a_path_with_a_nul_is_an_os_error_carrying_tc902():
+    with pytest.raises(OSError) as raised:
+        targetcurves.load("a\x00b.graphics")
+    assert raised.value.diagnostics[0].code == "TC902"  # type: ignore[attr-defined]
+    assert "the path contains a NUL character" in str(raised.value)

@@ -131,3 +131,10 @@ def test_a_curve_the_evaluator_refuses_is_exit_1_with_its_reason(folder, capsys)
     (folder / "huge.curve").write_text("input = { -1e308, 1e308 }\noutput = { 0, 1 }\n")
     assert main(["eval", "huge.curve", "--at", "0"]) == 1
     assert "cannot be evaluated: input spans more than the largest float" in capsys.readouterr().err
+
+
+def test_values_that_overflow_at_the_inputs_asked_are_refused_without_a_warning(folder, capsys):
+    (folder / "g.curve").write_text('input = { 0, 1 }\noutput = { 0, 1e308 }\npost_behaviour = "gradient"\n')
+    assert main(["eval", "g.curve", "--at", "0.5", "5"]) == 2
+    err = capsys.readouterr().err
+    assert err.strip() == "targetcurves: error: cannot evaluate `(the file)`: the curve's values overflow a float at these inputs: scale the curve down"

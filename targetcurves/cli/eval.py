@@ -102,9 +102,10 @@ def run(args: argparse.Namespace) -> int:
         print(f"targetcurves: the curve `{label(record.path)}` cannot be evaluated: {error}", file=sys.stderr)
         return EXIT_FINDINGS
     try:
-        values = curve(np.asarray(xs, dtype=float))
+        with np.errstate(all="ignore"):  # an overflow is the ValueError below, not a warning
+            values = curve(np.asarray(xs, dtype=float))
     except ValueError as error:  # the values overflow a float there
-        raise UsageError(f"cannot evaluate `{label(record.path)}` at these inputs: {error}") from None
+        raise UsageError(f"cannot evaluate `{label(record.path)}`: {error}") from None
     outputs = [_number(v) for v in values] if values.ndim == 1 else [[_number(v) for v in row] for row in values]
     write(args.format, record.path, xs, outputs)
     return EXIT_OK
