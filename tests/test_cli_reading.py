@@ -137,4 +137,7 @@ def test_values_that_overflow_at_the_inputs_asked_are_refused_without_a_warning(
     (folder / "g.curve").write_text('input = { 0, 1 }\noutput = { 0, 1e308 }\npost_behaviour = "gradient"\n')
     assert main(["eval", "g.curve", "--at", "0.5", "5"]) == 2
     err = capsys.readouterr().err
-    assert err.strip() == "targetcurves: error: cannot evaluate `(the file)`: the curve's values overflow a float at these inputs: scale the curve down"
+    assert (
+        err.strip()
+        == "targetcurves: error: cannot evaluate `(the file)`: the curve's values overflow a float at these inputs: scale the curve down"
+    )
