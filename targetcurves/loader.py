@@ -53,7 +53,8 @@ IO_ERROR = "TC902"
 #: Includes nested deeper than this are an error (docs/format.md#includes).
 MAX_INCLUDE_DEPTH = 64
 #: At most this many entries are spliced from included files into one document, counting every
-#: entry of every table of an included file each time it is built (docs/format.md, Limits).
+#: entry of every table of an included file each time it is spliced, shared or built
+#: (docs/format.md, Limits): what walks the data model (rules, converters) sees at most this many.
 MAX_SPLICED_ENTRIES = 200_000
 PROJECT_MARKERS = ("targetcurves.toml", "pyproject.toml", ".git")
 #: At most this many lines of an include chain are shown under a message.
@@ -142,7 +143,7 @@ class Loader:
 
     def __init__(
         self,
-        include_roots: Iterable[str | Path] = (),
+        include_roots: Iterable[str | os.PathLike[str]] = (),
         project_root: str | Path | None = None,
         allow_outside_roots: bool = False,
         follow_includes: bool = True,
@@ -199,6 +200,10 @@ class Loader:
         return job.loaded
 
 
+#: (table, real path, counter before) of a splice that added no positional entry
+_Splice = tuple[Table, str, int]
+
+
 class _Job:
     """One load: its result, the stack of files being included, and the resolver's settings."""
 
@@ -208,17 +213,15 @@ class _Job:
         self.loaded = Loaded(Table())
         self.stack: list[tuple[str, Include | None]] = []
         self._probed: set[str] = set()
-        self._noted: set[tuple] = set()
+        self._noted: set[tuple[str, str, str, int, int]] = set()
         self._real_roots: list[Path] | None = None
         #: entries spliced from included files so far (MAX_SPLICED_ENTRIES)
         self.spliced = 0
         self.exploded = False
-        #: (id of a TableNode of an included file, depth) -> the Table built from it, shared
-        #: wherever the file is spliced again (only tables built without an error)
-        self._built: dict[tuple[int, int], Table] = {}
-        #: (table, real path, counter) right after splicing a file that added no positional
-        #: entry: the same file spliced again at once changes nothing
-        self._last_splice: tuple[Table, str, int] | None = None
+        #: (id of a TableNode of an included file, depth) -> (the Table built from it, the
+        #: entries it holds at every depth), shared wherever the file is spliced again (only
+        #: tables built without an error); a shared table counts its entries again each time
+        self._built: dict[tuple[int, int], tuple[Table, int]] = {}
         #: real path -> the error of a file that could not be read, for its later includes
         self._unreadable: dict[str, str] = {}
         #: (folder, path as written) -> what it resolved to (each include resolved once a load)
@@ -264,10 +267,13 @@ class _Job:
             if self.spliced > MAX_SPLICED_ENTRIES:
                 self.explode()
                 return
+        # (table, real path, counter) right after splicing a file that added no positional
+        # entry: the same file spliced again at once changes nothing (see include)
+        last: _Splice | None = None
         for entry in entries:
             kind = type(entry)
             if kind is Keyed:
-                self._last_splice = None
+                last = None
                 key = entry.key.value
                 if key in table:
                     self._duplicate(table, key, entry)
@@ -277,14 +283,14 @@ class _Job:
                 else:
                     table._set(key, value, entry)
             elif kind is Positional:
-                self._last_splice = None
+                last = None
                 counter[0] += 1
                 index = counter[0]
                 if index in table:
                     self._duplicate(table, index, entry)
                 table._set(index, self.value(entry.value, folder, depth), entry)
             else:
-                self.include(table, entry, folder, counter, depth)
+                last = self.include(table, entry, folder, counter, depth, last)
 
     def value(self, node: Any, folder: Path, depth: int) -> Any:
         # node: a syntax.Value, dispatched on its exact type (see `fill`)
@@ -308,8 +314,15 @@ class _Job:
         if shared:
             built = self._built.get((id(node), depth))
             if built is not None:
-                return built
+                table, size = built
+                # Shared, not copied; but whoever walks the model sees it again: it counts.
+                self.spliced += size
+                if self.spliced > MAX_SPLICED_ENTRIES:
+                    self.explode()
+                    return Table()
+                return table
             errors_before = len(self.loaded.errors)
+            spliced_before = self.spliced
         table = Table()
         table.node = node
         head = node.head
@@ -322,10 +335,10 @@ class _Job:
         if shared and len(self.loaded.errors) == errors_before and not self.exploded:
             # Built without an error, it is what the same node gives at this depth anywhere:
             # no include below it can meet a file on the stack (that would have been a cycle).
-            self._built[(id(node), depth)] = table
+            self._built[(id(node), depth)] = (table, self.spliced - spliced_before)
         return table
 
-    def _duplicate(self, table: Table, key: Key, entry: Keyed | Positional) -> None:
+    def _duplicate(self, table: Table, key: int | str, entry: Keyed | Positional) -> None:
         first = table.entry(key)
         if first is None:
             span = table.value_span(key)  # a number of a table's leading run, if anything
@@ -361,6 +374,8 @@ class _Job:
     def explode(self) -> None:
         """The expansion limit is reached: say so once, at the include being spliced, naming
         the chain of files; nothing more is spliced from any include."""
+        if self.exploded:
+            return
         self.exploded = True
         names = " → ".join(os.path.basename(real) for real, _ in self.stack)
         include = self.stack[-1][1]
@@ -378,42 +393,44 @@ class _Job:
 
     # ---- includes ---------------------------------------------------------------------------
 
-    def include(self, table: Table, entry: Include, folder: Path, counter: list[int], depth: int) -> None:
+    def include(
+        self, table: Table, entry: Include, folder: Path, counter: list[int], depth: int, last: _Splice | None
+    ) -> _Splice | None:
+        """Splice the file `entry` names into `table`. `last`: what the entry before was, when it
+        spliced a file that added no positional entry; returns the same for this one."""
         target = entry.path.value
         if not self.loader.follow_includes:
             self.loaded.includes.append(target)
-            return
+            return None
         if self.exploded:
-            return
+            return None
         if len(self.stack) > MAX_INCLUDE_DEPTH:
             self.error(entry, f"includes nested deeper than {MAX_INCLUDE_DEPTH} files")
-            return
+            return None
         found = self._resolved.get((str(folder), target))
         if found is None:
             found = self.resolve(entry, target, folder)
             if found is None:
-                return
+                return None
             self._resolved[(str(folder), target)] = found
         display, real, identity = found
         chain = [p for p, _ in self.stack]
         if real in chain:
             names = [os.path.basename(p) for p in chain[chain.index(real) :]] + [os.path.basename(real)]
             self.error(entry, "include cycle: " + " → ".join(names))
-            return
-        if self._last_splice is not None:
-            last_table, last_real, last_counter = self._last_splice
-            if last_table is table and last_real == real and last_counter == counter[0]:
-                return  # the same keys set to the same values again: later wins, nothing changes
+            return None
+        if last is not None and last[0] is table and last[1] == real and last[2] == counter[0]:
+            return last  # the same keys set to the same values again: later wins, nothing changes
         document = self.document(entry, display, real, identity)
         if document is None:
-            return
+            return None
         before = counter[0]
         self.stack.append((real, entry))
         try:
             self.fill(table, document.entries, Path(display).parent, counter, depth)
         finally:
             self.stack.pop()
-        self._last_splice = (table, real, before) if counter[0] == before and not self.exploded else None
+        return (table, real, before) if counter[0] == before and not self.exploded else None
 
     def resolve(self, entry: Include, target: str, folder: Path) -> tuple[str, str, tuple[int, int]] | None:
         """(the path to name the file by, its real path, its (device, inode)), or None after
@@ -527,7 +544,9 @@ class _Job:
 # ---- the public functions ---------------------------------------------------------------------
 
 
-def loads(text: str | bytes, path: str | Path | None = None, include_roots: Iterable[str | Path] = ()) -> Table:
+def loads(
+    text: str | bytes, path: str | Path | None = None, include_roots: Iterable[str | os.PathLike[str]] = ()
+) -> Table:
     """Parse a document from text; includes resolve against `path`'s folder (or the current one).
     Raises ParseError carrying every error found."""
     return Loader(include_roots).loads(text, path).raise_errors()
@@ -535,7 +554,7 @@ def loads(text: str | bytes, path: str | Path | None = None, include_roots: Iter
 
 def load(
     path: str | Path,
-    include_roots: Iterable[str | Path] = (),
+    include_roots: Iterable[str | os.PathLike[str]] = (),
     project_root: str | Path | None = None,
     allow_outside_roots: bool = False,
 ) -> Table:

@@ -353,7 +353,7 @@ def test_what_the_format_cannot_hold_is_reported_by_name(session):
     assert "extrapolation" in text
     assert unsupported["operator"] == ["FINISHED"]
     assert Path(session["target"]).is_file()
-    assert "broken.graphics:2:1: TC001" in unsupported["broken"], unsupported["broken"]
+    assert "broken.graphics:1:5: TC001" in unsupported["broken"], unsupported["broken"]
     # the operator puts the same messages in the info area (printed by a headless Blender)
     assert "Warning: `parts.2.deflection`[0]: the key at frame" in session["stdout"]
 

@@ -94,11 +94,10 @@ def _is_regular(path: Path) -> bool:
 
 
 def _head(path: Path) -> bytes:
-    if not _is_regular(path):  # a FIFO would block here, a device never end
-        return b""
-    try:
-        with open(path, "rb") as handle:
-            return handle.read(512)
+    from ..source import read_file_head
+
+    try:  # a FIFO or a device is not opened for reading here (it would block): TC902 later
+        return read_file_head(path, 512)
     except OSError:
         return b""
 
