@@ -31,7 +31,7 @@ from typing import Any
 from .diagnostics import Diagnostic, ParseError, unreadable_file_error
 from .gcpause import gc_paused
 from .lexer import MAX_DEPTH
-from .model import Key, Table
+from .model import Table
 from .parser import parse
 from .source import read_file_bytes
 from .syntax import (

@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from users import as_unprivileged
 
 from targetcurves import Loader, load
 from targetcurves import loader as loader_module
@@ -239,21 +240,25 @@ def test_a_folder_that_cannot_be_entered_is_tc002(tree, monkeypatch):
     ]
 
 
-@pytest.mark.skipif(not hasattr(os, "geteuid") or os.geteuid() == 0, reason="root enters every folder")
-def test_a_folder_that_cannot_be_entered_for_real(tree):
+def test_a_folder_that_cannot_be_entered_for_real():
+    # root enters every folder: as `nobody` then (tests/users.py), in a folder nobody can reach
+    # (pytest's own temporary folders are root's alone)
+    tree = Path(tempfile.mkdtemp(prefix="tc-locked-", dir="/tmp"))
     locked = tree / "locked"
     locked.mkdir()
     (locked / "x.graphics").write_text("x = 1")
     main = tree / "main.graphics"
     main.write_text('include "locked/x.graphics"')
+    tree.chmod(0o755)
+    main.chmod(0o644)
     locked.chmod(0)
     try:
-        loaded = Loader().load(main)
+        errors = as_unprivileged(lambda: [(d.code, d.message) for d in Loader().load(main).errors])
     finally:
         locked.chmod(0o755)
-    assert [code for code, _ in errors_of(loaded)] == ["TC002"]
-    assert "Permission denied" in loaded.errors[0].message
-
+        shutil.rmtree(tree, ignore_errors=True)
+    assert [code for code, _ in errors] == ["TC002"]
+    assert "Permission denied" in errors[0][1]
 
 def test_a_nul_in_an_include_path_is_tc002(tree):
     main = tree / "main.graphics"
