@@ -16,6 +16,7 @@ not read is no such token, and the lexer reads `{` instead.
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
 from typing import Any
 
 from .numerals import read_number_table
@@ -66,7 +67,7 @@ class Lexer:
     The parse state (`ParseState` in parser.py) is set on `state` for the duration of a parse.
     """
 
-    def __init__(self, terminals, ignore):
+    def __init__(self, terminals: list[Any], ignore: Iterable[str]) -> None:
         ignore = set(ignore)
         regex_terminals = [t for t in terminals if t.pattern.type == "re"]
         self.keywords: dict[str, dict[str, str]] = {}

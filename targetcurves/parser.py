@@ -13,7 +13,9 @@ import math
 import os
 import re
 import threading
+from collections.abc import Iterable
 from pathlib import Path
+from typing import Any, cast
 
 from .diagnostics import Diagnostic, ParseError
 from .gcpause import gc_paused
@@ -71,7 +73,7 @@ def _unescape(body: str, at: int, errors: list[tuple[int, int, str]]) -> str:
     if "\\" not in body:
         return body
 
-    def replace(match: re.Match) -> str:
+    def replace(match: re.Match[str]) -> str:
         escape = match.group(1)
         simple = _SIMPLE_ESCAPES.get(escape)
         if simple is not None:
@@ -164,11 +166,12 @@ class ParseState:
 class _Builder:
     """Callbacks of the LALR parser: each reduction builds one syntax node."""
 
-    def __init__(self):
-        self.state: ParseState | None = None
+    def __init__(self) -> None:
+        #: the parse under way (set by `parse` for its duration)
+        self.state: ParseState = cast(ParseState, None)
 
     # -- values
-    def number(self, children):
+    def number(self, children: list[Any]) -> Number:
         token = children[0]
         st = self.state
         value = numeral_value(token.value)
@@ -182,17 +185,17 @@ class _Builder:
             )
         return Number(st.source, token.start_pos, token.end_pos, value)
 
-    def _number_table(self, token, nested: bool):
+    def _number_table(self, token: Any, nested: bool) -> NumberTable:
         st = self.state
         node = NumberTable(st.source, token.start_pos, token.end_pos, token.values, nested)
         if may_overflow(token.value):
             self._check_overflow(node)
         return node
 
-    def number_table(self, children):
+    def number_table(self, children: list[Any]) -> NumberTable:
         return self._number_table(children[0], False)
 
-    def number_matrix(self, children):
+    def number_matrix(self, children: list[Any]) -> NumberTable:
         return self._number_table(children[0], True)
 
     def _check_overflow(self, node: NumberTable) -> None:
@@ -207,11 +210,11 @@ class _Builder:
                         Diagnostic(INVALID_NUMBER, f"numeral `{_shorten(span.text)}` overflows to infinity", span)
                     )
 
-    def string(self, children):
+    def string(self, children: list[Any]) -> String:
         token = children[0]
         return self._string_node(token)
 
-    def _string_node(self, token) -> String:
+    def _string_node(self, token: Any) -> String:
         st = self.state
         bad: list[tuple[int, int, str]] = []
         value = _unescape(token.value[1:-1], token.start_pos + 1, bad)
@@ -219,26 +222,26 @@ class _Builder:
             st.semantic_error(start, end, message)
         return String(st.source, token.start_pos, token.end_pos, value)
 
-    def true(self, children):
+    def true(self, children: list[Any]) -> Boolean:
         t = children[0]
         return Boolean(self.state.source, t.start_pos, t.end_pos, True)
 
-    def false(self, children):
+    def false(self, children: list[Any]) -> Boolean:
         t = children[0]
         return Boolean(self.state.source, t.start_pos, t.end_pos, False)
 
-    def nil(self, children):
+    def nil(self, children: list[Any]) -> Nil:
         t = children[0]
         return Nil(self.state.source, t.start_pos, t.end_pos)
 
-    def table(self, children):
+    def table(self, children: list[Any]) -> TableNode:
         open_brace, close_brace = children[0], children[-1]
         head = self._head(open_brace) if open_brace.type == "NUMBER_HEAD" else None
         return TableNode(
             self.state.source, open_brace.start_pos, close_brace.end_pos, children[1:-1], head
         )
 
-    def _head(self, token) -> NumberTable:
+    def _head(self, token: Any) -> NumberTable:
         """The numbers of a NUMBER_HEAD token (`{ 1, 2, 3`) as a flat NumberTable."""
         text = token.value
         values = json.loads("[" + text[1:].translate(_TO_JSON) + "]")
@@ -248,21 +251,21 @@ class _Builder:
         return node
 
     # -- keys
-    def name_key(self, children):
+    def name_key(self, children: list[Any]) -> Key:
         t = children[0]
         return Key(self.state.source, t.start_pos, t.end_pos, t.value, "name")
 
-    def string_key(self, children):
+    def string_key(self, children: list[Any]) -> Key:
         t = children[0]
         node = self._string_node(t)
         return Key(self.state.source, t.start_pos, t.end_pos, node.value, "string")
 
-    def bracket_string_key(self, children):
+    def bracket_string_key(self, children: list[Any]) -> Key:
         open_, string, close = children
         node = self._string_node(string)
         return Key(self.state.source, open_.start_pos, close.end_pos, node.value, "bracket-string")
 
-    def bracket_number_key(self, children):
+    def bracket_number_key(self, children: list[Any]) -> Key:
         open_, number, close = children
         value = numeral_value(number.value)
         if type(value) is not int:
@@ -271,30 +274,31 @@ class _Builder:
                 number.end_pos,
                 f"a bracket key must be a string or an integer, not `{_shorten(number.value)}`",
             )
-        return Key(self.state.source, open_.start_pos, close.end_pos, value, "bracket-number")
+        # (a float key is an error, reported just above: the document is refused)
+        return Key(self.state.source, open_.start_pos, close.end_pos, cast(int, value), "bracket-number")
 
     # -- entries
-    def keyed(self, children):
+    def keyed(self, children: list[Any]) -> Keyed:
         key, _equal, value = children
         return Keyed(self.state.source, key.start, value.end, key, value)
 
-    def positional(self, children):
+    def positional(self, children: list[Any]) -> Positional:
         value = children[0]
         return Positional(self.state.source, value.start, value.end, value)
 
-    def include(self, children):
+    def include(self, children: list[Any]) -> Include:
         keyword, path = children
         node = self._string_node(path)
         return Include(self.state.source, keyword.start_pos, path.end_pos, node)
 
-    def start(self, children):
+    def start(self, children: list[Any]) -> list[Any]:
         return children
 
 
 # ---- Lark, built once per process and reused --------------------------------------------
 
 _lock = threading.Lock()
-_idle: list = []
+_idle: list[tuple[Any, _Builder, Lexer]] = []
 
 
 def _cache_path() -> str | None:
@@ -316,7 +320,7 @@ def _cache_path() -> str | None:
     return os.path.join(folder, f"grammar-{version}.cache")
 
 
-def _import_lark():
+def _import_lark() -> Any:
     # Lark imports the third-party `regex` module when it is installed (11 ms) but uses it
     # only with Lark(regex=True), which we never pass: hide it while Lark is imported.
     import sys
@@ -333,7 +337,7 @@ def _import_lark():
     return lark
 
 
-def _new_parser():
+def _new_parser() -> tuple[Any, _Builder, Lexer]:
     lark = _import_lark()
     builder = _Builder()
     path = grammar_path()
@@ -360,14 +364,14 @@ def _new_parser():
     return parser, builder, lexer
 
 
-def _acquire():
+def _acquire() -> tuple[Any, _Builder, Lexer]:
     with _lock:
         if _idle:
             return _idle.pop()
     return _new_parser()
 
 
-def _release(item) -> None:
+def _release(item: tuple[Any, _Builder, Lexer]) -> None:
     with _lock:
         _idle.append(item)
 
@@ -375,7 +379,7 @@ def _release(item) -> None:
 # ---- errors in the user's words -----------------------------------------------------------
 
 
-def _describe_token(token) -> str:
+def _describe_token(token: Any) -> str:
     if token.type == "$END":
         return "end of file"
     text = token.value
@@ -393,7 +397,7 @@ def _describe_token(token) -> str:
     return f"`{text}`"
 
 
-def _describe_expected(expected) -> str:
+def _describe_expected(expected: Iterable[str]) -> str:
     names = set(expected)
     parts: list[str] = []
     if names >= _ENTRY_START:
@@ -414,7 +418,7 @@ def _describe_expected(expected) -> str:
     return ", ".join(parts[:-1]) + " or " + parts[-1]
 
 
-def _token_message(state: ParseState, token, expected) -> tuple[str, object]:
+def _token_message(state: ParseState, token: Any, expected: Iterable[str]) -> tuple[str, Any]:
     """The message for an unexpected token, and the token to mark (itself, or the one before
     when that one is the mistake: a reserved word or a number used as a key)."""
     # The lexer never sees the end of the file: there, the token before is the last one lexed.
@@ -464,7 +468,7 @@ def _token_message(state: ParseState, token, expected) -> tuple[str, object]:
 # ---- error recovery -----------------------------------------------------------------------
 
 
-def _try_feed(interactive, types) -> object | None:
+def _try_feed(interactive: Any, types: Iterable[str]) -> Any:
     import lark
 
     # No deep copy of the values built so far: that would cost the size of the file per error.
@@ -480,7 +484,7 @@ def _try_feed(interactive, types) -> object | None:
 _COMPLETIONS = ((), ("NIL",), ("EQUAL", "NIL"), ("RSQB", "EQUAL", "NIL"))
 
 
-def _recover(state: ParseState, error, text: str) -> bool:
+def _recover(state: ParseState, error: Any, text: str) -> bool:
     """Called by Lark at a syntax error: record it, then put the parser back on its feet.
     (Text that is no token at all never gets here: the lexer reports and skips it.)"""
     import lark
@@ -560,7 +564,7 @@ def parse(text: str | bytes, path: str | Path | None = None) -> Document:
     state = ParseState(source)
     builder.state = state
     lexer.state = state
-    entries: list = []
+    entries: list[Any] = []
     try:
         with gc_paused():
             entries = parser.parse(text, on_error=lambda e: _recover(state, e, text))
@@ -580,7 +584,7 @@ def parse(text: str | bytes, path: str | Path | None = None) -> Document:
             pos = getattr(error, "pos_in_stream", None) or 0
             state.error(pos, pos + 1, "syntax error")
     finally:
-        builder.state = None
+        builder.state = cast(ParseState, None)
         lexer.state = None
         _release((parser, builder, lexer))
     if state.errors:
