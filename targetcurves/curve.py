@@ -27,7 +27,7 @@ numpy only; no scipy, no usd-core.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any, NamedTuple
+from typing import Any, Final, NamedTuple
 
 import numpy as np
 
@@ -60,7 +60,7 @@ _NEWTON_TOL = 1e-16  # required bound on the t error after the Newton steps
 # ``take`` with ``out=`` in its default mode ("raise") buffers the output to avoid partial writes,
 # which nearly doubles its cost here; every index the evaluator gathers with is a valid cell (or
 # bucket) by construction, so the hot path gathers in "clip" mode (same result, no buffer).
-_CLIP = "clip"
+_CLIP: Final = "clip"
 
 
 def curve_table(
@@ -126,7 +126,9 @@ def _readonly(arr: np.ndarray) -> np.ndarray:
     return arr
 
 
-def _solve_monotone(a, b, c, d, t, lo, hi, max_iter: int = 200):
+def _solve_monotone(
+    a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray, t: np.ndarray, lo: Any, hi: Any, max_iter: int = 200
+) -> np.ndarray:
     """Solve ((a t + b) t + c) t + d = 0 for t in [lo, hi], the cubic non-decreasing there.
 
     Vectorised bracketed Newton-bisection: a Newton step that leaves the bracket is replaced by
@@ -173,7 +175,7 @@ def _solve_monotone(a, b, c, d, t, lo, hi, max_iter: int = 200):
     return result.reshape(shape)
 
 
-def _hermite_quintic(f0, f1, d0, d1, s0, s1):
+def _hermite_quintic(f0: np.ndarray, f1: np.ndarray, d0: np.ndarray, d1: np.ndarray, s0: np.ndarray, s1: np.ndarray) -> np.ndarray:
     """Coefficients c0..c5 (last axis) of the quintic on z in [0, 1] with the given values,
     first and second derivatives at 0 and 1."""
     c0, c1, c2 = f0, d0, 0.5 * s0
@@ -186,7 +188,7 @@ def _hermite_quintic(f0, f1, d0, d1, s0, s1):
     return np.stack([c0, c1, c2, c3, c4, c5], axis=-1)
 
 
-def _hermite_cubic(f0, f1, d0, d1):
+def _hermite_cubic(f0: np.ndarray, f1: np.ndarray, d0: np.ndarray, d1: np.ndarray) -> np.ndarray:
     """Coefficients c0..c3 (last axis) of the cubic on z in [0, 1] with the given values and
     first derivatives at 0 and 1."""
     A = f1 - f0 - d0
@@ -194,22 +196,22 @@ def _hermite_cubic(f0, f1, d0, d1):
     return np.stack([f0, d0, 3.0 * A - B, B - 2.0 * A], axis=-1)
 
 
-def _horner(coefs, z):
+def _horner(coefs: np.ndarray, z: np.ndarray) -> np.ndarray:
     """Evaluate sum coefs[..., k] z^k (coefs on the last axis)."""
-    r = coefs[..., -1] * np.ones_like(z)
+    r: np.ndarray = coefs[..., -1] * np.ones_like(z)
     for k in range(coefs.shape[-1] - 2, -1, -1):
         r = r * z + coefs[..., k]
     return r
 
 
-def _solve_normalised(A, B, C, s):
+def _solve_normalised(A: np.ndarray, B: np.ndarray, C: np.ndarray, s: np.ndarray) -> np.ndarray:
     """t in [0, 1] with A t^3 + B t^2 + C t = s (normalised segment: x(0) = 0, x(1) = 1)."""
     t = _solve_monotone(A, B, C, -s, np.clip(s, 0.0, 1.0), 0.0, 1.0)
     t = np.where(s <= 0.0, 0.0, t)
     return np.where(s >= 1.0, 1.0, t)
 
 
-def _certify(A, B, C, sa, sb, ta, tb):
+def _certify(A: np.ndarray, B: np.ndarray, C: np.ndarray, sa: np.ndarray, sb: np.ndarray, ta: np.ndarray, tb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Fit and certify the guess of t(s) on cells [sa, sb] of normalised segments
     x(t) = A t^3 + B t^2 + C t (x and s in units of the segment width), t(sa) = ta, t(sb) = tb.
 
@@ -259,6 +261,21 @@ class _Work:
     """Preallocated per-call work buffers for one chunk."""
 
     __slots__ = ("a", "a3", "b", "b1", "b2", "c", "d", "f1", "f2", "f3", "i1", "j", "r", "t", "u")
+    a: np.ndarray
+    a3: np.ndarray
+    b: np.ndarray
+    b1: np.ndarray
+    b2: np.ndarray
+    c: np.ndarray
+    d: np.ndarray
+    f1: np.ndarray
+    f2: np.ndarray
+    f3: np.ndarray
+    i1: np.ndarray
+    j: np.ndarray
+    r: np.ndarray
+    t: np.ndarray
+    u: np.ndarray
 
     def __init__(self, k: int) -> None:
         self.j = np.empty(k, dtype=np.intp)
@@ -272,6 +289,18 @@ class _Group:
     """Dimensions that share X(t) in every cell (and so the t solve)."""
 
     __slots__ = ("a", "a3", "b", "b2", "c", "d", "dims", "g", "hard", "hard_any")
+    a: np.ndarray
+    a3: np.ndarray
+    b: np.ndarray
+    b2: np.ndarray
+    c: np.ndarray
+    d: np.ndarray
+    #: the output dimensions of the group
+    dims: list[int]
+    #: the guess's polynomial coefficients per cell, low to high
+    g: tuple[np.ndarray, ...]
+    hard: np.ndarray
+    hard_any: bool
 
 
 class Curve:
@@ -295,6 +324,15 @@ class Curve:
     tables (coefficients, dimension groups, cells), built on first evaluation, and the cell
     search and evaluation below work on plain arrays.
     """
+
+    # Set by _setup, and by _build_tables on first evaluation.
+    _D: int
+    _handles: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None
+    _corr_arrays: tuple[np.ndarray, ...] | None
+    _Yt: list[tuple[np.ndarray, ...]]
+    _P: list[tuple[np.ndarray, ...]] | None
+    _groups: list[_Group]
+    _bucket: tuple[float, float, np.ndarray, int] | None
 
     def __init__(
         self,
@@ -383,7 +421,8 @@ class Curve:
             self._slope_pre = self._slope_post = np.zeros(D)
         self._delta = Y[-1] - Y[0]
         self._corrections: tuple[HandleCorrection, ...] = ()
-        self._cin = self._cout = None
+        self._cin: np.ndarray | None = None
+        self._cout: np.ndarray | None = None
         self._corr_arrays = None
         self._bez = np.flatnonzero(np.array(seg_interp, dtype=object) == "bezier") if n > 1 else np.zeros(0, int)
         with np.errstate(all="ignore"):
@@ -418,6 +457,7 @@ class Curve:
 
         bi = self._bez
         if bi.size:
+            assert self._handles is not None  # corrected in _setup for every Bezier segment
             P1x, P1y, P2x, P2y = self._handles
             xa_, xb_ = xs[bi][:, None], xs[bi + 1][:, None]
             hb = h[bi][:, None]
@@ -530,14 +570,14 @@ class Curve:
             hh = np.append(hc, 1.0)
             P = []
             with np.errstate(all="ignore"):
-                for T in self._Yt:
-                    coefs = [T[0]]
+                for Td in self._Yt:
+                    powers = [Td[0]]
                     for k in range(1, 4):
-                        c = T[k]
+                        c = Td[k]
                         for _ in range(k):
                             c = c / hh
-                        coefs.append(np.where(T[k] == 0, 0.0, c))
-                    P.append(tuple(np.ascontiguousarray(c) for c in coefs))
+                        powers.append(np.where(Td[k] == 0, 0.0, c))
+                    P.append(tuple(np.ascontiguousarray(c) for c in powers))
             if all(np.all(np.isfinite(c)) for pd in P for c in pd):
                 self._P = P
                 self._groups = []
@@ -580,7 +620,7 @@ class Curve:
         self._bucket = self._make_bucket(self._bp)
         self._built = True
 
-    def _correct_handles(self, bi: np.ndarray):
+    def _correct_handles(self, bi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Collapse backwards handles, then Ts's eval-time Keep Ratio de-regression, for the
         Bezier segments `bi` (all dimensions at once): `targetcurves.keepratio`, the one
         implementation lint rule TC114 uses too (Ts_RegressionPreventerBatchAccess::
@@ -604,7 +644,7 @@ class Curve:
         return ohx, ohy, ihx, ihy
 
     @staticmethod
-    def _make_bucket(bp: np.ndarray):
+    def _make_bucket(bp: np.ndarray) -> tuple[float, float, np.ndarray, int] | None:
         """A uniform table that finds the cell of x in O(1): j = table[floor((x - lo) * inv)],
         then K exact corrections ``j += x >= next_start[j]``. None when the cells are too
         clustered for a small K and table (np.searchsorted is used then).
@@ -708,9 +748,9 @@ class Curve:
         overreaching ones shortened by Ts's Keep Ratio rule); handles no Bezier segment uses
         are returned as given.
         """
-        if self._tin is None:
+        if self._tin is None or self._tout is None:
             return None
-        if self._cin is None:
+        if self._cin is None or self._cout is None:
             return self._tin, self._tout
         return self._cin, self._cout
 
@@ -747,7 +787,7 @@ class Curve:
 
     # ------------------------------------------------------------------ evaluation
 
-    def __call__(self, x: Any, nu: int = 0):
+    def __call__(self, x: Any, nu: int = 0) -> Any:
         """Evaluate at x (a number or an array of any shape); ``nu=1``: the first derivative.
 
         A number gives a float (scalar curve) or a length-D array; an array of shape s gives
@@ -791,9 +831,9 @@ class Curve:
         pre = x < x0
         post = (x > x1) if nu == 0 else (x >= x1)
         xe = np.where(nan, x0, x)
-        fix = []  # (indices, kind, payload)
-        left = None
-        negate = None
+        fix: list[tuple[np.ndarray, str, Any]] = []  # (indices, kind, payload)
+        left: np.ndarray | None = None
+        negate: np.ndarray | None = None
         L = self._L
         for is_pre, mask, behaviour in ((True, pre, self._pre), (False, post, self._post)):
             idx = np.flatnonzero(mask & ~nan)
@@ -829,7 +869,7 @@ class Curve:
                     odd = np.fmod(hop, 2.0) != 0
                     xm = np.where(odd, x0 + (L - (xm - x0)), xm)
                     if nu:
-                        if left is None:
+                        if left is None or negate is None:
                             left = np.zeros(m, dtype=bool)
                             negate = np.zeros(m, dtype=bool)
                         left[idx[odd]] = True
@@ -976,11 +1016,11 @@ class Curve:
                         dest[:] = self._deriv(grp, Yt, j, t, dxdt)
 
     @staticmethod
-    def _deriv(grp: _Group, Yt, j, t, dxdt):
+    def _deriv(grp: _Group, Yt: tuple[np.ndarray, ...], j: np.ndarray, t: np.ndarray, dxdt: np.ndarray) -> np.ndarray:
         y3, y2, y1 = Yt[3].take(j), Yt[2].take(j), Yt[1].take(j)
         dydt = (3.0 * y3 * t + 2.0 * y2) * t + y1
         with np.errstate(divide="ignore", invalid="ignore"):
-            r = dydt / dxdt
+            r: np.ndarray = dydt / dxdt
             bad = np.flatnonzero(np.isnan(r))
             if bad.size:
                 # 0/0 where X'(t) = Y'(t) = 0 (a handle on its point): l'Hopital
