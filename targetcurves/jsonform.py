@@ -78,7 +78,7 @@ def _plain(table: Table, check: bool) -> Any:
     _NotFinite at any doubt (then `_encode` finds the culprits)."""
     if table._origins is None and not table._hash:
         # Read as one number token (or a row of one): plain numbers, copied at C speed.
-        value = table._to_python()
+        value: Any = table._to_python()
         if check and value:
             try:
                 total = sum(chain.from_iterable(value)) if type(value[0]) is list else sum(value)
@@ -103,7 +103,7 @@ def _plain(table: Table, check: bool) -> Any:
 def _encode(table: Table, problems: list[Diagnostic], path: str = "") -> Any:
     if table._origins is None:
         # Read as one number token (or a row of one): plain numbers, copied at C speed.
-        value = table.to_python()
+        value: Any = table.to_python()
         rows = value if value and type(value[0]) is list else [value]
         if all(math.isfinite(sum(row)) for row in rows):
             return value

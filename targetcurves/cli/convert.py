@@ -13,9 +13,13 @@ import os
 import sys
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from . import EXIT_ERROR, EXIT_OK, UsageError
 from .common import print_diagnostics
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..converter import Converter, Option
 
 STDIN = "-"
 
@@ -49,11 +53,11 @@ def configure(parser) -> None:
     parser.add_argument("-o", "--output", metavar="OUT", help="output file, or folder for several inputs (default: standard output)")
     parser.add_argument("--force", action="store_true", help="overwrite outputs that exist")
     # each option once, in a group named after the formats that declare it ("usda, usdc options")
-    declared: dict[str, tuple[object, list[str]]] = {}
+    declared: dict[str, tuple[Option, list[str]]] = {}
     for converter in converters:
         for option in converter.options:
             declared.setdefault(option.name, (option, []))[1].append(converter.name)
-    groups: dict[str, object] = {}
+    groups: dict[str, argparse._ArgumentGroup] = {}
     for option, owners in declared.values():
         title = f"{', '.join(owners)} options"
         group = groups.get(title)
@@ -71,7 +75,7 @@ def configure(parser) -> None:
 @dataclass
 class Job:
     source: Path | None  # None: standard input
-    reader: object
+    reader: Converter
     target: Path | None  # None: standard output
 
     @property
@@ -114,12 +118,13 @@ def _folder_files(folder: Path, args) -> list[Path]:
     return files
 
 
-def plan(args) -> tuple[list[Job], object]:
+def plan(args: argparse.Namespace) -> tuple[list[Job], Converter]:
     """The conversions to make, and the writer; UsageError for anything inconsistent."""
     from ..converter import converter_for_path, get_converter
 
     out = Path(args.output) if args.output else None
     batch = len(args.inputs) > 1 or any(Path(p).is_dir() for p in args.inputs if p != STDIN)
+    writer: Converter | None
     if args.to:
         writer = get_converter(args.to)
     elif out is not None and not batch and not out.is_dir():
@@ -158,8 +163,9 @@ def plan(args) -> tuple[list[Job], object]:
         if not reader.can_read():
             raise UsageError(f"{reader.name} can't be read")
         if batch:
+            assert source is not None and out is not None  # a batch has files and a folder to write
             relative = source.relative_to(folder).parent if folder is not None else Path()
-            target = out / relative / writer.output_name(source, reader)
+            target: Path | None = out / relative / writer.output_name(source, reader)
         elif out is not None and out.is_dir():
             name = writer.output_name(source or Path("stdin"), reader)
             target = out / name

@@ -283,7 +283,7 @@ class UnknownCurveKey(CurveRule):
             return
         absent = [k for k in CURVE_KEYS if k not in facts.table and not _spelt_otherwise(facts, k)]
         for key in facts.unknown_keys:
-            if type(key) is int:
+            if isinstance(key, int):  # never a bool: table keys are int or str
                 if isinstance(facts.table.entry(key), Positional):
                     yield self.at(facts, "a curve has no positional entries: this value is not used", facts.value_span(key))
                     continue

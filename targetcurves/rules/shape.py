@@ -49,8 +49,9 @@ class LengthMismatch(CurveRule):
         if n is None or not plain_parts_readable(plain):
             return False
         outputs = plain.outputs
+        assert outputs is not None  # plain_parts_readable
         parts = [outputs if outputs is ABSENT else outputs[1], plain.in_tangent, plain.out_tangent, plain.interpolation]
-        return all(len(part) == n for part in parts if part is not ABSENT and type(part) is not str)
+        return all(len(part) == n for part in parts if part is not ABSENT and part is not None and type(part) is not str)
 
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:
         n = facts.point_count

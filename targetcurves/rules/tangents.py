@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 from itertools import islice
 from operator import itemgetter, le
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from ..curvefacts import ABSENT
 from ..diagnostics import Diagnostic, Edit, Fix
@@ -263,9 +263,11 @@ class RegressiveTangent(CurveRule):
             return
         xs = facts.input.items
         dimension = facts.dimension
+        assert dimension is not None  # geometry_ok
         scalar = facts.output.scalar
-        ys = facts.output.items if scalar else facts.output.rows
-        ins, outs = facts.in_tangent.rows, facts.out_tangent.rows
+        ys: list[Any] = facts.output.items if scalar else facts.output.rows
+        ins: list[Any] = facts.in_tangent.rows
+        outs: list[Any] = facts.out_tangent.rows
         for d in range(dimension):
             if _handles_inside(xs, ins, outs, 2 * d):
                 continue  # the common case, decided in C: every handle within its segment
@@ -305,7 +307,8 @@ class RegressiveTangent(CurveRule):
                 message += " and shortens the other handle"
         span = facts.item_span("out_tangent", first, 2 * d + 1) if at_out else facts.item_span("in_tangent", second, 2 * d + 1)
         xs = facts.input.items
-        ys = {p: facts.output.items[p] if facts.output.scalar else facts.output.rows[p][d] for p in (i, i + 1)}
+        rows: list[Any] = facts.output.rows
+        ys = {p: facts.output.items[p] if facts.output.scalar else rows[p][d] for p in (i, i + 1)}
         settled = settled_handles((xs[i], ys[i]), (xs[i + 1], ys[i + 1]), c)
         if settled is None:
             message += "; no fix is offered: handles written there would not evaluate the same"
@@ -316,7 +319,7 @@ class RegressiveTangent(CurveRule):
         """Edits that write the settled handles (see `settled_handles`) over the handles."""
         edits = []
         for key, point, handle in (("out_tangent", i + 1, settled[0]), ("in_tangent", i + 2, settled[1])):
-            row = facts.tangent(key).rows[point - 1]
+            row: Any = facts.tangent(key).rows[point - 1]
             if handle == (row[2 * d], row[2 * d + 1]):
                 continue
             if handle == (xs[point - 1], ys[point - 1]):  # onto its point: the point's own numerals
