@@ -40,7 +40,7 @@ def keys_of(record: CurveRecord) -> tuple:
 def point_methods(record: CurveRecord) -> list[str]:
     """The method of every point (n entries; the last point's is never used)."""
     if isinstance(record.interpolation, str):
-        return [record.interpolation] * len(record.input)
+        return [record.interpolation] * (record.point_count or 0)
     return list(record.interpolation)
 
 
@@ -79,6 +79,7 @@ def make_record(
 
 def curve_table(record: CurveRecord) -> Table:
     """The Targetware table of a record, keys in canonical order, tangents where it has them."""
+    assert record.input is not None and record.output is not None  # a usable record
     table = Table()
     table._set("input", Table(list(record.input)))
     table._set("output", Table(list(record.output) if record.is_scalar else [Table(list(r)) for r in record.output]))

@@ -51,6 +51,7 @@ def _floats(rows: list) -> list[list[float]]:
 
 def curve_json(record: CurveRecord) -> dict:
     """The curves JSON object of one curve."""
+    assert record.input is not None  # a usable record
     xs = [float(x) for x in record.input]
     rows = _floats(record.outputs)
     at_points = [[c for y in row for c in (x, y)] for x, row in zip(xs, rows, strict=True)]
@@ -63,8 +64,8 @@ def curve_json(record: CurveRecord) -> dict:
         "input": xs,
         "output": rows,
         "interpolation": list(record.segment_interpolation),
-        "in_tangent": _floats(record.in_tangent) if has_tangents else at_points,
-        "out_tangent": _floats(record.out_tangent) if has_tangents else at_points,
+        "in_tangent": _floats(record.in_tangent) if record.in_tangent is not None else at_points,
+        "out_tangent": _floats(record.out_tangent) if record.out_tangent is not None else at_points,
         "has_tangents": has_tangents,
         "pre": record.pre,
         "post": record.post,
@@ -94,7 +95,7 @@ def _number_rows(value: Any, where: str, width: int | None) -> list[list[float]]
     rows = []
     for i, row in enumerate(value):
         at = f"{where}[{i}]"
-        _expect(isinstance(row, list) and row, at, "expected a non-empty array of numbers")
+        _expect(isinstance(row, list) and bool(row), at, "expected a non-empty array of numbers")
         for j, item in enumerate(row):
             _expect(type(item) in (int, float), f"{at}[{j}]", "expected a number")
         _expect(width is None or len(row) == width, at, f"expected {width} numbers, got {len(row)}")
@@ -112,7 +113,7 @@ def record_from_json(obj: Any, where: str) -> CurveRecord:
     for i, key in enumerate(keys):
         _expect(type(key) in (int, str), f"{where}.keys[{i}]", "expected a string or an integer")
     xs = obj["input"]
-    _expect(isinstance(xs, list) and xs, f"{where}.input", "expected a non-empty array of numbers")
+    _expect(isinstance(xs, list) and bool(xs), f"{where}.input", "expected a non-empty array of numbers")
     for i, x in enumerate(xs):
         _expect(type(x) in (int, float), f"{where}.input[{i}]", "expected a number")
     ys = _number_rows(obj["output"], f"{where}.output", None)

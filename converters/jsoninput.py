@@ -69,17 +69,18 @@ def locate(text: str, path: str, one_based: bool = False) -> tuple[int, int] | N
         steps.append(match.group(1) if match.group(1) is not None else int(match.group(2)))
         position = match.end()
     try:
-        offset = _SPACE.match(text, 0).end()
+        offset = _skip_space(text, 0)
         for step in steps:
             opener = text[offset]
             if opener == "{":
-                offset = _member(text, offset, step if type(step) is str else f"[{step}]")
+                found = _member(text, offset, step if type(step) is str else f"[{step}]")
             elif opener == "[" and type(step) is int:
-                offset = _element(text, offset, step - 1 if one_based else step)
+                found = _element(text, offset, step - 1 if one_based else step)
             else:
                 return None
-            if offset is None:
+            if found is None:
                 return None
+            offset = found
     except (IndexError, ValueError):
         return None
     line = text.count("\n", 0, offset) + 1
@@ -87,12 +88,19 @@ def locate(text: str, path: str, one_based: bool = False) -> tuple[int, int] | N
     return line, column
 
 
+def _skip_space(text: str, offset: int) -> int:
+    """The offset after the blanks at `offset` (_SPACE matches the empty string too)."""
+    match = _SPACE.match(text, offset)
+    assert match is not None
+    return match.end()
+
+
 def _member(text: str, offset: int, wanted: str) -> int | None:
-    offset = _SPACE.match(text, offset + 1).end()
+    offset = _skip_space(text, offset + 1)
     while text[offset] == '"':
-        key, offset = json.decoder.scanstring(text, offset + 1)
-        offset = _SPACE.match(text, offset).end() + 1  # past the colon
-        offset = _SPACE.match(text, offset).end()
+        key, offset = json.decoder.scanstring(text, offset + 1)  # type: ignore[attr-defined]  # CPython's, not in typeshed
+        offset = _skip_space(text, offset) + 1  # past the colon
+        offset = _skip_space(text, offset)
         if key == wanted:
             return offset
         offset = _next(text, offset)
@@ -100,7 +108,7 @@ def _member(text: str, offset: int, wanted: str) -> int | None:
 
 
 def _element(text: str, offset: int, index: int) -> int | None:
-    offset = _SPACE.match(text, offset + 1).end()
+    offset = _skip_space(text, offset + 1)
     for _ in range(index):
         if text[offset] == "]":
             return None
@@ -111,9 +119,9 @@ def _element(text: str, offset: int, index: int) -> int | None:
 def _next(text: str, offset: int) -> int:
     """Past the value at offset and its comma: the next member or element (or the closer)."""
     _, offset = _DECODER.raw_decode(text, offset)
-    offset = _SPACE.match(text, offset).end()
+    offset = _skip_space(text, offset)
     if text[offset] == ",":
-        offset = _SPACE.match(text, offset + 1).end()
+        offset = _skip_space(text, offset + 1)
     return offset
 
 
