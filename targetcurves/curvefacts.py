@@ -10,11 +10,10 @@ from __future__ import annotations
 
 import math
 from collections import Counter
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from itertools import chain, islice
 from operator import lt
-from collections.abc import Callable
 from typing import Any, Generic, TypeVar, cast, overload
 
 from .constants import INTERPOLATIONS, KNOWN_KEYS
@@ -39,6 +38,7 @@ class CurveError(ParseError):
             # a curve made in code (`Curve(...)`): no file to point at, the findings say it all
             where = f"curve `{path}`: " if path else ""
             self.args = ("; ".join(f"{where}{d.code} {d.message}" for d in self.diagnostics),)
+
 
 _MISSING = object()
 
