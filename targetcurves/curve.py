@@ -257,6 +257,124 @@ def _certify(A: np.ndarray, B: np.ndarray, C: np.ndarray, sa: np.ndarray, sb: np
     return passed, coefs
 
 
+def segment_coefficients(
+    xs: np.ndarray,
+    Y: np.ndarray,
+    h: np.ndarray,
+    seg_interp: tuple[str, ...],
+    bi: np.ndarray,
+    handles: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The power-form coefficients of every segment and dimension: Y(t) = ya t^3 + yb t^2 + yc t
+    + yd, and X(t)/h - x_i = XA t^3 + XB t^2 + XC t (t itself but in a general Bezier segment),
+    and which segments are general (X not linear in t). `bi`: the Bezier segments, `handles`:
+    their corrected handles (P1x, P1y, P2x, P2y)."""
+    S, D = h.size, Y.shape[1]
+    interp = np.array(seg_interp)
+    is_lin = interp == "linear"
+    y0, y1 = Y[:-1], Y[1:]
+    # power-form coefficients of Y(t) per segment and dim: Y = ya t^3 + yb t^2 + yc t + yd
+    ya = np.zeros((S, D))
+    yb = np.zeros((S, D))
+    yc = np.where(is_lin[:, None], y1 - y0, 0.0)
+    yd = y0.copy()
+    # normalised X(t)/h - x_i per segment and dim (linear: t)
+    XA = np.zeros((S, D))
+    XB = np.zeros((S, D))
+    XC = np.ones((S, D))
+    general = np.zeros(S, dtype=bool)
+
+    if bi.size:
+        assert handles is not None  # corrected in _setup for every Bezier segment
+        P1x, P1y, P2x, P2y = handles
+        xa_, xb_ = xs[bi][:, None], xs[bi + 1][:, None]
+        hb = h[bi][:, None]
+        ya0, ya1 = Y[bi], Y[bi + 1]
+        # collinear: both handles on the chord -> a straight line in x
+        chord = (ya1 - ya0) / hb
+        dev1 = np.abs(P1y - (ya0 + chord * (P1x - xa_)))
+        dev2 = np.abs(P2y - (ya0 + chord * (P2x - xa_)))
+        extent = np.maximum.reduce([np.abs(ya1 - ya0), np.abs(P1y - ya0), np.abs(P2y - ya0)])
+        scale = extent + 4 * np.finfo(float).eps * np.maximum(np.abs(ya0), np.abs(ya1))
+        line = (dev1 <= _COLLINEAR_TOL * scale) & (dev2 <= _COLLINEAR_TOL * scale)
+        # handles at 1/3 and 2/3 up to the rounding of the coordinates (a few ulps of the
+        # inputs, at most 1e-12 of the width): X(t) is then linear to within that
+        ulp = 4.0 * np.spacing(np.maximum(np.abs(xa_), np.abs(xb_))) / hb
+        tol = np.clip(ulp, _HERMITE_TOL, _HERMITE_MAX)
+        dev1 = np.abs((P1x - xa_) - hb / 3.0) / hb
+        dev2 = np.abs((xb_ - P2x) - hb / 3.0) / hb
+        herm = (dev1 <= tol) & (dev2 <= tol)
+        # Bezier power form (as Ts's _Cubic::FromPoints)
+        by_a = -ya0 + 3 * P1y - 3 * P2y + ya1
+        by_b = 3 * ya0 - 6 * P1y + 3 * P2y
+        by_c = -3 * ya0 + 3 * P1y
+        ya[bi] = np.where(line, 0.0, by_a)
+        yb[bi] = np.where(line, 0.0, by_b)
+        yc[bi] = np.where(line, ya1 - ya0, by_c)
+        gen = ~(line | herm)
+        p1n = (P1x - xa_) / hb
+        p2n = (P2x - xa_) / hb
+        XA[bi] = np.where(gen, 3 * p1n - 3 * p2n + 1.0, 0.0)
+        XB[bi] = np.where(gen, -6 * p1n + 3 * p2n, 0.0)
+        XC[bi] = np.where(gen, 3 * p1n, 1.0)
+        general[bi] = np.any(gen, axis=1)
+    return ya, yb, yc, yd, XA, XB, XC, general
+
+
+def dimension_groups(XA: np.ndarray, XB: np.ndarray, XC: np.ndarray, gs: np.ndarray) -> list[list[int]]:
+    """Groups of dimensions whose X(t) is the same in every general segment `gs` (they share
+    the t solve)."""
+    D = XA.shape[1]
+    groups: list[list[int]] = []
+    keys: dict[bytes, int] = {}
+    for d in range(D):
+        key = np.stack([XA[gs, d], XB[gs, d], XC[gs, d]]).tobytes()
+        if key in keys:
+            groups[keys[key]].append(d)
+        else:
+            keys[key] = len(groups)
+            groups.append([d])
+    return groups
+
+
+def refined_cells(
+    general: np.ndarray, gs: np.ndarray, groups: list[list[int]], XA: np.ndarray, XB: np.ndarray, XC: np.ndarray
+) -> tuple[list[np.ndarray], list[np.ndarray], list[np.ndarray]]:
+    """The cells (segment, sa, sb) in normalised segment coordinates: one per segment that is
+    not general, and for the general ones `_INITIAL_CELLS` each, bisected until the guess of
+    t(x) in every cell is certified (or the depth or the budget is spent)."""
+    cell_seg = [np.flatnonzero(~general)]
+    cell_sa = [np.zeros(cell_seg[0].size)]
+    cell_sb = [np.ones(cell_seg[0].size)]
+    if gs.size:
+        m0 = _INITIAL_CELLS
+        cs = np.repeat(gs, m0)
+        sa = np.tile(np.arange(m0) / m0, gs.size)
+        sb = np.tile(np.arange(1, m0 + 1) / m0, gs.size)
+        budget = 32 * gs.size + 4096
+        for depth in range(_MAX_DEPTH + 1):
+            ok = np.ones(cs.size, dtype=bool)
+            for g in groups:
+                d = g[0]
+                A, B, C = XA[cs, d], XB[cs, d], XC[cs, d]
+                tab = _solve_normalised(np.concatenate([A, A]), np.concatenate([B, B]), np.concatenate([C, C]), np.concatenate([sa, sb]))
+                p, _ = _certify(A, B, C, sa, sb, tab[: cs.size], tab[cs.size :])
+                ok &= p
+            total = sum(x.size for x in cell_seg) + cs.size
+            if depth == _MAX_DEPTH or total + np.count_nonzero(~ok) > budget:
+                ok[:] = True
+            cell_seg.append(cs[ok])
+            cell_sa.append(sa[ok])
+            cell_sb.append(sb[ok])
+            bad = ~ok
+            if not bad.any():
+                break
+            mid = 0.5 * (sa[bad] + sb[bad])
+            cs = np.concatenate([cs[bad], cs[bad]])
+            sa, sb = np.concatenate([sa[bad], mid]), np.concatenate([mid, sb[bad]])
+    return cell_seg, cell_sa, cell_sb
+
+
 class _Work:
     """Preallocated per-call work buffers for one chunk."""
 
@@ -320,9 +438,10 @@ class Curve:
     ``CurveRecord``).
 
     ``curve(x, nu=0)`` evaluates (``nu=1``: the first derivative); see docs/curves.md.
-    The class is a thin shell: handle correction is `targetcurves.keepratio`; the evaluation
-    tables (coefficients, dimension groups, cells), built on first evaluation, and the cell
-    search and evaluation below work on plain arrays.
+    The class is a thin shell over functions of plain arrays: handle correction is
+    `targetcurves.keepratio.correct_handles`; on first evaluation `segment_coefficients`,
+    `dimension_groups` and `refined_cells` build the tables, `_make_bucket` the O(1) cell
+    search; `_search`, `_solve_t` and `_core` evaluate in cache-sized chunks.
     """
 
     # Set by _setup, and by _build_tables on first evaluation.
@@ -438,104 +557,16 @@ class Curve:
             self._build_tables()
 
     def _build_tables(self) -> None:
-        xs, Y, D, n = np.asarray(self._xs), self._Y, self._D, self._n
-        S = n - 1
+        xs, Y, D = np.asarray(self._xs), self._Y, self._D
         h = np.diff(xs)
-        interp = np.array(self._seg_interp)
-        is_lin = interp == "linear"
-        y0, y1 = Y[:-1], Y[1:]
-        # power-form coefficients of Y(t) per segment and dim: Y = ya t^3 + yb t^2 + yc t + yd
-        ya = np.zeros((S, D))
-        yb = np.zeros((S, D))
-        yc = np.where(is_lin[:, None], y1 - y0, 0.0)
-        yd = y0.copy()
-        # normalised X(t)/h - x_i per segment and dim (linear: t)
-        XA = np.zeros((S, D))
-        XB = np.zeros((S, D))
-        XC = np.ones((S, D))
-        general = np.zeros(S, dtype=bool)
-
-        bi = self._bez
-        if bi.size:
-            assert self._handles is not None  # corrected in _setup for every Bezier segment
-            P1x, P1y, P2x, P2y = self._handles
-            xa_, xb_ = xs[bi][:, None], xs[bi + 1][:, None]
-            hb = h[bi][:, None]
-            ya0, ya1 = Y[bi], Y[bi + 1]
-            # collinear: both handles on the chord -> a straight line in x
-            chord = (ya1 - ya0) / hb
-            dev1 = np.abs(P1y - (ya0 + chord * (P1x - xa_)))
-            dev2 = np.abs(P2y - (ya0 + chord * (P2x - xa_)))
-            extent = np.maximum.reduce([np.abs(ya1 - ya0), np.abs(P1y - ya0), np.abs(P2y - ya0)])
-            scale = extent + 4 * np.finfo(float).eps * np.maximum(np.abs(ya0), np.abs(ya1))
-            line = (dev1 <= _COLLINEAR_TOL * scale) & (dev2 <= _COLLINEAR_TOL * scale)
-            # handles at 1/3 and 2/3 up to the rounding of the coordinates (a few ulps of the
-            # inputs, at most 1e-12 of the width): X(t) is then linear to within that
-            ulp = 4.0 * np.spacing(np.maximum(np.abs(xa_), np.abs(xb_))) / hb
-            tol = np.clip(ulp, _HERMITE_TOL, _HERMITE_MAX)
-            dev1 = np.abs((P1x - xa_) - hb / 3.0) / hb
-            dev2 = np.abs((xb_ - P2x) - hb / 3.0) / hb
-            herm = (dev1 <= tol) & (dev2 <= tol)
-            # Bezier power form (as Ts's _Cubic::FromPoints)
-            by_a = -ya0 + 3 * P1y - 3 * P2y + ya1
-            by_b = 3 * ya0 - 6 * P1y + 3 * P2y
-            by_c = -3 * ya0 + 3 * P1y
-            ya[bi] = np.where(line, 0.0, by_a)
-            yb[bi] = np.where(line, 0.0, by_b)
-            yc[bi] = np.where(line, ya1 - ya0, by_c)
-            gen = ~(line | herm)
-            p1n = (P1x - xa_) / hb
-            p2n = (P2x - xa_) / hb
-            XA[bi] = np.where(gen, 3 * p1n - 3 * p2n + 1.0, 0.0)
-            XB[bi] = np.where(gen, -6 * p1n + 3 * p2n, 0.0)
-            XC[bi] = np.where(gen, 3 * p1n, 1.0)
-            general[bi] = np.any(gen, axis=1)
+        ya, yb, yc, yd, XA, XB, XC, general = segment_coefficients(xs, Y, h, self._seg_interp, self._bez, self._handles)
 
         Yt = [np.stack([yd[:, d], yc[:, d], yb[:, d], ya[:, d]], axis=1) for d in range(D)]  # (S, 4) low..high
         gs = np.flatnonzero(general)
         self._poly_only = gs.size == 0
 
-        # groups of dimensions with identical X over the general segments
-        groups: list[list[int]] = []
-        keys: dict[bytes, int] = {}
-        for d in range(D):
-            key = np.stack([XA[gs, d], XB[gs, d], XC[gs, d]]).tobytes()
-            if key in keys:
-                groups[keys[key]].append(d)
-            else:
-                keys[key] = len(groups)
-                groups.append([d])
-
-        # ---- cells: (segment, sa, sb) in normalised segment coordinates
-        cell_seg = [np.flatnonzero(~general)]
-        cell_sa = [np.zeros(cell_seg[0].size)]
-        cell_sb = [np.ones(cell_seg[0].size)]
-        if gs.size:
-            m0 = _INITIAL_CELLS
-            cs = np.repeat(gs, m0)
-            sa = np.tile(np.arange(m0) / m0, gs.size)
-            sb = np.tile(np.arange(1, m0 + 1) / m0, gs.size)
-            budget = 32 * gs.size + 4096
-            for depth in range(_MAX_DEPTH + 1):
-                ok = np.ones(cs.size, dtype=bool)
-                for g in groups:
-                    d = g[0]
-                    A, B, C = XA[cs, d], XB[cs, d], XC[cs, d]
-                    tab = _solve_normalised(np.concatenate([A, A]), np.concatenate([B, B]), np.concatenate([C, C]), np.concatenate([sa, sb]))
-                    p, _ = _certify(A, B, C, sa, sb, tab[: cs.size], tab[cs.size :])
-                    ok &= p
-                total = sum(x.size for x in cell_seg) + cs.size
-                if depth == _MAX_DEPTH or total + np.count_nonzero(~ok) > budget:
-                    ok[:] = True
-                cell_seg.append(cs[ok])
-                cell_sa.append(sa[ok])
-                cell_sb.append(sb[ok])
-                bad = ~ok
-                if not bad.any():
-                    break
-                mid = 0.5 * (sa[bad] + sb[bad])
-                cs = np.concatenate([cs[bad], cs[bad]])
-                sa, sb = np.concatenate([sa[bad], mid]), np.concatenate([mid, sb[bad]])
+        groups = dimension_groups(XA, XB, XC, gs)
+        cell_seg, cell_sa, cell_sb = refined_cells(general, gs, groups, XA, XB, XC)
         cseg = np.concatenate(cell_seg)
         csa = np.concatenate(cell_sa)
         csb = np.concatenate(cell_sb)
