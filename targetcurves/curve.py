@@ -94,6 +94,9 @@ def curve_table(
 def _table_value(value: Any) -> Any:
     """A value as a table holds it: sequences and arrays become Tables, numpy scalars numbers."""
     if isinstance(value, np.ndarray):
+        if value.dtype.kind in "fiu" and value.ndim <= 2:  # numbers: no element needs converting
+            items = value.tolist()
+            return Table(items) if value.ndim == 1 else Table.from_rows(items)
         value = value.tolist()
     elif isinstance(value, np.generic):
         return value.item()

@@ -20,7 +20,6 @@ from .constants import INTERPOLATIONS, KNOWN_KEYS
 from .diagnostics import Diagnostic, ParseError
 from .model import Key, Table
 from .source import Span
-from .syntax import NumberTable
 
 _NUMBER_TYPES = frozenset((int, float))
 _T = TypeVar("_T")
@@ -191,13 +190,9 @@ def _read_rows(curve: Table, key: str, numbers_allowed: bool) -> RowsFacts:
 
 
 def _lexed_rows(table: Table) -> list[list[Any]] | None:
-    """The rows of a table of rows that the lexer read as one token (`{ {0, 1}, {2, 3} }`):
-    its lists of numbers as they are, without a call per row."""
-    node = table.node
-    if type(node) is NumberTable and node.nested and len(node.values) == table.array_length:
-        values: list[list[Any]] = node.values
-        return values
-    return None
+    """The rows of a table of rows held as one block (read as one token, `{ {0, 1}, {2, 3} }`,
+    or made by `Table.from_rows`): its lists of numbers as they are, without a call per row."""
+    return table.number_rows()
 
 
 def _all_finite(numbers: Iterable[Any]) -> bool:

@@ -39,8 +39,7 @@ class Table:
         #: the NumberTable of the table's leading numbers, when read as one token
         self._head: NumberTable | None = None
         if isinstance(items, list):
-            for index, value in enumerate(items, 1):
-                self._set(index, value)
+            self._seq = list(items)  # keys 1..n into an empty table: what _set would build
         elif isinstance(items, dict):
             for key, value in items.items():
                 self._set(key, value)
@@ -58,7 +57,7 @@ class Table:
         return table
 
     @classmethod
-    def _of_matrix(cls, rows: list[list[Any]], node: NumberTable) -> Table:
+    def _of_matrix(cls, rows: list[list[Any]], node: NumberTable | None) -> Table:
         """A table of rows of numbers. Most such tables (outputs, tangents) are only ever read
         whole, by to_python or a curve: the row Tables are made on first use of `_seq`."""
         table = cls.__new__(cls)
@@ -81,6 +80,25 @@ class Table:
         raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     # ---- building (used by the loader, the converters, and code that makes documents) -------
+
+    @classmethod
+    def from_rows(cls, rows: list[list[Any]]) -> Table:
+        """A table of rows of numbers (`{ {0, 1}, {2, 3} }`) made in code, held as one block:
+        a Table per row is made only when a row is asked for (`number_rows` reads them as they
+        are). The lists are kept, not copied: don't modify them."""
+        return cls._of_matrix(rows, None)
+
+    def number_rows(self) -> list[list[Any]] | None:
+        """The rows of a table of rows of numbers held as one block (read as one token, or made
+        by `from_rows`) as lists, without a call per row; None for any other table. Don't
+        modify them."""
+        if self._rows is not None:
+            return self._rows
+        node = self.node
+        if type(node) is NumberTable and node.nested and len(node.values) == len(self._seq):
+            values: list[list[Any]] = node.values
+            return values
+        return None
 
     def set(self, key: Key, value: Any, origin: Keyed | Positional | None = None) -> None:
         """Set `key` to `value`, as an assignment in a file does: an int key n+1 extends the
