@@ -52,4 +52,50 @@ class Unrepresentable(Code):
     reporter = _REPORTER
 
 
-__all__ = ["InvalidJsonStructure", "Unrepresentable", "UsdUnsupported"]
+class TooManySamples(Code):
+    """A curve would need more time samples than the converter writes.
+
+    Baking a curve to time samples (`convert --animation samples|both`, `--bake RATE`) writes at
+    most 10⁶ samples per curve; a rate and range that need more are refused with the count.
+    See [docs/usd.md](../usd.md).
+    """
+
+    code = "TC804"
+    name = "too-many-samples"
+    reporter = _REPORTER
+
+
+class InvalidCustomData(Code):
+    """A targetcurves customData value in a USD layer that is of the wrong type or out of range.
+
+    Every value of the `targetcurves` customData dictionary is checked (its type, and ranges
+    such as a dimension of 1 to 1024); a bad one is reported naming the attribute and the key,
+    and ignored. See [docs/usd.md](../usd.md).
+    """
+
+    code = "TC805"
+    name = "invalid-custom-data"
+    severity = "warning"
+    reporter = _REPORTER
+
+
+class NothingToConvert(Code):
+    """A USD layer with no animation that can become a curve.
+
+    Neither splines nor time samples of numbers were found: nothing is written, exit status 1.
+    See [docs/usd.md](../usd.md).
+    """
+
+    code = "TC806"
+    name = "nothing-to-convert"
+    reporter = _REPORTER
+
+
+__all__ = [
+    "InvalidCustomData",
+    "InvalidJsonStructure",
+    "NothingToConvert",
+    "TooManySamples",
+    "Unrepresentable",
+    "UsdUnsupported",
+]
