@@ -40,8 +40,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-BEHAVIOURS = ("constant", "gradient", "cycle", "oscillate", "cycle_relative")
-METHODS = ("step", "linear", "bezier")
+from targetcurves.constants import BEHAVIOURS  # noqa: E402 - after the path is set
+from targetcurves.constants import INTERPOLATIONS as METHODS  # noqa: E402 - after the path is set
 
 
 def make_file(count: int = 1000, points: int = 8, seed: int = 7) -> str:

@@ -11,6 +11,7 @@ import re
 from pathlib import Path
 from typing import Any
 
+from targetcurves.constants import INTERPOLATIONS
 from targetcurves.converter import Converter, Options
 from targetcurves.curves import CurveRecord
 from targetcurves.fileio import write_atomic
@@ -21,7 +22,7 @@ from .jsoninput import read_json_document
 
 FORMAT = "targetcurves-curves"
 VERSION = 1
-_METHODS = ("step", "linear", "bezier")
+_METHODS = INTERPOLATIONS
 _NUMBER_ARRAY = re.compile(r"\[\s+((?:-?[0-9][0-9.eE+-]*,?\s+)*-?[0-9][0-9.eE+-]*)\s+\]")
 
 

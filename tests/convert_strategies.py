@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import strategies as st
 
+from targetcurves.constants import BEHAVIOURS
 from targetcurves.model import Table
 
-BEHAVIOURS = ("constant", "gradient", "cycle", "oscillate", "cycle_relative")
 METHODS = ("step", "linear", "bezier")
 
 values = st.floats(-100, 100, allow_nan=False, allow_infinity=False)

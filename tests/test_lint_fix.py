@@ -219,10 +219,9 @@ def test_parallel_fix(here, capsys):
 from hypothesis import given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
+from targetcurves.constants import BEHAVIOURS  # noqa: E402
 from targetcurves.lint import LintOptions, lint_paths  # noqa: E402
 from targetcurves.loader import Loader  # noqa: E402
-
-BEHAVIOURS = ["constant", "gradient", "cycle", "oscillate", "cycle_relative"]
 
 
 @st.composite
