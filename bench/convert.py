@@ -176,7 +176,7 @@ def peer_script(source: Path, out: Path) -> None:
     """What a user would write without the converter: load the file, walk its curve tables and
     author each component's spline by docs/usd.md#the-mapping (no checks, no customData, no document)."""
 
-    from targetcurves.curves import find_curve_tables
+    from targetcurves.curvereader import find_curve_tables
     from targetcurves.loader import Loader
 
     table = Loader().load(source).raise_errors()

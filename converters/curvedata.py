@@ -1,4 +1,4 @@
-"""What the converters share about curves: reading a document's curves (targetcurves.curves,
+"""What the converters share about curves: reading a document's curves (targetcurves.curvereader,
 its rules decide what is usable), their key paths, and building curve tables and records.
 
 A curve with an error-level finding cannot be converted: `curve_records` raises
@@ -10,7 +10,7 @@ from __future__ import annotations
 from typing import Any
 
 from targetcurves.converter import ConversionError
-from targetcurves.curves import CurveRecord, find_curve_tables, format_path, parse_path, read_curve
+from targetcurves.curvereader import CurveRecord, find_curve_tables, format_path, parse_path, read_curve
 from targetcurves.model import Table
 
 CANONICAL_KEYS = {"pre": "pre_behaviour", "post": "post_behaviour"}

@@ -13,7 +13,7 @@ from typing import Any
 
 from targetcurves.constants import INTERPOLATIONS
 from targetcurves.converter import Converter, Options
-from targetcurves.curves import CurveRecord
+from targetcurves.curvereader import CurveRecord
 from targetcurves.fileio import write_atomic
 from targetcurves.model import Table
 

@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from targetcurves.converter import ConversionError, Converter, Option, Options
-from targetcurves.curves import KNOWN_KEYS, CurveRecord, find_curve_tables, parse_path, read_curve
+from targetcurves.curvereader import KNOWN_KEYS, CurveRecord, find_curve_tables, parse_path, read_curve
 from targetcurves.diagnostics import Diagnostic
 from targetcurves.fileio import write_atomic
 from targetcurves.gcpause import gc_paused

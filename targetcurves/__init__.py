@@ -39,7 +39,7 @@ if not (_here / "converters").is_dir() and (_here.parent / "pyproject.toml").is_
 
 _LAZY = {
     "Curve": ("targetcurves.curve", "Curve"),
-    "find_curves": ("targetcurves.curves", "find_curves"),
+    "find_curves": ("targetcurves.curvereader", "find_curves"),
     "parse": ("targetcurves.parser", "parse"),
 }
 

@@ -490,7 +490,7 @@ class Curve:
     ) -> Curve:
         """A curve from arguments the rules have already accepted, without asking them again
         (as scipy's ``PPoly.construct_fast``). Arguments that are not a valid curve give
-        undefined results: use ``Curve(...)`` for anything not read by `targetcurves.curves`."""
+        undefined results: use ``Curve(...)`` for anything not read by `targetcurves.curvereader`."""
         curve = cls.__new__(cls)
         curve._setup(input, output, in_tangent, out_tangent, interpolation, pre, post, name)
         return curve

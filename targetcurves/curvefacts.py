@@ -427,7 +427,7 @@ class PlainCurve:
     keys outside 1..n) is None, and one the curve does not have is `ABSENT`.
 
     It decides nothing: each error-level rule has a `plainly_fine(plain)` predicate over this
-    view (True only when its `check` certainly finds nothing), and `targetcurves.curves` builds a
+    view (True only when its `check` certainly finds nothing), and `targetcurves.curvereader` builds a
     curve's record from it when every one of them says fine. Anything in doubt is left to the
     rules themselves.
     """

@@ -482,7 +482,7 @@ def plot_findings(path: str | Path, records, out_dir: str | Path, *, range=None)
     For ``targetcurves lint --plot DIR``. ``records``: the curves of one file, as
     ``{dotted_path: record}`` or an iterable of records, where a record is any of
 
-    * a ``targetcurves.curves.CurveRecord`` (what ``read_curve`` / ``read_curves`` give): its
+    * a ``targetcurves.curvereader.CurveRecord`` (what ``read_curve`` / ``read_curves`` give): its
       ``path``, ``table`` and ``diagnostics``; evaluated with ``to_curve()`` when ``usable``;
     * any object with ``curve`` (a ``Curve``, or None when the curve cannot be evaluated), its
       findings as ``diagnostics`` (or ``findings``: a list of ``Diagnostic``), and, in the
@@ -543,7 +543,7 @@ def _records(records):
         if isinstance(record, tuple) and len(record) == 2:
             curve, diagnostics = record
             name = key
-        elif hasattr(record, "to_curve"):  # targetcurves.curves.CurveRecord
+        elif hasattr(record, "to_curve"):  # targetcurves.curvereader.CurveRecord
             try:
                 curve = record.to_curve()
             except ValueError:  # unusable: drawn from its points as written
@@ -578,8 +578,8 @@ def _load_root(path):
 
 
 def _walk(table, dotted: str):
-    """The table at a dotted path (``targetcurves.curves.parse_path``), or None."""
-    from .curves import parse_path
+    """The table at a dotted path (``targetcurves.curvereader.parse_path``), or None."""
+    from .curvereader import parse_path
     from .model import Table
 
     try:

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from convert_strategies import curve_tables
 from targetcurves.curvefacts import PlainCurve
-from targetcurves.curves import CurveRecord, _plain_record, find_curve_tables, read_curve
+from targetcurves.curvereader import CurveRecord, _plain_record, find_curve_tables, read_curve
 from targetcurves.loader import Loader
 from targetcurves.model import Table
 from targetcurves.rules import all_rules, plainly_fine

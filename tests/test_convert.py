@@ -63,7 +63,7 @@ class ToyConverter(Converter):
     default_extension = ".toy"
 
     def dumps(self, table, options):
-        from targetcurves.curves import find_curve_tables
+        from targetcurves.curvereader import find_curve_tables
 
         return "".join(path + "\n" for path, _ in find_curve_tables(table))
 
@@ -219,7 +219,7 @@ def test_options_fall_back_to_defaults_and_collect_reports():
 @given(keys=st.lists(st.one_of(st.text(max_size=5), st.integers(-50, 50)), max_size=5))
 def test_keys_of_a_record_invert_its_dotted_path(keys):
     from targetcurves.converters.curvedata import keys_of
-    from targetcurves.curves import CurveRecord, format_path
+    from targetcurves.curvereader import CurveRecord, format_path
 
     record = CurveRecord(path=format_path(keys), table=None, diagnostics=[])
     assert keys_of(record) == tuple(keys)

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from convert_strategies import documents, plain_values, sample_points
 from oracle import need_module
 from targetcurves.converter import ConversionError, Options, get_converter
-from targetcurves.curves import find_curve_tables, read_curve
+from targetcurves.curvereader import find_curve_tables, read_curve
 from targetcurves.loader import loads
 from targetcurves.model import Table
 

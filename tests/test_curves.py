@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from targetcurves import loads
 from targetcurves.cli import main
-from targetcurves.curves import (
+from targetcurves.curvereader import (
     CurveError,
     curve_from_table,
     find_curve_tables,

@@ -571,7 +571,7 @@ def test_cli_without_matplotlib_says_how_to_install(example, monkeypatch, capsys
 
 
 def test_plot_findings_takes_the_records_of_read_curves(tmp_path):
-    from targetcurves.curves import read_curves
+    from targetcurves.curvereader import read_curves
 
     path, table = _loaded(tmp_path, FILE)
     records = read_curves(table)

@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 from targetcurves.catalogue import pages
 from targetcurves.cli import main
-from targetcurves.curves import CurveFacts, find_curve_tables, read_curve
+from targetcurves.curvereader import CurveFacts, find_curve_tables, read_curve
 from targetcurves.edits import apply_edits
 from targetcurves.loader import Loader
 from targetcurves.model import Table, same_value
@@ -120,7 +120,7 @@ def test_rule_docs_are_current():
 
 def test_rules_and_check_stay_pure_python():
     code = (
-        "import sys, targetcurves.rules as r, targetcurves.curves as c;"
+        "import sys, targetcurves.rules as r, targetcurves.curvereader as c;"
         "from targetcurves.loader import Loader;"
         "r.check(Loader().loads('c = { input = { 0, 2, 1 } output = { 0, 1, 2 } }', 'a.graphics'));"
         "assert 'numpy' not in sys.modules, 'numpy imported'"
@@ -339,7 +339,7 @@ def test_regressive_tangent_fix_writes_what_evaluation_uses():
     # the handles' inputs move; their outputs stay, as the handles there are level
     assert sorted(changed_paths(model(text), model(new))) == [("curve", "in_tangent", 2, 1), ("curve", "out_tangent", 1, 1)]
     assert lint(new) == []
-    from targetcurves.curves import curve_from_table
+    from targetcurves.curvereader import curve_from_table
 
     before = curve_from_table(model(text)["curve"])
     after = curve_from_table(model(new)["curve"])
@@ -550,7 +550,7 @@ def test_regressive_tangent_fixes_change_nothing_that_is_evaluated(text):
     assume(found and all(d.fix for d in found))
     new = fixed(text, found)
     assert lint(new) == []
-    from targetcurves.curves import curve_from_table
+    from targetcurves.curvereader import curve_from_table
 
     before, after = curve_from_table(model(text)["c"]), curve_from_table(model(new)["c"])
     import numpy as np

@@ -13,7 +13,7 @@ import pytest
 
 from targetcurves.cli import main
 from targetcurves.curvefacts import CurveFacts
-from targetcurves.curves import find_curves, read_curve
+from targetcurves.curvereader import find_curves, read_curve
 from targetcurves.diagnostics import Diagnostic
 from targetcurves.loader import loads
 from targetcurves.rules import CurveRule, plainly_fine, temporary_rules

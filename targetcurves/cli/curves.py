@@ -32,7 +32,7 @@ def add_include_root(parser) -> None:
 
 def load_records(path: str, include_roots) -> list | int:
     """The curves of a file, read; or the exit code after reporting why the file can't be read."""
-    from ..curves import read_curves
+    from ..curvereader import read_curves
     from ..loader import Loader
 
     loaded = Loader(include_roots).load(path)

@@ -57,7 +57,7 @@ def inputs(args) -> list[float]:
 
 def choose(records: list, name: str | None, path: str):
     """The record the user asked for, or a UsageError that lists what the file has."""
-    from ..curves import format_path, parse_path
+    from ..curvereader import format_path, parse_path
 
     if not records:
         raise UsageError(f"{path} has no curves (a curve is a table with `input` or `output`)")

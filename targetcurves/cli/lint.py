@@ -244,7 +244,7 @@ def _show_files(paths, options) -> int:
 
 
 def _plot(report, out_dir: str) -> None:
-    from ..lint.plotting import write_plots
+    from .lint_plots import write_plots
 
     written, messages = write_plots(report.findings, out_dir, report.resolver.for_file)
     for message in messages:

@@ -70,7 +70,7 @@ def run(args) -> int:
         plot.require_matplotlib()
     except ImportError:
         raise UsageError(plot.INSTALL_HINT) from None
-    from ..curves import read_curves
+    from ..curvereader import read_curves
     from ..loader import Loader
 
     loaded = Loader(args.include_root).load(args.input)

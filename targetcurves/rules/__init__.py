@@ -15,7 +15,7 @@ CONTRACT (shared by the linter engine and the curve reader; owned by the rules m
   those, and a curve holding an include that failed is not checked (its findings would only be
   consequences of the missing file).
 - `check_curve(facts)` runs the curve rules over one curve (`targetcurves.curvefacts.CurveFacts`);
-  `targetcurves.curves.read_curve` uses it. Error-level findings make a curve unusable: the
+  `targetcurves.curvereader.read_curve` uses it. Error-level findings make a curve unusable: the
   rules are the one place that decides what a valid curve is.
 - `plainly_fine(table)`: every error-level curve rule's `plainly_fine` predicate says the
   curve is fine (the readers' fast path); a rule without one makes it False.

@@ -2,7 +2,7 @@
 
 A rule is one class: its code, name, severity, whether it has a fix, a docstring that is its
 documentation (with a failing and a passing example), and `check`. Document rules (TC001–TC004)
-look at a `Loaded` document; curve rules look at one curve (`targetcurves.curves.CurveFacts`).
+look at a `Loaded` document; curve rules look at one curve (`targetcurves.curvefacts.CurveFacts`).
 """
 
 from __future__ import annotations

@@ -1,4 +1,6 @@
-"""`targetcurves lint --plot DIR`: a plot of each curve that has findings.
+"""`targetcurves lint --plot DIR`: a plot of each curve that has findings (the glue between the
+lint findings and `targetcurves.plot`, kept out of the lint engine so the engine and the
+plotter stay side by side).
 
 The drawing is `targetcurves.plot.plot_findings` (matplotlib, the `plot` extra); here the
 findings of each file are handed to it grouped by curve: a finding belongs to the innermost
@@ -12,7 +14,7 @@ import importlib.util
 import os
 from collections import defaultdict
 
-from .findings import Finding
+from ..lint.findings import Finding
 
 INSTALL_HINT = "plotting needs matplotlib: pip install 'targetcurves[plot]'"
 
@@ -22,7 +24,7 @@ def write_plots(findings: list[Finding], out_dir: str, settings_for) -> tuple[li
     if importlib.util.find_spec("matplotlib") is None or importlib.util.find_spec("targetcurves.plot") is None:
         return [], [INSTALL_HINT]
     from .. import plot
-    from ..curves import curve_from_table, find_curve_tables
+    from ..curvereader import curve_from_table, find_curve_tables
     from ..loader import Loader
 
     by_file: dict[str, list[Finding]] = defaultdict(list)
