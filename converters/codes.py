@@ -52,51 +52,50 @@ class Unrepresentable(Code):
     reporter = _REPORTER
 
 
-class UsdTooManySamples(Code):
-    """Samples mode would write more than 10⁶ time samples for one curve.
+class TooManySamples(Code):
+    """A curve would need more time samples than the converter writes.
 
-    `--animation samples` (or `both`, or `--bake RATE`) samples every curve at every frame over
-    its range or `--bake-range`: a rate or a range that large is refused, naming the curve,
-    rather than writing a layer no pipeline can open. See [docs/usd.md](../usd.md#messages).
+    Baking a curve to time samples (`convert --animation samples|both`, `--bake RATE`) writes at
+    most 10⁶ samples per curve; a rate and range that need more are refused with the count.
+    See [docs/usd.md](../usd.md).
     """
 
     code = "TC804"
-    name = "usd-too-many-samples"
+    name = "too-many-samples"
     reporter = _REPORTER
 
 
-class UsdBadMetadata(Code):
-    """customData of ours in a USD layer that is out of range or of the wrong type.
+class InvalidCustomData(Code):
+    """A targetcurves customData value in a USD layer that is of the wrong type or out of range.
 
-    Every value read from `customData.targetcurves` (dimension, component, fps, behaviours,
-    path, the stored document) is checked before use; a value that fails is named with its
-    attribute and key, and ignored: the conversion goes on with what is sound. See
-    [docs/usd.md](../usd.md#hostile-and-damaged-files).
+    Every value of the `targetcurves` customData dictionary is checked (its type, and ranges
+    such as a dimension of 1 to 1024); a bad one is reported naming the attribute and the key,
+    and ignored. See [docs/usd.md](../usd.md).
     """
 
     code = "TC805"
-    name = "usd-bad-metadata"
+    name = "invalid-custom-data"
     severity = "warning"
     reporter = _REPORTER
 
 
-class UsdNoCurves(Code):
-    """A USD layer that has animation gave no curve at all.
+class NothingToConvert(Code):
+    """A USD layer with no animation that can become a curve.
 
-    An error (exit status 1) rather than a silent empty document: the warnings before it say
-    why each animated attribute could not be converted. See [docs/usd.md](../usd.md#the-way-back).
+    Neither splines nor time samples of numbers were found: nothing is written, exit status 1.
+    See [docs/usd.md](../usd.md).
     """
 
     code = "TC806"
-    name = "usd-no-curves"
+    name = "nothing-to-convert"
     reporter = _REPORTER
 
 
 __all__ = [
+    "InvalidCustomData",
     "InvalidJsonStructure",
+    "NothingToConvert",
+    "TooManySamples",
     "Unrepresentable",
-    "UsdBadMetadata",
-    "UsdNoCurves",
-    "UsdTooManySamples",
     "UsdUnsupported",
 ]

@@ -1,4 +1,4 @@
-"""What the converters share about curves: reading a document's curves (targetcurves.curves,
+"""What the converters share about curves: reading a document's curves (targetcurves.curvereader,
 its rules decide what is usable), their key paths, and building curve tables and records.
 
 A curve with an error-level finding cannot be converted: `curve_records` raises
@@ -10,11 +10,11 @@ from __future__ import annotations
 from typing import Any
 
 from targetcurves.converter import ConversionError
-from targetcurves.curves import CurveRecord, find_curve_tables, format_path, parse_path, read_curve
+from targetcurves.curvereader import CurveRecord, find_curve_tables, format_path, parse_path, read_curve
 from targetcurves.model import Table
 
 CANONICAL_KEYS = {"pre": "pre_behaviour", "post": "post_behaviour"}
-#: a curve's keys (targetcurves.curves.parse_path)
+#: a curve's keys (targetcurves.curvereader.parse_path)
 Keys = tuple[int | str, ...]
 
 
@@ -42,7 +42,7 @@ def keys_of(record: CurveRecord) -> Keys:
 def point_methods(record: CurveRecord) -> list[str]:
     """The method of every point (n entries; the last point's is never used)."""
     if isinstance(record.interpolation, str):
-        return [record.interpolation] * len(record.input or ())
+        return [record.interpolation] * (record.point_count or 0)
     return list(record.interpolation)
 
 
@@ -81,6 +81,7 @@ def make_record(
 
 def curve_table(record: CurveRecord) -> Table:
     """The Targetware table of a record, keys in canonical order, tangents where it has them."""
+    assert record.input is not None and record.output is not None  # a usable record
     table = Table()
     inputs, outputs = record.input or [], record.output or []
     table._set("input", Table(list(inputs)))

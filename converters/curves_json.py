@@ -11,8 +11,9 @@ import re
 from pathlib import Path
 from typing import Any
 
+from targetcurves.constants import INTERPOLATIONS
 from targetcurves.converter import Converter, Options
-from targetcurves.curves import CurveRecord
+from targetcurves.curvereader import CurveRecord
 from targetcurves.fileio import write_atomic
 from targetcurves.model import Table
 
@@ -21,7 +22,7 @@ from .jsoninput import MAX_JSON_DEPTH, read_json_document
 
 FORMAT = "targetcurves-curves"
 VERSION = 1
-_METHODS = ("step", "linear", "bezier")
+_METHODS = INTERPOLATIONS
 #: the longest key path of a curve: its tables nest no deeper than Targetware text allows
 MAX_KEYS = MAX_JSON_DEPTH - 2
 _NUMBER_ARRAY = re.compile(r"\[\s+((?:-?[0-9][0-9.eE+-]*,?\s+)*-?[0-9][0-9.eE+-]*)\s+\]")
@@ -56,7 +57,8 @@ def _floats(rows: list[Any] | None) -> list[list[float]]:
 
 def curve_json(record: CurveRecord) -> dict[str, Any]:
     """The curves JSON object of one curve."""
-    xs = [float(x) for x in record.input or ()]
+    assert record.input is not None  # a usable record
+    xs = [float(x) for x in record.input]
     rows = _floats(record.outputs)
     at_points = [[c for y in row for c in (x, y)] for x, row in zip(xs, rows, strict=True)]
     has_tangents = record.in_tangent is not None
@@ -68,8 +70,8 @@ def curve_json(record: CurveRecord) -> dict[str, Any]:
         "input": xs,
         "output": rows,
         "interpolation": list(record.segment_interpolation),
-        "in_tangent": _floats(record.in_tangent) if has_tangents else at_points,
-        "out_tangent": _floats(record.out_tangent) if has_tangents else at_points,
+        "in_tangent": _floats(record.in_tangent) if record.in_tangent is not None else at_points,
+        "out_tangent": _floats(record.out_tangent) if record.out_tangent is not None else at_points,
         "has_tangents": has_tangents,
         "pre": record.pre,
         "post": record.post,

@@ -37,7 +37,9 @@ from pathlib import Path
 from typing import Any
 
 from targetcurves.converter import ConversionError, Converter, Option, Options
-from targetcurves.curves import BEHAVIOURS, KNOWN_KEYS, CurveRecord, find_curve_tables, parse_path, read_curve
+from targetcurves.constants import BEHAVIOURS, KNOWN_KEYS
+from targetcurves.curvepaths import find_curve_tables, parse_path
+from targetcurves.curvereader import CurveRecord, read_curve
 from targetcurves.diagnostics import Diagnostic
 from targetcurves.fileio import write_atomic
 from targetcurves.gcpause import gc_paused
@@ -315,7 +317,7 @@ def seconds(code: float, fps: float) -> float:
 
 # ---- curves to knots ------------------------------------------------------------------------
 
-#: a curve's keys (targetcurves.curves.parse_path)
+#: a curve's keys (targetcurves.curvereader.parse_path)
 Keys = tuple[int | str, ...]
 #: report(attribute path, message): a warning naming the attribute
 Report = Callable[[str, str], None]

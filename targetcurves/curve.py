@@ -27,7 +27,7 @@ numpy only; no scipy, no usd-core.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any, NamedTuple
+from typing import Any, Final, NamedTuple
 
 import numpy as np
 
@@ -60,7 +60,7 @@ _NEWTON_TOL = 1e-16  # required bound on the t error after the Newton steps
 # ``take`` with ``out=`` in its default mode ("raise") buffers the output to avoid partial writes,
 # which nearly doubles its cost here; every index the evaluator gathers with is a valid cell (or
 # bucket) by construction, so the hot path gathers in "clip" mode (same result, no buffer).
-_CLIP = "clip"
+_CLIP: Final = "clip"
 
 
 def curve_table(
@@ -94,6 +94,9 @@ def curve_table(
 def _table_value(value: Any) -> Any:
     """A value as a table holds it: sequences and arrays become Tables, numpy scalars numbers."""
     if isinstance(value, np.ndarray):
+        if value.dtype.kind in "fiu" and value.ndim <= 2:  # numbers: no element needs converting
+            items = value.tolist()
+            return Table(items) if value.ndim == 1 else Table.from_rows(items)
         value = value.tolist()
     elif isinstance(value, np.generic):
         return value.item()
@@ -178,7 +181,9 @@ def _readonly(arr: np.ndarray) -> np.ndarray:
     return arr
 
 
-def _solve_monotone(a, b, c, d, t, lo, hi, max_iter: int = 200):
+def _solve_monotone(
+    a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray, t: np.ndarray, lo: Any, hi: Any, max_iter: int = 200
+) -> np.ndarray:
     """Solve ((a t + b) t + c) t + d = 0 for t in [lo, hi], the cubic non-decreasing there.
 
     Vectorised bracketed Newton-bisection: a Newton step that leaves the bracket is replaced by
@@ -225,7 +230,7 @@ def _solve_monotone(a, b, c, d, t, lo, hi, max_iter: int = 200):
     return result.reshape(shape)
 
 
-def _hermite_quintic(f0, f1, d0, d1, s0, s1):
+def _hermite_quintic(f0: np.ndarray, f1: np.ndarray, d0: np.ndarray, d1: np.ndarray, s0: np.ndarray, s1: np.ndarray) -> np.ndarray:
     """Coefficients c0..c5 (last axis) of the quintic on z in [0, 1] with the given values,
     first and second derivatives at 0 and 1."""
     c0, c1, c2 = f0, d0, 0.5 * s0
@@ -238,7 +243,7 @@ def _hermite_quintic(f0, f1, d0, d1, s0, s1):
     return np.stack([c0, c1, c2, c3, c4, c5], axis=-1)
 
 
-def _hermite_cubic(f0, f1, d0, d1):
+def _hermite_cubic(f0: np.ndarray, f1: np.ndarray, d0: np.ndarray, d1: np.ndarray) -> np.ndarray:
     """Coefficients c0..c3 (last axis) of the cubic on z in [0, 1] with the given values and
     first derivatives at 0 and 1."""
     A = f1 - f0 - d0
@@ -246,22 +251,22 @@ def _hermite_cubic(f0, f1, d0, d1):
     return np.stack([f0, d0, 3.0 * A - B, B - 2.0 * A], axis=-1)
 
 
-def _horner(coefs, z):
+def _horner(coefs: np.ndarray, z: np.ndarray) -> np.ndarray:
     """Evaluate sum coefs[..., k] z^k (coefs on the last axis)."""
-    r = coefs[..., -1] * np.ones_like(z)
+    r: np.ndarray = coefs[..., -1] * np.ones_like(z)
     for k in range(coefs.shape[-1] - 2, -1, -1):
         r = r * z + coefs[..., k]
     return r
 
 
-def _solve_normalised(A, B, C, s):
+def _solve_normalised(A: np.ndarray, B: np.ndarray, C: np.ndarray, s: np.ndarray) -> np.ndarray:
     """t in [0, 1] with A t^3 + B t^2 + C t = s (normalised segment: x(0) = 0, x(1) = 1)."""
     t = _solve_monotone(A, B, C, -s, np.clip(s, 0.0, 1.0), 0.0, 1.0)
     t = np.where(s <= 0.0, 0.0, t)
     return np.where(s >= 1.0, 1.0, t)
 
 
-def _certify(A, B, C, sa, sb, ta, tb):
+def _certify(A: np.ndarray, B: np.ndarray, C: np.ndarray, sa: np.ndarray, sb: np.ndarray, ta: np.ndarray, tb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Fit and certify the guess of t(s) on cells [sa, sb] of normalised segments
     x(t) = A t^3 + B t^2 + C t (x and s in units of the segment width), t(sa) = ta, t(sb) = tb.
 
@@ -307,10 +312,143 @@ def _certify(A, B, C, sa, sb, ta, tb):
     return passed, coefs
 
 
+def segment_coefficients(
+    xs: np.ndarray,
+    Y: np.ndarray,
+    h: np.ndarray,
+    seg_interp: tuple[str, ...],
+    bi: np.ndarray,
+    handles: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The power-form coefficients of every segment and dimension: Y(t) = ya t^3 + yb t^2 + yc t
+    + yd, and X(t)/h - x_i = XA t^3 + XB t^2 + XC t (t itself but in a general Bezier segment),
+    and which segments are general (X not linear in t). `bi`: the Bezier segments, `handles`:
+    their corrected handles (P1x, P1y, P2x, P2y)."""
+    S, D = h.size, Y.shape[1]
+    interp = np.array(seg_interp)
+    is_lin = interp == "linear"
+    y0, y1 = Y[:-1], Y[1:]
+    # power-form coefficients of Y(t) per segment and dim: Y = ya t^3 + yb t^2 + yc t + yd
+    ya = np.zeros((S, D))
+    yb = np.zeros((S, D))
+    yc = np.where(is_lin[:, None], y1 - y0, 0.0)
+    yd = y0.copy()
+    # normalised X(t)/h - x_i per segment and dim (linear: t)
+    XA = np.zeros((S, D))
+    XB = np.zeros((S, D))
+    XC = np.ones((S, D))
+    general = np.zeros(S, dtype=bool)
+
+    if bi.size:
+        assert handles is not None  # corrected in _setup for every Bezier segment
+        P1x, P1y, P2x, P2y = handles
+        xa_, xb_ = xs[bi][:, None], xs[bi + 1][:, None]
+        hb = h[bi][:, None]
+        ya0, ya1 = Y[bi], Y[bi + 1]
+        # collinear: both handles on the chord -> a straight line in x
+        chord = (ya1 - ya0) / hb
+        dev1 = np.abs(P1y - (ya0 + chord * (P1x - xa_)))
+        dev2 = np.abs(P2y - (ya0 + chord * (P2x - xa_)))
+        extent = np.maximum.reduce([np.abs(ya1 - ya0), np.abs(P1y - ya0), np.abs(P2y - ya0)])
+        scale = extent + 4 * np.finfo(float).eps * np.maximum(np.abs(ya0), np.abs(ya1))
+        line = (dev1 <= _COLLINEAR_TOL * scale) & (dev2 <= _COLLINEAR_TOL * scale)
+        # handles at 1/3 and 2/3 up to the rounding of the coordinates (a few ulps of the
+        # inputs, at most 1e-12 of the width): X(t) is then linear to within that
+        ulp = 4.0 * np.spacing(np.maximum(np.abs(xa_), np.abs(xb_))) / hb
+        tol = np.clip(ulp, _HERMITE_TOL, _HERMITE_MAX)
+        dev1 = np.abs((P1x - xa_) - hb / 3.0) / hb
+        dev2 = np.abs((xb_ - P2x) - hb / 3.0) / hb
+        herm = (dev1 <= tol) & (dev2 <= tol)
+        # Bezier power form (as Ts's _Cubic::FromPoints)
+        by_a = -ya0 + 3 * P1y - 3 * P2y + ya1
+        by_b = 3 * ya0 - 6 * P1y + 3 * P2y
+        by_c = -3 * ya0 + 3 * P1y
+        ya[bi] = np.where(line, 0.0, by_a)
+        yb[bi] = np.where(line, 0.0, by_b)
+        yc[bi] = np.where(line, ya1 - ya0, by_c)
+        gen = ~(line | herm)
+        p1n = (P1x - xa_) / hb
+        p2n = (P2x - xa_) / hb
+        XA[bi] = np.where(gen, 3 * p1n - 3 * p2n + 1.0, 0.0)
+        XB[bi] = np.where(gen, -6 * p1n + 3 * p2n, 0.0)
+        XC[bi] = np.where(gen, 3 * p1n, 1.0)
+        general[bi] = np.any(gen, axis=1)
+    return ya, yb, yc, yd, XA, XB, XC, general
+
+
+def dimension_groups(XA: np.ndarray, XB: np.ndarray, XC: np.ndarray, gs: np.ndarray) -> list[list[int]]:
+    """Groups of dimensions whose X(t) is the same in every general segment `gs` (they share
+    the t solve)."""
+    D = XA.shape[1]
+    groups: list[list[int]] = []
+    keys: dict[bytes, int] = {}
+    for d in range(D):
+        key = np.stack([XA[gs, d], XB[gs, d], XC[gs, d]]).tobytes()
+        if key in keys:
+            groups[keys[key]].append(d)
+        else:
+            keys[key] = len(groups)
+            groups.append([d])
+    return groups
+
+
+def refined_cells(
+    general: np.ndarray, gs: np.ndarray, groups: list[list[int]], XA: np.ndarray, XB: np.ndarray, XC: np.ndarray
+) -> tuple[list[np.ndarray], list[np.ndarray], list[np.ndarray]]:
+    """The cells (segment, sa, sb) in normalised segment coordinates: one per segment that is
+    not general, and for the general ones `_INITIAL_CELLS` each, bisected until the guess of
+    t(x) in every cell is certified (or the depth or the budget is spent)."""
+    cell_seg = [np.flatnonzero(~general)]
+    cell_sa = [np.zeros(cell_seg[0].size)]
+    cell_sb = [np.ones(cell_seg[0].size)]
+    if gs.size:
+        m0 = _INITIAL_CELLS
+        cs = np.repeat(gs, m0)
+        sa = np.tile(np.arange(m0) / m0, gs.size)
+        sb = np.tile(np.arange(1, m0 + 1) / m0, gs.size)
+        budget = 32 * gs.size + 4096
+        for depth in range(_MAX_DEPTH + 1):
+            ok = np.ones(cs.size, dtype=bool)
+            for g in groups:
+                d = g[0]
+                A, B, C = XA[cs, d], XB[cs, d], XC[cs, d]
+                tab = _solve_normalised(np.concatenate([A, A]), np.concatenate([B, B]), np.concatenate([C, C]), np.concatenate([sa, sb]))
+                p, _ = _certify(A, B, C, sa, sb, tab[: cs.size], tab[cs.size :])
+                ok &= p
+            total = sum(x.size for x in cell_seg) + cs.size
+            if depth == _MAX_DEPTH or total + np.count_nonzero(~ok) > budget:
+                ok[:] = True
+            cell_seg.append(cs[ok])
+            cell_sa.append(sa[ok])
+            cell_sb.append(sb[ok])
+            bad = ~ok
+            if not bad.any():
+                break
+            mid = 0.5 * (sa[bad] + sb[bad])
+            cs = np.concatenate([cs[bad], cs[bad]])
+            sa, sb = np.concatenate([sa[bad], mid]), np.concatenate([mid, sb[bad]])
+    return cell_seg, cell_sa, cell_sb
+
+
 class _Work:
     """Preallocated per-call work buffers for one chunk."""
 
     __slots__ = ("a", "a3", "b", "b1", "b2", "c", "d", "f1", "f2", "f3", "i1", "j", "r", "t", "u")
+    a: np.ndarray
+    a3: np.ndarray
+    b: np.ndarray
+    b1: np.ndarray
+    b2: np.ndarray
+    c: np.ndarray
+    d: np.ndarray
+    f1: np.ndarray
+    f2: np.ndarray
+    f3: np.ndarray
+    i1: np.ndarray
+    j: np.ndarray
+    r: np.ndarray
+    t: np.ndarray
+    u: np.ndarray
 
     def __init__(self, k: int) -> None:
         self.j = np.empty(k, dtype=np.intp)
@@ -324,6 +462,18 @@ class _Group:
     """Dimensions that share X(t) in every cell (and so the t solve)."""
 
     __slots__ = ("a", "a3", "b", "b2", "c", "d", "dims", "g", "hard", "hard_any")
+    a: np.ndarray
+    a3: np.ndarray
+    b: np.ndarray
+    b2: np.ndarray
+    c: np.ndarray
+    d: np.ndarray
+    #: the output dimensions of the group
+    dims: list[int]
+    #: the guess's polynomial coefficients per cell, low to high
+    g: tuple[np.ndarray, ...]
+    hard: np.ndarray
+    hard_any: bool
 
 
 class Curve:
@@ -343,10 +493,20 @@ class Curve:
     ``CurveRecord``).
 
     ``curve(x, nu=0)`` evaluates (``nu=1``: the first derivative); see docs/curves.md.
-    The class is a thin shell: handle correction is `targetcurves.keepratio`; the evaluation
-    tables (coefficients, dimension groups, cells), built on first evaluation, and the cell
-    search and evaluation below work on plain arrays.
+    The class is a thin shell over functions of plain arrays: handle correction is
+    `targetcurves.keepratio.correct_handles`; on first evaluation `segment_coefficients`,
+    `dimension_groups` and `refined_cells` build the tables, `_make_bucket` the O(1) cell
+    search; `_search`, `_solve_t` and `_core` evaluate in cache-sized chunks.
     """
+
+    # Set by _setup, and by _build_tables on first evaluation.
+    _D: int
+    _handles: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None
+    _corr_arrays: tuple[np.ndarray, ...] | None
+    _Yt: list[tuple[np.ndarray, ...]]
+    _P: list[tuple[np.ndarray, ...]] | None
+    _groups: list[_Group]
+    _bucket: tuple[float, float, np.ndarray, int] | None
 
     def __init__(
         self,
@@ -382,7 +542,7 @@ class Curve:
     ) -> Curve:
         """A curve from arguments the rules have already accepted, without asking them again
         (as scipy's ``PPoly.construct_fast``). Arguments that are not a valid curve give
-        undefined results: use ``Curve(...)`` for anything not read by `targetcurves.curves`."""
+        undefined results: use ``Curve(...)`` for anything not read by `targetcurves.curvereader`."""
         curve = cls.__new__(cls)
         curve._setup(input, output, in_tangent, out_tangent, interpolation, pre, post, name)
         return curve
@@ -445,7 +605,8 @@ class Curve:
             self._slope_pre = self._slope_post = np.zeros(D)
         self._delta = Y[-1] - Y[0]
         self._corrections: tuple[HandleCorrection, ...] = ()
-        self._cin = self._cout = None
+        self._cin: np.ndarray | None = None
+        self._cout: np.ndarray | None = None
         self._corr_arrays = None
         self._bez = np.flatnonzero(np.array(seg_interp, dtype=object) == "bezier") if n > 1 else np.zeros(0, int)
         with np.errstate(all="ignore"):
@@ -461,103 +622,16 @@ class Curve:
             self._build_tables()
 
     def _build_tables(self) -> None:
-        xs, Y, D, n = np.asarray(self._xs), self._Y, self._D, self._n
-        S = n - 1
+        xs, Y, D = np.asarray(self._xs), self._Y, self._D
         h = np.diff(xs)
-        interp = np.array(self._seg_interp)
-        is_lin = interp == "linear"
-        y0, y1 = Y[:-1], Y[1:]
-        # power-form coefficients of Y(t) per segment and dim: Y = ya t^3 + yb t^2 + yc t + yd
-        ya = np.zeros((S, D))
-        yb = np.zeros((S, D))
-        yc = np.where(is_lin[:, None], y1 - y0, 0.0)
-        yd = y0.copy()
-        # normalised X(t)/h - x_i per segment and dim (linear: t)
-        XA = np.zeros((S, D))
-        XB = np.zeros((S, D))
-        XC = np.ones((S, D))
-        general = np.zeros(S, dtype=bool)
-
-        bi = self._bez
-        if bi.size:
-            P1x, P1y, P2x, P2y = self._handles
-            xa_, xb_ = xs[bi][:, None], xs[bi + 1][:, None]
-            hb = h[bi][:, None]
-            ya0, ya1 = Y[bi], Y[bi + 1]
-            # collinear: both handles on the chord -> a straight line in x
-            chord = (ya1 - ya0) / hb
-            dev1 = np.abs(P1y - (ya0 + chord * (P1x - xa_)))
-            dev2 = np.abs(P2y - (ya0 + chord * (P2x - xa_)))
-            extent = np.maximum.reduce([np.abs(ya1 - ya0), np.abs(P1y - ya0), np.abs(P2y - ya0)])
-            scale = extent + 4 * np.finfo(float).eps * np.maximum(np.abs(ya0), np.abs(ya1))
-            line = (dev1 <= _COLLINEAR_TOL * scale) & (dev2 <= _COLLINEAR_TOL * scale)
-            # handles at 1/3 and 2/3 up to the rounding of the coordinates (a few ulps of the
-            # inputs, at most 1e-12 of the width): X(t) is then linear to within that
-            ulp = 4.0 * np.spacing(np.maximum(np.abs(xa_), np.abs(xb_))) / hb
-            tol = np.clip(ulp, _HERMITE_TOL, _HERMITE_MAX)
-            dev1 = np.abs((P1x - xa_) - hb / 3.0) / hb
-            dev2 = np.abs((xb_ - P2x) - hb / 3.0) / hb
-            herm = (dev1 <= tol) & (dev2 <= tol)
-            # Bezier power form (as Ts's _Cubic::FromPoints)
-            by_a = -ya0 + 3 * P1y - 3 * P2y + ya1
-            by_b = 3 * ya0 - 6 * P1y + 3 * P2y
-            by_c = -3 * ya0 + 3 * P1y
-            ya[bi] = np.where(line, 0.0, by_a)
-            yb[bi] = np.where(line, 0.0, by_b)
-            yc[bi] = np.where(line, ya1 - ya0, by_c)
-            gen = ~(line | herm)
-            p1n = (P1x - xa_) / hb
-            p2n = (P2x - xa_) / hb
-            XA[bi] = np.where(gen, 3 * p1n - 3 * p2n + 1.0, 0.0)
-            XB[bi] = np.where(gen, -6 * p1n + 3 * p2n, 0.0)
-            XC[bi] = np.where(gen, 3 * p1n, 1.0)
-            general[bi] = np.any(gen, axis=1)
+        ya, yb, yc, yd, XA, XB, XC, general = segment_coefficients(xs, Y, h, self._seg_interp, self._bez, self._handles)
 
         Yt = [np.stack([yd[:, d], yc[:, d], yb[:, d], ya[:, d]], axis=1) for d in range(D)]  # (S, 4) low..high
         gs = np.flatnonzero(general)
         self._poly_only = gs.size == 0
 
-        # groups of dimensions with identical X over the general segments
-        groups: list[list[int]] = []
-        keys: dict[bytes, int] = {}
-        for d in range(D):
-            key = np.stack([XA[gs, d], XB[gs, d], XC[gs, d]]).tobytes()
-            if key in keys:
-                groups[keys[key]].append(d)
-            else:
-                keys[key] = len(groups)
-                groups.append([d])
-
-        # ---- cells: (segment, sa, sb) in normalised segment coordinates
-        cell_seg = [np.flatnonzero(~general)]
-        cell_sa = [np.zeros(cell_seg[0].size)]
-        cell_sb = [np.ones(cell_seg[0].size)]
-        if gs.size:
-            m0 = _INITIAL_CELLS
-            cs = np.repeat(gs, m0)
-            sa = np.tile(np.arange(m0) / m0, gs.size)
-            sb = np.tile(np.arange(1, m0 + 1) / m0, gs.size)
-            budget = 32 * gs.size + 4096
-            for depth in range(_MAX_DEPTH + 1):
-                ok = np.ones(cs.size, dtype=bool)
-                for g in groups:
-                    d = g[0]
-                    A, B, C = XA[cs, d], XB[cs, d], XC[cs, d]
-                    tab = _solve_normalised(np.concatenate([A, A]), np.concatenate([B, B]), np.concatenate([C, C]), np.concatenate([sa, sb]))
-                    p, _ = _certify(A, B, C, sa, sb, tab[: cs.size], tab[cs.size :])
-                    ok &= p
-                total = sum(x.size for x in cell_seg) + cs.size
-                if depth == _MAX_DEPTH or total + np.count_nonzero(~ok) > budget:
-                    ok[:] = True
-                cell_seg.append(cs[ok])
-                cell_sa.append(sa[ok])
-                cell_sb.append(sb[ok])
-                bad = ~ok
-                if not bad.any():
-                    break
-                mid = 0.5 * (sa[bad] + sb[bad])
-                cs = np.concatenate([cs[bad], cs[bad]])
-                sa, sb = np.concatenate([sa[bad], mid]), np.concatenate([mid, sb[bad]])
+        groups = dimension_groups(XA, XB, XC, gs)
+        cell_seg, cell_sa, cell_sb = refined_cells(general, gs, groups, XA, XB, XC)
         cseg = np.concatenate(cell_seg)
         csa = np.concatenate(cell_sa)
         csb = np.concatenate(cell_sb)
@@ -592,14 +666,14 @@ class Curve:
             hh = np.append(hc, 1.0)
             P = []
             with np.errstate(all="ignore"):
-                for T in self._Yt:
-                    coefs = [T[0]]
+                for Td in self._Yt:
+                    powers = [Td[0]]
                     for k in range(1, 4):
-                        c = T[k]
+                        c = Td[k]
                         for _ in range(k):
                             c = c / hh
-                        coefs.append(np.where(T[k] == 0, 0.0, c))
-                    P.append(tuple(np.ascontiguousarray(c) for c in coefs))
+                        powers.append(np.where(Td[k] == 0, 0.0, c))
+                    P.append(tuple(np.ascontiguousarray(c) for c in powers))
             if all(np.all(np.isfinite(c)) for pd in P for c in pd):
                 self._P = P
                 self._groups = []
@@ -642,7 +716,7 @@ class Curve:
         self._bucket = self._make_bucket(self._bp)
         self._built = True
 
-    def _correct_handles(self, bi: np.ndarray):
+    def _correct_handles(self, bi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Collapse backwards handles, then Ts's eval-time Keep Ratio de-regression, for the
         Bezier segments `bi` (all dimensions at once): `targetcurves.keepratio`, the one
         implementation lint rule TC114 uses too (Ts_RegressionPreventerBatchAccess::
@@ -666,7 +740,7 @@ class Curve:
         return ohx, ohy, ihx, ihy
 
     @staticmethod
-    def _make_bucket(bp: np.ndarray):
+    def _make_bucket(bp: np.ndarray) -> tuple[float, float, np.ndarray, int] | None:
         """A uniform table that finds the cell of x in O(1): j = table[floor((x - lo) * inv)],
         then K exact corrections ``j += x >= next_start[j]``. None when the cells are too
         clustered for a small K and table (np.searchsorted is used then).
@@ -770,9 +844,9 @@ class Curve:
         overreaching ones shortened by Ts's Keep Ratio rule); handles no Bezier segment uses
         are returned as given.
         """
-        if self._tin is None:
+        if self._tin is None or self._tout is None:
             return None
-        if self._cin is None:
+        if self._cin is None or self._cout is None:
             return self._tin, self._tout
         return self._cin, self._cout
 
@@ -809,7 +883,7 @@ class Curve:
 
     # ------------------------------------------------------------------ evaluation
 
-    def __call__(self, x: Any, nu: int = 0):
+    def __call__(self, x: Any, nu: int = 0) -> Any:
         """Evaluate at x (a number or an array of any shape); ``nu=1``: the first derivative.
 
         A number gives a float (scalar curve) or a length-D array; an array of shape s gives
@@ -853,9 +927,9 @@ class Curve:
         pre = x < x0
         post = (x > x1) if nu == 0 else (x >= x1)
         xe = np.where(nan, x0, x)
-        fix = []  # (indices, kind, payload)
-        left = None
-        negate = None
+        fix: list[tuple[np.ndarray, str, Any]] = []  # (indices, kind, payload)
+        left: np.ndarray | None = None
+        negate: np.ndarray | None = None
         L = self._L
         for is_pre, mask, behaviour in ((True, pre, self._pre), (False, post, self._post)):
             idx = np.flatnonzero(mask & ~nan)
@@ -891,7 +965,7 @@ class Curve:
                     odd = np.fmod(hop, 2.0) != 0
                     xm = np.where(odd, x0 + (L - (xm - x0)), xm)
                     if nu:
-                        if left is None:
+                        if left is None or negate is None:
                             left = np.zeros(m, dtype=bool)
                             negate = np.zeros(m, dtype=bool)
                         left[idx[odd]] = True
@@ -1038,11 +1112,11 @@ class Curve:
                         dest[:] = self._deriv(grp, Yt, j, t, dxdt)
 
     @staticmethod
-    def _deriv(grp: _Group, Yt, j, t, dxdt):
+    def _deriv(grp: _Group, Yt: tuple[np.ndarray, ...], j: np.ndarray, t: np.ndarray, dxdt: np.ndarray) -> np.ndarray:
         y3, y2, y1 = Yt[3].take(j), Yt[2].take(j), Yt[1].take(j)
         dydt = (3.0 * y3 * t + 2.0 * y2) * t + y1
         with np.errstate(divide="ignore", invalid="ignore"):
-            r = dydt / dxdt
+            r: np.ndarray = dydt / dxdt
             bad = np.flatnonzero(np.isnan(r))
             if bad.size:
                 # 0/0 where X'(t) = Y'(t) = 0 (a handle on its point): l'Hopital

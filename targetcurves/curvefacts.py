@@ -10,18 +10,16 @@ from __future__ import annotations
 
 import math
 from collections import Counter
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from itertools import chain, islice
 from operator import lt
-from collections.abc import Callable
 from typing import Any, Generic, TypeVar, cast, overload
 
 from .constants import INTERPOLATIONS, KNOWN_KEYS
 from .diagnostics import Diagnostic, ParseError
 from .model import Key, Table
 from .source import Span
-from .syntax import NumberTable
 
 _NUMBER_TYPES = frozenset((int, float))
 _T = TypeVar("_T")
@@ -39,6 +37,7 @@ class CurveError(ParseError):
             # a curve made in code (`Curve(...)`): no file to point at, the findings say it all
             where = f"curve `{path}`: " if path else ""
             self.args = ("; ".join(f"{where}{d.code} {d.message}" for d in self.diagnostics),)
+
 
 _MISSING = object()
 
@@ -191,13 +190,9 @@ def _read_rows(curve: Table, key: str, numbers_allowed: bool) -> RowsFacts:
 
 
 def _lexed_rows(table: Table) -> list[list[Any]] | None:
-    """The rows of a table of rows that the lexer read as one token (`{ {0, 1}, {2, 3} }`):
-    its lists of numbers as they are, without a call per row."""
-    node = table.node
-    if type(node) is NumberTable and node.nested and len(node.values) == table.array_length:
-        values: list[list[Any]] = node.values
-        return values
-    return None
+    """The rows of a table of rows held as one block (read as one token, `{ {0, 1}, {2, 3} }`,
+    or made by `Table.from_rows`): its lists of numbers as they are, without a call per row."""
+    return table.number_rows()
 
 
 def _all_finite(numbers: Iterable[Any]) -> bool:
@@ -432,7 +427,7 @@ class PlainCurve:
     keys outside 1..n) is None, and one the curve does not have is `ABSENT`.
 
     It decides nothing: each error-level rule has a `plainly_fine(plain)` predicate over this
-    view (True only when its `check` certainly finds nothing), and `targetcurves.curves` builds a
+    view (True only when its `check` certainly finds nothing), and `targetcurves.curvereader` builds a
     curve's record from it when every one of them says fine. Anything in doubt is left to the
     rules themselves.
     """

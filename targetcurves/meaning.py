@@ -15,7 +15,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from .curvepaths import find_curve_tables, format_path, is_curve_table
-from .curves import CurveRecord, read_curve
+from .curvereader import CurveRecord, read_curve
 from .model import Table, same_value
 
 if TYPE_CHECKING:

@@ -24,7 +24,7 @@ from hypothesis import Phase, given, settings
 from oracle import need_executable
 
 import targetcurves
-from targetcurves.curves import find_curve_tables, find_curves, read_curve
+from targetcurves.curvereader import find_curve_tables, find_curves, read_curve
 from targetcurves.model import Table
 from targetcurves.writer import write_table
 

@@ -31,7 +31,7 @@ from targetcurves.blender.mapping import (
     split_wide_segments,
     state_json,
 )
-from targetcurves.curves import find_curve_tables, read_curve
+from targetcurves.curvereader import find_curve_tables, read_curve
 from targetcurves.model import Table
 
 FPS = 24.0

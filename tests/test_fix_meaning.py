@@ -9,7 +9,7 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from targetcurves.curve import Curve
-from targetcurves.curves import curve_from_table
+from targetcurves.curvereader import curve_from_table
 from targetcurves.edits import apply_edits
 from targetcurves.loader import Loader
 from targetcurves.meaning import meaning_changed, sample_inputs
@@ -147,7 +147,7 @@ def test_lint_fix_never_changes_how_a_curve_evaluates(tmp_path_factory, curves, 
 
     def curves_of() -> dict:
         loaded = Loader().loads(path.read_bytes(), str(path))
-        from targetcurves.curves import read_curves
+        from targetcurves.curvereader import read_curves
 
         return {r.path: r.to_curve() for r in read_curves(loaded.table) if r.usable}
 

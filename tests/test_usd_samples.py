@@ -16,7 +16,7 @@ from oracle import missing, need_module
 
 from targetcurves.cli import main
 from targetcurves.converter import ConversionError, Options, get_converter
-from targetcurves.curves import find_curve_tables, format_path, read_curve
+from targetcurves.curvereader import find_curve_tables, format_path, read_curve
 from targetcurves.loader import load, loads
 from targetcurves.model import Table
 

@@ -47,7 +47,7 @@ def read(path: Path, **values) -> Table:
 
 
 def curve_paths(table: Table) -> list[str]:
-    from targetcurves.curves import find_curve_tables
+    from targetcurves.curvereader import find_curve_tables
 
     return [p for p, _ in find_curve_tables(table)]
 

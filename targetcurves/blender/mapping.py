@@ -24,7 +24,7 @@ from array import array
 from dataclasses import dataclass, field
 from typing import Any
 
-from targetcurves.curves import CurveRecord, find_curve_tables, parse_path, read_curve
+from targetcurves.curvereader import CurveRecord, find_curve_tables, parse_path, read_curve
 from targetcurves.jsonform import encode_key, from_json_value, to_json_value
 from targetcurves.model import Table
 from targetcurves.writer import write_table

@@ -137,6 +137,7 @@ def plan(args: argparse.Namespace) -> tuple[list[Job], Converter]:
     # `-o out/` names a folder (made if missing), whether or not it exists yet
     out_is_folder = out is not None and (args.output.endswith(("/", os.sep)) or out.is_dir())
     batch = len(args.inputs) > 1 or any(Path(p).is_dir() for p in args.inputs if p != STDIN)
+    writer: Converter | None
     if args.to:
         writer = get_converter(args.to)
     elif out is not None and not batch and not out_is_folder:

@@ -29,7 +29,7 @@ from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError
 from .common import print_diagnostics
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..curves import CurveRecord
+    from ..curvereader import CurveRecord
     from ..diagnostics import Diagnostic
 
 #: How the file itself is shown when it is a curve (its dotted path is empty).
@@ -62,7 +62,7 @@ class FileCurves:
 
 def read_file_curves(path: str, include_roots: Iterable[str]) -> FileCurves | int:
     """The curves of a file; or the exit code after reporting why the file can't be read."""
-    from ..curves import read_curves
+    from ..curvereader import read_curves
     from ..loader import Loader
 
     loaded = Loader(include_roots).load(path)
@@ -103,7 +103,7 @@ def resolve_curve(wanted: str, names: list[str], file: str) -> str:
     """The curve `wanted` names among `names`: its dotted path (in any spelling parse_path
     reads: `parts[1].rotation`, `fx."muzzle flash"`), or a unique last part of it. A name
     that fits several, or none, is a UsageError saying which, or what the file has."""
-    from ..curves import format_path, parse_path
+    from ..curvereader import format_path, parse_path
 
     if wanted in names:
         return wanted

@@ -367,7 +367,7 @@ def _show_settings(path: str | None, options) -> int:
 
 
 def _plot(report, out_dir: str) -> None:
-    from ..lint.plotting import write_plots
+    from .lint_plots import write_plots
 
     written, messages = write_plots(report.findings, out_dir, report.resolver.for_file)
     for message in messages:

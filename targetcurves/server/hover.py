@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 
 from ..constants import BEHAVIOURS, INTERPOLATIONS
 from ..curvepaths import find_curve_tables, parse_path
-from ..curves import read_curve
+from ..curvereader import read_curve
 from ..lint import registry
 from ..model import Table
 from ..source import Span

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from lsprotocol import types
 
-from ..curves import ALTERNATE_SPELLINGS, BEHAVIOURS, INTERPOLATIONS
+from ..constants import ALTERNATE_SPELLINGS, BEHAVIOURS, INTERPOLATIONS
 from ..syntax import Boolean, Entry, Include, Keyed, Nil, Number, NumberTable, Positional, String, TableNode
 from .documents import LintState
 from .positions import LineIndex
