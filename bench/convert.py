@@ -89,7 +89,9 @@ def make_file(count: int = 1000, points: int = 8, seed: int = 7, span: float | N
         lines.append("\t\tin_tangent =\n\t\t{\n" + rows(tin) + "\n\t\t}\n")
         lines.append("\t\tout_tangent =\n\t\t{\n" + rows(tout) + "\n\t\t}\n")
         lines.append("\t\tinterpolation = { " + ", ".join(f'"{m}"' for m in methods) + " }\n")
-        lines.append(f'\t\tpre_behaviour = "{rng.choice(BEHAVIOURS)}"\n\t\tpost_behaviour = "{rng.choice(BEHAVIOURS)}"\n')
+        lines.append(
+            f'\t\tpre_behaviour = "{rng.choice(BEHAVIOURS)}"\n\t\tpost_behaviour = "{rng.choice(BEHAVIOURS)}"\n'
+        )
         lines.append("\t}\n")
         if c % 10 == 9:
             lines.append("}\n")
@@ -132,11 +134,19 @@ def _spline(Ts, knots, extrapolation):
     for time_, value, method, pre_w, pre_s, post_w, post_s in knots:
         spline.SetKnot(
             Ts.Knot(
-                typeName="double", time=time_, value=value, nextInterp=interp[method],
-                preTanWidth=pre_w, preTanSlope=pre_s, postTanWidth=post_w, postTanSlope=post_s,
+                typeName="double",
+                time=time_,
+                value=value,
+                nextInterp=interp[method],
+                preTanWidth=pre_w,
+                preTanSlope=pre_s,
+                postTanWidth=post_w,
+                postTanSlope=post_s,
             )
         )
-    for (mode, slope), setter in zip(extrapolation, (spline.SetPreExtrapolation, spline.SetPostExtrapolation), strict=True):
+    for (mode, slope), setter in zip(
+        extrapolation, (spline.SetPreExtrapolation, spline.SetPostExtrapolation), strict=True
+    ):
         extrap = Ts.Extrapolation(getattr(Ts, "Extrap" + mode))
         if mode == "Sloped":
             extrap.slope = slope
@@ -206,11 +216,27 @@ def peer_script(source: Path, out: Path) -> None:
                 y = rows[i][d]
                 post_w = tout[i][2 * d] - x
                 pre_w = x - tin[i][2 * d]
-                knots.append((x, y, methods[i], pre_w, (y - tin[i][2 * d + 1]) / pre_w, post_w, (tout[i][2 * d + 1] - y) / post_w))
+                knots.append(
+                    (
+                        x,
+                        y,
+                        methods[i],
+                        pre_w,
+                        (y - tin[i][2 * d + 1]) / pre_w,
+                        post_w,
+                        (tout[i][2 * d + 1] - y) / post_w,
+                    )
+                )
             extrapolation = []
             for side, behaviour in (("pre", pre), ("post", post)):
                 a, b = (0, 1) if side == "pre" else (-2, -1)
-                mode = {"constant": "Held", "gradient": "Sloped", "cycle": "LoopReset", "cycle_relative": "LoopRepeat", "oscillate": "LoopOscillate"}[behaviour]
+                mode = {
+                    "constant": "Held",
+                    "gradient": "Sloped",
+                    "cycle": "LoopReset",
+                    "cycle_relative": "LoopRepeat",
+                    "oscillate": "LoopOscillate",
+                }[behaviour]
                 extrapolation.append((mode, (rows[b][d] - rows[a][d]) / (xs[b] - xs[a])))
             jobs.append((prims, name if len(rows[0]) == 1 else f"{name}:{'xyz'[d]}", knots, extrapolation))
     peer_sdf(jobs, out)
@@ -242,7 +268,9 @@ def sampled_stage(path: Path, count: int = 1000, frames: int = 241) -> None:
         for c in range(count):
             if c % 10 == 0:
                 prim = Sdf.PrimSpec(root, f"part_{c // 10}", Sdf.SpecifierDef, "Xform")
-            attribute = Sdf.AttributeSpec(prim, f"curve_{c % 10}", Sdf.ValueTypeNames.Double, Sdf.VariabilityVarying, True)
+            attribute = Sdf.AttributeSpec(
+                prim, f"curve_{c % 10}", Sdf.ValueTypeNames.Double, Sdf.VariabilityVarying, True
+            )
             for frame in range(frames):
                 layer.SetTimeSample(attribute.path, float(frame), math.sin(frame * 0.01 * (c + 1)))
     layer.Save()
@@ -300,18 +328,25 @@ def bench_samples(repeats: int) -> None:
                 repeats,
             )
             trap.Clear()
-        sizes = {SPLINES_10S: (folder / "splines.usdc").stat().st_size, SAMPLES_10S: (folder / "samples.usdc").stat().st_size}
+        sizes = {
+            SPLINES_10S: (folder / "splines.usdc").stat().st_size,
+            SAMPLES_10S: (folder / "samples.usdc").stat().st_size,
+        }
         sizes_bare = {}
         for name, mode in ((SPLINES_10S, "splines"), (SAMPLES_10S, "samples")):
             bare = folder / f"bare-{mode}.usdc"
-            usdc.write(table, bare, Options({"fps": 24.0, "animation": mode, "no_document": True}, source_name=str(source)))
+            usdc.write(
+                table, bare, Options({"fps": 24.0, "animation": mode, "no_document": True}, source_name=str(source))
+            )
             sizes_bare[name] = bare.stat().st_size
     print(f"time samples (issue 10); best of {repeats}, taken in turns")
     base = results[SPLINES_10S]
     print("  writing 1,000 curves (1,500 components) over 10 s, ratios against splines:")
     for name in (SPLINES_10S, SAMPLES_10S):
         seconds = results[name]
-        print(f"    {name:48s} {seconds * 1000:8.1f} ms   {seconds / base:5.2f}x   {sizes[name] / 1e6:6.2f} MB ({sizes_bare[name] / 1e6:.2f} MB --no-document)")
+        print(
+            f"    {name:48s} {seconds * 1000:8.1f} ms   {seconds / base:5.2f}x   {sizes[name] / 1e6:6.2f} MB ({sizes_bare[name] / 1e6:.2f} MB --no-document)"
+        )
     base = results[IMPORT_PEER]
     print("  importing 1,000 time-sampled attributes (241 samples each), ratio against reading alone:")
     for name in (IMPORT_PEER, IMPORT):

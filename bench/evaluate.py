@@ -118,8 +118,28 @@ def main(argv=None) -> int:
         t_ts, err = float("nan"), float("nan")
     t_gen = per_eval(best(lambda: general(q), R))
     t_gen_sorted = per_eval(best(lambda: general(qs), R))
-    rows.append(("general Bezier, random", t_gen, "Ts.Spline.Eval loop", t_ts, t_ts / t_gen, ">= 6x throughput", t_ts / t_gen >= 6))
-    rows.append(("general Bezier, sorted", t_gen_sorted, "Ts.Spline.Eval loop", t_ts, t_ts / t_gen_sorted, ">= 6x throughput", t_ts / t_gen_sorted >= 6))
+    rows.append(
+        (
+            "general Bezier, random",
+            t_gen,
+            "Ts.Spline.Eval loop",
+            t_ts,
+            t_ts / t_gen,
+            ">= 6x throughput",
+            t_ts / t_gen >= 6,
+        )
+    )
+    rows.append(
+        (
+            "general Bezier, sorted",
+            t_gen_sorted,
+            "Ts.Spline.Eval loop",
+            t_ts,
+            t_ts / t_gen_sorted,
+            ">= 6x throughput",
+            t_ts / t_gen_sorted >= 6,
+        )
+    )
 
     # ---- hermite-equivalent vs scipy
     try:
@@ -133,8 +153,28 @@ def main(argv=None) -> int:
         t_sp = t_sp_sorted = err_sp = float("nan")
     t_her = per_eval(best(lambda: hermite(q), R))
     t_her_sorted = per_eval(best(lambda: hermite(qs), R))
-    rows.append(("hermite-equivalent, random", t_her, "scipy CubicHermiteSpline", t_sp, t_sp / t_her, "time <= 1.5x scipy", t_her <= 1.5 * t_sp))
-    rows.append(("hermite-equivalent, sorted", t_her_sorted, "scipy CubicHermiteSpline", t_sp_sorted, t_sp_sorted / t_her_sorted, "time <= 1.5x scipy", t_her_sorted <= 1.5 * t_sp_sorted))
+    rows.append(
+        (
+            "hermite-equivalent, random",
+            t_her,
+            "scipy CubicHermiteSpline",
+            t_sp,
+            t_sp / t_her,
+            "time <= 1.5x scipy",
+            t_her <= 1.5 * t_sp,
+        )
+    )
+    rows.append(
+        (
+            "hermite-equivalent, sorted",
+            t_her_sorted,
+            "scipy CubicHermiteSpline",
+            t_sp_sorted,
+            t_sp_sorted / t_her_sorted,
+            "time <= 1.5x scipy",
+            t_her_sorted <= 1.5 * t_sp_sorted,
+        )
+    )
 
     # ---- the floor: one searchsorted + one cubic
     C = rng.normal(size=(4, n))
@@ -147,9 +187,23 @@ def main(argv=None) -> int:
 
     t_fl = per_eval(best(lambda: floor(q), R))
     t_fl_sorted = per_eval(best(lambda: floor(qs), R))
-    rows.append(("general Bezier, random", t_gen, "floor: searchsorted + cubic", t_fl, t_fl / t_gen, "(reference)", None))
-    rows.append(("hermite-equivalent, random", t_her, "floor: searchsorted + cubic", t_fl, t_fl / t_her, "(reference)", None))
-    rows.append(("hermite-equivalent, sorted", t_her_sorted, "floor: searchsorted + cubic", t_fl_sorted, t_fl_sorted / t_her_sorted, "(reference)", None))
+    rows.append(
+        ("general Bezier, random", t_gen, "floor: searchsorted + cubic", t_fl, t_fl / t_gen, "(reference)", None)
+    )
+    rows.append(
+        ("hermite-equivalent, random", t_her, "floor: searchsorted + cubic", t_fl, t_fl / t_her, "(reference)", None)
+    )
+    rows.append(
+        (
+            "hermite-equivalent, sorted",
+            t_her_sorted,
+            "floor: searchsorted + cubic",
+            t_fl_sorted,
+            t_fl_sorted / t_her_sorted,
+            "(reference)",
+            None,
+        )
+    )
 
     # ---- 3-D vs scalar
     Y3 = np.stack([ys, rng.normal(size=n), rng.normal(size=n)], axis=1)
@@ -171,13 +225,45 @@ def main(argv=None) -> int:
     indep = three_d([rng.uniform(0.05, 0.9, n) for _ in range(3)], [rng.uniform(0.05, 0.9, n) for _ in range(3)])
     t3s = per_eval(best(lambda: shared(q), R))
     t3i = per_eval(best(lambda: indep(q), R))
-    rows.append(("3-D Bezier, shared input handles", t3s, "scalar general Bezier", t_gen, t3s / t_gen, "<= 2.5x scalar", t3s <= 2.5 * t_gen))
-    rows.append(("3-D Bezier, independent handles", t3i, "scalar general Bezier", t_gen, t3i / t_gen, "<= 2.5x scalar", t3i <= 2.5 * t_gen))
+    rows.append(
+        (
+            "3-D Bezier, shared input handles",
+            t3s,
+            "scalar general Bezier",
+            t_gen,
+            t3s / t_gen,
+            "<= 2.5x scalar",
+            t3s <= 2.5 * t_gen,
+        )
+    )
+    rows.append(
+        (
+            "3-D Bezier, independent handles",
+            t3i,
+            "scalar general Bezier",
+            t_gen,
+            t3i / t_gen,
+            "<= 2.5x scalar",
+            t3i <= 2.5 * t_gen,
+        )
+    )
     h3 = Curve(xs, Y3, *(np.tile(a, (1, 3)) for a in (tin3, tout3)), "bezier")
     t3h = per_eval(best(lambda: h3(q), R))
-    rows.append(("3-D hermite-equivalent", t3h, "scalar hermite-equivalent", t_her, t3h / t_her, "<= 2.5x scalar", t3h <= 2.5 * t_her))
+    rows.append(
+        (
+            "3-D hermite-equivalent",
+            t3h,
+            "scalar hermite-equivalent",
+            t_her,
+            t3h / t_her,
+            "<= 2.5x scalar",
+            t3h <= 2.5 * t_her,
+        )
+    )
 
-    print(f"{n}-point curves, {m:,} queries (Ts loop: {args.ts_queries:,} queries, scaled), best of {R}; ns per evaluation")
+    print(
+        f"{n}-point curves, {m:,} queries (Ts loop: {args.ts_queries:,} queries, scaled), best of {R}; ns per evaluation"
+    )
     print()
     head = f"| {'measured':34s} | {'ns':>6s} | {'against':28s} | {'ns':>6s} | {'ratio':>6s} | target | met |"
     print(head)
@@ -187,7 +273,9 @@ def main(argv=None) -> int:
         print(f"| {what:34s} | {ns:6.1f} | {against:28s} | {ns2:6.1f} | {ratio:6.2f} | {target} | {flag} |")
     print()
     print("ratio: the other's time / ours (speed-up), except for the 3-D rows (ours 3-D / ours scalar).")
-    print(f"max |ours - Ts| on 2,000 general-Bezier queries: {err:.2e}; max |ours - scipy| (hermite-equivalent): {err_sp:.2e}")
+    print(
+        f"max |ours - Ts| on 2,000 general-Bezier queries: {err:.2e}; max |ours - scipy| (hermite-equivalent): {err_sp:.2e}"
+    )
     return 0
 
 

@@ -111,7 +111,7 @@ def legacy_curve_text(rng: random.Random, name: str, points: int) -> str:
     xs = [float(v) for v in _numbers(rng, points, True)]
     ys = [float(v) for v in _numbers(rng, points, False)]
     ins, outs = [], []
-    for i, (x, y) in enumerate(zip(xs, ys)):
+    for i, (x, y) in enumerate(zip(xs, ys, strict=True)):
         before = xs[i] - xs[i - 1] if i else 1.0
         after = xs[i + 1] - xs[i] if i + 1 < points else 1.0
         reach_in, reach_out = 0.3, 0.3
@@ -122,16 +122,19 @@ def legacy_curve_text(rng: random.Random, name: str, points: int) -> str:
             reach_in = -0.2  # on the wrong side of its point
         ins.append(f"{{ {x - reach_in * before:.6g}, {y - rng.uniform(-5, 5):.6g} }}")
         outs.append(f"{{ {x + reach_out * after:.6g}, {y + rng.uniform(-5, 5):.6g} }}")
-    return "\n".join([
-        f"\t{name} =", "\t{",
-        f"\t\tinput = {{ {', '.join(f'{x:.6g}' for x in xs)} }}",
-        f"\t\toutput = {{ {', '.join(f'{y:.6g}' for y in ys)} }}",
-        '\t\tinterpolation = "bezier"',
-        f"\t\tin_tangent = {{ {', '.join(ins)} }}",
-        f"\t\tout_tangent = {{ {', '.join(outs)} }}",
-        f'\t\tpre_behaviour = "{rng.choice(["constant", "cycle", "gradient"])}"',
-        "\t}",
-    ])
+    return "\n".join(
+        [
+            f"\t{name} =",
+            "\t{",
+            f"\t\tinput = {{ {', '.join(f'{x:.6g}' for x in xs)} }}",
+            f"\t\toutput = {{ {', '.join(f'{y:.6g}' for y in ys)} }}",
+            '\t\tinterpolation = "bezier"',
+            f"\t\tin_tangent = {{ {', '.join(ins)} }}",
+            f"\t\tout_tangent = {{ {', '.join(outs)} }}",
+            f'\t\tpre_behaviour = "{rng.choice(["constant", "cycle", "gradient"])}"',
+            "\t}",
+        ]
+    )
 
 
 def make_legacy_repository(root: Path, files: int, total_mb: float, seed: int = 15) -> int:
@@ -256,12 +259,31 @@ def legacy_main(args) -> None:
         size = make_legacy_repository(repo, args.files, args.megabytes)
         print(f"legacy repository: {args.files} files, {size / 1e6:.1f} MB in {repo}", flush=True)
         lint = [*COMMAND, "--no-cache", "--output-format", "concise", "-q", "--exit-zero"]
-        convert = [sys.executable, "-m", "targetcurves", "convert", ".", "--to", "json", "-o", str(folder / "out"), "--force"]
+        convert = [
+            sys.executable,
+            "-m",
+            "targetcurves",
+            "convert",
+            ".",
+            "--to",
+            "json",
+            "-o",
+            str(folder / "out"),
+            "--force",
+        ]
         wall([*lint, "--jobs", "1", "area00/set0"], repo)  # bytecode caches
         _, rss, lines = peak([*lint, "--jobs", "1", "."], repo)
         print(f"peak memory, 1 process: {rss:.0f} MB ({lines} findings)", flush=True)
-        runs: dict[str, list[float]] = {"convert": [], "1": [], "2": [], "counted": [],
-                                        "convert cpu": [], "1 cpu": [], "parent": [], "workers": []}
+        runs: dict[str, list[float]] = {
+            "convert": [],
+            "1": [],
+            "2": [],
+            "counted": [],
+            "convert cpu": [],
+            "1 cpu": [],
+            "parent": [],
+            "workers": [],
+        }
         for _ in range(args.repeat):  # interleaved, best of each: the machine is shared
             shutil.rmtree(folder / "out", ignore_errors=True)
             runs["convert"].append(wall(convert, repo)[0])
@@ -274,9 +296,12 @@ def legacy_main(args) -> None:
             parent, workers = split(repo)
             runs["parent"].append(parent)
             runs["workers"].append(workers)
-            print(f"convert {runs['convert'][-1]:.2f} s, lint 1 process {runs['1'][-1]:.2f} s, "
-                  f"2 processes {runs['2'][-1]:.2f} s, 1 process with the fixable count "
-                  f"{runs['counted'][-1]:.2f} s", flush=True)
+            print(
+                f"convert {runs['convert'][-1]:.2f} s, lint 1 process {runs['1'][-1]:.2f} s, "
+                f"2 processes {runs['2'][-1]:.2f} s, 1 process with the fixable count "
+                f"{runs['counted'][-1]:.2f} s",
+                flush=True,
+            )
         convert_s, one, two = min(runs["convert"]), min(runs["1"]), min(runs["2"])
         counted = min(runs["counted"])
         convert_cpu, one_cpu = min(runs["convert cpu"]), min(runs["1 cpu"])
@@ -290,9 +315,13 @@ def legacy_main(args) -> None:
         print(f"| convert --to json / lint, 1 process | {convert_s:.2f} s / {one:.2f} s | |")
         print(f"| lint, 1 process / convert --to json | {one / convert_s:.2f}x | <= 2x |")
         print(f"| the same with the summary's fixable count (every fix built) | {counted / convert_s:.2f}x | |")
-        print(f"| lint / convert in CPU time of the one process (steadier under load) | "
-              f"{one_cpu:.2f} s / {convert_cpu:.2f} s = {one_cpu / convert_cpu:.2f}x | <= 2x |")
-        print(f"| peak memory, 1 process | {rss:.0f} MB ({rss * 43e6 / size:.0f} MB scaled to 43 MB) | <= 400 MB at 43 MB |")
+        print(
+            f"| lint / convert in CPU time of the one process (steadier under load) | "
+            f"{one_cpu:.2f} s / {convert_cpu:.2f} s = {one_cpu / convert_cpu:.2f}x | <= 2x |"
+        )
+        print(
+            f"| peak memory, 1 process | {rss:.0f} MB ({rss * 43e6 / size:.0f} MB scaled to 43 MB) | <= 400 MB at 43 MB |"
+        )
         print(f"| speed-up, 2 processes / 1 (wall) | {one / two:.2f}x | >= 1.7x |")
         print(f"| 2 processes: CPU of the coordinating process / of the workers | {parent:.2f} s / {workers:.2f} s | |")
         print(f"| speed-up on two free cores implied by that split (Amdahl) | {implied:.2f}x | >= 1.7x |")
@@ -350,8 +379,11 @@ def parallel_split(root: Path) -> tuple[float, float]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--legacy", action="store_true",
-                        help="the legacy repository of issue 15: lint against convert, peak memory, 2 processes")
+    parser.add_argument(
+        "--legacy",
+        action="store_true",
+        help="the legacy repository of issue 15: lint against convert, peak memory, 2 processes",
+    )
     parser.add_argument("--memory-only", action="store_true", help="with --legacy: measure only the peak memory")
     parser.add_argument("--files", type=int, default=None, help="default: 5,000 (legacy: 1,000)")
     parser.add_argument("--megabytes", type=float, default=None, help="default: 50 (legacy: 43)")
@@ -389,12 +421,17 @@ def main() -> None:
         for _ in range(args.repeat):
             for jobs in ("1", "2"):
                 runs[jobs].append(wall([*base, "--no-cache", "--jobs", jobs, "."], repo))
-                print(f"cold, {jobs} process(es): {runs[jobs][-1][0]:.2f} s wall, {runs[jobs][-1][1]:.2f} s CPU", flush=True)
+                print(
+                    f"cold, {jobs} process(es): {runs[jobs][-1][0]:.2f} s wall, {runs[jobs][-1][1]:.2f} s CPU",
+                    flush=True,
+                )
             clear_cache()
             runs["fill"].append(wall([*base, "--cache-dir", str(cache), "--jobs", "2", "."], repo))
             for _ in range(3):
                 runs["warm"].append(wall([*base, "--cache-dir", str(cache), "--jobs", "2", "."], repo))
-            print(f"cache: filling {runs['fill'][-1][0]:.2f} s, warm {min(r[0] for r in runs['warm']):.2f} s", flush=True)
+            print(
+                f"cache: filling {runs['fill'][-1][0]:.2f} s, warm {min(r[0] for r in runs['warm']):.2f} s", flush=True
+            )
         load_after = os.getloadavg()[0]
         (cold1, cpu1), (cold2, cpu2) = min(runs["1"]), min(runs["2"])
         filling, warm = min(runs["fill"])[0], min(runs["warm"])[0]
@@ -421,17 +458,27 @@ def main() -> None:
         print()
         print("| measurement | value | target |")
         print("|---|---|---|")
-        print(f"| cold, 1 process | {cold1:.2f} s, {args.files / cold1:.0f} files/s, {size / 1e6 / cold1:.1f} MB/s"
-              f" (CPU {cpu1:.2f} s) | |")
-        print(f"| cold, 2 processes | {cold2:.2f} s, {args.files / cold2:.0f} files/s (CPU {cpu2:.2f} s, all processes) | |")
+        print(
+            f"| cold, 1 process | {cold1:.2f} s, {args.files / cold1:.0f} files/s, {size / 1e6 / cold1:.1f} MB/s"
+            f" (CPU {cpu1:.2f} s) | |"
+        )
+        print(
+            f"| cold, 2 processes | {cold2:.2f} s, {args.files / cold2:.0f} files/s (CPU {cpu2:.2f} s, all processes) | |"
+        )
         print(f"| speed-up, 2 processes / 1 (wall) | {cold1 / cold2:.2f}x | >= 1.7x |")
         print(f"| CPU of 2 processes / CPU of 1 (1.00 = no work added by going parallel) | {cpu2 / cpu1:.2f} | |")
-        print(f"| 2-process run: CPU of the coordinating process / of the workers | {parent_cpu:.2f} s / {workers_cpu:.2f} s | |")
+        print(
+            f"| 2-process run: CPU of the coordinating process / of the workers | {parent_cpu:.2f} s / {workers_cpu:.2f} s | |"
+        )
         print(f"| speed-up on two free cores implied by that split (Amdahl) | {implied:.2f}x | >= 1.7x |")
-        print(f"| machine load (1-min average) before / after | {load_before:.1f} / {load_after:.1f} on {os.cpu_count()} cores | |")
+        print(
+            f"| machine load (1-min average) before / after | {load_before:.1f} / {load_after:.1f} on {os.cpu_count()} cores | |"
+        )
         print(f"| cold run filling the cache (2 processes) | {filling:.2f} s | |")
         print(f"| warm re-run (all cached) | {warm:.2f} s = {100 * warm / filling:.1f}% of the cold run | <= 10% |")
-        print(f"| one small file, just edited (not cached), median of {args.small_runs} | {one_ms:.0f} ms | <= 200 ms |")
+        print(
+            f"| one small file, just edited (not cached), median of {args.small_runs} | {one_ms:.0f} ms | <= 200 ms |"
+        )
         print(f"| one small file, cached, median of {args.small_runs} | {cached_ms:.0f} ms | |")
         print(f"| `python -c pass`, median of {args.small_runs} | {bare_ms:.0f} ms | |")
         print(f"| one small file minus interpreter start | {one_ms - bare_ms:.0f} ms | |")
@@ -442,8 +489,10 @@ def main() -> None:
         print("|---|---|---|")
         for name, seconds in stages.items():
             print(f"| {name} | {seconds:.2f} | {100 * seconds / total:.0f}% |")
-        print(f"| (rules + engine alone) | {total - stages['parse + load']:.2f} | "
-              f"{100 * (total - stages['parse + load']) / total:.0f}% |")
+        print(
+            f"| (rules + engine alone) | {total - stages['parse + load']:.2f} | "
+            f"{100 * (total - stages['parse + load']) / total:.0f}% |"
+        )
     finally:
         if args.keep:
             print(f"kept {folder}")

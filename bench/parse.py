@@ -58,7 +58,7 @@ MEMORY_KINDS = {
     "keyed tables `{a=1}, `": lambda n: "t = { " + "{a=1}, " * (n // 7) + "}",
     "comments `--c`": lambda n: "--c\n" * (n // 4) + "a = 1",
     "one line of a curve file": lambda n: " ".join(
-        f"c{i} = {{ input = {{ 0, 1 }} output = {{ 0, 1 }} interpolation = \"bezier\" }}" for i in range(n // 70)
+        f'c{i} = {{ input = {{ 0, 1 }} output = {{ 0, 1 }} interpolation = "bezier" }}' for i in range(n // 70)
     ),
 }
 
@@ -80,7 +80,7 @@ def memory_of(kind: str, size: int) -> dict:
     rss = (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) * 1024
     del result
     tracemalloc.start()
-    result = targetcurves.loads(text)
+    _kept = targetcurves.loads(text)  # alive while the peak is read
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     return {"bytes": len(text), "traced": peak / len(text), "rss": rss / len(text), "seconds": seconds}
@@ -341,7 +341,9 @@ def main() -> None:
             size = len(forms["targetware"].encode())
             repeats = 5 if mb >= 5 else (5 if args.quick else 9)
             print(f"\n## {size / 1e6:.1f} MB Targetware file ({len(doc['parts'])} parts), best of {repeats}")
-            print(f"{'tool':<26} {'input':>10} {'MB/s':>8} {'time':>9} {'speed vs json':>13} {'peak MB':>8} {'peak ÷ file':>11}")
+            print(
+                f"{'tool':<26} {'input':>10} {'MB/s':>8} {'time':>9} {'speed vs json':>13} {'peak MB':>8} {'peak ÷ file':>11}"
+            )
             results = {}
             for tool in tools:
                 if tool == "slpp" and mb > 1:

@@ -32,7 +32,9 @@ def schema() -> dict[str, Any]:
     """The JSON Schema of the curves JSON (draft 2020-12)."""
     from importlib.resources import files
 
-    value: dict[str, Any] = json.loads(files("targetcurves").joinpath("schemas", "curves.schema.json").read_text("utf-8"))
+    value: dict[str, Any] = json.loads(
+        files("targetcurves").joinpath("schemas", "curves.schema.json").read_text("utf-8")
+    )
     return value
 
 
@@ -128,9 +130,15 @@ def record_from_json(obj: Any, where: str) -> CurveRecord:
     dim = len(ys[0])
     ys = _number_rows(obj["output"], f"{where}.output", dim)
     methods = obj["interpolation"]
-    _expect(isinstance(methods, list) and len(methods) == len(xs) - 1, f"{where}.interpolation", f"expected an array of {len(xs) - 1} methods (one per segment)")
+    _expect(
+        isinstance(methods, list) and len(methods) == len(xs) - 1,
+        f"{where}.interpolation",
+        f"expected an array of {len(xs) - 1} methods (one per segment)",
+    )
     for i, method in enumerate(methods):
-        _expect(method in _METHODS, f"{where}.interpolation[{i}]", f"expected one of {', '.join(_METHODS)}, got {method!r}")
+        _expect(
+            method in _METHODS, f"{where}.interpolation[{i}]", f"expected one of {', '.join(_METHODS)}, got {method!r}"
+        )
     has_tangents = obj.get("has_tangents", "in_tangent" in obj)
     _expect(type(has_tangents) is bool, f"{where}.has_tangents", "expected true or false")
     tangents = {}
@@ -138,13 +146,19 @@ def record_from_json(obj: Any, where: str) -> CurveRecord:
         if has_tangents:
             _expect(key in obj, where, f"`{key}` is missing")
             tangents[key] = _number_rows(obj[key], f"{where}.{key}", 2 * dim)
-            _expect(len(tangents[key]) == len(xs), f"{where}.{key}", f"expected {len(xs)} rows, got {len(tangents[key])}")
+            _expect(
+                len(tangents[key]) == len(xs), f"{where}.{key}", f"expected {len(xs)} rows, got {len(tangents[key])}"
+            )
     behaviours = {}
     for side in ("pre", "post"):
         _expect(type(obj[side]) is str, f"{where}.{side}", "expected a string")
         behaviours[side] = obj[side]
     scalar = obj.get("scalar", dim == 1)
-    _expect(type(scalar) is bool and (dim == 1 or not scalar), f"{where}.scalar", "expected false for a curve of several components")
+    _expect(
+        type(scalar) is bool and (dim == 1 or not scalar),
+        f"{where}.scalar",
+        "expected false for a curve of several components",
+    )
     last = methods[-1] if methods else "linear"
     record = make_record(
         tuple(keys),
@@ -183,7 +197,11 @@ def table_from_curves_json(value: Any) -> Table:
         _expect(keys not in seen, f"{where}.keys", f"the same path as $.curves[{seen.get(keys)}]")
         # a curve inside another curve's table would be lost or nested silently: refuse both ways
         for end in range(1, len(keys)):
-            _expect(keys[:end] not in seen, f"{where}.keys", f"inside the curve $.curves[{seen.get(keys[:end])}] (its keys are a prefix)")
+            _expect(
+                keys[:end] not in seen,
+                f"{where}.keys",
+                f"inside the curve $.curves[{seen.get(keys[:end])}] (its keys are a prefix)",
+            )
         _expect(keys not in prefixes, f"{where}.keys", f"a prefix of the keys of $.curves[{prefixes.get(keys)}]")
         seen[keys] = i
         for end in range(1, len(keys)):

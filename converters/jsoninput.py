@@ -65,7 +65,9 @@ def load_json(source: Path | bytes, options: Options) -> tuple[Any, str]:
     try:
         data = source if isinstance(source, bytes) else Path(source).read_bytes()
     except OSError as error:
-        raise ConversionError([Diagnostic("TC001", f"cannot read the file: {error.strerror or error}", path=name)]) from None
+        raise ConversionError(
+            [Diagnostic("TC001", f"cannot read the file: {error.strerror or error}", path=name)]
+        ) from None
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as error:
@@ -89,7 +91,9 @@ def _refuse_constant(name: str) -> NoReturn:
     raise ValueError(f"`{name}` is not a JSON number")
 
 
-def structure_error(options: Options, message: str, text: str | None = None, one_based: bool = False) -> ConversionError:
+def structure_error(
+    options: Options, message: str, text: str | None = None, one_based: bool = False
+) -> ConversionError:
     """An error in valid JSON; `message` starts with the JSON path of the problem (`$.a[2]: ...`),
     which also gives the line and column when `text` is given."""
     name = options.source_name or "<input>"
@@ -171,7 +175,9 @@ def _next(text: str, offset: int) -> int:
     return offset
 
 
-def read_json_document(source: Path | bytes, options: Options, convert: Callable[[Any], Any], one_based: bool = False) -> Any:
+def read_json_document(
+    source: Path | bytes, options: Options, convert: Callable[[Any], Any], one_based: bool = False
+) -> Any:
     """Load JSON and convert it with `convert(value)`, which raises ValueError("$.path: ...")."""
     value, text = load_json(source, options)
     try:

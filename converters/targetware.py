@@ -55,4 +55,6 @@ def write_text(table: Table, source_name: str | None = None) -> str:
     try:
         return write_table(table)
     except WriteError as error:
-        raise ConversionError([Diagnostic("TC803", f"cannot be written as Targetware: {error}", path=source_name)]) from None
+        raise ConversionError(
+            [Diagnostic("TC803", f"cannot be written as Targetware: {error}", path=source_name)]
+        ) from None

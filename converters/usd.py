@@ -36,8 +36,8 @@ from decimal import Decimal, InvalidOperation
 from pathlib import Path
 from typing import Any
 
-from targetcurves.converter import ConversionError, Converter, Option, Options
 from targetcurves.constants import BEHAVIOURS, KNOWN_KEYS
+from targetcurves.converter import ConversionError, Converter, Option, Options
 from targetcurves.curvepaths import find_curve_tables, parse_path
 from targetcurves.curvereader import CurveRecord, read_curve
 from targetcurves.diagnostics import Diagnostic
@@ -161,20 +161,84 @@ def _kind(text: str) -> str:
 
 
 OPTIONS = (
-    Option("fps", "frames and time codes per second (default 24): writing, a knot at input x seconds is at time code x*FPS and the layer authors timeCodesPerSecond = framesPerSecond = FPS; reading, overrides the layer's timeCodesPerSecond", _rate, None, "both", metavar="FPS"),
+    Option(
+        "fps",
+        "frames and time codes per second (default 24): writing, a knot at input x seconds is at time code x*FPS and the layer authors timeCodesPerSecond = framesPerSecond = FPS; reading, overrides the layer's timeCodesPerSecond",
+        _rate,
+        None,
+        "both",
+        metavar="FPS",
+    ),
     Option("time_scale", "the former name of --fps, with the same meaning", _rate, None, "both", metavar="S"),
-    Option("animation", "splines (Ts splines, default), samples (time samples at every frame: any USD reads them) or both (a variant set `animation`: splines selected, samples beside)", _animation, None, metavar="MODE"),
-    Option("bake", "samples per second for samples/both (default: FPS, one per frame); given alone it means --animation both", _rate, None, metavar="RATE"),
-    Option("bake_range", "the range to sample, in seconds of curve input (default: each curve's own range)", _seconds, None, nargs=2, metavar=("A", "B")),
-    Option("frame_stride", "as Maya-USD's frameStride: a sample every N frames (0.5: two per frame); instead of --bake", _stride, None, metavar="N"),
-    Option("frame_range", "as Maya-USD's frameRange: the range to sample in frames (at --fps); instead of --bake-range", _frames, None, nargs=2, metavar=("START", "END")),
-    Option("untimed", "a curve whose input is not time (glob over curve paths, repeatable): converted alike, but not counted in the stage's start/endTimeCode", str, None, repeat=True, metavar="PATTERN"),
+    Option(
+        "animation",
+        "splines (Ts splines, default), samples (time samples at every frame: any USD reads them) or both (a variant set `animation`: splines selected, samples beside)",
+        _animation,
+        None,
+        metavar="MODE",
+    ),
+    Option(
+        "bake",
+        "samples per second for samples/both (default: FPS, one per frame); given alone it means --animation both",
+        _rate,
+        None,
+        metavar="RATE",
+    ),
+    Option(
+        "bake_range",
+        "the range to sample, in seconds of curve input (default: each curve's own range)",
+        _seconds,
+        None,
+        nargs=2,
+        metavar=("A", "B"),
+    ),
+    Option(
+        "frame_stride",
+        "as Maya-USD's frameStride: a sample every N frames (0.5: two per frame); instead of --bake",
+        _stride,
+        None,
+        metavar="N",
+    ),
+    Option(
+        "frame_range",
+        "as Maya-USD's frameRange: the range to sample in frames (at --fps); instead of --bake-range",
+        _frames,
+        None,
+        nargs=2,
+        metavar=("START", "END"),
+    ),
+    Option(
+        "untimed",
+        "a curve whose input is not time (glob over curve paths, repeatable): converted alike, but not counted in the stage's start/endTimeCode",
+        str,
+        None,
+        repeat=True,
+        metavar="PATTERN",
+    ),
     Option("meters_per_unit", "the layer's metersPerUnit (default 1)", _positive, None, metavar="M"),
     Option("up_axis", "the layer's upAxis, Y or Z (default Y)", _axis, None, metavar="AXIS"),
-    Option("kind", "a model kind for the root prim (default: none, so that the layer can be referenced under any model)", _kind, None, metavar="KIND"),
+    Option(
+        "kind",
+        "a model kind for the root prim (default: none, so that the layer can be referenced under any model)",
+        _kind,
+        None,
+        metavar="KIND",
+    ),
     Option("root_prim", "name of the root prim (default: the input file's name)", str, None, metavar="NAME"),
-    Option("no_document", "writing, don't keep the whole document in the root prim's customData; reading, ignore it (the curves from the splines alone)", direction="both", flag=True),
-    Option("fit_tolerance", "reading time samples: fit a sparse curve within E of every sample instead of a knot per sample", _tolerance, None, "read", metavar="E"),
+    Option(
+        "no_document",
+        "writing, don't keep the whole document in the root prim's customData; reading, ignore it (the curves from the splines alone)",
+        direction="both",
+        flag=True,
+    ),
+    Option(
+        "fit_tolerance",
+        "reading time samples: fit a sparse curve within E of every sample instead of a knot per sample",
+        _tolerance,
+        None,
+        "read",
+        metavar="E",
+    ),
 )
 
 
@@ -532,7 +596,13 @@ def _build_layer(table: Table, options: Options, extension: str) -> Any:
     if window is None and frames is not None:
         window = [frames[0] / fps, frames[1] / fps]
     if rate > MAX_RATE:
-        raise ConversionError([Diagnostic(USD_TOO_MANY_SAMPLES, f"{rate:g} samples per second; at most {MAX_RATE:g}", path=options.source_name)])
+        raise ConversionError(
+            [
+                Diagnostic(
+                    USD_TOO_MANY_SAMPLES, f"{rate:g} samples per second; at most {MAX_RATE:g}", path=options.source_name
+                )
+            ]
+        )
     source = options.source_name
     records = curve_records(table)
     placed = _place(records, table, list(options.get("untimed") or []))
@@ -569,7 +639,11 @@ def _build_layer(table: Table, options: Options, extension: str) -> Any:
         layer.framesPerSecond = fps
         layer.pseudoRoot.SetInfo("metersPerUnit", float(options.get("meters_per_unit", 1.0)))
         layer.pseudoRoot.SetInfo("upAxis", str(options.get("up_axis", "Y")))
-        layer.documentation = f"Curves converted by targetcurves from {Path(source).name}" if source else "Curves converted by targetcurves"
+        layer.documentation = (
+            f"Curves converted by targetcurves from {Path(source).name}"
+            if source
+            else "Curves converted by targetcurves"
+        )
         kind_name = options.get("kind")
         if kind_name:
             root.SetInfo("kind", kind_name)
@@ -634,7 +708,9 @@ def _write_splines(Sdf: Any, placed: list[_Placed], prim_spec: _PrimSpecs, fps: 
             )
 
 
-def sample_times(xs: list[float], fps: float, rate: float, window: tuple[float, float] | None) -> list[tuple[float, float]]:
+def sample_times(
+    xs: list[float], fps: float, rate: float, window: tuple[float, float] | None
+) -> list[tuple[float, float]]:
     """(time code, seconds) of every sample of a curve with inputs `xs`: one every 1/rate
     seconds over its range (or `window`), and one at every knot inside it, so that the values
     there are exact. ValueError when that would be more than MAX_SAMPLES."""
@@ -654,12 +730,22 @@ def sample_times(xs: list[float], fps: float, rate: float, window: tuple[float, 
 
 
 def _write_samples(
-    Sdf: Any, placed: list[_Placed], prim_spec: _PrimSpecs, fps: float, rate: float, window: tuple[float, float] | None, options: Options
+    Sdf: Any,
+    placed: list[_Placed],
+    prim_spec: _PrimSpecs,
+    fps: float,
+    rate: float,
+    window: tuple[float, float] | None,
+    options: Options,
 ) -> None:
     import numpy as np
     from pxr import Gf, Vt
 
-    vector_types = {2: (Sdf.ValueTypeNames.Double2, Gf.Vec2d), 3: (Sdf.ValueTypeNames.Double3, Gf.Vec3d), 4: (Sdf.ValueTypeNames.Double4, Gf.Vec4d)}
+    vector_types = {
+        2: (Sdf.ValueTypeNames.Double2, Gf.Vec2d),
+        3: (Sdf.ValueTypeNames.Double3, Gf.Vec3d),
+        4: (Sdf.ValueTypeNames.Double4, Gf.Vec4d),
+    }
     attribute_spec, double, varying = Sdf.AttributeSpec, Sdf.ValueTypeNames.Double, Sdf.VariabilityVarying
     for place in placed:
         record, info = place.record, dict(place.info)
@@ -668,10 +754,19 @@ def _write_samples(
             samples = sample_times(list(_points(record)[0]), fps, rate, window)
         except ValueError as error:
             raise ConversionError(
-                [Diagnostic(USD_TOO_MANY_SAMPLES, f"curve `{record.path}`: {error}; give a lower --bake or a shorter --bake-range", record.table.span, path=options.source_name)]
+                [
+                    Diagnostic(
+                        USD_TOO_MANY_SAMPLES,
+                        f"curve `{record.path}`: {error}; give a lower --bake or a shorter --bake-range",
+                        record.table.span,
+                        path=options.source_name,
+                    )
+                ]
             ) from None
         codes = [code for code, _ in samples]
-        values = np.asarray(record.to_curve()(np.asarray([x for _, x in samples], dtype=float)), dtype=float).reshape(len(samples), -1)
+        values = np.asarray(record.to_curve()(np.asarray([x for _, x in samples], dtype=float)), dtype=float).reshape(
+            len(samples), -1
+        )
         rows = values.tolist()
         prim = prim_spec(place.prim_parts)
         layer = prim.layer
@@ -838,7 +933,9 @@ def _open_stage(path: str, name: str, report: Callable[[Diagnostic], None] | Non
         with _Quiet(name, report):
             stage = Usd.Stage.Open(path, Usd.Stage.LoadAll)
     except Tf.ErrorException as error:
-        raise ConversionError([Diagnostic("TC001", f"not a USD file USD can open: {error_text(error)}", path=name)]) from None
+        raise ConversionError(
+            [Diagnostic("TC001", f"not a USD file USD can open: {error_text(error)}", path=name)]
+        ) from None
     if stage is None:
         raise ConversionError([Diagnostic("TC001", "not a USD file USD can open", path=name)])
     return stage
@@ -866,8 +963,14 @@ _ATTRIBUTE_KEYS: dict[str, tuple[Any, str]] = {
 
 _ROOT_KEYS: dict[str, tuple[Any, str]] = {
     "version": (lambda v: _is_int(v) and 1 <= v <= FORMAT_VERSION, f"a format version from 1 to {FORMAT_VERSION}"),
-    "fps": (lambda v: type(v) in (int, float) and math.isfinite(v) and 0 < v <= MAX_RATE, f"a rate above 0 and at most {MAX_RATE:g}"),
-    "timeScale": (lambda v: type(v) in (int, float) and math.isfinite(v) and 0 < v <= MAX_RATE, f"a scale above 0 and at most {MAX_RATE:g}"),
+    "fps": (
+        lambda v: type(v) in (int, float) and math.isfinite(v) and 0 < v <= MAX_RATE,
+        f"a rate above 0 and at most {MAX_RATE:g}",
+    ),
+    "timeScale": (
+        lambda v: type(v) in (int, float) and math.isfinite(v) and 0 < v <= MAX_RATE,
+        f"a scale above 0 and at most {MAX_RATE:g}",
+    ),
     "document": (lambda v: type(v) is str, "a string"),
     "source": (lambda v: type(v) is str, "a string"),
     "animation": (lambda v: v in ANIMATION_MODES, "splines, samples or both"),
@@ -892,7 +995,10 @@ def checked_info(raw: Any, keys: dict[str, tuple[Any, str]], where: str, report:
             shown = clean_text(repr(value), 60)
             report(where, f"customData {DICT_KEY}.{key}: expected {expected}, got {shown}; ignored")
     if "component" in info and info.get("component", 0) >= info.get("dimension", 1):
-        report(where, f"customData {DICT_KEY}.component: {info['component']} is not below the dimension {info.get('dimension', 1)}; ignored")
+        report(
+            where,
+            f"customData {DICT_KEY}.component: {info['component']} is not below the dimension {info.get('dimension', 1)}; ignored",
+        )
         del info["component"]
     return info
 
@@ -913,7 +1019,10 @@ def _stage_rate(stage: Any, roots: dict[str, _DocumentRoot], options: Options, r
     scales = {float(root.info["timeScale"]) for root in roots.values() if "timeScale" in root.info}
     if len(scales) == 1:
         return scales.pop()
-    report(str(stage.GetRootLayer().GetDisplayName()), "the layer authors no timeCodesPerSecond; read at USD's default, 24 per second")
+    report(
+        str(stage.GetRootLayer().GetDisplayName()),
+        "the layer authors no timeCodesPerSecond; read at USD's default, 24 per second",
+    )
     return DEFAULT_FPS
 
 
@@ -1003,7 +1112,9 @@ def read_stage(stage: Any, options: Options) -> Table:
             table._set(path.rsplit("/", 1)[-1], document)
     for root, component in foreign:
         # an attribute added under a converted file's root goes into that file's document
-        keys = _foreign_keys(component.attribute_path, root.prim_path if root is not None and len(documents) == 1 else None)
+        keys = _foreign_keys(
+            component.attribute_path, root.prim_path if root is not None and len(documents) == 1 else None
+        )
         record = reading.record([component], keys, {})
         if record is not None:
             set_path(table, keys, curve_table(record))
@@ -1038,7 +1149,10 @@ class _Reading:
         samples = [c.samples for c in components if c.samples is not None]
         codes = samples[0][0]
         if len(samples) != len(components) or any(s[0] != codes for s in samples):
-            self.report(where, "the components' samples are at different times; one Targetware curve can't hold them; not converted")
+            self.report(
+                where,
+                "the components' samples are at different times; one Targetware curve can't hold them; not converted",
+            )
             return None
         rows = [[v for s in samples for v in s[1][i]] for i in range(len(codes))]
         xs = [seconds(code, self.rate) for code in codes]
@@ -1056,7 +1170,9 @@ class _Reading:
                 kept, method = fit.kept, "bezier"
                 tin, tout = fit.tangents(xs, rows)
             shape = "held" if method == "step" else "Bezier"
-            self.report(where, f"fitted within {self.fit:g}: {len(kept)} of {len(xs)} samples kept as knots ({shape} segments)")
+            self.report(
+                where, f"fitted within {self.fit:g}: {len(kept)} of {len(xs)} samples kept as knots ({shape} segments)"
+            )
             xs, rows = [xs[i] for i in kept], [rows[i] for i in kept]
         return make_record(keys, xs, rows, scalar, [method] * len(xs), tin, tout, "constant", "constant")
 
@@ -1202,7 +1318,9 @@ def _read_document(root: _DocumentRoot, reading: _Reading, use_stored: bool = Tr
         dim = int(first.info.get("dimension", 1))
         missing = [d for d in range(dim) if d not in components]
         if missing:
-            report(first.attribute_path, f"curve `{first.info.get('path')}` lacks component(s) {missing}; not converted")
+            report(
+                first.attribute_path, f"curve `{first.info.get('path')}` lacks component(s) {missing}; not converted"
+            )
             continue
         record = reading.record([components[d] for d in range(dim)], keys, first.info)
         if record is None:
@@ -1251,9 +1369,15 @@ def _unchanged(stored: Table, keys: Keys, record: CurveRecord, scale: float, com
         spline = component.spline
         if knot_rows(old_record, d, scale) != used_tangents_only(_spline_rows(spline)):
             return False
-        if extrapolations(old_record, d, scale) != (_extrapolation(spline.GetPreExtrapolation()), _extrapolation(spline.GetPostExtrapolation())):
+        if extrapolations(old_record, d, scale) != (
+            _extrapolation(spline.GetPreExtrapolation()),
+            _extrapolation(spline.GetPostExtrapolation()),
+        ):
             return False
-        if component.info.get("pre", old_record.pre) != old_record.pre or component.info.get("post", old_record.post) != old_record.post:
+        if (
+            component.info.get("pre", old_record.pre) != old_record.pre
+            or component.info.get("post", old_record.post) != old_record.post
+        ):
             return False
     return True
 
@@ -1267,7 +1391,9 @@ def _same_samples(record: CurveRecord, scale: float, components: dict[int, _Comp
         if component.samples is None:
             return False
         codes, rows = component.samples
-        values = np.asarray(record.to_curve()(np.asarray(codes, dtype=float) / scale), dtype=float).reshape(len(codes), -1)
+        values = np.asarray(record.to_curve()(np.asarray(codes, dtype=float) / scale), dtype=float).reshape(
+            len(codes), -1
+        )
         if values.shape[1] <= d:
             return False
         got = np.asarray([row[0] for row in rows], dtype=float)
@@ -1310,7 +1436,9 @@ def _end_slope(rows: list[KnotRow], side: str) -> float:
     return (b[1] - a[1]) / (b[0] - a[0])
 
 
-def _behaviour(side: str, extrapolation: Any, rows: list[KnotRow], stored: str | None, where: str, report: Report) -> str:
+def _behaviour(
+    side: str, extrapolation: Any, rows: list[KnotRow], stored: str | None, where: str, report: Report
+) -> str:
     mode, slope = _extrapolation(extrapolation)
     loop = _BEHAVIOUR_OF_LOOP.get(mode)
     if loop is not None:
@@ -1337,7 +1465,9 @@ def _behaviour(side: str, extrapolation: Any, rows: list[KnotRow], stored: str |
     return "gradient"
 
 
-def _record_from_splines(components: list[_Component], keys: Keys, info: dict[str, Any], scale: float, report: Report) -> CurveRecord | None:
+def _record_from_splines(
+    components: list[_Component], keys: Keys, info: dict[str, Any], scale: float, report: Report
+) -> CurveRecord | None:
     """The curve of one spline per component (knot times must agree)."""
     where = components[0].attribute_path
     per_component = []
@@ -1348,7 +1478,9 @@ def _record_from_splines(components: list[_Component], keys: Keys, info: dict[st
         per_component.append(spline)
     times = [row[0] for row in per_component[0][0]]
     if any([row[0] for row in rows] != times for rows, _, _ in per_component):
-        report(where, "the components' knots are at different times; one Targetware curve can't hold them; not converted")
+        report(
+            where, "the components' knots are at different times; one Targetware curve can't hold them; not converted"
+        )
         return None
     methods = [row[2] for row in per_component[0][0]]
     if any([row[2] for row in rows] != methods for rows, _, _ in per_component):
@@ -1404,7 +1536,9 @@ def _knots_of(component: _Component, report: Report) -> tuple[list[KnotRow], Any
         report(where, "the spline has an inner loop; Targetware has none, so the loop is baked into knots")
     for knot in knots.values():
         if knot.IsDualValued():
-            report(where, f"the knot at time {knot.GetTime()!r} is dual-valued (a jump); its value after the jump is used")
+            report(
+                where, f"the knot at time {knot.GetTime()!r} is dual-valued (a jump); its value after the jump is used"
+            )
         if knot.GetNextInterpolation() == Ts.InterpValueBlock:
             report(where, f"the segment after time {knot.GetTime()!r} is a value block (no value); read as `step`")
     rows = used_tangents_only([_knot_row(knot) for knot in knots.values()])
@@ -1551,7 +1685,9 @@ class _UsdConverter(Converter):
                     with _Quiet(name, report):
                         table = read_stage(stage, options)
             except Tf.ErrorException as error:  # a damaged file USD opened but can't read through
-                error = ConversionError([Diagnostic("TC001", f"USD can't read the file: {error_text(error)}", path=name)])
+                error = ConversionError(
+                    [Diagnostic("TC001", f"USD can't read the file: {error_text(error)}", path=name)]
+                )
                 _rename(error.diagnostics + options.diagnostics, path, name)
                 raise error from None
             except ConversionError as error:

@@ -22,7 +22,11 @@ __version__ = "0.1.0"
 # `targetcurves.parser.grammar_path`.
 _here = _Path(__file__).resolve().parent
 _checkout_converters = _here.parent / "converters"
-if not (_here / "converters").is_dir() and (_here.parent / "pyproject.toml").is_file() and _checkout_converters.is_dir():
+if (
+    not (_here / "converters").is_dir()
+    and (_here.parent / "pyproject.toml").is_file()
+    and _checkout_converters.is_dir()
+):
     import importlib.abc as _abc
     import importlib.util as _util
 

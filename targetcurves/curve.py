@@ -217,8 +217,10 @@ def _solve_monotone(
             if it % 6 == 5:
                 ok[:] = False
             tn = np.where(ok, tn, 0.5 * (lo + hi))
-            done = (f == 0) | (np.abs(tn - t) <= 1e-16 * np.maximum(1.0, np.abs(t))) | (
-                hi - lo <= 2.3e-16 * np.maximum(1.0, np.abs(tn))
+            done = (
+                (f == 0)
+                | (np.abs(tn - t) <= 1e-16 * np.maximum(1.0, np.abs(t)))
+                | (hi - lo <= 2.3e-16 * np.maximum(1.0, np.abs(tn)))
             )
             final = np.where(f == 0, t, tn)
             result[idx[done]] = final[done]
@@ -230,7 +232,9 @@ def _solve_monotone(
     return result.reshape(shape)
 
 
-def _hermite_quintic(f0: np.ndarray, f1: np.ndarray, d0: np.ndarray, d1: np.ndarray, s0: np.ndarray, s1: np.ndarray) -> np.ndarray:
+def _hermite_quintic(
+    f0: np.ndarray, f1: np.ndarray, d0: np.ndarray, d1: np.ndarray, s0: np.ndarray, s1: np.ndarray
+) -> np.ndarray:
     """Coefficients c0..c5 (last axis) of the quintic on z in [0, 1] with the given values,
     first and second derivatives at 0 and 1."""
     c0, c1, c2 = f0, d0, 0.5 * s0
@@ -266,7 +270,9 @@ def _solve_normalised(A: np.ndarray, B: np.ndarray, C: np.ndarray, s: np.ndarray
     return np.where(s >= 1.0, 1.0, t)
 
 
-def _certify(A: np.ndarray, B: np.ndarray, C: np.ndarray, sa: np.ndarray, sb: np.ndarray, ta: np.ndarray, tb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _certify(
+    A: np.ndarray, B: np.ndarray, C: np.ndarray, sa: np.ndarray, sb: np.ndarray, ta: np.ndarray, tb: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Fit and certify the guess of t(s) on cells [sa, sb] of normalised segments
     x(t) = A t^3 + B t^2 + C t (x and s in units of the segment width), t(sa) = ta, t(sb) = tb.
 
@@ -412,7 +418,9 @@ def refined_cells(
             for g in groups:
                 d = g[0]
                 A, B, C = XA[cs, d], XB[cs, d], XC[cs, d]
-                tab = _solve_normalised(np.concatenate([A, A]), np.concatenate([B, B]), np.concatenate([C, C]), np.concatenate([sa, sb]))
+                tab = _solve_normalised(
+                    np.concatenate([A, A]), np.concatenate([B, B]), np.concatenate([C, C]), np.concatenate([sa, sb])
+                )
                 p, _ = _certify(A, B, C, sa, sb, tab[: cs.size], tab[cs.size :])
                 ok &= p
             total = sum(x.size for x in cell_seg) + cs.size
@@ -1034,7 +1042,11 @@ class Curve:
             hi = np.flatnonzero(grp.hard.take(j, mode=_CLIP))
             start = t.take(hi)  # the guess: exact at a segment's start (t = 0, f = 0)
         # two Newton steps on X(t) - x
-        aj, bj, cj = grp.a.take(j, mode=_CLIP, out=w.a[:k]), grp.b.take(j, mode=_CLIP, out=w.b[:k]), grp.c.take(j, mode=_CLIP, out=w.c[:k])
+        aj, bj, cj = (
+            grp.a.take(j, mode=_CLIP, out=w.a[:k]),
+            grp.b.take(j, mode=_CLIP, out=w.b[:k]),
+            grp.c.take(j, mode=_CLIP, out=w.c[:k]),
+        )
         du = grp.d.take(j, mode=_CLIP, out=w.d[:k])
         du -= u
         f, fp = w.f2[:k], w.f3[:k]

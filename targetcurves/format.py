@@ -582,9 +582,7 @@ def format_document(document: Document, options: FormatOptions = DEFAULT_OPTIONS
     return render(block, options, line_ending(source.text), source.has_bom)
 
 
-def format_text(
-    text: str | bytes, path: str | Path | None = None, options: FormatOptions = DEFAULT_OPTIONS
-) -> str:
+def format_text(text: str | bytes, path: str | Path | None = None, options: FormatOptions = DEFAULT_OPTIONS) -> str:
     """Parse and format; raises ParseError (with every diagnostic) when the text does not parse."""
     return format_document(parse(text, path), options)
 

@@ -46,7 +46,7 @@ def decode_key(text: str) -> int | str:
             value = None
         if isinstance(value, str):
             return value
-        raise ValueError(f"object key {text!r} is neither `[integer]` nor `[\"string\"]`")
+        raise ValueError(f'object key {text!r} is neither `[integer]` nor `["string"]`')
     return text
 
 

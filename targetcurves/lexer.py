@@ -244,7 +244,9 @@ def character_error(text: str, pos: int) -> tuple[str, int, int, int]:
             next_line = line_end + (2 if text.startswith("\r\n", line_end) else 1)
             closing = _STRING_END.match(text, next_line)
             if closing is not None:
-                message = "line break inside a string: a string ends on the line it starts (write `\\n` for a line break)"
+                message = (
+                    "line break inside a string: a string ends on the line it starts (write `\\n` for a line break)"
+                )
                 return message, line_end, line_end + 1, closing.end()
         return 'unterminated string: a string must end with `"` on the line it starts', pos, line_end, line_end
     if char == "'":

@@ -228,7 +228,7 @@ class _Job:
         self._resolved: dict[tuple[str, str], tuple[str, str, tuple[int, int]]] = {}
 
     def chain_notes(self) -> tuple[str, ...]:
-        """"in the file included at a.graphics:3:1" for each include on the way here, the
+        """ "in the file included at a.graphics:3:1" for each include on the way here, the
         nearest first; a long chain is shortened in the middle."""
         notes = []
         for _, include in reversed(self.stack):

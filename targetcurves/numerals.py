@@ -75,6 +75,4 @@ def read_number_table(text: str, nested: bool) -> list | None:
 
 def may_overflow(text: str) -> bool:
     """Whether some numeral of a table's text may be too large for a float (cheap to ask)."""
-    return "e" in text or "E" in text or (
-        len(text) > 309 and _OVERFLOWING_DIGITS in text.translate(_DIGITS_AS_ZERO)
-    )
+    return "e" in text or "E" in text or (len(text) > 309 and _OVERFLOWING_DIGITS in text.translate(_DIGITS_AS_ZERO))

@@ -83,9 +83,7 @@ def _unescape(body: str, at: int, errors: list[tuple[int, int, str]]) -> str:
         if escape[0] == "u" and len(escape) > 1:
             code = int(escape[2:-1], 16)
             if code > 0x10FFFF or 0xD800 <= code <= 0xDFFF:
-                errors.append(
-                    (at + match.start(), at + match.end(), f"`{match.group(0)}` is not a Unicode character")
-                )
+                errors.append((at + match.start(), at + match.end(), f"`{match.group(0)}` is not a Unicode character"))
                 return ""
             return chr(code)
         shown = match.group(0)
@@ -96,8 +94,7 @@ def _unescape(body: str, at: int, errors: list[tuple[int, int, str]]) -> str:
             (
                 at + match.start(),
                 at + match.end(),
-                f"unknown escape `{shown}` in a string{hint}; the escapes are "
-                "\\t \\n \\r \\\" \\\\ \\xHH \\u{H...}",
+                f'unknown escape `{shown}` in a string{hint}; the escapes are \\t \\n \\r \\" \\\\ \\xHH \\u{{H...}}',
             )
         )
         return escape
@@ -247,9 +244,7 @@ class _Builder:
     def table(self, children: list[Any]) -> TableNode:
         open_brace, close_brace = children[0], children[-1]
         head = self._head(open_brace) if open_brace.type == "NUMBER_HEAD" else None
-        return TableNode(
-            self.state.source, open_brace.start_pos, close_brace.end_pos, children[1:-1], head
-        )
+        return TableNode(self.state.source, open_brace.start_pos, close_brace.end_pos, children[1:-1], head)
 
     def _head(self, token: Any) -> NumberTable:
         """The numbers of a NUMBER_HEAD token (`{ 1, 2, 3`) as a flat NumberTable."""
@@ -354,9 +349,7 @@ def _new_parser() -> tuple[Any, _Builder, Lexer]:
     try:
         grammar = path.read_text(encoding="utf-8")
     except OSError as error:
-        raise RuntimeError(
-            f"targetcurves is installed without its grammar file ({path}): {error.strerror}"
-        ) from None
+        raise RuntimeError(f"targetcurves is installed without its grammar file ({path}): {error.strerror}") from None
     options = dict(parser="lalr", lexer="basic", transformer=builder, maybe_placeholders=False)
     cache = _cache_path()  # after _import_lark: it reads Lark's version
     parser = None
@@ -449,7 +442,7 @@ def _token_message(state: ParseState, token: Any, expected: Iterable[str]) -> tu
         and prev.type in ("EQUAL", "LBRACE", "_SEP")
         and _LONG_BRACKET.match(state.source.text, token.start_pos)
     ):
-        return 'long strings `[[...]]` are not part of the format: write a double-quoted string', token
+        return "long strings `[[...]]` are not part of the format: write a double-quoted string", token
     if token.type == "NAME" and prev is not None and prev.type == "EQUAL" and "STRING" in expected:
         name = _shorten(token.value)
         return f'expected a value after `=`, found name `{name}`: a string is written in quotes (`"{name}"`)', token
@@ -598,7 +591,11 @@ def parse(text: str | bytes, path: str | Path | None = None) -> Document:
     if "\x00" in text:
         pos = text.index("\x00")
         raise ParseError(
-            [Diagnostic(SYNTAX_ERROR, "a NUL character: this looks like a binary file, not text", source.span(pos, pos + 1))]
+            [
+                Diagnostic(
+                    SYNTAX_ERROR, "a NUL character: this looks like a binary file, not text", source.span(pos, pos + 1)
+                )
+            ]
         )
     lark = _import_lark()
 

@@ -275,13 +275,28 @@ def _draw_curve(ax, curve, bounds, heading, marks, samples, Line2D, Rectangle) -
     for side, behaviour, a, b in behaviour_regions(curve, lo, hi):
         used.add("region")
         rect = Rectangle(
-            (a, 0.0), b - a, 1.0, transform=ax.get_xaxis_transform(), facecolor=REGION_COLOUR,
-            alpha=0.16, linewidth=0, zorder=0, gid=f"region:{side}",
+            (a, 0.0),
+            b - a,
+            1.0,
+            transform=ax.get_xaxis_transform(),
+            facecolor=REGION_COLOUR,
+            alpha=0.16,
+            linewidth=0,
+            zorder=0,
+            gid=f"region:{side}",
         )
         ax.add_patch(rect)
         ax.text(
-            0.5 * (a + b), 0.97, f"{side}: {behaviour}", transform=ax.get_xaxis_transform(),
-            ha="center", va="top", fontsize=8, color=TEXT_COLOUR, style="italic", gid=f"label:{side}",
+            0.5 * (a + b),
+            0.97,
+            f"{side}: {behaviour}",
+            transform=ax.get_xaxis_transform(),
+            ha="center",
+            va="top",
+            fontsize=8,
+            color=TEXT_COLOUR,
+            style="italic",
+            gid=f"label:{side}",
             clip_on=True,
         )
 
@@ -293,11 +308,18 @@ def _draw_curve(ax, curve, bounds, heading, marks, samples, Line2D, Rectangle) -
             if not mask.any():
                 continue
             inside = role == "curve"
-            ax.add_line(Line2D(
-                x[mask], y[mask, d], color=colours[d], linestyle="-" if inside else "--",
-                linewidth=1.9 if inside else 1.3,
-                label=labels[d] if inside and not scalar else None, gid=f"{role}:{d}", zorder=2,
-            ))
+            ax.add_line(
+                Line2D(
+                    x[mask],
+                    y[mask, d],
+                    color=colours[d],
+                    linestyle="-" if inside else "--",
+                    linewidth=1.9 if inside else 1.3,
+                    label=labels[d] if inside and not scalar else None,
+                    gid=f"{role}:{d}",
+                    zorder=2,
+                )
+            )
 
     # handles: knot -> handle, as evaluated; regressive ones also as written
     used |= _draw_handles(ax, curve, colours, Line2D)
@@ -306,10 +328,20 @@ def _draw_curve(ax, curve, bounds, heading, marks, samples, Line2D, Rectangle) -
     xs = np.asarray(curve.input, dtype=float)
     ys = np.asarray(curve.output, dtype=float).reshape(xs.size, -1)
     for d in range(dim):
-        ax.add_line(Line2D(
-            xs, ys[:, d], linestyle="none", marker="o", markersize=5.5, markerfacecolor="white",
-            markeredgecolor=colours[d], markeredgewidth=1.6, gid=f"knots:{d}", zorder=5,
-        ))
+        ax.add_line(
+            Line2D(
+                xs,
+                ys[:, d],
+                linestyle="none",
+                marker="o",
+                markersize=5.5,
+                markerfacecolor="white",
+                markeredgecolor=colours[d],
+                markeredgewidth=1.6,
+                gid=f"knots:{d}",
+                zorder=5,
+            )
+        )
 
     untitled = _mark_points(ax, xs, ys, marks, Line2D)
     if marks:
@@ -326,7 +358,6 @@ def _draw_curve(ax, curve, bounds, heading, marks, samples, Line2D, Rectangle) -
     return used
 
 
-
 def _mark_points(ax, xs, ys, marks, Line2D) -> list[Marker]:
     """Ring the knots that findings point at, with their codes; return the other markers."""
     others = []
@@ -338,15 +369,31 @@ def _mark_points(ax, xs, ys, marks, Line2D) -> list[Marker]:
             others.append(mark)
     for point, codes in sorted(by_point.items()):
         codes = list(dict.fromkeys(codes))
-        ax.add_line(Line2D(
-            np.full(ys.shape[1], xs[point]), ys[point], linestyle="none", marker="o", markersize=13,
-            markerfacecolor="none", markeredgecolor=FINDING_COLOUR, markeredgewidth=2.0,
-            gid=f"finding:{','.join(codes)}:{point}", zorder=6,
-        ))
+        ax.add_line(
+            Line2D(
+                np.full(ys.shape[1], xs[point]),
+                ys[point],
+                linestyle="none",
+                marker="o",
+                markersize=13,
+                markerfacecolor="none",
+                markeredgecolor=FINDING_COLOUR,
+                markeredgewidth=2.0,
+                gid=f"finding:{','.join(codes)}:{point}",
+                zorder=6,
+            )
+        )
         ax.annotate(
-            ", ".join(codes), (xs[point], float(np.max(ys[point]))), xytext=(0, 11),
-            textcoords="offset points", ha="center", va="bottom", fontsize=8, color=FINDING_COLOUR,
-            fontweight="bold", zorder=7,
+            ", ".join(codes),
+            (xs[point], float(np.max(ys[point]))),
+            xytext=(0, 11),
+            textcoords="offset points",
+            ha="center",
+            va="bottom",
+            fontsize=8,
+            color=FINDING_COLOUR,
+            fontweight="bold",
+            zorder=7,
         )
     return others
 
@@ -357,16 +404,28 @@ def _draw_raw(ax, raw, heading, marks, Line2D) -> set[str]:
     xs, ys = raw.input, raw.output.reshape(raw.input.size, -1)
     colours = _colours(ys.shape[1], raw.is_scalar)
     for d in range(ys.shape[1]):
-        ax.add_line(Line2D(
-            xs, ys[:, d], color=colours[d], linewidth=1.0, linestyle=(0, (1, 2)), marker="o",
-            markersize=5.5, markerfacecolor="white", markeredgecolor=colours[d], gid=f"points:{d}", zorder=4,
-        ))
+        ax.add_line(
+            Line2D(
+                xs,
+                ys[:, d],
+                color=colours[d],
+                linewidth=1.0,
+                linestyle=(0, (1, 2)),
+                marker="o",
+                markersize=5.5,
+                markerfacecolor="white",
+                markeredgecolor=colours[d],
+                gid=f"points:{d}",
+                zorder=4,
+            )
+        )
     others = _mark_points(ax, xs, ys, marks, Line2D)
     ax.relim()
     ax.autoscale_view()
     ax.margins(0.08)
     _title(ax, heading + "  (cannot be evaluated: points as written)", others)
     return {"knot", "finding"}
+
 
 def _draw_handles(ax, curve, colours, Line2D) -> set[str]:
     used: set[str] = set()
@@ -384,19 +443,40 @@ def _draw_handles(ax, curve, colours, Line2D) -> set[str]:
             used_t, authored = (cout, tout) if side == "out" else (cin, tin)
             knot = (xs[point], ys[point, d])
             hx, hy = used_t[point, 2 * d], used_t[point, 2 * d + 1]
-            ax.add_line(Line2D(
-                [knot[0], hx], [knot[1], hy], color=HANDLE_COLOUR, linewidth=1.0, marker="o",
-                markersize=3.5, markevery=[1], markerfacecolor=colours[d], markeredgecolor=HANDLE_COLOUR,
-                markeredgewidth=0.6, gid=f"handle:{d}:{point}:{side}", zorder=3,
-            ))
+            ax.add_line(
+                Line2D(
+                    [knot[0], hx],
+                    [knot[1], hy],
+                    color=HANDLE_COLOUR,
+                    linewidth=1.0,
+                    marker="o",
+                    markersize=3.5,
+                    markevery=[1],
+                    markerfacecolor=colours[d],
+                    markeredgecolor=HANDLE_COLOUR,
+                    markeredgewidth=0.6,
+                    gid=f"handle:{d}:{point}:{side}",
+                    zorder=3,
+                )
+            )
             used.add("handle")
             ax_, ay = authored[point, 2 * d], authored[point, 2 * d + 1]
             if (ax_, ay) != (hx, hy):
                 used.add("authored")
-                ax.add_line(Line2D(
-                    [knot[0], ax_], [knot[1], ay], color=AUTHORED_COLOUR, linewidth=1.2, linestyle=":",
-                    marker="x", markersize=5, markevery=[1], gid=f"authored:{d}:{point}:{side}", zorder=2.9,
-                ))
+                ax.add_line(
+                    Line2D(
+                        [knot[0], ax_],
+                        [knot[1], ay],
+                        color=AUTHORED_COLOUR,
+                        linewidth=1.2,
+                        linestyle=":",
+                        marker="x",
+                        markersize=5,
+                        markevery=[1],
+                        gid=f"authored:{d}:{point}:{side}",
+                        zorder=2.9,
+                    )
+                )
     return used
 
 
@@ -406,8 +486,15 @@ def _draw_unusable(ax, heading, marks) -> None:
     ax.set_yticks([])
     lines = [f"{m.code} {m.message}" if m.message else m.code for m in marks] or ["cannot be evaluated"]
     ax.text(
-        0.5, 0.5, "cannot be evaluated\n\n" + "\n".join(_shorten(t, 60) for t in lines[:8]),
-        transform=ax.transAxes, ha="center", va="center", fontsize=8, color=FINDING_COLOUR, wrap=True,
+        0.5,
+        0.5,
+        "cannot be evaluated\n\n" + "\n".join(_shorten(t, 60) for t in lines[:8]),
+        transform=ax.transAxes,
+        ha="center",
+        va="center",
+        fontsize=8,
+        color=FINDING_COLOUR,
+        wrap=True,
     )
     ax.set_title(_shorten(heading), fontsize=10, color=TEXT_COLOUR, loc="left")
 
@@ -438,23 +525,66 @@ def _title(ax, heading: str, marks: list[Marker]) -> None:
 def _figure_legend(figure, used: set[str], Line2D, Patch) -> None:
     entries = [
         ("curve", Line2D([], [], color=TEXT_COLOUR, linewidth=1.9), "curve (evaluated)"),
-        ("knot", Line2D([], [], linestyle="none", marker="o", markerfacecolor="white",
-                        markeredgecolor=TEXT_COLOUR, markeredgewidth=1.6), "knot"),
-        ("handle", Line2D([], [], color=HANDLE_COLOUR, linewidth=1.0, marker="o", markersize=3.5,
-                          markevery=[1], markerfacecolor="white"), "handle"),
-        ("authored", Line2D([], [], color=AUTHORED_COLOUR, linestyle=":", linewidth=1.2, marker="x",
-                            markevery=[1]), "regressive handle as written"),
+        (
+            "knot",
+            Line2D(
+                [],
+                [],
+                linestyle="none",
+                marker="o",
+                markerfacecolor="white",
+                markeredgecolor=TEXT_COLOUR,
+                markeredgewidth=1.6,
+            ),
+            "knot",
+        ),
+        (
+            "handle",
+            Line2D(
+                [],
+                [],
+                color=HANDLE_COLOUR,
+                linewidth=1.0,
+                marker="o",
+                markersize=3.5,
+                markevery=[1],
+                markerfacecolor="white",
+            ),
+            "handle",
+        ),
+        (
+            "authored",
+            Line2D([], [], color=AUTHORED_COLOUR, linestyle=":", linewidth=1.2, marker="x", markevery=[1]),
+            "regressive handle as written",
+        ),
         ("region", Patch(facecolor=REGION_COLOUR, alpha=0.3), "outside the input range (dashed): pre/post behaviour"),
-        ("finding", Line2D([], [], linestyle="none", marker="o", markersize=10, markerfacecolor="none",
-                           markeredgecolor=FINDING_COLOUR, markeredgewidth=2.0), "finding"),
+        (
+            "finding",
+            Line2D(
+                [],
+                [],
+                linestyle="none",
+                marker="o",
+                markersize=10,
+                markerfacecolor="none",
+                markeredgecolor=FINDING_COLOUR,
+                markeredgewidth=2.0,
+            ),
+            "finding",
+        ),
     ]
     shown = [(artist, text) for key, artist, text in entries if key in used]
     if not shown:
         return
     across = len(shown) if figure.get_figwidth() >= 9 else min(len(shown), 3)
     figure.legend(
-        [a for a, _ in shown], [t for _, t in shown], loc="outside lower center", ncols=across,
-        fontsize=8, frameon=False, handlelength=2.2,
+        [a for a, _ in shown],
+        [t for _, t in shown],
+        loc="outside lower center",
+        ncols=across,
+        fontsize=8,
+        frameon=False,
+        handlelength=2.2,
     )
 
 
@@ -526,8 +656,12 @@ def plot_curve_findings(name: str, curve, diagnostics, *, table=None, file=None,
     :func:`plot_findings` writes. ``table``: the curve's data-model table, to place a finding at
     its point; ``curve`` None: drawn from the table's points as written, where they can be read."""
     marks = [
-        Marker(getattr(d, "code", "?"), getattr(d, "message", ""), _point_of(table, getattr(d, "span", None)),
-               getattr(d, "severity", "error"))
+        Marker(
+            getattr(d, "code", "?"),
+            getattr(d, "message", ""),
+            _point_of(table, getattr(d, "span", None)),
+            getattr(d, "severity", "error"),
+        )
         for d in diagnostics
     ]
     if curve is None:

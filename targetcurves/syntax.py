@@ -130,9 +130,7 @@ class NumberTable(Node):
         if self._row_spans is None:
             inner_start = self.start + 1
             body = self.source.text[inner_start : self.end - 1]
-            self._row_spans = [
-                (inner_start + m.start(), inner_start + m.end()) for m in _ROW.finditer(body)
-            ]
+            self._row_spans = [(inner_start + m.start(), inner_start + m.end()) for m in _ROW.finditer(body)]
         return self._row_spans
 
     def element_offsets(self, row: int | None = None) -> list[tuple[int, int]]:

@@ -31,7 +31,11 @@ def curve_tables(draw, *, max_points: int = 6, tame: bool = False, allow_ints: b
     if allow_ints and draw(st.booleans()):
         ys = [[int(v) if i % 2 else v for v in row] for i, row in enumerate(ys)]
     per_point = draw(st.booleans())
-    methods = draw(st.lists(st.sampled_from(METHODS), min_size=n, max_size=n)) if per_point else [draw(st.sampled_from(METHODS))] * n
+    methods = (
+        draw(st.lists(st.sampled_from(METHODS), min_size=n, max_size=n))
+        if per_point
+        else [draw(st.sampled_from(METHODS))] * n
+    )
     table = Table()
     table.set("input", Table(list(xs)))
     table.set("output", Table([row[0] for row in ys] if dim is None else [Table(row) for row in ys]))
@@ -67,7 +71,9 @@ def curve_tables(draw, *, max_points: int = 6, tame: bool = False, allow_ints: b
     return table
 
 
-names = st.from_regex(r"[A-Za-z_][A-Za-z0-9_]{0,8}", fullmatch=True).filter(lambda s: s not in ("nil", "true", "false", "input", "output"))
+names = st.from_regex(r"[A-Za-z_][A-Za-z0-9_]{0,8}", fullmatch=True).filter(
+    lambda s: s not in ("nil", "true", "false", "input", "output")
+)
 odd_keys = st.text(min_size=1, max_size=6)
 keys = st.one_of(names, names, odd_keys, st.integers(-5, 40))
 scalars = st.one_of(
@@ -103,7 +109,9 @@ def documents(draw, *, tame: bool = False, with_data: bool = True, max_curves: i
     """A document: some plain data and curves at various depths (also in arrays)."""
     document = Table()
     if with_data:
-        for key, value in draw(st.dictionaries(names, plain_values.filter(lambda v: v is not None), max_size=3)).items():
+        for key, value in draw(
+            st.dictionaries(names, plain_values.filter(lambda v: v is not None), max_size=3)
+        ).items():
             document.set(key, value)
     for _ in range(draw(st.integers(1, max_curves))):
         curve = draw(curve_tables(tame=tame))
@@ -130,4 +138,10 @@ def sample_points(curve, rng: np.random.Generator, count: int = 64) -> np.ndarra
     """Inputs inside the range and up to three periods outside it on each side."""
     x0, x1 = curve.domain
     span = max(x1 - x0, 1.0)
-    return np.concatenate([rng.uniform(x0, x1, count), rng.uniform(x0 - 3 * span, x0, count // 2), rng.uniform(x1, x1 + 3 * span, count // 2)])
+    return np.concatenate(
+        [
+            rng.uniform(x0, x1, count),
+            rng.uniform(x0 - 3 * span, x0, count // 2),
+            rng.uniform(x1, x1 + 3 * span, count // 2),
+        ]
+    )

@@ -41,8 +41,12 @@ def trivia(draw, newline: str, required: bool = False, markers: bool = False) ->
         kinds = ["space", "space", "break", "blank", "line", "long"] + (["fmt"] if markers else [])
         kind = draw(st.sampled_from(kinds))
         if kind == "fmt":
-            pieces.append(draw(st.sampled_from(["", newline, "  "])) + "-- fmt: "
-                          + draw(st.sampled_from(["off", "on", "skip"])) + newline)
+            pieces.append(
+                draw(st.sampled_from(["", newline, "  "]))
+                + "-- fmt: "
+                + draw(st.sampled_from(["off", "on", "skip"]))
+                + newline
+            )
             continue
         if kind == "space":
             pieces.append(draw(st.sampled_from([" ", "\t", "  ", " \t "])))
@@ -221,8 +225,7 @@ _SCALARS = st.one_of(
 def _python_values():
     return st.recursive(
         _SCALARS,
-        lambda inner: st.lists(st.one_of(inner, st.none()), max_size=12)
-        | st.dictionaries(_KEYS, inner, max_size=6),
+        lambda inner: st.lists(st.one_of(inner, st.none()), max_size=12) | st.dictionaries(_KEYS, inner, max_size=6),
         max_leaves=40,
     )
 

@@ -13,7 +13,7 @@ GOOD = "input = { 0, 1 }\noutput = { 0, 1 }\n"
 #: TC106 (error) at 1:14
 BAD_ORDER = "input = { 1, 0 }\noutput = { 0, 1 }\n"
 #: TC111 (warning, safe fix) at 3:1
-MISSPELT = "input = { 0, 1 }\noutput = { 0, 1 }\npre_behavior = \"constant\"\n"
+MISSPELT = 'input = { 0, 1 }\noutput = { 0, 1 }\npre_behavior = "constant"\n'
 
 
 def write(root: Path, files: dict[str, str | bytes]) -> None:

@@ -31,8 +31,25 @@ def shows_grammar_names(message: str) -> bool:
 
 RESERVED = {"true", "false", "nil"}
 LUA_KEYWORDS = RESERVED | {
-    "and", "break", "do", "else", "elseif", "end", "for", "function", "goto", "if", "in",
-    "local", "not", "or", "repeat", "return", "then", "until", "while",
+    "and",
+    "break",
+    "do",
+    "else",
+    "elseif",
+    "end",
+    "for",
+    "function",
+    "goto",
+    "if",
+    "in",
+    "local",
+    "not",
+    "or",
+    "repeat",
+    "return",
+    "then",
+    "until",
+    "while",
 }
 NAMES = st.one_of(
     st.sampled_from(["a", "b", "x1", "_k", "input", "output", "include", "Nil", "curve_0", "end", "then"]),
@@ -135,7 +152,11 @@ def _string_literal(draw, value: str) -> str:
             else:
                 out.append(_SIMPLE[char])
         elif ord(char) < 32 or ord(char) == 127 or (0x80 <= ord(char) < 0xA0):
-            out.append(draw(st.sampled_from([f"\\x{ord(char):02x}", f"\\u{{{ord(char):x}}}"])) if ord(char) < 128 else f"\\u{{{ord(char):X}}}")
+            out.append(
+                draw(st.sampled_from([f"\\x{ord(char):02x}", f"\\u{{{ord(char):x}}}"]))
+                if ord(char) < 128
+                else f"\\u{{{ord(char):X}}}"
+            )
         elif ord(char) > 127 and draw(st.integers(0, 4)) == 0:
             out.append(f"\\u{{{ord(char):x}}}")
         else:

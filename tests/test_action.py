@@ -8,7 +8,6 @@ import shlex
 from pathlib import Path
 
 from oracle import need_module
-
 from targetcurves.cli import build_parser
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -19,11 +19,11 @@ from pathlib import Path
 import lark
 import numpy as np
 import pytest
-from convert_strategies import BEHAVIOURS, curve_tables
 from hypothesis import Phase, given, settings
-from oracle import need_executable
 
 import targetcurves
+from convert_strategies import BEHAVIOURS, curve_tables
+from oracle import need_executable
 from targetcurves.curvereader import find_curve_tables, find_curves, read_curve
 from targetcurves.model import Table
 from targetcurves.writer import write_table

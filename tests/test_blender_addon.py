@@ -10,10 +10,10 @@ import zipfile
 from pathlib import Path
 
 import pytest
-from oracle import need_executable
 from test_blender import blender_environment
 
 import targetcurves
+from oracle import need_executable
 from targetcurves.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent

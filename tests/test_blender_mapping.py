@@ -10,11 +10,11 @@ import copy
 import json
 
 import pytest
-from convert_strategies import BEHAVIOURS, curve_tables, documents
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import targetcurves
+from convert_strategies import BEHAVIOURS, curve_tables, documents
 from targetcurves.blender import mapping
 from targetcurves.blender.mapping import (
     ExportRefused,

@@ -21,7 +21,21 @@ def read_clean_curve(table: Table, path: str = "") -> CurveRecord | None:
     plain = PlainCurve(table)
     return _plain_record(plain, path) if plainly_fine(plain) else None
 
-FIELDS = ("path", "input", "output", "dimension", "is_scalar", "in_tangent", "out_tangent", "interpolation", "pre", "post", "pre_key", "post_key")
+
+FIELDS = (
+    "path",
+    "input",
+    "output",
+    "dimension",
+    "is_scalar",
+    "in_tangent",
+    "out_tangent",
+    "interpolation",
+    "pre",
+    "post",
+    "pre_key",
+    "post_key",
+)
 
 
 def check_agrees(table: Table, path: str = "c") -> bool:
@@ -93,7 +107,10 @@ def curve_texts(draw) -> str:
         if dim == 0:
             ys = items(NUMBERS, length(), 4)
         else:
-            ys = ["{ " + ", ".join(items(ROW_ITEMS, draw(st.integers(0, 4)) if slip() else dim, 4)) + " }" for _ in range(length())]
+            ys = [
+                "{ " + ", ".join(items(ROW_ITEMS, draw(st.integers(0, 4)) if slip() else dim, 4)) + " }"
+                for _ in range(length())
+            ]
         if ys and slip():
             ys[0] = draw(st.sampled_from(["3", "{ 1, 2 }", '"y"']))
         parts.append("output = { " + ", ".join(ys) + " }")
@@ -101,7 +118,10 @@ def curve_texts(draw) -> str:
     tangents = draw(st.sampled_from(["in", "out"])) if slip() else draw(st.sampled_from(["none", "both"]))
     for key in ("in_tangent", "out_tangent"):
         if tangents == "both" or tangents == key[:-8]:
-            rows = ["{ " + ", ".join(items(ROW_ITEMS, draw(st.integers(0, 5)) if slip() else width, 4)) + " }" for _ in range(length())]
+            rows = [
+                "{ " + ", ".join(items(ROW_ITEMS, draw(st.integers(0, 5)) if slip() else width, 4)) + " }"
+                for _ in range(length())
+            ]
             if slip():
                 rows.append("3")
             parts.append(f"{key} = {{ " + ", ".join(rows) + " }")
@@ -111,9 +131,13 @@ def curve_texts(draw) -> str:
     elif interpolation == "table":
         parts.append("interpolation = { " + ", ".join(items(NAMES, length(), 3)) + " }")
     for side in ("pre", "post"):
-        spellings = [("behaviour", "behavior"), ("behavior", "behaviour")] if slip() else [(), ("behaviour",), ("behavior",)]
+        spellings = (
+            [("behaviour", "behavior"), ("behavior", "behaviour")] if slip() else [(), ("behaviour",), ("behavior",)]
+        )
         for spelling in draw(st.sampled_from(spellings)):
-            parts.append(f"{side}_{spelling} = " + draw(st.sampled_from(BEHAVIOUR_VALUES if slip() else BEHAVIOUR_VALUES[:5])))
+            parts.append(
+                f"{side}_{spelling} = " + draw(st.sampled_from(BEHAVIOUR_VALUES if slip() else BEHAVIOUR_VALUES[:5]))
+            )
     if slip():
         parts.append(draw(st.sampled_from(["speed = 2", '"loose"', "[1] = 3"])))
     order = draw(st.permutations(parts))

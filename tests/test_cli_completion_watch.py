@@ -11,9 +11,9 @@ import threading
 import time
 
 import pytest
+
 from lint_support import BAD_ORDER, GOOD, lint, write
 from oracle import need_executable, need_module
-
 from targetcurves.cli import COMMANDS, main
 from targetcurves.cli.common import Progress
 

@@ -9,8 +9,8 @@ import subprocess
 import sys
 
 import pytest
-from oracle import need_module
 
+from oracle import need_module
 from targetcurves.cli import main
 
 CURVES = (

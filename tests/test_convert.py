@@ -77,7 +77,9 @@ def test_a_plugin_comes_in_through_its_entry_point(monkeypatch, tmp_path):
     monkeypatch.setitem(sys.modules, "toy_plugin", sys.modules[__name__])
     entry = EntryPoint("toy", "toy_plugin:ToyConverter", registry.ENTRY_POINT_GROUP)
     hijack = EntryPoint("json", "toy_plugin:ToyConverter", registry.ENTRY_POINT_GROUP)
-    monkeypatch.setattr("importlib.metadata.entry_points", lambda group: [entry, hijack] if group == registry.ENTRY_POINT_GROUP else [])
+    monkeypatch.setattr(
+        "importlib.metadata.entry_points", lambda group: [entry, hijack] if group == registry.ENTRY_POINT_GROUP else []
+    )
     monkeypatch.setattr(registry, "_entries", None)
     monkeypatch.setattr(registry, "_loaded", {})
     assert get_converter("toy").can_write() and not get_converter("toy").can_read()
@@ -130,7 +132,10 @@ def test_batch_converts_a_folder_into_a_folder(tmp_path):
     (source / ".hidden.graphics").write_text("broken {")
     out = tmp_path / "out"
     assert main(["convert", str(source), "--to", "usdc", "-o", str(out)]) == 0
-    assert sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file()) == ["a.graphics.usdc", "sub/b.particles.usdc"]
+    assert sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file()) == [
+        "a.graphics.usdc",
+        "sub/b.particles.usdc",
+    ]
     back = tmp_path / "back"
     assert main(["convert", str(out), "--to", "targetware", "-o", str(back)]) == 0
     assert load(back / "sub" / "b.particles") == load(source / "sub" / "b.particles")
@@ -142,7 +147,9 @@ def test_batch_goes_on_after_a_bad_file(tmp_path, capsys):
     (tmp_path / "good.graphics").write_text(CURVE)
     (tmp_path / "bad.graphics").write_text("c = { input = { 0, 1 }, output = { 0 } }\n")
     out = tmp_path / "out"
-    code = main(["convert", str(tmp_path / "good.graphics"), str(tmp_path / "bad.graphics"), "--to", "usda", "-o", str(out)])
+    code = main(
+        ["convert", str(tmp_path / "good.graphics"), str(tmp_path / "bad.graphics"), "--to", "usda", "-o", str(out)]
+    )
     err = capsys.readouterr().err
     assert code == 2
     assert "bad.graphics:1:" in err and "TC101" in err and "1 of 2 files" in err
@@ -175,7 +182,20 @@ def test_options_reach_the_converter(tmp_path):
     source = tmp_path / "m.graphics"
     source.write_text("move = { input = { 0, 1 }, output = { { 0, 0 }, { 1, 2 } } }\n")
     out = tmp_path / "m.usda"
-    argv = ["convert", str(source), "-o", str(out), "--time-scale", "24", "--animation", "samples", "--bake", "6", "--root-prim", "Rig"]
+    argv = [
+        "convert",
+        str(source),
+        "-o",
+        str(out),
+        "--time-scale",
+        "24",
+        "--animation",
+        "samples",
+        "--bake",
+        "6",
+        "--root-prim",
+        "Rig",
+    ]
     assert main(argv) == 0
     stage = Usd.Stage.Open(str(out))
     assert (stage.GetStartTimeCode(), stage.GetEndTimeCode()) == (0.0, 24.0)
@@ -186,7 +206,17 @@ def test_options_reach_the_converter(tmp_path):
 
 @pytest.mark.parametrize(
     "bad",
-    [["--time-scale", "-1"], ["--time-scale", "1e308"], ["--fps", "0"], ["--fps", "nan"], ["--bake", "1e9"], ["--bake-range", "nan", "1"], ["--bake-range", "0", "inf"], ["--animation", "keys"], ["--up-axis", "X"]],
+    [
+        ["--time-scale", "-1"],
+        ["--time-scale", "1e308"],
+        ["--fps", "0"],
+        ["--fps", "nan"],
+        ["--bake", "1e9"],
+        ["--bake-range", "nan", "1"],
+        ["--bake-range", "0", "inf"],
+        ["--animation", "keys"],
+        ["--up-axis", "X"],
+    ],
 )
 def test_out_of_range_options_are_refused_with_a_message(tmp_path, capsys, bad):
     source = tmp_path / "m.graphics"
@@ -201,7 +231,9 @@ def test_out_of_range_options_are_refused_with_a_message(tmp_path, capsys, bad):
 def test_too_many_samples_is_a_message_not_a_huge_file(tmp_path, capsys):
     source = tmp_path / "m.graphics"
     source.write_text("move = { input = { 0, 1000 }, output = { 0, 1 } }\n")
-    assert main(["convert", str(source), "-o", str(tmp_path / "x.usda"), "--animation", "samples", "--bake", "1e6"]) == 2
+    assert (
+        main(["convert", str(source), "-o", str(tmp_path / "x.usda"), "--animation", "samples", "--bake", "1e6"]) == 2
+    )
     captured = capsys.readouterr()
     assert "TC804" in captured.out + captured.err
     assert not (tmp_path / "x.usda").exists()
@@ -265,7 +297,19 @@ def test_curve_and_curves_files_are_targetware_and_found_in_folders(tmp_path):
     (folder / "notes.txt").write_text("not a curve\n")
     assert main(["convert", str(folder), "--to", "json", "-o", str(tmp_path / "out")]) == 0
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["a.curve.json", "b.curves.json"]
-    assert main(["convert", str(tmp_path / "out" / "a.curve.json"), "--to", "targetware", "-o", str(tmp_path / "back") + "/"]) == 0
+    assert (
+        main(
+            [
+                "convert",
+                str(tmp_path / "out" / "a.curve.json"),
+                "--to",
+                "targetware",
+                "-o",
+                str(tmp_path / "back") + "/",
+            ]
+        )
+        == 0
+    )
     assert (tmp_path / "back" / "a.curve").read_text().startswith("c =")
 
 

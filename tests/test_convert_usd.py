@@ -170,7 +170,7 @@ def test_layout_names_and_custom_data(tmp_path):
 def test_vertical_handle_is_reported(tmp_path):
     from targetcurves.loader import loads
 
-    text = "c = { input = { 0, 1 }, output = { 0, 1 }, interpolation = \"bezier\", in_tangent = { { 0, 0 }, { 1, 1 } }, out_tangent = { { 0, 0.5 }, { 1, 1 } } }\n"
+    text = 'c = { input = { 0, 1 }, output = { 0, 1 }, interpolation = "bezier", in_tangent = { { 0, 0 }, { 1, 1 } }, out_tangent = { { 0, 0.5 }, { 1, 1 } } }\n'
     options = convert_to_usd(loads(text), tmp_path / "v.usda")
     assert [d.code for d in options.diagnostics] == ["TC803"]
     assert "out handle of point 1 is vertical" in options.diagnostics[0].message
@@ -215,17 +215,37 @@ def _foreign_stage(path):
         return result
 
     hermite = spline(
-        [(0.0, 0.0, Ts.InterpCurve, 0.0, 2.0), (3.0, 1.0, Ts.InterpHeld, 1.0, 0.0), (4.0, 2.0, Ts.InterpCurve, 0.0, -1.0), (9.0, 0.5, Ts.InterpLinear, 0.5, 0.0)],
+        [
+            (0.0, 0.0, Ts.InterpCurve, 0.0, 2.0),
+            (3.0, 1.0, Ts.InterpHeld, 1.0, 0.0),
+            (4.0, 2.0, Ts.InterpCurve, 0.0, -1.0),
+            (9.0, 0.5, Ts.InterpLinear, 0.5, 0.0),
+        ],
         curve_type=Ts.CurveTypeHermite,
         pre=Ts.ExtrapLoopRepeat,
         post=Ts.ExtrapLoopOscillate,
     )
     prim.CreateAttribute("bend", Sdf.ValueTypeNames.Double).SetSpline(hermite)
-    bezier = spline([(1.0, 1.0, Ts.InterpCurve, 0.0, 1.0), (2.0, 3.0, Ts.InterpLinear, -1.0, 0.0), (4.0, 2.0, Ts.InterpHeld, 0.0, 0.0)], pre=Ts.ExtrapLoopReset, post=Ts.ExtrapLinear)
+    bezier = spline(
+        [
+            (1.0, 1.0, Ts.InterpCurve, 0.0, 1.0),
+            (2.0, 3.0, Ts.InterpLinear, -1.0, 0.0),
+            (4.0, 2.0, Ts.InterpHeld, 0.0, 0.0),
+        ],
+        pre=Ts.ExtrapLoopReset,
+        post=Ts.ExtrapLinear,
+    )
     prim.CreateAttribute("lift", Sdf.ValueTypeNames.Double).SetSpline(bezier)
     floats = spline([(0.0, 0.5, Ts.InterpLinear, 0.0, 0.0), (2.0, 1.5, Ts.InterpLinear, 0.0, 0.0)], type_name="float")
     prim.CreateAttribute("grip", Sdf.ValueTypeNames.Float).SetSpline(floats)
-    dual = spline([(0.0, 0.0, Ts.InterpLinear, 0.0, 0.0), (1.0, 1.0, Ts.InterpLinear, 0.0, 0.0), (2.0, 0.0, Ts.InterpValueBlock, 0.0, 0.0), (3.0, 1.0, Ts.InterpLinear, 0.0, 0.0)])
+    dual = spline(
+        [
+            (0.0, 0.0, Ts.InterpLinear, 0.0, 0.0),
+            (1.0, 1.0, Ts.InterpLinear, 0.0, 0.0),
+            (2.0, 0.0, Ts.InterpValueBlock, 0.0, 0.0),
+            (3.0, 1.0, Ts.InterpLinear, 0.0, 0.0),
+        ]
+    )
     knot = dual.GetKnots().values()[1]
     knot.SetPreValue(0.25)
     dual.SetKnot(knot)

@@ -114,7 +114,12 @@ def reference_value(curve: Curve, x: float, d: int = 0) -> float:
     if m == "linear":
         return ys[i] + (ys[i + 1] - ys[i]) * (x - xs[i]) / (xs[i + 1] - xs[i]) + offset
     tin, tout = curve.corrected_handles()
-    P = [(xs[i], ys[i]), tuple(tout[i, 2 * d : 2 * d + 2]), tuple(tin[i + 1, 2 * d : 2 * d + 2]), (xs[i + 1], ys[i + 1])]
+    P = [
+        (xs[i], ys[i]),
+        tuple(tout[i, 2 * d : 2 * d + 2]),
+        tuple(tin[i + 1, 2 * d : 2 * d + 2]),
+        (xs[i + 1], ys[i + 1]),
+    ]
 
     def bez(t, k):
         s = 1 - t
@@ -187,7 +192,9 @@ def test_cycle_relative_adds_the_rise_per_period(data, seed):
     r = away_from_knots(curve, x0 + np.random.default_rng(seed).uniform(0, L, 20), 1e-4)
     base = curve(r)
     for k in (-3, -1, 1, 2):
-        np.testing.assert_allclose(curve(r + k * L), base + k * rise, rtol=1e-9, atol=1e-6 * value_range(curve) * (1 + abs(k)))
+        np.testing.assert_allclose(
+            curve(r + k * L), base + k * rise, rtol=1e-9, atol=1e-6 * value_range(curve) * (1 + abs(k))
+        )
 
 
 @given(curve_data(behaviours=("gradient",)), st.lists(st.floats(1e-3, 50.0), min_size=1, max_size=10))
@@ -213,7 +220,9 @@ def test_linear_segments_stay_between_their_ends(data, seed):
         v = curve(x)
         lo, hi = min(ys[i], ys[i + 1]), max(ys[i], ys[i + 1])
         assert np.all(v >= lo - 1e-12 * (1 + abs(lo))) and np.all(v <= hi + 1e-12 * (1 + abs(hi)))
-        np.testing.assert_allclose(v, ys[i] + (ys[i + 1] - ys[i]) * (x - xs[i]) / (xs[i + 1] - xs[i]), rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(
+            v, ys[i] + (ys[i + 1] - ys[i]) * (x - xs[i]) / (xs[i + 1] - xs[i]), rtol=1e-12, atol=1e-12
+        )
 
 
 @given(curve_data(dims=(None, 2)), st.integers(0, 2**32 - 1))
@@ -259,7 +268,9 @@ def test_vectorised_and_scalar_evaluation_agree(data, seed):
     curve = make(data)
     x0, x1 = curve.domain
     L = x1 - x0
-    xq = np.concatenate([np.random.default_rng(seed).uniform(x0 - 2 * L, x1 + 2 * L, 30), curve.input, [np.inf, -np.inf]])
+    xq = np.concatenate(
+        [np.random.default_rng(seed).uniform(x0 - 2 * L, x1 + 2 * L, 30), curve.input, [np.inf, -np.inf]]
+    )
     vec = curve(xq)
     even = xq[: xq.size // 2 * 2]
     grid = curve(even.reshape(2, -1))
@@ -467,7 +478,9 @@ def test_clustered_knots_fall_back_to_searchsorted():
     xs = np.concatenate([np.arange(50) * 1e-9, [1.0, 1000.0]])
     ys = np.sin(np.arange(xs.size))
     curve = Curve(xs, ys)
-    xq = np.concatenate([xs, np.random.default_rng(0).uniform(0, 1000.0, 200), np.random.default_rng(1).uniform(0, 5e-8, 200)])
+    xq = np.concatenate(
+        [xs, np.random.default_rng(0).uniform(0, 1000.0, 200), np.random.default_rng(1).uniform(0, 5e-8, 200)]
+    )
     ref = np.array([reference_value(curve, float(x)) for x in xq])
     np.testing.assert_allclose(curve(xq), ref, rtol=1e-12, atol=1e-12)
 
@@ -507,14 +520,31 @@ def test_many_points():
         ({"input": "01", "output": [0, 1]}, "string"),
         ({"input": [0, 1], "output": [0, 1], "interpolation": "cubic"}, "unknown interpolation"),
         ({"input": [0, 1], "output": [0, 1], "interpolation": ["linear"]}, "has 1 entry but `input` has 2"),
-        ({"input": [0, 1], "output": [0, 1], "interpolation": ["linear", 3]}, "interpolation 2 is a number, not a string"),
+        (
+            {"input": [0, 1], "output": [0, 1], "interpolation": ["linear", 3]},
+            "interpolation 2 is a number, not a string",
+        ),
         ({"input": [0, 1], "output": [0, 1], "pre": "cyclic"}, "unknown pre_behaviour"),
         ({"input": [0, 1], "output": [0, 1], "post": None}, "`post_behaviour` must be a string"),
         ({"input": [0, 1], "output": [0, 1], "interpolation": "bezier"}, "TC103 a bezier segment needs handles"),
         ({"input": [0, 1], "output": [0, 1], "in_tangent": [[0, 0], [1, 1]]}, "`in_tangent` without `out_tangent`"),
-        ({"input": [0, 1], "output": [0, 1], "in_tangent": [[0, 0], [1, 1]], "out_tangent": [[0, 0, 0], [1, 1, 1]]}, "has 3 numbers, but a scalar curve needs 2"),
-        ({"input": [0, 1], "output": [[0, 1], [1, 1]], "in_tangent": [[0, 0], [1, 1]], "out_tangent": [[0, 0], [1, 1]]}, "a 2-dimensional curve needs 4"),
-        ({"input": [0, 1], "output": [0, 1], "in_tangent": [[0, 0], [1, np.nan]], "out_tangent": [[0, 0], [1, 1]]}, "finite"),
+        (
+            {"input": [0, 1], "output": [0, 1], "in_tangent": [[0, 0], [1, 1]], "out_tangent": [[0, 0, 0], [1, 1, 1]]},
+            "has 3 numbers, but a scalar curve needs 2",
+        ),
+        (
+            {
+                "input": [0, 1],
+                "output": [[0, 1], [1, 1]],
+                "in_tangent": [[0, 0], [1, 1]],
+                "out_tangent": [[0, 0], [1, 1]],
+            },
+            "a 2-dimensional curve needs 4",
+        ),
+        (
+            {"input": [0, 1], "output": [0, 1], "in_tangent": [[0, 0], [1, np.nan]], "out_tangent": [[0, 0], [1, 1]]},
+            "finite",
+        ),
     ],
 )
 def test_invalid_arguments_raise_value_error(kwargs, message):

@@ -255,10 +255,25 @@ def compare(curve: Curve, d: int, xq: np.ndarray, ours: np.ndarray):
                     offset = k * (ys_d[-1] - ys_d[0]) if behaviour == "cycle_relative" else 0.0
                     lo, hi = exact_envelope(curve, d, float(xm))
                     slack = 1e-9 * (R + abs(a))  # the loop's own rounding of xm
-                    assert lo + offset - slack <= a <= hi + offset + slack, (x, xm, a, lo, hi, offset, slack, curve.input.tolist(), curve.output.tolist(), curve.in_tangent.tolist(), curve.out_tangent.tolist(), curve.interpolation)
+                    assert lo + offset - slack <= a <= hi + offset + slack, (
+                        x,
+                        xm,
+                        a,
+                        lo,
+                        hi,
+                        offset,
+                        slack,
+                        curve.input.tolist(),
+                        curve.output.tolist(),
+                        curve.in_tangent.tolist(),
+                        curve.out_tangent.tolist(),
+                        curve.interpolation,
+                    )
                     loose_checked += 1
                 continue
-        assert abs(a - b) <= tol, f"x={x!r}: ours {a!r}, Ts {b!r} ({curve!r}, dim {d}) {curve.input.tolist()} {curve.output.tolist()} {curve.in_tangent.tolist() if curve.in_tangent is not None else None} {curve.out_tangent.tolist() if curve.out_tangent is not None else None}"
+        assert abs(a - b) <= tol, (
+            f"x={x!r}: ours {a!r}, Ts {b!r} ({curve!r}, dim {d}) {curve.input.tolist()} {curve.output.tolist()} {curve.in_tangent.tolist() if curve.in_tangent is not None else None} {curve.out_tangent.tolist() if curve.out_tangent is not None else None}"
+        )
 
 
 # ---------------------------------------------------------------- generated curves
@@ -274,7 +289,9 @@ def curves(draw, dims=(None,), max_n=7, behaviours=BEHAVIOURS):
     if np.any(np.diff(xs) <= 0):
         xs = x0 + np.arange(n, dtype=float)
     shape = (n,) if D is None else (n, D)
-    ys = np.array(draw(st.lists(st.floats(-10.0, 10.0), min_size=int(np.prod(shape)), max_size=int(np.prod(shape))))).reshape(shape)
+    ys = np.array(
+        draw(st.lists(st.floats(-10.0, 10.0), min_size=int(np.prod(shape)), max_size=int(np.prod(shape))))
+    ).reshape(shape)
     if draw(st.booleans()):
         methods = draw(st.sampled_from(INTERPOLATIONS))
     else:
@@ -345,7 +362,15 @@ def test_every_behaviour_combination(kind, pre, post):
 
 @pytest.mark.parametrize("behaviour", BEHAVIOURS)
 def test_single_point_curve(behaviour):
-    curve = Curve([0.58333301544189453], [0.0], [[0.58333301544189453, 0.0]], [[0.58333301544189453, 0.0]], "bezier", behaviour, behaviour)
+    curve = Curve(
+        [0.58333301544189453],
+        [0.0],
+        [[0.58333301544189453, 0.0]],
+        [[0.58333301544189453, 0.0]],
+        "bezier",
+        behaviour,
+        behaviour,
+    )
     xq = np.array([-10.0, 0.0, 0.58333301544189453, 0.6, 100.0])
     compare(curve, 0, xq, curve(xq))
     curve = Curve([2.0], [7.5], pre=behaviour, post=behaviour)
@@ -471,7 +496,13 @@ def test_corrected_handles_match_ts_keep_ratio(w1, w2, s1, s2, h, x0):
     Ts_RegressionPreventerBatchAccess::ProcessSegment(..., KeepRatio) that _EvalBezier runs
     at evaluation time, and exposes the resulting widths and slopes."""
     x1 = x0 + h
-    curve = Curve([x0, x1], [0.0, 1.0], [[x0, 0.0], [x1 - w2 * h, 1.0 - w2 * h * s2]], [[x0 + w1 * h, w1 * h * s1], [x1, 1.0]], "bezier")
+    curve = Curve(
+        [x0, x1],
+        [0.0, 1.0],
+        [[x0, 0.0], [x1 - w2 * h, 1.0 - w2 * h * s2]],
+        [[x0 + w1 * h, w1 * h * s1], [x1, 1.0]],
+        "bezier",
+    )
     spline = ts_spline(curve)
     # the same verdict (TC114 reports exactly what Ts would change)
     assert spline.HasRegressiveTangents() == any(c.overreach for c in curve.regressive_segments())

@@ -23,7 +23,8 @@ from targetcurves.curvereader import (
 from targetcurves.diagnostics import ParseError
 from targetcurves.model import Table
 
-DOCUMENT = """\
+DOCUMENT = (
+    """\
 model = {
   parts = {
     { name = "hull" },
@@ -40,7 +41,10 @@ curve_0 = {
 }
 broken = { input = { 0, 2, 1 } output = { 0, 1, 2 } }
 ["muzzle flash"] = { input = { 0, 1, 2 } output = { 5, 6, 7 } interpolation = { "step", "linear", "step" } }
-""".replace("4 / 3", "1.3333333333333333").replace("2 / 3", "0.6666666666666666").replace("1 / 3", "0.3333333333333333")
+""".replace("4 / 3", "1.3333333333333333")
+    .replace("2 / 3", "0.6666666666666666")
+    .replace("1 / 3", "0.3333333333333333")
+)
 
 
 @pytest.fixture
@@ -70,7 +74,7 @@ def test_format_and_parse_path(keys, text):
     assert parse_path(text) == keys
 
 
-@given(st.lists(st.one_of(st.integers(-10**6, 10**6), st.text(max_size=8)), max_size=5))
+@given(st.lists(st.one_of(st.integers(-(10**6), 10**6), st.text(max_size=8)), max_size=5))
 def test_paths_read_back(keys):
     assert parse_path(format_path(keys)) == tuple(keys)
 
@@ -86,7 +90,12 @@ def test_bad_paths_are_refused(text):
 
 def test_find_curve_tables_in_document_order():
     table = loads(DOCUMENT)
-    assert [path for path, _ in find_curve_tables(table)] == ["model.parts.2.rotation", "curve_0", "broken", '"muzzle flash"']
+    assert [path for path, _ in find_curve_tables(table)] == [
+        "model.parts.2.rotation",
+        "curve_0",
+        "broken",
+        '"muzzle flash"',
+    ]
 
 
 def test_a_file_that_is_a_curve_has_the_empty_path():
@@ -167,8 +176,8 @@ def test_find_curves_is_exported_lazily_by_the_package():
 
 def test_the_wiki_curve_is_usable():
     text = (
-        "curve_0 =\n{\npre_behaviour = \"cycle\"\npost_behaviour = \"cycle\"\ninput = { 0.58333301544189453 }\noutput = { 0 }\n"
-        "in_tangent =\n{\n{ 0.58333301544189453, 0 }\n}\nout_tangent =\n{\n{ 0.58333301544189453, 0 }\n}\ninterpolation = \"bezier\"\n}\n"
+        'curve_0 =\n{\npre_behaviour = "cycle"\npost_behaviour = "cycle"\ninput = { 0.58333301544189453 }\noutput = { 0 }\n'
+        'in_tangent =\n{\n{ 0.58333301544189453, 0 }\n}\nout_tangent =\n{\n{ 0.58333301544189453, 0 }\n}\ninterpolation = "bezier"\n}\n'
     )
     curve = find_curves(loads(text))["curve_0"]
     assert curve(-4.0) == 0.0 and curve(7.5) == 0.0
@@ -205,7 +214,10 @@ def test_curves_command_json(document_file, capsys):
     entries = json.loads(capsys.readouterr().out)
     assert [e["curve"] for e in entries] == ["model.parts.2.rotation", "curve_0", "broken", '"muzzle flash"']
     assert entries[0]["dimension"] == 3 and entries[0]["usable"] is True
-    assert entries[2]["findings"][0]["code"] == "TC106" and entries[2]["findings"][0]["location"] == {"row": 15, "column": 28}
+    assert entries[2]["findings"][0]["code"] == "TC106" and entries[2]["findings"][0]["location"] == {
+        "row": 15,
+        "column": 28,
+    }
 
 
 def test_curves_command_on_a_file_that_does_not_parse(tmp_path, capsys):
@@ -219,7 +231,10 @@ def test_curves_command_on_a_file_that_does_not_parse(tmp_path, capsys):
 
 
 def test_eval_json(document_file, capsys):
-    assert main(["eval", str(document_file), "--curve", "model.parts.2.rotation", "--at", "0.5", "3", "--format", "json"]) == 0
+    assert (
+        main(["eval", str(document_file), "--curve", "model.parts.2.rotation", "--at", "0.5", "3", "--format", "json"])
+        == 0
+    )
     assert json.loads(capsys.readouterr().out) == {
         "curve": "model.parts.2.rotation",
         "input": [0.5, 3.0],
@@ -228,12 +243,39 @@ def test_eval_json(document_file, capsys):
 
 
 def test_eval_range_csv_on_a_quoted_name(document_file, capsys):
-    assert main(["eval", str(document_file), "--curve", '"muzzle flash"', "--range", "0", "2", "--samples", "5", "--format", "csv"]) == 0
-    assert capsys.readouterr().out.splitlines() == ["input,output", "0.0,5.0", "0.5,5.0", "1.0,6.0", "1.5,6.5", "2.0,7.0"]
+    assert (
+        main(
+            [
+                "eval",
+                str(document_file),
+                "--curve",
+                '"muzzle flash"',
+                "--range",
+                "0",
+                "2",
+                "--samples",
+                "5",
+                "--format",
+                "csv",
+            ]
+        )
+        == 0
+    )
+    assert capsys.readouterr().out.splitlines() == [
+        "input,output",
+        "0.0,5.0",
+        "0.5,5.0",
+        "1.0,6.0",
+        "1.5,6.5",
+        "2.0,7.0",
+    ]
 
 
 def test_eval_takes_negative_numbers_in_any_form(document_file, capsys):
-    assert main(["eval", str(document_file), "--curve", '"muzzle flash"', "--at", "-1e3", "-.5", "-2", "--format", "json"]) == 0
+    assert (
+        main(["eval", str(document_file), "--curve", '"muzzle flash"', "--at", "-1e3", "-.5", "-2", "--format", "json"])
+        == 0
+    )
     assert json.loads(capsys.readouterr().out)["input"] == [-1000.0, -0.5, -2.0]
 
 

@@ -25,6 +25,7 @@ from pathlib import Path
 
 import pytest
 from conftest import ROOT
+
 from oracle import need_module
 
 _BLOCK = re.compile(r"(?m)^(?P<marker><!--[^\n]*-->\n)?```(?P<lang>sh|bash|shell|console)\n(?P<body>.*?)^```", re.S)

@@ -13,6 +13,7 @@ import tomllib
 from pathlib import Path
 
 import pytest
+
 from oracle import need_executable, need_module
 
 ROOT = Path(__file__).resolve().parent.parent

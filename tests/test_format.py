@@ -25,9 +25,7 @@ from targetcurves.parser import parse
 from targetcurves.syntax import NumberTable
 
 _LONG_COMMENT = re.compile(r"--\[(=*)\[.*?\]\1\]", re.DOTALL)
-OPTIONS = st.sampled_from(
-    [FormatOptions(), FormatOptions("  ", 30), FormatOptions("\t", 1), FormatOptions("    ", 60)]
-)
+OPTIONS = st.sampled_from([FormatOptions(), FormatOptions("  ", 30), FormatOptions("\t", 1), FormatOptions("    ", 60)])
 
 
 def fmt(text, **options) -> str:
@@ -84,8 +82,10 @@ def test_formatted_text_is_tidy(text, options):
         assert not (previous == "" and line.strip() == "}"), "a blank line before `}`"
 
 
-@given(st.lists(st.sampled_from(["0", "1", "-2.5", "3.14159", "1e-3", "12345678901234567"]), min_size=1, max_size=60),
-       st.integers(1, 80))
+@given(
+    st.lists(st.sampled_from(["0", "1", "-2.5", "3.14159", "1e-3", "12345678901234567"]), min_size=1, max_size=60),
+    st.integers(1, 80),
+)
 def test_packing_by_regular_expression_matches_packing_item_by_item(items, width):
     joined = ", ".join(items)
     assert _packer(width).findall(joined) == _pack_items(items, width)
@@ -165,7 +165,7 @@ def test_strings_are_written_with_canonical_escapes():
 
 
 def test_quote():
-    assert quote("a\nb\r\t\"\\") == '"a\\nb\\r\\t\\"\\\\"'
+    assert quote('a\nb\r\t"\\') == '"a\\nb\\r\\t\\"\\\\"'
     assert quote("\x00\x7f\xa0\u2028é") == '"\\x00\\x7f\\xa0\\u{2028}é"'
 
 
@@ -188,28 +188,9 @@ def test_blank_lines_between_entries_are_kept_and_collapsed():
 
 
 def test_comment_placement():
-    text = (
-        "-- lead\n"
-        "a = 1 -- trail\n"
-        "t = { -- open\n"
-        "  1, -- one\n"
-        "  2\n"
-        "  -- dangling\n"
-        "} -- close\n"
-        "k = -- inside\n"
-        "  2\n"
-    )
+    text = "-- lead\na = 1 -- trail\nt = { -- open\n  1, -- one\n  2\n  -- dangling\n} -- close\nk = -- inside\n  2\n"
     assert fmt(text) == (
-        "-- lead\n"
-        "a = 1 -- trail\n"
-        "t =\n"
-        "{ -- open\n"
-        "\t1, -- one\n"
-        "\t2\n"
-        "\t-- dangling\n"
-        "} -- close\n"
-        "-- inside\n"
-        "k = 2\n"
+        "-- lead\na = 1 -- trail\nt =\n{ -- open\n\t1, -- one\n\t2\n\t-- dangling\n} -- close\n-- inside\nk = 2\n"
     )
 
 

@@ -100,7 +100,7 @@ def test_a_missing_path_is_an_error(project, capsys):
 
 
 def test_invalid_utf8_is_reported_with_its_position(project, capsys):
-    (project / "a.graphics").write_bytes(b"a = 1\nb = \"\xff\"\n")
+    (project / "a.graphics").write_bytes(b'a = 1\nb = "\xff"\n')
     assert main(["format", "a.graphics"]) == 2
     assert "a.graphics:2:6" in capsys.readouterr().err
 
@@ -123,7 +123,7 @@ def test_standard_input_check_and_errors(project, monkeypatch, capsys):
 
 def test_configuration_in_pyproject_and_targetcurves_toml(project, capsys):
     text = "t = { a = { 1, 2, 3, 4, 5, 6, 7, 8 } }\n"
-    (project / "pyproject.toml").write_text('[tool.targetcurves.format]\nindent = 2\nline-length = 20\n')
+    (project / "pyproject.toml").write_text("[tool.targetcurves.format]\nindent = 2\nline-length = 20\n")
     (project / "a.graphics").write_text(text)
     sub = project / "sub"
     sub.mkdir()
@@ -194,7 +194,11 @@ def test_the_examples_are_formatted_by_the_installed_command(tmp_path):
         target.write_bytes(example.read_bytes())
     done = subprocess.run(
         [sys.executable, "-m", "targetcurves", "format", "."],
-        check=False, cwd=tmp_path, capture_output=True, text=True, timeout=120,
+        check=False,
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
         env={**os.environ, "PYTHONPATH": str(ROOT)},
     )
     assert done.returncode == 0, done.stderr
@@ -280,8 +284,14 @@ def test_format_and_fix_at_once_on_one_tree_lose_nothing(project):
     allowed = {format_text(text), fixed, format_text(fixed)}
     env = dict(os.environ, PYTHONPATH=os.environ.get("PYTHONPATH", str(ROOT)))
     runs = [
-        subprocess.Popen([sys.executable, "-m", "targetcurves", *command], cwd=project, env=env,
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        subprocess.Popen(
+            [sys.executable, "-m", "targetcurves", *command],
+            cwd=project,
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
         for command in (["lint", "--fix", "--no-cache", "."], ["format", "."])
     ]
     outputs = [run.communicate(timeout=120) for run in runs]

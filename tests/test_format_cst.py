@@ -28,7 +28,7 @@ def test_every_comment_is_attached_once_in_order(text):
 
 
 def test_unparse_of_a_file_in_an_odd_style():
-    text = "\ufeff\t-- head  \r\nx={--o\r\n1 ,--t\r\n\r\n--l\r\n2;}\r\n[ --k\r\n 3 ]= --v\r\n4\rinclude--i\n\"f\" --end"
+    text = '\ufeff\t-- head  \r\nx={--o\r\n1 ,--t\r\n\r\n--l\r\n2;}\r\n[ --k\r\n 3 ]= --v\r\n4\rinclude--i\n"f" --end'
     assert unparse(parse(text)) == text
     assert unparse(concrete(parse(text))) == text
 

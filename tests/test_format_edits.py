@@ -80,7 +80,7 @@ def test_apply_edits_is_unchanged():
 def test_within_edits_allows_only_the_edited_values():
     from targetcurves.edits import within_edits
 
-    text = "curve = { input = { 0, 1 } output = { 0, 2 } pre_behavior = \"cycle\" }\n"
+    text = 'curve = { input = { 0, 1 } output = { 0, 2 } pre_behavior = "cycle" }\n'
     start = text.index("pre_behavior")
     rename = Edit("x.graphics", start, start + len("pre_behavior"), "pre_behaviour")
     assert "pre_behaviour" in apply_and_verify(text, [rename], "x.graphics", within_edits([rename], "x.graphics"))

@@ -32,8 +32,15 @@ def _check(source: Path, expected_path: Path) -> None:
 def test_every_construct_has_a_golden_case():
     names = {case.name.removesuffix(".before") for case in CASES}
     assert {
-        "nested_tables", "long_arrays", "comments", "includes", "quoted_keys", "empty_tables",
-        "interpolation", "outputs_3d", "numbers_and_separators",
+        "nested_tables",
+        "long_arrays",
+        "comments",
+        "includes",
+        "quoted_keys",
+        "empty_tables",
+        "interpolation",
+        "outputs_3d",
+        "numbers_and_separators",
     } <= names
 
 

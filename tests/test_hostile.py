@@ -19,6 +19,7 @@ from pathlib import Path
 
 import pytest
 from conftest import ROOT
+
 from oracle import need_module
 
 CORPUS = ROOT / "tests" / "hostile"

@@ -260,6 +260,7 @@ def test_a_folder_that_cannot_be_entered_for_real():
     assert [code for code, _ in errors] == ["TC002"]
     assert "Permission denied" in errors[0][1]
 
+
 def test_a_nul_in_an_include_path_is_tc002(tree):
     main = tree / "main.graphics"
     main.write_text('include "a\\x00b"')

@@ -11,7 +11,7 @@ from targetcurves.jsonform import decode_key, dumps, encode_key, from_json_value
 
 
 def test_arrays_objects_and_int_keys():
-    table = loads('a = { 1, 2 }\nb = { x = 1, [3] = 2, [-1] = 3 }\nc = {}\nd = { 1, nil, 3 }\ne = { [2] = 1 }')
+    table = loads("a = { 1, 2 }\nb = { x = 1, [3] = 2, [-1] = 3 }\nc = {}\nd = { 1, nil, 3 }\ne = { [2] = 1 }")
     assert to_json_value(table) == {
         "a": [1, 2],
         "b": {"x": 1, "[3]": 2, "[-1]": 3},

@@ -5,10 +5,10 @@
 from __future__ import annotations
 
 import pytest
-from lint_support import BAD_ORDER, MISSPELT, lint, write
 
-from targetcurves.settings.format import FormatConfig
+from lint_support import BAD_ORDER, MISSPELT, lint, write
 from targetcurves.lint.config import ConfigError, ConfigResolver
+from targetcurves.settings.format import FormatConfig
 
 
 @pytest.fixture

@@ -7,8 +7,8 @@ from __future__ import annotations
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-from lint_support import lint, write
 
+from lint_support import lint, write
 from targetcurves.loader import Loader
 
 

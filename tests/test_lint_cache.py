@@ -17,12 +17,15 @@ from targetcurves.lint import LintOptions, cache, engine, lint_paths
 def here(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     (tmp_path / ".git").mkdir()  # the project root
-    write(tmp_path, {
-        "a.curve": BAD_ORDER,
-        "b.curve": MISSPELT,
-        "uses.graphics": 'fx = {\n  include "shared.curves"\n}\n',
-        "shared.curves": GOOD,
-    })
+    write(
+        tmp_path,
+        {
+            "a.curve": BAD_ORDER,
+            "b.curve": MISSPELT,
+            "uses.graphics": 'fx = {\n  include "shared.curves"\n}\n',
+            "shared.curves": GOOD,
+        },
+    )
     return tmp_path
 
 
@@ -56,7 +59,11 @@ def test_included_file_change_misses_for_its_includer(here):
     write(here, {"shared.curves": BAD_ORDER})
     report, hits = run()
     assert hits == {"a.curve": True, "b.curve": True, "shared.curves": False, "uses.graphics": False}
-    assert [(f.path, f.code) for f in report.findings] == [("a.curve", "TC106"), ("b.curve", "TC111"), ("shared.curves", "TC106")]
+    assert [(f.path, f.code) for f in report.findings] == [
+        ("a.curve", "TC106"),
+        ("b.curve", "TC111"),
+        ("shared.curves", "TC106"),
+    ]
     # cached again, with the finding inside the included file named after that file
     again, hits = run()
     assert all(hits.values()) and again.findings == report.findings
@@ -96,8 +103,16 @@ def test_include_errors_are_not_cached(here):
     assert run()[1]["uses.graphics"] is False
 
 
-@pytest.mark.parametrize("content", ["garbage{", "[]", '{"format": 2, "entries": []}', '{"format": 2, "entries": {"x": 1}}',
-                                     '{"format": 1, "entries": {}}'])
+@pytest.mark.parametrize(
+    "content",
+    [
+        "garbage{",
+        "[]",
+        '{"format": 2, "entries": []}',
+        '{"format": 2, "entries": {"x": 1}}',
+        '{"format": 1, "entries": {}}',
+    ],
+)
 def test_a_corrupt_cache_is_ignored_and_replaced(here, content):
     run()
     data_file = here / ".targetcurves_cache" / "lint-v2.json"
@@ -199,11 +214,14 @@ def test_a_file_hashed_again_unchanged_gets_a_trusted_stamp(here, monkeypatch):
 
 
 def test_a_new_file_shadowing_an_include_misses(here, capsys):
-    write(here, {
-        "targetcurves.toml": 'include-roots = ["shared"]\n',
-        "assets/uses.graphics": 'fx = {\n  include "x.graphics"\n}\n',
-        "shared/x.graphics": GOOD,
-    })
+    write(
+        here,
+        {
+            "targetcurves.toml": 'include-roots = ["shared"]\n',
+            "assets/uses.graphics": 'fx = {\n  include "x.graphics"\n}\n',
+            "shared/x.graphics": GOOD,
+        },
+    )
     args = ("--cache-dir", str(here / "cache"), "--output-format", "concise", "assets/uses.graphics")
     first = lint(capsys, *args)
     assert first.code == 0 and "All checks passed!" in first.out
@@ -219,8 +237,14 @@ def test_a_new_file_shadowing_an_include_misses(here, capsys):
 
 
 def test_probes_keep_an_unchanged_run_a_hit(here):
-    write(here, {"targetcurves.toml": 'include-roots = ["shared"]\n', "uses.graphics": 'include "x.curves"\n',
-                 "shared/x.curves": GOOD})
+    write(
+        here,
+        {
+            "targetcurves.toml": 'include-roots = ["shared"]\n',
+            "uses.graphics": 'include "x.curves"\n',
+            "shared/x.curves": GOOD,
+        },
+    )
     run()
     report, hits = run()
     assert all(hits.values())
@@ -250,7 +274,9 @@ def test_re_pointing_a_linked_include_folder_misses_even_with_the_same_bytes(her
     report, hits = run()
     assert hits["via.graphics"]
     entries = json.loads((here / ".targetcurves_cache" / "lint-v2.json").read_text())["entries"]
-    assert entries[str(here / "via.graphics")]["places"] == {str(here / "lib/x.curves"): str(here / "versions/v1/x.curves")}
+    assert entries[str(here / "via.graphics")]["places"] == {
+        str(here / "lib/x.curves"): str(here / "versions/v1/x.curves")
+    }
     os.unlink(here / "lib")
     os.symlink(here / "versions" / "v2", here / "lib")
     _, hits = run()

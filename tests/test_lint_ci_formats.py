@@ -11,6 +11,7 @@ from pathlib import Path
 
 import jsonschema
 import pytest
+
 from lint_support import lint, write
 from oracle import need_module
 

@@ -77,11 +77,14 @@ def _concise(run) -> list[str]:
 
 
 def test_binary_and_non_utf8_files_are_findings_and_others_still_linted(here, capsys):
-    write(here, {
-        "binary.curve": b"input = {\x00\x01\x02}",
-        "latin1.curve": "input = { 0, 1 }\n-- caf\xe9\noutput = { 0, 1 }\n".encode("latin-1"),
-        "bad.curve": BAD_ORDER,
-    })
+    write(
+        here,
+        {
+            "binary.curve": b"input = {\x00\x01\x02}",
+            "latin1.curve": "input = { 0, 1 }\n-- caf\xe9\noutput = { 0, 1 }\n".encode("latin-1"),
+            "bad.curve": BAD_ORDER,
+        },
+    )
     run = lint(capsys, "--output-format", "concise", ".")
     lines = _concise(run)
     assert lines[:2] == [
@@ -228,11 +231,15 @@ def test_an_internal_error_names_the_file_and_the_rest_is_linted(here, capsys, m
 
 def _variety(root: Path, count: int) -> None:
     texts = [
-        GOOD, BAD_ORDER, MISSPELT, "a = 1\na = 2\n", "input = {\n",
+        GOOD,
+        BAD_ORDER,
+        MISSPELT,
+        "a = 1\na = 2\n",
+        "input = {\n",
         'input = { 0, 1, 2 }\noutput = { 0, 1 }\npost_behaviour = "cycl"\n',
         'fx = {\n  include "shared.curves"\n}\n',
     ]
-    write(root, {"shared.curves": 'input = { 0, 2, 1 }\noutput = { 0, 1, 2 }\n'})
+    write(root, {"shared.curves": "input = { 0, 2, 1 }\noutput = { 0, 1, 2 }\n"})
     for index in range(count):
         write(root, {f"d{index % 5}/f{index:03}.graphics": texts[index % len(texts)]})
 
@@ -285,7 +292,7 @@ def test_lint_imports_no_heavy_module(tmp_path):
 
 def test_plot_option(here, capsys):
     need_module("matplotlib", "lint --plot draws with it")
-    write(here, {"bad.curve": 'curve = {\n  input = { 0, 2, 1 }\n  output = { 0, 1, 2 }\n}\n'})
+    write(here, {"bad.curve": "curve = {\n  input = { 0, 2, 1 }\n  output = { 0, 1, 2 }\n}\n"})
     run = lint(capsys, "--plot", "plots", "bad.curve")
     assert run.code == 1
     written = sorted(p.name for p in (here / "plots").iterdir())
@@ -306,7 +313,12 @@ def test_plot_without_matplotlib_says_how_to_install(here, capsys, monkeypatch):
 
 def test_python_dash_m_entry_point(tmp_path):
     write(tmp_path, {"bad.curve": BAD_ORDER})
-    done = subprocess.run([sys.executable, "-m", "targetcurves", "lint", "--no-cache", "--output-format", "json", "bad.curve"],
-                          cwd=tmp_path, capture_output=True, text=True, timeout=60)
+    done = subprocess.run(
+        [sys.executable, "-m", "targetcurves", "lint", "--no-cache", "--output-format", "json", "bad.curve"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert done.returncode == 1
     assert [i["code"] for i in json.loads(done.stdout)] == ["TC106"]

@@ -87,25 +87,34 @@ def test_severity_demoted_to_warning_gives_exit_0(tree, capsys):
 
 
 def test_per_file_ignores(tree, capsys):
-    write(tree, {
-        "targetcurves.toml": '[per-file-ignores]\n"legacy/*.curve" = ["TC113"]\n"m.curve" = ["TC1"]\n',
-        "legacy/old.curve": MIXED,
-        "legacy/deeper/old.curve": MIXED,
-    })
+    write(
+        tree,
+        {
+            "targetcurves.toml": '[per-file-ignores]\n"legacy/*.curve" = ["TC113"]\n"m.curve" = ["TC1"]\n',
+            "legacy/old.curve": MIXED,
+            "legacy/deeper/old.curve": MIXED,
+        },
+    )
     run = lint(capsys, "--output-format", "json", ".")
     found = sorted((Path(i["filename"]).relative_to(tree).as_posix(), i["code"]) for i in run.json())
     assert found == [
-        ("legacy/deeper/old.curve", "TC106"), ("legacy/deeper/old.curve", "TC111"), ("legacy/deeper/old.curve", "TC113"),
-        ("legacy/old.curve", "TC106"), ("legacy/old.curve", "TC111"),
+        ("legacy/deeper/old.curve", "TC106"),
+        ("legacy/deeper/old.curve", "TC111"),
+        ("legacy/deeper/old.curve", "TC113"),
+        ("legacy/old.curve", "TC106"),
+        ("legacy/old.curve", "TC111"),
     ]
 
 
 def test_per_file_ignores_negated_and_by_name(tree, capsys):
-    write(tree, {
-        "targetcurves.toml": '[per-file-ignores]\n"!keep.curve" = ["TC113"]\n"**/{a,b}.curve" = ["TC106"]\n',
-        "keep.curve": MIXED,
-        "sub/a.curve": MIXED,
-    })
+    write(
+        tree,
+        {
+            "targetcurves.toml": '[per-file-ignores]\n"!keep.curve" = ["TC113"]\n"**/{a,b}.curve" = ["TC106"]\n',
+            "keep.curve": MIXED,
+            "sub/a.curve": MIXED,
+        },
+    )
     run = lint(capsys, "--output-format", "json", "keep.curve", "sub/a.curve")
     found = sorted((Path(i["filename"]).name, i["code"]) for i in run.json())
     assert found == [("a.curve", "TC111"), ("keep.curve", "TC106"), ("keep.curve", "TC111"), ("keep.curve", "TC113")]
@@ -117,25 +126,38 @@ def test_pyproject_section(tree, capsys):
 
 
 def test_pyproject_without_section_does_not_count(tree, capsys):
-    write(tree, {"targetcurves.toml": 'select = ["TC113"]\n', "sub/pyproject.toml": '[project]\nname = "x"\n', "sub/m.curve": MIXED})
+    write(
+        tree,
+        {
+            "targetcurves.toml": 'select = ["TC113"]\n',
+            "sub/pyproject.toml": '[project]\nname = "x"\n',
+            "sub/m.curve": MIXED,
+        },
+    )
     assert codes(capsys, "sub/m.curve") == ["TC113"]
 
 
 def test_closest_configuration_wins(tree, capsys):
-    write(tree, {
-        "targetcurves.toml": 'select = ["TC106"]\n',
-        "sub/pyproject.toml": '[tool.targetcurves]\nselect = ["TC111"]\n',
-        "sub/m.curve": MIXED,
-        "sub/inner/targetcurves.toml": 'select = ["TC113"]\n',
-        "sub/inner/m.curve": MIXED,
-    })
+    write(
+        tree,
+        {
+            "targetcurves.toml": 'select = ["TC106"]\n',
+            "sub/pyproject.toml": '[tool.targetcurves]\nselect = ["TC111"]\n',
+            "sub/m.curve": MIXED,
+            "sub/inner/targetcurves.toml": 'select = ["TC113"]\n',
+            "sub/inner/m.curve": MIXED,
+        },
+    )
     run = lint(capsys, "--output-format", "json", ".")
     found = sorted((Path(i["filename"]).relative_to(tree).as_posix(), i["code"]) for i in run.json())
     assert found == [("m.curve", "TC106"), ("sub/inner/m.curve", "TC113"), ("sub/m.curve", "TC111")]
 
 
 def test_targetcurves_toml_before_pyproject_in_one_folder(tree, capsys):
-    write(tree, {"targetcurves.toml": 'select = ["TC106"]\n', "pyproject.toml": '[tool.targetcurves]\nselect = ["TC113"]\n'})
+    write(
+        tree,
+        {"targetcurves.toml": 'select = ["TC106"]\n', "pyproject.toml": '[tool.targetcurves]\nselect = ["TC113"]\n'},
+    )
     assert codes(capsys, "m.curve") == ["TC106"]
 
 
@@ -153,11 +175,14 @@ def test_config_option_paths_are_relative_to_the_current_folder(tree, capsys):
 
 
 def test_include_roots(tree, capsys):
-    write(tree, {
-        "targetcurves.toml": 'include-roots = ["shared"]\n',
-        "assets/uses.graphics": 'include "ramp.curves"\n',
-        "shared/ramp.curves": BAD_ORDER,
-    })
+    write(
+        tree,
+        {
+            "targetcurves.toml": 'include-roots = ["shared"]\n',
+            "assets/uses.graphics": 'include "ramp.curves"\n',
+            "shared/ramp.curves": BAD_ORDER,
+        },
+    )
     run = lint(capsys, "--output-format", "json", "assets/uses.graphics")
     assert [(Path(i["filename"]).name, i["code"]) for i in run.json()] == [("ramp.curves", "TC106")]
     write(tree, {"targetcurves.toml": ""})
@@ -171,7 +196,14 @@ def test_include_root_on_the_command_line(tree, capsys):
 
 def test_allow_outside_roots(tmp_path, monkeypatch, capsys):
     project = tmp_path / "project"
-    write(tmp_path, {"outside/ramp.curves": BAD_ORDER, "project/targetcurves.toml": "", "project/a.graphics": 'include "../outside/ramp.curves"\n'})
+    write(
+        tmp_path,
+        {
+            "outside/ramp.curves": BAD_ORDER,
+            "project/targetcurves.toml": "",
+            "project/a.graphics": 'include "../outside/ramp.curves"\n',
+        },
+    )
     monkeypatch.chdir(project)
     assert codes(capsys, "a.graphics") == ["TC002"]
     write(project, {"targetcurves.toml": "allow-outside-roots = true\n"})
@@ -185,11 +217,15 @@ def test_allow_outside_roots(tmp_path, monkeypatch, capsys):
     "name, text, words",
     [
         ("targetcurves.toml", 'selct = ["TC106"]\n', ["unknown setting `selct`", "did you mean `select`"]),
-        ("pyproject.toml", '[tool.targetcurves]\nper_file_ignores = {}\n', ["unknown setting `per_file_ignores`", "[tool.targetcurves]", "`per-file-ignores`"]),
+        (
+            "pyproject.toml",
+            "[tool.targetcurves]\nper_file_ignores = {}\n",
+            ["unknown setting `per_file_ignores`", "[tool.targetcurves]", "`per-file-ignores`"],
+        ),
         ("targetcurves.toml", 'select = ["TC999"]\n', ["`select`", "unknown rule or prefix `TC999`"]),
         ("targetcurves.toml", 'ignore = ["input-ordr"]\n', ["`ignore`", "`input-ordr`", "did you mean `input-order`"]),
         ("targetcurves.toml", '[per-file-ignores]\n"*.curve" = ["XX1"]\n', ["`per-file-ignores`", "`XX1`"]),
-        ("targetcurves.toml", '[severity]\nTC113 = "fatal"\n', ["severity of `TC113`", "\"error\" or \"warning\""]),
+        ("targetcurves.toml", '[severity]\nTC113 = "fatal"\n', ["severity of `TC113`", '"error" or "warning"']),
         ("targetcurves.toml", '[severity]\nTC9999 = "error"\n', ["`severity`", "`TC9999`"]),
         ("targetcurves.toml", 'select = "TC106"\n', ["`select`", "must be a list of strings"]),
         ("targetcurves.toml", 'allow-outside-roots = "yes"\n', ["`allow-outside-roots`", "true or false"]),
@@ -222,7 +258,10 @@ def test_missing_config_file(tree, capsys):
 def test_output_format_from_the_configuration(tree, capsys):
     write(tree, {"targetcurves.toml": 'output-format = "concise"\n'})
     run = lint(capsys, "m.curve")
-    assert run.out.splitlines()[0] == "m.curve:1:14: TC106 input 2 (0) is less than input 1 (1): inputs must be strictly increasing"
+    assert (
+        run.out.splitlines()[0]
+        == "m.curve:1:14: TC106 input 2 (0) is less than input 1 (1): inputs must be strictly increasing"
+    )
 
 
 # ---- the resolver and the registry directly --------------------------------------------------
@@ -262,8 +301,11 @@ def test_config_error_is_an_exception_with_the_file(tmp_path):
 
 
 def test_the_formatter_section_is_allowed(tree, capsys):
-    write(tree, {"pyproject.toml": '[tool.targetcurves]\nselect = ["TC113"]\n\n[tool.targetcurves.format]\nline-length = 80\n'})
+    write(
+        tree,
+        {"pyproject.toml": '[tool.targetcurves]\nselect = ["TC113"]\n\n[tool.targetcurves.format]\nline-length = 80\n'},
+    )
     assert codes(capsys, "m.curve") == ["TC113"]
-    write(tree, {"pyproject.toml": '[tool.targetcurves]\nformat = 3\n'})
+    write(tree, {"pyproject.toml": "[tool.targetcurves]\nformat = 3\n"})
     run = lint(capsys, "m.curve")
     assert run.code == 2 and "`format` in [tool.targetcurves] must be a table" in run.err

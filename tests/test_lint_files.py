@@ -26,18 +26,21 @@ def found(root, *paths, **kwargs) -> list[str]:
 @pytest.fixture
 def tree(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    write(tmp_path, {
-        "a.graphics": GOOD,
-        "b.particles": GOOD,
-        "c.curve": GOOD,
-        "d.curves": GOOD,
-        "notes.txt": "not a curve file",
-        "e.lua": GOOD,
-        "sub/deep/f.curve": GOOD,
-        "build/g.curve": GOOD,
-        ".git/h.curve": GOOD,
-        "node_modules/i.curve": GOOD,
-    })
+    write(
+        tmp_path,
+        {
+            "a.graphics": GOOD,
+            "b.particles": GOOD,
+            "c.curve": GOOD,
+            "d.curves": GOOD,
+            "notes.txt": "not a curve file",
+            "e.lua": GOOD,
+            "sub/deep/f.curve": GOOD,
+            "build/g.curve": GOOD,
+            ".git/h.curve": GOOD,
+            "node_modules/i.curve": GOOD,
+        },
+    )
     return tmp_path
 
 
@@ -76,7 +79,13 @@ def test_a_file_named_is_linted_even_when_excluded_unless_force_exclude(tree):
 
 
 def test_each_file_once_in_a_stable_order(tree):
-    assert found(tree, "c.curve", ".", "./c.curve") == ["a.graphics", "b.particles", "c.curve", "d.curves", "sub/deep/f.curve"]
+    assert found(tree, "c.curve", ".", "./c.curve") == [
+        "a.graphics",
+        "b.particles",
+        "c.curve",
+        "d.curves",
+        "sub/deep/f.curve",
+    ]
 
 
 def test_command_line_exclude(tree, capsys):
@@ -89,23 +98,36 @@ def test_command_line_exclude(tree, capsys):
 
 
 def test_gitignore_is_respected_in_a_work_tree(tree):
-    write(tree, {
-        ".gitignore": "# generated\n*.particles\n/c.curve\nsub/\n!keep.particles\n",
-        "keep.particles": GOOD,
-        "x/c.curve": GOOD,
-    })
+    write(
+        tree,
+        {
+            ".gitignore": "# generated\n*.particles\n/c.curve\nsub/\n!keep.particles\n",
+            "keep.particles": GOOD,
+            "x/c.curve": GOOD,
+        },
+    )
     assert found(tree) == ["a.graphics", "d.curves", "keep.particles", "x/c.curve"]
     assert found(tree, respect_gitignore=False) == [
-        "a.graphics", "b.particles", "c.curve", "d.curves", "keep.particles", "sub/deep/f.curve", "x/c.curve"]
+        "a.graphics",
+        "b.particles",
+        "c.curve",
+        "d.curves",
+        "keep.particles",
+        "sub/deep/f.curve",
+        "x/c.curve",
+    ]
 
 
 def test_nested_gitignore_and_info_exclude(tree):
-    write(tree, {
-        "sub/.gitignore": "*.curve\n!f.curve\n",
-        "sub/deep/.gitignore": "f.curve\n",
-        "sub/other.curve": GOOD,
-        ".git/info/exclude": "d.curves\n",
-    })
+    write(
+        tree,
+        {
+            "sub/.gitignore": "*.curve\n!f.curve\n",
+            "sub/deep/.gitignore": "f.curve\n",
+            "sub/other.curve": GOOD,
+            ".git/info/exclude": "d.curves\n",
+        },
+    )
     assert found(tree) == ["a.graphics", "b.particles", "c.curve"]
 
 

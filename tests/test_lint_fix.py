@@ -54,21 +54,35 @@ def too_many_x(document, applicability="safe"):
         if isinstance(entry, Keyed) and re.fullmatch(r"xx+", str(entry.key.value)):
             key = entry.key
             edit = Edit(key.source.path, key.start, key.start + 1, "")
-            yield Diagnostic("TC113", f"`{key.value}` has an x too many", key.span, "warning",
-                             fix=Fix("remove an x", (edit,), applicability))
+            yield Diagnostic(
+                "TC113",
+                f"`{key.value}` has an x too many",
+                key.span,
+                "warning",
+                fix=Fix("remove an x", (edit,), applicability),
+            )
     source = document.source
     for comment in document.comments:
         found = re.fullmatch(r"--\s*(xx+)", comment.text)
         if found:
             start = comment.start + found.start(1)
-            yield Diagnostic("TC113", f"`{found.group(1)}` has an x too many", source.span(comment.start, comment.end),
-                             "warning", fix=Fix("remove an x", (Edit(source.path, start, start + 1, ""),), applicability))
+            yield Diagnostic(
+                "TC113",
+                f"`{found.group(1)}` has an x too many",
+                source.span(comment.start, comment.end),
+                "warning",
+                fix=Fix("remove an x", (Edit(source.path, start, start + 1, ""),), applicability),
+            )
 
 
 def test_fix_applies_safe_fixes_and_reports_what_remains(here, capsys):
-    write(here, {"a.curve": 'input = { 1, 0 }\noutput = { 0, 1 }\npre_behavior = "cycle"\npost_behaviour = "constnt"\n'})
+    write(
+        here, {"a.curve": 'input = { 1, 0 }\noutput = { 0, 1 }\npre_behavior = "cycle"\npost_behaviour = "constnt"\n'}
+    )
     run = lint(capsys, "--fix", "--output-format", "concise", "a.curve")
-    assert (here / "a.curve").read_text() == 'input = { 1, 0 }\noutput = { 0, 1 }\npre_behaviour = "cycle"\npost_behaviour = "constant"\n'
+    assert (
+        here / "a.curve"
+    ).read_text() == 'input = { 1, 0 }\noutput = { 0, 1 }\npre_behaviour = "cycle"\npost_behaviour = "constant"\n'
     assert run.out.splitlines() == [
         "a.curve:1:14: TC106 input 2 (0) is less than input 1 (1): inputs must be strictly increasing",
         "Found 3 problems (2 fixed, 1 remaining).",
@@ -78,12 +92,12 @@ def test_fix_applies_safe_fixes_and_reports_what_remains(here, capsys):
 
 def test_fix_keeps_permissions_bom_and_line_endings_and_writes_atomically(here, capsys):
     path = here / "a.curve"
-    path.write_bytes(b"\xef\xbb\xbfinput = { 0, 1 }\r\noutput = { 0, 1 }\r\npre_behavior = \"cycle\"\r\n")
+    path.write_bytes(b'\xef\xbb\xbfinput = { 0, 1 }\r\noutput = { 0, 1 }\r\npre_behavior = "cycle"\r\n')
     os.chmod(path, 0o751)
     inode = path.stat().st_ino
     run = lint(capsys, "--fix", "a.curve")
     assert run.code == 0
-    assert path.read_bytes() == b"\xef\xbb\xbfinput = { 0, 1 }\r\noutput = { 0, 1 }\r\npre_behaviour = \"cycle\"\r\n"
+    assert path.read_bytes() == b'\xef\xbb\xbfinput = { 0, 1 }\r\noutput = { 0, 1 }\r\npre_behaviour = "cycle"\r\n'
     assert stat.S_IMODE(path.stat().st_mode) == 0o751
     assert path.stat().st_ino != inode  # a new file renamed over the old one
     assert sorted(p.name for p in here.iterdir()) == ["a.curve"]  # no temporary file left
@@ -111,8 +125,13 @@ def test_a_fix_that_breaks_the_syntax_is_never_written(here, capsys, fake_rule):
         for entry in document.entries:
             if isinstance(entry, Keyed) and entry.key.value == "broken":
                 key = entry.key
-                yield Diagnostic("TC113", "a bad fix", key.span, "warning",
-                                 fix=Fix("break it", (Edit(key.source.path, key.start, key.end, "{{"),)))
+                yield Diagnostic(
+                    "TC113",
+                    "a bad fix",
+                    key.span,
+                    "warning",
+                    fix=Fix("break it", (Edit(key.source.path, key.start, key.end, "{{"),)),
+                )
 
     fake_rule(breaking)
     original = "broken = 1\n-- xx\n"
@@ -132,8 +151,13 @@ def test_a_fix_that_changes_data_it_does_not_edit_is_refused(here, capsys, fake_
             if isinstance(entry, Keyed) and entry.key.value == "t":
                 table = entry.value
                 start = table.start + 2
-                yield Diagnostic("TC113", "drop the first", entry.key.span, "warning",
-                                 fix=Fix("drop it", (Edit(table.source.path, start, start + 3, ""),)))
+                yield Diagnostic(
+                    "TC113",
+                    "drop the first",
+                    entry.key.span,
+                    "warning",
+                    fix=Fix("drop it", (Edit(table.source.path, start, start + 3, ""),)),
+                )
 
     fake_rule(shifting)
     write(here, {"a.graphics": "t = { 1, 2, 3 }\n"})
@@ -146,8 +170,13 @@ def test_a_fix_that_leaves_its_finding_is_refused(here, capsys, fake_rule):
     def idle(document):
         for entry in document.entries:
             key = entry.key
-            yield Diagnostic("TC113", "never fixed", key.span, "warning",
-                             fix=Fix("rewrite the same", (Edit(key.source.path, key.start, key.end, key.text),)))
+            yield Diagnostic(
+                "TC113",
+                "never fixed",
+                key.span,
+                "warning",
+                fix=Fix("rewrite the same", (Edit(key.source.path, key.start, key.end, key.text),)),
+            )
 
     fake_rule(idle)
     write(here, {"a.graphics": "k = 1\n"})
@@ -244,8 +273,10 @@ def curve_files(draw):
         points = draw(st.integers(2, 5))
         name = f"c{index}"
         fields = {"input": list(range(points)), "output": [draw(st.integers(-9, 9)) for _ in range(points)]}
-        body = [f"  input = {{ {', '.join(map(str, fields['input']))} }}",
-                f"  output = {{ {', '.join(map(str, fields['output']))} }}"]
+        body = [
+            f"  input = {{ {', '.join(map(str, fields['input']))} }}",
+            f"  output = {{ {', '.join(map(str, fields['output']))} }}",
+        ]
         for side in ("pre", "post"):
             if draw(st.booleans()):
                 value = draw(st.sampled_from(BEHAVIOURS))
@@ -284,7 +315,7 @@ def test_fix_changes_exactly_what_the_findings_name(tmp_path_factory, case):
 
 # ---- a fix must keep what the file means (its curves as evaluated, the rest of its data) ----
 
-CYCLING = "curve = {\n\tinput = { 0, 1 }\n\toutput = { 0, 1 }\n\tpre_behavior = \"cycle\"\n%s}\n"
+CYCLING = 'curve = {\n\tinput = { 0, 1 }\n\toutput = { 0, 1 }\n\tpre_behavior = "cycle"\n%s}\n'
 
 
 def test_a_rename_that_a_later_nil_undoes_is_refused(here, capsys):
@@ -292,7 +323,9 @@ def test_a_rename_that_a_later_nil_undoes_is_refused(here, capsys):
     write(here, {"a.graphics": original})
     run = lint(capsys, "--fix", "a.graphics")
     assert (here / "a.graphics").read_text() == original
-    assert "TC111" in run.err and "its fix was not applied (it would change the behaviours of the curve `curve`" in run.err
+    assert (
+        "TC111" in run.err and "its fix was not applied (it would change the behaviours of the curve `curve`" in run.err
+    )
     assert "0 fixed" in run.out or "fixed" not in run.out
 
 

@@ -7,7 +7,7 @@ import pytest
 
 from lint_support import lint, write
 
-CURVE = 'input = {{ 0, 1 }}\noutput = {{ 0, 1 }}\ncolour = 1{comment}\nshade = 2\n'
+CURVE = "input = {{ 0, 1 }}\noutput = {{ 0, 1 }}\ncolour = 1{comment}\nshade = 2\n"
 
 
 @pytest.fixture
@@ -23,8 +23,16 @@ def findings(capsys, *args):
 
 @pytest.mark.parametrize(
     "comment",
-    [" -- noqa", " -- noqa: TC113", " --noqa:TC113", " -- NOQA: unknown-curve-key", " -- noqa: TC113 colour is for the editor",
-     " -- colour is for the editor -- noqa: TC113", " -- noqa: TC106, TC113", " -- noqa: TC113 TC106"],
+    [
+        " -- noqa",
+        " -- noqa: TC113",
+        " --noqa:TC113",
+        " -- NOQA: unknown-curve-key",
+        " -- noqa: TC113 colour is for the editor",
+        " -- colour is for the editor -- noqa: TC113",
+        " -- noqa: TC106, TC113",
+        " -- noqa: TC113 TC106",
+    ],
 )
 def test_line_noqa_suppresses_on_its_line_only(here, capsys, comment):
     write(here, {"a.curve": CURVE.format(comment=comment)})
@@ -60,10 +68,13 @@ def test_syntax_errors_cannot_be_silenced(here, capsys):
 
 
 def test_directive_in_an_included_file_silences_findings_there(here, capsys):
-    write(here, {
-        "top.graphics": 'fx = {\n  include "part.curves"\n}\n',
-        "part.curves": "input = { 0, 1 }\noutput = { 0, 1 }\ncolour = 1 -- noqa: TC113\n",
-    })
+    write(
+        here,
+        {
+            "top.graphics": 'fx = {\n  include "part.curves"\n}\n',
+            "part.curves": "input = { 0, 1 }\noutput = { 0, 1 }\ncolour = 1 -- noqa: TC113\n",
+        },
+    )
     assert findings(capsys, "top.graphics") == []
     # the included file linted by itself: same directive, used
     assert findings(capsys, "part.curves") == []
@@ -104,10 +115,15 @@ def test_unused_noqa_is_a_warning_and_can_be_switched_off(here, capsys):
         # after other comment text: only the directive goes
         ("input = { 0, 1 } -- why -- noqa\noutput = { 0, 1 }\n", "input = { 0, 1 } -- why\noutput = { 0, 1 }\n"),
         # followed by an explanation: the explanation stays a comment
-        ("input = { 0, 1 } -- noqa: TC113 because\noutput = { 0, 1 }\n", "input = { 0, 1 } -- because\noutput = { 0, 1 }\n"),
+        (
+            "input = { 0, 1 } -- noqa: TC113 because\noutput = { 0, 1 }\n",
+            "input = { 0, 1 } -- because\noutput = { 0, 1 }\n",
+        ),
         # only the unused codes go
-        ("input = { 0, 1 }\noutput = { 0, 1 }\ncolour = 1 -- noqa: TC106, TC113\n",
-         "input = { 0, 1 }\noutput = { 0, 1 }\ncolour = 1 -- noqa: TC113\n"),
+        (
+            "input = { 0, 1 }\noutput = { 0, 1 }\ncolour = 1 -- noqa: TC106, TC113\n",
+            "input = { 0, 1 }\noutput = { 0, 1 }\ncolour = 1 -- noqa: TC113\n",
+        ),
         # the last line, without a line ending
         ("input = { 0, 1 }\noutput = { 0, 1 }\n-- targetcurves: noqa: TC106", "input = { 0, 1 }\noutput = { 0, 1 }"),
         # CRLF files keep their line endings
@@ -173,14 +189,25 @@ BAD = "{ input = { 1, 0 }, output = { 0, 1 } }"
 def _regions(here, capsys, lines: list[str]) -> list[str]:
     write(here, {"r.graphics": "\n".join(lines) + "\n"})
     run = lint(capsys, "--output-format", "concise", "--no-cache", "r.graphics")
-    return [line.split(": ", 1)[0].split(":")[1] + " " + line.split(": ", 1)[1].split(" ")[0]
-            for line in run.out.splitlines() if line.startswith("r.graphics")]
+    return [
+        line.split(": ", 1)[0].split(":")[1] + " " + line.split(": ", 1)[1].split(" ")[0]
+        for line in run.out.splitlines()
+        if line.startswith("r.graphics")
+    ]
 
 
 def test_a_region_silences_its_codes_until_enabled(here, capsys):
-    found = _regions(here, capsys, [
-        "-- targetcurves: disable=TC106", f"a = {BAD}", f"b = {BAD}", "-- targetcurves: enable=TC106", f"c = {BAD}",
-    ])
+    found = _regions(
+        here,
+        capsys,
+        [
+            "-- targetcurves: disable=TC106",
+            f"a = {BAD}",
+            f"b = {BAD}",
+            "-- targetcurves: enable=TC106",
+            f"c = {BAD}",
+        ],
+    )
     assert found == ["5 TC106"]
 
 
@@ -194,19 +221,35 @@ def test_an_open_region_runs_to_the_end_of_the_file(here, capsys):
 
 
 def test_enable_of_one_code_leaves_the_others_disabled(here, capsys):
-    found = _regions(here, capsys, [
-        "-- targetcurves: disable=TC106, TC116",
-        'a = { input = { 0 }, output = { 0 }, pre_behaviour = "cycle" }', f"b = {BAD}",
-        "-- targetcurves: enable=TC106", f"c = {BAD}",
-        'd = { input = { 0 }, output = { 0 }, pre_behaviour = "cycle" }',
-    ])
+    found = _regions(
+        here,
+        capsys,
+        [
+            "-- targetcurves: disable=TC106, TC116",
+            'a = { input = { 0 }, output = { 0 }, pre_behaviour = "cycle" }',
+            f"b = {BAD}",
+            "-- targetcurves: enable=TC106",
+            f"c = {BAD}",
+            'd = { input = { 0 }, output = { 0 }, pre_behaviour = "cycle" }',
+        ],
+    )
     assert found == ["5 TC106"]
 
 
 def test_unused_unmatched_and_unknown_regions_are_tc901(here, capsys):
-    write(here, {"r.graphics": "\n".join([
-        "-- targetcurves: disable=TC114,TC1O6", f"a = {BAD}", "-- targetcurves: enable=TC115",
-    ]) + "\n"})
+    write(
+        here,
+        {
+            "r.graphics": "\n".join(
+                [
+                    "-- targetcurves: disable=TC114,TC1O6",
+                    f"a = {BAD}",
+                    "-- targetcurves: enable=TC115",
+                ]
+            )
+            + "\n"
+        },
+    )
     run = lint(capsys, "--output-format", "concise", "--no-cache", "r.graphics")
     assert "r.graphics:1:1: TC901 unused `disable` region (unused: `TC114`; unknown: `TC1O6`)" in run.out
     assert "r.graphics:3:1: TC901 `enable` that closes no region (unmatched: `TC115`)" in run.out

@@ -50,7 +50,7 @@ def test_full_shows_the_line_with_a_caret(here, capsys):
     assert blocks[1].splitlines() == [
         "m.curve:3:1: TC111 [*] `pre_behavior` is the other spelling of `pre_behaviour`: write `pre_behaviour`",
         "  |",
-        "3 | pre_behavior = \"constant\"",
+        '3 | pre_behavior = "constant"',
         "  | ^^^^^^^^^^^^ warning: behaviour-spelling",
         "  |",
         "  = help: rename the key to `pre_behaviour`",
@@ -82,12 +82,23 @@ def test_json_is_ruffs_shape(here, capsys):
         "notes": [],
     }
     assert list(items[1]) == [
-        "code", "name", "severity", "message", "url", "filename", "location", "end_location", "fix", "notes"
+        "code",
+        "name",
+        "severity",
+        "message",
+        "url",
+        "filename",
+        "location",
+        "end_location",
+        "fix",
+        "notes",
     ]
     assert items[1]["fix"] == {
         "message": "rename the key to `pre_behaviour`",
         "applicability": "safe",
-        "edits": [{"content": "behaviour", "location": {"row": 3, "column": 5}, "end_location": {"row": 3, "column": 13}}],
+        "edits": [
+            {"content": "behaviour", "location": {"row": 3, "column": 5}, "end_location": {"row": 3, "column": 13}}
+        ],
     }
     assert "Found" not in run.out  # nothing but the array on standard output
 
@@ -113,15 +124,19 @@ def test_sarif_validates_against_the_schema(here, capsys):
     first = next(r for r in results if r["ruleId"] == "TC106")
     assert first["level"] == "error"
     location = first["locations"][0]["physicalLocation"]
-    assert location["artifactLocation"] in ({"uri": "m.curve", "uriBaseId": "%SRCROOT%"},
-                                            {"uri": "sub%20dir/%C3%A9.curve", "uriBaseId": "%SRCROOT%"})
+    assert location["artifactLocation"] in (
+        {"uri": "m.curve", "uriBaseId": "%SRCROOT%"},
+        {"uri": "sub%20dir/%C3%A9.curve", "uriBaseId": "%SRCROOT%"},
+    )
     assert location["region"]["startLine"] == 1 and location["region"]["startColumn"] == 14
     driver = log["runs"][0]["tool"]["driver"]
     assert driver["rules"][first["ruleIndex"]]["id"] == "TC106"
     fixed = next(r for r in results if r["ruleId"] == "TC111")
     replacement = fixed["fixes"][0]["artifactChanges"][0]["replacements"][0]
-    assert replacement == {"deletedRegion": {"startLine": 3, "startColumn": 5, "endLine": 3, "endColumn": 13},
-                           "insertedContent": {"text": "behaviour"}}
+    assert replacement == {
+        "deletedRegion": {"startLine": 3, "startColumn": 5, "endLine": 3, "endColumn": 13},
+        "insertedContent": {"text": "behaviour"},
+    }
     assert log["runs"][0]["invocations"] == [{"executionSuccessful": True}]
 
 
@@ -146,8 +161,10 @@ def test_sarif_marks_an_unreadable_file_as_unsuccessful(here, capsys):
 def test_github_workflow_commands(here, capsys):
     run = lint(capsys, "--output-format", "github", "m.curve")
     lines = run.out.splitlines()
-    assert lines[0] == ("::error file=m.curve,line=1,col=14,endLine=1,endColumn=15,title=TC106::"
-                        "input 2 (0) is less than input 1 (1): inputs must be strictly increasing")
+    assert lines[0] == (
+        "::error file=m.curve,line=1,col=14,endLine=1,endColumn=15,title=TC106::"
+        "input 2 (0) is less than input 1 (1): inputs must be strictly increasing"
+    )
     assert lines[2].startswith("::warning file=m.curve,line=4,col=1,endLine=4,endColumn=7,title=TC113::")
     assert len(lines) == 3
 
@@ -201,5 +218,8 @@ def test_summary_wording():
     assert output.summary([finding("error", safe), finding("warning", unsafe)]) == (
         "Found 1 error, 1 warning (1 fixable with `--fix`, 1 more with `--fix --unsafe-fixes`)."
     )
-    assert output.summary([finding("warning", unsafe)], unsafe=True) == "Found 1 warning (1 fixable with `--fix --unsafe-fixes`)."
+    assert (
+        output.summary([finding("warning", unsafe)], unsafe=True)
+        == "Found 1 warning (1 fixable with `--fix --unsafe-fixes`)."
+    )
     assert output.summary([finding("error")], fixed=3, fixing=True) == "Found 4 problems (3 fixed, 1 remaining)."

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from lint_support import lint, write
 from oracle import need_module
 

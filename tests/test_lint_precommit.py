@@ -23,8 +23,12 @@ from oracle import missing, need_executable, need_module
 ROOT = Path(__file__).resolve().parent.parent
 SKIPPED_NAMES = {".git", ".targetcurves_cache", "__pycache__", ".pytest_cache", ".hypothesis", "build", "dist"}
 OFFLINE_SIGNS = (
-    "Temporary failure in name resolution", "NewConnectionError", "Network is unreachable",
-    "Could not find a version that satisfies", "No matching distribution found", "ConnectTimeoutError",
+    "Temporary failure in name resolution",
+    "NewConnectionError",
+    "Network is unreachable",
+    "Could not find a version that satisfies",
+    "No matching distribution found",
+    "ConnectTimeoutError",
 )
 
 need_executable("git", "pre-commit installs hooks from a git repository")
@@ -60,12 +64,16 @@ def _snapshot(target: Path, env) -> str:
 
 def test_pre_commit_refuses_a_bad_curve_and_accepts_a_good_one(tmp_path):
     env = dict(os.environ)
-    env.update({
-        "PRE_COMMIT_HOME": str(tmp_path / "pre-commit-home"),
-        "GIT_AUTHOR_NAME": "t", "GIT_AUTHOR_EMAIL": "t@example.invalid",
-        "GIT_COMMITTER_NAME": "t", "GIT_COMMITTER_EMAIL": "t@example.invalid",
-        "GIT_CONFIG_NOSYSTEM": "1",
-    })
+    env.update(
+        {
+            "PRE_COMMIT_HOME": str(tmp_path / "pre-commit-home"),
+            "GIT_AUTHOR_NAME": "t",
+            "GIT_AUTHOR_EMAIL": "t@example.invalid",
+            "GIT_COMMITTER_NAME": "t",
+            "GIT_COMMITTER_EMAIL": "t@example.invalid",
+            "GIT_CONFIG_NOSYSTEM": "1",
+        }
+    )
     env.pop("TARGETCURVES_CACHE_DIR", None)
     hooks = tmp_path / "hooks"
     hooks.mkdir()
@@ -85,14 +93,18 @@ def test_pre_commit_refuses_a_bad_curve_and_accepts_a_good_one(tmp_path):
     (work / "vendor").mkdir()
     (work / "vendor" / "theirs.curve").write_text("input = { 2, 1 }\noutput = { 0, 1 }\n")  # excluded: --force-exclude
     _git("add", "-A", cwd=work, env=env)
-    refused = subprocess.run(["git", "commit", "-m", "bad"], cwd=work, env=env, capture_output=True, text=True, timeout=900)
+    refused = subprocess.run(
+        ["git", "commit", "-m", "bad"], cwd=work, env=env, capture_output=True, text=True, timeout=900
+    )
     shown = refused.stdout + refused.stderr
     if refused.returncode != 0 and "bad.curve" not in shown:
-        log = (tmp_path / "pre-commit-home" / "pre-commit.log")
+        log = tmp_path / "pre-commit-home" / "pre-commit.log"
         details = shown + (log.read_text() if log.exists() else "")
         if any(sign in details for sign in OFFLINE_SIGNS):
-            missing("pre-commit could not build the hook environment without the package index: "
-                    + details.strip().splitlines()[-1])
+            missing(
+                "pre-commit could not build the hook environment without the package index: "
+                + details.strip().splitlines()[-1]
+            )
         pytest.fail("pre-commit failed before running the hook:\n" + details)
     assert refused.returncode != 0
     assert "bad.curve:1:14: TC106 input 2 (0) is less than input 1 (1)" in shown
@@ -102,7 +114,9 @@ def test_pre_commit_refuses_a_bad_curve_and_accepts_a_good_one(tmp_path):
     # 2. the curve corrected: the commit goes through
     (work / "bad.curve").write_text("input = { 0, 1 }\noutput = { 0, 1 }\n")
     _git("add", "-A", cwd=work, env=env)
-    accepted = subprocess.run(["git", "commit", "-m", "good"], cwd=work, env=env, capture_output=True, text=True, timeout=300)
+    accepted = subprocess.run(
+        ["git", "commit", "-m", "good"], cwd=work, env=env, capture_output=True, text=True, timeout=300
+    )
     assert accepted.returncode == 0, accepted.stdout + accepted.stderr
     assert "targetcurves lint" in accepted.stderr + accepted.stdout and "Passed" in accepted.stderr + accepted.stdout
 
@@ -110,11 +124,15 @@ def test_pre_commit_refuses_a_bad_curve_and_accepts_a_good_one(tmp_path):
     #    and the fixed file then commits
     (work / "spelt.curve").write_text('input = { 0, 1 }\noutput = { 0, 1 }\npre_behavior = "cycle"\n')
     _git("add", "spelt.curve", cwd=work, env=env)
-    fixed = subprocess.run(["git", "commit", "-m", "spelling"], cwd=work, env=env, capture_output=True, text=True, timeout=300)
+    fixed = subprocess.run(
+        ["git", "commit", "-m", "spelling"], cwd=work, env=env, capture_output=True, text=True, timeout=300
+    )
     assert fixed.returncode != 0
     assert "files were modified by this hook" in fixed.stdout + fixed.stderr
     assert (work / "spelt.curve").read_text().endswith('pre_behaviour = "cycle"\n')
     _git("add", "spelt.curve", cwd=work, env=env)
-    again = subprocess.run(["git", "commit", "-m", "spelling"], cwd=work, env=env, capture_output=True, text=True, timeout=300)
+    again = subprocess.run(
+        ["git", "commit", "-m", "spelling"], cwd=work, env=env, capture_output=True, text=True, timeout=300
+    )
     assert again.returncode == 0, again.stdout + again.stderr
     assert len(_git("rev-list", "--all", cwd=work, env=env).stdout.split()) == 2

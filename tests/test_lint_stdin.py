@@ -23,11 +23,14 @@ class _Stdin:
 def project(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     (tmp_path / ".git").mkdir()
-    write(tmp_path, {
-        "targetcurves.toml": 'include-roots = ["shared"]\nextend-exclude = ["vendor"]\n'
-                             '[per-file-ignores]\n"legacy/*.graphics" = ["TC111"]\n',
-        "shared/bad.curves": BAD_ORDER,
-    })
+    write(
+        tmp_path,
+        {
+            "targetcurves.toml": 'include-roots = ["shared"]\nextend-exclude = ["vendor"]\n'
+            '[per-file-ignores]\n"legacy/*.graphics" = ["TC111"]\n',
+            "shared/bad.curves": BAD_ORDER,
+        },
+    )
     return tmp_path
 
 
@@ -58,19 +61,31 @@ def test_the_full_view_shows_the_text_read_not_the_file_on_disk(project, monkeyp
 
 def test_stdin_filename_applies_per_file_ignores(project, monkeypatch, capsys):
     data = MISSPELT.encode()
-    assert stdin_lint(monkeypatch, capsys, data, "--stdin-filename", "legacy/a.graphics")[:2] == (0, "All checks passed!\n")
-    assert stdin_lint(monkeypatch, capsys, data, "--stdin-filename", "legacy/a.graphics", "-")[:2] == (0, "All checks passed!\n")
-    code, out, _ = stdin_lint(monkeypatch, capsys, data, "--output-format", "concise", "--stdin-filename", "other/a.graphics")
+    assert stdin_lint(monkeypatch, capsys, data, "--stdin-filename", "legacy/a.graphics")[:2] == (
+        0,
+        "All checks passed!\n",
+    )
+    assert stdin_lint(monkeypatch, capsys, data, "--stdin-filename", "legacy/a.graphics", "-")[:2] == (
+        0,
+        "All checks passed!\n",
+    )
+    code, out, _ = stdin_lint(
+        monkeypatch, capsys, data, "--output-format", "concise", "--stdin-filename", "other/a.graphics"
+    )
     assert out.startswith("other/a.graphics:3:1: TC111 ")
 
 
 def test_includes_resolve_beside_the_stdin_filename_then_the_include_roots(project, monkeypatch, capsys):
     write(project, {"assets/beside.curves": MISSPELT})
     data = b'a = { include "beside.curves" }\nb = { include "bad.curves" }\n'
-    code, out, _ = stdin_lint(monkeypatch, capsys, data, "--output-format", "json", "--stdin-filename", "assets/x.graphics")
+    code, out, _ = stdin_lint(
+        monkeypatch, capsys, data, "--output-format", "json", "--stdin-filename", "assets/x.graphics"
+    )
     found = sorted((f["code"], f["filename"]) for f in json.loads(out))
-    assert code == 1 and found == [("TC106", str(project / "shared" / "bad.curves")),
-                                   ("TC111", str(project / "assets" / "beside.curves"))]
+    assert code == 1 and found == [
+        ("TC106", str(project / "shared" / "bad.curves")),
+        ("TC111", str(project / "assets" / "beside.curves")),
+    ]
     # without the name, beside the current folder: `beside.curves` is not there
     code, out, _ = stdin_lint(monkeypatch, capsys, data, "--output-format", "concise", "-")
     assert code == 1 and "-:1:7: TC002 included file `beside.curves` not found" in out
@@ -108,7 +123,9 @@ def test_fix_echoes_text_it_cannot_fix(project, monkeypatch, capsysbinary):
 
 def test_fix_output_file_takes_the_findings(project, monkeypatch, capsysbinary):
     data = (BAD_ORDER + 'pre_behavior = "cycle"\n').encode()
-    code, out, err = stdin_lint(monkeypatch, capsysbinary, data, "--fix", "-o", "report.txt", "--output-format", "concise", "-")
+    code, out, err = stdin_lint(
+        monkeypatch, capsysbinary, data, "--fix", "-o", "report.txt", "--output-format", "concise", "-"
+    )
     assert code == 1 and out == data.replace(b"behavior", b"behaviour") and err == b""
     assert (project / "report.txt").read_text().startswith("-:1:14: TC106 ")
 
@@ -126,15 +143,20 @@ def test_force_exclude_applies_to_the_stdin_filename(project, monkeypatch, capsy
     assert stdin_lint(monkeypatch, capsysbinary, data, "--stdin-filename", "vendor/a.curve")[0] == 1
     code, out, _ = stdin_lint(monkeypatch, capsysbinary, data, "--force-exclude", "--stdin-filename", "vendor/a.curve")
     assert (code, out) == (0, b"All checks passed!\n")
-    code, out, _ = stdin_lint(monkeypatch, capsysbinary, data, "--fix", "--force-exclude", "--stdin-filename", "vendor/a.curve")
+    code, out, _ = stdin_lint(
+        monkeypatch, capsysbinary, data, "--fix", "--force-exclude", "--stdin-filename", "vendor/a.curve"
+    )
     assert (code, out) == (0, data)
 
 
-@pytest.mark.parametrize("args, message", [
-    (["-", "a.curve"], "`-` (standard input) cannot be mixed with other paths"),
-    (["--stdin-filename", "x.curve", "a.curve"], "--stdin-filename names standard input"),
-    (["--plot", "plots", "-"], "--plot cannot draw standard input"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["-", "a.curve"], "`-` (standard input) cannot be mixed with other paths"),
+        (["--stdin-filename", "x.curve", "a.curve"], "--stdin-filename names standard input"),
+        (["--plot", "plots", "-"], "--plot cannot draw standard input"),
+    ],
+)
 def test_usage_errors(project, monkeypatch, capsys, args, message):
     code, _, err = stdin_lint(monkeypatch, capsys, GOOD.encode(), *args)
     assert code == 2 and message in err

@@ -309,9 +309,30 @@ def test_duplicate_keys_in_one_table_are_warnings(project):
     assert not loaded.errors
     notes = [(d.code, d.severity, d.line, d.column, d.message, d.notes) for d in loaded.notes]
     assert notes == [
-        ("TC003", "warning", 2, 14, "key `x` is given twice in one table; the later value wins", ("first given at line 2, column 7",)),
-        ("TC003", "warning", 3, 1, "key `a` is given twice in one table; the later value wins", ("first given at line 1, column 1",)),
-        ("TC003", "warning", 5, 1, "key `[1]` is given twice in one table; the later value wins", ("first given at line 4, column 1",)),
+        (
+            "TC003",
+            "warning",
+            2,
+            14,
+            "key `x` is given twice in one table; the later value wins",
+            ("first given at line 2, column 7",),
+        ),
+        (
+            "TC003",
+            "warning",
+            3,
+            1,
+            "key `a` is given twice in one table; the later value wins",
+            ("first given at line 1, column 1",),
+        ),
+        (
+            "TC003",
+            "warning",
+            5,
+            1,
+            "key `[1]` is given twice in one table; the later value wins",
+            ("first given at line 4, column 1",),
+        ),
     ]
     assert loaded.table.to_python() == {1: 5, "a": 3, "b": {"x": 2}}
 

@@ -4,11 +4,10 @@
 from __future__ import annotations
 
 import pytest
-
 from hypothesis import given
 from hypothesis import strategies as st
-from parse_strategies import shows_grammar_names
 
+from parse_strategies import shows_grammar_names
 from targetcurves import ParseError, Table, loads
 from targetcurves.parser import MAX_DEPTH, numeral_value, parse
 from targetcurves.syntax import Comment, Keyed, NumberTable, Positional
@@ -92,7 +91,13 @@ def test_two_separators_in_a_row(text, position):
 
 @pytest.mark.parametrize(
     "text, position",
-    [(", a = 1", (1, 1)), ("; a = 1", (1, 1)), ("x = {, 1}", (1, 6)), ("x = {\n  ; a = 1 }", (2, 3)), ("x = {,}", (1, 6))],
+    [
+        (", a = 1", (1, 1)),
+        ("; a = 1", (1, 1)),
+        ("x = {, 1}", (1, 6)),
+        ("x = {\n  ; a = 1 }", (2, 3)),
+        ("x = {,}", (1, 6)),
+    ],
 )
 def test_leading_separator(text, position):
     line, column, message = error(text)
@@ -272,7 +277,15 @@ def test_integers_and_floats_stay_distinct():
 
 @pytest.mark.parametrize(
     "numeral",
-    ["0.1", "0.30000000000000004", "1.7976931348623157e308", "4.9406564584124654e-324", "2.2250738585072014e-308", "123456789.12345678", "-0.66666666666666674"],
+    [
+        "0.1",
+        "0.30000000000000004",
+        "1.7976931348623157e308",
+        "4.9406564584124654e-324",
+        "2.2250738585072014e-308",
+        "123456789.12345678",
+        "-0.66666666666666674",
+    ],
 )
 def test_seventeen_significant_digits_are_exact(numeral):
     assert loads(f"a = {numeral}")["a"] == float(numeral)
@@ -378,7 +391,12 @@ def test_every_bad_escape_of_a_string_is_reported():
 
 @pytest.mark.parametrize(
     "text, position",
-    [('a = "abc', (1, 5)), ('a = "abc\nb = 2', (1, 5)), ('x = { "a", "b }', (1, 12)), ('a = "ends with backslash\\"', (1, 5))],
+    [
+        ('a = "abc', (1, 5)),
+        ('a = "abc\nb = 2', (1, 5)),
+        ('x = { "a", "b }', (1, 12)),
+        ('a = "ends with backslash\\"', (1, 5)),
+    ],
 )
 def test_unterminated_string(text, position):
     assert (*position, 'unterminated string: a string must end with `"` on the line it starts') in errors(text)
@@ -452,7 +470,9 @@ def test_columns_count_characters_not_bytes():
 # ---- empty files -----------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("text", ["", "   \n\t\n", "-- only a comment", "--[[ long\ncomment ]]\n", "\ufeff", b"\xef\xbb\xbf"])
+@pytest.mark.parametrize(
+    "text", ["", "   \n\t\n", "-- only a comment", "--[[ long\ncomment ]]\n", "\ufeff", b"\xef\xbb\xbf"]
+)
 def test_empty_file_is_an_empty_table(text):
     table = loads(text)
     assert len(table) == 0 and table.is_array and table.to_python() == []
@@ -462,7 +482,7 @@ def test_empty_file_is_an_empty_table(text):
 
 
 def test_tables_nest_with_keyed_and_positional_entries():
-    text = "t = {\n  1, x = { 2, { y = 3 } }, \"s\", [5] = true, false\n}"
+    text = 't = {\n  1, x = { 2, { y = 3 } }, "s", [5] = true, false\n}'
     assert data(text) == {"t": {1: 1, 2: "s", 3: False, "x": [2, {"y": 3}], 5: True}}
 
 
@@ -496,7 +516,11 @@ def test_very_deep_nesting_is_no_recursion_error():
 
 
 def test_booleans_and_nil():
-    assert data("a = true b = false c = { true, false, nil, 1 }") == {"a": True, "b": False, "c": [True, False, None, 1]}
+    assert data("a = true b = false c = { true, false, nil, 1 }") == {
+        "a": True,
+        "b": False,
+        "c": [True, False, None, 1],
+    }
 
 
 def test_key_equals_nil_removes_the_key():
@@ -520,7 +544,7 @@ def test_later_entry_wins_and_positional_numbering_ignores_bracket_keys():
 
 
 def test_syntax_tree_keeps_entries_as_written():
-    document = parse('a = 1\n2\nb = { 3, 4 }\nc = { x = 1 }')
+    document = parse("a = 1\n2\nb = { 3, 4 }\nc = { x = 1 }")
     kinds = [type(e) for e in document.entries]
     assert kinds == [Keyed, Positional, Keyed, Keyed]
     assert isinstance(document.entries[2].value, NumberTable)
@@ -560,7 +584,11 @@ def test_unclosed_table_is_blamed_on_its_brace_and_says_where_the_file_ends():
     with pytest.raises(ParseError) as caught:
         parse("a = {\n  b = { 1, 2 }\n  c = 3\n")
     [found] = caught.value.diagnostics
-    assert (found.line, found.column, found.message) == (1, 5, "`{` was never closed: add the `}` that closes this table")
+    assert (found.line, found.column, found.message) == (
+        1,
+        5,
+        "`{` was never closed: add the `}` that closes this table",
+    )
     assert found.notes == ("the file ends at line 4, column 1, where 1 table is still open",)
 
 
@@ -612,7 +640,11 @@ def test_the_table_whose_closing_brace_is_removed_is_the_one_blamed(tree, data):
 
 
 def test_include_statement_errors():
-    assert error("include foo") == (1, 9, 'expected the file name after `include` (`include "file.graphics"`), found name `foo`')
+    assert error("include foo") == (
+        1,
+        9,
+        'expected the file name after `include` (`include "file.graphics"`), found name `foo`',
+    )
     assert where("include") == (1, 8)
 
 
@@ -647,15 +679,43 @@ def test_summary_counts_further_errors():
     assert str(caught.value).endswith("(and 2 more)")
 
 
-
-
 @pytest.mark.parametrize(
     "text",
     [
-        "a = ", "= 1", "a b", "{", "}", "[", "]", "[1", "[1]", "[1] 2", '["a"', "a = {", "a = {,", "a = 1,,",
-        "include", "include 3", "include {", "a = include", "x = { [1.5] }", "t = { a = }", "a = ]",
-        ";", "a = 1 ; ; b", "a = { 1 2 = 3 }", "true", "nil = nil", "a = {{1, 2}, {3,}", "a = {{1,2}} }",
-        '"k"', '"k" 1', "[true] = 1", "a = -", "-- x\n{", "a = { b = { c = ",
+        "a = ",
+        "= 1",
+        "a b",
+        "{",
+        "}",
+        "[",
+        "]",
+        "[1",
+        "[1]",
+        "[1] 2",
+        '["a"',
+        "a = {",
+        "a = {,",
+        "a = 1,,",
+        "include",
+        "include 3",
+        "include {",
+        "a = include",
+        "x = { [1.5] }",
+        "t = { a = }",
+        "a = ]",
+        ";",
+        "a = 1 ; ; b",
+        "a = { 1 2 = 3 }",
+        "true",
+        "nil = nil",
+        "a = {{1, 2}, {3,}",
+        "a = {{1,2}} }",
+        '"k"',
+        '"k" 1',
+        "[true] = 1",
+        "a = -",
+        "-- x\n{",
+        "a = { b = { c = ",
     ],
 )
 def test_messages_never_show_grammar_names(text):

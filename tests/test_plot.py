@@ -65,7 +65,9 @@ def only_axes(fig):
 
 CURVES = {
     "bezier": Curve(**ELEVATOR, pre="gradient", post="oscillate"),
-    "step": Curve([0, 0.45, 0.5, 1], [0, 1, 0, 0], interpolation=["step", "linear", "step", "step"], pre="cycle", post="cycle"),
+    "step": Curve(
+        [0, 0.45, 0.5, 1], [0, 1, 0, 0], interpolation=["step", "linear", "step", "step"], pre="cycle", post="cycle"
+    ),
     "relative": Curve([0, 0.1], [0, 360], pre="cycle_relative", post="cycle_relative"),
     "vector": Curve([0, 2, 3], [[0, 0, 1], [0.5, 0.4, 0.7], [1, -1, 0]], pre="oscillate", post="cycle"),
     "regressive": Curve(**REGRESSIVE),
@@ -180,7 +182,8 @@ def test_handles_run_from_the_knot_to_the_handle_position():
 
 def test_handles_of_each_dimension_use_their_own_pair():
     curve = Curve(
-        [0, 1], [[0, 10], [1, 20]],
+        [0, 1],
+        [[0, 10], [1, 20]],
         in_tangent=[[0, 0, 0, 10], [0.7, 0.9, 0.6, 25]],
         out_tangent=[[0.25, 0.1, 0.3, 5], [1, 1, 1, 20]],
         interpolation="bezier",
@@ -498,7 +501,9 @@ def test_cli_unknown_curve_suggests_and_lists(example, capsys):
 
 def test_cli_ambiguous_short_name(tmp_path, capsys):
     path = tmp_path / "two.graphics"
-    path.write_text("a = { size = { input = { 0, 1 }, output = { 0, 1 } } }\nb = { size = { input = { 0, 1 }, output = { 1, 0 } } }\n")
+    path.write_text(
+        "a = { size = { input = { 0, 1 }, output = { 0, 1 } } }\nb = { size = { input = { 0, 1 }, output = { 1, 0 } } }\n"
+    )
     assert run_cli(path, "--curve", "size") == 2
     assert "a.size, b.size" in capsys.readouterr().err
 
@@ -515,7 +520,9 @@ def test_cli_many_curves_need_a_choice(tmp_path, capsys, no_display):
 
 def test_cli_skips_curves_that_cannot_be_evaluated(tmp_path, capsys):
     path = tmp_path / "mixed.graphics"
-    path.write_text("good = { input = { 0, 1 }, output = { 0, 1 } }\nbad = { input = { 0, 2, 1 }, output = { 0, 1, 2 } }\n")
+    path.write_text(
+        "good = { input = { 0, 1 }, output = { 0, 1 } }\nbad = { input = { 0, 2, 1 }, output = { 0, 1, 2 } }\n"
+    )
     out = tmp_path / "mixed.png"
     assert run_cli(path, "-o", out) == 1
     err = capsys.readouterr().err

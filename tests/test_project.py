@@ -58,9 +58,7 @@ def _modules_after(argv: list[str]) -> set[str]:
         "sys.stdout.flush()\n"
         "print('\\n@@' + json.dumps(sorted(sys.modules)))\n"
     )
-    result = subprocess.run(
-        [sys.executable, "-c", script], capture_output=True, text=True, cwd=ROOT, timeout=120
-    )
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, cwd=ROOT, timeout=120)
     marker = result.stdout.rsplit("@@", 1)
     assert len(marker) == 2, result.stderr
     return set(json.loads(marker[1]))

@@ -135,7 +135,13 @@ def test_position_inside_a_large_numeric_table():
     xs = list(range(10_000))
     xs[7776] = 5  # input 7777 is out of order
     lines = [", ".join(str(x) for x in xs[i : i + 50]) for i in range(0, len(xs), 50)]
-    text = "curve = {\n  input = {\n" + ",\n".join("    " + line for line in lines) + "\n  }\n  output = { " + ", ".join("0" for _ in xs) + " }\n}\n"
+    text = (
+        "curve = {\n  input = {\n"
+        + ",\n".join("    " + line for line in lines)
+        + "\n  }\n  output = { "
+        + ", ".join("0" for _ in xs)
+        + " }\n}\n"
+    )
     found = lint(text)
     assert codes(found) == ["TC106"]
     offset = text.index("7775, 5, 7777") + len("7775, ")
@@ -149,9 +155,19 @@ def test_position_inside_a_large_numeric_table():
     "text, code, at, words",
     [
         ("c = { input = { 0, 1, 1, 2 } output = { 0, 1, 2, 3 } }", "TC106", (1, 23), "input 3 (1) equals input 2"),
-        ("c = { input = { 0, nil, 2 } output = { 0, 1, 2 } }", "TC109", (1, 20), "input 2 is nil"),  # not an order problem
+        (
+            "c = { input = { 0, nil, 2 } output = { 0, 1, 2 } }",
+            "TC109",
+            (1, 20),
+            "input 2 is nil",
+        ),  # not an order problem
         ("c = { input = { 0, 1, x = 2 } output = { 0, 1 } }", "TC109", (1, 23), "has the key `x`"),
-        ("c = { input = { 0, 1, 2 } output = { 0, { 1 }, 2 } }", "TC105", (1, 41), "is a table, but the other outputs are numbers"),
+        (
+            "c = { input = { 0, 1, 2 } output = { 0, { 1 }, 2 } }",
+            "TC105",
+            (1, 41),
+            "is a table, but the other outputs are numbers",
+        ),
         (
             "c = {\n  input = { 0, 1, 2, 3 }\n  output = { {0, 0, 0}, {1, 1, 1}, {2, 2}, {3, 3, 3} }\n}\n",
             "TC105",
@@ -183,7 +199,7 @@ def test_no_cascade_from_a_wrong_type():
 
 def test_tangents_for_the_wrong_dimension_are_reported_once_per_table():
     text = (
-        "c = {\n  input = { 0, 1 }\n  output = { {0, 0, 0}, {1, 1, 1} }\n  interpolation = \"bezier\"\n"
+        'c = {\n  input = { 0, 1 }\n  output = { {0, 0, 0}, {1, 1, 1} }\n  interpolation = "bezier"\n'
         "  in_tangent = { {0, 0}, {0.7, 1} }\n  out_tangent = { {0.3, 0}, {1, 1} }\n}\n"
     )
     found = lint(text)
@@ -213,9 +229,9 @@ def test_the_last_points_bezier_needs_no_tangents():
 
 def test_a_single_point_bezier_curve_from_the_wiki_keeps_its_tangents():
     text = (
-        "curve_0 =\n{\npre_behaviour = \"cycle\"\npost_behaviour = \"cycle\"\ninput = { 0.58333301544189453 }\n"
+        'curve_0 =\n{\npre_behaviour = "cycle"\npost_behaviour = "cycle"\ninput = { 0.58333301544189453 }\n'
         "output = { 0 }\nin_tangent =\n{\n{ 0.58333301544189453, 0 }\n}\nout_tangent =\n{\n{ 0.58333301544189453, 0 }\n}\n"
-        "interpolation = \"bezier\"\n}\n"
+        'interpolation = "bezier"\n}\n'
     )
     found = lint(text)
     assert codes(found) == ["TC116", "TC116"]  # cycling one point does nothing; nothing else
@@ -228,7 +244,7 @@ def test_missing_keys_and_empty_input():
 
 
 def test_a_positional_value_in_a_curve_is_an_unknown_key():
-    found = lint("c = { input = { 0 } output = { 0 }, 5, [\"Input\"] = 1 }")
+    found = lint('c = { input = { 0 } output = { 0 }, 5, ["Input"] = 1 }')
     assert codes(found) == ["TC113", "TC113"]
     assert "no positional entries" in found[0].message
 
@@ -236,7 +252,7 @@ def test_a_positional_value_in_a_curve_is_an_unknown_key():
 def test_unknown_key_suggests_only_keys_the_curve_lacks():
     found = lint("c = { input = { 0, 1 } output = { 0, 1 } outptu = { 1 } }")
     assert "did you mean" not in found[0].message
-    found = lint("c = { input = { 0, 1 } output = { 0, 1 } post_behavoir = \"cycle\" }")
+    found = lint('c = { input = { 0, 1 } output = { 0, 1 } post_behavoir = "cycle" }')
     assert "did you mean `post_behaviour`" in found[0].message
 
 
@@ -252,7 +268,9 @@ def test_curve_findings_carry_the_curve_path():
 
 
 def test_include_errors_skip_the_curve_that_holds_them(tmp_path):
-    (tmp_path / "a.graphics").write_text('c = { include "points.inc" output = { 0, 1 } }\nd = { input = { 1, 0 } output = { 0, 1 } }\n')
+    (tmp_path / "a.graphics").write_text(
+        'c = { include "points.inc" output = { 0, 1 } }\nd = { input = { 1, 0 } output = { 0, 1 } }\n'
+    )
     found = check(Loader().load(tmp_path / "a.graphics"))
     assert codes(found) == ["TC002", "TC106"]  # no missing-key for `c`: its include failed
 
@@ -291,7 +309,13 @@ def changed_paths(before: Table, after: Table, prefix=()) -> list[tuple]:
 
 @pytest.mark.parametrize(
     "value, written",
-    [("cycel", "cycle"), ("Oscillate", "oscillate"), ("cycle-relative", "cycle_relative"), ("osc", "oscillate"), ("constnat", "constant")],
+    [
+        ("cycel", "cycle"),
+        ("Oscillate", "oscillate"),
+        ("cycle-relative", "cycle_relative"),
+        ("osc", "oscillate"),
+        ("constnat", "constant"),
+    ],
 )
 def test_unknown_behaviour_fix_where_certain(value, written):
     text = f'c = {{\n  input = {{ 0, 1 }}\n  output = {{ 0, 1 }}\n  pre_behaviour = "{value}" -- kept\n}}\n'
@@ -337,7 +361,10 @@ def test_regressive_tangent_fix_writes_what_evaluation_uses():
     found = lint(text)
     new = fixed(text, found)
     # the handles' inputs move; their outputs stay, as the handles there are level
-    assert sorted(changed_paths(model(text), model(new))) == [("curve", "in_tangent", 2, 1), ("curve", "out_tangent", 1, 1)]
+    assert sorted(changed_paths(model(text), model(new))) == [
+        ("curve", "in_tangent", 2, 1),
+        ("curve", "out_tangent", 1, 1),
+    ]
     assert lint(new) == []
     from targetcurves.curvereader import curve_from_table
 
@@ -349,7 +376,7 @@ def test_regressive_tangent_fix_writes_what_evaluation_uses():
 
 def test_backwards_handle_collapses_onto_its_point_as_written():
     text = (
-        "c = {\n  input = { 0, 2.50 }\n  output = { { 0, 1 }, { 1, 3e0 } }\n  interpolation = \"bezier\"\n"
+        'c = {\n  input = { 0, 2.50 }\n  output = { { 0, 1 }, { 1, 3e0 } }\n  interpolation = "bezier"\n'
         "  in_tangent = { { 0, 0, 0, 1 }, { 1.5, 1, 3, 3 } }\n  out_tangent = { { 1, 0, 1, 1 }, { 3, 1, 3, 3 } }\n}\n"
     )
     found = lint(text)
@@ -365,9 +392,15 @@ def test_regression_fix_agrees_with_the_numeric_curve():
     from targetcurves.curve import Curve
     from targetcurves.rules.regression import correct_segment
 
-    cases = [((0, 0), (1.5, 0.2), (0.5, 1), (1, 1)), ((0, 0), (0, 0), (-1, 2), (1, 1)), ((0, 0), (-0.5, 1), (0.9, 1), (1, 1))]
+    cases = [
+        ((0, 0), (1.5, 0.2), (0.5, 1), (1, 1)),
+        ((0, 0), (0, 0), (-1, 2), (1, 1)),
+        ((0, 0), (-0.5, 1), (0.9, 1), (1, 1)),
+    ]
     for start, out_handle, in_handle, end in cases:
-        curve = Curve([start[0], end[0]], [start[1], end[1]], [[*start], [*in_handle]], [[*out_handle], [*end]], "bezier")
+        curve = Curve(
+            [start[0], end[0]], [start[1], end[1]], [[*start], [*in_handle]], [[*out_handle], [*end]], "bezier"
+        )
         corrected_in, corrected_out = curve.corrected_handles()
         c = correct_segment(start, out_handle, in_handle, end)
         assert c is not None
@@ -402,11 +435,15 @@ _leaf = st.one_of(
     st.booleans(),
     st.integers(-(2**63), 2**63 - 1),
     st.floats(allow_nan=False, allow_infinity=False),
-    st.sampled_from(["step", "linear", "bezier", "cycle", "gradient", "constant", "oscillate", "cycle_relative", "x", ""]),
+    st.sampled_from(
+        ["step", "linear", "bezier", "cycle", "gradient", "constant", "oscillate", "cycle_relative", "x", ""]
+    ),
 )
 _any = st.recursive(
     _leaf,
-    lambda inner: st.one_of(st.lists(inner, max_size=5), st.dictionaries(st.sampled_from(["a", "input", 1, 3]), inner, max_size=3)),
+    lambda inner: st.one_of(
+        st.lists(inner, max_size=5), st.dictionaries(st.sampled_from(["a", "input", 1, 3]), inner, max_size=3)
+    ),
     max_leaves=20,
 )
 _numbers = st.lists(st.one_of(st.integers(-5, 5), st.floats(-5, 5, allow_nan=False)), min_size=0, max_size=6)
@@ -416,7 +453,11 @@ _curve_keys = {
     "output": st.one_of(_numbers, _rows, _any),
     "in_tangent": st.one_of(_rows, _any),
     "out_tangent": st.one_of(_rows, _any),
-    "interpolation": st.one_of(st.sampled_from(["step", "linear", "bezier", "bez"]), st.lists(st.sampled_from(["step", "linear", "bezier", 1]), max_size=6), _any),
+    "interpolation": st.one_of(
+        st.sampled_from(["step", "linear", "bezier", "bez"]),
+        st.lists(st.sampled_from(["step", "linear", "bezier", 1]), max_size=6),
+        _any,
+    ),
     "pre_behaviour": _any,
     "post_behavior": _any,
     "inptu": _any,
@@ -436,7 +477,9 @@ def _lua(value) -> str:
         return json.dumps(value)
     if isinstance(value, list):
         return "{ " + ", ".join(_lua(v) for v in value) + " }"
-    return "{ " + ", ".join(f"[{json.dumps(k) if isinstance(k, str) else k}] = {_lua(v)}" for k, v in value.items()) + " }"
+    return (
+        "{ " + ", ".join(f"[{json.dumps(k) if isinstance(k, str) else k}] = {_lua(v)}" for k, v in value.items()) + " }"
+    )
 
 
 @given(_curves)
@@ -540,7 +583,13 @@ def bezier_curve_text(draw):
         in_rows.append([c for d in range(dimension) for c in (x - draw(reach) * width_before, draw(value))])
         out_rows.append([c for d in range(dimension) for c in (x + draw(reach) * width_after, draw(value))])
     output = [y[0] for y in ys] if dimension == 1 and draw(st.booleans()) else ys
-    return "c = " + _lua({"input": xs, "output": output, "interpolation": "bezier", "in_tangent": in_rows, "out_tangent": out_rows}) + "\n"
+    return (
+        "c = "
+        + _lua(
+            {"input": xs, "output": output, "interpolation": "bezier", "in_tangent": in_rows, "out_tangent": out_rows}
+        )
+        + "\n"
+    )
 
 
 @given(bezier_curve_text())
@@ -567,7 +616,7 @@ def test_regressive_tangent_fixes_change_nothing_that_is_evaluated(text):
 
 def test_no_fix_where_keep_ratio_flips_a_nearly_zero_handle():
     text = (
-        "c = { input = { 3, 4 } output = { 0, 1 } interpolation = \"bezier\"\n"
+        'c = { input = { 3, 4 } output = { 0, 1 } interpolation = "bezier"\n'
         "  in_tangent = { { 3, 0 }, { 3.999999, 0 } } out_tangent = { { 5, 0 }, { 4, 1 } } }\n"
     )
     found = lint(text)

@@ -17,6 +17,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
+
 from oracle import need_module
 
 need_module("pygls", "the language server")

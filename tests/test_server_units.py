@@ -9,6 +9,7 @@ import xml.etree.ElementTree as ET
 
 from hypothesis import given, settings
 from hypothesis import strategies as st
+
 from oracle import need_module
 
 need_module("lsprotocol", "the language server's types")

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from oracle import missing, need_module
 
+from oracle import missing, need_module
 from targetcurves.cli import main
 from targetcurves.converter import ConversionError, Options, get_converter
 from targetcurves.curvereader import find_curve_tables, format_path, read_curve

@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from convert_strategies import curve_tables, sample_points
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from oracle import need_module
 
+from convert_strategies import curve_tables, sample_points
+from oracle import need_module
 from targetcurves.cli import main
 from targetcurves.converter import Options, get_converter
 from targetcurves.curvereader import find_curve_tables, read_curve

@@ -6,11 +6,11 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from convert_strategies import documents
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from oracle import need_module
 
+from convert_strategies import documents
+from oracle import need_module
 from targetcurves.converter import Options, get_converter
 from targetcurves.loader import load, loads
 from targetcurves.model import Table

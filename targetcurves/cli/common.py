@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import sys
-from collections.abc import Iterable
 import time
-
+from collections.abc import Iterable
 
 from ..diagnostics import Diagnostic
 

@@ -50,10 +50,25 @@ def configure(parser: argparse.ArgumentParser) -> None:
     converters = _converters()
     readers = [c.name for c in converters if c.can_read()]
     writers = [c.name for c in converters if c.can_write()]
-    parser.add_argument("inputs", nargs="+", metavar="IN", help="files or folders to convert (`-` for standard input, with --from)")
-    parser.add_argument("--to", choices=writers, metavar="FORMAT", help=f"output format: {', '.join(writers)} (default: from the name of OUT)")
-    parser.add_argument("--from", dest="from_format", choices=readers, metavar="FORMAT", help=f"input format: {', '.join(readers)} (default: from each input's name)")
-    parser.add_argument("-o", "--output", metavar="OUT", help="output file, or folder for several inputs (default: standard output)")
+    parser.add_argument(
+        "inputs", nargs="+", metavar="IN", help="files or folders to convert (`-` for standard input, with --from)"
+    )
+    parser.add_argument(
+        "--to",
+        choices=writers,
+        metavar="FORMAT",
+        help=f"output format: {', '.join(writers)} (default: from the name of OUT)",
+    )
+    parser.add_argument(
+        "--from",
+        dest="from_format",
+        choices=readers,
+        metavar="FORMAT",
+        help=f"input format: {', '.join(readers)} (default: from each input's name)",
+    )
+    parser.add_argument(
+        "-o", "--output", metavar="OUT", help="output file, or folder for several inputs (default: standard output)"
+    )
     parser.add_argument("--force", action="store_true", help="overwrite outputs that exist")
     # each option once, in a group named after the formats that declare it ("usda, usdc options")
     declared: dict[str, tuple[Option, list[str]]] = {}
@@ -70,9 +85,25 @@ def configure(parser: argparse.ArgumentParser) -> None:
         if option.flag:
             group.add_argument(flag, dest=option.name, action="store_true", help=option.help)
         elif option.repeat:
-            group.add_argument(flag, dest=option.name, action="append", default=[], type=_checked(option.type), metavar=option.metavar, help=option.help)
+            group.add_argument(
+                flag,
+                dest=option.name,
+                action="append",
+                default=[],
+                type=_checked(option.type),
+                metavar=option.metavar,
+                help=option.help,
+            )
         else:
-            group.add_argument(flag, dest=option.name, type=_checked(option.type), nargs=option.nargs, metavar=option.metavar, default=option.default, help=option.help)
+            group.add_argument(
+                flag,
+                dest=option.name,
+                type=_checked(option.type),
+                nargs=option.nargs,
+                metavar=option.metavar,
+                default=option.default,
+                help=option.help,
+            )
 
 
 @dataclass

@@ -44,7 +44,11 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 def add_include_root(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
-        "--include-root", action="append", default=[], metavar="DIR", help="a folder to resolve includes against (repeatable)"
+        "--include-root",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="a folder to resolve includes against (repeatable)",
     )
 
 
@@ -185,7 +189,10 @@ def _count(value: int | None) -> str:
 def print_table(rows: Sequence[Sequence[str]], right_aligned: Container[int] = frozenset()) -> None:
     widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
     for row in rows:
-        cells = [cell.rjust(w) if i in right_aligned else cell.ljust(w) for i, (cell, w) in enumerate(zip(row, widths, strict=True))]
+        cells = [
+            cell.rjust(w) if i in right_aligned else cell.ljust(w)
+            for i, (cell, w) in enumerate(zip(row, widths, strict=True))
+        ]
         print("  ".join(cells).rstrip())
 
 
@@ -195,9 +202,9 @@ def _json_entry(record: CurveRecord, lacking: Diagnostic | None = None) -> dict[
         "curve": record.path,
         "points": record.point_count,
         "dimension": record.dimension,
-        "interpolation": record.interpolation if isinstance(record.interpolation, str) else [
-            m if isinstance(m, str) else None for m in record.interpolation
-        ],
+        "interpolation": record.interpolation
+        if isinstance(record.interpolation, str)
+        else [m if isinstance(m, str) else None for m in record.interpolation],
         "pre": record.pre,
         "post": record.post,
         "usable": record.usable and lacking is None,

@@ -36,12 +36,18 @@ _NEGATIVE_NUMBER = re.compile(r"^-(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+
 def configure(parser: argparse.ArgumentParser) -> None:
     parser._negative_number_matcher = _NEGATIVE_NUMBER  # a private hook, stable since argparse began
     parser.add_argument("input", metavar="FILE", help="a Targetware file")
-    parser.add_argument("--curve", metavar="NAME", help="the curve's dotted path (`targetcurves curves FILE` lists them)")
+    parser.add_argument(
+        "--curve", metavar="NAME", help="the curve's dotted path (`targetcurves curves FILE` lists them)"
+    )
     where = parser.add_mutually_exclusive_group(required=True)
     where.add_argument("--at", nargs="+", type=float, metavar="X", help="inputs to evaluate at")
     where.add_argument("--range", nargs=2, type=float, metavar=("A", "B"), help="evenly spaced inputs from A to B")
-    parser.add_argument("--samples", type=int, default=11, metavar="N", help="number of inputs with --range (default: 11)")
-    parser.add_argument("--format", choices=("table", "json", "csv"), default="table", help="output format (default: table)")
+    parser.add_argument(
+        "--samples", type=int, default=11, metavar="N", help="number of inputs with --range (default: 11)"
+    )
+    parser.add_argument(
+        "--format", choices=("table", "json", "csv"), default="table", help="output format (default: table)"
+    )
     add_include_root(parser)
 
 

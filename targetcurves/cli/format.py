@@ -32,13 +32,20 @@ _PARALLEL_BYTES = 1_000_000
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("paths", nargs="*", metavar="PATH",
-                        help="files or folders to format (default: the current folder); - for standard input")
+    parser.add_argument(
+        "paths",
+        nargs="*",
+        metavar="PATH",
+        help="files or folders to format (default: the current folder); - for standard input",
+    )
     add = parser.add_argument
     add("--check", action="store_true", help="write nothing; exit 1 if a file would be reformatted")
     add("--diff", action="store_true", help="write nothing; print a unified diff of the changes, exit 1 if any")
-    add("--stdin-filename", metavar="NAME",
-        help="the name of the file read from standard input (for messages and configuration)")
+    add(
+        "--stdin-filename",
+        metavar="NAME",
+        help="the name of the file read from standard input (for messages and configuration)",
+    )
     add("--line-length", type=int, metavar="N", help="the line length (default 100, or the configuration's)")
     add("--indent", metavar="INDENT", help='one level of indentation: "tab" or a number of spaces (default "tab")')
     add("--config", metavar="PATH", help="use this configuration file for every file")
@@ -164,9 +171,7 @@ def _format_bytes(data: bytes, display: str, options: FormatOptions, want_diff: 
 def _unified_diff(before: str, after: str, name: str) -> str:
     import difflib
 
-    lines = difflib.unified_diff(
-        before.splitlines(keepends=True), after.splitlines(keepends=True), name, name
-    )
+    lines = difflib.unified_diff(before.splitlines(keepends=True), after.splitlines(keepends=True), name, name)
     out = []
     for line in lines:
         out.append(line)

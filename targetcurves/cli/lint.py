@@ -23,61 +23,126 @@ def _codes(text: str) -> list[str]:
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("paths", nargs="*", metavar="PATH",
-                        help="files and folders to lint (default: the current folder); - for standard input")
-    parser.add_argument("--stdin-filename", metavar="PATH",
-                        help="lint standard input as the file PATH: findings name it, its configuration applies")
+    parser.add_argument(
+        "paths",
+        nargs="*",
+        metavar="PATH",
+        help="files and folders to lint (default: the current folder); - for standard input",
+    )
+    parser.add_argument(
+        "--stdin-filename",
+        metavar="PATH",
+        help="lint standard input as the file PATH: findings name it, its configuration applies",
+    )
 
     output = parser.add_argument_group("output")
-    output.add_argument("--output-format", choices=FORMATS, default=None,
-                        help="how findings are shown (default: full, or `output-format` of the configuration)")
-    output.add_argument("-o", "--output-file", metavar="FILE", help="write the findings to FILE instead of standard output")
-    output.add_argument("--statistics", action="store_true", help="show the number of findings per rule instead of the findings")
+    output.add_argument(
+        "--output-format",
+        choices=FORMATS,
+        default=None,
+        help="how findings are shown (default: full, or `output-format` of the configuration)",
+    )
+    output.add_argument(
+        "-o", "--output-file", metavar="FILE", help="write the findings to FILE instead of standard output"
+    )
+    output.add_argument(
+        "--statistics", action="store_true", help="show the number of findings per rule instead of the findings"
+    )
     output.add_argument("-q", "--quiet", action="store_true", help="show the findings, nothing else (no summary)")
     output.add_argument("-s", "--silent", action="store_true", help="show nothing; only the exit status speaks")
     output.add_argument("--show-files", action="store_true", help="list the files that would be linted, and stop")
-    output.add_argument("--show-settings", action="store_true",
-                        help="show the settings that apply to the first file (where each comes from), and stop")
-    output.add_argument("--color", choices=("auto", "always", "never"), default="auto",
-                        help="colour the text formats: auto (a terminal, unless NO_COLOR; FORCE_COLOR forces), always, never")
-    output.add_argument("--plot", metavar="DIR", help="write a plot of each curve with findings into DIR (needs the plot extra)")
+    output.add_argument(
+        "--show-settings",
+        action="store_true",
+        help="show the settings that apply to the first file (where each comes from), and stop",
+    )
+    output.add_argument(
+        "--color",
+        choices=("auto", "always", "never"),
+        default="auto",
+        help="colour the text formats: auto (a terminal, unless NO_COLOR; FORCE_COLOR forces), always, never",
+    )
+    output.add_argument(
+        "--plot", metavar="DIR", help="write a plot of each curve with findings into DIR (needs the plot extra)"
+    )
 
     fixing = parser.add_argument_group("fixes")
     fixing.add_argument("--fix", action="store_true", help="apply the safe fixes, then report what remains")
     fixing.add_argument("--unsafe-fixes", action="store_true", help="with --fix or --diff, apply the unsafe fixes too")
-    fixing.add_argument("--diff", action="store_true",
-                        help="show the fixes as a unified diff, change no file (exit 1 if there is a fix to make)")
-    fixing.add_argument("--add-noqa", action="store_true",
-                        help="add a `-- noqa: CODE` comment for every current finding (a baseline), and report how many")
-    fixing.add_argument("--exit-non-zero-on-fix", action="store_true", help="exit 1 when --fix changed a file, even if nothing remains")
+    fixing.add_argument(
+        "--diff",
+        action="store_true",
+        help="show the fixes as a unified diff, change no file (exit 1 if there is a fix to make)",
+    )
+    fixing.add_argument(
+        "--add-noqa",
+        action="store_true",
+        help="add a `-- noqa: CODE` comment for every current finding (a baseline), and report how many",
+    )
+    fixing.add_argument(
+        "--exit-non-zero-on-fix", action="store_true", help="exit 1 when --fix changed a file, even if nothing remains"
+    )
 
     status = parser.add_argument_group("exit status")
     status.add_argument("--exit-zero", action="store_true", help="exit 0 even with findings (2 still means trouble)")
-    status.add_argument("--max-warnings", type=int, metavar="N", help="exit 1 when there are more than N warnings (as ESLint)")
+    status.add_argument(
+        "--max-warnings", type=int, metavar="N", help="exit 1 when there are more than N warnings (as ESLint)"
+    )
 
     config = parser.add_argument_group("configuration")
-    config.add_argument("--config", action="append", metavar="PATH|KEY=VALUE",
-                        help="a configuration file for every file, or one setting as TOML (`select = [\"TC1\"]`) "
-                             "over the configuration (repeatable)")
+    config.add_argument(
+        "--config",
+        action="append",
+        metavar="PATH|KEY=VALUE",
+        help='a configuration file for every file, or one setting as TOML (`select = ["TC1"]`) '
+        "over the configuration (repeatable)",
+    )
     config.add_argument("--isolated", action="store_true", help="read no configuration file")
-    config.add_argument("--select", action="append", type=_codes, metavar="CODES",
-                        help="the rules to enable, replacing the configuration's (codes, names, prefixes, ALL; comma-separated)")
+    config.add_argument(
+        "--select",
+        action="append",
+        type=_codes,
+        metavar="CODES",
+        help="the rules to enable, replacing the configuration's (codes, names, prefixes, ALL; comma-separated)",
+    )
     config.add_argument("--extend-select", action="append", type=_codes, metavar="CODES", help="more rules to enable")
     config.add_argument("--ignore", action="append", type=_codes, metavar="CODES", help="rules to disable")
-    config.add_argument("--exclude", action="append", metavar="GLOB", help="exclude these files and folders, replacing the configuration's")
+    config.add_argument(
+        "--exclude",
+        action="append",
+        metavar="GLOB",
+        help="exclude these files and folders, replacing the configuration's",
+    )
     config.add_argument("--extend-exclude", action="append", metavar="GLOB", help="exclude these too")
-    config.add_argument("--include-root", action="append", metavar="DIR", help="a folder to resolve includes against (repeatable)")
-    config.add_argument("--force-exclude", action=argparse.BooleanOptionalAction, default=None,
-                        help="apply the excludes to files named on the command line too (pre-commit passes this)")
-    config.add_argument("--respect-gitignore", action=argparse.BooleanOptionalAction, default=None,
-                        help="skip files that .gitignore ignores when searching folders (default: yes)")
+    config.add_argument(
+        "--include-root", action="append", metavar="DIR", help="a folder to resolve includes against (repeatable)"
+    )
+    config.add_argument(
+        "--force-exclude",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="apply the excludes to files named on the command line too (pre-commit passes this)",
+    )
+    config.add_argument(
+        "--respect-gitignore",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="skip files that .gitignore ignores when searching folders (default: yes)",
+    )
 
     run = parser.add_argument_group("running")
-    run.add_argument("-j", "--jobs", type=int, metavar="N",
-                     help="lint with N processes (default: one per core; never more than the files or cores)")
+    run.add_argument(
+        "-j",
+        "--jobs",
+        type=int,
+        metavar="N",
+        help="lint with N processes (default: one per core; never more than the files or cores)",
+    )
     run.add_argument("--watch", action="store_true", help="lint again whenever a file changes (needs the watch extra)")
     run.add_argument("--no-cache", action="store_true", help="neither read nor write the cache")
-    run.add_argument("--cache-dir", metavar="DIR", help="where the cache lives (default: .targetcurves_cache at the project root)")
+    run.add_argument(
+        "--cache-dir", metavar="DIR", help="where the cache lives (default: .targetcurves_cache at the project root)"
+    )
 
 
 def _flatten(groups) -> list[str] | None:
@@ -230,7 +295,9 @@ def _run_once(args) -> int:
         stream = (
             open(args.output_file, "w", encoding="utf-8")  # noqa: SIM115
             if args.output_file
-            else sys.stderr if fixing_stdin else sys.stdout
+            else sys.stderr
+            if fixing_stdin
+            else sys.stdout
         )
     except OSError as error:
         raise UsageError(f"cannot write {args.output_file}: {error.strerror or error}") from None
@@ -284,6 +351,8 @@ def _add_noqa(report, args) -> int:
         where = f" to {files} file{'s' if files != 1 else ''}" if added else ""
         print(f"Added {added} noqa directive{'s' if added != 1 else ''}{where}.", file=sys.stderr)
     return EXIT_ERROR if report.internal_errors or report.unreadable or baseline.failed else EXIT_OK
+
+
 def _needs_fixes(args, fmt: str | None) -> bool:
     """Whether the findings must carry their fixes: for --fix and --diff, the formats that show
     fixes (full's `[*]` and help, json, sarif, rdjson), --statistics, and the summary line's
@@ -322,8 +391,10 @@ def _write(report, fmt: str, stream, args, output) -> None:
             sys.stderr.write(output.render_concise(problems))
         if not (args.quiet or args.silent):
             would = sum(r.fixed for r in report.results)
-            print(f"Would fix {would} problem{'s' if would != 1 else ''}." if would else "No fixes available.",
-                  file=sys.stderr)
+            print(
+                f"Would fix {would} problem{'s' if would != 1 else ''}." if would else "No fixes available.",
+                file=sys.stderr,
+            )
         return
     if args.silent:
         return
@@ -332,8 +403,16 @@ def _write(report, fmt: str, stream, args, output) -> None:
         stream.write(output.render_statistics(findings, "json" if fmt == "json" else "text", unsafe=unsafe))
     else:
         successful = not (report.internal_errors or report.unreadable)
-        output.write(findings, fmt, stream, unsafe=unsafe, color=_colour(stream, args.color),
-                     successful=successful, sources=report.sources, docs_url=report.resolver.root.docs_url)
+        output.write(
+            findings,
+            fmt,
+            stream,
+            unsafe=unsafe,
+            color=_colour(stream, args.color),
+            successful=successful,
+            sources=report.sources,
+            docs_url=report.resolver.root.docs_url,
+        )
     if text_format and not args.quiet:
         stream.write(output.summary(findings, fixed=report.fixed, fixing=args.fix, unsafe=unsafe) + "\n")
 
@@ -373,4 +452,6 @@ def _plot(report, out_dir: str) -> None:
     for message in messages:
         print(f"targetcurves: {message}", file=sys.stderr)
     if written:
-        print(f"targetcurves: wrote {len(written)} plot{'s' if len(written) != 1 else ''} to {out_dir}", file=sys.stderr)
+        print(
+            f"targetcurves: wrote {len(written)} plot{'s' if len(written) != 1 else ''} to {out_dir}", file=sys.stderr
+        )

@@ -31,25 +31,42 @@ def configure(parser) -> None:
     parser.add_argument("input", metavar="FILE", help="the file whose curves to draw")
     which = parser.add_mutually_exclusive_group()
     which.add_argument(
-        "--curve", action="append", default=[], metavar="NAME",
+        "--curve",
+        action="append",
+        default=[],
+        metavar="NAME",
         help="a curve by its dotted path (or a unique last part of it: `deflection`); repeatable",
     )
     which.add_argument(
-        "--all", action="store_true",
+        "--all",
+        action="store_true",
         help=f"every curve of the file (the default when it has at most {DEFAULT_MAX_CURVES})",
     )
     parser.add_argument(
-        "--range", nargs=2, type=_number, metavar=("A", "B"),
+        "--range",
+        nargs=2,
+        type=_number,
+        metavar=("A", "B"),
         help="the inputs to show (default: each curve's input range widened by one period on each side)",
     )
     parser.add_argument(
-        "-o", "--output", metavar="OUT",
+        "-o",
+        "--output",
+        metavar="OUT",
         help="write the figure to OUT (.png, .svg or .pdf) instead of opening a window",
     )
-    parser.add_argument("--samples", type=int, default=1500, metavar="N", help="evaluations across the range (default 1500)")
+    parser.add_argument(
+        "--samples", type=int, default=1500, metavar="N", help="evaluations across the range (default 1500)"
+    )
     parser.add_argument("--dpi", type=int, default=150, metavar="N", help="resolution of a PNG (default 150)")
     parser.add_argument("--title", metavar="TEXT", help="the figure's title (default: the file's name)")
-    parser.add_argument("--include-root", action="append", default=[], metavar="DIR", help="a folder to resolve includes against (repeatable)")
+    parser.add_argument(
+        "--include-root",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="a folder to resolve includes against (repeatable)",
+    )
 
 
 def _number(text: str) -> float:
@@ -180,7 +197,9 @@ def _show(curves, options) -> bool:
     if type(getattr(figure.canvas, "manager", None)) in (FigureManagerBase, type(None)):
         pyplot.close(figure)
         backend = matplotlib.get_backend()
-        print(f"targetcurves: matplotlib has no window backend here ({backend}); writing a file instead", file=sys.stderr)
+        print(
+            f"targetcurves: matplotlib has no window backend here ({backend}); writing a file instead", file=sys.stderr
+        )
         return False
     from ..plot import plot_curves
 

@@ -65,6 +65,7 @@ def linter_fingerprint() -> str:
 
 def _unnamed(record: list[Any], top: str) -> list[Any]:
     """A finding's record with its paths stored as None (the linted file) or absolute."""
+
     def store(path: str) -> str | None:
         absolute = os.path.abspath(path)
         return None if absolute == top else absolute
@@ -83,7 +84,7 @@ def _named(record: list[Any], path: str) -> list[Any]:
     def load(stored: str | None) -> str:
         if stored is None:
             return path
-        return stored[len(cwd):] if stored.startswith(cwd) else stored
+        return stored[len(cwd) :] if stored.startswith(cwd) else stored
 
     record[4] = load(record[4])
     if record[-1] is not None:
@@ -197,11 +198,21 @@ class LintCache:
             refreshed = dict(entry)
             refreshed["stamp"] = self.restamped.get(absolute, entry["stamp"])
             refreshed["dependencies"] = {
-                d: [values[0], *self.restamped[d]] if d in self.restamped else values for d, values in dependencies.items()
+                d: [values[0], *self.restamped[d]] if d in self.restamped else values
+                for d, values in dependencies.items()
             }
             self.changed[absolute] = refreshed
-        return FileResult(path, findings, entry["hash"], dict(dependencies), probes=list(probes), places=dict(places),
-                          cacheable=True, from_cache=True, stamp=entry["stamp"])
+        return FileResult(
+            path,
+            findings,
+            entry["hash"],
+            dict(dependencies),
+            probes=list(probes),
+            places=dict(places),
+            cacheable=True,
+            from_cache=True,
+            stamp=entry["stamp"],
+        )
 
     def store(self, result: FileResult, settings_fingerprint: str) -> None:
         if not result.cacheable or result.content_hash is None or result.stamp is None:
@@ -228,7 +239,9 @@ class LintCache:
                 ignore.write_text("# Created by targetcurves automatically.\n*\n", encoding="utf-8")
             tag = self.folder / "CACHEDIR.TAG"
             if not tag.exists():
-                tag.write_text("Signature: 8a477f597d28d172789f06886806bc55\n# targetcurves lint cache\n", encoding="utf-8")
+                tag.write_text(
+                    "Signature: 8a477f597d28d172789f06886806bc55\n# targetcurves lint cache\n", encoding="utf-8"
+                )
             merged = self._read()
             merged.update(self.changed)
             for path in [p for p in merged if p not in self.changed and not os.path.exists(p)]:

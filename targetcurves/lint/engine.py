@@ -44,8 +44,9 @@ def _rule_check() -> tuple[Callable[..., list[Diagnostic]], frozenset[str]]:
     return check, frozenset(rule.code for rule in all_rules())
 
 
-def check_text(data: bytes | str, path: str, settings: Settings, protected: frozenset = frozenset(), *,
-               fixes: bool = True) -> Checked:
+def check_text(
+    data: bytes | str, path: str, settings: Settings, protected: frozenset = frozenset(), *, fixes: bool = True
+) -> Checked:
     """Lint the text of the file at `path` (its includes are read from disk); `protected`:
     noqa directives other files of the run used (Suppressions.unused). Without `fixes`, the
     findings carry no fix: the rules do not build the fixes that cost (TC114's)."""
@@ -103,9 +104,17 @@ def read_error(path: str, error: OSError) -> Finding:
     return Finding.for_path(registry.IO_ERROR, "io-error", path, f"cannot read the file: {reason}")
 
 
-def lint_file(path: str, settings: Settings, *, fix: bool = False, unsafe: bool = False,
-              diff: bool = False, protected: frozenset = frozenset(),
-              deferred: frozenset = frozenset(), fixes: bool = True) -> FileResult:
+def lint_file(
+    path: str,
+    settings: Settings,
+    *,
+    fix: bool = False,
+    unsafe: bool = False,
+    diff: bool = False,
+    protected: frozenset = frozenset(),
+    deferred: frozenset = frozenset(),
+    fixes: bool = True,
+) -> FileResult:
     """Lint (and with `fix` or `diff`, fix) one file. Never raises for bad input. `fixes`:
     whether the findings carry their fixes (always with `fix` or `diff`)."""
     result = FileResult(path)
@@ -115,9 +124,19 @@ def lint_file(path: str, settings: Settings, *, fix: bool = False, unsafe: bool 
         result.findings.append(read_error(path, error))
         return result
     result.content_hash = content_hash(data)
-    checked = _check(data, path, settings, result, fix=fix, unsafe=unsafe, diff=diff,
-                     output="diff" if diff else "write", protected=protected, deferred=deferred,
-                     fixes=fixes or fix or diff)
+    checked = _check(
+        data,
+        path,
+        settings,
+        result,
+        fix=fix,
+        unsafe=unsafe,
+        diff=diff,
+        output="diff" if diff else "write",
+        protected=protected,
+        deferred=deferred,
+        fixes=fixes or fix or diff,
+    )
     if checked is None:
         return result
     result.dependencies = _dependencies(checked.loaded)
@@ -126,13 +145,18 @@ def lint_file(path: str, settings: Settings, *, fix: bool = False, unsafe: bool 
     result.noqa_used_elsewhere = checked.noqa_used_elsewhere
     # a result that depends on the other files of the run (noqa used elsewhere, protected
     # directives) is not cached
-    result.cacheable = (not any(d.code == INCLUDE_ERROR for d in checked.loaded.errors) and result.fixed == 0
-                        and not result.noqa_used_elsewhere and not protected)
+    result.cacheable = (
+        not any(d.code == INCLUDE_ERROR for d in checked.loaded.errors)
+        and result.fixed == 0
+        and not result.noqa_used_elsewhere
+        and not protected
+    )
     return result
 
 
-def lint_text(data: bytes, path: str, settings: Settings, *, fix: bool = False, unsafe: bool = False,
-              diff: bool = False) -> FileResult:
+def lint_text(
+    data: bytes, path: str, settings: Settings, *, fix: bool = False, unsafe: bool = False, diff: bool = False
+) -> FileResult:
     """Lint text given rather than read (standard input) as if it were the file at `path`: its
     includes are read from beside `path`, its findings name `path`. Nothing is written: with
     `fix` the fixed text is `result.text`, with `diff` the diff is `result.diff`. Never cached."""
@@ -146,17 +170,38 @@ def lint_text(data: bytes, path: str, settings: Settings, *, fix: bool = False, 
     return result
 
 
-def _check(data: bytes, path: str, settings: Settings, result: FileResult, *, fix: bool, unsafe: bool,
-           diff: bool, output: str, protected: frozenset = frozenset(),
-           deferred: frozenset = frozenset(), fixes: bool = True) -> Checked | None:
+def _check(
+    data: bytes,
+    path: str,
+    settings: Settings,
+    result: FileResult,
+    *,
+    fix: bool,
+    unsafe: bool,
+    diff: bool,
+    output: str,
+    protected: frozenset = frozenset(),
+    deferred: frozenset = frozenset(),
+    fixes: bool = True,
+) -> Checked | None:
     """Check (and fix) `data` into `result`; None after an internal error (recorded there)."""
     try:
         checked = check_text(data, path, settings, protected, fixes=fixes)
         if fix or diff:
             from .fixes import fix_file
 
-            checked = fix_file(path, data, checked, settings, result, unsafe=unsafe, output=output,
-                               check_any=check_text, protected=protected, deferred=deferred)
+            checked = fix_file(
+                path,
+                data,
+                checked,
+                settings,
+                result,
+                unsafe=unsafe,
+                output=output,
+                check_any=check_text,
+                protected=protected,
+                deferred=deferred,
+            )
     except Exception as error:  # a bug: reported with the file's name, the run goes on
         detail = traceback.format_exc() if os.environ.get("TARGETCURVES_DEBUG") else f"{type(error).__name__}: {error}"
         result.internal_error = f"while linting {path}: {detail}"

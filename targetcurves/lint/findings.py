@@ -75,8 +75,21 @@ class Finding:
             end_line, end_column = line, column
             start = end = NO_OFFSET
             path = diagnostic.filename
-        return cls(diagnostic.code, name, severity, diagnostic.message, path, start, end, line, column,
-                   end_line, end_column, tuple(diagnostic.notes), fix)
+        return cls(
+            diagnostic.code,
+            name,
+            severity,
+            diagnostic.message,
+            path,
+            start,
+            end,
+            line,
+            column,
+            end_line,
+            end_column,
+            tuple(diagnostic.notes),
+            fix,
+        )
 
     @classmethod
     def for_path(cls, code: str, name: str, path: str, message: str, severity: str = "error") -> Finding:
@@ -103,11 +116,26 @@ class Finding:
     def to_record(self) -> list:
         fix = None
         if self.fix is not None:
-            fix = [self.fix.message, self.fix.applicability, [
-                [e.path, e.start, e.end, e.content] for e in self.fix.edits
-            ]]
-        return [self.code, self.name, self.severity, self.message, self.path, self.start, self.end,
-                self.line, self.column, self.end_line, self.end_column, list(self.notes), fix]
+            fix = [
+                self.fix.message,
+                self.fix.applicability,
+                [[e.path, e.start, e.end, e.content] for e in self.fix.edits],
+            ]
+        return [
+            self.code,
+            self.name,
+            self.severity,
+            self.message,
+            self.path,
+            self.start,
+            self.end,
+            self.line,
+            self.column,
+            self.end_line,
+            self.end_column,
+            list(self.notes),
+            fix,
+        ]
 
     @classmethod
     def from_record(cls, record: list) -> Finding:
@@ -129,4 +157,3 @@ class Finding:
         `absolute`: the finding's path made absolute, when the caller knows it."""
         where = absolute if absolute is not None else os.path.normpath(os.path.abspath(self.path))
         return (self.code, where, self.start, self.end, self.message)
-

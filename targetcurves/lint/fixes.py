@@ -81,6 +81,7 @@ def fix_file(
     result.text (standard input). `check_any` is the engine's check (passed in: the engine
     calls this module, never the reverse); `protected`: noqa directives other files of the run
     used; `deferred`: codes whose fixes wait (the runner makes them once every file was seen)."""
+
     def check_text(text: str, path: str, settings: Settings) -> Checked:
         return check_any(text, path, settings, protected)
 
@@ -267,8 +268,13 @@ def _attempt(
             continue
         moved = shifted_offset(span.start, edits)
         for later in after.diagnostics:
-            if later.code == diagnostic.code and later.message == diagnostic.message and later.span is not None \
-                    and later.span.start == moved and os.path.realpath(later.span.path) == top:
+            if (
+                later.code == diagnostic.code
+                and later.message == diagnostic.message
+                and later.span is not None
+                and later.span.start == moved
+                and os.path.realpath(later.span.path) == top
+            ):
                 return "the finding is still there after it"
     return _Pass(new_text, after)
 

@@ -84,8 +84,18 @@ def parse_directives(document: Document) -> list[Directive]:
             end = region.end()
             if region.group(0).endswith("="):
                 tokens, end = _code_list(text, region.end(), comment.start)
-            found.append(Directive(source, comment.start, comment.end, comment.start + region.start(),
-                                   comment.start + end, False, tokens, kind=region.group(1).lower()))
+            found.append(
+                Directive(
+                    source,
+                    comment.start,
+                    comment.end,
+                    comment.start + region.start(),
+                    comment.start + end,
+                    False,
+                    tokens,
+                    kind=region.group(1).lower(),
+                )
+            )
             continue
         for pattern, file_wide in ((_FILE, True), (_LINE, False)):
             match = pattern.search(text)
@@ -94,8 +104,17 @@ def parse_directives(document: Document) -> list[Directive]:
             end = match.end()
             if match.group(0).endswith(":"):
                 tokens, end = _code_list(text, match.end(), comment.start)
-            found.append(Directive(source, comment.start, comment.end, comment.start + match.start(),
-                                   comment.start + end, file_wide, tokens))
+            found.append(
+                Directive(
+                    source,
+                    comment.start,
+                    comment.end,
+                    comment.start + match.start(),
+                    comment.start + end,
+                    file_wide,
+                    tokens,
+                )
+            )
             break
     return found
 
@@ -231,8 +250,12 @@ def _match_regions(directives: list[Directive]) -> None:
 
 def _report_region(directive: Directive) -> Diagnostic | None:
     span = directive.source.span(directive.start, directive.end)
-    groups: dict[str, list[str]] = {"unused": [], "unknown": [], "duplicated": directive.repeated,
-                                    "unmatched": directive.unmatched}
+    groups: dict[str, list[str]] = {
+        "unused": [],
+        "unknown": [],
+        "duplicated": directive.repeated,
+        "unmatched": directive.unmatched,
+    }
     if directive.kind == "disable":
         for code in directive.opens:
             if code != "*" and registry.code_of(code) is None:
@@ -260,13 +283,19 @@ def _report(directive: Directive, enabled: frozenset[str]) -> Diagnostic | None:
         if directive.file_wide or directive.used:
             return None
         return Diagnostic(
-            registry.UNUSED_NOQA, f"unused blanket {kind}", span, severity="warning",
+            registry.UNUSED_NOQA,
+            f"unused blanket {kind}",
+            span,
+            severity="warning",
             fix=Fix("remove the unused `noqa` directive", (_remove_directive(directive),)),
         )
     if not directive.tokens:
         return Diagnostic(
-            registry.UNUSED_NOQA, f"{kind} with an empty code list silences nothing (unknown: no code)", span,
-            severity="warning", fix=Fix("remove the empty `noqa` directive", (_remove_directive(directive),)),
+            registry.UNUSED_NOQA,
+            f"{kind} with an empty code list silences nothing (unknown: no code)",
+            span,
+            severity="warning",
+            fix=Fix("remove the empty `noqa` directive", (_remove_directive(directive),)),
         )
     groups: dict[str, list[str]] = {"unused": [], "non-enabled": [], "unknown": [], "duplicated": []}
     keep: list[str] = []

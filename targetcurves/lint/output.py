@@ -101,14 +101,20 @@ def _fixable(finding: Finding, unsafe: bool) -> bool:
     return finding.fix is not None and finding.fix.applies(unsafe)
 
 
-def render_full(findings: list[Finding], *, unsafe: bool = False, color: bool = False,
-                sources: dict[str, SourceFile] | None = None) -> str:
+def render_full(
+    findings: list[Finding], *, unsafe: bool = False, color: bool = False, sources: dict[str, SourceFile] | None = None
+) -> str:
     """`sources`: the texts of files not to read again from disk (standard input)."""
     return "".join(stream_full(findings, unsafe=unsafe, color=color, sources=sources))
 
 
-def stream_full(findings: Iterable[Finding], *, unsafe: bool = False, color: bool = False,
-                sources: dict[str, SourceFile] | None = None) -> Iterator[str]:
+def stream_full(
+    findings: Iterable[Finding],
+    *,
+    unsafe: bool = False,
+    color: bool = False,
+    sources: dict[str, SourceFile] | None = None,
+) -> Iterator[str]:
     """The full view, one finding's block at a time."""
     paint = _Paint(color)
     texts = SourceCache(sources)
@@ -172,8 +178,13 @@ def json_item(f: Finding, texts: SourceCache, docs_url: str | None = None) -> di
         edits = []
         for e in f.fix.edits:
             line, column, end_line, end_column = edit_positions(e, texts)
-            edits.append({"content": e.content, "location": _location(line, column),
-                          "end_location": _location(end_line, end_column)})
+            edits.append(
+                {
+                    "content": e.content,
+                    "location": _location(line, column),
+                    "end_location": _location(end_line, end_column),
+                }
+            )
         fix = {"message": f.fix.message, "applicability": f.fix.applicability, "edits": edits}
     return {
         "code": f.code,
@@ -189,19 +200,22 @@ def json_item(f: Finding, texts: SourceCache, docs_url: str | None = None) -> di
     }
 
 
-def json_items(findings: list[Finding], *, docs_url: str | None = None,
-               sources: dict[str, SourceFile] | None = None) -> list[dict]:
+def json_items(
+    findings: list[Finding], *, docs_url: str | None = None, sources: dict[str, SourceFile] | None = None
+) -> list[dict]:
     texts = SourceCache(sources)
     return [json_item(f, texts, docs_url) for f in findings]
 
 
-def render_json(findings: list[Finding], *, docs_url: str | None = None,
-                sources: dict[str, SourceFile] | None = None) -> str:
+def render_json(
+    findings: list[Finding], *, docs_url: str | None = None, sources: dict[str, SourceFile] | None = None
+) -> str:
     return "".join(stream_json(findings, docs_url=docs_url, sources=sources))
 
 
-def stream_json(findings: Iterable[Finding], *, docs_url: str | None = None,
-                sources: dict[str, SourceFile] | None = None) -> Iterator[str]:
+def stream_json(
+    findings: Iterable[Finding], *, docs_url: str | None = None, sources: dict[str, SourceFile] | None = None
+) -> Iterator[str]:
     """The json output piece by piece: an array written as the findings come."""
     texts = SourceCache(sources)
     first = True
@@ -227,8 +241,14 @@ def _region(line: int, column: int, end_line: int, end_column: int) -> dict:
     return {"startLine": line, "startColumn": column, "endLine": end_line, "endColumn": end_column}
 
 
-def sarif_log(findings: list[Finding], *, successful: bool = True, cwd: str | None = None,
-              docs_url: str | None = None, sources: dict[str, SourceFile] | None = None) -> dict:
+def sarif_log(
+    findings: list[Finding],
+    *,
+    successful: bool = True,
+    cwd: str | None = None,
+    docs_url: str | None = None,
+    sources: dict[str, SourceFile] | None = None,
+) -> dict:
     from .. import __version__
 
     cwd = cwd or os.getcwd()
@@ -272,30 +292,41 @@ def sarif_log(findings: list[Finding], *, successful: bool = True, cwd: str | No
                     deleted = _region(line, column, end_line, end_column)
                 else:
                     deleted = {"charOffset": e.start, "charLength": e.end - e.start}
-                changes.setdefault(e.path, []).append({"deletedRegion": deleted, "insertedContent": {"text": e.content}})
-            result["fixes"] = [{
-                "description": {"text": f.fix.message},
-                "artifactChanges": [
-                    {"artifactLocation": _uri(path, cwd), "replacements": replacements}
-                    for path, replacements in changes.items()
-                ],
-            }]
+                changes.setdefault(e.path, []).append(
+                    {"deletedRegion": deleted, "insertedContent": {"text": e.content}}
+                )
+            result["fixes"] = [
+                {
+                    "description": {"text": f.fix.message},
+                    "artifactChanges": [
+                        {"artifactLocation": _uri(path, cwd), "replacements": replacements}
+                        for path, replacements in changes.items()
+                    ],
+                }
+            ]
         results.append(result)
     return {
         "$schema": "https://json.schemastore.org/sarif-2.1.0.json",
         "version": "2.1.0",
-        "runs": [{
-            "tool": {"driver": {"name": "targetcurves", "version": __version__, "rules": descriptors}},
-            "invocations": [{"executionSuccessful": successful}],
-            "originalUriBaseIds": {"%SRCROOT%": {"uri": Path(cwd).as_uri().rstrip("/") + "/"}},
-            "columnKind": "unicodeCodePoints",
-            "results": results,
-        }],
+        "runs": [
+            {
+                "tool": {"driver": {"name": "targetcurves", "version": __version__, "rules": descriptors}},
+                "invocations": [{"executionSuccessful": successful}],
+                "originalUriBaseIds": {"%SRCROOT%": {"uri": Path(cwd).as_uri().rstrip("/") + "/"}},
+                "columnKind": "unicodeCodePoints",
+                "results": results,
+            }
+        ],
     }
 
 
-def render_sarif(findings: list[Finding], *, successful: bool = True, docs_url: str | None = None,
-                 sources: dict[str, SourceFile] | None = None) -> str:
+def render_sarif(
+    findings: list[Finding],
+    *,
+    successful: bool = True,
+    docs_url: str | None = None,
+    sources: dict[str, SourceFile] | None = None,
+) -> str:
     log = sarif_log(findings, successful=successful, docs_url=docs_url, sources=sources)
     return json.dumps(log, indent=2, ensure_ascii=False) + "\n"
 
@@ -323,15 +354,16 @@ def render_github(findings: list[Finding]) -> str:
 def _relative(path: str, cwd: str) -> str:
     absolute = os.path.abspath(path)
     prefix = cwd.rstrip(os.sep) + os.sep
-    shown = absolute[len(prefix):] if absolute.startswith(prefix) else absolute
+    shown = absolute[len(prefix) :] if absolute.startswith(prefix) else absolute
     return _shown_path(shown.replace(os.sep, "/"))
 
 
 _GITLAB_SEVERITY = {"error": "major", "warning": "minor"}
 
 
-def gitlab_items(findings: list[Finding], *, cwd: str | None = None,
-                 sources: dict[str, SourceFile] | None = None) -> list[dict[str, Any]]:
+def gitlab_items(
+    findings: list[Finding], *, cwd: str | None = None, sources: dict[str, SourceFile] | None = None
+) -> list[dict[str, Any]]:
     """GitLab Code Quality issues. The fingerprint is the same from run to run and when lines
     move: it hashes the path, the code, the message and the text flagged, with a count for
     findings that agree on all of these (the second of two equal ones stays the second)."""
@@ -344,18 +376,21 @@ def gitlab_items(findings: list[Finding], *, cwd: str | None = None,
     for f in findings:
         path = _relative(f.path, cwd)
         source = texts.get(f.path) if f.start >= 0 else None
-        flagged = source.text[f.start:f.end] if source is not None and f.end <= len(source.text) else ""
+        flagged = source.text[f.start : f.end] if source is not None and f.end <= len(source.text) else ""
         key = (path, f.code, f.message, flagged)
         seen[key] += 1
-        digest = hashlib.md5(json.dumps([*key, seen[key]]).encode("utf-8", "surrogateescape"),
-                             usedforsecurity=False).hexdigest()
-        items.append({
-            "description": f"{f.code} {f.message}",
-            "check_name": f"{f.code} {f.name}" if f.name else f.code,
-            "fingerprint": digest,
-            "severity": _GITLAB_SEVERITY.get(f.severity, "minor"),
-            "location": {"path": path, "lines": {"begin": f.line, "end": f.end_line}},
-        })
+        digest = hashlib.md5(
+            json.dumps([*key, seen[key]]).encode("utf-8", "surrogateescape"), usedforsecurity=False
+        ).hexdigest()
+        items.append(
+            {
+                "description": f"{f.code} {f.message}",
+                "check_name": f"{f.code} {f.name}" if f.name else f.code,
+                "fingerprint": digest,
+                "severity": _GITLAB_SEVERITY.get(f.severity, "minor"),
+                "location": {"path": path, "lines": {"begin": f.line, "end": f.end_line}},
+            }
+        )
     return items
 
 
@@ -363,8 +398,9 @@ def render_junit(findings: list[Finding]) -> str:
     """JUnit XML: one test suite per file with findings, one failing test case per finding."""
     from xml.etree import ElementTree as ET
 
-    root = ET.Element("testsuites", name="targetcurves", tests=str(len(findings)), failures=str(len(findings)),
-                      errors="0")
+    root = ET.Element(
+        "testsuites", name="targetcurves", tests=str(len(findings)), failures=str(len(findings)), errors="0"
+    )
     by_path: dict[str, list[Finding]] = {}
     for f in findings:
         by_path.setdefault(f.path, []).append(f)
@@ -373,11 +409,18 @@ def render_junit(findings: list[Finding]) -> str:
         ET.SubElement(suite, "testcase", name="No findings", classname="targetcurves")
     for path, group in by_path.items():
         shown = _shown_path(path)
-        suite = ET.SubElement(root, "testsuite", name=shown, tests=str(len(group)), failures=str(len(group)),
-                              errors="0")
+        suite = ET.SubElement(
+            root, "testsuite", name=shown, tests=str(len(group)), failures=str(len(group)), errors="0"
+        )
         for f in group:
-            case = ET.SubElement(suite, "testcase", name=f"{f.code} {f.name}".strip(),
-                                 classname=shown.replace("/", "."), file=shown, line=str(f.line))
+            case = ET.SubElement(
+                suite,
+                "testcase",
+                name=f"{f.code} {f.name}".strip(),
+                classname=shown.replace("/", "."),
+                file=shown,
+                line=str(f.line),
+            )
             failure = ET.SubElement(case, "failure", message=f.message, type=f.severity)
             failure.text = f"{shown}:{f.line}:{f.column}: {f.code} {f.message}"
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
@@ -390,8 +433,9 @@ def _byte_column(source: SourceFile | None, line: int, column: int) -> int:
     return len(source.line_text(line)[: column - 1].encode("utf-8", "surrogatepass")) + 1
 
 
-def rdjson_log(findings: list[Finding], *, docs_url: str | None = None,
-               sources: dict[str, SourceFile] | None = None) -> dict[str, Any]:
+def rdjson_log(
+    findings: list[Finding], *, docs_url: str | None = None, sources: dict[str, SourceFile] | None = None
+) -> dict[str, Any]:
     texts = SourceCache(sources)
     diagnostics = []
     for f in findings:
@@ -402,8 +446,10 @@ def rdjson_log(findings: list[Finding], *, docs_url: str | None = None,
 
         diagnostic: dict[str, Any] = {
             "message": f.message,
-            "location": {"path": _shown_path(f.path),
-                         "range": {"start": position(f.line, f.column), "end": position(f.end_line, f.end_column)}},
+            "location": {
+                "path": _shown_path(f.path),
+                "range": {"start": position(f.line, f.column), "end": position(f.end_line, f.end_column)},
+            },
             "severity": "ERROR" if f.severity == "error" else "WARNING",
             "code": {"value": f.code},
         }
@@ -433,8 +479,17 @@ def render_pylint(findings: list[Finding]) -> str:
 STREAMED = ("full", "concise", "github", "pylint", "json")
 
 
-def write(findings: Iterable[Finding], output_format: str, stream: TextIO, *, unsafe: bool = False, color: bool = False,
-          successful: bool = True, sources: dict[str, SourceFile] | None = None, docs_url: str | None = None) -> None:
+def write(
+    findings: Iterable[Finding],
+    output_format: str,
+    stream: TextIO,
+    *,
+    unsafe: bool = False,
+    color: bool = False,
+    successful: bool = True,
+    sources: dict[str, SourceFile] | None = None,
+    docs_url: str | None = None,
+) -> None:
     """Write the findings in a format to `stream`; the formats in STREAMED take any iterable
     and write piece by piece, the others need the list."""
     if output_format == "full":
@@ -454,12 +509,29 @@ def write(findings: Iterable[Finding], output_format: str, stream: TextIO, *, un
         for piece in stream_json(findings, docs_url=docs_url, sources=sources):
             stream.write(piece)
     else:
-        stream.write(render(list(findings), output_format, unsafe=unsafe, color=color, successful=successful,
-                            sources=sources, docs_url=docs_url))
+        stream.write(
+            render(
+                list(findings),
+                output_format,
+                unsafe=unsafe,
+                color=color,
+                successful=successful,
+                sources=sources,
+                docs_url=docs_url,
+            )
+        )
 
 
-def render(findings: list[Finding], output_format: str, *, unsafe: bool = False, color: bool = False,
-           successful: bool = True, sources: dict[str, SourceFile] | None = None, docs_url: str | None = None) -> str:
+def render(
+    findings: list[Finding],
+    output_format: str,
+    *,
+    unsafe: bool = False,
+    color: bool = False,
+    successful: bool = True,
+    sources: dict[str, SourceFile] | None = None,
+    docs_url: str | None = None,
+) -> str:
     if output_format == "full":
         return render_full(findings, unsafe=unsafe, color=color, sources=sources)
     if output_format == "concise":
@@ -521,7 +593,9 @@ def summary(findings: list[Finding], *, fixed: int = 0, fixing: bool = False, un
     parts = [p for p in (errors and _plural(errors, "error"), warnings and _plural(warnings, "warning")) if p]
     text = "Found " + ", ".join(parts)
     fixable = sum(1 for f in findings if _fixable(f, unsafe))
-    hidden = sum(1 for f in findings if f.fix is not None and not _fixable(f, unsafe) and f.fix.applicability == "unsafe")
+    hidden = sum(
+        1 for f in findings if f.fix is not None and not _fixable(f, unsafe) and f.fix.applicability == "unsafe"
+    )
     notes = []
     if fixable:
         notes.append(f"{fixable} fixable with `--fix{' --unsafe-fixes' if unsafe else ''}`")

@@ -39,8 +39,9 @@ def compact(result: FileResult) -> tuple:
     """A result as plain lists and strings, for the pipe back to the parent: pickling them
     costs a fraction of pickling a dataclass per finding, and the parent rebuilds findings
     only as it needs them."""
-    return tuple([f.to_record() for f in result.findings] if name == "findings" else getattr(result, name)
-                 for name in _FIELDS)
+    return tuple(
+        [f.to_record() for f in result.findings] if name == "findings" else getattr(result, name) for name in _FIELDS
+    )
 
 
 def expand(data: tuple) -> FileResult:
@@ -71,9 +72,18 @@ def _warm_up() -> None:
     gc.freeze()
 
 
-def lint_files(tasks, *, jobs: int, fix: bool = False, unsafe: bool = False, diff: bool = False,
-               protected: frozenset = frozenset(), deferred: frozenset = frozenset(),
-               fixes: bool = True, progress=None) -> list[FileResult]:
+def lint_files(
+    tasks,
+    *,
+    jobs: int,
+    fix: bool = False,
+    unsafe: bool = False,
+    diff: bool = False,
+    protected: frozenset = frozenset(),
+    deferred: frozenset = frozenset(),
+    fixes: bool = True,
+    progress=None,
+) -> list[FileResult]:
     """Lint (path, settings) tasks; results in the same order. `protected`, `deferred`, `fixes`:
     see lint_file. `progress(done, total, path)` is called after each."""
     flags = {"fix": fix, "unsafe": unsafe, "diff": diff, "protected": protected, "deferred": deferred, "fixes": fixes}
@@ -114,6 +124,6 @@ def lint_files(tasks, *, jobs: int, fix: bool = False, unsafe: bool = False, dif
                     progress(len(results), total, results[-1].path)
     except BrokenProcessPool:
         # A worker died (out of memory, killed): finish here rather than lose the run.
-        for path, settings in tasks[len(results):]:
+        for path, settings in tasks[len(results) :]:
             results.append(lint_file(path, settings, **flags))
     return results

@@ -33,6 +33,7 @@ IO_ERROR = engine_codes.IoError.code
 #: Findings that configuration cannot switch off or silence: without them nothing was linted.
 ALWAYS_ON = frozenset({SYNTAX_ERROR, IO_ERROR})
 
+
 @dataclass(frozen=True, slots=True)
 class RuleInfo:
     """What the linter needs of one code (read from its class)."""
@@ -47,7 +48,12 @@ class RuleInfo:
     @classmethod
     def of(cls, declared: type[Code]) -> RuleInfo:
         return cls(
-            declared.code, declared.name, declared.severity, declared.fixable, declared.summary(), declared.__doc__ or ""
+            declared.code,
+            declared.name,
+            declared.severity,
+            declared.fixable,
+            declared.summary(),
+            declared.__doc__ or "",
         )
 
 

@@ -96,8 +96,9 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     a configuration that cannot be used."""
     options = options or LintOptions()
     resolver = ConfigResolver(config=options.config, isolated=options.isolated, overrides=options.overrides)
-    discovered = discover(paths, resolver, force_exclude=options.force_exclude,
-                          respect_gitignore=options.respect_gitignore)
+    discovered = discover(
+        paths, resolver, force_exclude=options.force_exclude, respect_gitignore=options.respect_gitignore
+    )
     fixing = options.fix or options.diff
     fixes = options.fixes or fixing
     cache = None
@@ -108,6 +109,7 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     results: list[FileResult | None] = [None] * len(discovered.files)
     absolute = [os.path.abspath(path) for path, _ in discovered.files]
     misses = []
+
     def fingerprint(settings) -> str:
         # results without fixes are kept apart: they serve only runs that need no fixes
         return settings.fingerprint if fixes else settings.fingerprint + "/without-fixes"
@@ -115,9 +117,9 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     for index, (path, settings) in enumerate(discovered.files):
         if cache is not None:
             hit = cache.lookup(path, fingerprint(settings), absolute[index])
-            if hit is not None and not (fixing and any(
-                f.fix is not None and f.fix.applies(options.unsafe_fixes) for f in hit.findings
-            )):
+            if hit is not None and not (
+                fixing and any(f.fix is not None and f.fix.applies(options.unsafe_fixes) for f in hit.findings)
+            ):
                 results[index] = hit
                 continue
         misses.append(index)
@@ -126,17 +128,31 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     # With several files, TC901's fixes wait until every file has been looked at once: a noqa
     # in one file may be used by a file that includes it, and must not be removed then.
     deferred = frozenset({registry.UNUSED_NOQA}) if fixing and len(discovered.files) > 1 else frozenset()
-    linted = lint_files([discovered.files[i] for i in misses], jobs=jobs, fix=options.fix,
-                        unsafe=options.unsafe_fixes, diff=options.diff, deferred=deferred, fixes=fixes,
-                        progress=options.progress)
+    linted = lint_files(
+        [discovered.files[i] for i in misses],
+        jobs=jobs,
+        fix=options.fix,
+        unsafe=options.unsafe_fixes,
+        diff=options.diff,
+        deferred=deferred,
+        fixes=fixes,
+        progress=options.progress,
+    )
     for index, result in zip(misses, linted, strict=True):
         results[index] = result
     done: list[FileResult] = results  # type: ignore[assignment]  # each one a hit or linted
     again = _second_round(done, absolute, bool(deferred), options.unsafe_fixes)
     if again:
         protected = frozenset(u for r in done for u in r.noqa_used_elsewhere)
-        relinted = lint_files([discovered.files[i] for i in again], jobs=jobs, fix=options.fix,
-                              unsafe=options.unsafe_fixes, diff=options.diff, protected=protected, fixes=fixes)
+        relinted = lint_files(
+            [discovered.files[i] for i in again],
+            jobs=jobs,
+            fix=options.fix,
+            unsafe=options.unsafe_fixes,
+            diff=options.diff,
+            protected=protected,
+            fixes=fixes,
+        )
         for index, result in zip(again, relinted, strict=True):
             first = done[index]
             if options.fix:  # the first round's fixes are written: count them and keep its words

@@ -97,8 +97,9 @@ def plainly_fine(curve: Table | PlainCurve) -> bool:
     return all(fine(plain) for fine in _error_predicates())
 
 
-def check_curve(facts: CurveFacts, rules: Iterable[str | type[Rule]] | None = None, *,
-                lazy_fixes: bool = False) -> list[Diagnostic]:
+def check_curve(
+    facts: CurveFacts, rules: Iterable[str | type[Rule]] | None = None, *, lazy_fixes: bool = False
+) -> list[Diagnostic]:
     """Every finding of the curve rules (or of those named in `rules`) in one curve, in rule
     order. With `lazy_fixes`, fixes that cost to build are left to `Diagnostic.resolve_fix`."""
     checks = _all_curve_checks() if rules is None else _curve_checks(_selected(rules))
@@ -111,8 +112,9 @@ def check_curve(facts: CurveFacts, rules: Iterable[str | type[Rule]] | None = No
     return found
 
 
-def check(loaded: Loaded, rules: Iterable[str | type[Rule]] | None = None, *,
-          lazy_fixes: bool = False) -> list[Diagnostic]:
+def check(
+    loaded: Loaded, rules: Iterable[str | type[Rule]] | None = None, *, lazy_fixes: bool = False
+) -> list[Diagnostic]:
     """Every finding in a loaded document: the loader's, then each curve's, sorted by
     position. Pure Python. With `lazy_fixes`, fixes that cost to build are left to
     `Diagnostic.resolve_fix` (the lint engine builds them only for runs that use them)."""

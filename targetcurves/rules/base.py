@@ -64,8 +64,9 @@ class Rule(Code):
         fix_later: Callable[[], Fix | None] | None = None,
     ) -> Diagnostic:
         """A Diagnostic of this rule at `span`; `fix_later` builds its fix when asked for."""
-        return Diagnostic(self.code, message, span, self.severity, tuple(notes), fix, path=path, name=self.name,
-                          fix_later=fix_later)
+        return Diagnostic(
+            self.code, message, span, self.severity, tuple(notes), fix, path=path, name=self.name, fix_later=fix_later
+        )
 
     @classmethod
     def documentation(cls) -> RuleDoc:
@@ -78,8 +79,15 @@ class CurveRule(Rule):
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:  # pragma: no cover - abstract
         raise NotImplementedError
 
-    def at(self, facts: CurveFacts, message: str, span: Span | None, fix: Fix | None = None, *,
-           fix_later: Callable[[], Fix | None] | None = None) -> Diagnostic:
+    def at(
+        self,
+        facts: CurveFacts,
+        message: str,
+        span: Span | None,
+        fix: Fix | None = None,
+        *,
+        fix_later: Callable[[], Fix | None] | None = None,
+    ) -> Diagnostic:
         """A finding in a curve: at `span`, or at the curve when the value has no position."""
         return self.finding(message, span or facts.curve_span, notes=facts.notes, fix=fix, fix_later=fix_later)
 
@@ -117,7 +125,11 @@ def get_rule(code_or_name: str) -> type[Rule]:
     if rule is not None:
         return rule
     suggestion = suggest(text.lower(), [*_BY_NAME, *(c.lower() for c in _REGISTRY)])[0]
-    hint = f"; did you mean `{suggestion.upper() if CODE_PATTERN.match(suggestion.upper()) else suggestion}`?" if suggestion else ""
+    hint = (
+        f"; did you mean `{suggestion.upper() if CODE_PATTERN.match(suggestion.upper()) else suggestion}`?"
+        if suggestion
+        else ""
+    )
     raise KeyError(f"no rule `{code_or_name}`{hint} (`targetcurves rule --all` lists them)")
 
 

@@ -18,6 +18,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
 _KNOWN_INTERPOLATIONS = frozenset(INTERPOLATIONS)
 
+
 class UnknownBehaviour(CurveRule):
     """A behaviour that is not one of the five.
 
@@ -70,7 +71,11 @@ class UnknownBehaviour(CurveRule):
                 if type(value) is str and value not in BEHAVIOURS:
                     suggestion, certain = suggest(value, BEHAVIOURS)
                     span = facts.value_span(key)
-                    fix = replace_string_fix(span, suggestion, f'write "{suggestion}"') if certain and suggestion else None
+                    fix = (
+                        replace_string_fix(span, suggestion, f'write "{suggestion}"')
+                        if certain and suggestion
+                        else None
+                    )
                     yield self.at(
                         facts,
                         f'unknown {key} `"{value}"`{did_you_mean(suggestion)} (known: {", ".join(BEHAVIOURS)})',
@@ -178,7 +183,12 @@ class BehaviourSpelling(CurveRule):
                 continue  # canonical, absent, or both (conflicting-spelling)
             key = behaviour.keys[0]
             span = facts.key_span(key)
-            yield self.at(facts, f"`{key}` is the other spelling of `{behaviour.canonical}`: write `{behaviour.canonical}`", span, _rename_fix(span, behaviour.canonical))
+            yield self.at(
+                facts,
+                f"`{key}` is the other spelling of `{behaviour.canonical}`: write `{behaviour.canonical}`",
+                span,
+                _rename_fix(span, behaviour.canonical),
+            )
 
 
 def _rename_fix(span, canonical: str) -> Fix | None:
@@ -237,7 +247,9 @@ class ConflictingSpelling(CurveRule):
             if len(keys) == 2:
                 first, later = keys
                 span = facts.key_span(first)
-                notes = facts.notes + ((f"`{first}` is given at line {span.line}, column {span.column}",) if span else ())
+                notes = facts.notes + (
+                    (f"`{first}` is given at line {span.line}, column {span.column}",) if span else ()
+                )
                 yield self.finding(
                     f"both `{first}` and `{later}` are given: they are one setting, keep one",
                     facts.key_span(later) or facts.curve_span,
@@ -285,7 +297,9 @@ class UnknownCurveKey(CurveRule):
         for key in facts.unknown_keys:
             if isinstance(key, int):  # never a bool: table keys are int or str
                 if isinstance(facts.table.entry(key), Positional):
-                    yield self.at(facts, "a curve has no positional entries: this value is not used", facts.value_span(key))
+                    yield self.at(
+                        facts, "a curve has no positional entries: this value is not used", facts.value_span(key)
+                    )
                     continue
                 yield self.at(facts, f"a curve does not use the key `{key_text(key)}`", facts.key_span(key))
                 continue
@@ -336,4 +350,8 @@ class BehaviourWithoutEffect(CurveRule):
             for key in facts.behaviour(side).keys:
                 value = facts.table.get(key)
                 if value in ("gradient", "cycle", "oscillate", "cycle_relative"):
-                    yield self.at(facts, f'"{value}" has no effect on a curve with one point: it is constant everywhere', facts.value_span(key))
+                    yield self.at(
+                        facts,
+                        f'"{value}" has no effect on a curve with one point: it is constant everywhere',
+                        facts.value_span(key),
+                    )

@@ -51,7 +51,9 @@ class LengthMismatch(CurveRule):
         outputs = plain.outputs
         assert outputs is not None  # plain_parts_readable
         parts = [outputs if outputs is ABSENT else outputs[1], plain.in_tangent, plain.out_tangent, plain.interpolation]
-        return all(len(part) == n for part in parts if part is not ABSENT and part is not None and type(part) is not str)
+        return all(
+            len(part) == n for part in parts if part is not ABSENT and part is not None and type(part) is not str
+        )
 
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:
         n = facts.point_count
@@ -119,7 +121,9 @@ class OutputDimension(CurveRule):
             return
         dimension = facts.dimension
         if dimension == 0:
-            yield self.at(facts, "the outputs are empty tables: give each point's D numbers", facts.value_span("output"))
+            yield self.at(
+                facts, "the outputs are empty tables: give each point's D numbers", facts.value_span("output")
+            )
             return
         for position in output.mixed:
             yield self.at(
@@ -229,7 +233,9 @@ class WrongType(CurveRule):
 
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:
         yield from self._items(facts, facts.input, "a table of numbers", "a number")
-        yield from self._items(facts, facts.output, "a table of numbers or of tables of numbers", "a number or a table of numbers")
+        yield from self._items(
+            facts, facts.output, "a table of numbers or of tables of numbers", "a number or a table of numbers"
+        )
         for tangent in (facts.in_tangent, facts.out_tangent):
             yield from self._items(facts, tangent, "a table of tables of numbers", "a table of numbers")
         yield from self._items(facts, facts.interpolation, "a string or a table of strings", "a string")
@@ -239,7 +245,7 @@ class WrongType(CurveRule):
                 if type(value) is not str:
                     yield self.at(
                         facts,
-                        f"`{key}` must be a string (`\"constant\"`, `\"cycle\"`...), not {describe(value)}",
+                        f'`{key}` must be a string (`"constant"`, `"cycle"`...), not {describe(value)}',
                         facts.value_span(key),
                     )
 

@@ -173,11 +173,18 @@ class TangentSize(CurveRule):
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:
         output = facts.output
         dimension = facts.dimension
-        if not dimension or output.mixed or not output.scalar and output.lengths.count(dimension) != len(output.lengths):
+        if (
+            not dimension
+            or output.mixed
+            or not output.scalar
+            and output.lengths.count(dimension) != len(output.lengths)
+        ):
             return  # the outputs' own dimension is in question: output-dimension reports it
         size = 2 * dimension
-        what = "a scalar curve needs 2: the handle's input and output" if output.scalar else (
-            f"a {dimension}-dimensional curve needs {size}: an input and an output per dimension"
+        what = (
+            "a scalar curve needs 2: the handle's input and output"
+            if output.scalar
+            else (f"a {dimension}-dimensional curve needs {size}: an input and an output per dimension")
         )
         for key in ("in_tangent", "out_tangent"):
             tangent = facts.tangent(key)
@@ -287,7 +294,9 @@ class RegressiveTangent(CurveRule):
                 if correction is not None:
                     yield self._finding(facts, i, d, dimension, x1 - x0, correction)
 
-    def _finding(self, facts: CurveFacts, i: int, d: int, dimension: int, width: float, c: SegmentCorrection) -> Diagnostic:
+    def _finding(
+        self, facts: CurveFacts, i: int, d: int, dimension: int, width: float, c: SegmentCorrection
+    ) -> Diagnostic:
         first, second = i + 1, i + 2  # 1-based point numbers
         of_dimension = f" (output dimension {d + 1})" if dimension > 1 else ""
         if c.overreach and not (c.out_backwards or c.in_backwards):
@@ -307,7 +316,11 @@ class RegressiveTangent(CurveRule):
             message = f"{side}, so the curve runs backwards in time; evaluation moves it onto the point"
             if c.overreach:
                 message += " and shortens the other handle"
-        span = facts.item_span("out_tangent", first, 2 * d + 1) if at_out else facts.item_span("in_tangent", second, 2 * d + 1)
+        span = (
+            facts.item_span("out_tangent", first, 2 * d + 1)
+            if at_out
+            else facts.item_span("in_tangent", second, 2 * d + 1)
+        )
         xs = facts.input.items
         rows: list[Any] = facts.output.rows
         ys = {p: facts.output.items[p] if facts.output.scalar else rows[p][d] for p in (i, i + 1)}
@@ -319,9 +332,7 @@ class RegressiveTangent(CurveRule):
         # curve evaluates to the same numbers); on the fringe they are a little shorter: unsafe.
         exact = settled == (tuple(c.out_handle), tuple(c.in_handle))
         applicability = "safe" if exact else "unsafe"
-        return self.at(
-            facts, message, span, fix_later=lambda: self._fix(facts, i, d, settled, xs, ys, applicability)
-        )
+        return self.at(facts, message, span, fix_later=lambda: self._fix(facts, i, d, settled, xs, ys, applicability))
 
     def _fix(
         self, facts: CurveFacts, i: int, d: int, settled, xs: list, ys: dict, applicability: str = "safe"

@@ -66,8 +66,8 @@ class RulePages:
 
 def _written_pages() -> Path:
     from .. import __version__
-    from ..fileio import write_atomic
     from ..catalogue import pages
+    from ..fileio import write_atomic
 
     folder = Path(tempfile.gettempdir()) / f"targetcurves-{__version__}-rules"
     folder.mkdir(parents=True, exist_ok=True)

@@ -18,9 +18,9 @@ from urllib.parse import unquote, urlparse
 
 from ..lint.config import ConfigError, ConfigResolver, Settings
 from ..lint.engine import check_text
-from ..settings.files import is_excluded
 from ..lint.findings import Finding
 from ..loader import Loaded
+from ..settings.files import is_excluded
 from ..syntax import Document
 from .positions import UTF16, LineIndex, encoding_name
 

@@ -14,9 +14,9 @@ from pathlib import Path
 from ..diagnostics import Edit, ParseError
 from ..edits import apply_edits
 from ..format import difference, format_text
-from ..settings.format import FormatConfig, FormatConfigError
 from ..lint.config import ConfigError
 from ..parser import parse
+from ..settings.format import FormatConfig, FormatConfigError
 from .documents import BOM, UNTITLED, LintSettings
 from .positions import LineIndex
 

@@ -122,8 +122,9 @@ def is_excluded(path: str, settings: ProjectSettings) -> bool:
     return settings.globs("exclude").matches_path(parts, inside, os.path.isdir(path))
 
 
-def discover(paths, resolver: ConfigResolver, *, force_exclude: bool | None = None,
-             respect_gitignore: bool | None = None) -> Discovered:
+def discover(
+    paths, resolver: ConfigResolver, *, force_exclude: bool | None = None, respect_gitignore: bool | None = None
+) -> Discovered:
     """The files to lint for the paths given (files and folders)."""
     found = Discovered()
     seen: set[str] = set()
@@ -208,4 +209,3 @@ def _walk(top: str, top_display: str, resolver, gitignore, respect, found: Disco
                     pass
                 add(path, child, settings)
         stack.extend(reversed(folders))
-

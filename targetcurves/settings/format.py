@@ -38,7 +38,9 @@ def format_options(values: dict, source: str, base: FormatOptions = DEFAULT_OPTI
         else:
             match = difflib.get_close_matches(key.replace("_", "-"), SETTINGS, n=1, cutoff=0.6)
             hint = f" (did you mean `{match[0]}`?)" if match else ""
-            raise FormatConfigError(f"{where}unknown format setting `{key}`{hint}; the settings are `indent` and `line-length`")
+            raise FormatConfigError(
+                f"{where}unknown format setting `{key}`{hint}; the settings are `indent` and `line-length`"
+            )
     return FormatOptions(indent=indent, line_length=line_length)
 
 

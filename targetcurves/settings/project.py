@@ -28,13 +28,43 @@ CONFIG_NAMES = ("targetcurves.toml", "pyproject.toml")
 DEFAULT_INCLUDE = ("*.graphics", "*.particles", "*.curve", "*.curves")
 #: As ruff's: folders of tools and environments, never assets.
 DEFAULT_EXCLUDE = (
-    ".bzr", ".direnv", ".eggs", ".git", ".git-rewrite", ".hg", ".mypy_cache", ".nox", ".pytest_cache",
-    ".ruff_cache", ".svn", ".targetcurves_cache", ".tox", ".venv", ".vscode", "__pycache__",
-    "__pypackages__", "_build", "buck-out", "build", "dist", "node_modules", "site-packages", "venv",
+    ".bzr",
+    ".direnv",
+    ".eggs",
+    ".git",
+    ".git-rewrite",
+    ".hg",
+    ".mypy_cache",
+    ".nox",
+    ".pytest_cache",
+    ".ruff_cache",
+    ".svn",
+    ".targetcurves_cache",
+    ".tox",
+    ".venv",
+    ".vscode",
+    "__pycache__",
+    "__pypackages__",
+    "_build",
+    "buck-out",
+    "build",
+    "dist",
+    "node_modules",
+    "site-packages",
+    "venv",
 )
 OUTPUT_FORMATS = ("full", "concise", "json", "sarif", "github", "gitlab", "junit", "rdjson", "pylint")
 
-_LISTS = ("select", "extend-select", "ignore", "include", "extend-include", "exclude", "extend-exclude", "include-roots")
+_LISTS = (
+    "select",
+    "extend-select",
+    "ignore",
+    "include",
+    "extend-include",
+    "exclude",
+    "extend-exclude",
+    "include-roots",
+)
 _TABLES = ("per-file-ignores", "extend-per-file-ignores", "severity")
 _BOOLS = ("allow-outside-roots", "respect-gitignore", "force-exclude")
 _STRINGS = ("output-format", "cache-dir", "docs-url", "extend")
@@ -89,11 +119,12 @@ def check_options(values: dict, source: str, section: str) -> Options:
             _check_format_section(value, where, section)
         elif key == "severity":  # its values are the linter's to check (lint/config.py)
             if not isinstance(value, dict):
-                raise ConfigError(f"{where}`severity` in {section} must be a table of rule = \"error\" or \"warning\"")
+                raise ConfigError(f'{where}`severity` in {section} must be a table of rule = "error" or "warning"')
         else:  # per-file-ignores
-            if not (isinstance(value, dict) and all(
-                isinstance(v, list) and all(isinstance(c, str) for c in v) for v in value.values()
-            )):
+            if not (
+                isinstance(value, dict)
+                and all(isinstance(v, list) and all(isinstance(c, str) for c in v) for v in value.values())
+            ):
                 raise ConfigError(f"{where}`{key}` in {section} must be a table of glob = [codes]")
     for key in _GLOB_LISTS:
         for pattern in values.get(key, ()):
@@ -231,8 +262,13 @@ class ProjectSettings:
         return [p for p in absolute.replace(os.sep, "/").split("/") if p], False
 
 
-def build_settings(layers, base: Path, config: str | None, cli_base: Path | None = None,
-                   settings_class: type[ProjectSettings] = ProjectSettings) -> ProjectSettings:
+def build_settings(
+    layers,
+    base: Path,
+    config: str | None,
+    cli_base: Path | None = None,
+    settings_class: type[ProjectSettings] = ProjectSettings,
+) -> ProjectSettings:
     """Settings from layers of options, each (Options, the folder its relative paths resolve
     against), later layers over earlier ones: extended files, the file, the command line.
     (The older form, `[file options, command-line options]` with `cli_base`, still works.)"""
@@ -252,11 +288,13 @@ def build_settings(layers, base: Path, config: str | None, cli_base: Path | None
         for key in options.values:
             if key != "extend":
                 origins[key] = options.source or "the command line"
-        selection.append((
-            tuple(get("select")) if get("select") is not None else None,
-            tuple(get("extend-select", ())),
-            tuple(get("ignore", ())),
-        ))
+        selection.append(
+            (
+                tuple(get("select")) if get("select") is not None else None,
+                tuple(get("extend-select", ())),
+                tuple(get("ignore", ())),
+            )
+        )
         severity.update(get("severity", {}))
         if get("per-file-ignores") is not None:
             per_file = dict(get("per-file-ignores"))
@@ -303,8 +341,14 @@ class ConfigResolver:
     def check(self, values: dict, source: str, section: str) -> Options:
         return check_options(values, source, section)
 
-    def __init__(self, *, config: str | Path | None = None, isolated: bool = False,
-                 overrides: dict | None = None, cwd: Path | None = None):
+    def __init__(
+        self,
+        *,
+        config: str | Path | None = None,
+        isolated: bool = False,
+        overrides: dict | None = None,
+        cwd: Path | None = None,
+    ):
         self.cwd = Path(os.path.abspath(cwd or os.getcwd()))
         self.overrides = self.check(dict(overrides or {}), "", "the command-line options")
         self._by_folder: dict[Path, ProjectSettings] = {}
@@ -321,14 +365,16 @@ class ConfigResolver:
             self._fixed = self._build_chain(path, self.cwd)
 
     def _build(self, options: Options, base: Path, config: str | None) -> ProjectSettings:
-        return build_settings([(options, base), (self.overrides, self.cwd)], base, config,
-                              settings_class=self.settings_class)
+        return build_settings(
+            [(options, base), (self.overrides, self.cwd)], base, config, settings_class=self.settings_class
+        )
 
     def _build_chain(self, path: Path, base: Path) -> ProjectSettings:
         layers = self.chain(path)
         layers[-1] = (layers[-1][0], base)  # the file's own paths: relative to `base`
-        return build_settings([*layers, (self.overrides, self.cwd)], base, str(path),
-                              settings_class=self.settings_class)
+        return build_settings(
+            [*layers, (self.overrides, self.cwd)], base, str(path), settings_class=self.settings_class
+        )
 
     def chain(self, path: Path) -> list[tuple[Options, Path]]:
         """The options of a configuration file and of the files it extends, the most basic
@@ -343,8 +389,9 @@ class ConfigResolver:
                 raise ConfigError(f"{current}: `extend` makes a cycle: {names}")
             seen.append(real)
             if not current.is_file():
-                raise ConfigError(f"{found[0][0].source if found else current}: the configuration file "
-                                  f"{current} does not exist")
+                raise ConfigError(
+                    f"{found[0][0].source if found else current}: the configuration file {current} does not exist"
+                )
             options = self.read(current)
             if options is None:  # a pyproject.toml without our section
                 options = Options({}, str(current))
