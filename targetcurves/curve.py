@@ -596,7 +596,11 @@ class Curve:
         self._x1 = float(xs[-1])
         with np.errstate(all="ignore"):
             self._L = self._x1 - self._x0
-            spans = (("input", np.diff(xs)), ("input", np.array([self._L])), ("output", np.diff(Y, axis=0)))
+            spans: tuple[tuple[str, np.ndarray], ...] = (
+                ("input", np.diff(xs)),
+                ("input", np.array([self._L])),
+                ("output", np.diff(Y, axis=0)),
+            )
             if tin is not None and tout is not None:
                 spans += (("in_tangent", tin[:, 0::2] - xs[:, None]), ("out_tangent", tout[:, 0::2] - xs[:, None]))
             for what, span in spans:

@@ -184,7 +184,7 @@ def export_object(obj: Any) -> ExportResult:
 # ---- operators ----------------------------------------------------------------------------------
 
 
-class ImportTargetware(bpy.types.Operator, ImportHelper):  # type: ignore[misc]
+class ImportTargetware(bpy.types.Operator, ImportHelper):
     """Load the curves of a Targetware file as F-curves of an Empty"""
 
     bl_idname = "import_anim.targetware"
@@ -211,7 +211,7 @@ class ImportTargetware(bpy.types.Operator, ImportHelper):  # type: ignore[misc]
         return {"FINISHED"}
 
 
-class ExportTargetware(bpy.types.Operator, ExportHelper):  # type: ignore[misc]
+class ExportTargetware(bpy.types.Operator, ExportHelper):
     """Write the F-curves of an imported Targetware object back into its file"""
 
     bl_idname = "export_anim.targetware"
@@ -233,7 +233,7 @@ class ExportTargetware(bpy.types.Operator, ExportHelper):  # type: ignore[misc]
                 self.filepath = state.get("path") or state["source"]
             except (TargetcurvesError, ValueError, KeyError):
                 pass
-        return ExportHelper.invoke(self, context, event)  # type: ignore[no-any-return]
+        return ExportHelper.invoke(self, context, event)
 
     def execute(self, context: Any) -> set[str]:
         try:

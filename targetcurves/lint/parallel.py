@@ -10,6 +10,7 @@ from __future__ import annotations
 import contextlib
 import os
 import sys
+from typing import Any
 
 from .engine import lint_file
 from .findings import Finding
@@ -46,8 +47,10 @@ def compact(result: FileResult) -> tuple:
 
 def expand(data: tuple) -> FileResult:
     result = FileResult.__new__(FileResult)
-    result.__dict__.update(zip(_FIELDS, data, strict=True))
-    result.findings = [Finding.from_record(record) for record in result.findings]
+    fields = dict(zip(_FIELDS, data, strict=True))
+    records = fields.pop("findings")
+    result.__dict__.update(fields)
+    result.findings = [Finding.from_record(record) for record in records]
     notes: dict[tuple[str, ...], tuple[str, ...]] = {}  # one tuple per curve, not per finding
     for finding in result.findings:
         finding.notes = notes.setdefault(finding.notes, finding.notes)
@@ -86,7 +89,14 @@ def lint_files(
 ) -> list[FileResult]:
     """Lint (path, settings) tasks; results in the same order. `protected`, `deferred`, `fixes`:
     see lint_file. `progress(done, total, path)` is called after each."""
-    flags = {"fix": fix, "unsafe": unsafe, "diff": diff, "protected": protected, "deferred": deferred, "fixes": fixes}
+    flags: dict[str, Any] = {
+        "fix": fix,
+        "unsafe": unsafe,
+        "diff": diff,
+        "protected": protected,
+        "deferred": deferred,
+        "fixes": fixes,
+    }
     workers = min(jobs, len(tasks))
     total = len(tasks)
     if workers <= 1:
