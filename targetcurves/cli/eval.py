@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 
 from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError
 from .common import print_diagnostics
-from .curves import add_include_root, label, listing, no_curves, print_table, read_file_curves, resolve_curve
+from .curvefiles import add_include_root, label, listing, no_curves, print_table, read_file_curves, resolve_curve
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..curvereader import CurveRecord

@@ -20,7 +20,7 @@ from pathlib import Path
 from ..diagnostics import ParseError
 from . import EXIT_FINDINGS, EXIT_OK, UsageError
 from .common import print_diagnostics
-from .curves import label, listing, no_curves, read_file_curves, resolve_curve
+from .curvefiles import label, listing, no_curves, read_file_curves, resolve_curve
 
 #: without --curve or --all, a file with at most this many curves is plotted whole
 DEFAULT_MAX_CURVES = 12
