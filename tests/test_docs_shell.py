@@ -39,18 +39,34 @@ _RUN_ELSEWHERE = {
 _COPIED = ("README.md", "pyproject.toml", "targetcurves", "grammar", "converters", "docs", "examples", "bench")
 
 
-def _blocks() -> list:
+def _all_blocks() -> list[tuple[str, str, str, str]]:
+    """(where, marker, lang, body) of every shell block of README.md and docs/*.md."""
     found = []
     for path in [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]:
         text = path.read_text(encoding="utf-8")
         for match in _BLOCK.finditer(text):
             line = text.count("\n", 0, match.start("lang")) + 1
-            found.append(
-                pytest.param(
-                    match.group("marker") or "", match.group("lang"), match.group("body"), id=f"{path.name}:{line}"
-                )
-            )
+            found.append((f"{path.name}:{line}", match.group("marker") or "", match.group("lang"), match.group("body")))
     return found
+
+
+def _not_run(marker: str) -> str | None:
+    """Why a block is not run here, or None when it is."""
+    for exact, reason in _RUN_ELSEWHERE.items():
+        if marker.strip() == exact:
+            return reason
+    skip = _SKIP.search(marker)
+    return skip.group("reason") if skip else None
+
+
+def _blocks() -> list:
+    # Blocks marked not to run are no test cases (so a run reports no skip for them): they are
+    # listed, each with its reason, by test_blocks_not_run_say_why.
+    return [
+        pytest.param(marker, lang, body, id=where)
+        for where, marker, lang, body in _all_blocks()
+        if _not_run(marker) is None
+    ]
 
 
 def _script(lang: str, body: str) -> str:
@@ -82,12 +98,6 @@ def repository(tmp_path_factory):
 
 @pytest.mark.parametrize(("marker", "lang", "body"), _blocks())
 def test_shell_block_runs_as_written(repository, marker, lang, body):
-    for exact, reason in _RUN_ELSEWHERE.items():
-        if marker.strip() == exact:
-            pytest.skip(reason)
-    skip = _SKIP.search(marker)
-    if skip:
-        pytest.skip(skip.group("reason"))
     needs = _NEEDS.search(marker)
     for module in needs.group("modules").split() if needs else ():
         need_module(module, "a documentation block uses it")
@@ -121,6 +131,15 @@ def test_shell_block_runs_as_written(repository, marker, lang, body):
     assert "internal error" not in output, output[-3000:]
     assert "Traceback" not in output, output[-3000:]
     assert "bash: " not in done.stderr, done.stderr[-3000:]  # a redirection from a missing file, say
+
+
+def test_blocks_not_run_say_why():
+    """The blocks not run here: the README's two set-up commands (.ci/run runs them) and the
+    blocks marked `skip` with a reason. Most blocks do run."""
+    not_run = {where: _not_run(marker) for where, marker, _, _ in _all_blocks() if _not_run(marker) is not None}
+    assert all(reason and reason.strip() for reason in not_run.values()), not_run
+    assert set(_RUN_ELSEWHERE.values()) <= set(not_run.values()), not_run
+    assert len(_blocks()) > 2 * len(not_run), (len(_blocks()), not_run)
 
 
 def test_markers_are_the_documented_ones():

@@ -181,7 +181,8 @@ def test_rule_pages_without_a_checkout(tmp_path, monkeypatch):
     pages._folder = diagnostics._written_pages()  # as an installed wheel, which has no docs/
     assert pages.href("TC106", "input-order").endswith("/TC106.md")
     assert (pages.folder() / "TC106.md").read_text(encoding="utf-8").startswith("<!--")
-    assert pages.href("TC901", "unused-noqa").endswith("/README.md")  # no page of its own
+    assert pages.href("TC901", "unused-noqa").endswith("/TC901.md")  # every code has its page (the catalogue)
+    assert pages.href("TC999", "no-such-code").endswith("/README.md")  # an unknown one: the index
     assert diagnostics.RulePages("https://example.org/{name}").href("TC106", "input-order") == (
         "https://example.org/input-order"
     )
@@ -198,7 +199,14 @@ def test_the_picture_of_extreme_curves_has_only_numbers():
         ([-1.7e308, 1.7e308], [0, 1]),
         ([3], [7]),
     ]
+    drawn = 0
     for xs, ys in cases:
-        svg = draw(Curve(xs, ys, post="cycle")).svg
+        try:
+            curve = Curve(xs, ys, post="cycle")
+        except ValueError:  # spans beyond the largest float are refused (docs/curves.md): no picture
+            continue
+        svg = draw(curve).svg
         assert "nan" not in svg and "inf" not in svg, (xs, ys)
         ET.fromstring(svg)
+        drawn += 1
+    assert drawn >= 4

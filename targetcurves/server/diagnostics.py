@@ -43,8 +43,8 @@ _SAME_FILE_AT = re.compile(r"line (?P<line>\d+), column (?P<column>\d+)")
 class RulePages:
     """Where each rule's page is, for `codeDescription.href`: a URL template given by the client
     (`{code}`, `{name}`), else the checkout's docs/rules/, else the pages written once (by the
-    generator of docs/rules, `rules.docs.pages`) into a folder of the temporary directory. A
-    code without a page of its own (the engine's TC9xx) links to the index of the rules."""
+    generator of docs/rules, `catalogue.pages`) into a folder of the temporary directory. A
+    code without a page (one the catalogue does not know) links to the index of the rules."""
 
     def __init__(self, template: str | None = None):
         self.template = template
