@@ -20,7 +20,7 @@ from pathlib import Path
 from ..diagnostics import ParseError
 from . import EXIT_FINDINGS, EXIT_OK, UsageError
 from .common import print_diagnostics
-from .curvefiles import label, listing, no_curves, read_file_curves, resolve_curve
+from .curvefiles import add_include_root, label, listing, no_curves, read_file_curves, resolve_curve
 
 #: without --curve or --all, a file with at most this many curves is plotted whole
 DEFAULT_MAX_CURVES = 12
@@ -60,13 +60,7 @@ def configure(parser) -> None:
     )
     parser.add_argument("--dpi", type=int, default=150, metavar="N", help="resolution of a PNG (default 150)")
     parser.add_argument("--title", metavar="TEXT", help="the figure's title (default: the file's name)")
-    parser.add_argument(
-        "--include-root",
-        action="append",
-        default=[],
-        metavar="DIR",
-        help="a folder to resolve includes against (repeatable)",
-    )
+    add_include_root(parser)
 
 
 def _number(text: str) -> float:
