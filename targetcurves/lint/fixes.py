@@ -37,6 +37,7 @@ from ..edits import apply_edits, changed_outside, shifted_offset
 from ..fileio import ChangedError, write_atomic
 from ..loader import INCLUDE_ERROR
 from ..meaning import meaning_changed
+from ..model import Table
 from ..syntax import Entry, Include, TableNode
 from . import registry
 from .findings import Finding
@@ -255,13 +256,10 @@ def _attempt(
         new = [e for e in after.loaded.errors if (e.code, e.message) not in _error_kinds(before.loaded.errors)]
         shown = new[0].message if new else "an error it had is gone"
         return f"the fixed text would not load as before: {shown}"
-    changed = changed_outside(before.loaded.table, after.loaded.table, edits, top)
+    safe = all(d.fix is not None and d.fix.applicability == "safe" for d in fixes)
+    changed = what_edits_change(before.loaded.table, after.loaded.table, edits, top, safe=safe)
     if changed is not None:
-        return f"it would change `{changed}`, which the fix does not edit"
-    if all(d.fix is not None and d.fix.applicability == "safe" for d in fixes):
-        meaning = meaning_changed(before.loaded.table, after.loaded.table)
-        if meaning is not None:
-            return f"it would change {meaning}"
+        return changed
     for diagnostic in fixes:
         span = diagnostic.span
         if span is None or os.path.realpath(span.path) != top:
@@ -277,6 +275,21 @@ def _attempt(
             ):
                 return "the finding is still there after it"
     return _Pass(new_text, after)
+
+
+def what_edits_change(before: Table, after: Table, edits: list[Edit], top: str, *, safe: bool) -> str | None:
+    """Why edits may not be applied, in words, or None: the data must change only inside the
+    edited text, and a safe edit must keep what the file means (every curve evaluates to the
+    same numbers: `meaning.meaning_changed`). The one proof of `lint --fix` and of the
+    language server's quick fixes."""
+    changed = changed_outside(before, after, edits, top)
+    if changed is not None:
+        return f"it would change `{changed}`, which the fix does not edit"
+    if safe:
+        meaning = meaning_changed(before, after)
+        if meaning is not None:
+            return f"it would change {meaning}"
+    return None
 
 
 def _error_kinds(errors: list[Diagnostic]) -> list[tuple[str, str]]:

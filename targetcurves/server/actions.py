@@ -14,11 +14,11 @@ import re
 from dataclasses import dataclass
 
 from ..diagnostics import Edit
-from ..edits import apply_edits, changed_outside, shifted_offset
+from ..edits import apply_edits, shifted_offset
 from ..lint import registry
 from ..lint.engine import check_text, lint_text
 from ..lint.findings import NO_OFFSET, Finding
-from ..model import same_value
+from ..lint.fixes import what_edits_change
 from .documents import LintState, same_file
 from .positions import LineIndex
 
@@ -58,12 +58,10 @@ def _prove(state: LintState, path: str, edits: list[Edit], finding: Finding | No
     if after.loaded.errors:
         raise Refused(f"the fixed text would not load: {after.loaded.errors[0].message}")
     top = os.path.realpath(path)
-    if edits:
-        changed = changed_outside(state.loaded.table, after.loaded.table, edits, top)
-    else:
-        changed = None if same_value(state.loaded.table, after.loaded.table) else "the data"
+    safe = finding is None or finding.fix is None or finding.fix.applicability == "safe"
+    changed = what_edits_change(state.loaded.table, after.loaded.table, edits, top, safe=safe)
     if changed is not None:
-        raise Refused(f"it would change `{changed}`, which it does not edit")
+        raise Refused(changed)
     if finding is not None and finding.start != NO_OFFSET:
         moved = shifted_offset(finding.start, edits)
         for later in after.findings:
