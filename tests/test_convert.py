@@ -118,6 +118,20 @@ def test_nothing_is_overwritten_without_force(tmp_path, capsys):
     assert json.loads(out.read_text())["model"] == "trainer.mesh"
 
 
+def test_a_broken_link_is_something_there(tmp_path, capsys):
+    """A dangling symbolic link as the output needs --force too; with it, the file the link
+    names is written and the link stays (docs/lint.md, "How files are written")."""
+    link = tmp_path / "a.json"
+    link.symlink_to(tmp_path / "elsewhere" / "target.json")
+    (tmp_path / "elsewhere").mkdir()
+    assert main(["convert", str(EXAMPLE), "-o", str(link)]) == 2
+    assert "pass --force" in capsys.readouterr().err
+    assert not (tmp_path / "elsewhere" / "target.json").exists()
+    assert main(["convert", str(EXAMPLE), "-o", str(link), "--force"]) == 0
+    assert link.is_symlink()
+    assert json.loads((tmp_path / "elsewhere" / "target.json").read_text())["model"] == "trainer.mesh"
+
+
 def test_binary_output_needs_a_file(capsys):
     assert main(["convert", str(EXAMPLE), "--to", "usdc"]) == 2
     assert "binary" in capsys.readouterr().err

@@ -235,7 +235,7 @@ def _check_targets(jobs: list[Job], force: bool) -> None:
         if resolved in targets:
             raise UsageError(f"{targets[resolved].name} and {job.name} would both be written to {job.target}")
         targets[resolved] = job
-        if job.target.exists() and not force:
+        if os.path.lexists(job.target) and not force:  # a broken link is something there too
             existing.append(str(job.target))
     if existing:
         shown = ", ".join(existing[:5]) + (f" and {len(existing) - 5} more" if len(existing) > 5 else "")
