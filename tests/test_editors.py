@@ -117,29 +117,9 @@ def test_helix_languages_toml(project: tuple[Path, dict[str, str]]):
     assert language["name"] == "targetware" and language["language-servers"] == ["targetcurves"]
     assert set(language["file-types"]) == {"graphics", "particles", "curve", "curves"}
     assert language["comment-token"] == "--"
-    from test_server import _session
+    from test_server import assert_a_clean_session
 
-    process = subprocess.Popen(
-        [server["command"], *server["args"]],
-        stdin=subprocess.PIPE,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        cwd=folder,
-        env=env,
-    )
-    assert process.stdin is not None and process.stdout is not None
-
-    def write(data: bytes) -> None:
-        process.stdin.write(data)
-        process.stdin.flush()
-
-    try:
-        result = _session(write, process.stdout)
-        assert result["serverInfo"]["name"] == "targetcurves"
-        assert process.wait(timeout=30) == 0
-    finally:
-        if process.poll() is None:
-            process.kill()
+    assert_a_clean_session([server["command"], *server["args"]], folder, env)
 
 
 EMACS_DRIVER = """

@@ -699,8 +699,13 @@ def _session(write, stream) -> dict:
 
 
 def test_shutdown_and_exit_end_the_process_cleanly(tmp_path: Path):
+    assert_a_clean_session(SERVER, tmp_path, ENV)
+
+
+def assert_a_clean_session(command: list[str], cwd: Path, env: dict[str, str]) -> None:
+    """initialize, initialized, shutdown, exit over stdio: the server answers and exits 0."""
     process = subprocess.Popen(
-        SERVER, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=tmp_path, env=ENV
+        command, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=cwd, env=env
     )
     assert process.stdin is not None and process.stdout is not None
 
