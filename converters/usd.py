@@ -108,11 +108,20 @@ def _positive(text: str) -> float:
     return value
 
 
-def _seconds(text: str) -> float:
-    value = float(text)
-    if not math.isfinite(value) or abs(value) > 1e12:
-        raise ValueError(f"expected a finite number of seconds, got {text}")
-    return value
+def _finite(unit: str) -> Callable[[str], float]:
+    """The parser of an option value: a finite number of `unit` (at most 10¹² in size)."""
+
+    def parse(text: str) -> float:
+        value = float(text)
+        if not math.isfinite(value) or abs(value) > 1e12:
+            raise ValueError(f"expected a finite {unit}, got {text}")
+        return value
+
+    return parse
+
+
+_seconds = _finite("number of seconds")
+_frames = _finite("frame number")
 
 
 def _tolerance(text: str) -> float:
@@ -131,13 +140,6 @@ def _animation(text: str) -> str:
     if text not in ANIMATION_MODES:
         raise ValueError(f"expected one of {', '.join(ANIMATION_MODES)}, got {text!r}")
     return text
-
-
-def _frames(text: str) -> float:
-    value = float(text)
-    if not math.isfinite(value) or abs(value) > 1e12:
-        raise ValueError(f"expected a finite frame number, got {text}")
-    return value
 
 
 def _stride(text: str) -> float:
