@@ -47,8 +47,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from targetcurves.constants import BEHAVIOURS  # noqa: E402 - after the path is set
-from targetcurves.constants import INTERPOLATIONS as METHODS  # noqa: E402 - after the path is set
+from targetcurves.facts.constants import BEHAVIOURS  # noqa: E402 - after the path is set
+from targetcurves.facts.constants import INTERPOLATIONS as METHODS  # noqa: E402 - after the path is set
 
 
 def make_file(count: int = 1000, points: int = 8, seed: int = 7, span: float | None = None) -> str:
@@ -196,8 +196,8 @@ def peer_script(source: Path, out: Path) -> None:
     """What a user would write without the converter: load the file, walk its curve tables and
     author each component's spline by docs/usd.md#the-spline-mapping (no checks, no customData, no document)."""
 
-    from targetcurves.curvereader import find_curve_tables
-    from targetcurves.loader import Loader
+    from targetcurves.curves.reader import find_curve_tables
+    from targetcurves.data.loader import Loader
 
     table = Loader().load(source).raise_errors()
     jobs = []
@@ -298,8 +298,8 @@ def bench_samples(repeats: int) -> None:
     from pxr import Tf
 
     from targetcurves.converter import Options, get_converter
-    from targetcurves.curvereader import find_curve_tables
-    from targetcurves.loader import Loader
+    from targetcurves.curves.reader import find_curve_tables
+    from targetcurves.data.loader import Loader
 
     with tempfile.TemporaryDirectory() as folder:
         folder = Path(folder)
@@ -377,7 +377,7 @@ def main() -> None:
 
     from targetcurves.cli import main as cli
     from targetcurves.converter import Options, get_converter
-    from targetcurves.loader import Loader
+    from targetcurves.data.loader import Loader
 
     with tempfile.TemporaryDirectory() as folder:
         folder = Path(folder)

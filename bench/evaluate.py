@@ -1,4 +1,4 @@
-"""Benchmark: targetcurves.curve.Curve evaluation against OpenUSD Ts, scipy and a numpy floor.
+"""Benchmark: targetcurves.curves.curve.Curve evaluation against OpenUSD Ts, scipy and a numpy floor.
 
     python bench/evaluate.py [--points 100] [--queries 1000000] [--ts-queries 20000] [--repeat 7]
 
@@ -27,7 +27,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from targetcurves.curve import Curve
+from targetcurves.curves.curve import Curve
 
 
 def best(fn, repeat: int) -> float:

@@ -29,8 +29,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from targetcurves.format import difference, format_document, format_text  # noqa: E402 - after the path is set
-from targetcurves.parser import parse  # noqa: E402 - after the path is set
+from targetcurves.rewrite.format import difference, format_document, format_text  # noqa: E402 - after the path is set
+from targetcurves.text.parser import parse  # noqa: E402 - after the path is set
 
 
 def _generator():

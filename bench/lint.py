@@ -336,10 +336,10 @@ def legacy_main(args) -> None:
 def profile_one_process(root: Path, sample: int) -> dict[str, float]:
     """CPU seconds spent per stage on a sample of the files, in this process."""
     sys.path.insert(0, str(ROOT))
+    from targetcurves.data.loader import Loader
     from targetcurves.lint.config import ConfigResolver
     from targetcurves.lint.engine import check_text
-    from targetcurves.loader import Loader
-    from targetcurves.parser import parse
+    from targetcurves.text.parser import parse
 
     paths = sorted(root.rglob("asset*"))[:sample]
     data = [p.read_bytes() for p in paths]

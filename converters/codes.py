@@ -1,4 +1,4 @@
-"""The codes the built-in converters report (TC8xx), declared as `targetcurves.codes.Code`.
+"""The codes the built-in converters report (TC8xx), declared as `targetcurves.core.codes.Code`.
 
 Imports nothing heavy: the catalogue (`targetcurves rule`, docs/rules/) reads these classes
 without loading a converter.
@@ -6,7 +6,7 @@ without loading a converter.
 
 from __future__ import annotations
 
-from targetcurves.codes import Code
+from targetcurves.core.codes import Code
 
 _REPORTER = "the converters (`targetcurves convert`)"
 

@@ -1,4 +1,4 @@
-"""What the converters share about curves: reading a document's curves (targetcurves.curvereader,
+"""What the converters share about curves: reading a document's curves (targetcurves.curves.reader,
 its rules decide what is usable), their key paths, and building curve tables and records.
 
 A curve with an error-level finding cannot be converted: `curve_records` raises
@@ -10,11 +10,11 @@ from __future__ import annotations
 from typing import Any
 
 from targetcurves.converter import ConversionError
-from targetcurves.curvereader import CurveRecord, find_curve_tables, format_path, parse_path, read_curve
-from targetcurves.model import Table
+from targetcurves.curves.reader import CurveRecord, find_curve_tables, format_path, parse_path, read_curve
+from targetcurves.data.model import Table
 
 CANONICAL_KEYS = {"pre": "pre_behaviour", "post": "post_behaviour"}
-#: a curve's keys (targetcurves.curvereader.parse_path)
+#: a curve's keys (targetcurves.curves.reader.parse_path)
 Keys = tuple[int | str, ...]
 
 

@@ -11,11 +11,11 @@ import re
 from pathlib import Path
 from typing import Any
 
-from targetcurves.constants import INTERPOLATIONS
 from targetcurves.converter import Converter, Options
-from targetcurves.curvereader import CurveRecord
-from targetcurves.fileio import write_atomic
-from targetcurves.model import Table
+from targetcurves.core.fileio import write_atomic
+from targetcurves.curves.reader import CurveRecord
+from targetcurves.data.model import Table
+from targetcurves.facts.constants import INTERPOLATIONS
 
 from .curvedata import Keys, check_record, curve_records, curve_table, keys_of, make_record, set_path
 from .jsoninput import MAX_JSON_DEPTH, read_json_document

@@ -1,4 +1,4 @@
-"""The document JSON form (targetcurves.jsonform): the whole data model, losing nothing but
+"""The document JSON form (targetcurves.data.jsonform): the whole data model, losing nothing but
 comments and layout."""
 
 from __future__ import annotations
@@ -6,9 +6,9 @@ from __future__ import annotations
 from pathlib import Path
 
 from targetcurves.converter import ConversionError, Converter, Options
-from targetcurves.diagnostics import ParseError
-from targetcurves.fileio import write_atomic
-from targetcurves.model import Table
+from targetcurves.core.diagnostics import ParseError
+from targetcurves.core.fileio import write_atomic
+from targetcurves.data.model import Table
 
 from .jsoninput import read_json_document
 
@@ -18,14 +18,14 @@ class DocumentJsonConverter(Converter):
     default_extension = ".json"
 
     def read(self, source: Path | bytes, options: Options) -> Table:
-        from targetcurves.jsonform import from_json_value
+        from targetcurves.data.jsonform import from_json_value
 
         # its error paths name Targetware keys: array positions from 1
         table: Table = read_json_document(source, options, from_json_value, one_based=True)
         return table
 
     def dumps(self, table: Table, options: Options) -> str:
-        from targetcurves.jsonform import dumps
+        from targetcurves.data.jsonform import dumps
 
         try:
             return dumps(table)

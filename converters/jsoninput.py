@@ -10,13 +10,13 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from targetcurves.converter import ConversionError, Options
-from targetcurves.diagnostics import Diagnostic
-from targetcurves.lexer import MAX_DEPTH
+from targetcurves.core.diagnostics import Diagnostic
+from targetcurves.text.lexer import MAX_DEPTH
 
 #: valid JSON that is not a valid document / curves file (the message names the JSON path)
 INVALID_JSON_STRUCTURE = "TC801"
 #: arrays and objects nested deeper than this are refused (TC801 naming the JSON path): the same
-#: bound as tables in Targetware text (targetcurves.lexer.MAX_DEPTH), so every document read
+#: bound as tables in Targetware text (targetcurves.text.lexer.MAX_DEPTH), so every document read
 #: from JSON can be written as Targetware
 MAX_JSON_DEPTH = MAX_DEPTH
 

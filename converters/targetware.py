@@ -5,9 +5,9 @@ from __future__ import annotations
 from pathlib import Path
 
 from targetcurves.converter import ConversionError, Converter, Option, Options
-from targetcurves.diagnostics import Diagnostic
-from targetcurves.fileio import write_atomic
-from targetcurves.model import Table
+from targetcurves.core.diagnostics import Diagnostic
+from targetcurves.core.fileio import write_atomic
+from targetcurves.data.model import Table
 
 
 class TargetwareConverter(Converter):
@@ -25,7 +25,7 @@ class TargetwareConverter(Converter):
     )
 
     def read(self, source: Path | bytes, options: Options) -> Table:
-        from targetcurves.loader import Loader
+        from targetcurves.data.loader import Loader
 
         roots = options.get("include_root", [])
         loader = Loader(roots if isinstance(roots, (list, tuple)) else [roots])
@@ -48,9 +48,9 @@ class TargetwareConverter(Converter):
 
 
 def write_text(table: Table, source_name: str | None = None) -> str:
-    """Canonical Targetware text of a table (targetcurves.writer); ConversionError naming the
+    """Canonical Targetware text of a table (targetcurves.rewrite.writer); ConversionError naming the
     key path of a value Targetware can't hold."""
-    from targetcurves.writer import WriteError, write_table
+    from targetcurves.rewrite.writer import WriteError, write_table
 
     try:
         return write_table(table)

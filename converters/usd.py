@@ -36,14 +36,14 @@ from decimal import Decimal, InvalidOperation
 from pathlib import Path
 from typing import Any
 
-from targetcurves.constants import BEHAVIOURS, KNOWN_KEYS
 from targetcurves.converter import ConversionError, Converter, Option, Options
-from targetcurves.curvepaths import find_curve_tables, parse_path
-from targetcurves.curvereader import CurveRecord, read_curve
-from targetcurves.diagnostics import Diagnostic
-from targetcurves.fileio import write_atomic
-from targetcurves.gcpause import gc_paused
-from targetcurves.model import Table
+from targetcurves.core.diagnostics import Diagnostic
+from targetcurves.core.fileio import write_atomic
+from targetcurves.core.gcpause import gc_paused
+from targetcurves.curves.reader import CurveRecord, read_curve
+from targetcurves.data.model import Table
+from targetcurves.facts.constants import BEHAVIOURS, KNOWN_KEYS
+from targetcurves.facts.paths import find_curve_tables, parse_path
 
 from .curvedata import (
     CANONICAL_KEYS,
@@ -383,7 +383,7 @@ def seconds(code: float, fps: float) -> float:
 
 # ---- curves to knots ------------------------------------------------------------------------
 
-#: a curve's keys (targetcurves.curvereader.parse_path)
+#: a curve's keys (targetcurves.curves.reader.parse_path)
 Keys = tuple[int | str, ...]
 #: report(attribute path, message): a warning naming the attribute
 Report = Callable[[str, str], None]
@@ -793,8 +793,8 @@ def _write_samples(
 
 
 def _document_json(table: Table, options: Options) -> str | None:
-    from targetcurves.diagnostics import ParseError
-    from targetcurves.jsonform import to_json_value
+    from targetcurves.core.diagnostics import ParseError
+    from targetcurves.data.jsonform import to_json_value
 
     try:
         # json.dumps checks every float in C (allow_nan=False): no check of our own first
@@ -1297,7 +1297,7 @@ def _read_document(root: _DocumentRoot, reading: _Reading, use_stored: bool = Tr
     """The document of one converted file: the stored document with each curve whose splines
     were edited rebuilt from them (an unedited curve keeps its exact text: integers,
     spellings, extra keys) and each curve whose splines are gone left out."""
-    from targetcurves.jsonform import from_json_value
+    from targetcurves.data.jsonform import from_json_value
 
     from .jsoninput import parse_json_text
 

@@ -9,9 +9,9 @@ import sys as _sys
 from importlib.machinery import ModuleSpec as _ModuleSpec
 from pathlib import Path as _Path
 
-from .diagnostics import Diagnostic, ParseError
-from .loader import Loaded, Loader, load, loads
-from .model import Table
+from .core.diagnostics import Diagnostic, ParseError
+from .data.loader import Loaded, Loader, load, loads
+from .data.model import Table
 
 __version__ = "0.1.0"
 
@@ -19,7 +19,7 @@ __version__ = "0.1.0"
 # this package by the wheel build (hatch_build.py). Make exactly `targetcurves.converters`
 # importable from the checkout too, and nothing else of it: the checkout's root is never on
 # this package's path (`targetcurves.tests` must not import). The grammar file is found by
-# `targetcurves.parser.grammar_path`.
+# `targetcurves.text.parser.grammar_path`.
 _here = _Path(__file__).resolve().parent
 _checkout_converters = _here.parent / "converters"
 if (
@@ -42,9 +42,9 @@ if (
     _sys.meta_path.append(_CheckoutConverters())
 
 _LAZY = {
-    "Curve": ("targetcurves.curve", "Curve"),
-    "find_curves": ("targetcurves.curvereader", "find_curves"),
-    "parse": ("targetcurves.parser", "parse"),
+    "Curve": ("targetcurves.curves.curve", "Curve"),
+    "find_curves": ("targetcurves.curves.reader", "find_curves"),
+    "parse": ("targetcurves.text.parser", "parse"),
 }
 
 

@@ -5,7 +5,7 @@
 
 The lint rules (TC0xx-TC1xx, `targetcurves.rules`), the converters' codes (TC8xx,
 `targetcurves.converters.codes`) and the lint engine's (TC9xx, `targetcurves.lint.codes`) are
-`targetcurves.codes.Code` classes; importing their modules here (unconditionally: a module that
+`targetcurves.core.codes.Code` classes; importing their modules here (unconditionally: a module that
 fails to import fails the caller) declares them. `targetcurves rule` and docs/rules/ read this
 catalogue, so a new code is documented everywhere once its class exists.
 """
@@ -17,9 +17,9 @@ import sys
 from pathlib import Path
 
 from . import rules as rule_classes
-from .codes import CODE_PATTERN, Code, declared
 from .converters import codes as converter_codes
-from .didyoumean import did_you_mean, suggest
+from .core.codes import CODE_PATTERN, Code, declared
+from .core.didyoumean import did_you_mean, suggest
 from .lint import codes as engine_codes
 from .rules.base import Rule
 from .rules.docs import GENERATED, rule_page

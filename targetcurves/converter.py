@@ -32,8 +32,8 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, ClassVar
 
-from .diagnostics import Diagnostic
-from .model import Table
+from .core.diagnostics import Diagnostic
+from .data.model import Table
 
 ENTRY_POINT_GROUP = "targetcurves.converters"
 MANIFEST = "manifest.json"
@@ -133,7 +133,7 @@ class Converter:
     """A file format. Subclasses set the class attributes and override `read` and/or `write`.
 
     `read(source, options)` gets a path or the file's bytes and returns the data model; `write`
-    writes it to a path (atomically, through `targetcurves.fileio.write_atomic` or the same
+    writes it to a path (atomically, through `targetcurves.core.fileio.write_atomic` or the same
     technique). Both raise `ConversionError` for input they cannot convert and report what they
     convert only approximately with `options.report(...)`. Text formats also give `dumps`, so
     that the CLI can write to standard output.

@@ -612,7 +612,7 @@ def plot_findings(path: str | Path, records, out_dir: str | Path, *, range=None)
     For ``targetcurves lint --plot DIR``. ``records``: the curves of one file, as
     ``{dotted_path: record}`` or an iterable of records, where a record is any of
 
-    * a ``targetcurves.curvereader.CurveRecord`` (what ``read_curve`` / ``read_curves`` give): its
+    * a ``targetcurves.curves.reader.CurveRecord`` (what ``read_curve`` / ``read_curves`` give): its
       ``path``, ``table`` and ``diagnostics``; evaluated with ``to_curve()`` when ``usable``;
     * any object with ``curve`` (a ``Curve``, or None when the curve cannot be evaluated), its
       findings as ``diagnostics`` (or ``findings``: a list of ``Diagnostic``), and, in the
@@ -677,7 +677,7 @@ def _records(records):
         if isinstance(record, tuple) and len(record) == 2:
             curve, diagnostics = record
             name = key
-        elif hasattr(record, "to_curve"):  # targetcurves.curvereader.CurveRecord
+        elif hasattr(record, "to_curve"):  # targetcurves.curves.reader.CurveRecord
             try:
                 curve = record.to_curve()
             except ValueError:  # unusable: drawn from its points as written
@@ -703,7 +703,7 @@ def _file_stem(path) -> str:
 
 
 def _load_root(path):
-    from .loader import Loader
+    from .data.loader import Loader
 
     try:
         return Loader().load(path).table
@@ -712,9 +712,9 @@ def _load_root(path):
 
 
 def _walk(table, dotted: str):
-    """The table at a dotted path (``targetcurves.curvereader.parse_path``), or None."""
-    from .curvereader import parse_path
-    from .model import Table
+    """The table at a dotted path (``targetcurves.curves.reader.parse_path``), or None."""
+    from .curves.reader import parse_path
+    from .data.model import Table
 
     try:
         keys = parse_path(dotted)
@@ -733,7 +733,7 @@ _POINT_KEYS = ("input", "output", "in_tangent", "out_tangent", "interpolation")
 
 def _point_of(table, span) -> int | None:
     """The 0-based point whose entry (in any per-point table) contains ``span``, or None."""
-    from .model import Table
+    from .data.model import Table
 
     if table is None or span is None:
         return None
@@ -764,7 +764,7 @@ class _RawPoints:
 
 
 def _raw_curve(table, name):
-    from .model import Table
+    from .data.model import Table
 
     if table is None:
         return None

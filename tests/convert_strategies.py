@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import strategies as st
 
-from targetcurves.constants import BEHAVIOURS
-from targetcurves.model import Table
+from targetcurves.data.model import Table
+from targetcurves.facts.constants import BEHAVIOURS
 
 METHODS = ("step", "linear", "bezier")
 

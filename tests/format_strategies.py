@@ -7,7 +7,7 @@ import math
 
 from hypothesis import strategies as st
 
-from targetcurves.model import Table
+from targetcurves.data.model import Table
 
 NAMES = ["a", "x1", "_k", "input", "output", "include", "Nil", "speed_2", "curve_0"]
 SAFE_TEXT = st.text(alphabet="abc XYZ019 _-=,;{}[]\"'é∂\t", max_size=12)

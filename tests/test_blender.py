@@ -24,9 +24,9 @@ from hypothesis import Phase, given, settings
 import targetcurves
 from convert_strategies import BEHAVIOURS, curve_tables
 from oracle import need_executable
-from targetcurves.curvereader import find_curve_tables, find_curves, read_curve
-from targetcurves.model import Table
-from targetcurves.writer import write_table
+from targetcurves.curves.reader import find_curve_tables, find_curves, read_curve
+from targetcurves.data.model import Table
+from targetcurves.rewrite.writer import write_table
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = ROOT / "examples"

@@ -31,8 +31,8 @@ from targetcurves.blender.mapping import (
     split_wide_segments,
     state_json,
 )
-from targetcurves.curvereader import find_curve_tables, read_curve
-from targetcurves.model import Table
+from targetcurves.curves.reader import find_curve_tables, read_curve
+from targetcurves.data.model import Table
 
 FPS = 24.0
 

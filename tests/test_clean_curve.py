@@ -9,10 +9,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from convert_strategies import curve_tables
-from targetcurves.curvefacts import PlainCurve
-from targetcurves.curvereader import CurveRecord, _plain_record, find_curve_tables, read_curve
-from targetcurves.loader import Loader
-from targetcurves.model import Table
+from targetcurves.curves.reader import CurveRecord, _plain_record, find_curve_tables, read_curve
+from targetcurves.data.loader import Loader
+from targetcurves.data.model import Table
+from targetcurves.facts.curvefacts import PlainCurve
 from targetcurves.rules import all_rules, plainly_fine
 
 
@@ -60,7 +60,7 @@ def test_valid_curves_take_the_fast_path(table):
 
 @given(curve_tables(allow_ints=False))
 def test_valid_curves_in_text_take_the_fast_path(table):
-    from targetcurves.writer import write_table
+    from targetcurves.rewrite.writer import write_table
 
     document = Table()
     document.set("c", table)

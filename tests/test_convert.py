@@ -16,7 +16,7 @@ import targetcurves.converter as registry
 from targetcurves.cli import main
 from targetcurves.cli.convert import Progress
 from targetcurves.converter import Converter, Options, converter_for_path, get_converter
-from targetcurves.loader import load
+from targetcurves.data.loader import load
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLE = ROOT / "examples" / "aircraft.graphics"
@@ -63,7 +63,7 @@ class ToyConverter(Converter):
     default_extension = ".toy"
 
     def dumps(self, table, options):
-        from targetcurves.curvereader import find_curve_tables
+        from targetcurves.curves.reader import find_curve_tables
 
         return "".join(path + "\n" for path, _ in find_curve_tables(table))
 
@@ -276,7 +276,7 @@ def test_convert_does_not_import_usd_for_json():
 
 
 def test_options_fall_back_to_defaults_and_collect_reports():
-    from targetcurves.diagnostics import Diagnostic
+    from targetcurves.core.diagnostics import Diagnostic
 
     options = Options({"time_scale": None, "bake": 2.0}, source_name="x")
     assert options.get("time_scale", 1.0) == 1.0 and options.get("bake") == 2.0
@@ -287,7 +287,7 @@ def test_options_fall_back_to_defaults_and_collect_reports():
 @given(keys=st.lists(st.one_of(st.text(max_size=5), st.integers(-50, 50)), max_size=5))
 def test_keys_of_a_record_invert_its_dotted_path(keys):
     from targetcurves.converters.curvedata import keys_of
-    from targetcurves.curvereader import CurveRecord, format_path
+    from targetcurves.curves.reader import CurveRecord, format_path
 
     record = CurveRecord(path=format_path(keys), table=None, diagnostics=[])
     assert keys_of(record) == tuple(keys)

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 from targetcurves.cli import main
 from targetcurves.converter import ConversionError, Options, get_converter
-from targetcurves.loader import load
+from targetcurves.data.loader import load
 
 ROOT = Path(__file__).resolve().parent.parent
 CORPUS = ROOT / "tests" / "hostile" / "convert"

@@ -12,9 +12,9 @@ from hypothesis import strategies as st
 from convert_strategies import documents, plain_values, sample_points
 from oracle import need_module
 from targetcurves.converter import ConversionError, Options, get_converter
-from targetcurves.curvereader import find_curve_tables, read_curve
-from targetcurves.loader import loads
-from targetcurves.model import Table
+from targetcurves.curves.reader import find_curve_tables, read_curve
+from targetcurves.data.loader import loads
+from targetcurves.data.model import Table
 
 jsonschema = need_module("jsonschema", "the JSON Schema oracle")
 
@@ -116,7 +116,7 @@ def test_curves_json_validates_and_reads_back(validator, document, seed):
 
 
 def test_curves_json_of_a_file_has_spans(tmp_path, validator):
-    from targetcurves.loader import Loader
+    from targetcurves.data.loader import Loader
 
     source = tmp_path / "fx.particles"
     line = '\tsize = { input = { 0, 1 }, output = { 1, 2 }, post_behavior = "gradient" }'
@@ -193,7 +193,7 @@ def test_structure_errors_point_at_the_value():
 @given(value=plain_values.filter(lambda v: isinstance(v, Table)), data=st.data())
 def test_locate_finds_every_value(value, data):
     from targetcurves.converters.jsoninput import locate
-    from targetcurves.jsonform import to_json_value
+    from targetcurves.data.jsonform import to_json_value
 
     document = to_json_value(value)
     text = json.dumps(document, indent=data.draw(st.sampled_from([None, 1, 4])))

@@ -12,8 +12,8 @@ from hypothesis import strategies as st
 from convert_strategies import curve_tables, documents, sample_points
 from oracle import need_module
 from targetcurves.converter import ConversionError, Options, get_converter
-from targetcurves.curvereader import find_curve_tables, read_curve
-from targetcurves.model import Table
+from targetcurves.curves.reader import find_curve_tables, read_curve
+from targetcurves.data.model import Table
 
 pxr = need_module("pxr", "usd-core, the USD oracle")
 from pxr import Sdf, Ts, Usd  # noqa: E402
@@ -60,7 +60,7 @@ def assert_same_curves(before: Table, after: Table, seed: int, tolerance: float 
 @given(document=documents())
 def test_round_trip_keeps_the_whole_document(tmp_path_factory, suffix, document):
     from targetcurves.converters.targetware import write_text
-    from targetcurves.loader import loads
+    from targetcurves.data.loader import loads
 
     original = loads(write_text(document))  # Targetware -> USD -> Targetware
     path = tmp_path_factory.mktemp("rt") / ("doc" + suffix)
@@ -82,7 +82,7 @@ def test_curves_from_the_splines_alone_evaluate_identically(tmp_path_factory, su
 
 
 def test_an_edited_spline_wins_over_the_stored_document(tmp_path):
-    from targetcurves.loader import loads
+    from targetcurves.data.loader import loads
 
     document = loads('fx = { size = { input = { 0, 1 }, output = { 0, 2 } }, name = "smoke" }\n')
     path = tmp_path / "fx.usda"
@@ -133,7 +133,7 @@ def test_exported_attributes_evaluate_as_targetcurves_does(tmp_path_factory, cur
 
 
 def test_samples_mode_writes_components_and_the_vector(tmp_path):
-    from targetcurves.loader import loads
+    from targetcurves.data.loader import loads
 
     document = loads("move = { input = { 0, 2 }, output = { { 0, 0, 0 }, { 2, 4, 6 } } }\n")
     path = tmp_path / "m.usda"
@@ -151,7 +151,7 @@ def test_samples_mode_writes_components_and_the_vector(tmp_path):
 
 
 def test_layout_names_and_custom_data(tmp_path):
-    from targetcurves.loader import loads
+    from targetcurves.data.loader import loads
 
     spin = "spin = { input = { 0, 1 }, output = { 0, 1 } }"
     text = f'parts = {{ {{ {spin} }}, {{ {spin} }} }}\n"odd key" = {{ input = {{ 0 }}, output = {{ 1 }} }}\nodd_key = {{ input = {{ 0 }}, output = {{ 2 }} }}\n'
@@ -168,7 +168,7 @@ def test_layout_names_and_custom_data(tmp_path):
 
 
 def test_vertical_handle_is_reported(tmp_path):
-    from targetcurves.loader import loads
+    from targetcurves.data.loader import loads
 
     text = 'c = { input = { 0, 1 }, output = { 0, 1 }, interpolation = "bezier", in_tangent = { { 0, 0 }, { 1, 1 } }, out_tangent = { { 0, 0.5 }, { 1, 1 } } }\n'
     options = convert_to_usd(loads(text), tmp_path / "v.usda")
@@ -177,7 +177,7 @@ def test_vertical_handle_is_reported(tmp_path):
 
 
 def test_invalid_curve_is_refused_with_its_position(tmp_path):
-    from targetcurves.loader import Loader
+    from targetcurves.data.loader import Loader
 
     source = tmp_path / "bad.graphics"
     source.write_text("c = { input = { 0, 2, 1 }, output = { 0, 1, 2 } }\n")
@@ -325,7 +325,7 @@ def test_not_a_usd_file(tmp_path):
 
 
 def test_reading_usd_bytes(tmp_path):
-    from targetcurves.loader import loads
+    from targetcurves.data.loader import loads
 
     path = tmp_path / "b.usdc"
     document = loads("c = { input = { 0, 1 }, output = { 2, 3 } }\n")
@@ -335,7 +335,7 @@ def test_reading_usd_bytes(tmp_path):
 
 
 def test_a_spline_added_in_usd_joins_the_document(tmp_path):
-    from targetcurves.loader import loads
+    from targetcurves.data.loader import loads
 
     document = loads('fx = { size = { input = { 0, 1 }, output = { 0, 2 } } }\nname = "smoke"\n')
     path = tmp_path / "fx.usda"

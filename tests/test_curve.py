@@ -1,4 +1,4 @@
-"""targetcurves.curve.Curve: docs/curves.md semantics, properties, validation, API."""
+"""targetcurves.curves.curve.Curve: docs/curves.md semantics, properties, validation, API."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from targetcurves.curve import BEHAVIOURS, INTERPOLATIONS, Curve
+from targetcurves.curves.curve import BEHAVIOURS, INTERPOLATIONS, Curve
 
 # ---------------------------------------------------------------- generators
 
@@ -584,7 +584,7 @@ def test_cell_search_is_exact(xs):
         pts += [edges, np.nextafter(edges, -np.inf), np.nextafter(edges, np.inf)]
     pts.append(np.random.default_rng(5).uniform(bp[0], bp[-1], 5000))
     x = np.clip(np.concatenate(pts), bp[0], bp[-1])
-    from targetcurves.curve import _Work
+    from targetcurves.curves.curve import _Work
 
     got = curve._search(x, _Work(x.size)).copy()
     np.testing.assert_array_equal(got, np.searchsorted(bp, x, "right") - 1)

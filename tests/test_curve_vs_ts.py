@@ -1,4 +1,4 @@
-"""Differential tests: targetcurves.curve.Curve against OpenUSD Ts (usd-core), by the mapping of docs/usd.md#the-spline-mapping.
+"""Differential tests: targetcurves.curves.curve.Curve against OpenUSD Ts (usd-core), by the mapping of docs/usd.md#the-spline-mapping.
 
 A Ts spline is built from a curve by the mapping of docs/usd.md#the-spline-mapping (small helper below; the real
 converter lives elsewhere) and both are evaluated at knots, midpoints, random points and exact
@@ -34,7 +34,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from oracle import need_module
-from targetcurves.curve import BEHAVIOURS, INTERPOLATIONS, Curve
+from targetcurves.curves.curve import BEHAVIOURS, INTERPOLATIONS, Curve
 
 Ts = need_module("pxr.Ts", "usd-core: OpenUSD Ts is the reference evaluator")
 from pxr import Tf  # noqa: E402 - only once need_module found usd-core

@@ -10,7 +10,8 @@ from hypothesis import strategies as st
 
 from targetcurves import loads
 from targetcurves.cli import main
-from targetcurves.curvereader import (
+from targetcurves.core.diagnostics import ParseError
+from targetcurves.curves.reader import (
     CurveError,
     curve_from_table,
     find_curve_tables,
@@ -20,8 +21,7 @@ from targetcurves.curvereader import (
     read_curve,
     read_curves,
 )
-from targetcurves.diagnostics import ParseError
-from targetcurves.model import Table
+from targetcurves.data.model import Table
 
 DOCUMENT = (
     """\

@@ -42,6 +42,6 @@ def test_the_tools_are_configured() -> None:
     tool = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]
     assert {"F", "E", "W", "I", "B", "UP", "SIM"} <= set(tool["ruff"]["lint"]["select"])
     strict = tool["mypy"]["overrides"][0]
-    assert "targetcurves.curve" in strict["module"] and strict["disallow_untyped_defs"] is True
+    assert "targetcurves.curves.curve" in strict["module"] and strict["disallow_untyped_defs"] is True
     assert "strict" not in strict  # a global-only option: given here, mypy would apply it everywhere
     assert [c["type"] for c in tool["importlinter"]["contracts"]][0] == "layers"

@@ -18,7 +18,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from users import IS_ROOT, NOBODY, as_unprivileged
 
-from targetcurves.fileio import ChangedError, WriteError, final_target, write_atomic
+from targetcurves.core.fileio import ChangedError, WriteError, final_target, write_atomic
 
 ROOT = IS_ROOT
 
@@ -188,7 +188,7 @@ def test_two_runs_at_once_lose_nothing(tmp_path):
     path.write_bytes(b"0")
     script = (
         "import sys\n"
-        "from targetcurves.fileio import write_atomic, ChangedError\n"
+        "from targetcurves.core.fileio import write_atomic, ChangedError\n"
         "try:\n"
         f"    write_atomic({str(path)!r}, sys.argv[1], expected=b'0')\n"
         "    print('wrote')\n"
@@ -210,7 +210,7 @@ def test_sigterm_during_a_write_removes_the_temporary_file(tmp_path):
     path.write_text("old")
     script = (
         "import os, signal\n"
-        "import targetcurves.fileio as fileio\n"
+        "import targetcurves.core.fileio as fileio\n"
         "real_fsync = os.fsync\n"
         "def fsync(fd):\n"
         "    os.kill(os.getpid(), signal.SIGTERM)\n"

@@ -8,12 +8,12 @@ import numpy as np
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from targetcurves.curve import Curve
-from targetcurves.curvereader import curve_from_table
-from targetcurves.edits import apply_edits
-from targetcurves.loader import Loader
-from targetcurves.meaning import meaning_changed, sample_inputs
-from targetcurves.model import Table
+from targetcurves.curves.curve import Curve
+from targetcurves.curves.reader import curve_from_table
+from targetcurves.data.loader import Loader
+from targetcurves.data.model import Table
+from targetcurves.gate.meaning import meaning_changed, sample_inputs
+from targetcurves.rewrite.edits import apply_edits
 from targetcurves.rules import check
 from targetcurves.rules.regression import correct_segment
 
@@ -147,7 +147,7 @@ def test_lint_fix_never_changes_how_a_curve_evaluates(tmp_path_factory, curves, 
 
     def curves_of() -> dict:
         loaded = Loader().loads(path.read_bytes(), str(path))
-        from targetcurves.curvereader import read_curves
+        from targetcurves.curves.reader import read_curves
 
         return {r.path: r.to_curve() for r in read_curves(loaded.table) if r.usable}
 

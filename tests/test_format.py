@@ -9,9 +9,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from format_strategies import documents
-from targetcurves.diagnostics import ParseError
-from targetcurves.edits import _own_data
-from targetcurves.format import (
+from targetcurves.core.diagnostics import ParseError
+from targetcurves.rewrite.edits import _own_data
+from targetcurves.rewrite.format import (
     FormatOptions,
     _pack_items,
     _packer,
@@ -21,8 +21,8 @@ from targetcurves.format import (
     line_ending,
     quote,
 )
-from targetcurves.parser import parse
-from targetcurves.syntax import NumberTable
+from targetcurves.text.parser import parse
+from targetcurves.text.syntax import NumberTable
 
 _LONG_COMMENT = re.compile(r"--\[(=*)\[.*?\]\1\]", re.DOTALL)
 OPTIONS = st.sampled_from([FormatOptions(), FormatOptions("  ", 30), FormatOptions("\t", 1), FormatOptions("    ", 60)])

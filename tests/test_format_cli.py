@@ -123,7 +123,7 @@ def test_standard_input_check_and_errors(project, monkeypatch, capsys):
 
 def test_configuration_in_pyproject_and_targetcurves_toml(project, capsys):
     text = "t = { a = { 1, 2, 3, 4, 5, 6, 7, 8 } }\n"
-    (project / "pyproject.toml").write_text("[tool.targetcurves.format]\nindent = 2\nline-length = 20\n")
+    (project / "pyproject.toml").write_text("[tool.targetcurves.rewrite.format]\nindent = 2\nline-length = 20\n")
     (project / "a.graphics").write_text(text)
     sub = project / "sub"
     sub.mkdir()
@@ -146,7 +146,7 @@ def test_configuration_in_pyproject_and_targetcurves_toml(project, capsys):
     ],
 )
 def test_bad_configuration_is_a_usage_error(project, capsys, section, words):
-    (project / "pyproject.toml").write_text(f"[tool.targetcurves.format]\n{section}\n")
+    (project / "pyproject.toml").write_text(f"[tool.targetcurves.rewrite.format]\n{section}\n")
     (project / "a.graphics").write_text(UGLY)
     assert main(["format", "a.graphics"]) == 2
     error = capsys.readouterr().err
@@ -177,7 +177,7 @@ def test_parallel_formatting_reports_in_a_fixed_order(project, capsys, monkeypat
 
 
 def test_a_formatting_bug_is_caught_before_anything_is_written(project, capsys, monkeypatch):
-    import targetcurves.format as formatting
+    import targetcurves.rewrite.format as formatting
 
     (project / "a.graphics").write_text("a = { 1, 2 }\nb=2\n")
     real = formatting.format_document
@@ -274,7 +274,7 @@ def test_a_write_protected_file_is_reported_and_left(project, capsys):
 def test_format_and_fix_at_once_on_one_tree_lose_nothing(project):
     """Each file ends as one run left it (or both, one after the other), never as a write that
     did not see the other's; a run that lost the race says so."""
-    from targetcurves.format import format_text
+    from targetcurves.rewrite.format import format_text
 
     text = 'c={input={0,1},output={0,1},pre_behavior="cycle"}\n'
     names = [f"f{n}.graphics" for n in range(24)]

@@ -5,8 +5,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from format_strategies import documents
-from targetcurves.cst import concrete, has_blank_line, unparse
-from targetcurves.parser import parse
+from targetcurves.text.cst import concrete, has_blank_line, unparse
+from targetcurves.text.parser import parse
 
 
 @given(documents())

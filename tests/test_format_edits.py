@@ -3,8 +3,8 @@ only where the edit meant to (the check lint fixes go through)."""
 
 import pytest
 
-from targetcurves.diagnostics import Edit
-from targetcurves.edits import EditError, apply_and_verify, apply_edits, only_at
+from targetcurves.core.diagnostics import Edit
+from targetcurves.rewrite.edits import EditError, apply_and_verify, apply_edits, only_at
 
 TEXT = 'curve =\n{\n\tpre_behavior = "cycle"\n\tinput = { 0, 1 }\n\toutput = { 0, 2 }\n}\nname = "x"\n'
 
@@ -78,7 +78,7 @@ def test_apply_edits_is_unchanged():
 
 
 def test_within_edits_allows_only_the_edited_values():
-    from targetcurves.edits import within_edits
+    from targetcurves.rewrite.edits import within_edits
 
     text = 'curve = { input = { 0, 1 } output = { 0, 2 } pre_behavior = "cycle" }\n'
     start = text.index("pre_behavior")

@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 from conftest import EXAMPLES, ROOT
 
-from targetcurves.format import difference, format_text
-from targetcurves.parser import parse
+from targetcurves.rewrite.format import difference, format_text
+from targetcurves.text.parser import parse
 
 GOLDEN = ROOT / "tests" / "golden"
 CASES = sorted(GOLDEN.glob("*.before"))

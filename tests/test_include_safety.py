@@ -15,9 +15,9 @@ from hypothesis import strategies as st
 from users import as_unprivileged
 
 from targetcurves import Loader, load
-from targetcurves import loader as loader_module
-from targetcurves import source as source_module
-from targetcurves.loader import MAX_SPLICED_ENTRIES
+from targetcurves.core import source as source_module
+from targetcurves.data import loader as loader_module
+from targetcurves.data.loader import MAX_SPLICED_ENTRIES
 
 needs_symlinks = pytest.mark.skipif(not hasattr(os, "symlink"), reason="no symbolic links here")
 needs_fifo = pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="no FIFOs here")

@@ -7,7 +7,7 @@ import json
 import pytest
 
 from targetcurves import ParseError, Table, loads
-from targetcurves.jsonform import decode_key, dumps, encode_key, from_json_value, loads_json, to_json_value
+from targetcurves.data.jsonform import decode_key, dumps, encode_key, from_json_value, loads_json, to_json_value
 
 
 def test_arrays_objects_and_int_keys():

@@ -1,4 +1,4 @@
-"""One Keep Ratio implementation (`targetcurves.keepratio`), used on numbers by lint rule TC114
+"""One Keep Ratio implementation (`targetcurves.facts.keepratio`), used on numbers by lint rule TC114
 and on numpy arrays by `Curve`: both uses give bit-identical handles and flags."""
 
 from __future__ import annotations
@@ -7,8 +7,8 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from targetcurves.curve import Curve
-from targetcurves.keepratio import correct_handles
+from targetcurves.curves.curve import Curve
+from targetcurves.facts.keepratio import correct_handles
 from targetcurves.rules.regression import correct_segment
 
 coordinates = st.floats(-10.0, 10.0, allow_nan=False)

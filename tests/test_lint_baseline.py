@@ -9,7 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from lint_support import lint, write
-from targetcurves.loader import Loader
+from targetcurves.data.loader import Loader
 
 
 @pytest.fixture

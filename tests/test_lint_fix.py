@@ -12,9 +12,9 @@ import pytest
 from users import as_unprivileged
 
 from lint_support import BAD_ORDER, GOOD, MISSPELT, lint, write
-from targetcurves.diagnostics import Diagnostic, Edit, Fix
+from targetcurves.core.diagnostics import Diagnostic, Edit, Fix
 from targetcurves.lint import engine, fixes
-from targetcurves.syntax import Keyed
+from targetcurves.text.syntax import Keyed
 
 
 @pytest.fixture
@@ -258,9 +258,9 @@ def test_parallel_fix(here, capsys):
 from hypothesis import given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
-from targetcurves.constants import BEHAVIOURS  # noqa: E402
+from targetcurves.data.loader import Loader  # noqa: E402
+from targetcurves.facts.constants import BEHAVIOURS  # noqa: E402
 from targetcurves.lint import LintOptions, lint_paths  # noqa: E402
-from targetcurves.loader import Loader  # noqa: E402
 
 
 @st.composite

@@ -8,7 +8,7 @@ import os
 import pytest
 
 from targetcurves import Loader, ParseError, load, loads
-from targetcurves.loader import MAX_INCLUDE_DEPTH
+from targetcurves.data.loader import MAX_INCLUDE_DEPTH
 
 
 @pytest.fixture

@@ -10,9 +10,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from targetcurves import Curve, loads
-from targetcurves.diagnostics import Diagnostic
-from targetcurves.loader import Loaded
-from targetcurves.model import Table
+from targetcurves.core.diagnostics import Diagnostic
+from targetcurves.data.loader import Loaded
+from targetcurves.data.model import Table
 from targetcurves.rules import all_rules, check
 
 _NUMPY = (np.float64, np.float32, np.int64, np.int32)

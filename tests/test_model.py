@@ -8,7 +8,7 @@ from hypothesis import given
 
 from parse_strategies import documents
 from targetcurves import Table, loads
-from targetcurves.model import same_value
+from targetcurves.data.model import same_value
 
 
 def test_array_part_and_hash_part():
@@ -100,7 +100,7 @@ def test_spans_inside_number_tokens():
 
 
 def test_spans_of_a_long_leading_run_of_numbers(monkeypatch):
-    from targetcurves import lexer
+    from targetcurves.text import lexer
 
     monkeypatch.setattr(lexer, "HEAD_MIN", 1)
     table = loads('t = { 1, 2.50, 3, "x", 5 }')["t"]

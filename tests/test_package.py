@@ -27,7 +27,7 @@ def imports(module: str) -> bool:
         "targetcurves.targetcurves",
         "targetcurves.tests",
         "targetcurves.bench",
-        "targetcurves.targetcurves.model",
+        "targetcurves.targetcurves.data.model",
         "targetcurves.tests.conftest",
     ],
 )

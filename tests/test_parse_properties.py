@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from parse_strategies import documents, documents_with_text, shows_grammar_names
 from targetcurves import ParseError, Table, loads
-from targetcurves.jsonform import dumps, from_json_value, loads_json, to_json_value
+from targetcurves.data.jsonform import dumps, from_json_value, loads_json, to_json_value
 
 
 @given(documents_with_text())
@@ -165,7 +165,7 @@ def test_json_round_trip_of_models_made_in_code(document):
 
 @given(documents_with_text())
 def test_leading_runs_of_numbers_read_as_one_token_give_the_same_model(case):
-    from targetcurves import lexer
+    from targetcurves.text import lexer
 
     document, text = case
     saved = lexer.HEAD_MIN

@@ -9,8 +9,8 @@ from hypothesis import strategies as st
 
 from parse_strategies import shows_grammar_names
 from targetcurves import ParseError, Table, loads
-from targetcurves.parser import MAX_DEPTH, numeral_value, parse
-from targetcurves.syntax import Comment, Keyed, NumberTable, Positional
+from targetcurves.text.parser import MAX_DEPTH, numeral_value, parse
+from targetcurves.text.syntax import Comment, Keyed, NumberTable, Positional
 
 
 def data(text):

@@ -13,7 +13,7 @@ from oracle import need_module
 matplotlib = need_module("matplotlib", "the plot extra")
 matplotlib.use("Agg")
 
-from targetcurves.curve import Curve  # noqa: E402
+from targetcurves.curves.curve import Curve  # noqa: E402
 from targetcurves.plot import (  # noqa: E402
     INSTALL_HINT,
     Marker,
@@ -357,7 +357,7 @@ def test_findings_at_points_are_ringed_and_others_go_to_the_title():
 
 
 def _loaded(tmp_path, text):
-    from targetcurves.loader import Loader
+    from targetcurves.data.loader import Loader
 
     path = tmp_path / "f.graphics"
     path.write_text(text)
@@ -379,7 +379,7 @@ backwards = { input = { 0, 2, 1 }, output = { 0, 1, 2 } }
 
 
 def _diagnostic(code, message, span):
-    from targetcurves.diagnostics import Diagnostic
+    from targetcurves.core.diagnostics import Diagnostic
 
     return Diagnostic(code, message, span, severity="warning")
 
@@ -578,7 +578,7 @@ def test_cli_without_matplotlib_says_how_to_install(example, monkeypatch, capsys
 
 
 def test_plot_findings_takes_the_records_of_read_curves(tmp_path):
-    from targetcurves.curvereader import read_curves
+    from targetcurves.curves.reader import read_curves
 
     path, table = _loaded(tmp_path, FILE)
     records = read_curves(table)
@@ -595,7 +595,7 @@ def test_plot_findings_takes_the_records_of_read_curves(tmp_path):
 
 
 def test_a_curve_without_readable_points_shows_its_findings():
-    from targetcurves.diagnostics import Diagnostic
+    from targetcurves.core.diagnostics import Diagnostic
 
     fig = plot_curve_findings("odd", None, [Diagnostic("TC110", "a curve without `output`")])
     (ax,) = [a for a in fig.axes if a.get_visible()]

@@ -13,10 +13,10 @@ from hypothesis import strategies as st
 
 from targetcurves.catalogue import pages
 from targetcurves.cli import main
-from targetcurves.curvereader import CurveFacts, find_curve_tables, read_curve
-from targetcurves.edits import apply_edits
-from targetcurves.loader import Loader
-from targetcurves.model import Table, same_value
+from targetcurves.curves.reader import CurveFacts, find_curve_tables, read_curve
+from targetcurves.data.loader import Loader
+from targetcurves.data.model import Table, same_value
+from targetcurves.rewrite.edits import apply_edits
 from targetcurves.rules import all_rules, check, check_curve, get_rule, suggest
 from targetcurves.rules.base import RuleDoc
 
@@ -120,8 +120,8 @@ def test_rule_docs_are_current():
 
 def test_rules_and_check_stay_pure_python():
     code = (
-        "import sys, targetcurves.rules as r, targetcurves.curvereader as c;"
-        "from targetcurves.loader import Loader;"
+        "import sys, targetcurves.rules as r, targetcurves.curves.reader as c;"
+        "from targetcurves.data.loader import Loader;"
         "r.check(Loader().loads('c = { input = { 0, 2, 1 } output = { 0, 1, 2 } }', 'a.graphics'));"
         "assert 'numpy' not in sys.modules, 'numpy imported'"
     )
@@ -366,7 +366,7 @@ def test_regressive_tangent_fix_writes_what_evaluation_uses():
         ("curve", "out_tangent", 1, 1),
     ]
     assert lint(new) == []
-    from targetcurves.curvereader import curve_from_table
+    from targetcurves.curves.reader import curve_from_table
 
     before = curve_from_table(model(text)["curve"])
     after = curve_from_table(model(new)["curve"])
@@ -389,7 +389,7 @@ def test_backwards_handle_collapses_onto_its_point_as_written():
 
 
 def test_regression_fix_agrees_with_the_numeric_curve():
-    from targetcurves.curve import Curve
+    from targetcurves.curves.curve import Curve
     from targetcurves.rules.regression import correct_segment
 
     cases = [
@@ -599,7 +599,7 @@ def test_regressive_tangent_fixes_change_nothing_that_is_evaluated(text):
     assume(found and all(d.fix for d in found))
     new = fixed(text, found)
     assert lint(new) == []
-    from targetcurves.curvereader import curve_from_table
+    from targetcurves.curves.reader import curve_from_table
 
     before, after = curve_from_table(model(text)["c"]), curve_from_table(model(new)["c"])
     import numpy as np

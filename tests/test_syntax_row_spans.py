@@ -7,8 +7,8 @@ from __future__ import annotations
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from targetcurves.parser import parse
-from targetcurves.syntax import NumberTable
+from targetcurves.text.parser import parse
+from targetcurves.text.syntax import NumberTable
 
 NUMERALS = st.one_of(
     st.integers(-(10**6), 10**6).map(str),

@@ -6,8 +6,8 @@ from __future__ import annotations
 from hypothesis import given
 from hypothesis import strategies as st
 
-from targetcurves.loader import loads
-from targetcurves.model import Table, same_value
+from targetcurves.data.loader import loads
+from targetcurves.data.model import Table, same_value
 
 numbers = st.one_of(st.integers(-1000, 1000), st.floats(allow_nan=False, allow_infinity=False))
 rows = st.lists(st.lists(numbers, max_size=4), max_size=6)

@@ -16,9 +16,9 @@ from hypothesis import strategies as st
 from oracle import missing, need_module
 from targetcurves.cli import main
 from targetcurves.converter import ConversionError, Options, get_converter
-from targetcurves.curvereader import find_curve_tables, format_path, read_curve
-from targetcurves.loader import load, loads
-from targetcurves.model import Table
+from targetcurves.curves.reader import find_curve_tables, format_path, read_curve
+from targetcurves.data.loader import load, loads
+from targetcurves.data.model import Table
 
 need_module("pxr", "usd-core")
 from pxr import Sdf, Usd, UsdGeom  # noqa: E402

@@ -12,9 +12,9 @@ from convert_strategies import curve_tables, sample_points
 from oracle import need_module
 from targetcurves.cli import main
 from targetcurves.converter import Options, get_converter
-from targetcurves.curvereader import find_curve_tables, read_curve
-from targetcurves.loader import loads
-from targetcurves.model import Table
+from targetcurves.curves.reader import find_curve_tables, read_curve
+from targetcurves.data.loader import loads
+from targetcurves.data.model import Table
 
 need_module("pxr", "usd-core")
 from pxr import Sdf, Usd  # noqa: E402
@@ -133,7 +133,7 @@ def test_the_cli_round_trip_keeps_seconds(tmp_path):
 def test_loops_evaluate_at_every_frame_of_a_shot_even_on_their_boundaries(tmp_path, shot_fps):
     # the propeller: 360 degrees in 0.1 s, cycle_relative; at 24 fps its period is 2.4 time
     # codes, and Ts fails evaluating a loop boundary of an inexact period (2.4000000000000004)
-    from targetcurves.curvereader import find_curves
+    from targetcurves.curves.reader import find_curves
 
     loops = 'pre_behaviour = "cycle_relative", post_behaviour = "cycle_relative"'
     rotation = f"{{ input = {{ 0, 0.1 }}, output = {{ 0, 360 }}, {loops} }}"

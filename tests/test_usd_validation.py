@@ -12,8 +12,8 @@ from hypothesis import strategies as st
 from convert_strategies import documents
 from oracle import need_module
 from targetcurves.converter import Options, get_converter
-from targetcurves.loader import load, loads
-from targetcurves.model import Table
+from targetcurves.data.loader import load, loads
+from targetcurves.data.model import Table
 
 need_module("pxr", "usd-core")
 from pxr import Sdf, Usd, UsdGeom  # noqa: E402
@@ -47,7 +47,7 @@ def read(path: Path, **values) -> Table:
 
 
 def curve_paths(table: Table) -> list[str]:
-    from targetcurves.curvereader import find_curve_tables
+    from targetcurves.curves.reader import find_curve_tables
 
     return [p for p, _ in find_curve_tables(table)]
 
@@ -62,7 +62,7 @@ def test_the_example_is_valid_usd(tmp_path, mode, suffix):
 
 def test_every_test_file_that_converts_converts_to_valid_usd(tmp_path):
     from targetcurves.converter import ConversionError
-    from targetcurves.loader import Loader
+    from targetcurves.data.loader import Loader
 
     converted = 0
     for source in GOLDEN + [ROOT / "examples" / "common" / "effects.graphics"]:

@@ -12,10 +12,10 @@ from pathlib import Path
 import pytest
 
 from targetcurves.cli import main
-from targetcurves.curvefacts import CurveFacts
-from targetcurves.curvereader import find_curves, read_curve
-from targetcurves.diagnostics import Diagnostic
-from targetcurves.loader import loads
+from targetcurves.core.diagnostics import Diagnostic
+from targetcurves.curves.reader import find_curves, read_curve
+from targetcurves.data.loader import loads
+from targetcurves.facts.curvefacts import CurveFacts
 from targetcurves.rules import CurveRule, plainly_fine, temporary_rules
 
 CURVE = "input = { 0, 1, 2 }\noutput = { 0, 5, 1 }\n"
@@ -87,7 +87,7 @@ def test_a_new_error_rule_is_enforced_everywhere(
     assert "TC199" in capsys.readouterr().err
     assert not (curve_file.parent / "c.curves.json").exists()
 
-    from targetcurves.curve import Curve
+    from targetcurves.curves.curve import Curve
 
     with pytest.raises(ValueError, match="output 2 is above 4"):
         Curve([0, 1, 2], [0, 5, 1])

@@ -7,10 +7,10 @@ from hypothesis import given
 
 import targetcurves
 from format_strategies import tables
-from targetcurves.format import FormatOptions, format_text
-from targetcurves.jsonform import loads_json
-from targetcurves.model import Table
-from targetcurves.writer import WriteError, key_text, write_table
+from targetcurves.data.jsonform import loads_json
+from targetcurves.data.model import Table
+from targetcurves.rewrite.format import FormatOptions, format_text
+from targetcurves.rewrite.writer import WriteError, key_text, write_table
 
 
 @given(tables)

@@ -24,12 +24,12 @@ from array import array
 from dataclasses import dataclass, field
 from typing import Any
 
-from targetcurves.curvereader import CurveRecord, find_curve_tables, parse_path, read_curve
-from targetcurves.jsonform import encode_key, from_json_value, to_json_value
-from targetcurves.model import Table
-from targetcurves.writer import write_table
+from targetcurves.curves.reader import CurveRecord, find_curve_tables, parse_path, read_curve
+from targetcurves.data.jsonform import encode_key, from_json_value, to_json_value
+from targetcurves.data.model import Table
+from targetcurves.rewrite.writer import write_table
 
-#: a document JSON object (targetcurves.jsonform) or a plain settings dict
+#: a document JSON object (targetcurves.data.jsonform) or a plain settings dict
 Json = dict[str, Any]
 
 #: Blender's frame range (MINAFRAMEF, MAXFRAMEF): a Generator's restricted range can't reach beyond

@@ -32,10 +32,10 @@ from targetcurves.blender.mapping import (
     plan_import,
     state_json,
 )
-from targetcurves.diagnostics import ParseError
-from targetcurves.fileio import write_atomic
-from targetcurves.loader import Loader
-from targetcurves.writer import WriteError
+from targetcurves.core.diagnostics import ParseError
+from targetcurves.core.fileio import write_atomic
+from targetcurves.data.loader import Loader
+from targetcurves.rewrite.writer import WriteError
 
 FILE_GLOB = "*.graphics;*.particles;*.curve;*.curves"
 

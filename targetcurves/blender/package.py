@@ -14,7 +14,7 @@ import zipfile
 from pathlib import Path
 
 from targetcurves.blender import bl_info
-from targetcurves.parser import grammar_path
+from targetcurves.text.parser import grammar_path
 
 ADDON_MODULE = "targetcurves_blender"
 _SKIPPED = ("__pycache__",)

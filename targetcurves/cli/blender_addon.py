@@ -26,7 +26,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from ..blender.package import addon_zip
-    from ..fileio import write_atomic
+    from ..core.fileio import write_atomic
 
     try:
         write_atomic(args.output, addon_zip())

@@ -6,7 +6,7 @@ import sys
 import time
 from collections.abc import Iterable
 
-from ..diagnostics import Diagnostic
+from ..core.diagnostics import Diagnostic
 
 
 def print_diagnostics(diagnostics: Iterable[Diagnostic], *, full: bool = True, file=None) -> None:

@@ -22,7 +22,7 @@ from .common import Progress, print_diagnostics
 
 if TYPE_CHECKING:  # the registry is imported when the command runs, not for `--help` of others
     from ..converter import Converter, Option
-    from ..diagnostics import Diagnostic
+    from ..core.diagnostics import Diagnostic
 
 STDIN = "-"
 
@@ -125,7 +125,7 @@ def _is_regular(path: Path) -> bool:
 
 
 def _head(path: Path) -> bytes:
-    from ..source import read_file_head
+    from ..core.source import read_file_head
 
     try:  # a FIFO or a device is not opened for reading here (it would block): TC902 later
         return read_file_head(path, 512)
@@ -253,7 +253,7 @@ def _option_values(args: argparse.Namespace) -> dict[str, Any]:
 def convert_one(job: Job, writer: Converter, values: dict[str, Any]) -> list[Diagnostic]:
     """Convert one file; returns the diagnostics (warnings) it gave. ConversionError on failure."""
     from ..converter import ConversionError, Options
-    from ..diagnostics import Diagnostic
+    from ..core.diagnostics import Diagnostic
 
     options = Options(values, source_name=job.name)
     if job.source is not None and job.source.exists() and not _is_regular(job.source):

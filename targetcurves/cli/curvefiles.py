@@ -25,8 +25,8 @@ from . import EXIT_ERROR, EXIT_FINDINGS, UsageError
 from .common import print_diagnostics
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..curvereader import CurveRecord
-    from ..diagnostics import Diagnostic
+    from ..core.diagnostics import Diagnostic
+    from ..curves.reader import CurveRecord
 
 #: How the file itself is shown when it is a curve (its dotted path is empty).
 FILE_CURVE_LABEL = "(the file)"
@@ -56,8 +56,8 @@ class FileCurves:
 
 def read_file_curves(path: str, include_roots: Iterable[str]) -> FileCurves | int:
     """The curves of a file; or the exit code after reporting why the file can't be read."""
-    from ..curvereader import read_curves
-    from ..loader import Loader
+    from ..curves.reader import read_curves
+    from ..data.loader import Loader
 
     loaded = Loader(include_roots).load(path)
     if loaded.read_error is not None or (loaded.errors and not loaded.documents):
@@ -97,7 +97,7 @@ def resolve_curve(wanted: str, names: list[str], file: str) -> str:
     """The curve `wanted` names among `names`: its dotted path (in any spelling parse_path
     reads: `parts[1].rotation`, `fx."muzzle flash"`), or a unique last part of it. A name
     that fits several, or none, is a UsageError saying which, or what the file has."""
-    from ..curvereader import format_path, parse_path
+    from ..curves.reader import format_path, parse_path
 
     if wanted in names:
         return wanted

@@ -18,8 +18,8 @@ from . import EXIT_OK
 from .curvefiles import add_include_root, label, no_curves, print_table, read_file_curves
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..curvereader import CurveRecord
-    from ..diagnostics import Diagnostic
+    from ..core.diagnostics import Diagnostic
+    from ..curves.reader import CurveRecord
 
 
 def configure(parser: argparse.ArgumentParser) -> None:

@@ -24,7 +24,7 @@ from .common import print_diagnostics
 from .curvefiles import add_include_root, label, listing, no_curves, print_table, read_file_curves, resolve_curve
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..curvereader import CurveRecord
+    from ..curves.reader import CurveRecord
 
 #: The most inputs `--range A B --samples N` evaluates at (as `plot`'s --samples).
 MAX_SAMPLES = 1_000_000

@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING
 from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError
 
 if TYPE_CHECKING:
-    from ..format import FormatOptions
+    from ..rewrite.format import FormatOptions
 
 #: One file to format: its absolute path, the name shown, its options, the mode.
 _Job = tuple[str, str, "FormatOptions", str]
@@ -116,7 +116,7 @@ def _format_file(job: _Job) -> _Outcome:
         return _Outcome(display, "error", f"error: {display}: cannot read: {error.strerror or error}")
     outcome = _format_bytes(data, display, options, mode == "diff")
     if outcome.status == "changed" and mode == "write":
-        from ..fileio import ChangedError, write_atomic
+        from ..core.fileio import ChangedError, write_atomic
 
         try:
             write_atomic(path, outcome.message, expected=data)
@@ -142,9 +142,9 @@ def _read_regular(path: str) -> bytes:
 
 def _format_bytes(data: bytes, display: str, options: FormatOptions, want_diff: bool) -> _Outcome:
     """Format one file's bytes. A change carries the new text as `message` (and the diff)."""
-    from ..diagnostics import ParseError
-    from ..format import difference, format_document
-    from ..parser import parse
+    from ..core.diagnostics import ParseError
+    from ..rewrite.format import difference, format_document
+    from ..text.parser import parse
 
     try:
         document = parse(data, display)

@@ -24,8 +24,8 @@ def write_plots(findings: list[Finding], out_dir: str, settings_for) -> tuple[li
     if importlib.util.find_spec("matplotlib") is None or importlib.util.find_spec("targetcurves.plot") is None:
         return [], [INSTALL_HINT]
     from .. import plot
-    from ..curvereader import curve_from_table, find_curve_tables
-    from ..loader import Loader
+    from ..curves.reader import curve_from_table, find_curve_tables
+    from ..data.loader import Loader
 
     by_file: dict[str, list[Finding]] = defaultdict(list)
     for finding in findings:

@@ -17,7 +17,7 @@ import os
 import sys
 from pathlib import Path
 
-from ..diagnostics import ParseError
+from ..core.diagnostics import ParseError
 from . import EXIT_FINDINGS, EXIT_OK, UsageError
 from .common import print_diagnostics
 from .curvefiles import add_include_root, label, listing, no_curves, read_file_curves, resolve_curve
@@ -206,7 +206,7 @@ def _show(curves, options) -> bool:
 
 
 def _write(figure, out: Path, dpi: int) -> None:
-    from ..fileio import write_atomic
+    from ..core.fileio import write_atomic
 
     buffer = io.BytesIO()
     figure.savefig(buffer, format=out.suffix.lower()[1:], dpi=dpi)

@@ -12,7 +12,7 @@ import sys
 from typing import Any
 
 from ..catalogue import catalogue, code_page, get_code
-from ..codes import Code
+from ..core.codes import Code
 from ..rules.base import Rule, RuleDoc
 from . import EXIT_OK, UsageError
 

@@ -17,11 +17,11 @@ import os
 from collections import defaultdict
 from dataclasses import dataclass, field
 
-from ..diagnostics import Edit
-from ..edits import EditError, apply_and_verify
-from ..fileio import write_atomic
-from ..parser import parse
-from ..source import DecodeError, SourceFile, decode
+from ..core.diagnostics import Edit
+from ..core.fileio import write_atomic
+from ..core.source import DecodeError, SourceFile, decode
+from ..rewrite.edits import EditError, apply_and_verify
+from ..text.parser import parse
 from . import registry
 from .findings import Finding
 from .noqa import Directive, parse_directives

@@ -246,7 +246,7 @@ class LintCache:
             merged.update(self.changed)
             for path in [p for p in merged if p not in self.changed and not os.path.exists(p)]:
                 del merged[path]
-            from ..fileio import write_atomic
+            from ..core.fileio import write_atomic
 
             write_atomic(self.folder / _FILE, json.dumps({"format": _FORMAT, "entries": merged}, separators=(",", ":")))
         except (OSError, ValueError):

@@ -1,8 +1,8 @@
-"""The codes the lint engine itself reports (TC9xx), declared as `targetcurves.codes.Code`."""
+"""The codes the lint engine itself reports (TC9xx), declared as `targetcurves.core.codes.Code`."""
 
 from __future__ import annotations
 
-from ..codes import Code
+from ..core.codes import Code
 
 
 class UnusedNoqa(Code):

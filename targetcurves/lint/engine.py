@@ -13,10 +13,10 @@ import time
 import traceback
 from collections.abc import Callable
 
-from ..diagnostics import Diagnostic
-from ..loader import INCLUDE_ERROR, Loaded, Loader
+from ..core.diagnostics import Diagnostic
+from ..core.source import DecodeError, SourceFile, decode
+from ..data.loader import INCLUDE_ERROR, Loaded, Loader
 from ..rules import all_rules, check
-from ..source import DecodeError, SourceFile, decode
 from . import registry
 from .config import Settings
 from .findings import Finding

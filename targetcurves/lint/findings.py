@@ -11,8 +11,8 @@ import os
 from dataclasses import dataclass
 from typing import Any
 
-from ..diagnostics import Diagnostic
-from ..source import SourceFile
+from ..core.diagnostics import Diagnostic
+from ..core.source import SourceFile
 
 NO_OFFSET = -1
 

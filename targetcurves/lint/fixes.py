@@ -31,20 +31,20 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from ..curvepaths import find_curve_tables
-from ..diagnostics import Diagnostic, Edit
-from ..edits import apply_edits, changed_outside, shifted_offset
-from ..fileio import ChangedError, write_atomic
-from ..loader import INCLUDE_ERROR
-from ..meaning import meaning_changed
-from ..model import Table
-from ..syntax import Entry, Include, TableNode
+from ..core.diagnostics import Diagnostic, Edit
+from ..core.fileio import ChangedError, write_atomic
+from ..data.loader import INCLUDE_ERROR
+from ..data.model import Table
+from ..facts.paths import find_curve_tables
+from ..gate.meaning import meaning_changed
+from ..rewrite.edits import apply_edits, changed_outside, shifted_offset
+from ..text.syntax import Entry, Include, TableNode
 from . import registry
 from .findings import Finding
 from .results import Checked, FileResult
 
 if TYPE_CHECKING:
-    from ..syntax import Document
+    from ..text.syntax import Document
     from .config import Settings
 
 MAX_PASSES = 10

@@ -25,9 +25,9 @@ import os
 import re
 from dataclasses import dataclass, field
 
-from ..diagnostics import Diagnostic, Edit, Fix
-from ..source import SourceFile
-from ..syntax import Document
+from ..core.diagnostics import Diagnostic, Edit, Fix
+from ..core.source import SourceFile
+from ..text.syntax import Document
 from . import registry
 
 _LINE = re.compile(r"(?:^|(?<=\s))--\s*noqa(?![\w-])(?:\s*:)?", re.IGNORECASE)

@@ -27,8 +27,8 @@ from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import Any, TextIO
 
-from ..diagnostics import render_excerpt
-from ..source import DecodeError, SourceFile, decode
+from ..core.diagnostics import render_excerpt
+from ..core.source import DecodeError, SourceFile, decode
 from . import registry
 from .findings import EditRecord, Finding
 

@@ -66,7 +66,7 @@ def _warm_up() -> None:
     collector does not copy the parent's memory page by page."""
     import gc
 
-    from ..parser import parse
+    from ..text.parser import parse
     from .engine import _rule_check
 
     with contextlib.suppress(Exception):  # warming up is an optimisation only

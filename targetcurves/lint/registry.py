@@ -22,8 +22,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 
-from .. import codes as code_classes
-from ..codes import Code
+from ..core import codes as code_classes
+from ..core.codes import Code
 from . import codes as engine_codes
 
 SEVERITIES = code_classes.SEVERITIES

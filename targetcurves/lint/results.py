@@ -6,9 +6,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from ..diagnostics import Diagnostic
-from ..loader import Loaded
-from ..source import SourceFile
+from ..core.diagnostics import Diagnostic
+from ..core.source import SourceFile
+from ..data.loader import Loaded
 from . import registry
 from .findings import Finding
 

@@ -13,7 +13,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..loader import find_project_root
+from ..data.loader import find_project_root
 from ..settings.files import discover
 from . import registry
 from .config import ConfigResolver

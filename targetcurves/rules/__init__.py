@@ -7,15 +7,15 @@ CONTRACT (shared by the linter engine and the curve reader; owned by the rules m
   rendered as docs/rules/<code>.md (`python -m targetcurves.catalogue`).
 - `all_rules()` returns the rule classes in code order; `get_rule(code_or_name)` finds one
   (code in any case, or kebab-case name; KeyError with a did-you-mean otherwise).
-- `check(loaded, rules=None)` (a `targetcurves.loader.Loaded`) returns every Diagnostic of every
+- `check(loaded, rules=None)` (a `targetcurves.data.loader.Loaded`) returns every Diagnostic of every
   rule (or of the rules named in `rules`), sorted by file and position, each with code, `name`
   (the rule's name), the rule's default severity, the span of the offending value, and `fix`
   where the rule has one. The loader's findings (TC001–TC004) are passed through (a number the
   loader reported is not reported again from its curve); a file that did not parse has only
   those, and a curve holding an include that failed is not checked (its findings would only be
   consequences of the missing file).
-- `check_curve(facts)` runs the curve rules over one curve (`targetcurves.curvefacts.CurveFacts`);
-  `targetcurves.curvereader.read_curve` uses it. Error-level findings make a curve unusable: the
+- `check_curve(facts)` runs the curve rules over one curve (`targetcurves.facts.curvefacts.CurveFacts`);
+  `targetcurves.curves.reader.read_curve` uses it. Error-level findings make a curve unusable: the
   rules are the one place that decides what a valid curve is.
 - `plainly_fine(table)`: every error-level curve rule's `plainly_fine` predicate says the
   curve is fine (the readers' fast path); a rule without one makes it False.
@@ -27,17 +27,17 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import TYPE_CHECKING
 
-from ..codes import generation
-from ..curvefacts import CurveFacts, PlainCurve
-from ..curvepaths import find_curve_tables
-from ..didyoumean import suggest
-from ..model import Table
+from ..core.codes import generation
+from ..core.didyoumean import suggest
+from ..data.model import Table
+from ..facts.curvefacts import CurveFacts, PlainCurve
+from ..facts.paths import find_curve_tables
 from . import document, names, shape, tangents  # noqa: F401 - importing registers the rules
 from .base import CurveRule, DocumentRule, Rule, RuleDoc, all_rules, get_rule, temporary_rules
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..diagnostics import Diagnostic
-    from ..loader import Loaded
+    from ..core.diagnostics import Diagnostic
+    from ..data.loader import Loaded
 
 _INSTANCES: dict[str, Rule] = {}
 

@@ -2,7 +2,7 @@
 
 A rule is one class: its code, name, severity, whether it has a fix, a docstring that is its
 documentation (with a failing and a passing example), and `check`. Document rules (TC001–TC004)
-look at a `Loaded` document; curve rules look at one curve (`targetcurves.curvefacts.CurveFacts`).
+look at a `Loaded` document; curve rules look at one curve (`targetcurves.facts.curvefacts.CurveFacts`).
 """
 
 from __future__ import annotations
@@ -13,21 +13,21 @@ from contextlib import AbstractContextManager
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar
 
-from ..codes import CODE_PATTERN, Code, registries, restored
-from ..diagnostics import Diagnostic, Edit, Fix
-from ..didyoumean import suggest
-from ..source import Span
+from ..core.codes import CODE_PATTERN, Code, registries, restored
+from ..core.diagnostics import Diagnostic, Edit, Fix
+from ..core.didyoumean import suggest
+from ..core.source import Span
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..curvefacts import CurveFacts, PlainCurve
-    from ..loader import Loaded
+    from ..data.loader import Loaded
+    from ..facts.curvefacts import CurveFacts, PlainCurve
 
 _REGISTRY: dict[str, type[Rule]] = {}
 _BY_NAME: dict[str, type[Rule]] = {}
 
 
 class Rule(Code):
-    """One lint rule (a `targetcurves.codes.Code` with a check). Subclasses set the class
+    """One lint rule (a `targetcurves.core.codes.Code` with a check). Subclasses set the class
     attributes and implement `check`; the default severity "error" makes a curve unusable."""
 
     #: "document": `check(loaded)`; "curve": `check(facts)` once per curve
@@ -45,7 +45,7 @@ class Rule(Code):
 
     def plainly_fine(self, plain: PlainCurve) -> bool:
         """Whether `check` (a document rule's `check_curve`) certainly finds nothing in the curve,
-        told cheaply from its plain view (`targetcurves.curvefacts.PlainCurve`). False means "no
+        told cheaply from its plain view (`targetcurves.facts.curvefacts.PlainCurve`). False means "no
         quick verdict: run `check`".
 
         The readers' fast path for well-formed curves asks every error-level rule this and takes

@@ -7,8 +7,8 @@ pages cannot drift from the code.
 
 from __future__ import annotations
 
-from ..edits import apply_edits
-from ..loader import Loader
+from ..data.loader import Loader
+from ..rewrite.edits import apply_edits
 from .base import Rule, RuleDoc
 
 #: The file name the examples are checked under (it appears in the findings shown).

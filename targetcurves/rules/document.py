@@ -5,11 +5,11 @@ from __future__ import annotations
 from collections.abc import Iterator
 from typing import TYPE_CHECKING
 
-from ..diagnostics import Diagnostic
+from ..core.diagnostics import Diagnostic
 from .base import DocumentRule, plain_parts_readable
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..curvefacts import CurveFacts, PlainCurve
+    from ..facts.curvefacts import CurveFacts, PlainCurve
 
 
 class UnparsableFile(DocumentRule):

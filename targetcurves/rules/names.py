@@ -5,15 +5,15 @@ from __future__ import annotations
 from collections.abc import Iterator
 from typing import TYPE_CHECKING
 
-from ..constants import BEHAVIOURS, CURVE_KEYS, INTERPOLATIONS
-from ..curvefacts import ABSENT
-from ..diagnostics import Diagnostic, Edit, Fix
-from ..didyoumean import did_you_mean, suggest
-from ..syntax import Positional
+from ..core.diagnostics import Diagnostic, Edit, Fix
+from ..core.didyoumean import did_you_mean, suggest
+from ..facts.constants import BEHAVIOURS, CURVE_KEYS, INTERPOLATIONS
+from ..facts.curvefacts import ABSENT
+from ..text.syntax import Positional
 from .base import CurveRule, key_text, replace_string_fix
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..curvefacts import CurveFacts, PlainCurve
+    from ..facts.curvefacts import CurveFacts, PlainCurve
 
 
 _KNOWN_INTERPOLATIONS = frozenset(INTERPOLATIONS)

@@ -1,6 +1,6 @@
 """Regressive Bezier handles, one segment at a time, for lint rule TC114 and its fix.
 
-The correction itself is `targetcurves.keepratio` (the one implementation, which
+The correction itself is `targetcurves.facts.keepratio` (the one implementation, which
 `targetcurves.Curve` applies to all segments at once when it evaluates;
 docs/curves.md#handles-that-run-backwards-the-regression-rule): a handle on the wrong side of
 its point collapses onto the point; then handles that overreach are shortened by OpenUSD Ts's
@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from ..keepratio import correct_handles, widths_regressive
+from ..facts.keepratio import correct_handles, widths_regressive
 
 
 class SegmentCorrection(NamedTuple):
@@ -51,7 +51,7 @@ def correct_segment(
     end: tuple[float, float],
 ) -> SegmentCorrection | None:
     """The correction of the segment from point `start` to point `end` (x strictly
-    increasing), or None when its handles need none (`targetcurves.keepratio`, as evaluation)."""
+    increasing), or None when its handles need none (`targetcurves.facts.keepratio`, as evaluation)."""
     x0, y0 = start
     x1, y1 = end
     done = correct_handles(x0, y0, x1, y1, *out_handle, *in_handle)

@@ -7,12 +7,12 @@ from itertools import islice
 from operator import lt
 from typing import TYPE_CHECKING
 
-from ..curvefacts import ABSENT
-from ..diagnostics import Diagnostic
+from ..core.diagnostics import Diagnostic
+from ..facts.curvefacts import ABSENT
 from .base import CurveRule, describe, key_text, plain_parts_readable, plain_point_count
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..curvefacts import CurveFacts, ItemsFacts, PlainCurve, RowsFacts
+    from ..facts.curvefacts import CurveFacts, ItemsFacts, PlainCurve, RowsFacts
 
 
 class LengthMismatch(CurveRule):

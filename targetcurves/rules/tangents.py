@@ -7,13 +7,13 @@ from itertools import islice
 from operator import itemgetter, le
 from typing import TYPE_CHECKING, Any
 
-from ..curvefacts import ABSENT
-from ..diagnostics import Diagnostic, Edit, Fix
+from ..core.diagnostics import Diagnostic, Edit, Fix
+from ..facts.curvefacts import ABSENT
 from .base import CurveRule, plain_segment_methods
 from .regression import SegmentCorrection, correct_segment, settled_handles
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..curvefacts import CurveFacts, PlainCurve
+    from ..facts.curvefacts import CurveFacts, PlainCurve
 
 
 class UnpairedTangent(CurveRule):

@@ -13,12 +13,12 @@ import os
 import re
 from dataclasses import dataclass
 
-from ..diagnostics import Edit
-from ..edits import apply_edits, shifted_offset
+from ..core.diagnostics import Edit
 from ..lint import registry
 from ..lint.engine import check_text, lint_text
 from ..lint.findings import NO_OFFSET, Finding
 from ..lint.fixes import what_edits_change
+from ..rewrite.edits import apply_edits, shifted_offset
 from .documents import LintState, same_file
 from .positions import LineIndex
 

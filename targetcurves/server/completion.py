@@ -12,7 +12,7 @@ from collections.abc import Iterable
 
 from lsprotocol import types
 
-from ..constants import ALTERNATE_SPELLINGS, BEHAVIOURS, CURVE_KEYS, INTERPOLATIONS, KNOWN_KEYS
+from ..facts.constants import ALTERNATE_SPELLINGS, BEHAVIOURS, CURVE_KEYS, INTERPOLATIONS, KNOWN_KEYS
 from .hover import MEANINGS
 from .positions import LineIndex
 

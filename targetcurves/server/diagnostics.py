@@ -17,13 +17,13 @@ from pathlib import Path
 
 from lsprotocol import types
 
-from ..curvepaths import parse_path
+from ..core.source import Span
+from ..data.loader import Loader
+from ..data.model import Table
+from ..facts.paths import parse_path
 from ..lint.config import Settings
 from ..lint.findings import NO_OFFSET, Finding
-from ..loader import Loader
-from ..model import Table
-from ..source import Span
-from ..syntax import Entry, Include, Keyed, Positional, TableNode
+from ..text.syntax import Entry, Include, Keyed, Positional, TableNode
 from .documents import LintState, same_file
 from .positions import LineIndex, offset_of_line_column
 
@@ -67,7 +67,7 @@ class RulePages:
 def _written_pages() -> Path:
     from .. import __version__
     from ..catalogue import pages
-    from ..fileio import write_atomic
+    from ..core.fileio import write_atomic
 
     folder = Path(tempfile.gettempdir()) / f"targetcurves-{__version__}-rules"
     folder.mkdir(parents=True, exist_ok=True)

@@ -16,12 +16,12 @@ import traceback
 from dataclasses import dataclass, field
 from urllib.parse import unquote, urlparse
 
+from ..data.loader import Loaded
 from ..lint.config import ConfigError, ConfigResolver, Settings
 from ..lint.engine import check_text
 from ..lint.findings import Finding
-from ..loader import Loaded
 from ..settings.files import is_excluded
-from ..syntax import Document
+from ..text.syntax import Document
 from .positions import UTF16, LineIndex, encoding_name
 
 BOM = "\ufeff"

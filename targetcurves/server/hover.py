@@ -8,16 +8,16 @@ import re
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from ..constants import BEHAVIOURS, INTERPOLATIONS
-from ..curvepaths import find_curve_tables, parse_path
-from ..curvereader import read_curve
+from ..core.source import Span
+from ..curves.reader import read_curve
+from ..data.model import Table
+from ..facts.constants import BEHAVIOURS, INTERPOLATIONS
+from ..facts.paths import find_curve_tables, parse_path
 from ..lint import registry
-from ..model import Table
-from ..source import Span
 from .documents import LintState
 
 if TYPE_CHECKING:
-    from ..curve import Curve
+    from ..curves.curve import Curve
 
 #: what each name means (docs/curves.md, "Interpolation" and "Outside the range: behaviours")
 MEANINGS = {

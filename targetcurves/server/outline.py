@@ -11,8 +11,8 @@ import os
 
 from lsprotocol import types
 
-from ..loader import Loader
-from ..syntax import Entry, Include, Keyed, Node, NumberTable, Positional, TableNode
+from ..data.loader import Loader
+from ..text.syntax import Entry, Include, Keyed, Node, NumberTable, Positional, TableNode
 from .diagnostics import includes_of
 from .documents import LintState
 from .positions import LineIndex

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from ..curve import Curve
+    from ..curves.curve import Curve
 
 WIDTH, HEIGHT, PAD = 240, 120, 8
 #: the SVG stays under this many bytes (the data URI under 4/3 of it)

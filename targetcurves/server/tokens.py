@@ -11,8 +11,8 @@ from __future__ import annotations
 
 from lsprotocol import types
 
-from ..constants import ALTERNATE_SPELLINGS, BEHAVIOURS, INTERPOLATIONS
-from ..syntax import Boolean, Entry, Include, Keyed, Nil, Number, NumberTable, Positional, String, TableNode
+from ..facts.constants import ALTERNATE_SPELLINGS, BEHAVIOURS, INTERPOLATIONS
+from ..text.syntax import Boolean, Entry, Include, Keyed, Nil, Number, NumberTable, Positional, String, TableNode
 from .documents import LintState
 from .positions import LineIndex
 

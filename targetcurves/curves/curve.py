@@ -31,12 +31,12 @@ from typing import Any, Final, NamedTuple
 
 import numpy as np
 
-from .constants import BEHAVIOURS, INTERPOLATIONS
-from .curvefacts import CurveError, CurveFacts
-from .diagnostics import Diagnostic
-from .keepratio import correct_handles
-from .model import Table
-from .rules import check_curve, plainly_fine
+from ..core.diagnostics import Diagnostic
+from ..data.model import Table
+from ..facts.constants import BEHAVIOURS, INTERPOLATIONS
+from ..facts.curvefacts import CurveError, CurveFacts
+from ..facts.keepratio import correct_handles
+from ..rules import check_curve, plainly_fine
 
 __all__ = ["BEHAVIOURS", "INTERPOLATIONS", "Curve", "CurveError", "HandleCorrection", "curve_table"]
 
@@ -72,7 +72,7 @@ def curve_table(
     pre: Any = "constant",
     post: Any = "constant",
 ) -> Table:
-    """The curve table (`targetcurves.model.Table`) that `Curve`'s arguments stand for, as a
+    """The curve table (`targetcurves.data.model.Table`) that `Curve`'s arguments stand for, as a
     file would hold it, for the rules to judge (numpy arrays become nested tables)."""
     table = Table()
     for key, value in (
@@ -502,7 +502,7 @@ class Curve:
 
     ``curve(x, nu=0)`` evaluates (``nu=1``: the first derivative); see docs/curves.md.
     The class is a thin shell over functions of plain arrays: handle correction is
-    `targetcurves.keepratio.correct_handles`; on first evaluation `segment_coefficients`,
+    `targetcurves.facts.keepratio.correct_handles`; on first evaluation `segment_coefficients`,
     `dimension_groups` and `refined_cells` build the tables, `_make_bucket` the O(1) cell
     search; `_search`, `_solve_t` and `_core` evaluate in cache-sized chunks.
     """
@@ -550,7 +550,7 @@ class Curve:
     ) -> Curve:
         """A curve from arguments the rules have already accepted, without asking them again
         (as scipy's ``PPoly.construct_fast``). Arguments that are not a valid curve give
-        undefined results: use ``Curve(...)`` for anything not read by `targetcurves.curvereader`."""
+        undefined results: use ``Curve(...)`` for anything not read by `targetcurves.curves.reader`."""
         curve = cls.__new__(cls)
         curve._setup(input, output, in_tangent, out_tangent, interpolation, pre, post, name)
         return curve
@@ -730,7 +730,7 @@ class Curve:
 
     def _correct_handles(self, bi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Collapse backwards handles, then Ts's eval-time Keep Ratio de-regression, for the
-        Bezier segments `bi` (all dimensions at once): `targetcurves.keepratio`, the one
+        Bezier segments `bi` (all dimensions at once): `targetcurves.facts.keepratio`, the one
         implementation lint rule TC114 uses too (Ts_RegressionPreventerBatchAccess::
         ProcessSegment(..., KeepRatio), called by _EvalBezier in pxr/base/ts/eval.cpp)."""
         xs, Y = np.asarray(self._xs), self._Y

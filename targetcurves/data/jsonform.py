@@ -18,8 +18,8 @@ import re
 from itertools import chain
 from typing import Any, cast
 
-from .diagnostics import Diagnostic, ParseError
-from .gcpause import gc_paused
+from ..core.diagnostics import Diagnostic, ParseError
+from ..core.gcpause import gc_paused
 from .model import Table
 
 _INT_KEY = re.compile(r"\[(-?[0-9]+)\]\Z")

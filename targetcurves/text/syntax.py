@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import re
 
-from .source import SourceFile, Span
+from ..core.source import SourceFile, Span
 
 
 class Node:

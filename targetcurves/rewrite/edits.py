@@ -13,10 +13,10 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Iterable, Sequence
 
-from .diagnostics import Diagnostic, Edit, ParseError
-from .loader import Loader
-from .model import Table, same_value
-from .source import Span
+from ..core.diagnostics import Diagnostic, Edit, ParseError
+from ..core.source import Span
+from ..data.loader import Loader
+from ..data.model import Table, same_value
 
 #: A key of the data model: a name or an array position.
 Key = int | str

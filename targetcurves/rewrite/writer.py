@@ -13,8 +13,8 @@ import numbers
 import re
 from typing import cast
 
+from ..data.model import Table
 from .format import Block, FormatOptions, Member, quote, render
-from .model import Table
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 _RESERVED = frozenset({"nil", "true", "false"})

@@ -2,7 +2,7 @@
 view, with what the rules found.
 
 The rules (`targetcurves.rules`) decide what a valid curve is; this module only reads. A curve
-is found and named by `targetcurves.curvepaths`, read into facts by `targetcurves.curvefacts`,
+is found and named by `targetcurves.facts.paths`, read into facts by `targetcurves.facts.curvefacts`,
 and judged by every curve rule: error-level findings make it unusable, warnings do not. Callers
 that need only usable curves (evaluation, conversion, plotting) pass `warnings=False`: a curve
 that every error-level rule calls plainly fine (`targetcurves.rules.plainly_fine`) is then read
@@ -17,12 +17,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from .constants import ALTERNATE_SPELLINGS, BEHAVIOURS, CURVE_KEYS, INTERPOLATIONS, KNOWN_KEYS
-from .curvefacts import ABSENT, CurveError, CurveFacts, PlainCurve, RowsFacts
-from .curvepaths import find_curve_tables, format_path, is_curve_table, parse_path
-from .diagnostics import Diagnostic
-from .model import Table
-from .rules import check_curve, plainly_fine
+from ..core.diagnostics import Diagnostic
+from ..data.model import Table
+from ..facts.constants import ALTERNATE_SPELLINGS, BEHAVIOURS, CURVE_KEYS, INTERPOLATIONS, KNOWN_KEYS
+from ..facts.curvefacts import ABSENT, CurveError, CurveFacts, PlainCurve, RowsFacts
+from ..facts.paths import find_curve_tables, format_path, is_curve_table, parse_path
+from ..rules import check_curve, plainly_fine
 
 if TYPE_CHECKING:  # pragma: no cover
     from .curve import Curve

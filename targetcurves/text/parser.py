@@ -17,11 +17,11 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any, cast
 
-from .diagnostics import Diagnostic, ParseError
-from .gcpause import gc_paused
+from ..core.diagnostics import Diagnostic, ParseError
+from ..core.gcpause import gc_paused
+from ..core.source import DecodeError, SourceFile, decode, decode_replacing
 from .lexer import MAX_DEPTH, MAX_ERRORS, Lexer, TooDeep, TooManyErrors
 from .numerals import may_overflow, numeral_value
-from .source import DecodeError, SourceFile, decode, decode_replacing
 from .syntax import (
     Boolean,
     Comment,
@@ -43,7 +43,7 @@ INVALID_NUMBER = "TC004"
 
 def grammar_path() -> Path:
     """The grammar file: inside the installed package, or at the top of a source checkout."""
-    package = Path(__file__).resolve().parent
+    package = Path(__file__).resolve().parent.parent  # targetcurves/
     installed = package / "grammar" / "targetware.lark"
     if installed.is_file():
         return installed

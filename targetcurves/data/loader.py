@@ -28,13 +28,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .diagnostics import Diagnostic, ParseError, unreadable_file_error
-from .gcpause import gc_paused
-from .lexer import MAX_DEPTH
-from .model import Table
-from .parser import parse
-from .source import read_file_bytes
-from .syntax import (
+from ..core.diagnostics import Diagnostic, ParseError, unreadable_file_error
+from ..core.gcpause import gc_paused
+from ..core.source import read_file_bytes
+from ..text.lexer import MAX_DEPTH
+from ..text.parser import parse
+from ..text.syntax import (
     Boolean,
     Document,
     Include,
@@ -46,6 +45,7 @@ from .syntax import (
     Positional,
     String,
 )
+from .model import Table
 
 INCLUDE_ERROR = "TC002"
 DUPLICATE_KEY = "TC003"

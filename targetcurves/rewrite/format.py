@@ -19,10 +19,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Union
 
-from .cst import Attached, Body, Item, concrete
-from .gcpause import gc_paused as _gc_paused
-from .parser import parse
-from .syntax import (
+from ..core.gcpause import gc_paused as _gc_paused
+from ..text.cst import Attached, Body, Item, concrete
+from ..text.parser import parse
+from ..text.syntax import (
     Boolean,
     Comment,
     Document,

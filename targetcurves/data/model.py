@@ -12,9 +12,9 @@ import math
 from collections.abc import Iterator
 from typing import Any
 
-from .gcpause import gc_paused
-from .source import Span
-from .syntax import Keyed, NumberTable, Positional
+from ..core.gcpause import gc_paused
+from ..core.source import Span
+from ..text.syntax import Keyed, NumberTable, Positional
 
 Key = int | str
 _MISSING = object()

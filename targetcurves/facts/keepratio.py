@@ -7,7 +7,7 @@ evaluates a spline, anti-regression "Keep Ratio" (pxr/base/ts/regressionPrevente
 
 `correct_handles` works element-wise: given floats (with `SCALARS`) it corrects one segment, as
 lint rule TC114 does; given numpy arrays (with the `numpy` module as `xp`) every Bezier segment
-and output dimension at once, as `targetcurves.curve.Curve` does. Both are this one function, so
+and output dimension at once, as `targetcurves.curves.curve.Curve` does. Both are this one function, so
 the rule and evaluation cannot drift apart. Pure Python: numpy is passed in, never imported.
 """
 

@@ -16,10 +16,10 @@ from itertools import chain, islice
 from operator import lt
 from typing import Any, Generic, TypeVar, cast, overload
 
+from ..core.diagnostics import Diagnostic, ParseError
+from ..core.source import Span
+from ..data.model import Key, Table
 from .constants import INTERPOLATIONS, KNOWN_KEYS
-from .diagnostics import Diagnostic, ParseError
-from .model import Key, Table
-from .source import Span
 
 _NUMBER_TYPES = frozenset((int, float))
 _T = TypeVar("_T")
@@ -427,7 +427,7 @@ class PlainCurve:
     keys outside 1..n) is None, and one the curve does not have is `ABSENT`.
 
     It decides nothing: each error-level rule has a `plainly_fine(plain)` predicate over this
-    view (True only when its `check` certainly finds nothing), and `targetcurves.curvereader` builds a
+    view (True only when its `check` certainly finds nothing), and `targetcurves.curves.reader` builds a
     curve's record from it when every one of them says fine. Anything in doubt is left to the
     rules themselves.
     """

@@ -14,14 +14,14 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from .curvepaths import find_curve_tables, format_path, is_curve_table
-from .curvereader import CurveRecord, read_curve
-from .model import Table, same_value
+from ..curves.reader import CurveRecord, read_curve
+from ..data.model import Table, same_value
+from ..facts.paths import find_curve_tables, format_path, is_curve_table
 
 if TYPE_CHECKING:
     import numpy as np
 
-    from .curve import Curve
+    from ..curves.curve import Curve
 
 #: Samples on each side of a curve's span, in widths of the span, and steps across the whole.
 _REACH = 2.5

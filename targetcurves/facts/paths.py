@@ -13,7 +13,7 @@ import json
 import re
 from collections.abc import Iterable
 
-from .model import Key, Table
+from ..data.model import Key, Table
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _INTEGER = re.compile(r"-?[0-9]+\Z")

@@ -1,0 +1,1 @@
+"""Curves: the reader (records, usable or not by the rules) and the numeric Curve."""

@@ -1,0 +1,1 @@
+"""The data model: tables, includes spliced (the loader), the document JSON form."""
