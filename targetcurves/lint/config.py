@@ -109,6 +109,7 @@ class Settings(ProjectSettings):
             list(self.include_roots),
             self.allow_outside_roots,
             str(self.base),
+            [repr(table) for table in self.curves],  # the declarations' findings
         ]
         return hashlib.blake2b(json.dumps(data).encode(), digest_size=16).hexdigest()
 
@@ -161,5 +162,6 @@ def shown_settings(settings: Settings) -> list[tuple[str, object, str]]:
         ("output-format", settings.output_format or "full", origin("output-format")),
         ("cache-dir", settings.cache_dir, origin("cache-dir")),
         ("docs-url", settings.docs_url, origin("docs-url")),
+        ("curves (declarations)", {t.pattern: t.where for t in settings.curves}, origin("curves")),
     ]
     return rows

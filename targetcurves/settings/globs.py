@@ -10,14 +10,23 @@ Matching takes time linear in the path, whatever the pattern: a pattern with sev
 high-polynomial time on, is matched by simulating its automaton (`_Automaton`: a set of
 positions in the pattern advanced one character at a time, as Thompson's construction does).
 Patterns with at most one star keep the regular expression (one C call per path).
+
+Patterns over dotted curve paths (`[curves."parts.*.rotation"]`, `--untimed`) are this dialect
+with `.` where paths have `/` (`CurveGlob`): `*`, `?`, `[abc]` and `{a,b}` within one part,
+`**` as a whole part for any number of parts, a quoted part (`fx."muzzle flash".*`) literal.
+docs/schema.md#patterns says it for users.
 """
 
 from __future__ import annotations
 
+import functools
+import json
 import re
 from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
+
+from ..facts.paths import parse_path
 
 
 def glob_to_regex(pattern: str) -> str:
@@ -187,18 +196,25 @@ def _split_commas(body: str) -> list[str]:
 class _Automaton:
     """A brace-free glob as steps: ("char", c), ("one",), ("class", regex), or a star kind."""
 
-    __slots__ = ("steps",)
+    __slots__ = ("steps", "separator")
 
-    def __init__(self, pattern: str):
+    def __init__(self, pattern: str, separator: object = "/", folders: bool = True):
+        """`separator`: what ends a name in the subjects (`/` in paths; a curve path's parts are
+        separated by an object no key can be). `folders=False` reads `pattern` as one name:
+        `/` is a plain character and `**` is `*` (curve_glob builds its `**` parts itself)."""
+        self.separator = separator
         steps: list[tuple[Any, ...]] = []
         i, n = 0, len(pattern)
         while i < n:
             c = pattern[i]
-            if pattern.startswith("**/", i) and (i == 0 or pattern[i - 1] == "/"):
+            if not folders and c == "/":
+                steps.append(("char", c))
+                i += 1
+            elif folders and pattern.startswith("**/", i) and (i == 0 or pattern[i - 1] == "/"):
                 if not (steps and steps[-1][0] == _SEGMENTS):  # `**/**/` is `**/`
                     steps.append((_SEGMENTS,))
                 i += 3
-            elif pattern.startswith("**", i) and (i == 0 or pattern[i - 1] == "/") and i + 2 == n:
+            elif folders and pattern.startswith("**", i) and (i == 0 or pattern[i - 1] == "/") and i + 2 == n:
                 steps.append((_REST,))
                 i += 2
             elif c == "*":
@@ -234,18 +250,21 @@ class _Automaton:
                 stack.append(state + 1)
         return states
 
-    def matches(self, text: str) -> bool:
+    def matches(self, text: Iterable[object]) -> bool:
+        """Does the pattern match `text`: a string, or any sequence of characters and
+        separators (a curve path's parts joined by its separator object)?"""
         steps = self.steps
         end = len(steps)
+        separator = self.separator
         states = self._close({0})
         for c in text:
             following: set[int] = set()
             for state in states:
                 if state == end:
                     continue
-                if state < 0:  # inside `**/`: any character; a `/` may end the folders
+                if state < 0:  # inside `**/`: any character; a separator may end the folders
                     following.add(state)
-                    if c == "/":
+                    if c == separator:
                         following.add(-state)
                     continue
                 kind = steps[state][0]
@@ -253,17 +272,18 @@ class _Automaton:
                     if steps[state][1] == c:
                         following.add(state + 1)
                 elif kind == "one":
-                    if c != "/":
+                    if c != separator:
                         following.add(state + 1)
                 elif kind == "class":
-                    if steps[state][1].fullmatch(c):  # as the regular expression reads it
+                    # as the regular expression reads it; a separator object is no character
+                    if c.__class__ is str and steps[state][1].fullmatch(c):
                         following.add(state + 1)
                 elif kind == _ANY_RUN:
-                    if c != "/":
+                    if c != separator:
                         following.add(state)
                 elif kind == _SEGMENTS:
                     following.add(-(state + 1))
-                    if c == "/":
+                    if c == separator:
                         following.add(state + 1)
                 else:  # _REST
                     following.add(state)
@@ -362,3 +382,145 @@ class GlobSet:
             if self.matches_entry(relative, name, folder):
                 return True
         return False
+
+
+# ---- curve paths ----------------------------------------------------------------------------
+class _Separator:
+    """What stands between two parts of a curve path for the automaton: no key's character."""
+
+    __slots__ = ()
+
+    def __repr__(self) -> str:
+        return "<part separator>"
+
+
+_PART = _Separator()
+
+
+def _split_parts(pattern: str) -> list[tuple[str, bool]]:
+    """The parts of a dotted pattern as (text, quoted); raises ValueError naming the problem.
+    A `.` inside a quoted part, a class `[...]` or after `\\` does not split."""
+    parts: list[tuple[str, bool]] = []
+    i, n = 0, len(pattern)
+    while True:
+        if pattern.startswith('"', i):
+            try:
+                key, i = json.JSONDecoder().raw_decode(pattern, i)
+            except ValueError:
+                raise ValueError(f"the quoted part at character {i + 1} is never closed") from None
+            parts.append((key, True))
+        else:
+            start = i
+            while i < n and pattern[i] != ".":
+                if pattern[i] == "\\":
+                    i += 2
+                elif pattern[i] == "[" and _class_end(pattern, i) > 0:
+                    i = _class_end(pattern, i) + 1
+                elif pattern[i] == '"':
+                    raise ValueError(f'a `"` at character {i + 1} inside a part: quote the whole part')
+                else:
+                    i += 1
+            text = pattern[start:i]
+            if not text:
+                raise ValueError(f"an empty part at character {start + 1} (two dots, or a dot at an end)")
+            parts.append((text, False))
+        if i >= n:
+            return parts
+        if pattern[i] != ".":
+            raise ValueError(f"expected `.` after the quoted part, at character {i + 1}")
+        i += 1
+        if i == n:
+            raise ValueError("the pattern ends with `.`")
+
+
+def curve_glob_problem(pattern: str) -> str | None:
+    """Why a pattern over curve paths cannot be used, or None."""
+    if "\0" in pattern:
+        return "it holds a NUL byte"
+    if not pattern.strip():
+        return "it is empty"
+    try:
+        parts = _split_parts(pattern)
+    except ValueError as error:
+        return str(error)
+    alternatives = 1
+    for text, quoted in parts:
+        problem = None if quoted else glob_problem(text)
+        if problem is not None:
+            return f"in the part `{text}`: {problem}"
+        if not quoted:
+            try:
+                alternatives *= len(_expand_braces(text))
+            except ValueError as error:
+                return f"in the part `{text}`: {error}"
+    if alternatives > 256:
+        return f"its `{{a,b}}` alternatives make {alternatives} patterns (at most 256)"
+    return None
+
+
+class CurveGlob:
+    """A pattern over dotted curve paths (docs/schema.md#patterns): `*` any one part (or any
+    run of characters within one), `**` any number of parts, `?`, `[abc]`, `{a,b}` within a
+    part, a quoted part literal. Matched by the same automaton as the path globs, over the
+    path's parts with a separator no key can hold (a key may hold a `.` or a `/`)."""
+
+    __slots__ = ("pattern", "_automata", "_memo")
+
+    def __init__(self, pattern: str) -> None:
+        problem = curve_glob_problem(pattern)
+        if problem is not None:
+            raise ValueError(f"invalid curve pattern {pattern!r}: {problem}")
+        self.pattern = pattern
+        alternatives: list[list[tuple[Any, ...]]] = [[]]
+        parts = _split_parts(pattern)
+        for index, (text, quoted) in enumerate(parts):
+            if not quoted and text == "**":
+                last = index == len(parts) - 1
+                # `**.` is any run of whole parts (consuming the separator after it); a last
+                # `**` anything after the separator before it, as gitignore's `a/**`
+                for steps in alternatives:
+                    if last:
+                        steps.append((_REST,))
+                    elif not (steps and steps[-1][0] == _SEGMENTS):
+                        steps.append((_SEGMENTS,))
+                continue
+            if quoted:
+                options = [[("char", c) for c in text]]
+            else:
+                options = [_Automaton(p, _PART, folders=False).steps for p in _expand_braces(text)]
+            alternatives = [[*steps, *option, ("char", _PART)] for steps in alternatives for option in options]
+        automata = []
+        for steps in alternatives:
+            if steps and steps[-1] == ("char", _PART):
+                steps = steps[:-1]  # no separator after the last part
+            automaton = _Automaton("", _PART)
+            automaton.steps = steps
+            automata.append(automaton)
+        self._automata = tuple(automata)
+        self._memo: dict[str, bool] = {}
+
+    def __repr__(self) -> str:
+        return f"CurveGlob({self.pattern!r})"
+
+    def matches(self, path: str) -> bool:
+        """Does the pattern match the dotted curve path (as facts.paths.format_path writes it)?"""
+        found = self._memo.get(path)
+        if found is None:
+            found = self.matches_keys(parse_path(path))
+            if len(self._memo) < 65536:  # the same paths recur file after file
+                self._memo[path] = found
+        return found
+
+    def matches_keys(self, keys: Iterable[int | str]) -> bool:
+        subject: list[object] = []
+        for index, key in enumerate(keys):
+            if index:
+                subject.append(_PART)
+            subject.extend(str(key))
+        return any(automaton.matches(subject) for automaton in self._automata)
+
+
+@functools.lru_cache(maxsize=1024)
+def curve_glob(pattern: str) -> CurveGlob:
+    """The compiled pattern (compiled once per run). Raises ValueError for an invalid one."""
+    return CurveGlob(pattern)

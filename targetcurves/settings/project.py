@@ -22,6 +22,7 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .curves import CurveDeclarations, DeclarationError, read_declarations
 from .globs import GlobSet, glob_problem
 
 CONFIG_NAMES = ("targetcurves.toml", "pyproject.toml")
@@ -71,7 +72,9 @@ _STRINGS = ("output-format", "cache-dir", "docs-url", "extend")
 _GLOB_LISTS = ("include", "extend-include", "exclude", "extend-exclude")
 #: the formatter's section, `[tool.targetcurves.rewrite.format]` (targetcurves/settings/format.py checks it)
 _SECTIONS = ("format",)
-SETTINGS = _LISTS + _TABLES + _BOOLS + _STRINGS + _SECTIONS
+#: what the curves mean, `[tool.targetcurves.curves."pattern"]` (targetcurves/settings/curves.py)
+_DECLARATIONS = ("curves",)
+SETTINGS = _LISTS + _TABLES + _BOOLS + _STRINGS + _SECTIONS + _DECLARATIONS
 
 
 class ConfigError(Exception):
@@ -84,6 +87,8 @@ class Options:
 
     values: dict
     source: str  # the file, or "the command line"
+    #: the `curves` setting, read (settings/curves.py)
+    curves: CurveDeclarations = field(default_factory=CurveDeclarations)
 
     def get(self, key, default=None):
         return self.values.get(key, default)
@@ -117,6 +122,8 @@ def check_options(values: dict, source: str, section: str) -> Options:
                 raise ConfigError(f"{where}`{key}` in {section} must be a string")
         elif key == "format":
             _check_format_section(value, where, section)
+        elif key == "curves":
+            pass  # read below, once the names and types of the others are known
         elif key == "severity":  # its values are the linter's to check (lint/config.py)
             if not isinstance(value, dict):
                 raise ConfigError(f'{where}`severity` in {section} must be a table of rule = "error" or "warning"')
@@ -138,7 +145,14 @@ def check_options(values: dict, source: str, section: str) -> Options:
         raise ConfigError(
             f"{where}`output-format` in {section} must be one of {', '.join(OUTPUT_FORMATS)}, not {values['output-format']!r}"
         )
-    return Options(dict(values), source)
+    curves = CurveDeclarations()
+    if "curves" in values:
+        prefix = ("tool", "targetcurves") if section == "[tool.targetcurves]" else ()
+        try:
+            curves = read_declarations(values["curves"], source, section, prefix)
+        except DeclarationError as error:
+            raise ConfigError(f"{where}{error}") from None
+    return Options(dict(values), source, curves)
 
 
 def _refuse_nul(value, where: str, section: str, key: str | None = None) -> None:
@@ -227,6 +241,8 @@ class ProjectSettings:
     output_format: str | None = None
     cache_dir: str | None = None
     docs_url: str | None = None
+    #: what the curves mean (`[tool.targetcurves.curves."pattern"]`): `curves.for_path(path)`
+    curves: CurveDeclarations = field(default_factory=CurveDeclarations)
     #: setting -> where its value comes from (a file, "extended from ...", the command line)
     origins: dict[str, str] = field(default_factory=dict, repr=False)
     #: the configuration files read for these settings, extended ones first
@@ -283,8 +299,10 @@ def build_settings(
     flags = {"allow-outside-roots": False, "respect-gitignore": True, "force-exclude": False}
     strings: dict[str, str | None] = {"output-format": None, "cache-dir": None, "docs-url": None}
     origins: dict[str, str] = {}
+    curves = CurveDeclarations()
     for options, folder in layers:
         get = options.get
+        curves = options.curves.over(curves)
         for key in options.values:
             if key != "extend":
                 origins[key] = options.source or "the command line"
@@ -326,6 +344,7 @@ def build_settings(
         output_format=strings["output-format"],
         cache_dir=strings["cache-dir"],
         docs_url=strings["docs-url"],
+        curves=curves,
         origins=origins,
         chain=tuple(o.source for o, _ in layers if o.source),
     )
