@@ -115,7 +115,8 @@ def peer_input(table):
     """What the peers start from: per attribute, (prim names, attribute name, knots, extrapolations),
     computed outside the timing by the converter's own mapping (so both author the same splines)."""
     from targetcurves.converters.curvedata import curve_records, keys_of
-    from targetcurves.converters.usd import component_names, extrapolations, knot_rows, name_parts
+    from targetcurves.converters.usd.names import component_names, name_parts
+    from targetcurves.converters.usd.spline import extrapolations, knot_rows
 
     jobs = []
     for record in curve_records(table):
@@ -156,9 +157,9 @@ def _spline(Ts, knots, extrapolation):
 
 def reused_knot_splines():
     """The converter's own way of making splines (one Ts.Knot reused), in `_spline`'s form."""
-    from targetcurves.converters.usd import _SplineMaker
+    from targetcurves.converters.usd.spline import SplineMaker
 
-    make = _SplineMaker()
+    make = SplineMaker()
     return lambda Ts, knots, extrapolation: make(knots, *extrapolation)
 
 

@@ -111,7 +111,7 @@ def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
 def test_the_graph_is_read() -> None:
     graph = import_graph()
     assert "targetcurves.rules" in graph["targetcurves.lint.engine"]
-    assert "targetcurves.converters.curvedata" in graph["targetcurves.converters.usd"]
+    assert "targetcurves.converters.curvedata" in graph["targetcurves.converters.usd.write"]
 
 
 def test_no_import_cycle_at_all() -> None:

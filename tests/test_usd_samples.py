@@ -260,7 +260,7 @@ def test_the_fit_stays_within_the_tolerance_and_says_how_many_knots_remain(tmp_p
 
 def _fitted_curve(xs, rows, tolerance, step):
     from targetcurves.converters.curvedata import make_record
-    from targetcurves.converters.usd import fit_bezier, fit_held
+    from targetcurves.converters.usd.fit import fit_bezier, fit_held
 
     if step:
         kept, method, tin, tout = fit_held(rows, tolerance), "step", None, None

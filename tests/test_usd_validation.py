@@ -18,7 +18,7 @@ from targetcurves.data.model import Table
 need_module("pxr", "usd-core")
 from pxr import Sdf, Usd, UsdGeom  # noqa: E402
 
-from targetcurves.converters.usd import identifier  # noqa: E402
+from targetcurves.converters.usd.names import identifier  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 GOLDEN = sorted((ROOT / "tests" / "golden").glob("*.before"))
