@@ -123,7 +123,7 @@ def test_standard_input_check_and_errors(project, monkeypatch, capsys):
 
 def test_configuration_in_pyproject_and_targetcurves_toml(project, capsys):
     text = "t = { a = { 1, 2, 3, 4, 5, 6, 7, 8 } }\n"
-    (project / "pyproject.toml").write_text("[tool.targetcurves.rewrite.format]\nindent = 2\nline-length = 20\n")
+    (project / "pyproject.toml").write_text("[tool.targetcurves.format]\nindent = 2\nline-length = 20\n")
     (project / "a.graphics").write_text(text)
     sub = project / "sub"
     sub.mkdir()
@@ -146,7 +146,7 @@ def test_configuration_in_pyproject_and_targetcurves_toml(project, capsys):
     ],
 )
 def test_bad_configuration_is_a_usage_error(project, capsys, section, words):
-    (project / "pyproject.toml").write_text(f"[tool.targetcurves.rewrite.format]\n{section}\n")
+    (project / "pyproject.toml").write_text(f"[tool.targetcurves.format]\n{section}\n")
     (project / "a.graphics").write_text(UGLY)
     assert main(["format", "a.graphics"]) == 2
     error = capsys.readouterr().err

@@ -304,7 +304,7 @@ def test_the_formatter_section_is_allowed(tree, capsys):
     write(
         tree,
         {
-            "pyproject.toml": '[tool.targetcurves]\nselect = ["TC113"]\n\n[tool.targetcurves.rewrite.format]\nline-length = 80\n'
+            "pyproject.toml": '[tool.targetcurves]\nselect = ["TC113"]\n\n[tool.targetcurves.format]\nline-length = 80\n'
         },
     )
     assert codes(capsys, "m.curve") == ["TC113"]

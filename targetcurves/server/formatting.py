@@ -1,7 +1,7 @@
 """Formatting a document, or a range of it, exactly as `targetcurves format` would.
 
 The whole document is `format.format_text` with the format options the configuration gives the
-file (`[tool.targetcurves.rewrite.format]`). A range formats the top-level entries it touches (each
+file (`[tool.targetcurves.format]`). A range formats the top-level entries it touches (each
 replaced by its text in the formatted whole), and only when the result still holds the same
 entries, values and comments (`format.difference`); otherwise it declines, saying so. A file that does not parse
 is left alone, with the reason.

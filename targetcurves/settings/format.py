@@ -1,10 +1,10 @@
-"""The formatter's settings: `[tool.targetcurves.rewrite.format]` in pyproject.toml, `[format]` in a
+"""The formatter's settings: `[tool.targetcurves.format]` in pyproject.toml, `[format]` in a
 targetcurves.toml (as ruff has `[tool.ruff.format]` and `[format]` in ruff.toml).
 
 Which file governs a folder, and reading it, is settings/project.py's (the closest
 configuration file upward, `extend`); this module checks its format section:
 
-    [tool.targetcurves.rewrite.format]
+    [tool.targetcurves.format]
     indent = "tab"        # or a number of spaces: indent = 4
     line-length = 100
 """
@@ -75,7 +75,7 @@ class FormatConfig:
                 for options, _folder in self.resolver.chain(Path(config)):
                     source = options.source
                     section = options.get("format", {})
-                    name = "[tool.targetcurves.rewrite.format]" if Path(source).name == "pyproject.toml" else "[format]"
+                    name = "[tool.targetcurves.format]" if Path(source).name == "pyproject.toml" else "[format]"
                     if not isinstance(section, dict):
                         raise FormatConfigError(f"{source}: `{name[1:-1]}` must be a table")
                     base = format_options(section, f"{source}: {name}", base)

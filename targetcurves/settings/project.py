@@ -69,7 +69,7 @@ _TABLES = ("per-file-ignores", "extend-per-file-ignores", "severity")
 _BOOLS = ("allow-outside-roots", "respect-gitignore", "force-exclude")
 _STRINGS = ("output-format", "cache-dir", "docs-url", "extend")
 _GLOB_LISTS = ("include", "extend-include", "exclude", "extend-exclude")
-#: the formatter's section, `[tool.targetcurves.rewrite.format]` (targetcurves/settings/format.py checks it)
+#: the formatter's section, `[tool.targetcurves.format]` (targetcurves/settings/format.py checks it)
 _SECTIONS = ("format",)
 SETTINGS = _LISTS + _TABLES + _BOOLS + _STRINGS + _SECTIONS
 
