@@ -19,6 +19,7 @@ from targetcurves.data.model import Table, same_value
 from targetcurves.rewrite.edits import apply_edits
 from targetcurves.rules import all_rules, check, check_curve, get_rule, suggest
 from targetcurves.rules.base import RuleDoc
+from targetcurves.rules.docs import example_declarations
 
 RULES = all_rules()
 
@@ -69,6 +70,8 @@ FAILING_AT = {
     "TC114": [(6, 21)],
     "TC115": [(4, 3)],
     "TC116": [(4, 20)],
+    "TC118": [(5, 16)],
+    "TC119": [(5, 25), (7, 23)],
 }
 
 
@@ -78,13 +81,23 @@ def test_the_catalogue_is_complete_and_ordered():
     assert len(set(names)) == len(names)
     assert get_rule("TC106").name == "input-order"
     assert [r.code for r in RULES if r.fixable] == ["TC107", "TC108", "TC111", "TC114"]
-    assert {r.code for r in RULES if r.severity == "warning"} == {"TC003", "TC111", "TC113", "TC114", "TC115", "TC116"}
+    assert {r.code for r in RULES if r.severity == "warning"} == {
+        "TC003",
+        "TC111",
+        "TC113",
+        "TC114",
+        "TC115",
+        "TC116",
+        "TC119",
+    }
 
 
 @pytest.mark.parametrize("rule", RULES, ids=lambda r: r.code)
 def test_failing_example_gives_exactly_this_rules_findings(rule):
     doc = RuleDoc.of(rule)
-    found = lint(doc.failing_example + "\n")
+    found = check(
+        Loader().loads(doc.failing_example + "\n", "example.graphics"), declarations=example_declarations(rule)
+    )
     assert codes(found) == [rule.code] * len(FAILING_AT[rule.code])
     assert positions(found) == FAILING_AT[rule.code]
     for diagnostic in found:
@@ -95,7 +108,8 @@ def test_failing_example_gives_exactly_this_rules_findings(rule):
 
 @pytest.mark.parametrize("rule", RULES, ids=lambda r: r.code)
 def test_passing_example_gives_nothing(rule):
-    assert lint(RuleDoc.of(rule).passing_example + "\n") == []
+    loaded = Loader().loads(RuleDoc.of(rule).passing_example + "\n", "example.graphics")
+    assert check(loaded, declarations=example_declarations(rule)) == []
 
 
 @pytest.mark.parametrize("rule", RULES, ids=lambda r: r.code)

@@ -20,6 +20,7 @@ from ..core.diagnostics import Diagnostic, ParseError
 from ..core.source import Span
 from ..data.model import Key, Table
 from .constants import INTERPOLATIONS, KNOWN_KEYS
+from .declared import CurveDeclaration
 
 _NUMBER_TYPES = frozenset((int, float))
 _T = TypeVar("_T")
@@ -228,9 +229,12 @@ class CurveFacts:
     looked up only for findings.
     """
 
-    def __init__(self, table: Table, path: str = ""):
+    def __init__(self, table: Table, path: str = "", declaration: CurveDeclaration | None = None):
         self.table = table
         self.path = path
+        #: what the project declares the curve means (docs/schema.md), when the caller knows
+        #: it (the lint engine does; the readers do not: validity never depends on it)
+        self.declaration = declaration
 
     # ---- the parts ---------------------------------------------------------------------------
 

@@ -192,6 +192,7 @@ class LintCache:
             if not all(self._still_leads(place, real) for place, real in places.items()):
                 return None
             findings = [Finding.from_record(_named(record, path)) for record in entry["findings"]]
+            curve_paths = [str(p) for p in entry.get("curves", [])]
         except Exception:  # an entry is data from disk: whatever is wrong with it, it is a miss
             return None
         if absolute in self.restamped or any(d in self.restamped for d in dependencies):
@@ -212,6 +213,7 @@ class LintCache:
             cacheable=True,
             from_cache=True,
             stamp=entry["stamp"],
+            curve_paths=curve_paths,
         )
 
     def store(self, result: FileResult, settings_fingerprint: str) -> None:
@@ -226,6 +228,7 @@ class LintCache:
             "probes": result.probes,
             "places": result.places,
             "findings": [_unnamed(f.to_record(), top) for f in result.findings],
+            "curves": result.curve_paths,
         }
 
     def save(self) -> None:

@@ -34,4 +34,22 @@ class IoError(Code):
     reporter = "the linter itself (`targetcurves lint`)"
 
 
-__all__ = ["IoError", "UnusedNoqa"]
+class UnusedDeclaration(Code):
+    """A curve declaration that matches no curve of the project.
+
+    Like an unused `noqa`: a `[tool.targetcurves.curves."pattern"]` table (docs/schema.md)
+    whose pattern matches none of the curves of the files linted is a typo
+    (`lights.*.intesity`) or a leftover, and whatever it declares is checked nowhere and
+    written nowhere. Reported only by a run that lints the configuration's whole folder
+    (`targetcurves lint .` at the project root, or the folder itself): a run over some files
+    cannot tell. The finding is at the table's line in the configuration file and names the
+    closest curve path when one is close. See [docs/schema.md](../schema.md#which-declaration-applies).
+    """
+
+    code = "TC903"
+    name = "unused-declaration"
+    severity = "warning"
+    reporter = "the linter itself (`targetcurves lint`), over a whole project"
+
+
+__all__ = ["IoError", "UnusedDeclaration", "UnusedNoqa"]

@@ -9,6 +9,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
+import os
 from pathlib import Path
 from typing import Any
 
@@ -109,7 +110,8 @@ class Settings(ProjectSettings):
             list(self.include_roots),
             self.allow_outside_roots,
             str(self.base),
-            [repr(table) for table in self.curves],  # the declarations' findings
+            # the declarations' findings name their file relative to the current folder
+            [repr(table) for table in self.curves] + ([os.getcwd()] if self.curves else []),
         ]
         return hashlib.blake2b(json.dumps(data).encode(), digest_size=16).hexdigest()
 

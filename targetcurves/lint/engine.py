@@ -16,6 +16,7 @@ from collections.abc import Callable
 from ..core.diagnostics import Diagnostic
 from ..core.source import DecodeError, SourceFile, decode
 from ..data.loader import INCLUDE_ERROR, Loaded, Loader
+from ..facts.paths import find_curve_tables
 from ..rules import all_rules, check
 from . import registry
 from .config import Settings
@@ -56,7 +57,10 @@ def check_text(
     check, known = _rule_check()
     # only the rules that can report here (per-file-ignores only take codes away)
     codes = sorted(known & settings.enabled)
-    diagnostics += check(loaded, codes) if fixes else check(loaded, codes, lazy_fixes=True)
+    extra: dict = {} if fixes else {"lazy_fixes": True}
+    if settings.curves:  # what the curves mean (docs/schema.md): the declaration rules check it
+        extra["declarations"] = settings.curves.for_path
+    diagnostics += check(loaded, codes, **extra)
     diagnostics = _unique(diagnostics)
     suppressions = Suppressions(loaded.documents)
     kept = []
@@ -143,6 +147,8 @@ def lint_file(
     result.probes = list(checked.loaded.probes)
     result.places = dict(checked.loaded.places)
     result.noqa_used_elsewhere = checked.noqa_used_elsewhere
+    if settings.curves:
+        result.curve_paths = [path for path, _ in find_curve_tables(checked.loaded.table)]
     # a result that depends on the other files of the run (noqa used elsewhere, protected
     # directives) is not cached
     result.cacheable = (

@@ -9,6 +9,8 @@ fails to import fails the run. The engine adds its codes in the TC9xx range
   names a code that does not exist or is not enabled (ruff's RUF100).
 - TC902 `io-error` (error): a file or folder that could not be read (ruff's E902); it makes
   the exit status 2 and cannot be switched off.
+- TC903 `unused-declaration` (warning): a curve declaration (docs/schema.md) that matches no
+  curve of a run over the configuration's whole folder.
 
 Selection follows ruff: selectors are codes (`TC106`), kebab-case names (`input-order`),
 prefixes (`TC1`, `TC10`) or `ALL`. Within one layer (the configuration file, then the command
@@ -30,6 +32,7 @@ SEVERITIES = code_classes.SEVERITIES
 SYNTAX_ERROR = "TC001"
 UNUSED_NOQA = engine_codes.UnusedNoqa.code
 IO_ERROR = engine_codes.IoError.code
+UNUSED_DECLARATION = engine_codes.UnusedDeclaration.code
 #: Findings that configuration cannot switch off or silence: without them nothing was linted.
 ALWAYS_ON = frozenset({SYNTAX_ERROR, IO_ERROR})
 
@@ -58,7 +61,7 @@ class RuleInfo:
 
 
 #: The codes of the linter itself, beside the rules'.
-ENGINE_CODES: tuple[type[Code], ...] = (engine_codes.UnusedNoqa, engine_codes.IoError)
+ENGINE_CODES: tuple[type[Code], ...] = (engine_codes.UnusedNoqa, engine_codes.IoError, engine_codes.UnusedDeclaration)
 
 
 _RULES: list = [-1, {}]

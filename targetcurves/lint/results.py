@@ -42,6 +42,9 @@ class FileResult:
     #: (real path, offset, code) of noqa directives in included files that silenced findings
     #: here (Suppressions.used_elsewhere): TC901 of those files counts them as used
     noqa_used_elsewhere: list = field(default_factory=list)
+    #: the dotted paths of the file's curves (its includes' too), when its configuration
+    #: declares curves: what TC903 (unused-declaration) looks for over a whole run
+    curve_paths: list[str] = field(default_factory=list)
 
     @property
     def unreadable(self) -> bool:

@@ -17,6 +17,7 @@ from ..data.loader import find_project_root
 from ..settings.files import discover
 from . import registry
 from .config import ConfigResolver
+from .declarations import unused_declarations
 from .findings import Finding
 from .parallel import default_jobs, lint_files
 from .results import FileResult
@@ -165,6 +166,7 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
         cache.save()
     findings = [Finding.for_path(registry.IO_ERROR, "io-error", path, message) for path, message in discovered.problems]
     findings += _merge(done, absolute, fixing, options.unsafe_fixes)
+    findings += unused_declarations(paths, discovered.files, done)  # type: ignore[arg-type]  # lint's Settings
     findings.sort(key=Finding.sort_key)
     messages = [m for r in done for m in r.messages]
     return LintReport(findings, done, resolver, messages)

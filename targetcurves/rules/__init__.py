@@ -24,15 +24,16 @@ CONTRACT (shared by the linter engine and the curve reader; owned by the rules m
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from typing import TYPE_CHECKING
 
 from ..core.codes import generation
 from ..core.didyoumean import suggest
 from ..data.model import Table
 from ..facts.curvefacts import CurveFacts, PlainCurve
+from ..facts.declared import CurveDeclaration
 from ..facts.paths import find_curve_tables
-from . import document, names, shape, tangents  # noqa: F401 - importing registers the rules
+from . import declared, document, names, shape, tangents  # noqa: F401 - importing registers the rules
 from .base import CurveRule, DocumentRule, Rule, RuleDoc, all_rules, get_rule, temporary_rules
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -113,11 +114,17 @@ def check_curve(
 
 
 def check(
-    loaded: Loaded, rules: Iterable[str | type[Rule]] | None = None, *, lazy_fixes: bool = False
+    loaded: Loaded,
+    rules: Iterable[str | type[Rule]] | None = None,
+    *,
+    lazy_fixes: bool = False,
+    declarations: Callable[[str], CurveDeclaration | None] | None = None,
 ) -> list[Diagnostic]:
     """Every finding in a loaded document: the loader's, then each curve's, sorted by
     position. Pure Python. With `lazy_fixes`, fixes that cost to build are left to
-    `Diagnostic.resolve_fix` (the lint engine builds them only for runs that use them)."""
+    `Diagnostic.resolve_fix` (the lint engine builds them only for runs that use them).
+    `declarations`: the declaration of a curve by its dotted path (the project's
+    `curves` setting, settings.curves), which the declaration rules (TC118, TC119) check."""
     selected = _selected(rules)
     found: list[Diagnostic] = []
     for rule in selected:
@@ -132,7 +139,7 @@ def check(
     for path, table in find_curve_tables(loaded.table):
         if failed_includes and _holds_any(table, failed_includes):
             continue
-        facts = CurveFacts(table, path)
+        facts = CurveFacts(table, path, declarations(path) if declarations is not None else None)
         for diagnostic in (d for run in checks for d in run(facts)):
             if diagnostic.span is None or (diagnostic.code, diagnostic.filename, diagnostic.span.start) not in reported:
                 found.append(diagnostic)

@@ -21,7 +21,14 @@ def example_findings(rule: type[Rule], text: str):
     from . import check
 
     loaded = Loader().loads(text + "\n", EXAMPLE_PATH)
-    return [d for d in check(loaded) if d.code == rule.code]
+    return [d for d in check(loaded, declarations=example_declarations(rule)) if d.code == rule.code]
+
+
+def example_declarations(rule: type[Rule]):
+    """What a rule's examples are declared to mean (the declaration rules' `example_declaration`,
+    for every curve of the example), or None."""
+    declaration = getattr(rule, "example_declaration", None)
+    return None if declaration is None else (lambda path: declaration)
 
 
 def fixed_example(rule: type[Rule], text: str) -> str | None:

@@ -17,14 +17,25 @@ first, then the file's own, each in the order written) — `CurveDeclarations.fo
 from __future__ import annotations
 
 import math
+import os
 import re
-from collections.abc import Iterable, Iterator, Mapping
-from dataclasses import dataclass, field, replace
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, replace
 from pathlib import Path
 
+from ..facts.declared import INPUTS, CurveDeclaration, UsdTarget
 from .globs import curve_glob, curve_glob_problem
 
-INPUTS = ("time", "untimed")
+__all__ = [
+    "DECLARATION_KEYS",
+    "INPUTS",
+    "CurveDeclaration",
+    "CurveDeclarations",
+    "DeclarationError",
+    "UsdTarget",
+    "read_declarations",
+]
+
 
 #: key -> (JSON Schema of its value, what it means): the one definition the checker's names,
 #: the JSON Schema (`targetcurves config-schema`) and docs/schema.md follow
@@ -89,64 +100,6 @@ def _hint(word: str, choices: Iterable[str]) -> str:
 class DeclarationError(ValueError):
     """A declaration that cannot be used; the message names the pattern and the key (the
     configuration adds the file)."""
-
-
-@dataclass(frozen=True)
-class UsdTarget:
-    """What a curve drives in USD: `attribute` on the prim of the table that holds the curve,
-    the prim of `prim_type` (None: what the attribute needs, an Xform for `xformOp:*`), the
-    outputs times `scale`."""
-
-    attribute: str
-    prim_type: str | None = None
-    scale: float = 1.0
-
-
-@dataclass(frozen=True)
-class CurveDeclaration:
-    """One declaration: a table as written, or (from `CurveDeclarations.for_path`) what every
-    table matching one curve says together.
-
-    `file` and `line` say where the table is (None, None from the command line); for a
-    merged declaration they are those of the last table that matched, and `origin(key)` names
-    the table that gave a key."""
-
-    pattern: str
-    input: str = "time"
-    dimension: int | None = None
-    #: one (low, high) for every component, or one per component
-    output_range: tuple[tuple[float, float], ...] | None = None
-    usd: UsdTarget | None = None
-    description: str | None = None
-    file: str | None = None
-    line: int | None = None
-    #: the keys written (kebab-case), so a later table sets only what it says
-    keys: frozenset[str] = frozenset()
-    #: for a merged declaration: key -> the table that gave it
-    origins: Mapping[str, CurveDeclaration] = field(default_factory=dict, compare=False, repr=False)
-
-    @property
-    def untimed(self) -> bool:
-        return self.input == "untimed"
-
-    @property
-    def where(self) -> str:
-        """`file:line` (or `file`, or "the command line") of the table."""
-        if self.file is None:
-            return "the command line"
-        return f"{self.file}:{self.line}" if self.line is not None else self.file
-
-    def origin(self, key: str) -> CurveDeclaration:
-        """The table that gave `key` (kebab-case) to this declaration: itself when written."""
-        return self.origins.get(key, self)
-
-    def range_of(self, component: int) -> tuple[float, float] | None:
-        """The output range of one component (0-based), or None."""
-        if self.output_range is None:
-            return None
-        if len(self.output_range) == 1:
-            return self.output_range[0]
-        return self.output_range[component] if component < len(self.output_range) else None
 
 
 _FIELDS = {"input": "input", "dimension": "dimension", "output-range": "output_range", "usd": "usd"}
@@ -224,7 +177,9 @@ def read_declarations(value: object, source: str, section: str, prefix: tuple[st
             raise DeclarationError(f"{name}: invalid curve pattern: {problem}")
         if not isinstance(body, dict):
             raise DeclarationError(f"{name} must be a table of {', '.join(DECLARATION_KEYS)}")
-        tables.append(_declaration(pattern, body, name, source or None, line))
+        # one file is one name, however an `extend` reached it (`one/../base.toml`)
+        file = os.path.normpath(os.path.abspath(source)) if source else None
+        tables.append(_declaration(pattern, body, name, file, line))
     return CurveDeclarations(tuple(tables))
 
 

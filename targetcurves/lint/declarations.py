@@ -1,0 +1,89 @@
+"""TC903 `unused-declaration`: the curve declarations (docs/schema.md) that match no curve of a
+run over their configuration's whole folder.
+
+A run covers a configuration when one of the folders it was given is that configuration's
+folder or above it: then every file the configuration governs that the run could find was
+linted, and a declaration none of their curves matches is a typo or a leftover. A table is
+used when any configuration holding it (a file extended by several projects) has a curve it
+matches; it is reported once, at its line in the file that writes it.
+"""
+
+from __future__ import annotations
+
+import difflib
+import os
+from collections.abc import Iterable
+
+from ..facts.declared import CurveDeclaration
+from ..settings.globs import curve_glob
+from . import registry
+from .config import Settings
+from .findings import NO_OFFSET, Finding
+from .results import FileResult
+
+
+def _covers(folders: list[str], base: str) -> bool:
+    return any(base == folder or base.startswith(folder.rstrip(os.sep) + os.sep) for folder in folders)
+
+
+def _shown(path: str) -> str:
+    relative = os.path.relpath(path)
+    return path if relative.startswith("..") else relative
+
+
+def unused_declarations(
+    paths: Iterable[str], files: list[tuple[str, Settings]], results: list[FileResult]
+) -> list[Finding]:
+    """The TC903 findings of a run over `paths` (as given), whose files and their settings are
+    `files` and whose results are `results` (in the same order)."""
+    folders = [os.path.abspath(p) for p in paths if os.path.isdir(p)]
+    if not folders:
+        return []
+    curves: dict[int, set[str]] = {}  # id(settings) -> the curve paths of its files
+    governing: dict[int, Settings] = {}
+    for (_, settings), result in zip(files, results, strict=True):
+        if settings.curves and registry.UNUSED_DECLARATION in settings.enabled:
+            governing[id(settings)] = settings
+            curves.setdefault(id(settings), set()).update(result.curve_paths)
+    # a table -> (is it used anywhere, every curve path it could have matched)
+    seen: dict[tuple, tuple[CurveDeclaration, bool, set[str], Settings]] = {}
+    for key, settings in governing.items():
+        if not _covers(folders, str(settings.base)):
+            continue
+        paths_here = curves[key]
+        for table in settings.curves:
+            identity = (table.file, table.line, table.pattern)
+            pattern = curve_glob(table.pattern)
+            used = any(pattern.matches(path) for path in paths_here)
+            _, was_used, known, _ = seen.get(identity, (table, False, set(), settings))
+            seen[identity] = (table, was_used or used, known | paths_here, settings)
+    found = []
+    for table, used, known, settings in seen.values():
+        if used:
+            continue
+        close = difflib.get_close_matches(table.pattern, sorted(known), n=1, cutoff=0.6)
+        hint = f"; the closest curve is `{close[0]}`" if close else ""
+        count = len(known)
+        message = (
+            f'the declaration `curves."{table.pattern}"` matches none of the {count} '
+            f"curve{'s' if count != 1 else ''} linted{hint}"
+        )
+        line = table.line or 1
+        severity = settings.severity.get(registry.UNUSED_DECLARATION, "warning")
+        where = _shown(table.file) if table.file is not None else "-"
+        found.append(
+            Finding(
+                registry.UNUSED_DECLARATION,
+                "unused-declaration",
+                severity,
+                message,
+                where,
+                NO_OFFSET,
+                NO_OFFSET,
+                line,
+                1,
+                line,
+                1,
+            )
+        )
+    return found
