@@ -37,7 +37,8 @@ def get_code(code_or_name: str) -> type[Code]:
     """A code by code (`TC802`, any case) or name (`usd-unsupported`). Raises KeyError, whose
     message suggests the closest code."""
     text = code_or_name.strip()
-    by_name = {c.name: c for c in catalogue()}
+    by_name = {alias.lower(): c for c in catalogue() for alias in c.aliases}
+    by_name.update({c.name: c for c in catalogue()})
     by_code = {c.code: c for c in catalogue()}
     found = by_code.get(text.upper()) or by_name.get(text.lower())
     if found is not None:

@@ -178,7 +178,7 @@ def test_a_file_name_that_is_not_utf8(tmp_path, monkeypatch, capsys, fmt):
 
 
 def test_fixes_are_built_only_for_the_runs_that_show_them(here, capsys, monkeypatch):
-    from targetcurves.rules.tangents import RegressiveTangent
+    from targetcurves.rules.tangents.tc114_regressive_tangent import RegressiveTangent
 
     built = []
     real = RegressiveTangent._fix

@@ -42,9 +42,21 @@ def break_module(copy: Path, relative: str, text: str) -> str:
 @pytest.mark.parametrize(
     ("relative", "module", "breakage"),
     [
-        ("targetcurves/rules/shape.py", "targetcurves.rules.shape", "\nraise RuntimeError('a bad edit')\n"),
-        ("targetcurves/rules/tangents.py", "targetcurves.rules.tangents", "\ndef broken(:\n"),
-        ("targetcurves/rules/names.py", "targetcurves.rules.names", "\nfrom .nowhere import nothing\n"),
+        (
+            "targetcurves/rules/shape/tc106_input_order.py",
+            "targetcurves.rules.shape.tc106_input_order",
+            "\nraise RuntimeError('a bad edit')\n",
+        ),
+        (
+            "targetcurves/rules/tangents/tc114_regressive_tangent.py",
+            "targetcurves.rules.tangents.tc114_regressive_tangent",
+            "\ndef broken(:\n",
+        ),
+        (
+            "targetcurves/rules/names/tc107_unknown_behaviour.py",
+            "targetcurves.rules.names.tc107_unknown_behaviour",
+            "\nfrom .nowhere import nothing\n",
+        ),
     ],
 )
 @pytest.mark.parametrize("command", [["lint", "ok.curve"], ["rule", "TC106"], ["eval", "ok.curve", "--at", "0.5"]])

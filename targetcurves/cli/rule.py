@@ -12,7 +12,7 @@ import sys
 from typing import Any
 
 from ..catalogue import catalogue, code_page, get_code
-from ..core.codes import Code
+from ..core.codes import Code, renamed
 from ..rules.base import Rule, RuleDoc
 from . import EXIT_OK, UsageError
 
@@ -35,6 +35,9 @@ def run(args: argparse.Namespace) -> int:
             chosen = [get_code(args.rule)]
         except KeyError as error:
             raise UsageError(error.args[0]) from None
+        old = renamed(args.rule)
+        if old is not None:  # a rule answers to its former names: say so, then show it
+            print(f"`{args.rule}` was renamed: it is now {old.code} `{old.name}`", file=sys.stderr)
     if args.format == "json":
         entries = [_json_entry(entry) for entry in chosen]
         json.dump(entries if args.all else entries[0], sys.stdout, indent=2, ensure_ascii=False)
@@ -51,11 +54,17 @@ def _json_entry(entry: type[Code]) -> dict[str, Any]:
         "severity": entry.severity,
         "fixable": entry.fixable,
         "summary": entry.summary(),
+        "aliases": list(entry.aliases),
+        "tags": sorted(entry.tags),
     }
     if issubclass(entry, Rule):
         doc = RuleDoc.of(entry)
         found.update(
-            explanation=doc.explanation, failing_example=doc.failing_example, passing_example=doc.passing_example
+            explanation=doc.explanation,
+            failing_example=doc.failing_example,
+            passing_example=doc.passing_example,
+            messages=dict(entry.messages),
+            fix_titles=dict(entry.fix_titles),
         )
     else:
         found.update(explanation=entry.explanation(), reporter=entry.reporter)

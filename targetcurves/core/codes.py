@@ -17,9 +17,15 @@ from collections.abc import Iterator
 from contextlib import AbstractContextManager, contextmanager
 from typing import Any, ClassVar
 
-CODE_PATTERN = re.compile(r"TC[0-9]{3}\Z")
+#: a code: a prefix of capital letters and three digits. The project's own are `TC`; a
+#: plugin's have a prefix of their own.
+CODE_PATTERN = re.compile(r"[A-Z]{1,8}[0-9]{3}\Z")
+BUILTIN_PREFIX = "TC"
 NAME_PATTERN = re.compile(r"[a-z]+(?:-[a-z]+)*\Z")
 SEVERITIES = ("error", "warning")
+#: what an editor may show of a finding beyond its severity (LSP's DiagnosticTag):
+#: "unnecessary" (it names something that does nothing: faded) and "deprecated" (struck through)
+TAGS = frozenset({"unnecessary", "deprecated"})
 
 _DECLARED: dict[str, type[Code]] = {}
 _NAMES: dict[str, str] = {}
@@ -39,6 +45,10 @@ class Code:
     fixable: ClassVar[bool] = False
     #: who reports it, in words ("the linter itself", "the USD converter", ...)
     reporter: ClassVar[str] = "a lint rule"
+    #: names (or codes) it had before: they still select, ignore and silence it
+    aliases: ClassVar[tuple[str, ...]] = ()
+    #: editor tags (a subset of TAGS)
+    tags: ClassVar[frozenset[str]] = frozenset()
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
@@ -46,12 +56,19 @@ class Code:
             return
         if not CODE_PATTERN.match(cls.code) or not NAME_PATTERN.match(cls.name) or cls.severity not in SEVERITIES:
             raise TypeError(f"code {cls.__name__}: bad code, name or severity")
+        if not set(cls.tags) <= TAGS or not all(NAME_PATTERN.match(a) or CODE_PATTERN.match(a) for a in cls.aliases):
+            raise TypeError(f"code {cls.code}: tags must be among {sorted(TAGS)}, aliases names or codes")
         known = _DECLARED.get(cls.code)
         same = known is not None and (known.__module__, known.__qualname__) == (cls.__module__, cls.__qualname__)
-        if (known is not None and not same) or _NAMES.get(cls.name, cls.code) != cls.code:
-            raise TypeError(f"code {cls.code} {cls.name} is declared twice")
+        if known is not None and not same:
+            raise TypeError(f"code {cls.code} is declared twice: by {_where(known)} and by {_where(cls)}")
+        for name in (cls.name, *(a.lower() for a in cls.aliases)):
+            if _NAMES.get(name, cls.code) != cls.code or (name.upper() in _DECLARED and name.upper() != cls.code):
+                raise TypeError(f"code {cls.code}: the name `{name}` is taken by {_NAMES.get(name, name.upper())}")
         _DECLARED[cls.code] = cls
         _NAMES[cls.name] = cls.code
+        for alias in cls.aliases:
+            _NAMES[alias.lower()] = cls.code
         _GENERATION[0] += 1
 
     @classmethod
@@ -63,6 +80,19 @@ class Code:
     def explanation(cls) -> str:
         """The docstring after its first line (Markdown)."""
         return inspect.cleandoc(cls.__doc__ or "").partition("\n")[2].strip()
+
+
+def _where(declared_code: type[Code]) -> str:
+    return f"{declared_code.__module__}.{declared_code.__qualname__}"
+
+
+def renamed(token: str) -> type[Code] | None:
+    """The code that `token` names by one of its aliases (a name or code it had before), or None."""
+    code = _NAMES.get(token.strip().lower())
+    found = _DECLARED.get(code) if code is not None else None
+    if found is None or token.strip().lower() == found.name:
+        return None
+    return found
 
 
 def generation() -> int:
@@ -100,6 +130,7 @@ def declared() -> list[type[Code]]:
 
 
 __all__ = [
+    "BUILTIN_PREFIX",
     "CODE_PATTERN",
     "NAME_PATTERN",
     "SEVERITIES",
@@ -107,6 +138,8 @@ __all__ = [
     "declared",
     "generation",
     "registries",
+    "renamed",
     "restored",
+    "TAGS",
     "temporary_codes",
 ]

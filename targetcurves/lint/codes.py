@@ -18,6 +18,7 @@ class UnusedNoqa(Code):
     severity = "warning"
     fixable = True
     reporter = "the linter itself (`targetcurves lint`)"
+    tags = frozenset({"unnecessary"})
 
 
 class IoError(Code):

@@ -19,6 +19,7 @@ layer below.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -44,6 +45,10 @@ class RuleInfo:
     fixable: bool
     summary: str
     doc: str = ""
+    #: editor tags ("unnecessary", "deprecated")
+    tags: frozenset[str] = frozenset()
+    #: names and codes it had before (they still name it)
+    aliases: tuple[str, ...] = ()
 
     @classmethod
     def of(cls, declared: type[Code]) -> RuleInfo:
@@ -54,6 +59,8 @@ class RuleInfo:
             declared.fixable,
             declared.summary(),
             declared.__doc__ or "",
+            frozenset(declared.tags),
+            tuple(declared.aliases),
         )
 
 
@@ -80,11 +87,15 @@ def rules() -> dict[str, RuleInfo]:
 
 @lru_cache(maxsize=1)
 def _names() -> dict[str, str]:
-    return {info.name: code for code, info in rules().items()}
+    """name or alias (lower case) -> code; a rule renamed keeps answering to its old name."""
+    names = {alias.lower(): code for code, info in rules().items() for alias in info.aliases}
+    names.update({info.name: code for code, info in rules().items()})
+    return names
 
 
 def code_of(token: str) -> str | None:
-    """The code a token names exactly (a code in any case, or a kebab-case name), or None."""
+    """The code a token names exactly (a code in any case, a kebab-case name, or a name or
+    code the rule had before), or None."""
     upper = token.upper()
     if upper in rules():
         return upper
@@ -106,11 +117,17 @@ def expand(selector: str) -> tuple[int, frozenset[str]]:
     if code is not None:
         return 9, frozenset({code})
     upper = token.upper()
-    if upper.startswith("TC") and upper[2:].isdigit() or upper == "TC":
-        matched = frozenset(c for c in rules() if c.startswith(upper))
+    prefix = _PREFIX.match(upper)
+    if prefix:  # `TC`, `TC1`, `TC10`; a plugin's `ST`, `ST1`: the whole of a code's letters
+        letters = prefix["letters"]
+        matched = frozenset(c for c in rules() if c.startswith(upper) and _PREFIX.match(c)["letters"] == letters)  # type: ignore[index]
         if matched:
-            return len(upper) - 1, matched
+            return 1 + len(upper) - len(letters), matched
     raise KeyError(selector)
+
+
+#: a code's letters and its first digits (a selector that is a prefix of codes)
+_PREFIX = re.compile(r"(?P<letters>[A-Z]+)[0-9]{0,3}")
 
 
 @dataclass(frozen=True)

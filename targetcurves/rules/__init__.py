@@ -1,10 +1,15 @@
-"""The lint rules: one class per rule (code, name, severity, docs with examples, check, fix).
+"""The lint rules: one module per rule (code, name, severity, docs with examples, messages, check, fix).
 
 CONTRACT (shared by the linter engine and the curve reader; owned by the rules module):
+- Each built-in rule is one module, `rules/<topic>/tc106_input_order.py` (its code and name),
+  holding one `Rule` subclass; importing this package imports every such module (`builtin_modules`),
+  so adding a rule is adding its module and its cases file (tests/rule_cases/TC106.yml).
 - `Rule` subclasses set `code` ("TC106"), `name` ("input-order"), `severity` ("error" or
-  "warning"), `fixable` (bool), and have a docstring whose sections "**Failing example**" and
+  "warning"), `fixable` (bool), `tags`, `aliases` (names it had), `messages` and `fix_titles`
+  (templates), and have a docstring whose sections "**Failing example**" and
   "**Passing example**" hold fenced code blocks; those examples are run as the rule's tests and
-  rendered as docs/rules/<code>.md (`python -m targetcurves.catalogue`).
+  rendered as docs/rules/<code>.md (`python -m targetcurves.catalogue`). Plugins add rules of
+  the same form (`targetcurves.rules.plugins`, docs/plugins.md).
 - `all_rules()` returns the rule classes in code order; `get_rule(code_or_name)` finds one
   (code in any case, or kebab-case name; KeyError with a did-you-mean otherwise).
 - `check(loaded, rules=None)` (a `targetcurves.data.loader.Loaded`) returns every Diagnostic of every
@@ -24,7 +29,11 @@ CONTRACT (shared by the linter engine and the curve reader; owned by the rules m
 
 from __future__ import annotations
 
+import importlib
+import pkgutil
+import re
 from collections.abc import Iterable
+from types import ModuleType
 from typing import TYPE_CHECKING
 
 from ..core.codes import generation
@@ -32,12 +41,37 @@ from ..core.didyoumean import suggest
 from ..data.model import Table
 from ..facts.curvefacts import CurveFacts, PlainCurve
 from ..facts.paths import find_curve_tables
-from . import document, names, shape, tangents  # noqa: F401 - importing registers the rules
 from .base import CurveRule, DocumentRule, Rule, RuleDoc, all_rules, get_rule, temporary_rules
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..core.diagnostics import Diagnostic
     from ..data.loader import Loaded
+
+#: a built-in rule's module: `tc` and its code's digits, then its name (`tc106_input_order`)
+RULE_MODULE = re.compile(r"tc[0-9]{3}(?:_[a-z]+)+\Z")
+
+
+def _import_builtins() -> tuple[ModuleType, ...]:
+    """Import every rule module of the topic folders (importing one declares its rule). A
+    module that fails to import fails the import of the rules: a rule is never silently lost."""
+    found = []
+    for topic in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
+        if not topic.ispkg:
+            continue
+        package = importlib.import_module(f"{__name__}.{topic.name}")
+        for module in sorted(pkgutil.iter_modules(package.__path__), key=lambda m: m.name):
+            if RULE_MODULE.match(module.name):
+                found.append(importlib.import_module(f"{package.__name__}.{module.name}"))
+    return tuple(found)
+
+
+_BUILTIN_MODULES = _import_builtins()
+
+
+def builtin_modules() -> tuple[ModuleType, ...]:
+    """The modules of the built-in rules, one rule each, by topic and code."""
+    return _BUILTIN_MODULES
+
 
 _INSTANCES: dict[str, Rule] = {}
 
@@ -156,6 +190,7 @@ __all__ = [
     "Rule",
     "RuleDoc",
     "all_rules",
+    "builtin_modules",
     "check",
     "check_curve",
     "get_rule",

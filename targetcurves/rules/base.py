@@ -1,14 +1,17 @@
 """The rule framework: the `Rule` base class, the registry, and what rules share.
 
-A rule is one class: its code, name, severity, whether it has a fix, a docstring that is its
-documentation (with a failing and a passing example), and `check`. Document rules (TC001–TC004)
-look at a `Loaded` document; curve rules look at one curve (`targetcurves.facts.curvefacts.CurveFacts`).
+A rule is one class in a module of its own (`rules/<topic>/tc106_input_order.py`): its code,
+name, severity, whether it has a fix, its editor tags and former names, a docstring that is
+its documentation (with a failing and a passing example), the messages and fix titles it can
+give (declared templates, as ruff's `Violation::message`/`fix_title`), and `check`. Document
+rules (TC001–TC004) look at a `Loaded` document; curve rules look at one curve
+(`targetcurves.facts.curvefacts.CurveFacts`). The public API for plugins is docs/plugins.md.
 """
 
 from __future__ import annotations
 
 import re
-from collections.abc import Callable, Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from contextlib import AbstractContextManager
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar
@@ -32,13 +35,32 @@ class Rule(Code):
 
     #: "document": `check(loaded)`; "curve": `check(facts)` once per curve
     scope: ClassVar[str] = "curve"
+    #: what the rule can say, by key: `str.format` templates (`self.message(key, **fields)`)
+    messages: ClassVar[Mapping[str, str]] = {}
+    #: the titles of its fixes, by key, likewise (`self.fix_title(key, **fields)`)
+    fix_titles: ClassVar[Mapping[str, str]] = {}
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)  # validates and declares the code
         if "code" not in cls.__dict__:
             return  # an intermediate base class
+        if cls.fix_titles and not cls.fixable:
+            raise TypeError(f"rule {cls.code}: it declares fix titles but is not `fixable`")
         _REGISTRY[cls.code] = cls
         _BY_NAME[cls.name] = cls
+        for alias in cls.aliases:
+            _BY_NAME[alias.lower()] = cls
+
+    @classmethod
+    def message(cls, key: str, /, **fields: Any) -> str:
+        """The message template `key` of `messages`, filled in (KeyError for an undeclared key
+        or a missing field: a rule says only what it declares)."""
+        return _filled(cls, "messages", cls.messages, key, fields)
+
+    @classmethod
+    def fix_title(cls, key: str, /, **fields: Any) -> str:
+        """The fix title template `key` of `fix_titles`, filled in."""
+        return _filled(cls, "fix_titles", cls.fix_titles, key, fields)
 
     def check(self, context) -> Iterable[Diagnostic]:  # pragma: no cover - abstract
         raise NotImplementedError
@@ -103,6 +125,16 @@ class DocumentRule(Rule):
                 diagnostic.name = self.name
                 diagnostic.severity = self.severity
                 yield diagnostic
+
+
+def _filled(rule: type[Rule], kind: str, templates: Mapping[str, str], key: str, fields: dict[str, Any]) -> str:
+    template = templates.get(key)
+    if template is None:
+        raise KeyError(f"rule {rule.code} declares no {kind} `{key}` (it has: {', '.join(templates) or 'none'})")
+    try:
+        return template.format(**fields)
+    except (KeyError, IndexError) as error:
+        raise KeyError(f"rule {rule.code}, {kind} `{key}`: no value for {error}") from None
 
 
 def temporary_rules() -> AbstractContextManager[None]:

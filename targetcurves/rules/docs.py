@@ -1,6 +1,8 @@
 """The documentation page of a rule, generated from its class.
 
-`targetcurves.catalogue` writes the pages of every code to docs/rules/. Each rule's page shows the rule's code, name, severity and fix, its explanation, its examples, and
+`targetcurves.catalogue` writes the pages of every code to docs/rules/. Each rule's page shows
+the rule's code, name, severity and fix, its former names, its explanation, the messages and
+fix titles it declares, its examples, and
 the findings its failing example produces (run through the real loader and rules), so the
 pages cannot drift from the code.
 """
@@ -32,6 +34,13 @@ def fixed_example(rule: type[Rule], text: str) -> str | None:
     return apply_edits(text + "\n", edits)[0].rstrip("\n")
 
 
+def _templates(heading: str, templates) -> list[str]:
+    """A section listing the rule's declared templates (`{field}` is filled in per finding)."""
+    if not templates:
+        return []
+    return [f"## {heading}", "", "```text", *templates.values(), "```", ""]
+
+
 def rule_page(rule: type[Rule]) -> str:
     doc = RuleDoc.of(rule)
     findings = example_findings(rule, doc.failing_example)
@@ -47,10 +56,17 @@ def rule_page(rule: type[Rule]) -> str:
         "|---|---|---|---|",
         f"| `{doc.code}` | `{doc.name}` | {doc.severity} | {'yes' if doc.fixable else 'no'} |",
         "",
+        *(
+            [f"Formerly named {', '.join(f'`{a}`' for a in rule.aliases)}: the old names still work.", ""]
+            if rule.aliases
+            else []
+        ),
         "## What it finds",
         "",
         doc.explanation,
         "",
+        *_templates("Messages", rule.messages),
+        *_templates("Fixes", rule.fix_titles),
         "## Failing example",
         "",
         "```lua",

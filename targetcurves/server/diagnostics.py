@@ -21,6 +21,7 @@ from ..core.source import Span
 from ..data.loader import Loader
 from ..data.model import Table
 from ..facts.paths import parse_path
+from ..lint import registry
 from ..lint.config import Settings
 from ..lint.findings import NO_OFFSET, Finding
 from ..text.syntax import Entry, Include, Keyed, Positional, TableNode
@@ -31,9 +32,8 @@ SOURCE = "targetcurves"
 
 _SEVERITY = {"error": types.DiagnosticSeverity.Error, "warning": types.DiagnosticSeverity.Warning}
 
-#: findings an editor can fade out (they name something that does nothing) or strike through
-_UNNECESSARY = frozenset({"TC901", "TC115", "TC116"})
-_DEPRECATED = frozenset({"TC111"})
+#: the editor tags a code declares (`Code.tags`)
+_TAGS = {"unnecessary": types.DiagnosticTag.Unnecessary, "deprecated": types.DiagnosticTag.Deprecated}
 
 _CURVE_NOTE = re.compile(r"in the curve `(?P<path>.+)`\Z")
 _INCLUDED_AT = re.compile(r"in the file included at (?P<path>.+):(?P<line>\d+):(?P<column>\d+)\Z")
@@ -181,11 +181,7 @@ def _diagnostic(
     for note in finding.notes:
         location = _note_location(note, finding, places, state) or own or here
         related.append(types.DiagnosticRelatedInformation(location=location, message=note))
-    tags = []
-    if finding.code in _UNNECESSARY:
-        tags.append(types.DiagnosticTag.Unnecessary)
-    if finding.code in _DEPRECATED:
-        tags.append(types.DiagnosticTag.Deprecated)
+    tags = [_TAGS[tag] for tag in sorted(registry.info(finding.code).tags)]
     return types.Diagnostic(
         range=where,
         message=message,
