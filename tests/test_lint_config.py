@@ -303,9 +303,7 @@ def test_config_error_is_an_exception_with_the_file(tmp_path):
 def test_the_formatter_section_is_allowed(tree, capsys):
     write(
         tree,
-        {
-            "pyproject.toml": '[tool.targetcurves]\nselect = ["TC113"]\n\n[tool.targetcurves.format]\nline-length = 80\n'
-        },
+        {"pyproject.toml": '[tool.targetcurves]\nselect = ["TC113"]\n\n[tool.targetcurves.format]\nline-length = 80\n'},
     )
     assert codes(capsys, "m.curve") == ["TC113"]
     write(tree, {"pyproject.toml": "[tool.targetcurves]\nformat = 3\n"})

@@ -1,4 +1,5 @@
-"""The lint rules: every rule's documented examples, exact positions, fixes, robustness, docs."""
+"""The lint rules beyond their cases (tests/rule_cases/, run by test_rule_cases.py): positions in
+large tables, notes, selections, fixes checked against evaluation, robustness, docs, `rule`."""
 
 from __future__ import annotations
 
@@ -47,56 +48,6 @@ def model(text: str) -> Table:
 
 # ---- the catalogue ---------------------------------------------------------------------------
 
-#: Where each rule's failing example is reported (line, column), in order.
-FAILING_AT = {
-    "TC001": [(3, 16)],
-    "TC002": [(1, 1)],
-    "TC003": [(4, 3)],
-    "TC004": [(1, 24)],
-    "TC101": [(3, 12)],
-    "TC102": [(5, 3)],
-    "TC103": [(4, 19)],
-    "TC104": [(6, 19)],
-    "TC105": [(3, 34)],
-    "TC106": [(1, 27)],
-    "TC107": [(4, 20)],
-    "TC108": [(4, 19)],
-    "TC109": [(2, 16), (4, 20)],
-    "TC110": [(1, 9)],
-    "TC111": [(4, 3)],
-    "TC112": [(5, 3)],
-    "TC113": [(4, 3)],
-    "TC114": [(6, 21)],
-    "TC115": [(4, 3)],
-    "TC116": [(4, 20)],
-}
-
-
-def test_the_catalogue_is_complete_and_ordered():
-    assert [r.code for r in RULES] == sorted(FAILING_AT)
-    names = [r.name for r in RULES]
-    assert len(set(names)) == len(names)
-    assert get_rule("TC106").name == "input-order"
-    assert [r.code for r in RULES if r.fixable] == ["TC107", "TC108", "TC111", "TC114"]
-    assert {r.code for r in RULES if r.severity == "warning"} == {"TC003", "TC111", "TC113", "TC114", "TC115", "TC116"}
-
-
-@pytest.mark.parametrize("rule", RULES, ids=lambda r: r.code)
-def test_failing_example_gives_exactly_this_rules_findings(rule):
-    doc = RuleDoc.of(rule)
-    found = lint(doc.failing_example + "\n")
-    assert codes(found) == [rule.code] * len(FAILING_AT[rule.code])
-    assert positions(found) == FAILING_AT[rule.code]
-    for diagnostic in found:
-        assert diagnostic.name == rule.name
-        assert diagnostic.severity == rule.severity
-        assert diagnostic.filename == "example.graphics"
-
-
-@pytest.mark.parametrize("rule", RULES, ids=lambda r: r.code)
-def test_passing_example_gives_nothing(rule):
-    assert lint(RuleDoc.of(rule).passing_example + "\n") == []
-
 
 @pytest.mark.parametrize("rule", RULES, ids=lambda r: r.code)
 def test_each_rule_is_documented(rule):
@@ -109,6 +60,12 @@ def test_each_rule_is_documented(rule):
 def test_get_rule_suggests_for_an_unknown_rule():
     with pytest.raises(KeyError, match="did you mean `input-order`"):
         get_rule("input-ordr")
+
+
+def test_rule_names_are_unique_and_find_their_rule():
+    names = [r.name for r in RULES]
+    assert len(set(names)) == len(names)
+    assert get_rule("TC106").name == "input-order"
 
 
 def test_rule_docs_are_current():
@@ -151,111 +108,6 @@ def test_position_inside_a_large_numeric_table():
     assert "input 7777 (5) is less than input 7776 (7775)" in found[0].message
 
 
-@pytest.mark.parametrize(
-    "text, code, at, words",
-    [
-        ("c = { input = { 0, 1, 1, 2 } output = { 0, 1, 2, 3 } }", "TC106", (1, 23), "input 3 (1) equals input 2"),
-        (
-            "c = { input = { 0, nil, 2 } output = { 0, 1, 2 } }",
-            "TC109",
-            (1, 20),
-            "input 2 is nil",
-        ),  # not an order problem
-        ("c = { input = { 0, 1, x = 2 } output = { 0, 1 } }", "TC109", (1, 23), "has the key `x`"),
-        (
-            "c = { input = { 0, 1, 2 } output = { 0, { 1 }, 2 } }",
-            "TC105",
-            (1, 41),
-            "is a table, but the other outputs are numbers",
-        ),
-        (
-            "c = {\n  input = { 0, 1, 2, 3 }\n  output = { {0, 0, 0}, {1, 1, 1}, {2, 2}, {3, 3, 3} }\n}\n",
-            "TC105",
-            (3, 36),
-            "output 3 has 2 numbers, but the other outputs have 3",
-        ),
-        ('c = { input = { 0, 1 } output = { {0, 1}, {1, "a"} } }', "TC109", (1, 47), "output 2, entry 2 is a string"),
-    ],
-)
-def test_single_findings(text, code, at, words):
-    found = lint(text)
-    assert codes(found) == [code] and positions(found) == [at]
-    assert words in found[0].message
-
-
-def test_wrong_types_are_reported_at_each_value():
-    text = 'c = {\n  input = { 0, true, {1}, 3 }\n  output = { 0, "x", 2, 3 }\n  interpolation = { "linear", 2, "step", "step" }\n  pre_behaviour = { }\n}\n'
-    found = lint(text)
-    assert codes(found) == ["TC109"] * 5
-    assert positions(found) == [(2, 16), (2, 22), (3, 17), (4, 31), (5, 19)]
-    assert "input 2 is a boolean (`true`), not a number" in found[0].message
-
-
-def test_no_cascade_from_a_wrong_type():
-    # input is a string: no order, length, or dimension findings follow from it
-    found = lint('c = { input = "0, 1" output = { 0, 1, 2 } interpolation = "bezier" }')
-    assert codes(found) == ["TC109"]
-
-
-def test_tangents_for_the_wrong_dimension_are_reported_once_per_table():
-    text = (
-        'c = {\n  input = { 0, 1 }\n  output = { {0, 0, 0}, {1, 1, 1} }\n  interpolation = "bezier"\n'
-        "  in_tangent = { {0, 0}, {0.7, 1} }\n  out_tangent = { {0.3, 0}, {1, 1} }\n}\n"
-    )
-    found = lint(text)
-    assert codes(found) == ["TC104", "TC104"]
-    assert positions(found) == [(5, 18), (6, 19)]
-    assert "every sub-table of `in_tangent` has 2 numbers, but a 3-dimensional curve needs 6" in found[0].message
-
-
-def test_length_mismatch_points_at_the_first_extra_entry():
-    found = lint('c = { input = { 0, 1 } output = { 0, 1, 2 } interpolation = { "step" } }')
-    assert codes(found) == ["TC101", "TC101"]
-    assert positions(found) == [(1, 41), (1, 61)]
-
-
-def test_per_point_interpolation_findings_are_at_the_point():
-    text = 'c = {\n  input = { 0, 1, 2 }\n  output = { 0, 1, 0 }\n  interpolation = { "linear", "bezier", "Step" }\n}\n'
-    found = lint(text)
-    assert codes(found) == ["TC103", "TC108"]
-    assert positions(found) == [(4, 31), (4, 41)]
-    assert "point 2 starts a bezier segment" in found[0].message
-    assert "interpolation of point 3" in found[1].message
-
-
-def test_the_last_points_bezier_needs_no_tangents():
-    assert lint('c = { input = { 0, 1 } output = { 0, 1 } interpolation = { "linear", "bezier" } }') == []
-
-
-def test_a_single_point_bezier_curve_from_the_wiki_keeps_its_tangents():
-    text = (
-        'curve_0 =\n{\npre_behaviour = "cycle"\npost_behaviour = "cycle"\ninput = { 0.58333301544189453 }\n'
-        "output = { 0 }\nin_tangent =\n{\n{ 0.58333301544189453, 0 }\n}\nout_tangent =\n{\n{ 0.58333301544189453, 0 }\n}\n"
-        'interpolation = "bezier"\n}\n'
-    )
-    found = lint(text)
-    assert codes(found) == ["TC116", "TC116"]  # cycling one point does nothing; nothing else
-
-
-def test_missing_keys_and_empty_input():
-    assert codes(lint("c = { output = { 0 } }")) == ["TC110"]
-    found = lint("c = { input = { } output = { } }")
-    assert codes(found) == ["TC110"] and positions(found) == [(1, 15)]
-
-
-def test_a_positional_value_in_a_curve_is_an_unknown_key():
-    found = lint('c = { input = { 0 } output = { 0 }, 5, ["Input"] = 1 }')
-    assert codes(found) == ["TC113", "TC113"]
-    assert "no positional entries" in found[0].message
-
-
-def test_unknown_key_suggests_only_keys_the_curve_lacks():
-    found = lint("c = { input = { 0, 1 } output = { 0, 1 } outptu = { 1 } }")
-    assert "did you mean" not in found[0].message
-    found = lint('c = { input = { 0, 1 } output = { 0, 1 } post_behavoir = "cycle" }')
-    assert "did you mean `post_behaviour`" in found[0].message
-
-
 def test_conflicting_spelling_is_not_also_a_spelling_warning():
     found = lint('c = { input = { 0, 1 } output = { 0, 1 } post_behavior = "cycle" post_behaviour = "cycle" }')
     assert codes(found) == ["TC112"]
@@ -275,14 +127,10 @@ def test_include_errors_skip_the_curve_that_holds_them(tmp_path):
     assert codes(found) == ["TC002", "TC106"]  # no missing-key for `c`: its include failed
 
 
-def test_overflowing_numbers_are_reported_once():
-    found = lint("c = { input = { 0, 1e999 } output = { { 0 }, { -1e999 } } }")
-    assert codes(found) == ["TC004", "TC004"]
-
-
 def test_non_finite_numbers_made_in_code_make_a_curve_unusable():
     record = read_curve(Table.from_python({"input": [0.0, float("nan")], "output": [0, 1]}))
     assert codes(record.diagnostics) == ["TC004"] and not record.usable
+    assert record.diagnostics[0].message == get_rule("TC004").message("not-finite", where="input 2")
 
 
 def test_check_can_run_a_selection_of_rules():
@@ -307,54 +155,6 @@ def changed_paths(before: Table, after: Table, prefix=()) -> list[tuple]:
     return out
 
 
-@pytest.mark.parametrize(
-    "value, written",
-    [
-        ("cycel", "cycle"),
-        ("Oscillate", "oscillate"),
-        ("cycle-relative", "cycle_relative"),
-        ("osc", "oscillate"),
-        ("constnat", "constant"),
-    ],
-)
-def test_unknown_behaviour_fix_where_certain(value, written):
-    text = f'c = {{\n  input = {{ 0, 1 }}\n  output = {{ 0, 1 }}\n  pre_behaviour = "{value}" -- kept\n}}\n'
-    found = lint(text)
-    assert codes(found) == ["TC107"] and found[0].fix is not None
-    new = fixed(text, found)
-    assert changed_paths(model(text), model(new)) == [("c", "pre_behaviour")]
-    assert model(new)["c"]["pre_behaviour"] == written and "-- kept" in new
-    assert lint(new) == []
-
-
-@pytest.mark.parametrize("value, suggestion", [("relative", "cycle_relative"), ("cyc", "cycle"), ("hold", None)])
-def test_unknown_behaviour_without_a_certain_fix(value, suggestion):
-    found = lint(f'c = {{ input = {{ 0, 1 }} output = {{ 0, 1 }} post_behaviour = "{value}" }}')
-    assert codes(found) == ["TC107"] and found[0].fix is None
-    assert (f"did you mean `{suggestion}`" in found[0].message) == (suggestion is not None)
-
-
-def test_unknown_interpolation_fix_in_a_per_point_table():
-    text = 'c = { input = { 0, 1, 2 } output = { 0, 1, 0 } interpolation = { "Linear", "stpe", "linear" } }\n'
-    found = lint(text)
-    assert codes(found) == ["TC108", "TC108"] and all(d.fix for d in found)
-    new = fixed(text, found)
-    assert model(new)["c"]["interpolation"].to_python() == ["linear", "step", "linear"]
-    assert changed_paths(model(text), model(new)) == [("c", "interpolation", 1), ("c", "interpolation", 2)]
-
-
-@pytest.mark.parametrize("key", ["pre_behavior", '["pre_behavior"]'])
-def test_behaviour_spelling_fix_renames_the_key(key):
-    text = f'c = {{ input = {{ 0, 1 }} output = {{ 0, 1 }} {key} = "cycle" }}\n'
-    found = lint(text)
-    assert codes(found) == ["TC111"]
-    new = fixed(text, found)
-    after = model(new)["c"]
-    assert after.get("pre_behaviour") == "cycle" and "pre_behavior" not in after
-    assert set(changed_paths(model(text), model(new))) == {("c", "pre_behavior"), ("c", "pre_behaviour")}
-    assert lint(new) == []
-
-
 def test_regressive_tangent_fix_writes_what_evaluation_uses():
     doc = get_rule("TC114").documentation()
     text = doc.failing_example + "\n"
@@ -372,20 +172,6 @@ def test_regressive_tangent_fix_writes_what_evaluation_uses():
     after = curve_from_table(model(new)["curve"])
     xs = [i / 50 for i in range(51)]
     assert max(abs(a - b) for a, b in zip(before(xs), after(xs), strict=True)) < 1e-9
-
-
-def test_backwards_handle_collapses_onto_its_point_as_written():
-    text = (
-        'c = {\n  input = { 0, 2.50 }\n  output = { { 0, 1 }, { 1, 3e0 } }\n  interpolation = "bezier"\n'
-        "  in_tangent = { { 0, 0, 0, 1 }, { 1.5, 1, 3, 3 } }\n  out_tangent = { { 1, 0, 1, 1 }, { 3, 1, 3, 3 } }\n}\n"
-    )
-    found = lint(text)
-    assert codes(found) == ["TC114"]
-    assert positions(found) == [(5, 44)]  # dimension 2: the in handle of point 2 lies after it
-    assert "the in handle of point 2 (output dimension 2) lies after its point" in found[0].message
-    new = fixed(text, found)
-    assert "{ 1.5, 1, 2.50, 3 }" in new  # the point's input as written; its output was already there
-    assert lint(new) == []
 
 
 def test_regression_fix_agrees_with_the_numeric_curve():
@@ -612,15 +398,6 @@ def test_regressive_tangent_fixes_change_nothing_that_is_evaluated(text):
     # thousandth of the segment's width and output extent (here 0.1 to 5 wide, outputs within 3)
     for used, written in zip(before.corrected_handles(), (after.in_tangent, after.out_tangent), strict=True):
         assert float(np.max(np.abs(used - written))) <= 1e-3 * 6
-
-
-def test_no_fix_where_keep_ratio_flips_a_nearly_zero_handle():
-    text = (
-        'c = { input = { 3, 4 } output = { 0, 1 } interpolation = "bezier"\n'
-        "  in_tangent = { { 3, 0 }, { 3.999999, 0 } } out_tangent = { { 5, 0 }, { 4, 1 } } }\n"
-    )
-    found = lint(text)
-    assert codes(found) == ["TC114"] and found[0].fix is None
 
 
 def test_a_huge_3d_curve_with_one_short_row_at_the_end():

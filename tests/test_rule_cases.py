@@ -1,0 +1,63 @@
+"""Every rule's cases (tests/rule_cases/<CODE>.yml): the exact findings of its failing
+documents, nothing in its passing ones, the text its fixes write; and that the files, the
+rules and their declared messages agree (a rule without cases fails here)."""
+
+from __future__ import annotations
+
+import pytest
+from rulecases import FOLDER, PATH, findings_of, fixed_by, read_cases, template_pattern
+
+from targetcurves.data.loader import Loader
+from targetcurves.rules import all_rules, builtin_modules, check
+
+RULES = all_rules()
+
+
+def test_every_rule_has_a_cases_file_and_every_file_a_rule():
+    files = {path.stem for path in FOLDER.glob("*.yml")}
+    codes = {rule.code for rule in RULES}
+    assert codes - files == set(), f"rules without cases: {sorted(codes - files)} (add tests/rule_cases/<CODE>.yml)"
+    assert files - codes == set(), f"cases of no rule: {sorted(files - codes)}"
+
+
+@pytest.mark.parametrize("rule", RULES, ids=lambda r: r.code)
+def test_the_cases(rule):
+    cases = read_cases(FOLDER / f"{rule.code}.yml", rule)
+    said = []
+    fixes = 0
+    for case in cases:
+        found = findings_of(case.text)
+        if case.findings is None:
+            assert found == [], f"{case.name}: a passing document gives findings"
+            continue
+        assert found == list(case.findings), f"{case.name}: the findings differ"
+        assert any(f.split(" ", 2)[1] == rule.code for f in found), f"{case.name}: no finding of {rule.code}"
+        diagnostics = [d for d in check(Loader().loads(case.text, PATH)) if d.code == rule.code]
+        assert {(d.name, d.severity) for d in diagnostics} == {(rule.name, rule.severity)}
+        said += [d.message for d in diagnostics]
+        written = fixed_by(rule, case.text)
+        assert written == case.fixed, f"{case.name}: `fixed` must be the text its fixes write (or absent: none)"
+        if written is not None:
+            fixes += 1
+            assert not Loader().loads(written, PATH).errors, f"{case.name}: the fixed text does not load"
+    assert (fixes > 0) == rule.fixable, "a fixable rule shows its fix in a case; a rule without fixes has none"
+    # TC004's own message is for tables made in code (a file's numerals the loader reports):
+    # tests/test_rules.py::test_non_finite_numbers_made_in_code_make_a_curve_unusable shows it
+    for key, template in rule.messages.items() if rule.scope == "curve" else ():
+        pattern = template_pattern(template)
+        assert any(pattern.match(message) for message in said), f"no case shows the message `{key}`"
+
+
+def test_one_rule_per_module_named_after_it():
+    from targetcurves.rules.base import Rule
+
+    for module in builtin_modules():
+        declared = [
+            value
+            for value in vars(module).values()
+            if isinstance(value, type) and issubclass(value, Rule) and value.__module__ == module.__name__
+        ]
+        assert len(declared) == 1, f"{module.__name__}: one rule per module"
+        rule = declared[0]
+        assert module.__name__.rpartition(".")[2] == f"{rule.code.lower()}_{rule.name.replace('-', '_')}"
+    assert len(builtin_modules()) == len(RULES)
