@@ -11,6 +11,8 @@ from typing import Any, NoReturn
 
 from targetcurves.converter import ConversionError, Options
 from targetcurves.core.diagnostics import Diagnostic
+from targetcurves.core.reading import io_error, read_bytes
+from targetcurves.core.source import DecodeError, decode
 from targetcurves.text.lexer import MAX_DEPTH
 
 #: valid JSON that is not a valid document / curves file (the message names the JSON path)
@@ -63,16 +65,14 @@ def load_json(source: Path | bytes, options: Options) -> tuple[Any, str]:
     unreadable input."""
     name = options.source_name or (str(source) if isinstance(source, Path) else "<input>")
     try:
-        data = source if isinstance(source, bytes) else Path(source).read_bytes()
-    except OSError as error:
-        raise ConversionError(
-            [Diagnostic("TC001", f"cannot read the file: {error.strerror or error}", path=name)]
-        ) from None
+        data = source if isinstance(source, bytes) else read_bytes(source)
+    except (OSError, ValueError) as error:
+        raise ConversionError([io_error(name, error)]) from None
     try:
-        text = data.decode("utf-8-sig")
-    except UnicodeDecodeError as error:
-        message = f"invalid UTF-8 at byte {error.start}"
-        raise ConversionError([Diagnostic("TC001", message, path=name)]) from None
+        text, _ = decode(data)
+    except DecodeError as error:
+        at = (error.line, error.column)
+        raise ConversionError([Diagnostic("TC001", error.message, path=name, position=at)]) from None
     try:
         return parse_json_text(text), text
     except json.JSONDecodeError as error:

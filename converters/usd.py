@@ -40,6 +40,7 @@ from targetcurves.converter import ConversionError, Converter, Option, Options
 from targetcurves.core.diagnostics import Diagnostic
 from targetcurves.core.fileio import write_atomic
 from targetcurves.core.gcpause import gc_paused
+from targetcurves.core.reading import check_file, io_error, read_bytes, read_head
 from targetcurves.curves.reader import CurveRecord, read_curve
 from targetcurves.data.model import Table
 from targetcurves.facts.constants import BEHAVIOURS, KNOWN_KEYS
@@ -929,8 +930,10 @@ class _DocumentRoot:
 def _open_stage(path: str, name: str, report: Callable[[Diagnostic], None] | None = None) -> Any:
     from pxr import Tf, Usd
 
-    if not os.path.isfile(path):
-        raise ConversionError([Diagnostic("TC001", "cannot read the file: no such file", path=name)])
+    try:  # what every command can read (core/reading.py); usd-core then opens the layer itself
+        check_file(path)
+    except (OSError, ValueError) as error:
+        raise ConversionError([io_error(name, error)]) from None
     try:
         with _Quiet(name, report):
             stage = Usd.Stage.Open(path, Usd.Stage.LoadAll)
@@ -1627,9 +1630,8 @@ def crate_crashes(path: str) -> str | None:
     import signal
 
     try:
-        with open(path, "rb") as handle:
-            if handle.read(8) != b"PXR-USDC":
-                return None
+        if read_head(path, 8) != b"PXR-USDC":
+            return None
     except OSError:
         return None
     if not hasattr(os, "fork"):
@@ -1707,7 +1709,7 @@ class _UsdConverter(Converter):
                 temporary = os.path.join(folder, "out" + extension)
                 if not layer.Export(temporary):
                     raise ConversionError([Diagnostic("TC001", f"USD could not write {target}", path=str(target))])
-                data = Path(temporary).read_bytes()
+                data = read_bytes(temporary)
         write_atomic(target, data)
 
 

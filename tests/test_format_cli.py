@@ -259,7 +259,7 @@ def test_a_fifo_among_the_files_is_an_error_not_a_hang(project, capsys):
     (project / "a.graphics").write_text(UGLY)
     assert main(["format", "pipe.graphics", "a.graphics"]) == 2
     assert (project / "a.graphics").read_text() == PRETTY
-    assert "pipe.graphics: cannot read: not a regular file" in capsys.readouterr().err
+    assert "pipe.graphics:1:1: TC902 cannot read the file: not a regular file" in capsys.readouterr().err
 
 
 def test_a_write_protected_file_is_reported_and_left(project, capsys):

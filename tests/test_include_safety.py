@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 from users import as_unprivileged
 
 from targetcurves import Loader, load
-from targetcurves.core import source as source_module
+from targetcurves.core import reading
 from targetcurves.data import loader as loader_module
 from targetcurves.data.loader import MAX_SPLICED_ENTRIES
 
@@ -43,13 +43,13 @@ def errors_of(loaded):
 def opened(monkeypatch):
     """Every path the loader opens, as real paths."""
     paths: list[str] = []
-    real_read = source_module.read_file_bytes
+    real_read = reading.read_bytes
 
     def spy(path, **options):
         paths.append(os.path.realpath(path))
         return real_read(path, **options)
 
-    monkeypatch.setattr(loader_module, "read_file_bytes", spy)
+    monkeypatch.setattr(loader_module, "read_bytes", spy)
     return paths
 
 
@@ -188,7 +188,7 @@ def test_no_include_path_reads_a_file_outside_the_roots(spec):
         main = proj / "main.graphics"
         main.write_text(f'include "{include}"\ninclude "{include}"')
         read: list[str] = []
-        real_read = source_module.read_file_bytes
+        real_read = reading.read_bytes
 
         def spy(path, **options):
             read.append(os.path.realpath(path))
@@ -271,8 +271,8 @@ def test_a_nul_in_an_include_path_is_tc002(tree):
 
 
 def test_files_larger_than_the_limit_are_refused_unread(tree, monkeypatch):
-    assert source_module.MAX_FILE_BYTES == 128 * 1024 * 1024  # as docs/format.md says
-    monkeypatch.setattr(source_module, "MAX_FILE_BYTES", 1024)
+    assert reading.MAX_FILE_BYTES == 128 * 1024 * 1024  # as docs/format.md says
+    monkeypatch.setattr(reading, "MAX_FILE_BYTES", 1024)
     (tree / "big.graphics").write_text("a = 1\n" * 400)
     main = tree / "main.graphics"
     main.write_text('include "big.graphics"\nb = 2')
@@ -298,11 +298,11 @@ def test_read_file_bytes_refuses_what_is_not_a_regular_file(tmp_path):
         (tmp_path, "is a folder, not a file"),
     ]:
         with pytest.raises(OSError) as raised:
-            source_module.read_file_bytes(path)
+            reading.read_bytes(path)
         assert raised.value.strerror == reason
     (tmp_path / "f").write_bytes(b"x" * 2000)
     with pytest.raises(OSError) as raised:
-        source_module.read_file_bytes(tmp_path / "f", limit=1000)
+        reading.read_bytes(tmp_path / "f", limit=1000)
     assert raised.value.errno == errno.EFBIG
 
 

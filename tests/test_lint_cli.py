@@ -101,7 +101,7 @@ def test_a_missing_file_is_reported_and_exits_2(here, capsys):
     run = lint(capsys, "--output-format", "concise", "nope.curve", "bad.curve")
     assert _concise(run) == [
         "bad.curve:1:14: TC106 input 2 (0) is less than input 1 (1): inputs must be strictly increasing",
-        "nope.curve:1:1: TC902 cannot read: No such file or directory",
+        "nope.curve:1:1: TC902 cannot read the file: No such file or directory",
     ]
     assert run.code == 2
     assert lint(capsys, "--exit-zero", "nope.curve").code == 2
@@ -111,21 +111,23 @@ def test_a_fifo_is_not_read(here, capsys):
     os.mkfifo(here / "pipe.curve")
     write(here, {"ok.curve": GOOD})
     run = lint(capsys, "--output-format", "concise", "pipe.curve", "ok.curve")
-    assert _concise(run) == ["pipe.curve:1:1: TC902 cannot read: not a regular file (a FIFO, socket or device)"]
+    assert _concise(run) == ["pipe.curve:1:1: TC902 cannot read the file: not a regular file (a FIFO, socket or device)"]
     assert run.code == 2
 
 
 def test_an_unreadable_file_simulated(here, capsys, monkeypatch):
     # Tests run as root, for whom chmod 000 changes nothing: the read itself fails here.
     write(here, {"locked.curve": GOOD, "bad.curve": BAD_ORDER})
-    real_open = open
+    from targetcurves.core import reading
+
+    real_open = reading.os.open
 
     def guarded(path, *args, **kwargs):
         if str(path).endswith("locked.curve"):
             raise PermissionError(13, "Permission denied", str(path))
         return real_open(path, *args, **kwargs)
 
-    monkeypatch.setattr(engine, "open", guarded, raising=False)
+    monkeypatch.setattr(reading.os, "open", guarded)  # the one reader opens every file
     run = lint(capsys, "--output-format", "concise", ".")
     assert _concise(run) == [
         "bad.curve:1:14: TC106 input 2 (0) is less than input 1 (1): inputs must be strictly increasing",

@@ -157,8 +157,8 @@ def test_missing_path_and_fifo_are_problems(tree):
     result = discover(["nope.curve", "pipe.curve", "c.curve"], resolver)
     assert [p for p, _ in result.files] == ["c.curve"]
     assert result.problems == [
-        ("nope.curve", "cannot read: No such file or directory"),
-        ("pipe.curve", "cannot read: not a regular file (a FIFO, socket or device)"),
+        ("nope.curve", "cannot read the file: No such file or directory"),
+        ("pipe.curve", "cannot read the file: not a regular file (a FIFO, socket or device)"),
     ]
     # found while searching a folder, a FIFO is passed over (it is not a file to lint)
     assert "pipe.curve" not in found(tree)

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import stat
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -117,18 +116,11 @@ class Job:
         return str(self.source) if self.source is not None else "<stdin>"
 
 
-def _is_regular(path: Path) -> bool:
-    try:
-        return stat.S_ISREG(path.stat().st_mode)
-    except OSError:
-        return False
-
-
 def _head(path: Path) -> bytes:
-    from ..core.source import read_file_head
+    from ..core.reading import read_head
 
     try:  # a FIFO or a device is not opened for reading here (it would block): TC902 later
-        return read_file_head(path, 512)
+        return read_head(path, 512)
     except OSError:
         return b""
 
@@ -198,9 +190,7 @@ def plan(args: argparse.Namespace) -> tuple[list[Job], Converter]:
             if not files:
                 raise UsageError(f"{path}: no file to convert in this folder")
             sources.extend((f, path) for f in files)
-        elif not path.exists():
-            raise UsageError(f"{path}: no such file or folder")
-        else:
+        else:  # a file, or what is not one: the reader says why it cannot be read (TC902)
             sources.append((path, None))
     jobs = []
     for source, folder in sources:
@@ -253,12 +243,14 @@ def _option_values(args: argparse.Namespace) -> dict[str, Any]:
 def convert_one(job: Job, writer: Converter, values: dict[str, Any]) -> list[Diagnostic]:
     """Convert one file; returns the diagnostics (warnings) it gave. ConversionError on failure."""
     from ..converter import ConversionError, Options
-    from ..core.diagnostics import Diagnostic
+    from ..core.reading import check_file, io_error
 
     options = Options(values, source_name=job.name)
-    if job.source is not None and job.source.exists() and not _is_regular(job.source):
-        message = "cannot read the file: not a regular file (a FIFO, device or socket); nothing was read"
-        raise ConversionError([Diagnostic("TC902", message, path=job.name)])
+    if job.source is not None:
+        try:  # what every command can read (core/reading.py), whatever reads it then
+            check_file(job.source)
+        except (OSError, ValueError) as error:
+            raise ConversionError([io_error(job.name, error)]) from None
     source = job.source if job.source is not None else sys.stdin.buffer.read()
     table = job.reader.read(source, options)
     write_options = Options(values, source_name=job.name)

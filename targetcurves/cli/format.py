@@ -89,8 +89,10 @@ def run(args: argparse.Namespace) -> int:
         jobs = [(os.path.abspath(display), display, formats.for_file(display), mode) for display, _ in found.files]
     except (ConfigError, FormatConfigError) as error:
         raise UsageError(str(error)) from None
+    from ..core.reading import io_error
+
     for display, message in found.problems:
-        print(f"error: {display}: {message}", file=sys.stderr)
+        print(io_error(display, message).render(), file=sys.stderr)
     outcomes = _format_all(jobs)
     return _report(outcomes, mode, args.quiet, bool(found.problems))
 
@@ -109,11 +111,13 @@ def _format_all(jobs: list[_Job]) -> list[_Outcome]:
 
 
 def _format_file(job: _Job) -> _Outcome:
+    from ..core.reading import io_error, read_bytes
+
     path, display, options, mode = job
     try:
-        data = _read_regular(path)
-    except OSError as error:
-        return _Outcome(display, "error", f"error: {display}: cannot read: {error.strerror or error}")
+        data = read_bytes(path)
+    except (OSError, ValueError) as error:
+        return _Outcome(display, "error", io_error(display, error).render())
     outcome = _format_bytes(data, display, options, mode == "diff")
     if outcome.status == "changed" and mode == "write":
         from ..core.fileio import ChangedError, write_atomic
@@ -127,17 +131,6 @@ def _format_file(job: _Job) -> _Outcome:
     if outcome.status == "changed":  # the new text stays here: only the diff travels back
         return _Outcome(display, "changed", diff=outcome.diff)
     return outcome
-
-
-def _read_regular(path: str) -> bytes:
-    """A regular file's bytes; a FIFO or device is refused rather than read (it may never end)."""
-    import stat
-
-    fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
-    with os.fdopen(fd, "rb") as handle:
-        if not stat.S_ISREG(os.fstat(fd).st_mode):
-            raise OSError(0, "not a regular file (a FIFO, device or socket)")
-        return handle.read()
 
 
 def _format_bytes(data: bytes, display: str, options: FormatOptions, want_diff: bool) -> _Outcome:

@@ -8,10 +8,7 @@ Lines end at LF, CRLF or CR; columns count characters (code points) from 1, as r
 from __future__ import annotations
 
 import bisect
-import errno
-import os
 import re
-import stat
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -19,81 +16,6 @@ _NEWLINE = re.compile(r"\r\n|\r|\n")
 
 #: How much of a source line a rendered diagnostic shows at most (a 100 MB line is not printed).
 MAX_SHOWN_LINE = 160
-#: The most bytes read from one file (docs/format.md, Limits): a larger file is refused unread.
-MAX_FILE_BYTES = 128 * 1024 * 1024
-
-_NOT_REGULAR = "not a regular file (a FIFO, socket or device)"
-
-
-def read_file_bytes(
-    path: str | os.PathLike[str],
-    *,
-    follow_symlinks: bool = True,
-    limit: int | None = None,
-    identity: tuple[int, int] | None = None,
-) -> bytes:
-    """The bytes of a regular file, at most `limit` of them (MAX_FILE_BYTES); OSError (with a reason a person
-    can read as `strerror`) for anything else: a folder, a FIFO, a device, a socket, a file too
-    large. Opening never blocks (a FIFO with no writer) and nothing is read from a device.
-    `follow_symlinks=False` refuses a symbolic link as the last part of the path (O_NOFOLLOW):
-    the include resolver opens the real path it checked, and a link there now is a swap; with
-    `identity` (device, inode), a file that is not the one checked is refused too."""
-    if limit is None:
-        limit = MAX_FILE_BYTES
-    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_BINARY", 0)
-    if not follow_symlinks:
-        flags |= getattr(os, "O_NOFOLLOW", 0)
-    try:
-        fd = os.open(path, flags)
-    except OSError as error:
-        if error.errno == errno.ENXIO:  # a socket, or a device with nothing behind it
-            raise OSError(errno.ENXIO, _NOT_REGULAR, str(path)) from None
-        if error.errno == errno.ELOOP and not follow_symlinks:
-            raise OSError(errno.ELOOP, "is a symbolic link (it changed while being read)", str(path)) from None
-        raise
-    try:
-        status = os.fstat(fd)
-        if identity is not None and (status.st_dev, status.st_ino) != identity:
-            raise OSError(errno.ESTALE, "it was replaced while being read", str(path))
-        if stat.S_ISDIR(status.st_mode):
-            raise IsADirectoryError(errno.EISDIR, "is a folder, not a file", str(path))
-        if not stat.S_ISREG(status.st_mode):
-            raise OSError(errno.EINVAL, _NOT_REGULAR, str(path))
-        if status.st_size > limit:
-            raise OSError(errno.EFBIG, _too_large(limit), str(path))
-        # One read of the whole file in the common case: no buffer larger than the file.
-        parts: list[bytes] = []
-        total = 0
-        want = status.st_size + 1
-        while total <= limit:
-            chunk = os.read(fd, min(max(want - total, 1 << 16), limit + 1 - total))
-            if not chunk:
-                break
-            parts.append(chunk)
-            total += len(chunk)
-        if total > limit:  # it grew while being read
-            raise OSError(errno.EFBIG, _too_large(limit), str(path))
-        return parts[0] if len(parts) == 1 else b"".join(parts)
-    finally:
-        os.close(fd)
-
-
-def read_file_head(path: str | os.PathLike[str], size: int) -> bytes:
-    """The first `size` bytes of a regular file (to tell its format); OSError for anything else,
-    without blocking on a FIFO or reading a device."""
-    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_BINARY", 0)
-    fd = os.open(path, flags)
-    try:
-        if not stat.S_ISREG(os.fstat(fd).st_mode):
-            raise OSError(errno.EINVAL, _NOT_REGULAR, str(path))
-        return os.read(fd, size)
-    finally:
-        os.close(fd)
-
-
-def _too_large(limit: int) -> str:
-    size = f"{limit // (1024 * 1024)} MiB" if limit % (1024 * 1024) == 0 else f"{limit:,} bytes"
-    return f"larger than {size}, the most read from one file"
 
 
 class SourceFile:

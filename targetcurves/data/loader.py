@@ -7,7 +7,7 @@ allowed roots (the project root and the include roots) unless that is switched o
 
 Safety: a place is resolved once (`os.path.realpath`), that real path is checked against the real
 roots, and exactly that path is opened (no symbolic link as its last part, the same file as the
-one checked, a regular file, at most `source.MAX_FILE_BYTES`): `x/../../secret` through a
+one checked, a regular file, at most `reading.MAX_FILE_BYTES`): `x/../../secret` through a
 linked folder, or a link to `/dev/zero`, cannot be read. Include bombs: a table of an included
 file is built once per nesting depth and shared wherever the file is spliced again, splicing
 the same file of keys again right after itself is skipped (it changes nothing: later wins), and
@@ -30,7 +30,7 @@ from typing import Any
 
 from ..core.diagnostics import Diagnostic, ParseError, unreadable_file_error
 from ..core.gcpause import gc_paused
-from ..core.source import read_file_bytes
+from ..core.reading import IoError, cannot_read, io_error, read_bytes, why
 from ..text.lexer import MAX_DEPTH
 from ..text.parser import parse
 from ..text.syntax import (
@@ -49,7 +49,7 @@ from .model import Table
 
 INCLUDE_ERROR = "TC002"
 DUPLICATE_KEY = "TC003"
-IO_ERROR = "TC902"
+IO_ERROR = IoError.code
 #: Includes nested deeper than this are an error (docs/format.md#includes).
 MAX_INCLUDE_DEPTH = 64
 #: At most this many entries are spliced from included files into one document, counting every
@@ -68,17 +68,6 @@ def find_project_root(start: Path) -> Path:
         if any((folder / marker).exists() for marker in PROJECT_MARKERS):
             return folder
     return start
-
-
-def read_error_reason(error: OSError | ValueError) -> str:
-    """Why a file could not be read, in words (no errno numbers, no repr)."""
-    if isinstance(error, ValueError):  # os functions refuse a NUL in a path this way
-        return "the path contains a NUL character"
-    if isinstance(error, IsADirectoryError):
-        return "is a folder, not a file"
-    if error.errno == errno.ENAMETOOLONG:
-        return "the path is longer than the system allows"
-    return error.strerror or str(error)
 
 
 @dataclass
@@ -115,7 +104,7 @@ class Loaded:
         if self.read_error is not None:
             error = self.read_error
             if isinstance(error, ValueError):
-                error = OSError(errno.EINVAL, read_error_reason(error), None)
+                error = OSError(errno.EINVAL, why(error), None)
             raise unreadable_file_error(error, self.errors)
         if self.errors:
             raise ParseError(self.errors)
@@ -160,15 +149,13 @@ class Loader:
     # ---- entry points -----------------------------------------------------------------------
 
     def load(self, path: str | Path) -> Loaded:
-        """Read a file (a regular file, at most source.MAX_FILE_BYTES) with its includes. A file
+        """Read a file (a regular file, at most reading.MAX_FILE_BYTES) with its includes. A file
         that cannot be read gives one TC902 error, and `read_error`."""
         path = Path(path)
         try:
-            data = read_file_bytes(path)
+            data = read_bytes(path)
         except (OSError, ValueError) as error:
-            message = f"cannot read the file: {read_error_reason(error)}"
-            diagnostic = Diagnostic(IO_ERROR, message, path=str(path), name="io-error")
-            return Loaded(Table(), errors=[diagnostic], read_error=error)
+            return Loaded(Table(), errors=[io_error(path, error)], read_error=error)
         return self._load_text(data, str(path), path.parent)
 
     def loads(self, text: str | bytes, path: str | Path | None = None) -> Loaded:
@@ -462,7 +449,7 @@ class _Job:
                 if error.errno in (errno.ENOENT, errno.ENOTDIR):
                     self.probed(place)
                     continue
-                self.error(entry, f"cannot look for included file `{target}` at `{place}`: {read_error_reason(error)}")
+                self.error(entry, f"cannot look for included file `{target}` at `{place}`: {why(error)}")
                 return None
             if stat.S_ISDIR(status.st_mode):
                 self.probed(place)
@@ -513,10 +500,10 @@ class _Job:
         else:
             document = None
             try:
-                data = read_file_bytes(real, follow_symlinks=False, identity=identity)
+                data = read_bytes(real, follow_symlinks=False, identity=identity)
                 document = parse(data, display)
             except OSError as error:
-                message = f"cannot read included file `{display}`: {read_error_reason(error)}"
+                message = cannot_read(error, f"included file `{display}`")
                 self._unreadable[real] = message
                 self.error(entry, message)
             except ParseError as error:

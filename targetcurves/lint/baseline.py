@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 
 from ..core.diagnostics import Edit
 from ..core.fileio import write_atomic
+from ..core.reading import read_bytes, why
 from ..core.source import DecodeError, SourceFile, decode
 from ..rewrite.edits import EditError, apply_and_verify
 from ..text.parser import parse
@@ -56,12 +57,12 @@ def add_noqa(findings: list[Finding]) -> Baseline:
 
 def _add_to_file(path: str, lines: dict[int, set[str]], outcome: Baseline) -> None:
     try:
-        with open(path, "rb") as handle:
-            data = handle.read()
+        data = read_bytes(path)
         text, has_bom = decode(data)
     except (OSError, DecodeError) as error:
         outcome.failed += 1
-        outcome.messages.append(f"{path}: cannot add noqa comments: {getattr(error, 'strerror', None) or error}")
+        reason = why(error) if isinstance(error, OSError) else str(error)
+        outcome.messages.append(f"{path}: cannot add noqa comments: {reason}")
         return
     document = parse(text, path)
     source = document.source

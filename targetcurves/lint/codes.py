@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from ..core.codes import Code
+from ..core.reading import IoError  # TC902 is the reader's (core.reading): every command reports it
 
 
 class UnusedNoqa(Code):
@@ -17,20 +18,6 @@ class UnusedNoqa(Code):
     name = "unused-noqa"
     severity = "warning"
     fixable = True
-    reporter = "the linter itself (`targetcurves lint`)"
-
-
-class IoError(Code):
-    """A file or folder could not be read.
-
-    Like ruff's E902: a path given on the command line, or found while walking a folder, that
-    cannot be read (missing, permission denied, a folder that vanished during the run). It makes
-    the exit status 2; the other files are still linted. It cannot be switched off or silenced:
-    without it, nothing was linted and nothing says so.
-    """
-
-    code = "TC902"
-    name = "io-error"
     reporter = "the linter itself (`targetcurves lint`)"
 
 

@@ -14,6 +14,7 @@ import traceback
 from collections.abc import Callable
 
 from ..core.diagnostics import Diagnostic
+from ..core.reading import IoError, cannot_read, read_file
 from ..core.source import DecodeError, SourceFile, decode
 from ..data.loader import INCLUDE_ERROR, Loaded, Loader
 from ..rules import all_rules, check
@@ -32,10 +33,9 @@ def read_stamped(path: str) -> tuple[bytes, list[int]]:
     """A file's bytes, and its stamp: [size, mtime_ns, when it was read (ns), ctime_ns, inode].
     The cache uses the stamp as git uses its index: a file whose size, times and inode are
     unchanged, and whose time was well before it was read, need not be read and hashed again."""
-    with open(path, "rb") as handle:
-        status = os.fstat(handle.fileno())
-        stamp = [status.st_size, status.st_mtime_ns, time.time_ns(), status.st_ctime_ns, status.st_ino]
-        return handle.read(), stamp
+    read = read_file(path)
+    status = read.status
+    return read.data, [status.st_size, status.st_mtime_ns, time.time_ns(), status.st_ctime_ns, status.st_ino]
 
 
 def _rule_check() -> tuple[Callable[..., list[Diagnostic]], frozenset[str]]:
@@ -98,10 +98,7 @@ def _unique(diagnostics: list[Diagnostic]) -> list[Diagnostic]:
 
 
 def read_error(path: str, error: OSError) -> Finding:
-    reason = error.strerror or str(error)
-    if isinstance(error, IsADirectoryError):
-        reason = "is a folder, not a file"
-    return Finding.for_path(registry.IO_ERROR, "io-error", path, f"cannot read the file: {reason}")
+    return Finding.for_path(registry.IO_ERROR, IoError.name, path, cannot_read(error))
 
 
 def lint_file(

@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from ..core.diagnostics import render_excerpt
+from ..core.reading import read_bytes
 from ..core.source import DecodeError, SourceFile, decode
 from . import registry
 from .findings import EditRecord, Finding
@@ -86,8 +87,7 @@ class SourceCache:
         if path in self._sources:
             return self._sources[path]
         try:
-            with open(path, "rb") as handle:
-                text, has_bom = decode(handle.read())
+            text, has_bom = decode(read_bytes(path))
             found: SourceFile | None = SourceFile(text, path, has_bom=has_bom)
         except (OSError, DecodeError):
             found = None

@@ -8,6 +8,8 @@ from collections import defaultdict
 
 from lsprotocol import types
 
+from ..core.reading import read_bytes
+from ..core.source import decode_replacing
 from ..lint.config import ConfigError
 from ..lint.findings import Finding
 from ..lint.runner import LintOptions, lint_paths
@@ -40,8 +42,7 @@ def workspace_reports(
         if os.path.realpath(path) in skipped:
             continue
         try:
-            with open(path, encoding="utf-8", errors="replace", newline="") as handle:
-                text = handle.read()
+            text = decode_replacing(read_bytes(path))
         except OSError:
             text = ""
         state = LintState(None, text, findings, None, None)

@@ -17,9 +17,11 @@
 
 from __future__ import annotations
 
+import errno
 import os
 from dataclasses import dataclass, field
 
+from ..core.reading import NOT_REGULAR, cannot_read
 from .globs import Glob
 from .project import ConfigResolver, ProjectSettings
 
@@ -146,7 +148,7 @@ def discover(
         absolute = os.path.abspath(given)
         display = shown(absolute, str(given))
         if not os.path.exists(absolute):
-            found.problems.append((display, "cannot read: No such file or directory"))
+            found.problems.append((display, cannot_read(FileNotFoundError(errno.ENOENT, "no such file"))))
             continue
         settings = resolver.for_file(absolute) if not os.path.isdir(absolute) else resolver.for_folder(absolute)
         forced = settings.force_exclude if force_exclude is None else force_exclude
@@ -154,7 +156,7 @@ def discover(
             continue
         if not os.path.isdir(absolute):
             if not os.path.isfile(absolute):
-                found.problems.append((display, "cannot read: not a regular file (a FIFO, socket or device)"))
+                found.problems.append((display, cannot_read(OSError(errno.EINVAL, NOT_REGULAR))))
             else:
                 add(absolute, display, settings)
             continue
@@ -179,7 +181,7 @@ def _walk(top: str, top_display: str, resolver, gitignore, respect, found: Disco
             with os.scandir(folder) as listing:
                 entries = sorted(listing, key=lambda e: e.name)
         except OSError as error:
-            found.problems.append((display, f"cannot read the folder: {error.strerror or error}"))
+            found.problems.append((display, cannot_read(error, "the folder")))
             continue
         excludes = settings.globs("exclude")
         includes = settings.globs("include")
