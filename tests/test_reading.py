@@ -157,7 +157,7 @@ NOT_INPUT = {
     "targetcurves/catalogue.py": "the generated docs pages, when writing them",
     "targetcurves/cli/lint.py": "--output-file, written",
     "targetcurves/cli/__init__.py": "os.devnull, written",
-    "converters/usd.py": "os.devnull, written (usd-core's own messages are silenced)",
+    "converters/usd/messages.py": "os.devnull, written (usd-core's own messages are silenced)",
     # routed through the reader by the hardening work (issue 20); they read no curve file
     "targetcurves/settings/project.py": "the configuration (TOML)",
     "targetcurves/settings/files.py": "a .gitignore",
