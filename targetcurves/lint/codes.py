@@ -19,6 +19,7 @@ class UnusedNoqa(Code):
     severity = "warning"
     fixable = True
     reporter = "the linter itself (`targetcurves lint`)"
+    tags = frozenset({"unnecessary"})
 
 
 __all__ = ["IoError", "UnusedNoqa"]
