@@ -9,6 +9,8 @@ import os
 import sys
 from typing import Any
 
+from targetcurves.core.reading import read_head
+
 #: seconds a crate file may take to read in the checking process
 CRATE_CHECK_SECONDS = 120.0
 
@@ -89,9 +91,8 @@ def crate_crashes(path: str) -> str | None:
     import signal
 
     try:
-        with open(path, "rb") as handle:
-            if handle.read(8) != b"PXR-USDC":
-                return None
+        if read_head(path, 8) != b"PXR-USDC":
+            return None
     except OSError:
         return None
     if not hasattr(os, "fork"):

@@ -20,8 +20,9 @@ import math
 import re
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field, replace
-from pathlib import Path
 
+from ..core.reading import read_text
+from ..core.source import DecodeError
 from .globs import curve_glob, curve_glob_problem
 
 INPUTS = ("time", "untimed")
@@ -359,8 +360,8 @@ def _lines_of(source: str, prefix: tuple[str, ...], patterns: list[str]) -> dict
     """pattern -> the line of its table in the file (1-based): the first line that writes a
     key of it, else the line of the table that holds it written inline."""
     try:
-        text = Path(source).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError):
+        text = read_text(source)
+    except (OSError, DecodeError):
         return {}
     wanted = {(*prefix, "curves", p): p for p in patterns}
     found: dict[str, int] = {}
