@@ -111,7 +111,9 @@ def test_a_fifo_is_not_read(here, capsys):
     os.mkfifo(here / "pipe.curve")
     write(here, {"ok.curve": GOOD})
     run = lint(capsys, "--output-format", "concise", "pipe.curve", "ok.curve")
-    assert _concise(run) == ["pipe.curve:1:1: TC902 cannot read the file: not a regular file (a FIFO, socket or device)"]
+    assert _concise(run) == [
+        "pipe.curve:1:1: TC902 cannot read the file: not a regular file (a FIFO, socket or device)"
+    ]
     assert run.code == 2
 
 
