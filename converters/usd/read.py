@@ -5,13 +5,13 @@ and the stored document, others' by their prim path (docs/usd.md#the-way-back).
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 from targetcurves.converter import ConversionError, Options
 from targetcurves.core.diagnostics import Diagnostic
+from targetcurves.core.reading import check_file, io_error
 from targetcurves.curves.reader import CurveRecord, read_curve
 from targetcurves.data.model import Table
 from targetcurves.facts.constants import BEHAVIOURS, KNOWN_KEYS
@@ -64,8 +64,10 @@ class _DocumentRoot:
 def open_stage(path: str, name: str, report: Callable[[Diagnostic], None] | None = None) -> Any:
     from pxr import Tf, Usd
 
-    if not os.path.isfile(path):
-        raise ConversionError([Diagnostic("TC001", "cannot read the file: no such file", path=name)])
+    try:  # what every command can read (core/reading.py); usd-core then opens the layer itself
+        check_file(path)
+    except (OSError, ValueError) as error:
+        raise ConversionError([io_error(name, error)]) from None
     try:
         with Quiet(name, report):
             stage = Usd.Stage.Open(path, Usd.Stage.LoadAll)

@@ -71,6 +71,10 @@ class DeclaredDimension(CurveRule):
         keys=frozenset({"dimension", "output-range"}),
     )
 
+    messages = {
+        "other-dimension": "the outputs of `{path}` are {shape}, but its declaration says `dimension = {declared}`",
+    }
+
     def plainly_fine(self, plain: PlainCurve) -> bool:
         # The readers (whose fast path asks this) never give a declaration: without one the
         # check finds nothing, and what a curve means never makes it unusable there.
@@ -84,8 +88,6 @@ class DeclaredDimension(CurveRule):
         if found is None or found == declaration.dimension:
             return
         shape = "numbers" if found == 1 else f"tables of {found} numbers"
-        message = (
-            f"the outputs of `{facts.path}` are {shape}, but its declaration says `dimension = {declaration.dimension}`"
-        )
+        message = self.message("other-dimension", path=facts.path, shape=shape, declared=declaration.dimension)
         span = facts.value_span("output") or facts.curve_span
         yield self.finding(message, span, notes=(*facts.notes, declared_at(declaration, "dimension")))

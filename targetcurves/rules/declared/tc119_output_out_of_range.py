@@ -118,6 +118,19 @@ class OutputOutOfRange(CurveRule):
         keys=frozenset({"dimension", "output-range"}),
     )
 
+    messages = {
+        "point": "output {point} ({text}) is {side} the declared range [{low}, {high}]",
+        "component": "component {component} of output {point} ({text}) is {side} the declared range [{low}, {high}]",
+        "segment": (
+            "between points {start} and {end} the curve reaches {value} at input {input},"
+            " {side} the declared range [{low}, {high}]"
+        ),
+        "segment-component": (
+            "between points {start} and {end} the curve (component {component}) reaches {value} at input {input},"
+            " {side} the declared range [{low}, {high}]"
+        ),
+    }
+
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:
         declaration = facts.declaration
         if declaration is None or declaration.output_range is None:
@@ -146,10 +159,15 @@ class OutputOutOfRange(CurveRule):
                 if bounds is None or not _number(value) or bounds[0] <= value <= bounds[1]:
                     continue
                 inner = None if scalar else component + 1
-                which = f"output {point + 1}" if scalar else f"component {component + 1} of output {point + 1}"
-                side = "below" if value < bounds[0] else "above"
-                text = facts.item_text("output", point + 1, inner)
-                message = f"{which} ({text}) is {side} the declared range [{_shown(bounds[0])}, {_shown(bounds[1])}]"
+                message = self.message(
+                    "point" if scalar else "component",
+                    point=point + 1,
+                    component=component + 1,
+                    text=facts.item_text("output", point + 1, inner),
+                    side="below" if value < bounds[0] else "above",
+                    low=_shown(bounds[0]),
+                    high=_shown(bounds[1]),
+                )
                 yield self.finding(message, facts.item_span("output", point + 1, inner), notes=notes)
 
     def _segments(
@@ -194,9 +212,15 @@ class OutputOutOfRange(CurveRule):
                         side = "below"
                     else:
                         continue
-                    which = "" if len(start) == 1 else f" (component {component + 1})"
-                    message = (
-                        f"between points {segment + 1} and {segment + 2} the curve{which} reaches {_shown(value)}"
-                        f" at input {_shown(_cubic(*xs, t))}, {side} the declared range [{_shown(low)}, {_shown(high)}]"
+                    message = self.message(
+                        "segment" if len(start) == 1 else "segment-component",
+                        start=segment + 1,
+                        end=segment + 2,
+                        component=component + 1,
+                        value=_shown(value),
+                        input=_shown(_cubic(*xs, t)),
+                        side=side,
+                        low=_shown(low),
+                        high=_shown(high),
                     )
                     yield self.finding(message, facts.item_span("out_tangent", segment + 1), notes=notes)
