@@ -249,3 +249,35 @@ def test_a_base_files_declaration_used_by_one_project_is_used(here, capsys):
         and finding["filename"] == str(here / "base.toml")
         and finding["location"]["row"] == 3
     )
+
+
+# ---- the example ------------------------------------------------------------------------------
+def test_the_example_declares_every_curve_and_lints_as_the_readme_says(capsys, monkeypatch):
+    from conftest import ROOT
+
+    from targetcurves.facts.paths import find_curve_tables
+    from targetcurves.lint.config import ConfigResolver
+
+    monkeypatch.chdir(ROOT)
+    run = lint(capsys, "--output-format", "json", "examples/")
+    # README: "two warnings on examples/common/effects.graphics ... Exit status 0"
+    assert run.code == 0 and run.codes == ["TC116", "TC116"], run.out
+    assert {f["filename"] for f in run.json()} == {str(ROOT / "examples" / "common" / "effects.graphics")}
+    assert lint(capsys, "examples/").out.rstrip().endswith("Found 2 warnings.")
+    curves = ConfigResolver().for_folder(ROOT / "examples").curves
+    table = Loader().load(ROOT / "examples" / "aircraft.graphics").table
+    paths = [path for path, _ in find_curve_tables(table)]
+    assert len(paths) == 7 and all(curves.for_path(path) is not None for path in paths)
+    assert curves.unmatched(paths) == []
+    rotation = curves.for_path("parts.1.rotation")
+    assert rotation is not None and rotation.usd is not None and rotation.usd.attribute == "xformOp:rotateZ"
+    deflection = curves.for_path("parts.2.deflection")
+    assert deflection is not None and deflection.untimed
+
+
+def test_docs_schema_shows_the_examples_declarations_as_they_are():
+    from conftest import ROOT
+
+    text = (ROOT / "docs" / "schema.md").read_text(encoding="utf-8")
+    blocks = re.findall(r"```toml\n(.*?)```", text, re.S)
+    assert (ROOT / "examples" / "targetcurves.toml").read_text(encoding="utf-8") in blocks
