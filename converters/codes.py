@@ -91,11 +91,57 @@ class NothingToConvert(Code):
     reporter = _REPORTER
 
 
+class UsdLayerRefused(Code):
+    """A layer of a USD stage that the composition policy does not open.
+
+    A sublayer, reference, payload or value clip of a layer given to `convert` is opened only
+    inside that layer's own folder and the include roots, as an `include` is: one whose real
+    path (links and `..` resolved) lies elsewhere is refused, naming the arc and the layer that
+    holds it, and nothing is converted. See [docs/usd.md](../usd.md#composition).
+    """
+
+    code = "TC807"
+    name = "usd-layer-refused"
+    reporter = _REPORTER
+
+
+class UsdDuplicate(Code):
+    """Two prims of a USD stage claim one place; each is read apart.
+
+    A prim duplicated in a USD program carries the curve path of the original: the copy is read
+    as a curve of its own, named by its prim and attribute. Two converted files whose root prims
+    share a name (`/Shot/A/Plane`, `/Shot/B/Plane`) become the documents `A_Plane` and `B_Plane`.
+    The message names both. See [docs/usd.md](../usd.md#the-way-back).
+    """
+
+    code = "TC808"
+    name = "usd-duplicate"
+    severity = "warning"
+    reporter = _REPORTER
+
+
+class PatternUnused(Code):
+    """A converter option's pattern that matches no curve of the file.
+
+    `convert --untimed PATTERN` names curves by a pattern over curve paths; one that matches no
+    curve of the file converted is most likely a typo, and is said. See
+    [docs/usd.md](../usd.md#time).
+    """
+
+    code = "TC809"
+    name = "pattern-unused"
+    severity = "warning"
+    reporter = _REPORTER
+
+
 __all__ = [
     "InvalidCustomData",
     "InvalidJsonStructure",
     "NothingToConvert",
+    "PatternUnused",
     "TooManySamples",
     "Unrepresentable",
+    "UsdDuplicate",
+    "UsdLayerRefused",
     "UsdUnsupported",
 ]

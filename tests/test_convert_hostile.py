@@ -42,6 +42,15 @@ EXPECTED = {
     "truncated.usdc": (2, "possibly truncated"),
     # a byte-flipped copy of the example that crashes usd-core 26.11's crate reader (SIGSEGV)
     "segfault.usdc": (2, "usd-core crashes (SIGSEGV) reading this crate file: it is damaged"),
+    # composition (docs/usd.md#composition): only the layer's folder and the include roots
+    "sublayer-outside.usda": (1, "TC807 the sublayer `../empty.graphics` of"),
+    "reference-device.usda": (1, "TC807 the reference or payload `/dev/zero` of"),
+    "sublayer-segfault.usda": (2, "the sublayer `./segfault.usdc` of"),
+    # round trips: a correct curve or a finding naming the attribute, never a silent loss
+    "string-samples.usda": (0, "TC802 /x.label: time samples of type string are not numbers"),
+    "collapsed-knots.usda": (0, "TC802 /x.tiny: the knots at time codes 0.0 and 5e-324 are the same input"),
+    "two-roots-one-name.usda": (0, "TC808 /Shot/B/Plane: another converted file's root prim has the name `Plane`"),
+    "duplicated-prim.usda": (0, "TC808 /Plane/wing_copy.targetcurves:a: carries the curve path `wing.a`"),
 }
 
 

@@ -11,8 +11,8 @@ from targetcurves.core.diagnostics import Diagnostic
 from targetcurves.core.fileio import write_atomic
 from targetcurves.data.model import Table
 
-from .crate import crate_crashes
-from .messages import Quiet, error_text
+from .composition import Policy
+from .messages import USD_NOT_OPENED, Quiet, error_text
 from .options import OPTIONS
 from .read import open_stage, read_stage
 from .write import build_layer
@@ -48,18 +48,17 @@ class _UsdConverter(Converter):
             if isinstance(source, bytes):  # standard input: USD opens files by name
                 path = os.path.join(folder, "input" + (".usdc" if source.startswith(b"PXR-USDC") else ".usda"))
                 Path(path).write_bytes(source)
-            crashed = crate_crashes(path)
-            if crashed:
-                raise ConversionError([Diagnostic("TC001", f"not a USD file USD can open: {crashed}", path=name)])
+            roots = options.get("include_root") or []
+            policy = Policy(path, roots if isinstance(roots, (list, tuple)) else [roots])
             try:
                 # reading a crate file authors its splines' knots: keep the handles as they are stored
                 with Ts.AntiRegressionAuthoringSelector(Ts.AntiRegressionNone):
-                    stage = open_stage(path, name, report)
+                    stage = open_stage(path, name, report, policy)
                     with Quiet(name, report):
-                        table = read_stage(stage, options)
+                        table = read_stage(stage, options, policy)
             except Tf.ErrorException as error:  # a damaged file USD opened but can't read through
                 error = ConversionError(
-                    [Diagnostic("TC001", f"USD can't read the file: {error_text(error)}", path=name)]
+                    [Diagnostic(USD_NOT_OPENED, f"USD can't read the file: {error_text(error)}", path=name)]
                 )
                 rename_in(error.diagnostics + options.diagnostics, path, name)
                 raise error from None
@@ -77,7 +76,9 @@ class _UsdConverter(Converter):
             with tempfile.TemporaryDirectory(prefix="targetcurves-") as folder:
                 temporary = os.path.join(folder, "out" + extension)
                 if not layer.Export(temporary):
-                    raise ConversionError([Diagnostic("TC001", f"USD could not write {target}", path=str(target))])
+                    raise ConversionError(
+                        [Diagnostic(USD_NOT_OPENED, f"USD could not write {target}", path=str(target))]
+                    )
                 data = Path(temporary).read_bytes()
         write_atomic(target, data)
 

@@ -9,6 +9,8 @@ import os
 import sys
 from typing import Any
 
+from targetcurves.core.reading import read_head
+
 #: seconds a crate file may take to read in the checking process
 CRATE_CHECK_SECONDS = 120.0
 
@@ -80,30 +82,72 @@ class _CrateChecker:
 _checker = _CrateChecker()
 
 
+# Where there is no fork (Windows): a Python per crate file, reading it the same way; whatever
+# it raises is not a crash (exit 0), so only a crash or a hang gives another status.
+_READ_ONE = r"""
+import os, sys
+try:
+    from pxr import Sdf
+    layer = Sdf.Layer.OpenAsAnonymous(sys.argv[1])
+    if layer is not None:
+        layer.ExportToString()
+except BaseException:
+    pass
+sys.stdout.flush()
+os._exit(0)
+"""
+
+
+def _crash_reason(number: int) -> str:
+    import signal
+
+    try:
+        return signal.Signals(number).name
+    except ValueError:
+        return f"signal {number}"
+
+
+def _crash_in_a_process(path: str) -> str | None:
+    """Why reading `path` crashed a Python started for it, or None (the fallback without fork)."""
+    import subprocess
+
+    try:
+        done = subprocess.run(
+            [sys.executable, "-c", _READ_ONE, os.path.abspath(path)],
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            timeout=CRATE_CHECK_SECONDS,
+        )
+    except subprocess.TimeoutExpired:
+        return _TOO_LONG
+    if done.returncode == 0:
+        return None
+    # POSIX: minus the signal; Windows: the exception code (0xC0000005, an access violation)
+    reason = _crash_reason(-done.returncode) if done.returncode < 0 else f"status {done.returncode & 0xFFFFFFFF:#x}"
+    return f"usd-core crashes ({reason}) reading this crate file: it is damaged"
+
+
+_TOO_LONG = f"usd-core did not finish reading this crate file in {CRATE_CHECK_SECONDS:g} s: it is damaged"
+
+
 def crate_crashes(path: str) -> str | None:
     """Why reading the crate file at `path` would crash this process, or None. usd-core's crate
     reader can crash (SIGSEGV) on a damaged file (about 1 in 400 byte-flipped copies of ours),
     which no Python code can catch: so a crate file is first read whole in a forked child of a
-    checking server started once per run (a fork per file, not a Python start). Text layers,
-    files that are not crates, and systems without fork are not checked."""
-    import signal
-
+    checking server started once per run (a fork per file, not a Python start), or, where
+    there is no fork (Windows), in a Python started for it. Text layers and files that are not
+    crates are not checked."""
     try:
-        with open(path, "rb") as handle:
-            if handle.read(8) != b"PXR-USDC":
-                return None
+        if read_head(path, 8) != b"PXR-USDC":
+            return None
     except OSError:
         return None
     if not hasattr(os, "fork"):
-        return None
+        return _crash_in_a_process(path)
     status = _checker.status(path)
     if status is None:
-        return f"usd-core did not finish reading this crate file in {CRATE_CHECK_SECONDS:g} s: it is damaged"
+        return _TOO_LONG
     if os.WIFSIGNALED(status):
-        number = os.WTERMSIG(status)
-        try:
-            reason = signal.Signals(number).name
-        except ValueError:
-            reason = f"signal {number}"
-        return f"usd-core crashes ({reason}) reading this crate file: it is damaged"
+        return f"usd-core crashes ({_crash_reason(os.WTERMSIG(status))}) reading this crate file: it is damaged"
     return None

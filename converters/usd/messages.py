@@ -25,6 +25,14 @@ USD_TOO_MANY_SAMPLES = "TC804"
 USD_BAD_METADATA = "TC805"
 #: a layer with animation that gives no curve at all
 USD_NO_CURVES = "TC806"
+#: a layer of the stage that the composition policy does not open (docs/usd.md#composition)
+USD_LAYER_REFUSED = "TC807"
+#: two prims of the stage claim one place (a duplicated prim, two roots with one name): read apart
+USD_DUPLICATE = "TC808"
+#: a converter option's pattern that matches no curve of the file
+USD_PATTERN_UNUSED = "TC809"
+#: a file usd-core can't open or read (its reason)
+USD_NOT_OPENED = "TC001"
 
 
 # Ts diagnostics that say nothing to our users (we author no inner loops; crate upgrades are
@@ -65,7 +73,7 @@ def error_text(error: BaseException) -> str:
 
 class Quiet:
     """Trap Tf diagnostics: drop the noise, report each warning once (TC802, through `report`),
-    turn errors into ConversionError (TC001) naming the file. With `report`, whatever USD
+    turn errors into ConversionError (USD_NOT_OPENED) naming the file. With `report`, whatever USD
     prints itself on the standard error stream (fd 2: crate and memory-mapping messages that
     bypass Tf) is captured too and reported the same way, escaped: never printed raw."""
 
@@ -120,4 +128,4 @@ class Quiet:
             for warning in dict.fromkeys(warnings + printed):
                 self.report(Diagnostic(USD_UNSUPPORTED, f"USD: {warning}", severity="warning", path=self.name))
         if errors and kind is None:
-            raise ConversionError([Diagnostic("TC001", f"USD: {errors[0]}", path=self.name)])
+            raise ConversionError([Diagnostic(USD_NOT_OPENED, f"USD: {errors[0]}", path=self.name)])

@@ -5,7 +5,6 @@ and the stored document, others' by their prim path (docs/usd.md#the-way-back).
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -24,9 +23,19 @@ from ..curvedata import (
     make_record,
     set_path,
 )
+from .composition import Policy, check_clips, open_layers
 from .fit import fit_bezier, fit_held
 from .layout import DICT_KEY, FORMAT_VERSION, Keys, KnotRow, Report
-from .messages import USD_BAD_METADATA, USD_NO_CURVES, USD_UNSUPPORTED, Quiet, clean_text, error_text
+from .messages import (
+    USD_BAD_METADATA,
+    USD_DUPLICATE,
+    USD_NO_CURVES,
+    USD_NOT_OPENED,
+    USD_UNSUPPORTED,
+    Quiet,
+    clean_text,
+    error_text,
+)
 from .options import ANIMATION_MODES, DEFAULT_FPS, MAX_RATE, frame_rate
 from .spline import (
     BEHAVIOUR_OF_LOOP,
@@ -52,6 +61,8 @@ class _Component:
     spline: Any = None
     #: (time codes, one row of numbers per time) of a time-sampled attribute
     samples: tuple[list[float], list[list[float]]] | None = None
+    #: whether USD holds its samples (ints and bools: USD interpolates only floating types)
+    held: bool = False
 
 
 @dataclass
@@ -61,20 +72,23 @@ class _DocumentRoot:
     curves: dict[str, dict[int, _Component]] = field(default_factory=dict)
 
 
-def open_stage(path: str, name: str, report: Callable[[Diagnostic], None] | None = None) -> Any:
+def open_stage(
+    path: str, name: str, report: Callable[[Diagnostic], None] | None = None, policy: Policy | None = None
+) -> Any:
+    """The stage of the layer at `path`, every layer of it checked first by the composition
+    policy (composition.py; by default: the layer's own folder)."""
     from pxr import Tf, Usd
 
-    if not os.path.isfile(path):
-        raise ConversionError([Diagnostic("TC001", "cannot read the file: no such file", path=name)])
+    layers = open_layers(path, name, policy or Policy(path), report)
     try:
         with Quiet(name, report):
-            stage = Usd.Stage.Open(path, Usd.Stage.LoadAll)
+            stage = Usd.Stage.Open(layers[0], Usd.Stage.LoadAll)
     except Tf.ErrorException as error:
         raise ConversionError(
-            [Diagnostic("TC001", f"not a USD file USD can open: {error_text(error)}", path=name)]
+            [Diagnostic(USD_NOT_OPENED, f"not a USD file USD can open: {error_text(error)}", path=name)]
         ) from None
     if stage is None:
-        raise ConversionError([Diagnostic("TC001", "not a USD file USD can open", path=name)])
+        raise ConversionError([Diagnostic(USD_NOT_OPENED, "not a USD file USD can open", path=name)])
     return stage
 
 
@@ -163,35 +177,49 @@ def _stage_rate(stage: Any, roots: dict[str, _DocumentRoot], options: Options, r
     return DEFAULT_FPS
 
 
-def _sample_rows(attribute: Any, report: Report) -> tuple[list[float], list[list[float]]] | None:
-    """The time samples of an attribute as (time codes, rows of numbers); None (reported) for
-    values that are not numbers or vectors of numbers of one length, or not finite."""
+def _is_number(value: Any) -> bool:
+    return type(value) in (float, int, bool)
+
+
+def _sample_rows(attribute: Any, report: Report) -> tuple[list[float], list[list[float]], bool] | None:
+    """The time samples of an attribute as (time codes, rows of numbers, whether USD holds
+    them); None (reported) for values that are not numbers or vectors of numbers of one
+    length (a string `"12"` is not the vector (1, 2)), or not finite. USD interpolates only
+    floating-point values: samples of ints and bools are held (docs/usd.md#the-way-back)."""
     where = str(attribute.GetPath())
     codes = [float(t) for t in attribute.GetTimeSamples()]
     get = attribute.Get
     values = [get(code) for code in codes]
     kind = f"time samples of type {attribute.GetTypeName()}"
-    if all(type(v) in (float, int, bool) for v in values):
-        rows = [[float(v)] for v in values]
+    if all(map(_is_number, values)):
+        numbers = [[v] for v in values]
     else:
-        try:
-            rows = [[float(c) for c in v] for v in values]
-        except (TypeError, ValueError):
-            report(where, f"{kind} are not numbers or vectors of numbers; not converted")
-            return None
-        width = len(rows[0]) if rows else 0
-        if not 0 < width <= MAX_DIMENSION or any(len(row) != width for row in rows):
+        numbers = []
+        for value in values:
+            try:  # a Gf vector or a Vt array (sequences by __getitem__); never a string's characters
+                row = None if isinstance(value, (str, bytes)) else list(value)
+            except TypeError:
+                row = None
+            if row is None or not all(map(_is_number, row)):
+                report(where, f"{kind} are not numbers or vectors of numbers; not converted")
+                return None
+            numbers.append(row)
+        width = len(numbers[0]) if numbers else 0
+        if not 0 < width <= MAX_DIMENSION or any(len(row) != width for row in numbers):
             report(where, f"{kind} vary in length or are empty or too long; not converted")
             return None
+    held = bool(numbers) and not any(type(c) is float for row in numbers for c in row)
+    rows = [[float(c) for c in row] for row in numbers]
     finite = [all(map(math.isfinite, row)) for row in rows]
     if not all(finite):
         report(where, f"the sample at time {codes[finite.index(False)]!r} is not finite; not converted")
         return None
-    return codes, rows
+    return codes, rows, held
 
 
-def read_stage(stage: Any, options: Options) -> Table:
-    """The document of a stage's animated attributes (see the module docstring)."""
+def read_stage(stage: Any, options: Options, policy: Policy | None = None) -> Table:
+    """The document of a stage's animated attributes (see the module docstring). With a
+    composition `policy`, the value clips of every prim are checked before its values are read."""
     from pxr import Usd
 
     name = options.source_name
@@ -205,8 +233,13 @@ def read_stage(stage: Any, options: Options) -> Table:
     def report_bad(attribute_path: str, message: str) -> None:
         options.report(Diagnostic(USD_BAD_METADATA, f"{attribute_path}: {message}", severity="warning", path=name))
 
+    def report_twice(where: str, message: str) -> None:
+        options.report(Diagnostic(USD_DUPLICATE, f"{where}: {message}", severity="warning", path=name))
+
     held = stage.GetInterpolationType() == Usd.InterpolationTypeHeld
     for prim in stage.Traverse(Usd.TraverseInstanceProxies(Usd.PrimAllPrimsPredicate)):
+        if policy is not None and prim.HasMetadata("clips"):
+            check_clips(prim, name or "<input>", policy)
         raw = prim.GetCustomDataByKey(DICT_KEY)
         if isinstance(raw, dict) and "version" in raw:
             prim_info = checked_info(raw, _ROOT_KEYS, str(prim.GetPath()), report_bad)
@@ -225,15 +258,28 @@ def read_stage(stage: Any, options: Options) -> Table:
             if has_spline:
                 component = _Component(where, info or {}, spline=attribute.GetSpline())
             else:
-                samples = _sample_rows(attribute, report)
-                if samples is None:
+                sampled = _sample_rows(attribute, report)
+                if sampled is None:
                     continue
-                component = _Component(where, info or {}, samples=samples)
+                codes, rows, held_type = sampled
+                component = _Component(where, info or {}, samples=(codes, rows), held=held_type)
             root = _owning_root(roots, prim.GetPath())
             if not info or "path" not in info or root is None:
                 foreign.append((root, component))
                 continue
-            root.curves.setdefault(info["path"], {})[int(info.get("component", 0))] = component
+            slot = root.curves.setdefault(info["path"], {})
+            number = int(info.get("component", 0))
+            first = slot.get(number)
+            if first is not None:
+                # a prim duplicated in a USD program: both keep their curve, the copy by its place
+                report_twice(
+                    where,
+                    f"carries the curve path `{clean_text(info['path'], 200)}` (component {number}) of "
+                    f"{first.attribute_path} too; read as a curve of its own, named by its prim and attribute",
+                )
+                foreign.append((root, _Component(where, {}, component.spline, component.samples, component.held)))
+                continue
+            slot[number] = component
     rate = _stage_rate(stage, roots, options, report)
     reading = _Reading(rate, "step" if held else "linear", options.get("fit_tolerance"), report)
     documents = {}
@@ -245,8 +291,8 @@ def read_stage(stage: Any, options: Options) -> Table:
         table = documents[only]
     else:
         table = Table()
-        for path, document in documents.items():
-            table._set(path.rsplit("/", 1)[-1], document)
+        for key, path in document_keys(list(documents), report_twice).items():
+            table._set(key, documents[path])
     for root, component in foreign:
         # an attribute added under a converted file's root goes into that file's document
         keys = _foreign_keys(
@@ -293,12 +339,13 @@ class _Reading:
             return None
         rows = [[v for s in samples for v in s[1][i]] for i in range(len(codes))]
         xs = [seconds(code, self.rate) for code in codes]
-        if len(set(xs)) != len(xs):
-            self.report(where, "samples closer than the time resolution; not converted")
+        if _collapsed(xs, codes, self.rate, where, "samples", self.report):
             return None
         dim = len(rows[0])
         scalar = bool(info.get("scalar", dim == 1)) and dim == 1
         method, tin, tout = self.interpolation, None, None
+        if any(c.held for c in components):
+            method = "step"  # USD holds ints and bools, whatever the stage's interpolation
         if self.fit is not None and len(xs) > 2:
             if method == "step":
                 kept = fit_held(rows, self.fit)
@@ -312,6 +359,56 @@ class _Reading:
             )
             xs, rows = [xs[i] for i in kept], [rows[i] for i in kept]
         return make_record(keys, xs, rows, scalar, [method] * len(xs), tin, tout, "constant", "constant")
+
+
+def _collapsed(xs: list[float], codes: list[float], rate: float, where: str, what: str, report: Report) -> bool:
+    """Whether two time codes became one input in seconds (0 and 5e-324 at 24 per second):
+    reported, naming both, as a Targetware curve's inputs must increase."""
+    for i in range(1, len(xs)):
+        if xs[i] <= xs[i - 1]:
+            report(
+                where,
+                f"the {what} at time codes {codes[i - 1]!r} and {codes[i]!r} are the same input "
+                f"({xs[i]!r} s at {rate:g} per second): closer than a Targetware input can tell apart; not converted",
+            )
+            return True
+    return False
+
+
+def document_keys(paths: list[str], report: Report) -> dict[str, str]:
+    """The key of each converted file's document (by its root prim path) in the table of a stage
+    that holds several: the root prim's name, or where two share it (/Shot/A/Plane and
+    /Shot/B/Plane), the names from where their paths differ on, joined by `_` (`A_Plane`,
+    `B_Plane`), reported; any key still taken gets `_2`, `_3`, ..."""
+    parts = {path: [p for p in path.split("/") if p] for path in paths}
+    length = dict.fromkeys(paths, 1)
+    while True:
+        by_key: dict[tuple[str, ...], list[str]] = {}
+        for path in paths:
+            by_key.setdefault(tuple(parts[path][-length[path] :]), []).append(path)
+        clashes = [group for group in by_key.values() if len(group) > 1]
+        grown = False
+        for group in clashes:
+            for path in group:
+                if length[path] < len(parts[path]):
+                    length[path] += 1
+                    grown = True
+        if not grown:
+            break
+    keys: dict[str, str] = {}
+    for path in paths:
+        wanted = key = "_".join(parts[path][-length[path] :])
+        suffix = 2
+        while key in keys:
+            key, suffix = f"{wanted}_{suffix}", suffix + 1
+        keys[key] = path
+        if length[path] > 1 or key != wanted:
+            report(
+                path,
+                f"another converted file's root prim has the name `{parts[path][-1]}` too; "
+                f"this one is read as the document `{key}`",
+            )
+    return keys
 
 
 def _owning_root(roots: dict[str, _DocumentRoot], prim_path: Any) -> _DocumentRoot | None:
@@ -508,6 +605,8 @@ def _record_from_splines(
     pre = _behaviour("pre", pre0, rows0, info.get("pre"), where, report)
     post = _behaviour("post", post0, rows0, info.get("post"), where, report)
     xs = [seconds(time, scale) for time in times]
+    if _collapsed(xs, times, scale, where, "knots", report):
+        return None
     output, tin, tout = [], [], []
     curved = "bezier" in methods[:-1]
     for i, x in enumerate(xs):

@@ -23,7 +23,7 @@ from ..curvedata import (
     keys_of,
 )
 from .layout import DICT_KEY, FORMAT_VERSION, NAMESPACE, VARIANT_SET
-from .messages import USD_TOO_MANY_SAMPLES, USD_UNREPRESENTABLE
+from .messages import USD_PATTERN_UNUSED, USD_TOO_MANY_SAMPLES, USD_UNREPRESENTABLE
 from .names import SiblingNames, component_names, element_names, identifier, name_parts
 from .options import DEFAULT_FPS, MAX_RATE, MAX_SAMPLES, animation_mode, frame_rate
 from .spline import SplineMaker, extrapolations, knot_rows, points_of
@@ -118,7 +118,18 @@ def _build_layer(table: Table, options: Options, extension: str) -> Any:
         )
     source = options.source_name
     records = curve_records(table)
-    placed = _place(records, table, list(options.get("untimed") or []))
+    patterns = list(options.get("untimed") or [])
+    placed = _place(records, table, patterns)
+    for pattern in patterns:
+        if not any(_is_untimed(record.path, [pattern]) for record in records):
+            options.report(
+                Diagnostic(
+                    USD_PATTERN_UNUSED,
+                    f"--untimed {pattern!r} matches no curve of this file (a typo?); every curve is converted as timed",
+                    severity="warning",
+                    path=options.source_name,
+                )
+            )
     layer = Sdf.Layer.CreateAnonymous(extension)
     root_name = _root_name(options)
     root = Sdf.PrimSpec(layer, root_name, Sdf.SpecifierDef, "Scope")
