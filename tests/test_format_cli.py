@@ -123,7 +123,7 @@ def test_standard_input_check_and_errors(project, monkeypatch, capsys):
 
 def test_configuration_in_pyproject_and_targetcurves_toml(project, capsys):
     text = "t = { a = { 1, 2, 3, 4, 5, 6, 7, 8 } }\n"
-    (project / "pyproject.toml").write_text("[tool.targetcurves.rewrite.format]\nindent = 2\nline-length = 20\n")
+    (project / "pyproject.toml").write_text("[tool.targetcurves.format]\nindent = 2\nline-length = 20\n")
     (project / "a.graphics").write_text(text)
     sub = project / "sub"
     sub.mkdir()
@@ -146,7 +146,7 @@ def test_configuration_in_pyproject_and_targetcurves_toml(project, capsys):
     ],
 )
 def test_bad_configuration_is_a_usage_error(project, capsys, section, words):
-    (project / "pyproject.toml").write_text(f"[tool.targetcurves.rewrite.format]\n{section}\n")
+    (project / "pyproject.toml").write_text(f"[tool.targetcurves.format]\n{section}\n")
     (project / "a.graphics").write_text(UGLY)
     assert main(["format", "a.graphics"]) == 2
     error = capsys.readouterr().err
@@ -259,7 +259,7 @@ def test_a_fifo_among_the_files_is_an_error_not_a_hang(project, capsys):
     (project / "a.graphics").write_text(UGLY)
     assert main(["format", "pipe.graphics", "a.graphics"]) == 2
     assert (project / "a.graphics").read_text() == PRETTY
-    assert "pipe.graphics: cannot read: not a regular file" in capsys.readouterr().err
+    assert "pipe.graphics:1:1: TC902 cannot read the file: not a regular file" in capsys.readouterr().err
 
 
 def test_a_write_protected_file_is_reported_and_left(project, capsys):

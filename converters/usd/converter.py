@@ -9,6 +9,7 @@ from pathlib import Path
 from targetcurves.converter import ConversionError, Converter, Options
 from targetcurves.core.diagnostics import Diagnostic
 from targetcurves.core.fileio import write_atomic
+from targetcurves.core.reading import read_bytes
 from targetcurves.data.model import Table
 
 from .composition import Policy
@@ -79,7 +80,7 @@ class _UsdConverter(Converter):
                     raise ConversionError(
                         [Diagnostic(USD_NOT_OPENED, f"USD could not write {target}", path=str(target))]
                     )
-                data = Path(temporary).read_bytes()
+                data = read_bytes(temporary)
         write_atomic(target, data)
 
 
