@@ -17,6 +17,26 @@ from pathlib import Path
 from ..rewrite.format import DEFAULT_OPTIONS, FormatOptions
 
 SETTINGS = ("indent", "line-length")
+#: each setting's JSON Schema, with what it means (`targetcurves config-schema`): what
+#: `format_options` below accepts
+SCHEMAS: dict[str, dict] = {
+    "indent": {
+        "description": 'The indentation: "tab", or a number of spaces from 1 to 16.',
+        "anyOf": [
+            {"enum": ["tab", "\t"]},
+            {"type": "integer", "minimum": 1, "maximum": 16},
+            {"type": "string", "pattern": "^ {1,16}$"},
+        ],
+        "default": "tab",
+    },
+    "line-length": {
+        "description": "The longest line the formatter writes on one line, from 1 to 1000.",
+        "type": "integer",
+        "minimum": 1,
+        "maximum": 1000,
+        "default": DEFAULT_OPTIONS.line_length,
+    },
+}
 
 
 class FormatConfigError(ValueError):

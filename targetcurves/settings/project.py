@@ -75,6 +75,39 @@ _SECTIONS = ("format",)
 #: what the curves mean, `[tool.targetcurves.curves."pattern"]` (targetcurves/settings/curves.py)
 _DECLARATIONS = ("curves",)
 SETTINGS = _LISTS + _TABLES + _BOOLS + _STRINGS + _SECTIONS + _DECLARATIONS
+#: what each setting means: the JSON Schema's descriptions (`targetcurves config-schema`,
+#: lint/schema.py) and docs/lint.md#configuration's table say the same
+DESCRIPTIONS = {
+    "select": "The rules to enable (codes, kebab-case names, prefixes such as TC1, or ALL); replaces the default, ALL.",
+    "extend-select": "More rules to enable, on top of `select`.",
+    "ignore": "Rules to disable.",
+    "include": "The globs of the files a folder search finds.",
+    "extend-include": "Globs added to `include`.",
+    "exclude": "Globs of files and folders not to search; replaces the default (tool folders such as .git, .venv, build).",
+    "extend-exclude": "Globs added to `exclude`.",
+    "include-roots": 'Folders where `include "..."` looks after the including file\'s folder.',
+    "per-file-ignores": "Rules to disable in the files matching each glob (`!glob`: the files that do not match).",
+    "extend-per-file-ignores": "Added to `per-file-ignores`.",
+    "severity": 'The severity of rules, "error" or "warning", by selector (the more specific selector wins).',
+    "allow-outside-roots": "Allow includes outside the project root and the include roots.",
+    "respect-gitignore": "Skip what .gitignore ignores when searching folders.",
+    "force-exclude": "Apply `exclude` to files named on the command line too.",
+    "output-format": "The default of --output-format.",
+    "cache-dir": "Where the lint cache lives (default: .targetcurves_cache at the project root).",
+    "docs-url": "The base URL of the rule pages (`{code}` in it is replaced by the code).",
+    "extend": "A configuration file whose settings come first, this file's over them.",
+    "format": "The formatter's settings (targetcurves format).",
+    "curves": "What the curves mean, by a pattern over dotted curve paths: lint checks them, convert and the editor use them (docs/schema.md).",
+}
+DEFAULTS = {
+    "select": ["ALL"],
+    "include": list(DEFAULT_INCLUDE),
+    "exclude": list(DEFAULT_EXCLUDE),
+    "allow-outside-roots": False,
+    "respect-gitignore": True,
+    "force-exclude": False,
+    "output-format": "full",
+}
 
 
 class ConfigError(Exception):
