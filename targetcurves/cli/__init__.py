@@ -24,6 +24,7 @@ COMMANDS = {
     "curves": ("targetcurves.cli.curves", "list the curves of a file"),
     "plot": ("targetcurves.cli.plot", "draw curves with their knots, handles and behaviours"),
     "rule": ("targetcurves.cli.rule", "show the documentation of a lint rule"),
+    "merge-reports": ("targetcurves.cli.merge_reports", "merge the JSON or SARIF reports of a sharded lint run"),
     "completion": ("targetcurves.cli.completion", "print a shell completion script (bash, zsh, fish)"),
     "server": ("targetcurves.cli.server", "run the language server for editors (LSP, needs the lsp extra)"),
     "blender-addon": ("targetcurves.cli.blender_addon", "write the Blender add-on as an installable zip"),

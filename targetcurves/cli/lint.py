@@ -130,6 +130,32 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help="skip files that .gitignore ignores when searching folders (default: yes)",
     )
 
+    baseline = parser.add_argument_group("suppressions file (docs/lint.md#suppressions-file)")
+    baseline.add_argument(
+        "--suppress-all",
+        action="store_true",
+        help="record every finding in targetcurves-suppressions.json (no file is changed)",
+    )
+    baseline.add_argument(
+        "--suppress-rule", action="append", type=_codes, metavar="CODES", help="record the findings of these codes"
+    )
+    baseline.add_argument(
+        "--prune-suppressions", action="store_true", help="drop the recorded findings that no longer occur"
+    )
+    baseline.add_argument(
+        "--suppressions-location",
+        metavar="PATH",
+        help="the suppressions file (default: targetcurves-suppressions.json at the project root)",
+    )
+
+    selecting = parser.add_argument_group("which files (docs/lint.md#linting-what-changed)")
+    selecting.add_argument(
+        "--changed-since",
+        metavar="REV",
+        help="lint only the files changed since the git revision REV, and the files that include them",
+    )
+    selecting.add_argument("--shard", metavar="K/N", help="lint only the K-th of N shards of the files (from 1)")
+
     run = parser.add_argument_group("running")
     run.add_argument(
         "-j",
@@ -199,6 +225,25 @@ def _split_config(values: list[str] | None) -> tuple[str | None, dict]:
     return path, settings
 
 
+def _suppress_mode(args) -> str | None:
+    chosen = [
+        name
+        for name, given in (
+            ("--suppress-all", args.suppress_all),
+            ("--suppress-rule", args.suppress_rule),
+            ("--prune-suppressions", args.prune_suppressions),
+        )
+        if given
+    ]
+    if len(chosen) > 1:
+        raise UsageError(f"{chosen[0]} and {chosen[1]} cannot be given together")
+    if not chosen:
+        return None
+    if args.fix or args.diff or args.add_noqa or args.watch or args.show_files or _reads_stdin(args):
+        raise UsageError(f"{chosen[0]} records findings of files: not with --fix, --diff, --add-noqa, --watch, --show-files or standard input")
+    return {"--suppress-all": "all", "--suppress-rule": "rule", "--prune-suppressions": "prune"}[chosen[0]]
+
+
 def run(args) -> int:
     if args.jobs is not None and args.jobs < 1:
         raise UsageError("--jobs must be 1 or more")
@@ -244,6 +289,11 @@ def _run_once(args) -> int:
         overrides=args.overrides,
         force_exclude=args.force_exclude,
         respect_gitignore=args.respect_gitignore,
+        suppressions_location=args.suppressions_location,
+        suppress=_suppress_mode(args),
+        suppress_codes=frozenset(_flatten(args.suppress_rule) or ()),
+        changed_since=args.changed_since,
+        shard=_shard(args.shard),
     )
     fmt = args.output_format  # the configuration's output-format is known after the run: see _needs_fixes
     options.fixes = _needs_fixes(args, fmt)
@@ -314,6 +364,7 @@ def _run_once(args) -> int:
 
     for message in report.messages:
         print(f"targetcurves: warning: {message}", file=sys.stderr)
+    _tell_suppressions(report, args, fmt in ("full", "concise"))
     for problem in report.internal_errors:
         print(f"targetcurves: internal error {problem}\n  (please report it)", file=sys.stderr)
     if args.plot:
@@ -335,6 +386,49 @@ def _run_once(args) -> int:
     if args.exit_non_zero_on_fix and report.fixed:
         return EXIT_FINDINGS
     return EXIT_OK
+
+
+def _shard(text: str | None) -> tuple[int, int] | None:
+    if text is None:
+        return None
+    from ..lint.selection import parse_shard
+
+    try:
+        return parse_shard(text)
+    except ValueError as error:
+        raise UsageError(str(error)) from None
+
+
+def _shown_path(path) -> str:
+    """A path as a person reads it: relative to the current folder when it is inside it."""
+    relative = os.path.relpath(os.path.abspath(path))
+    return str(path) if relative.startswith("..") else relative
+
+
+def _tell_suppressions(report, args, summary: bool) -> None:
+    """What the suppressions file did, on standard error; how many it suppressed, beside the
+    summary line (the text formats, not with -q)."""
+    outcome = report.suppressions
+    if outcome is None or args.silent:
+        return
+    where = _shown_path(report.suppressions_path)
+    if outcome.written is not None:
+        if args.prune_suppressions:
+            print(f"targetcurves: pruned {where}", file=sys.stderr)
+        else:
+            n = outcome.recorded_now
+            print(f"targetcurves: recorded {n} finding{'s' if n != 1 else ''} in {where}", file=sys.stderr)
+        return
+    if outcome.suppressed and summary and not args.quiet:
+        n = outcome.suppressed
+        print(f"{n} finding{'s' if n != 1 else ''} suppressed by {where}.", file=sys.stderr)
+    if outcome.unused:
+        n = outcome.unused
+        print(
+            f"targetcurves: warning: {n} suppression{'s' if n != 1 else ''} in {where} no longer "
+            f"occur{'s' if n == 1 else ''}; drop {'them' if n != 1 else 'it'} with `targetcurves lint --prune-suppressions`",
+            file=sys.stderr,
+        )
 
 
 def _add_noqa(report, args) -> int:

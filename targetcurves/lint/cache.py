@@ -192,6 +192,9 @@ class LintCache:
             if not all(self._still_leads(place, real) for place, real in places.items()):
                 return None
             findings = [Finding.from_record(_named(record, path)) for record in entry["findings"]]
+            # keyed relative to the suppressions file, whose digest is in the settings' key
+            tally = [[str(f), str(code), str(curve), int(n)] for f, code, curve, n in entry["tally"]]
+            suppressed = int(entry["suppressed"])
         except Exception:  # an entry is data from disk: whatever is wrong with it, it is a miss
             return None
         if absolute in self.restamped or any(d in self.restamped for d in dependencies):
@@ -212,6 +215,8 @@ class LintCache:
             cacheable=True,
             from_cache=True,
             stamp=entry["stamp"],
+            suppression_tally=tally,
+            suppressed=suppressed,
         )
 
     def store(self, result: FileResult, settings_fingerprint: str) -> None:
@@ -226,6 +231,8 @@ class LintCache:
             "probes": result.probes,
             "places": result.places,
             "findings": [_unnamed(f.to_record(), top) for f in result.findings],
+            "tally": result.suppression_tally,
+            "suppressed": result.suppressed,
         }
 
     def save(self) -> None:

@@ -11,6 +11,7 @@ import hashlib
 import os
 import time
 import traceback
+from functools import partial
 from collections.abc import Callable
 
 from ..core.diagnostics import Diagnostic
@@ -22,6 +23,7 @@ from .config import Settings
 from .findings import Finding
 from .noqa import Suppressions
 from .results import Checked, FileResult
+from .suppressions_file import Recorded
 
 
 def content_hash(data: bytes) -> str:
@@ -45,18 +47,27 @@ def _rule_check() -> tuple[Callable[..., list[Diagnostic]], frozenset[str]]:
 
 
 def check_text(
-    data: bytes | str, path: str, settings: Settings, protected: frozenset = frozenset(), *, fixes: bool = True
+    data: bytes | str,
+    path: str,
+    settings: Settings,
+    protected: frozenset = frozenset(),
+    *,
+    fixes: bool = True,
+    recorded: Recorded | None = None,
 ) -> Checked:
     """Lint the text of the file at `path` (its includes are read from disk); `protected`:
     noqa directives other files of the run used (Suppressions.unused). Without `fixes`, the
-    findings carry no fix: the rules do not build the fixes that cost (TC114's)."""
+    findings carry no fix: the rules do not build the fixes that cost (TC114's), and with them
+    only the findings reported build theirs. `recorded`: the suppressions file's counts; what
+    it suppresses is neither reported nor fixed (docs/lint.md#suppressions-file)."""
     loader = Loader(settings.include_roots, None, settings.allow_outside_roots)
     loaded = loader.loads(data, path)
     diagnostics = list(loaded.errors) + list(loaded.notes)
     check, known = _rule_check()
     # only the rules that can report here (per-file-ignores only take codes away)
     codes = sorted(known & settings.enabled)
-    diagnostics += check(loaded, codes) if fixes else check(loaded, codes, lazy_fixes=True)
+    # fixes that cost are built below, for the findings that are reported
+    diagnostics += check(loaded, codes, lazy_fixes=True)
     diagnostics = _unique(diagnostics)
     suppressions = Suppressions(loaded.documents)
     kept = []
@@ -66,6 +77,15 @@ def check_text(
         if suppressions.suppresses(diagnostic):
             continue
         kept.append(diagnostic)
+    tally: dict = {}
+    suppressed = 0
+    if recorded is not None:
+        before = len(kept)
+        kept, tally = recorded.apply(kept)
+        suppressed = before - len(kept)
+    if fixes:
+        for diagnostic in kept:
+            diagnostic.resolve_fix()
     top = next(iter(loaded.documents), None)
     if top is not None:
         enabled = settings.enabled_for(path)
@@ -81,7 +101,10 @@ def check_text(
         finding.notes = notes.setdefault(finding.notes, finding.notes)
         findings.append(finding)
     findings.sort(key=Finding.sort_key)
-    return Checked(loaded, kept, findings, suppressions.used_elsewhere(top) if top is not None else [])
+    checked = Checked(loaded, kept, findings, suppressions.used_elsewhere(top) if top is not None else [])
+    checked.suppression_tally = [[*key, count] for key, count in tally.items()]
+    checked.suppressed = suppressed
+    return checked
 
 
 def _unique(diagnostics: list[Diagnostic]) -> list[Diagnostic]:
@@ -114,9 +137,11 @@ def lint_file(
     protected: frozenset = frozenset(),
     deferred: frozenset = frozenset(),
     fixes: bool = True,
+    recorded: Recorded | None = None,
 ) -> FileResult:
     """Lint (and with `fix` or `diff`, fix) one file. Never raises for bad input. `fixes`:
-    whether the findings carry their fixes (always with `fix` or `diff`)."""
+    whether the findings carry their fixes (always with `fix` or `diff`); `recorded`: the
+    suppressions file's counts."""
     result = FileResult(path)
     try:
         data, result.stamp = read_stamped(path)
@@ -136,6 +161,7 @@ def lint_file(
         protected=protected,
         deferred=deferred,
         fixes=fixes or fix or diff,
+        recorded=recorded,
     )
     if checked is None:
         return result
@@ -155,13 +181,30 @@ def lint_file(
 
 
 def lint_text(
-    data: bytes, path: str, settings: Settings, *, fix: bool = False, unsafe: bool = False, diff: bool = False
+    data: bytes,
+    path: str,
+    settings: Settings,
+    *,
+    fix: bool = False,
+    unsafe: bool = False,
+    diff: bool = False,
+    recorded: Recorded | None = None,
 ) -> FileResult:
     """Lint text given rather than read (standard input) as if it were the file at `path`: its
     includes are read from beside `path`, its findings name `path`. Nothing is written: with
     `fix` the fixed text is `result.text`, with `diff` the diff is `result.diff`. Never cached."""
     result = FileResult(path)
-    _check(data, path, settings, result, fix=fix, unsafe=unsafe, diff=diff, output="diff" if diff else "text")
+    _check(
+        data,
+        path,
+        settings,
+        result,
+        fix=fix,
+        unsafe=unsafe,
+        diff=diff,
+        output="diff" if diff else "text",
+        recorded=recorded,
+    )
     try:
         text, has_bom = decode(result.text.encode("utf-8") if result.text is not None else data)
         result.source = SourceFile(text, path, has_bom=has_bom)
@@ -183,10 +226,11 @@ def _check(
     protected: frozenset = frozenset(),
     deferred: frozenset = frozenset(),
     fixes: bool = True,
+    recorded: Recorded | None = None,
 ) -> Checked | None:
     """Check (and fix) `data` into `result`; None after an internal error (recorded there)."""
     try:
-        checked = check_text(data, path, settings, protected, fixes=fixes)
+        checked = check_text(data, path, settings, protected, fixes=fixes, recorded=recorded)
         if fix or diff:
             from .fixes import fix_file
 
@@ -198,7 +242,7 @@ def _check(
                 result,
                 unsafe=unsafe,
                 output=output,
-                check_any=check_text,
+                check_any=partial(check_text, recorded=recorded),
                 protected=protected,
                 deferred=deferred,
             )
@@ -207,6 +251,8 @@ def _check(
         result.internal_error = f"while linting {path}: {detail}"
         return None
     result.findings = checked.findings
+    result.suppression_tally = checked.suppression_tally
+    result.suppressed = checked.suppressed
     return checked
 
 

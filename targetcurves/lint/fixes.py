@@ -162,7 +162,14 @@ def _not_written(checked: Checked, path: str, error: OSError) -> Checked:
 
     what = str(error) if isinstance(error, ChangedError) else f"cannot write the file: {error.strerror or error}"
     finding = Finding.for_path(registry.IO_ERROR, "io-error", path, f"{what}; no fix was applied")
-    return Checked(checked.loaded, checked.diagnostics, sorted([*checked.findings, finding], key=Finding.sort_key))
+    return Checked(
+        checked.loaded,
+        checked.diagnostics,
+        sorted([*checked.findings, finding], key=Finding.sort_key),
+        checked.noqa_used_elsewhere,
+        checked.suppression_tally,
+        checked.suppressed,
+    )
 
 
 def _blocked_regions(checked: Checked, top: str) -> list[tuple[int, int, str]] | None:

@@ -15,6 +15,7 @@ from typing import Any
 from .engine import lint_file
 from .findings import Finding
 from .results import FileResult
+from .suppressions_file import Recorded
 
 _state: dict = {}
 
@@ -86,9 +87,10 @@ def lint_files(
     deferred: frozenset = frozenset(),
     fixes: bool = True,
     progress=None,
+    recorded: Recorded | None = None,
 ) -> list[FileResult]:
-    """Lint (path, settings) tasks; results in the same order. `protected`, `deferred`, `fixes`:
-    see lint_file. `progress(done, total, path)` is called after each."""
+    """Lint (path, settings) tasks; results in the same order. `protected`, `deferred`, `fixes`,
+    `recorded`: see lint_file. `progress(done, total, path)` is called after each."""
     flags: dict[str, Any] = {
         "fix": fix,
         "unsafe": unsafe,
@@ -96,6 +98,7 @@ def lint_files(
         "protected": protected,
         "deferred": deferred,
         "fixes": fixes,
+        "recorded": recorded,
     }
     workers = min(jobs, len(tasks))
     total = len(tasks)

@@ -42,6 +42,10 @@ class FileResult:
     #: (real path, offset, code) of noqa directives in included files that silenced findings
     #: here (Suppressions.used_elsewhere): TC901 of those files counts them as used
     noqa_used_elsewhere: list = field(default_factory=list)
+    #: with a suppressions file: [file, code, curve, count] of every finding it could count
+    #: (suppressed or not), and how many it suppressed (lint/suppressions_file.py)
+    suppression_tally: list = field(default_factory=list)
+    suppressed: int = 0
 
     @property
     def unreadable(self) -> bool:
@@ -56,3 +60,6 @@ class Checked:
     diagnostics: list[Diagnostic]
     findings: list[Finding]
     noqa_used_elsewhere: list = field(default_factory=list)
+    #: see FileResult
+    suppression_tally: list = field(default_factory=list)
+    suppressed: int = 0

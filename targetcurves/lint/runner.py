@@ -16,10 +16,12 @@ from pathlib import Path
 from ..data.loader import find_project_root
 from ..settings.files import discover
 from . import registry
-from .config import ConfigResolver
+from . import selection, suppressions_file
+from .config import ConfigError, ConfigResolver
 from .findings import Finding
 from .parallel import default_jobs, lint_files
 from .results import FileResult
+from .suppressions_file import Outcome, Recorded
 
 
 @dataclass
@@ -42,6 +44,16 @@ class LintOptions:
     fixes: bool = True
     #: called as progress(done, total, path) after each file linted (a progress display)
     progress: Callable[[int, int, str], None] | None = None
+    #: the suppressions file (docs/lint.md#suppressions-file): where it is (None: beside the
+    #: configuration at the project root), and what to do with it: None (apply it), "all"
+    #: (--suppress-all), "rule" (--suppress-rule, `suppress_codes`), "prune"
+    suppressions_location: str | None = None
+    suppress: str | None = None
+    suppress_codes: frozenset[str] = frozenset()
+    #: lint only the files changed since this git revision, and those that include them
+    changed_since: str | None = None
+    #: lint only this shard (K, N) of the files: the K-th of N, from 1
+    shard: tuple[int, int] | None = None
 
 
 @dataclass
@@ -50,6 +62,9 @@ class LintReport:
     results: list[FileResult]
     resolver: ConfigResolver
     messages: list[str] = field(default_factory=list)
+    #: what the run did with the suppressions file (None: there is none)
+    suppressions: Outcome | None = None
+    suppressions_path: Path | None = None
 
     @property
     def files(self) -> list[str]:
@@ -84,11 +99,33 @@ def cache_folder(options: LintOptions, resolver: ConfigResolver) -> Path:
     chosen = options.cache_dir or os.environ.get("TARGETCURVES_CACHE_DIR") or resolver.root.cache_dir
     if chosen:
         return Path(chosen)
-    config = resolver.root.config
-    root = Path(config).resolve().parent if config else find_project_root(resolver.cwd)
     from .cache import CACHE_DIR_NAME
 
-    return root / CACHE_DIR_NAME
+    return project_folder(resolver) / CACHE_DIR_NAME
+
+
+def project_folder(resolver: ConfigResolver) -> Path:
+    """The project's root: the folder of the configuration that applies here, or the folder
+    `find_project_root` finds (where the cache and the suppressions file live)."""
+    config = resolver.root.config
+    return Path(config).resolve().parent if config else find_project_root(resolver.cwd)
+
+
+def suppressions_path(options: LintOptions, resolver: ConfigResolver) -> Path:
+    if options.suppressions_location:
+        return Path(options.suppressions_location)
+    return project_folder(resolver) / suppressions_file.FILE_NAME
+
+
+def _recorded(options: LintOptions, resolver: ConfigResolver) -> tuple[Path, Recorded | None]:
+    """The suppressions file's counts, or None when there is no file and none is to be written."""
+    path = suppressions_path(options, resolver)
+    if options.suppress is None and not os.path.lexists(path):
+        return path, None
+    try:
+        return path, suppressions_file.load(path)
+    except suppressions_file.SuppressionsError as error:
+        raise ConfigError(str(error)) from None
 
 
 def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
@@ -99,8 +136,10 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     discovered = discover(
         paths, resolver, force_exclude=options.force_exclude, respect_gitignore=options.respect_gitignore
     )
+    _select(discovered, options, resolver)
     fixing = options.fix or options.diff
     fixes = options.fixes or fixing
+    where, recorded = _recorded(options, resolver)
     cache = None
     if options.cache:
         from .cache import LintCache
@@ -110,9 +149,12 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     absolute = [os.path.abspath(path) for path, _ in discovered.files]
     misses = []
 
+    # the suppressions file changes what is reported: its counts are part of the key
+    suppressed_by = "" if recorded is None else f"/suppressions:{recorded.folder}:{recorded.digest}"
+
     def fingerprint(settings) -> str:
         # results without fixes are kept apart: they serve only runs that need no fixes
-        return settings.fingerprint if fixes else settings.fingerprint + "/without-fixes"
+        return (settings.fingerprint if fixes else settings.fingerprint + "/without-fixes") + suppressed_by
 
     for index, (path, settings) in enumerate(discovered.files):
         if cache is not None:
@@ -137,6 +179,7 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
         deferred=deferred,
         fixes=fixes,
         progress=options.progress,
+        recorded=recorded,
     )
     for index, result in zip(misses, linted, strict=True):
         results[index] = result
@@ -152,6 +195,7 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
             diff=options.diff,
             protected=protected,
             fixes=fixes,
+            recorded=recorded,
         )
         for index, result in zip(again, relinted, strict=True):
             first = done[index]
@@ -167,7 +211,46 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     findings += _merge(done, absolute, fixing, options.unsafe_fixes)
     findings.sort(key=Finding.sort_key)
     messages = [m for r in done for m in r.messages]
-    return LintReport(findings, done, resolver, messages)
+    outcome = None
+    if recorded is not None:
+        outcome, findings = _use_suppressions(recorded, where, done, findings, options)
+    return LintReport(findings, done, resolver, messages, outcome, where)
+
+
+def _select(discovered, options: LintOptions, resolver: ConfigResolver) -> None:
+    """--changed-since and --shard: keep the files this run is to lint (docs/lint.md#linting-what-changed)."""
+    if options.changed_since is not None:
+        changed = selection.changed_files(options.changed_since, str(resolver.cwd))
+        discovered.files = selection.touched_by(discovered.files, changed)
+    if options.shard is not None:
+        number, total = options.shard
+        paths = [path for path, _ in discovered.files]
+        discovered.files = selection.shard(discovered.files, paths, project_folder(resolver), number, total)
+
+
+def _use_suppressions(
+    recorded: Recorded, where: Path, results: list[FileResult], findings: list[Finding], options: LintOptions
+) -> tuple[Outcome, list[Finding]]:
+    """Record, prune or just count: what the run does with the suppressions file."""
+    tally = suppressions_file.tallies_of(results)
+    files = suppressions_file.looked_at(recorded, results)
+    outcome = Outcome(suppressed=suppressions_file.suppressed_count(recorded, tally))
+    if options.suppress in ("all", "rule"):
+        codes = None if options.suppress == "all" else options.suppress_codes
+        outcome.written = suppressions_file.record(recorded, tally, files, codes)
+        recorded_now = [f for f in findings if suppressions_file.countable(f.code) and (codes is None or f.code in codes)]
+        outcome.recorded_now = len(recorded_now) + outcome.suppressed
+        findings = [f for f in findings if not (suppressions_file.countable(f.code) and (codes is None or f.code in codes))]
+    elif options.suppress == "prune":
+        outcome.written = suppressions_file.prune(recorded, tally, files)
+    else:
+        outcome.unused = suppressions_file.unused_count(recorded, tally, files)
+    if outcome.written is not None:
+        try:
+            suppressions_file.save(where, outcome.written)
+        except OSError as error:
+            raise ConfigError(f"{where}: cannot write the suppressions file: {error.strerror or error}") from None
+    return outcome, findings
 
 
 def lint_stdin(data: bytes, filename: str | None = None, options: LintOptions | None = None) -> LintReport:
@@ -187,9 +270,13 @@ def lint_stdin(data: bytes, filename: str | None = None, options: LintOptions | 
             return LintReport([], [FileResult(display)], resolver)
     from .engine import lint_text
 
-    result = lint_text(data, display, settings, fix=options.fix, unsafe=options.unsafe_fixes, diff=options.diff)
+    _, recorded = _recorded(options, resolver) if options.suppress is None else (None, None)
+    result = lint_text(
+        data, display, settings, fix=options.fix, unsafe=options.unsafe_fixes, diff=options.diff, recorded=recorded
+    )
     findings = sorted(result.findings, key=Finding.sort_key)
-    return LintReport(findings, [result], resolver, list(result.messages))
+    outcome = None if recorded is None else Outcome(suppressed=result.suppressed)
+    return LintReport(findings, [result], resolver, list(result.messages), outcome)
 
 
 def _second_round(results: list[FileResult], absolute: list[str], fixing: bool, unsafe: bool) -> list[int]:
