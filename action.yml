@@ -29,6 +29,16 @@ inputs:
     description: Also write the findings as SARIF to this file (for github/codeql-action/upload-sarif)
     required: false
     default: ""
+  only-changed:
+    description: >-
+      On a pull request, lint only the files it changed and the files that include them
+      (`--changed-since` the merge base; check out with `fetch-depth: 0`); every file on other events
+    required: false
+    default: "true"
+  cache:
+    description: Keep the lint cache (.targetcurves_cache) between runs with actions/cache
+    required: false
+    default: "true"
 runs:
   using: composite
   steps:
@@ -38,10 +48,36 @@ runs:
     - name: Install targetcurves
       shell: bash
       run: python -m pip install "${{ github.action_path }}"
+    - name: Restore the lint cache
+      if: ${{ inputs.cache == 'true' }}
+      uses: actions/cache@v4
+      with:
+        path: .targetcurves_cache
+        key: targetcurves-lint-${{ runner.os }}-${{ github.sha }}
+        restore-keys: targetcurves-lint-${{ runner.os }}-
+    - name: Choose the files
+      id: changed
+      shell: bash
+      env:
+        BASE_REF: ${{ github.base_ref }}
+        ONLY_CHANGED: ${{ inputs.only-changed }}
+      run: |
+        # On a pull request: the files changed since the merge base with its target branch.
+        # Elsewhere (the default branch, a tag): every file.
+        selection=""
+        if [ "$ONLY_CHANGED" = "true" ] && [ -n "$BASE_REF" ]; then
+          git fetch --quiet --no-tags origin "$BASE_REF" || true
+          if base=$(git merge-base "origin/$BASE_REF" HEAD 2>/dev/null); then
+            selection="--changed-since $base"
+          else
+            echo "targetcurves: no merge base with origin/$BASE_REF (check out with fetch-depth: 0); linting every file"
+          fi
+        fi
+        echo "selection=$selection" >> "$GITHUB_OUTPUT"
     - name: Write SARIF
       if: ${{ inputs.sarif-file != '' }}
       shell: bash
-      run: targetcurves lint --output-format sarif --output-file "${{ inputs.sarif-file }}" --exit-zero ${{ inputs.args }} ${{ inputs.paths }}
+      run: targetcurves lint --output-format sarif --output-file "${{ inputs.sarif-file }}" --exit-zero ${{ steps.changed.outputs.selection }} ${{ inputs.args }} ${{ inputs.paths }}
     - name: Lint
       shell: bash
-      run: targetcurves lint --output-format github ${{ inputs.args }} ${{ inputs.paths }}
+      run: targetcurves lint --output-format github ${{ steps.changed.outputs.selection }} ${{ inputs.args }} ${{ inputs.paths }}

@@ -155,7 +155,12 @@ def test_flags_that_do_not_go_together(here, capsys):
 @settings(max_examples=30, deadline=None)
 @given(
     st.lists(st.booleans(), min_size=1, max_size=5),
-    st.lists(st.tuples(st.integers(0, 6), st.sampled_from(["\n", "-- a note\n", "good = { input = { 0 }, output = { 1 } }\n"])), max_size=6),
+    st.lists(
+        st.tuples(
+            st.integers(0, 6), st.sampled_from(["\n", "-- a note\n", "good = { input = { 0 }, output = { 1 } }\n"])
+        ),
+        max_size=6,
+    ),
 )
 def test_edits_above_and_below_keep_exactly_the_recorded_findings_suppressed(tmp_path_factory, bad, insertions):
     """Lines inserted anywhere between the entries (comments, blank lines, new good curves)

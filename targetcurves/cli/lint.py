@@ -240,7 +240,9 @@ def _suppress_mode(args) -> str | None:
     if not chosen:
         return None
     if args.fix or args.diff or args.add_noqa or args.watch or args.show_files or _reads_stdin(args):
-        raise UsageError(f"{chosen[0]} records findings of files: not with --fix, --diff, --add-noqa, --watch, --show-files or standard input")
+        raise UsageError(
+            f"{chosen[0]} records findings of files: not with --fix, --diff, --add-noqa, --watch, --show-files or standard input"
+        )
     return {"--suppress-all": "all", "--suppress-rule": "rule", "--prune-suppressions": "prune"}[chosen[0]]
 
 
@@ -513,10 +515,12 @@ def _write(report, fmt: str, stream, args, output) -> None:
 
 def _show_files(paths, options) -> int:
     from ..lint.config import ConfigResolver
+    from ..lint.runner import select
     from ..settings.files import discover
 
     resolver = ConfigResolver(config=options.config, isolated=options.isolated, overrides=options.overrides)
     found = discover(paths, resolver, force_exclude=options.force_exclude, respect_gitignore=options.respect_gitignore)
+    select(found, options, resolver)  # --changed-since, --shard
     for path, _ in sorted(found.files):
         print(path)
     for path, message in found.problems:

@@ -11,7 +11,9 @@ from . import EXIT_OK, UsageError
 
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("reports", nargs="+", metavar="REPORT", help="JSON or SARIF reports of `lint --shard`")
-    parser.add_argument("-o", "--output", metavar="FILE", help="write the merged report here (default: standard output)")
+    parser.add_argument(
+        "-o", "--output", metavar="FILE", help="write the merged report here (default: standard output)"
+    )
 
 
 def run(args) -> int:

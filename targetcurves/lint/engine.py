@@ -11,8 +11,8 @@ import hashlib
 import os
 import time
 import traceback
-from functools import partial
 from collections.abc import Callable
+from functools import partial
 
 from ..core.diagnostics import Diagnostic
 from ..core.source import DecodeError, SourceFile, decode

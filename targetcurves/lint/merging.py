@@ -26,7 +26,9 @@ def merge_reports(reports: Sequence[tuple[str, str]]) -> str:
             raise MergeError(f"{name}: not a JSON or SARIF report ({error})") from None
     kinds = {_kind(name, log) for (name, _), log in zip(reports, logs, strict=True)}
     if len(kinds) > 1:
-        raise MergeError("the reports are of different formats (" + ", ".join(sorted(kinds)) + "); merge one format at a time")
+        raise MergeError(
+            "the reports are of different formats (" + ", ".join(sorted(kinds)) + "); merge one format at a time"
+        )
     if kinds == {"sarif"}:
         return json.dumps(_merge_sarif(logs), indent=2, ensure_ascii=False) + "\n"
     merged = [entry for log in logs for entry in log]

@@ -15,8 +15,7 @@ from pathlib import Path
 
 from ..data.loader import find_project_root
 from ..settings.files import discover
-from . import registry
-from . import selection, suppressions_file
+from . import registry, selection, suppressions_file
 from .config import ConfigError, ConfigResolver
 from .findings import Finding
 from .parallel import default_jobs, lint_files
@@ -136,7 +135,7 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     discovered = discover(
         paths, resolver, force_exclude=options.force_exclude, respect_gitignore=options.respect_gitignore
     )
-    _select(discovered, options, resolver)
+    select(discovered, options, resolver)
     fixing = options.fix or options.diff
     fixes = options.fixes or fixing
     where, recorded = _recorded(options, resolver)
@@ -217,7 +216,7 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     return LintReport(findings, done, resolver, messages, outcome, where)
 
 
-def _select(discovered, options: LintOptions, resolver: ConfigResolver) -> None:
+def select(discovered, options: LintOptions, resolver: ConfigResolver) -> None:
     """--changed-since and --shard: keep the files this run is to lint (docs/lint.md#linting-what-changed)."""
     if options.changed_since is not None:
         changed = selection.changed_files(options.changed_since, str(resolver.cwd))
@@ -238,9 +237,13 @@ def _use_suppressions(
     if options.suppress in ("all", "rule"):
         codes = None if options.suppress == "all" else options.suppress_codes
         outcome.written = suppressions_file.record(recorded, tally, files, codes)
-        recorded_now = [f for f in findings if suppressions_file.countable(f.code) and (codes is None or f.code in codes)]
+        recorded_now = [
+            f for f in findings if suppressions_file.countable(f.code) and (codes is None or f.code in codes)
+        ]
         outcome.recorded_now = len(recorded_now) + outcome.suppressed
-        findings = [f for f in findings if not (suppressions_file.countable(f.code) and (codes is None or f.code in codes))]
+        findings = [
+            f for f in findings if not (suppressions_file.countable(f.code) and (codes is None or f.code in codes))
+        ]
     elif options.suppress == "prune":
         outcome.written = suppressions_file.prune(recorded, tally, files)
     else:

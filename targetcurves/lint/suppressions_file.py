@@ -99,15 +99,15 @@ class Recorded:
             keys.append(key)
             tally[key] = tally.get(key, 0) + 1
         reported = []
-        for diagnostic, key in zip(diagnostics, keys, strict=True):
-            if key is not None:
-                recorded = self.counts.get(key[0], {}).get(key[1], {}).get(key[2], 0)
-                if tally[key] <= recorded:
+        for diagnostic, counted in zip(diagnostics, keys, strict=True):
+            if counted is not None:
+                recorded = self.counts.get(counted[0], {}).get(counted[1], {}).get(counted[2], 0)
+                if tally[counted] <= recorded:
                     continue
                 if recorded:
                     diagnostic.notes = (
                         *diagnostic.notes,
-                        f"{FILE_NAME} records {recorded} of these here, and there are {tally[key]}: all are shown",
+                        f"{FILE_NAME} records {recorded} of these here, and there are {tally[counted]}: all are shown",
                     )
             reported.append(diagnostic)
         return reported, tally
