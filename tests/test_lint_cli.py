@@ -215,10 +215,10 @@ def test_an_internal_error_names_the_file_and_the_rest_is_linted(here, capsys, m
     def exploding():
         check, known = real()
 
-        def wrapped(loaded, rules=None):
+        def wrapped(loaded, rules=None, **options):
             if "boom" in next(iter(loaded.documents)):
                 raise RuntimeError("a rule fell over")
-            return check(loaded, rules)
+            return check(loaded, rules, **options)
 
         return wrapped, known
 

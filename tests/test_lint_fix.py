@@ -34,8 +34,8 @@ def fake_rule(monkeypatch):
         def patched():
             check, known = real()
 
-            def wrapped(loaded, rules=None):
-                found = list(check(loaded, rules))
+            def wrapped(loaded, rules=None, **options):
+                found = list(check(loaded, rules, **options))
                 top = next(iter(loaded.documents.values()), None)
                 return found + (list(make(top)) if top is not None else [])
 

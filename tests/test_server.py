@@ -946,3 +946,31 @@ async def test_a_configuration_that_cannot_be_used_is_a_diagnostic(client: Langu
     assert problem.severity == types.DiagnosticSeverity.Error and problem.message.startswith("configuration error: ")
     assert "selct" in problem.message and "selct" in cli.stderr
     assert any("configuration error" in m.message for m in client.log_messages)
+
+
+@lsp_test
+async def test_the_suppressions_file_applies_in_the_editor(client: LanguageClient, root: Path):
+    """A finding recorded in targetcurves-suppressions.json is not shown; one beyond it is."""
+    await _start(client, root)
+    bad = "bad =\n{\n\tinput = { 1, 0 }\n\toutput = { 0, 1 }\n}\n"
+    path = root / "legacy.graphics"
+    path.write_text(bad, encoding="utf-8")
+    done = subprocess.run(
+        [sys.executable, "-m", "targetcurves", "lint", "--no-cache", "--suppress-all", "."],
+        cwd=root,
+        capture_output=True,
+        text=True,
+        env=ENV,
+    )
+    assert done.returncode == 0 and (root / "targetcurves-suppressions.json").is_file(), done.stderr
+    uri = _open(client, path, bad)
+    assert await _diagnostics(client, uri) == []
+    more = bad + "worse =\n{\n\tinput = { 1, 0 }\n\toutput = { 0, 1 }\n}\n"
+    client.diagnostics.pop(uri)
+    client.text_document_did_change(
+        types.DidChangeTextDocumentParams(
+            text_document=types.VersionedTextDocumentIdentifier(uri=uri, version=2),
+            content_changes=[types.TextDocumentContentChangeWholeDocument(text=more)],
+        )
+    )
+    assert [d.code for d in await _diagnostics(client, uri)] == ["TC106"]

@@ -18,15 +18,18 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 def run(args) -> int:
     from ..core.fileio import write_atomic
+    from ..core.reading import cannot_read, read_text
+    from ..core.source import DecodeError
     from ..lint.merging import MergeError, merge_reports
 
     reports = []
     for name in args.reports:
         try:
-            with open(name, encoding="utf-8") as handle:
-                reports.append((name, handle.read(256 * 1024 * 1024)))
-        except (OSError, UnicodeDecodeError) as error:
-            raise UsageError(f"cannot read {name}: {getattr(error, 'strerror', None) or error}") from None
+            reports.append((name, read_text(name)))
+        except (OSError, ValueError) as error:
+            raise UsageError(f"{name}: {cannot_read(error, 'the report')}") from None
+        except DecodeError as error:
+            raise UsageError(f"{name}: not a JSON or SARIF report ({error})") from None
     try:
         merged = merge_reports(reports)
     except MergeError as error:

@@ -21,6 +21,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TypeVar
 
+from ..core.reading import read_bytes
 from ..data.loader import Loader
 from .config import ConfigError, Settings
 
@@ -82,9 +83,8 @@ def touched_by(files: Sequence[tuple[str, Settings]], changed: set[str]) -> list
 
 def _includes_changed(path: str, settings: Settings, changed: set[str]) -> bool:
     try:
-        with open(path, "rb") as handle:
-            head = handle.read()
-    except OSError:
+        head = read_bytes(path)
+    except (OSError, ValueError):
         return False  # linting it would report it; it is not changed, so it is not linted
     if b"include" not in head:  # no include statement: the common case costs one read
         return False

@@ -34,6 +34,7 @@ from pathlib import Path
 
 from ..core.diagnostics import Diagnostic
 from ..core.fileio import write_atomic
+from ..core.reading import cannot_read, read_bytes
 from . import registry
 
 FILE_NAME = "targetcurves-suppressions.json"
@@ -117,22 +118,41 @@ def load(path: Path) -> Recorded:
     """Read a suppressions file; a missing one records nothing."""
     folder = str(path.resolve().parent)
     try:
-        with open(path, "rb") as handle:
-            if not os.path.isfile(path):
-                raise SuppressionsError(f"{path}: not a regular file")
-            data = handle.read(64 * 1024 * 1024 + 1)
+        data = read_bytes(path)
     except FileNotFoundError:
         return Recorded(folder)
-    except OSError as error:
-        raise SuppressionsError(f"{path}: cannot read the suppressions file: {error.strerror or error}") from None
-    if len(data) > 64 * 1024 * 1024:
-        raise SuppressionsError(f"{path}: the suppressions file is larger than 64 MiB")
+    except (OSError, ValueError) as error:
+        raise SuppressionsError(f"{path}: {cannot_read(error, 'the suppressions file')}") from None
     try:
         document = json.loads(data.decode("utf-8"))
     except (UnicodeDecodeError, ValueError, RecursionError) as error:
         raise SuppressionsError(f"{path}: not a suppressions file ({error}); fix it or record it again") from None
     counts = _checked(document, path)
     return Recorded(folder, counts, _digest(counts))
+
+
+_loaded: dict[str, tuple[tuple[int, int], Recorded]] = {}
+
+
+def for_file(config: str | None, path: str) -> Recorded | None:
+    """The suppressions file that applies to one file (the language server): beside the
+    configuration that applies to it, or at its project's root; None when there is none. Read
+    again only when it changed (size and time)."""
+    from ..data.loader import find_project_root
+
+    folder = Path(config).resolve().parent if config else find_project_root(Path(path).resolve().parent)
+    where = folder / FILE_NAME
+    try:
+        status = os.stat(where)
+    except OSError:
+        return None
+    stamp = (status.st_size, status.st_mtime_ns)
+    known = _loaded.get(str(where))
+    if known is not None and known[0] == stamp:
+        return known[1]
+    recorded = load(where)
+    _loaded[str(where)] = (stamp, recorded)
+    return recorded
 
 
 def _checked(document: object, path: Path) -> Counts:

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 from urllib.parse import unquote, urlparse
 
 from ..data.loader import Loaded
+from ..lint import suppressions_file
 from ..lint.config import ConfigError, ConfigResolver, Settings
 from ..lint.engine import check_text
 from ..lint.findings import Finding
@@ -139,7 +140,12 @@ def lint_document(text: str, path: str, version: int | None, options: LintSettin
         # as `lint --stdin-filename PATH` with force-exclude: an excluded file is not linted
         return LintState(version, text, [], None, settings, excluded=True)
     try:
-        checked = check_text(body, path, settings)
+        # the suppressions file that `targetcurves lint` reads (docs/lint.md#suppressions-file)
+        recorded = suppressions_file.for_file(settings.config, path) if path != UNTITLED else None
+    except suppressions_file.SuppressionsError as error:
+        return LintState(version, text, [], None, settings, problem=f"configuration error: {error}")
+    try:
+        checked = check_text(body, path, settings, recorded=recorded)
     except Exception as error:  # a bug of ours: loud, and the server goes on
         detail = traceback.format_exc() if os.environ.get("TARGETCURVES_DEBUG") else f"{type(error).__name__}: {error}"
         return LintState(version, text, [], None, settings, problem=f"internal error while linting {path}: {detail}")
