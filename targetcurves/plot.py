@@ -38,6 +38,7 @@ steps and cycle jumps are drawn upright and corners land exactly.
 from __future__ import annotations
 
 import builtins
+import io
 import math
 import re
 from collections.abc import Iterable, Mapping
@@ -600,13 +601,23 @@ def figure_path(file: str | Path, curve: str | None = None, suffix: str = ".png"
 
 
 def _safe(text: str) -> str:
-    return re.sub(r"[^A-Za-z0-9_.+-]+", "_", text).strip("._") or "curve"
+    """A part of a file name for `text`, different for different texts (docs/plot.md, "File
+    names"): letters, digits and `_.+-` are kept, any other character is written as `%XX`, the
+    hex of each of its UTF-8 bytes, as in a URL (so `a b`, `a_b` and `a/b` are three names);
+    so is a leading `.`, so that no name is hidden. An empty text is `curve`."""
+    if not text:
+        return "curve"
+    quoted = "".join(c if _KEPT.fullmatch(c) else "".join(f"%{b:02X}" for b in c.encode("utf-8")) for c in text)
+    return "%2E" + quoted[1:] if quoted.startswith(".") else quoted
+
+
+_KEPT = re.compile(r"[A-Za-z0-9_.+-]")
 
 
 # ----------------------------------------------------------------------------- lint --plot
 
 
-def plot_findings(path: str | Path, records, out_dir: str | Path, *, range=None) -> list[Path]:  # noqa: A002
+def plot_findings(path: str | Path, records, out_dir: str | Path, *, range=None, taken=None) -> list[Path]:  # noqa: A002
     """Write one PNG per curve of ``path`` that has findings, the findings marked on it.
 
     For ``targetcurves lint --plot DIR``. ``records``: the curves of one file, as
@@ -627,16 +638,23 @@ def plot_findings(path: str | Path, records, out_dir: str | Path, *, range=None)
     ``table``, the file is loaded again to find it. A curve that cannot be evaluated is drawn as
     its points where they can be read, else as the list of its findings.
 
-    Files are named ``<path with / as __>.<dotted path>.png`` inside ``out_dir`` (created);
-    returns the paths written, in order.
+    Files are named ``<path with / as __>.<dotted path>.png`` inside ``out_dir`` (created),
+    each part written as :func:`_safe` does (distinct curves, distinct names); ``taken``: a set
+    of the names (case folded) already written in this folder by this run, updated: a name
+    taken already (the same on a case-insensitive file system) gets ``.2``, ``.3``… before
+    ``.png``. Each file is written as a new file, never through a link found at its name.
+    Returns the paths written, in order.
     """
+    taken = set() if taken is None else taken
     _matplotlib()
     out_dir = Path(out_dir)
     entries = list(_records(records))
     entries = [e for e in entries if e[2]]
     if not entries:
         return []
-    out_dir.mkdir(parents=True, exist_ok=True)
+    from .core.fileio import ensure_folder, write_unnamed
+
+    ensure_folder(out_dir, follow=True)  # the folder the user named (a link is theirs to make)
     root = loaded = None
     written = []
     for name, curve, diagnostics, table in entries:
@@ -645,8 +663,10 @@ def plot_findings(path: str | Path, records, out_dir: str | Path, *, range=None)
                 root, loaded = _load_root(path), True
             table = _walk(root, name)
         figure = plot_curve_findings(name, curve, diagnostics, table=table, file=str(path), range=range)
-        target = out_dir / f"{_file_stem(path)}.{_safe(name)}.png"
-        figure.savefig(target, dpi=110)
+        target = _unused(out_dir / f"{_file_stem(path)}.{_safe(name)}.png", taken)
+        picture = io.BytesIO()
+        figure.savefig(picture, format="png", dpi=110)
+        write_unnamed(target, picture.getvalue())  # a link or FIFO planted at the name is replaced
         written.append(target)
     return written
 
@@ -693,6 +713,16 @@ def _records(records):
             table = getattr(record, "table", None)
             name = key or getattr(record, "path", None) or getattr(record, "name", None)
         yield ("" if name is None else str(name)), curve, list(diagnostics), table
+
+
+def _unused(target: Path, taken: set[str]) -> Path:
+    """`target`, or `name.N.png` when a name equal to it up to case was written in this run."""
+    candidate, number = target, 1
+    while candidate.name.casefold() in taken:
+        number += 1
+        candidate = target.with_name(f"{target.stem}.{number}{target.suffix}")
+    taken.add(candidate.name.casefold())
+    return candidate
 
 
 def _file_stem(path) -> str:

@@ -33,6 +33,7 @@ def write_plots(findings: list[Finding], out_dir: str, settings_for) -> tuple[li
             by_file[finding.path].append(finding)
     written: list[str] = []
     messages: list[str] = []
+    taken: set[str] = set()  # the names written, case folded: two curves never share a file
     for path, file_findings in sorted(by_file.items()):
         settings = settings_for(path)
         loaded = Loader(settings.include_roots, None, settings.allow_outside_roots).load(path)
@@ -69,7 +70,7 @@ def write_plots(findings: list[Finding], out_dir: str, settings_for) -> tuple[li
             messages.append(f"{path}: could not draw `{name or '(the file)'}`: an include it holds failed")
         if records:
             try:
-                written += [str(p) for p in plot.plot_findings(path, records, out_dir)]
+                written += [str(p) for p in plot.plot_findings(path, records, out_dir, taken=taken)]
             except Exception as error:  # a plot must not fail the lint run
                 names = ", ".join(f"`{name or '(the file)'}`" for name in records)
                 messages.append(f"{path}: could not draw {names}: {type(error).__name__}: {error}")

@@ -21,6 +21,12 @@ cache) goes through `write_atomic`:
   two runs at once on one tree lose nothing.
 - Temporary files are removed on any error, on Ctrl-C and on SIGTERM.
 
+Files the user did not name (the lint cache, the server's rule pages, the plots in a `--plot`
+folder) are written by `write_unnamed` instead: only as a new regular file renamed into a folder
+that `ensure_folder` checked (a real folder of this user, not a link), so a link, FIFO or device
+planted at the name is replaced, never followed or written into (docs/lint.md, "How files are
+written").
+
 Failures are `WriteError` (an OSError) whose `str()` is the reason in words.
 """
 
@@ -32,6 +38,7 @@ import fcntl
 import os
 import signal
 import stat
+import sys
 import tempfile
 import threading
 from collections.abc import Iterator
@@ -39,6 +46,8 @@ from pathlib import Path
 
 #: How many symbolic links are followed before giving up (Linux's own limit).
 MAX_LINKS = 40
+#: The effective user's id, where the system has one (not on Windows).
+_EUID = getattr(os, "geteuid", None)
 
 
 class WriteError(OSError):
@@ -89,6 +98,58 @@ def write_atomic(
             same = False
         # a link whose text names no path (`/proc/self/fd/1` of a deleted file): in place
         _write_regular(target if same else path, payload, expected, in_place=not same)
+
+
+def ensure_folder(folder: str | Path, *, follow: bool = False) -> Path:
+    """A folder the tool writes files of its own in, created (with its parents) when missing.
+    Refused with WriteError: something that is not a folder, a folder of another user, and,
+    unless `follow` (a folder the user named), a symbolic link."""
+    folder = Path(folder)
+    try:
+        status = os.lstat(folder)
+    except FileNotFoundError:
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+            status = os.lstat(folder)
+        except OSError as error:
+            raise _write_error(error, folder) from None
+    except OSError as error:
+        raise _write_error(error, folder) from None
+    if stat.S_ISLNK(status.st_mode):
+        if not follow:
+            raise WriteError(errno.ELOOP, f"{folder} is a symbolic link, not a folder of targetcurves' own", folder)
+        try:
+            status = os.stat(folder)
+        except OSError as error:
+            raise _write_error(error, folder) from None
+    if not stat.S_ISDIR(status.st_mode):
+        raise WriteError(errno.ENOTDIR, f"{folder} is not a folder", folder)
+    if _EUID is not None and status.st_uid != _EUID():
+        raise WriteError(errno.EPERM, f"{folder} belongs to another user", folder)
+    return folder
+
+
+def user_cache_folder() -> Path:
+    """targetcurves' folder in the user's cache folder (`$XDG_CACHE_HOME`, else `%LOCALAPPDATA%`
+    on Windows, `~/Library/Caches` on macOS, `~/.cache`), both checked by `ensure_folder` (the
+    user's cache folder may be a link of the user's; targetcurves' own folder in it may not)."""
+    base = os.environ.get("XDG_CACHE_HOME")
+    if not base and sys.platform == "win32":
+        base = os.environ.get("LOCALAPPDATA")
+    if not base:
+        home = Path.home()
+        base = str(home / "Library" / "Caches" if sys.platform == "darwin" else home / ".cache")
+    return ensure_folder(ensure_folder(base, follow=True) / "targetcurves")
+
+
+def write_unnamed(path: str | Path, data: str | bytes, *, encoding: str = "utf-8") -> None:
+    """Write a file the user did not name, in a folder `ensure_folder` accepted: a new regular
+    file (mode 0o666 less the umask) renamed over the name, so whatever is at the name (a link,
+    even a broken one, a FIFO, a device) is replaced, never followed. WriteError on failure."""
+    payload = data.encode(encoding) if isinstance(data, str) else data
+    path = Path(path)
+    with _temporaries_removed_on_sigterm():
+        _replace(path, payload, None)
 
 
 def final_target(path: Path) -> Path:

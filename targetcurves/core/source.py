@@ -32,6 +32,17 @@ def read_file_bytes(
     limit: int | None = None,
     identity: tuple[int, int] | None = None,
 ) -> bytes:
+    """The bytes of a regular file (see read_file_status, which also gives its status)."""
+    return read_file_status(path, follow_symlinks=follow_symlinks, limit=limit, identity=identity)[0]
+
+
+def read_file_status(
+    path: str | os.PathLike[str],
+    *,
+    follow_symlinks: bool = True,
+    limit: int | None = None,
+    identity: tuple[int, int] | None = None,
+) -> tuple[bytes, os.stat_result]:
     """The bytes of a regular file, at most `limit` of them (MAX_FILE_BYTES); OSError (with a reason a person
     can read as `strerror`) for anything else: a folder, a FIFO, a device, a socket, a file too
     large. Opening never blocks (a FIFO with no writer) and nothing is read from a device.
@@ -73,7 +84,7 @@ def read_file_bytes(
             total += len(chunk)
         if total > limit:  # it grew while being read
             raise OSError(errno.EFBIG, _too_large(limit), str(path))
-        return parts[0] if len(parts) == 1 else b"".join(parts)
+        return (parts[0] if len(parts) == 1 else b"".join(parts)), status
     finally:
         os.close(fd)
 

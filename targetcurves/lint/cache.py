@@ -17,7 +17,15 @@ Results with an include error are not cached (a missing file may appear).
 
 The cache is one JSON file (never pickle: a cache folder may come from anyone), read once and
 written once per run, atomically, merged with what another run wrote meanwhile. A cache that
-is corrupt, unreadable or unwritable is ignored: it never fails a run.
+is corrupt (however deeply nested), unreadable or unwritable is ignored: it never fails a run.
+
+A cache folder may come from a repository, so it is used only when it is targetcurves' own
+(docs/lint.md, "The cache"): a new folder, or a real folder (not a link) of this user that is
+empty or holds the CACHEDIR.TAG targetcurves writes. Any other folder is refused with a
+message and the run goes on without a cache. A folder the user named (`--cache-dir`,
+`TARGETCURVES_CACHE_DIR`) may be a link and need not be empty. Its files are read without
+following a link, never from a FIFO or device, and written only as new regular files renamed
+into place (`fileio.write_unnamed`), never through a link planted in the folder.
 """
 
 from __future__ import annotations
@@ -25,10 +33,12 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import stat
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
+from ..core.source import read_file_bytes
 from .engine import content_hash
 from .findings import Finding
 from .results import FileResult
@@ -36,6 +46,10 @@ from .results import FileResult
 CACHE_DIR_NAME = ".targetcurves_cache"
 _FORMAT = 3
 _FILE = "lint-v2.json"
+_TAG = "CACHEDIR.TAG"
+_SIGNATURE = "Signature: 8a477f597d28d172789f06886806bc55"
+_TAG_TEXT = f"{_SIGNATURE}\n# targetcurves lint cache\n"
+_IGNORE_TEXT = "# Created by targetcurves automatically.\n*\n"
 #: A stamp is trusted only when the file's time is this much older than its reading (coarse
 #: file-system clocks tick in up to 2 s).
 RACY_NS = 2_000_000_000
@@ -93,9 +107,42 @@ def _named(record: list[Any], path: str) -> list[Any]:
     return record
 
 
+def _refusal(folder: Path, named: bool) -> str | None:
+    """Why the folder is not targetcurves' own cache folder (see the module), or None."""
+    from ..core.fileio import WriteError, ensure_folder
+
+    try:
+        os.lstat(folder)
+    except OSError:
+        return None  # made fresh when the cache is written (or, unwritable, silently ignored)
+    try:
+        ensure_folder(folder, follow=named)
+    except WriteError as error:
+        return f"the cache folder {error}: the cache is not used"
+    if named or _is_ours(folder):
+        return None
+    return (
+        f"the cache folder {folder} is not targetcurves' own (it is not empty and has no CACHEDIR.TAG "
+        "written by targetcurves): the cache is not used; remove the folder or choose another with --cache-dir"
+    )
+
+
+def _is_ours(folder: Path) -> bool:
+    try:
+        with os.scandir(folder) as entries:
+            if next(entries, None) is None:
+                return True
+        tag = read_file_bytes(folder / _TAG, follow_symlinks=False, limit=4096)
+    except OSError:
+        return False
+    return tag.decode("utf-8", "replace").startswith(_SIGNATURE) and "targetcurves" in tag.decode("utf-8", "replace")
+
+
 class LintCache:
-    def __init__(self, folder: Path):
+    def __init__(self, folder: Path, *, named: bool = True):
         self.folder = Path(folder)
+        #: why this folder is not used (a message for the user), or None
+        self.refusal = _refusal(self.folder, named)
         self.entries: dict[str, dict[str, Any]] = {}
         self.changed: dict[str, dict[str, Any]] = {}
         self._hashes: dict[str, str] = {}
@@ -111,14 +158,15 @@ class LintCache:
         self.entries = self._read()
 
     def _read(self) -> dict[str, dict[str, Any]]:
+        if self.refusal is not None:
+            return {}
         try:
-            with open(self.folder / _FILE, encoding="utf-8") as handle:
-                data = json.load(handle)
+            data = json.loads(read_file_bytes(self.folder / _FILE, follow_symlinks=False))
             if not isinstance(data, dict) or data.get("format") != _FORMAT:
                 return {}
             entries = data.get("entries")
             return entries if isinstance(entries, dict) else {}
-        except (OSError, ValueError, UnicodeDecodeError):
+        except (OSError, ValueError, RecursionError):  # RecursionError: JSON nested too deep
             return {}
 
     @staticmethod
@@ -230,24 +278,28 @@ class LintCache:
 
     def save(self) -> None:
         """Write the entries of this run, merged with the file as it is now; errors are ignored."""
-        if not self.changed:
+        if not self.changed or self.refusal is not None:
             return
+        from ..core.fileio import ensure_folder, write_unnamed
+
         try:
-            self.folder.mkdir(parents=True, exist_ok=True)
-            ignore = self.folder / ".gitignore"
-            if not ignore.exists():
-                ignore.write_text("# Created by targetcurves automatically.\n*\n", encoding="utf-8")
-            tag = self.folder / "CACHEDIR.TAG"
-            if not tag.exists():
-                tag.write_text(
-                    "Signature: 8a477f597d28d172789f06886806bc55\n# targetcurves lint cache\n", encoding="utf-8"
-                )
+            ensure_folder(self.folder, follow=True)  # checked by _refusal when it was there
+            for name, text in ((".gitignore", _IGNORE_TEXT), (_TAG, _TAG_TEXT)):
+                if not _is_regular(self.folder / name):
+                    write_unnamed(self.folder / name, text)  # a link planted there is replaced
             merged = self._read()
             merged.update(self.changed)
             for path in [p for p in merged if p not in self.changed and not os.path.exists(p)]:
                 del merged[path]
-            from ..core.fileio import write_atomic
-
-            write_atomic(self.folder / _FILE, json.dumps({"format": _FORMAT, "entries": merged}, separators=(",", ":")))
-        except (OSError, ValueError):
+            write_unnamed(
+                self.folder / _FILE, json.dumps({"format": _FORMAT, "entries": merged}, separators=(",", ":"))
+            )
+        except (OSError, ValueError, RecursionError):
             pass
+
+
+def _is_regular(path: Path) -> bool:
+    try:
+        return stat.S_ISREG(os.lstat(path).st_mode)
+    except OSError:
+        return False

@@ -14,7 +14,7 @@ import traceback
 from collections.abc import Callable
 
 from ..core.diagnostics import Diagnostic
-from ..core.source import DecodeError, SourceFile, decode
+from ..core.source import DecodeError, SourceFile, decode, read_file_status
 from ..data.loader import INCLUDE_ERROR, Loaded, Loader
 from ..rules import all_rules, check
 from . import registry
@@ -32,10 +32,8 @@ def read_stamped(path: str) -> tuple[bytes, list[int]]:
     """A file's bytes, and its stamp: [size, mtime_ns, when it was read (ns), ctime_ns, inode].
     The cache uses the stamp as git uses its index: a file whose size, times and inode are
     unchanged, and whose time was well before it was read, need not be read and hashed again."""
-    with open(path, "rb") as handle:
-        status = os.fstat(handle.fileno())
-        stamp = [status.st_size, status.st_mtime_ns, time.time_ns(), status.st_ctime_ns, status.st_ino]
-        return handle.read(), stamp
+    data, status = read_file_status(path)  # a FIFO, a device or a file too large: OSError, unread
+    return data, [status.st_size, status.st_mtime_ns, time.time_ns(), status.st_ctime_ns, status.st_ino]
 
 
 def _rule_check() -> tuple[Callable[..., list[Diagnostic]], frozenset[str]]:

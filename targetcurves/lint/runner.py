@@ -80,15 +80,19 @@ class LintReport:
         return sum(1 for f in self.findings if f.severity == severity)
 
 
-def cache_folder(options: LintOptions, resolver: ConfigResolver) -> Path:
-    chosen = options.cache_dir or os.environ.get("TARGETCURVES_CACHE_DIR") or resolver.root.cache_dir
-    if chosen:
-        return Path(chosen)
+def cache_folder(options: LintOptions, resolver: ConfigResolver) -> tuple[Path, bool]:
+    """The cache folder, and whether the user named it (`--cache-dir`, the environment) rather
+    than the project's files (a configuration's `cache-dir`, the default): see lint/cache.py."""
+    named = options.cache_dir or os.environ.get("TARGETCURVES_CACHE_DIR")
+    if named:
+        return Path(named), True
+    if resolver.root.cache_dir:
+        return Path(resolver.root.cache_dir), False
     config = resolver.root.config
     root = Path(config).resolve().parent if config else find_project_root(resolver.cwd)
     from .cache import CACHE_DIR_NAME
 
-    return root / CACHE_DIR_NAME
+    return root / CACHE_DIR_NAME, False
 
 
 def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
@@ -105,7 +109,8 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     if options.cache:
         from .cache import LintCache
 
-        cache = LintCache(cache_folder(options, resolver))
+        folder, named = cache_folder(options, resolver)
+        cache = LintCache(folder, named=named)
     results: list[FileResult | None] = [None] * len(discovered.files)
     absolute = [os.path.abspath(path) for path, _ in discovered.files]
     misses = []
@@ -167,6 +172,8 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     findings += _merge(done, absolute, fixing, options.unsafe_fixes)
     findings.sort(key=Finding.sort_key)
     messages = [m for r in done for m in r.messages]
+    if cache is not None and cache.refusal is not None:
+        messages.append(cache.refusal)
     return LintReport(findings, done, resolver, messages)
 
 

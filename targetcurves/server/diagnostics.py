@@ -9,8 +9,10 @@ information pointing at that place.
 
 from __future__ import annotations
 
+import atexit
 import os
 import re
+import shutil
 import tempfile
 from collections.abc import Iterable
 from pathlib import Path
@@ -65,15 +67,28 @@ class RulePages:
 
 
 def _written_pages() -> Path:
+    """The rule pages written into a folder of this user only (docs/editors.md, "Rule pages"):
+    `rules-VERSION` in the user's cache folder when that is a real folder of this user, else a
+    new private temporary folder (never a predictable shared one: another user could choose
+    what is written where). A page is written as a new file (`write_unnamed`) unless the one
+    there, read without following a link, already holds its text."""
     from .. import __version__
     from ..catalogue import pages
-    from ..core.fileio import write_atomic
+    from ..core.fileio import WriteError, ensure_folder, user_cache_folder, write_unnamed
+    from ..core.source import read_file_bytes
 
-    folder = Path(tempfile.gettempdir()) / f"targetcurves-{__version__}-rules"
-    folder.mkdir(parents=True, exist_ok=True)
+    try:
+        folder = ensure_folder(user_cache_folder() / f"rules-{__version__}")
+    except WriteError:
+        folder = Path(tempfile.mkdtemp(prefix="targetcurves-rules-"))
+        atexit.register(shutil.rmtree, folder, True)
     for name, text in pages().items():
-        if not (folder / name).is_file():
-            write_atomic(folder / name, text)
+        try:
+            if read_file_bytes(folder / name, follow_symlinks=False) == text.encode("utf-8"):
+                continue
+        except OSError:
+            pass
+        write_unnamed(folder / name, text)
     return folder
 
 
