@@ -38,7 +38,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from ..core.source import read_file_bytes
+from ..core.reading import read_bytes
 from .engine import content_hash
 from .findings import Finding
 from .results import FileResult
@@ -132,7 +132,7 @@ def _is_ours(folder: Path) -> bool:
         with os.scandir(folder) as entries:
             if next(entries, None) is None:
                 return True
-        tag = read_file_bytes(folder / _TAG, follow_symlinks=False, limit=4096)
+        tag = read_bytes(folder / _TAG, follow_symlinks=False, limit=4096)
     except OSError:
         return False
     return tag.decode("utf-8", "replace").startswith(_SIGNATURE) and "targetcurves" in tag.decode("utf-8", "replace")
@@ -161,7 +161,7 @@ class LintCache:
         if self.refusal is not None:
             return {}
         try:
-            data = json.loads(read_file_bytes(self.folder / _FILE, follow_symlinks=False))
+            data = json.loads(read_bytes(self.folder / _FILE, follow_symlinks=False))
             if not isinstance(data, dict) or data.get("format") != _FORMAT:
                 return {}
             entries = data.get("entries")
@@ -240,6 +240,7 @@ class LintCache:
             if not all(self._still_leads(place, real) for place, real in places.items()):
                 return None
             findings = [Finding.from_record(_named(record, path)) for record in entry["findings"]]
+            curve_paths = [str(p) for p in entry.get("curves", [])]
         except Exception:  # an entry is data from disk: whatever is wrong with it, it is a miss
             return None
         if absolute in self.restamped or any(d in self.restamped for d in dependencies):
@@ -260,6 +261,7 @@ class LintCache:
             cacheable=True,
             from_cache=True,
             stamp=entry["stamp"],
+            curve_paths=curve_paths,
         )
 
     def store(self, result: FileResult, settings_fingerprint: str) -> None:
@@ -274,6 +276,7 @@ class LintCache:
             "probes": result.probes,
             "places": result.places,
             "findings": [_unnamed(f.to_record(), top) for f in result.findings],
+            "curves": result.curve_paths,
         }
 
     def save(self) -> None:

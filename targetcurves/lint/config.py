@@ -9,6 +9,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
+import os
 from pathlib import Path
 from typing import Any
 
@@ -109,6 +110,8 @@ class Settings(ProjectSettings):
             list(self.include_roots),
             self.allow_outside_roots,
             str(self.base),
+            # the declarations' findings name their file relative to the current folder
+            [repr(table) for table in self.curves] + ([os.getcwd()] if self.curves else []),
         ]
         return hashlib.blake2b(json.dumps(data).encode(), digest_size=16).hexdigest()
 
@@ -161,5 +164,6 @@ def shown_settings(settings: Settings) -> list[tuple[str, object, str]]:
         ("output-format", settings.output_format or "full", origin("output-format")),
         ("cache-dir", settings.cache_dir, origin("cache-dir")),
         ("docs-url", settings.docs_url, origin("docs-url")),
+        ("curves (declarations)", {t.pattern: t.where for t in settings.curves}, origin("curves")),
     ]
     return rows

@@ -14,8 +14,10 @@ import traceback
 from collections.abc import Callable
 
 from ..core.diagnostics import Diagnostic
-from ..core.source import DecodeError, SourceFile, decode, read_file_status
+from ..core.reading import IoError, cannot_read, read_file
+from ..core.source import DecodeError, SourceFile, decode
 from ..data.loader import INCLUDE_ERROR, Loaded, Loader
+from ..facts.paths import find_curve_tables
 from ..rules import all_rules, check
 from . import registry
 from .config import Settings
@@ -32,8 +34,9 @@ def read_stamped(path: str) -> tuple[bytes, list[int]]:
     """A file's bytes, and its stamp: [size, mtime_ns, when it was read (ns), ctime_ns, inode].
     The cache uses the stamp as git uses its index: a file whose size, times and inode are
     unchanged, and whose time was well before it was read, need not be read and hashed again."""
-    data, status = read_file_status(path)  # a FIFO, a device or a file too large: OSError, unread
-    return data, [status.st_size, status.st_mtime_ns, time.time_ns(), status.st_ctime_ns, status.st_ino]
+    read = read_file(path)
+    status = read.status
+    return read.data, [status.st_size, status.st_mtime_ns, time.time_ns(), status.st_ctime_ns, status.st_ino]
 
 
 def _rule_check() -> tuple[Callable[..., list[Diagnostic]], frozenset[str]]:
@@ -54,7 +57,10 @@ def check_text(
     check, known = _rule_check()
     # only the rules that can report here (per-file-ignores only take codes away)
     codes = sorted(known & settings.enabled)
-    diagnostics += check(loaded, codes) if fixes else check(loaded, codes, lazy_fixes=True)
+    extra: dict = {} if fixes else {"lazy_fixes": True}
+    if settings.curves:  # what the curves mean (docs/schema.md): the declaration rules check it
+        extra["declarations"] = settings.curves.for_path
+    diagnostics += check(loaded, codes, **extra)
     diagnostics = _unique(diagnostics)
     suppressions = Suppressions(loaded.documents)
     kept = []
@@ -96,10 +102,7 @@ def _unique(diagnostics: list[Diagnostic]) -> list[Diagnostic]:
 
 
 def read_error(path: str, error: OSError) -> Finding:
-    reason = error.strerror or str(error)
-    if isinstance(error, IsADirectoryError):
-        reason = "is a folder, not a file"
-    return Finding.for_path(registry.IO_ERROR, "io-error", path, f"cannot read the file: {reason}")
+    return Finding.for_path(registry.IO_ERROR, IoError.name, path, cannot_read(error))
 
 
 def lint_file(
@@ -141,6 +144,8 @@ def lint_file(
     result.probes = list(checked.loaded.probes)
     result.places = dict(checked.loaded.places)
     result.noqa_used_elsewhere = checked.noqa_used_elsewhere
+    if settings.curves:
+        result.curve_paths = [path for path, _ in find_curve_tables(checked.loaded.table)]
     # a result that depends on the other files of the run (noqa used elsewhere, protected
     # directives) is not cached
     result.cacheable = (

@@ -1,6 +1,8 @@
 """The documentation page of a rule, generated from its class.
 
-`targetcurves.catalogue` writes the pages of every code to docs/rules/. Each rule's page shows the rule's code, name, severity and fix, its explanation, its examples, and
+`targetcurves.catalogue` writes the pages of every code to docs/rules/. Each rule's page shows
+the rule's code, name, severity and fix, its former names, its explanation, the messages and
+fix titles it declares, its examples, and
 the findings its failing example produces (run through the real loader and rules), so the
 pages cannot drift from the code.
 """
@@ -21,7 +23,14 @@ def example_findings(rule: type[Rule], text: str):
     from . import check
 
     loaded = Loader().loads(text + "\n", EXAMPLE_PATH)
-    return [d for d in check(loaded) if d.code == rule.code]
+    return [d for d in check(loaded, declarations=example_declarations(rule)) if d.code == rule.code]
+
+
+def example_declarations(rule: type[Rule]):
+    """What a rule's examples are declared to mean (the declaration rules' `example_declaration`,
+    for every curve of the example), or None."""
+    declaration = getattr(rule, "example_declaration", None)
+    return None if declaration is None else (lambda path: declaration)
 
 
 def fixed_example(rule: type[Rule], text: str) -> str | None:
@@ -30,6 +39,13 @@ def fixed_example(rule: type[Rule], text: str) -> str | None:
     if not edits:
         return None
     return apply_edits(text + "\n", edits)[0].rstrip("\n")
+
+
+def _templates(heading: str, templates) -> list[str]:
+    """A section listing the rule's declared templates (`{field}` is filled in per finding)."""
+    if not templates:
+        return []
+    return [f"## {heading}", "", "```text", *templates.values(), "```", ""]
 
 
 def rule_page(rule: type[Rule]) -> str:
@@ -47,10 +63,17 @@ def rule_page(rule: type[Rule]) -> str:
         "|---|---|---|---|",
         f"| `{doc.code}` | `{doc.name}` | {doc.severity} | {'yes' if doc.fixable else 'no'} |",
         "",
+        *(
+            [f"Formerly named {', '.join(f'`{a}`' for a in rule.aliases)}: the old names still work.", ""]
+            if rule.aliases
+            else []
+        ),
         "## What it finds",
         "",
         doc.explanation,
         "",
+        *_templates("Messages", rule.messages),
+        *_templates("Fixes", rule.fix_titles),
         "## Failing example",
         "",
         "```lua",
