@@ -46,6 +46,9 @@ class FileResult:
     #: (suppressed or not), and how many it suppressed (lint/suppressions_file.py)
     suppression_tally: list = field(default_factory=list)
     suppressed: int = 0
+    #: the dotted paths of the file's curves (its includes' too), when its configuration
+    #: declares curves: what TC903 (unused-declaration) looks for over a whole run
+    curve_paths: list[str] = field(default_factory=list)
 
     @property
     def unreadable(self) -> bool:

@@ -17,6 +17,7 @@ from ..data.loader import find_project_root
 from ..settings.files import discover
 from . import registry, selection, suppressions_file
 from .config import ConfigError, ConfigResolver
+from .declarations import unused_declarations
 from .findings import Finding
 from .parallel import default_jobs, lint_files
 from .results import FileResult
@@ -94,13 +95,17 @@ class LintReport:
         return sum(1 for f in self.findings if f.severity == severity)
 
 
-def cache_folder(options: LintOptions, resolver: ConfigResolver) -> Path:
-    chosen = options.cache_dir or os.environ.get("TARGETCURVES_CACHE_DIR") or resolver.root.cache_dir
-    if chosen:
-        return Path(chosen)
+def cache_folder(options: LintOptions, resolver: ConfigResolver) -> tuple[Path, bool]:
+    """The cache folder, and whether the user named it (`--cache-dir`, the environment) rather
+    than the project's files (a configuration's `cache-dir`, the default): see lint/cache.py."""
+    named = options.cache_dir or os.environ.get("TARGETCURVES_CACHE_DIR")
+    if named:
+        return Path(named), True
+    if resolver.root.cache_dir:
+        return Path(resolver.root.cache_dir), False
     from .cache import CACHE_DIR_NAME
 
-    return project_folder(resolver) / CACHE_DIR_NAME
+    return project_folder(resolver) / CACHE_DIR_NAME, False
 
 
 def project_folder(resolver: ConfigResolver) -> Path:
@@ -143,7 +148,8 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     if options.cache:
         from .cache import LintCache
 
-        cache = LintCache(cache_folder(options, resolver))
+        folder, named = cache_folder(options, resolver)
+        cache = LintCache(folder, named=named)
     results: list[FileResult | None] = [None] * len(discovered.files)
     absolute = [os.path.abspath(path) for path, _ in discovered.files]
     misses = []
@@ -208,8 +214,11 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
         cache.save()
     findings = [Finding.for_path(registry.IO_ERROR, "io-error", path, message) for path, message in discovered.problems]
     findings += _merge(done, absolute, fixing, options.unsafe_fixes)
+    findings += unused_declarations(paths, discovered.files, done)  # type: ignore[arg-type]  # lint's Settings
     findings.sort(key=Finding.sort_key)
     messages = [m for r in done for m in r.messages]
+    if cache is not None and cache.refusal is not None:
+        messages.append(cache.refusal)
     outcome = None
     if recorded is not None:
         outcome, findings = _use_suppressions(recorded, where, done, findings, options)
@@ -237,13 +246,13 @@ def _use_suppressions(
     if options.suppress in ("all", "rule"):
         codes = None if options.suppress == "all" else options.suppress_codes
         outcome.written = suppressions_file.record(recorded, tally, files, codes)
-        recorded_now = [
-            f for f in findings if suppressions_file.countable(f.code) and (codes is None or f.code in codes)
-        ]
-        outcome.recorded_now = len(recorded_now) + outcome.suppressed
-        findings = [
-            f for f in findings if not (suppressions_file.countable(f.code) and (codes is None or f.code in codes))
-        ]
+        # what is recorded now is suppressed from this run on (what the engine counted)
+        def now_recorded(f: Finding) -> bool:
+            key = (recorded.file_key(f.path), f.code, suppressions_file.curve_of(f.notes))
+            return key in tally and (codes is None or f.code in codes)
+
+        outcome.recorded_now = sum(1 for f in findings if now_recorded(f)) + outcome.suppressed
+        findings = [f for f in findings if not now_recorded(f)]
     elif options.suppress == "prune":
         outcome.written = suppressions_file.prune(recorded, tally, files)
     else:
