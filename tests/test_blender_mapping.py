@@ -10,7 +10,7 @@ import copy
 import json
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 import targetcurves
@@ -152,6 +152,7 @@ def test_a_changed_loop_reaches_the_document(table):
 
 
 @given(st.floats(-1e30, 1e30, allow_nan=False))
+@example(999999963137.0)  # float32 holds 999999995904.0; 1e12 has fewer digits but a longer repr
 def test_shortest_gives_blenders_float32_with_the_fewest_digits(value):
     stored = float32(value)
     written = shortest(stored)

@@ -23,39 +23,49 @@ from conftest import ROOT
 from oracle import need_module
 
 CORPUS = ROOT / "tests" / "hostile"
-#: Seconds one command may take on one file.
-LIMIT = 20
+#: Hang guards, never speed tests (speed is bench/'s job). A command on one file may spend this
+#: many seconds of its own CPU time: a loaded machine does not use it up. The slowest file
+#: (`eval convert/document-deep.usda`) takes about 18 s of CPU, so this is more than 5x that.
+CPU_LIMIT = 120
+#: ...and this many seconds on the clock, for a hang that waits instead of working (a FIFO). The
+#: same slowest file took 77 s on two cores shared by eight test runs (CPU_LIMIT would catch a
+#: working hang long before): this is more than 5x that.
+WALL_LIMIT = 600
 SUFFIXES = (".graphics", ".particles", ".curve", ".curves", ".json", ".usda", ".usdc")
 
 # The child: run `targetcurves` in-process on each file, each call under an alarm; print JSON.
 _CHILD = r"""
-import contextlib, io, json, signal, sys
+import contextlib, io, json, signal, sys, time
 from targetcurves.cli import main
 
 class Hang(BaseException):
     pass
 
 def on_alarm(signum, frame):
-    raise Hang()
+    raise Hang("hang: " + ("past the CPU limit" if signum == signal.SIGPROF else "past the clock limit"))
 
 signal.signal(signal.SIGALRM, on_alarm)
+signal.signal(signal.SIGPROF, on_alarm)
 results = []
 for argv in json.loads(sys.argv[1]):
     out, err = io.StringIO(), io.StringIO()
-    signal.alarm(int(sys.argv[2]))
+    signal.setitimer(signal.ITIMER_PROF, float(sys.argv[2]))
+    signal.alarm(int(sys.argv[3]))
+    start = time.monotonic()
     try:
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
             try:
                 code = main(argv)
             except SystemExit as stop:  # argparse
                 code = stop.code if isinstance(stop.code, int) else 2
-    except Hang:
-        code = "hang"
+    except Hang as hang:
+        code = str(hang)
     except BaseException as error:  # what main() let through
         code = f"escaped {type(error).__name__}: {error}"
     finally:
+        signal.setitimer(signal.ITIMER_PROF, 0)
         signal.alarm(0)
-    results.append({"argv": argv, "code": code, "out": out.getvalue()[-2000:], "err": err.getvalue()[-2000:]})
+    results.append({"argv": argv, "code": code, "seconds": time.monotonic() - start, "out": out.getvalue()[-2000:], "err": err.getvalue()[-2000:]})
 print(json.dumps(results))
 """
 
@@ -102,11 +112,11 @@ def _commands(path: str) -> list[list[str]]:
 
 def _run(argvs: list[list[str]], cwd: Path) -> list[dict]:
     done = subprocess.run(
-        [sys.executable, "-c", _CHILD, json.dumps(argvs), str(LIMIT)],
+        [sys.executable, "-c", _CHILD, json.dumps(argvs), str(CPU_LIMIT), str(WALL_LIMIT)],
         cwd=cwd,
         capture_output=True,
         text=True,
-        timeout=LIMIT * len(argvs) + 60,
+        timeout=WALL_LIMIT * len(argvs) + 60,  # a backstop only: each command has its own limits
         env={**os.environ, "MPLBACKEND": "Agg"},
     )
     assert done.returncode == 0, done.stderr[-3000:]

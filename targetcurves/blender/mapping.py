@@ -171,13 +171,16 @@ def float32(value: float) -> float:
 
 def shortest(value: float, target: float | None = None, scale: float = 1.0) -> float:
     """The shortest decimal d with float32(d * scale) == float32(target) (target defaults to
-    value * scale): a number read from Blender, written without float32 noise."""
+    value * scale): a number read from Blender, written without float32 noise. Shortest as the
+    file shows it (`repr`, the writer's form), not in significant digits: 1e12 has one digit
+    but is written `1000000000000.0`, longer than `999999995904.0`, which float32 also holds."""
     wanted = float32(value * scale if target is None else target)
+    best: float | None = None
     for digits in range(1, 18):
         candidate = float(f"{value:.{digits}g}")
-        if float32(candidate * scale) == wanted:
-            return candidate
-    return value
+        if float32(candidate * scale) == wanted and (best is None or len(repr(candidate)) < len(repr(best))):
+            best = candidate  # the fewest digits wins a tie: the first found
+    return value if best is None else best
 
 
 # ---- curves to F-curves ---------------------------------------------------------------------
