@@ -18,8 +18,8 @@ from pathlib import Path
 
 from . import rules as rule_classes
 from .converters import codes as converter_codes
-from .core.codes import CODE_PATTERN, Code, declared
-from .core.didyoumean import did_you_mean, suggest
+from .core.codes import Code, declared
+from .core.didyoumean import did_you_mean, suggest_code
 from .lint import codes as engine_codes
 from .rules.base import Rule
 from .rules.docs import GENERATED, rule_page
@@ -42,9 +42,8 @@ def get_code(code_or_name: str) -> type[Code]:
     found = by_code.get(text.upper()) or by_name.get(text.lower())
     if found is not None:
         return found
-    suggestion = suggest(text.lower(), [*by_name, *(c.lower() for c in by_code)])[0]
-    shown = suggestion.upper() if suggestion and CODE_PATTERN.match(suggestion.upper()) else suggestion
-    raise KeyError(f"no code `{code_or_name}`{did_you_mean(shown)} (`targetcurves rule --all` lists them)")
+    suggestion = suggest_code(text, list(by_code), list(by_name))
+    raise KeyError(f"no code `{code_or_name}`{did_you_mean(suggestion)} (`targetcurves rule --all` lists them)")
 
 
 def code_page(declared_code: type[Code]) -> str:

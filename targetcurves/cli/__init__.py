@@ -12,8 +12,12 @@ import argparse
 import contextlib
 import importlib
 import os
+import re
 import sys
 from pathlib import Path
+from typing import NoReturn
+
+from ..core.didyoumean import did_you_mean, suggest
 
 #: name -> (module, one-line help)
 COMMANDS = {
@@ -42,9 +46,37 @@ def _version() -> str:
     return __version__
 
 
+_INVALID_CHOICE = re.compile(r"invalid choice: '(.*)' \(choose from (.*)\)\Z", re.DOTALL)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse's parser, whose mistyped choices (a subcommand, `--animation bakd`) get a
+    "did you mean" from the one did-you-mean of the project (core/didyoumean)."""
+
+    def error(self, message: str) -> NoReturn:
+        found = _INVALID_CHOICE.search(message)
+        if found is not None:
+            choices = [choice.strip().strip("'") for choice in found.group(2).split(",")]
+            message += did_you_mean(suggest(found.group(1), choices)[0])
+        super().error(message)
+
+
+def _unknown_options(parser: argparse.ArgumentParser, words: list[str]) -> str:
+    """argparse's "unrecognized arguments" message, with the option each mistyped one means."""
+    options = {option.lstrip("-").replace("-", "_"): option for option in parser._option_string_actions}
+    hints = []
+    for word in words:
+        name = word.split("=", 1)[0]
+        if name.startswith("--"):
+            meant = suggest(name.lstrip("-").replace("-", "_"), list(options))[0]
+            if meant is not None:
+                hints.append(f"`{name}`: did you mean `{options[meant]}`?")
+    return "unrecognized arguments: " + " ".join(words) + "".join(f"; {hint}" for hint in hints)
+
+
 def build_parser(command: str | None, *, every_command: bool = False) -> argparse.ArgumentParser:
     """The parser, with the options of `command` (or of every command: shell completion)."""
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="targetcurves",
         description="Parse, lint, evaluate and convert the curves of Targetware configuration files.",
     )
@@ -81,6 +113,14 @@ def broken_module(error: BaseException) -> str | None:
     return found
 
 
+def _subcommand(parser: argparse.ArgumentParser, command: str | None) -> argparse.ArgumentParser:
+    """The parser of `command` (the top one without a command)."""
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction) and command in action.choices:
+            return action.choices[command]
+    return parser
+
+
 def _module_of(path: Path, roots: dict[Path, str]) -> str | None:
     resolved = path.resolve()
     for root, prefix in roots.items():
@@ -99,7 +139,9 @@ def main(argv: list[str] | None = None) -> int:
         command = None
     try:
         parser = build_parser(command)
-        args = parser.parse_args(argv)
+        args, unknown = parser.parse_known_args(argv)
+        if unknown:
+            _subcommand(parser, command).error(_unknown_options(_subcommand(parser, command), unknown))
         if getattr(args, "_run", None) is None:
             # no subcommand is a usage error (as git and ruff): the help, then status 2
             parser.print_help(sys.stderr)

@@ -29,9 +29,27 @@ def script(shell: str) -> str:
     from . import build_parser
 
     parser = build_parser(None, every_command=True)
+    for sub in [parser, *_subcommands(parser).values()]:
+        for action in sub._actions:
+            kind = _path_kind(action)
+            if kind is not None:
+                action.complete = shtab.DIRECTORY if kind == "folder" else shtab.FILE  # type: ignore[attr-defined]
     if shell == "fish":
         return _fish(parser)
     return str(shtab.complete(parser, shell=shell))
+
+
+#: The metavars that name a path, and what the shell offers for them (a folder: folders only).
+PATH_METAVARS = {"FILE": "file", "PATH": "file", "IN": "file", "OUT": "file", "PATH|KEY=VALUE": "file", "DIR": "folder"}
+
+
+def _path_kind(action: argparse.Action) -> str | None:
+    """ "file" (files and folders), "folder", or None: what an argument names, by its metavar
+    (every subcommand spells paths with these), never for an option with choices."""
+    if action.choices is not None or action.nargs == 0:
+        return None
+    metavar = action.metavar if isinstance(action.metavar, str) else None
+    return PATH_METAVARS.get(metavar or "")
 
 
 def _fish(parser: argparse.ArgumentParser) -> str:
@@ -51,7 +69,12 @@ def _fish(parser: argparse.ArgumentParser) -> str:
             for option in action.option_strings:
                 flag = f"-l {option[2:]}" if option.startswith("--") else f"-s {option[1:]}"
                 help_text = _quote((action.help or "").replace("%%", "%"))
-                choices = f" -xa {_quote(' '.join(map(str, action.choices)))}" if action.choices else ""
+                if action.choices:
+                    choices = f" -xa {_quote(' '.join(map(str, action.choices)))}"
+                elif _path_kind(action) is not None:
+                    choices = " -rF" if _path_kind(action) == "file" else " -xa '(__fish_complete_directories)'"
+                else:
+                    choices = ""
                 lines.append(
                     f"complete -c targetcurves -n '__fish_seen_subcommand_from {name}' {flag} -d {help_text}{choices}"
                 )

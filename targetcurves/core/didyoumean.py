@@ -60,8 +60,47 @@ def _one_slip(a: str, b: str) -> bool:
     return short[i:] == long_[i + 1 :]
 
 
+#: Letters typed for the digits they look like, in a code (`TC1O6` is `TC106`).
+_LOOKALIKES = str.maketrans({"O": "0", "I": "1", "L": "1"})
+_CODE_LIKE = re.compile(r"(TC)?([0-9OIL]{1,4})\Z")
+
+
+def suggest_code(text: str, codes: Sequence[str], names: Sequence[str] = ()) -> str | None:
+    """The code (`TC106`) or name (`input-order`) a mistyped one most likely means, or None.
+
+    A code is matched by edit distance after the letters that look like digits are read as
+    them (`TC1O6`, `tc1o6` and `106` mean TC106); the nearest code within two edits wins, the
+    lower code on a tie. Anything else is matched against the names as `suggest` does."""
+    shown = text.strip().upper()
+    looks = _CODE_LIKE.match(shown)
+    if looks is not None:
+        wanted = "TC" + looks.group(2).translate(_LOOKALIKES)
+        ranked = sorted((edit_distance(wanted, code), code) for code in codes)
+        if ranked and ranked[0][0] <= 2:
+            return ranked[0][1]
+    by_lower = {name.lower(): name for name in names}
+    found = suggest(text.lower(), list(by_lower))[0]
+    return by_lower[found] if found is not None else None
+
+
+def edit_distance(a: str, b: str) -> int:
+    """Insertions, deletions, substitutions and swaps of neighbours that make `a` into `b`
+    (the optimal string alignment distance)."""
+    previous2: list[int] = []
+    previous = list(range(len(b) + 1))
+    for i in range(1, len(a) + 1):
+        current = [i] + [0] * len(b)
+        for j in range(1, len(b) + 1):
+            cost = 0 if a[i - 1] == b[j - 1] else 1
+            current[j] = min(previous[j] + 1, current[j - 1] + 1, previous[j - 1] + cost)
+            if i > 1 and j > 1 and a[i - 1] == b[j - 2] and a[i - 2] == b[j - 1]:
+                current[j] = min(current[j], previous2[j - 2] + 1)
+        previous2, previous = previous, current
+    return previous[len(b)]
+
+
 def did_you_mean(suggestion: str | None) -> str:
     return f"; did you mean `{suggestion}`?" if suggestion else ""
 
 
-__all__ = ["CERTAIN_RATIO", "RIVAL_RATIO", "SUGGEST_RATIO", "did_you_mean", "suggest"]
+__all__ = ["CERTAIN_RATIO", "RIVAL_RATIO", "SUGGEST_RATIO", "did_you_mean", "edit_distance", "suggest", "suggest_code"]

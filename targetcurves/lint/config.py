@@ -12,11 +12,11 @@ import json
 from pathlib import Path
 from typing import Any
 
+from ..core.didyoumean import suggest_code
 from ..settings.project import (
     ConfigError,
     Options,
     ProjectSettings,
-    _close,
     build_settings,
     check_options,
 )
@@ -50,8 +50,10 @@ def _check_selector(selector: str, where: str) -> None:
     try:
         registry.expand(selector)
     except KeyError:
-        known = list(registry.rules()) + [r.name for r in registry.rules().values()]
-        raise ConfigError(f"{where}: unknown rule or prefix `{selector}`{_close(selector, known)}") from None
+        rules = registry.rules()
+        suggestion = suggest_code(selector, list(rules), [r.name for r in rules.values()])
+        hint = f" (did you mean `{suggestion}`?)" if suggestion else ""
+        raise ConfigError(f"{where}: unknown rule or prefix `{selector}`{hint}") from None
 
 
 class Settings(ProjectSettings):

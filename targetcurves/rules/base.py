@@ -13,9 +13,9 @@ from contextlib import AbstractContextManager
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar
 
-from ..core.codes import CODE_PATTERN, Code, registries, restored
+from ..core.codes import Code, registries, restored
 from ..core.diagnostics import Diagnostic, Edit, Fix
-from ..core.didyoumean import suggest
+from ..core.didyoumean import did_you_mean, suggest_code
 from ..core.source import Span
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -124,13 +124,8 @@ def get_rule(code_or_name: str) -> type[Rule]:
     rule = _REGISTRY.get(text.upper()) or _BY_NAME.get(text.lower())
     if rule is not None:
         return rule
-    suggestion = suggest(text.lower(), [*_BY_NAME, *(c.lower() for c in _REGISTRY)])[0]
-    hint = (
-        f"; did you mean `{suggestion.upper() if CODE_PATTERN.match(suggestion.upper()) else suggestion}`?"
-        if suggestion
-        else ""
-    )
-    raise KeyError(f"no rule `{code_or_name}`{hint} (`targetcurves rule --all` lists them)")
+    suggestion = suggest_code(text, list(_REGISTRY), list(_BY_NAME))
+    raise KeyError(f"no rule `{code_or_name}`{did_you_mean(suggestion)} (`targetcurves rule --all` lists them)")
 
 
 def replace_string_fix(span: Span | None, text: str, message: str) -> Fix | None:

@@ -1,0 +1,93 @@
+"""What a new user hit (issue 18), one test each: the shell completes what it should, mistypes
+get a "did you mean", and the commands say what they did in words that are true."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from oracle import need_executable, need_module
+from targetcurves.cli import main
+from targetcurves.core.didyoumean import edit_distance, suggest_code
+
+# ---- bash completion: files, folders and the choices of options ------------------------------
+
+#: Completes the last word of argv[2:] with the script argv[1] as bash would on <Tab>.
+_COMPLETE = r"""
+source "$1"; shift
+COMP_WORDS=("$@"); COMP_CWORD=$(( ${#COMP_WORDS[@]} - 1 ))
+COMP_LINE="${COMP_WORDS[*]}"; COMP_POINT=${#COMP_LINE}
+function=$(complete -p targetcurves | sed -E 's/.* -F ([^ ]+) .*/\1/')
+"$function" targetcurves "${COMP_WORDS[-1]}" "${COMP_WORDS[-2]}"
+printf '%s\n' "${COMPREPLY[@]}"
+"""
+
+
+@pytest.fixture(scope="module")
+def bash_script(tmp_path_factory) -> Path:
+    need_module("shtab", "generates the completion scripts")
+    script = tmp_path_factory.mktemp("completion") / "targetcurves.bash"
+    done = subprocess.run(
+        [sys.executable, "-m", "targetcurves", "completion", "bash"], capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr
+    script.write_text(done.stdout)
+    return script
+
+
+def _tab(script: Path, cwd: Path, *words: str) -> set[str]:
+    bash = need_executable("bash", "runs the completion script")
+    done = subprocess.run(
+        [bash, "-c", _COMPLETE, "complete", str(script), "targetcurves", *words],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert done.returncode == 0, done.stderr
+    return {line for line in done.stdout.splitlines() if line}
+
+
+def test_bash_completes_files_folders_and_choices(bash_script, tmp_path):
+    (tmp_path / "aircraft.graphics").write_text("x = 1\n")
+    (tmp_path / "parts").mkdir()
+    assert _tab(bash_script, tmp_path, "lint", "") == {"aircraft.graphics", "parts"}
+    assert _tab(bash_script, tmp_path, "eval", "air") == {"aircraft.graphics"}
+    assert _tab(bash_script, tmp_path, "convert", "aircraft.graphics", "-o", "") == {"aircraft.graphics", "parts"}
+    assert _tab(bash_script, tmp_path, "lint", "--plot", "") == {"parts"}  # a folder: folders only
+    assert _tab(bash_script, tmp_path, "lint", "--output-format", "sa") == {"sarif"}
+    assert _tab(bash_script, tmp_path, "li") == {"lint"}
+
+
+# ---- did you mean ----------------------------------------------------------------------------
+
+
+def test_a_mistyped_subcommand_gets_did_you_mean(capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(["lnt", "x.graphics"])
+    assert stop.value.code == 2
+    assert "did you mean `lint`?" in capsys.readouterr().err
+
+
+def test_a_mistyped_long_option_gets_did_you_mean(capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(["lint", "--outputformat", "json", "x.graphics"])
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    assert "unrecognized arguments: --outputformat" in err and "did you mean `--output-format`?" in err
+    assert err.startswith("usage: targetcurves lint")  # the usage of the subcommand, whose option it is
+
+
+def test_a_mistyped_code_is_matched_by_edit_distance(capsys):
+    assert main(["rule", "TC1O6"]) == 2
+    assert "did you mean `TC106`?" in capsys.readouterr().err
+    codes = ["TC101", "TC106", "TC116", "TC902"]
+    assert suggest_code("tc1o6", codes) == "TC106"  # O for 0, any case
+    assert suggest_code("TC9O2", codes) == "TC902"
+    assert suggest_code("inputorder", codes, ["input-order"]) == "input-order"
+    assert suggest_code("zzz", codes, ["input-order"]) is None
+    assert edit_distance("TC106", "TC160") == 1  # neighbours swapped: one slip
+    assert edit_distance("kitten", "sitting") == 3
