@@ -121,12 +121,12 @@ def test_show_settings_says_where_each_comes_from(here, capsys):
     run = lint(capsys, "--show-settings", "--config", 'output-format = "pylint"', "a.curve")
     assert run.code == 0
     lines = {line.split(" = ")[0]: line for line in run.out.splitlines()[1:]}
-    assert lines["select (enabled rules)"].endswith("base.toml")
-    assert '"TC111"' not in lines["select (enabled rules)"] and '"TC106"' in lines["select (enabled rules)"]
+    assert lines["select"].endswith("base.toml")
+    assert '"TC111"' not in lines["select"] and '"TC106"' in lines["select"]
     assert lines["docs-url"].endswith("targetcurves.toml") and '"https://x/"' in lines["docs-url"]
     assert lines["output-format"].endswith("# the command line")
     assert lines["include"].endswith("# default")
-    assert "base.toml" in lines["extends"]
+    assert "base.toml" in next(line for line in lines if line.startswith("# extends:"))
 
 
 def test_show_files_lists_what_would_be_linted(here, capsys):

@@ -91,3 +91,88 @@ def test_a_mistyped_code_is_matched_by_edit_distance(capsys):
     assert suggest_code("zzz", codes, ["input-order"]) is None
     assert edit_distance("TC106", "TC160") == 1  # neighbours swapped: one slip
     assert edit_distance("kitten", "sitting") == 3
+
+
+# ---- --show-settings is TOML -----------------------------------------------------------------
+
+
+def test_show_settings_prints_toml_that_reads_back_as_the_same_settings(tmp_path, monkeypatch, capsys):
+    import tomllib
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "targetcurves.toml").write_text(
+        'ignore = ["TC111"]\ndocs-url = "https://x/\\"q\\""\n[per-file-ignores]\n"a b/*.curve" = ["TC106"]\n'
+    )
+    (tmp_path / "a.curve").write_text("input = { 0, 1 }\noutput = { 0, 1 }\n")
+    assert main(["lint", "--show-settings", "a.curve"]) == 0
+    shown = capsys.readouterr().out
+    settings = tomllib.loads(shown)  # valid TOML, each comment included
+    assert "TC111" not in settings["select"] and "TC106" in settings["select"]
+    assert settings["docs-url"] == 'https://x/"q"'
+    assert settings["per-file-ignores"] == {"a b/*.curve": ["TC106"]}
+    # ...and it is a configuration: read back, it resolves to the same settings
+    (tmp_path / "targetcurves.toml").write_text(shown)
+    assert main(["lint", "--show-settings", "a.curve"]) == 0
+    again = tomllib.loads(capsys.readouterr().out)
+    assert again == settings
+
+
+# ---- rule --all -------------------------------------------------------------------------------
+
+
+def test_rule_all_lists_one_line_a_code_and_verbose_prints_the_pages(capsys):
+    from targetcurves.catalogue import catalogue
+
+    assert main(["rule", "--all"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    codes = catalogue()
+    for entry, line in zip(codes, lines, strict=False):
+        assert line.split()[:2] == [entry.code, entry.name] and line.endswith(entry.summary())
+    assert len([line for line in lines if line.startswith("TC")]) == len(codes)
+    assert main(["rule", "--all", "--verbose"]) == 0
+    pages = capsys.readouterr().out
+    assert pages.count("\n# TC") + pages.startswith("# TC") == len(codes)
+
+
+# ---- lint on a folder without files -----------------------------------------------------------
+
+
+def test_lint_on_a_folder_without_files_says_so(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "notes.txt").write_text("not a curve file\n")
+    for fmt in ("full", "concise"):
+        assert main(["lint", "--no-cache", "--output-format", fmt, "."]) == 0
+        out = capsys.readouterr().out
+        assert out.startswith("No files found") and "All checks passed" not in out
+
+
+# ---- Ctrl-C ends --watch quietly ---------------------------------------------------------------
+
+
+def test_ctrl_c_ends_watch_quietly(tmp_path):
+    import os
+    import signal
+    import threading
+
+    need_module("watchfiles", "the watch extra")
+    (tmp_path / "a.curve").write_text("input = { 0, 1 }\noutput = { 0, 1 }\n")
+    process = subprocess.Popen(
+        [sys.executable, "-m", "targetcurves", "lint", "--no-cache", "--watch", "."],
+        cwd=tmp_path,
+        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    guard = threading.Timer(120, process.kill)  # a hang guard: a killed process ends the reads below
+    guard.start()
+    try:
+        said = process.stderr.readline()
+        assert "watching for changes" in said
+        process.send_signal(signal.SIGINT)
+        out, err = process.communicate()
+    finally:
+        guard.cancel()
+    assert process.returncode == 0  # the last run's status: the file is fine
+    assert err == "", err  # no traceback, no "interrupted", no watcher's warning
+    assert "All checks passed!" in out

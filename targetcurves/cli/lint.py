@@ -414,7 +414,10 @@ def _write(report, fmt: str, stream, args, output) -> None:
             docs_url=report.resolver.root.docs_url,
         )
     if text_format and not args.quiet:
-        stream.write(output.summary(findings, fixed=report.fixed, fixing=args.fix, unsafe=unsafe) + "\n")
+        if not report.results:  # "All checks passed!" would say something was checked
+            stream.write("No files found: nothing was checked (`--show-files` lists what a run would lint).\n")
+        else:
+            stream.write(output.summary(findings, fixed=report.fixed, fixing=args.fix, unsafe=unsafe) + "\n")
 
 
 def _show_files(paths, options) -> int:
@@ -431,18 +434,39 @@ def _show_files(paths, options) -> int:
 
 
 def _show_settings(path: str | None, options) -> int:
-    """The settings that apply to one file (or folder), and where each comes from."""
-    import json
-
+    """The settings that apply to one file (or folder), and where each comes from: valid TOML
+    (a targetcurves.toml of the settings as resolved), where comments say where each comes from
+    and a setting without a value is a comment."""
     from ..lint.config import ConfigResolver, shown_settings
 
     resolver = ConfigResolver(config=options.config, isolated=options.isolated, overrides=options.overrides)
     target = path or "."
     settings = resolver.for_folder(target) if os.path.isdir(target) else resolver.for_file(target)
-    print(f"Resolved settings for: {target}")
+    print(f"# Resolved settings for: {target if target.isprintable() else _toml(target)}")
     for name, value, origin in shown_settings(settings):
-        print(f"{name} = {json.dumps(value, ensure_ascii=False)}  # {origin}")
+        if name in ("configuration", "extends", "base"):  # where the settings come from, not settings
+            shown = "none" if value in (None, []) else _toml(value)
+            print(f"# {name}: {shown} ({origin})")
+        elif value is None:
+            print(f"# {name} is not set  # {origin}")
+        else:
+            print(f"{name} = {_toml(value)}  # {origin}")
     return EXIT_OK
+
+
+def _toml(value: object) -> str:
+    """A value as TOML writes it: JSON's strings are TOML's basic strings; tables are inline."""
+    import json
+
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (str, int, float)):
+        return json.dumps(value, ensure_ascii=False)
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_toml(item) for item in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{_toml(str(k))} = {_toml(v)}" for k, v in value.items()) + "}"
+    raise TypeError(f"no TOML form for a {type(value).__name__}")  # a setting of a new kind: say so
 
 
 def _plot(report, out_dir: str) -> None:

@@ -1,4 +1,5 @@
-"""`targetcurves rule CODE|NAME` (or `--all`): print the documentation page of a message code.
+"""`targetcurves rule CODE|NAME`: print the documentation page of a message code; `--all` lists
+every code on a line of its own (code, name, summary), `--all --verbose` prints every page.
 
 Every code is known: the lint rules', the converters' (TC8xx) and the linter's own (TC9xx),
 from `targetcurves.catalogue`.
@@ -19,7 +20,8 @@ from . import EXIT_OK, UsageError
 
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("rule", nargs="?", metavar="CODE|NAME", help="a code (TC114) or name (regressive-tangent)")
-    parser.add_argument("--all", action="store_true", help="every code")
+    parser.add_argument("--all", action="store_true", help="every code, one line each: code, name, summary")
+    parser.add_argument("--verbose", "-v", action="store_true", help="with --all: every code's full page")
     parser.add_argument(
         "--format", choices=("text", "json"), default="text", help="output format (default: text, the Markdown page)"
     )
@@ -40,8 +42,18 @@ def run(args: argparse.Namespace) -> int:
         json.dump(entries if args.all else entries[0], sys.stdout, indent=2, ensure_ascii=False)
         sys.stdout.write("\n")
         return EXIT_OK
+    if args.all and not args.verbose:
+        sys.stdout.write(_table(chosen))
+        return EXIT_OK
     sys.stdout.write("\n\n".join(_without_marker(code_page(entry)) for entry in chosen))
     return EXIT_OK
+
+
+def _table(chosen: list[type[Code]]) -> str:
+    """One line a code: `TC106  input-order  Inputs that are not ...` (names padded to a column)."""
+    width = max(len(entry.name) for entry in chosen)
+    lines = [f"{entry.code}  {entry.name.ljust(width)}  {entry.summary()}" for entry in chosen]
+    return "\n".join(lines) + "\n\n`targetcurves rule CODE` shows a code's page; `--all --verbose` shows every page.\n"
 
 
 def _json_entry(entry: type[Code]) -> dict[str, Any]:

@@ -147,7 +147,7 @@ def shown_settings(settings: Settings) -> list[tuple[str, object, str]]:
         return found[-1] if found else "default"
 
     rows += [
-        ("select (enabled rules)", sorted(settings.enabled), origin("select", "extend-select", "ignore")),
+        ("select", sorted(settings.enabled), origin("select", "extend-select", "ignore")),
         ("severity", dict(sorted(settings.severity.items())), origin("severity")),
         (
             "per-file-ignores",

@@ -27,6 +27,11 @@ def default_jobs() -> int:
 
 
 def _initialise(settings_table, flags) -> None:
+    import signal
+
+    # Ctrl-C reaches the whole process group: the parent stops the run (quietly, under --watch);
+    # a worker that took it too would print its own traceback.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     _state["settings"] = settings_table
     _state["flags"] = flags
 

@@ -3,7 +3,8 @@
 The watching is watchfiles' (Rust's notify underneath: inotify, FSEvents, ReadDirectoryChangesW),
 not a polling loop of ours; it needs the `watch` extra. Changes that come together (an editor's
 save, a checkout) are taken as one: watchfiles groups them (`debounce`) before we lint again.
-Stops on Ctrl-C (exit 0) or when `stop` is set (tests).
+Ctrl-C, while waiting or during a run, stops it quietly (no message, no traceback) with the exit
+status of the last complete run; so does setting `stop` (tests).
 """
 
 from __future__ import annotations
@@ -39,15 +40,16 @@ def watch(
 
     out = out or sys.stderr
     folders = sorted({os.path.abspath(p) if os.path.isdir(p) else os.path.dirname(os.path.abspath(p)) for p in paths})
-    status = lint_once()
-    print("targetcurves: watching for changes (Ctrl-C to stop)", file=out, flush=True)
+    status = 0
     try:
+        status = lint_once()
+        print("targetcurves: watching for changes (Ctrl-C to stop)", file=out, flush=True)
         for batch in changes(
             *folders,
             stop_event=stop,
             debounce=debounce_ms,
             watch_filter=lambda _c, p: relevant(p),
-            raise_interrupt=False,
+            raise_interrupt=True,  # ours to catch: watchfiles' own catch logs a warning
         ):
             changed = sorted({os.path.relpath(path) for _, path in batch})
             print(
@@ -57,5 +59,5 @@ def watch(
             )
             status = lint_once()
     except KeyboardInterrupt:
-        pass
+        pass  # how a watch ends: nothing to say
     return status
