@@ -110,6 +110,8 @@ class Option:
     flag: bool = False
     #: may be given several times (the values make a list)
     repeat: bool = False
+    #: the values it takes, as `type` returns them: what the shell completes (`--animation <Tab>`)
+    choices: tuple[str, ...] | None = None
 
 
 class Options:

@@ -62,6 +62,10 @@ def test_bash_completes_files_folders_and_choices(bash_script, tmp_path):
     assert _tab(bash_script, tmp_path, "li") == {"lint"}
 
 
+def test_bash_completes_the_choices_of_converter_options(bash_script, tmp_path):
+    assert _tab(bash_script, tmp_path, "convert", "a.graphics", "--animation", "") == {"splines", "samples", "both"}
+
+
 # ---- did you mean ----------------------------------------------------------------------------
 
 

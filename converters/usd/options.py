@@ -73,15 +73,20 @@ def _stride(text: str) -> float:
 
 
 def _axis(text: str) -> str:
-    if text.upper() not in ("Y", "Z"):
+    if text.upper() not in AXES:
         raise ValueError(f"expected Y or Z, got {text!r}")
     return text.upper()
 
 
+#: the model kinds a root prim may be given
+KINDS = ("component", "assembly", "group", "subcomponent")
+#: the layer's up axes
+AXES = ("Y", "Z")
+
+
 def _kind(text: str) -> str:
-    kinds = ("component", "assembly", "group", "subcomponent")
-    if text not in kinds:
-        raise ValueError(f"expected one of {', '.join(kinds)}, got {text!r}")
+    if text not in KINDS:
+        raise ValueError(f"expected one of {', '.join(KINDS)}, got {text!r}")
     return text
 
 
@@ -101,6 +106,7 @@ OPTIONS = (
         _animation,
         None,
         metavar="MODE",
+        choices=ANIMATION_MODES,
     ),
     Option(
         "bake",
@@ -141,13 +147,14 @@ OPTIONS = (
         metavar="PATTERN",
     ),
     Option("meters_per_unit", "the layer's metersPerUnit (default 1)", _positive, None, metavar="M"),
-    Option("up_axis", "the layer's upAxis, Y or Z (default Y)", _axis, None, metavar="AXIS"),
+    Option("up_axis", "the layer's upAxis, Y or Z (default Y)", _axis, None, metavar="AXIS", choices=AXES),
     Option(
         "kind",
         "a model kind for the root prim (default: none, so that the layer can be referenced under any model)",
         _kind,
         None,
         metavar="KIND",
+        choices=KINDS,
     ),
     Option("root_prim", "name of the root prim (default: the input file's name)", str, None, metavar="NAME"),
     Option(

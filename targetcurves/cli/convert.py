@@ -90,6 +90,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
                 action="append",
                 default=[],
                 type=_checked(option.type),
+                choices=option.choices,
                 metavar=option.metavar,
                 help=option.help,
             )
@@ -98,6 +99,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
                 flag,
                 dest=option.name,
                 type=_checked(option.type),
+                choices=option.choices,
                 nargs=option.nargs,
                 metavar=option.metavar,
                 default=option.default,

@@ -62,7 +62,7 @@ def _one_slip(a: str, b: str) -> bool:
 
 #: Letters typed for the digits they look like, in a code (`TC1O6` is `TC106`).
 _LOOKALIKES = str.maketrans({"O": "0", "I": "1", "L": "1"})
-_CODE_LIKE = re.compile(r"(TC)?([0-9OIL]{1,4})\Z")
+_CODE_LIKE = re.compile(r"([A-Z]*?)([0-9OIL]{1,4})\Z")
 
 
 def suggest_code(text: str, codes: Sequence[str], names: Sequence[str] = ()) -> str | None:
@@ -70,12 +70,16 @@ def suggest_code(text: str, codes: Sequence[str], names: Sequence[str] = ()) -> 
 
     A code is matched by edit distance after the letters that look like digits are read as
     them (`TC1O6`, `tc1o6` and `106` mean TC106); the nearest code within two edits wins, the
-    lower code on a tie. Anything else is matched against the names as `suggest` does."""
+    lower code on a tie; without its letters (`106`) a code is matched by its digits. Anything
+    else is matched against the names as `suggest` does."""
     shown = text.strip().upper()
     looks = _CODE_LIKE.match(shown)
     if looks is not None:
-        wanted = "TC" + looks.group(2).translate(_LOOKALIKES)
-        ranked = sorted((edit_distance(wanted, code), code) for code in codes)
+        prefix, digits = looks.group(1), looks.group(2).translate(_LOOKALIKES)
+        ranked = sorted(
+            (edit_distance(prefix + digits, code if prefix else code.lstrip("ABCDEFGHIJKLMNOPQRSTUVWXYZ")), code)
+            for code in codes
+        )
         if ranked and ranked[0][0] <= 2:
             return ranked[0][1]
     by_lower = {name.lower(): name for name in names}
