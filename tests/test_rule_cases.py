@@ -26,16 +26,17 @@ def test_the_cases(rule):
     said = []
     fixes = 0
     for case in cases:
-        found = findings_of(case.text)
+        found = findings_of(case.text, declarations=case.declarations)
         if case.findings is None:
             assert found == [], f"{case.name}: a passing document gives findings"
             continue
         assert found == list(case.findings), f"{case.name}: the findings differ"
         assert any(f.split(" ", 2)[1] == rule.code for f in found), f"{case.name}: no finding of {rule.code}"
-        diagnostics = [d for d in check(Loader().loads(case.text, PATH)) if d.code == rule.code]
+        loaded = Loader().loads(case.text, PATH)
+        diagnostics = [d for d in check(loaded, declarations=case.declarations) if d.code == rule.code]
         assert {(d.name, d.severity) for d in diagnostics} == {(rule.name, rule.severity)}
         said += [d.message for d in diagnostics]
-        written = fixed_by(rule, case.text)
+        written = fixed_by(rule, case.text, declarations=case.declarations)
         assert written == case.fixed, f"{case.name}: `fixed` must be the text its fixes write (or absent: none)"
         if written is not None:
             fixes += 1
