@@ -91,6 +91,19 @@ class NothingToConvert(Code):
     reporter = _REPORTER
 
 
+class WriteFailed(Code):
+    """The output could not be written by the library that writes the format.
+
+    usd-core's Sdf refused to export the layer (or reported an error while it was built): the
+    message gives its words and the file. Nothing is written; the exit status is 1. See
+    [docs/usd.md](../usd.md#messages).
+    """
+
+    code = "TC807"
+    name = "write-failed"
+    reporter = _REPORTER
+
+
 __all__ = [
     "InvalidCustomData",
     "InvalidJsonStructure",
@@ -98,4 +111,5 @@ __all__ = [
     "TooManySamples",
     "Unrepresentable",
     "UsdUnsupported",
+    "WriteFailed",
 ]

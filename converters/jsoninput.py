@@ -13,10 +13,15 @@ from targetcurves.converter import ConversionError, Options
 from targetcurves.core.diagnostics import Diagnostic
 from targetcurves.core.reading import io_error, read_bytes
 from targetcurves.core.source import DecodeError, decode
+from targetcurves.text.codes import SyntaxErrorCode
 from targetcurves.text.lexer import MAX_DEPTH
 
+from .codes import InvalidJsonStructure
+
 #: valid JSON that is not a valid document / curves file (the message names the JSON path)
-INVALID_JSON_STRUCTURE = "TC801"
+INVALID_JSON_STRUCTURE = InvalidJsonStructure.code
+#: JSON that does not parse is a syntax error of its file, as Targetware text that does not
+SYNTAX_ERROR = SyntaxErrorCode.code
 #: arrays and objects nested deeper than this are refused (TC801 naming the JSON path): the same
 #: bound as tables in Targetware text (targetcurves.text.lexer.MAX_DEPTH), so every document read
 #: from JSON can be written as Targetware
@@ -72,19 +77,21 @@ def load_json(source: Path | bytes, options: Options) -> tuple[Any, str]:
         text, _ = decode(data)
     except DecodeError as error:
         at = (error.line, error.column)
-        raise ConversionError([Diagnostic("TC001", error.message, path=name, position=at)]) from None
+        raise ConversionError([Diagnostic(SYNTAX_ERROR, error.message, path=name, position=at)]) from None
     try:
         return parse_json_text(text), text
     except json.JSONDecodeError as error:
         message = f"invalid JSON: {error.msg}"
-        raise ConversionError([Diagnostic("TC001", message, path=name, position=(error.lineno, error.colno))]) from None
+        raise ConversionError(
+            [Diagnostic(SYNTAX_ERROR, message, path=name, position=(error.lineno, error.colno))]
+        ) from None
     except TooDeep as error:
         position = locate(text, error.path)
         raise ConversionError([Diagnostic(INVALID_JSON_STRUCTURE, str(error), path=name, position=position)]) from None
     except ValueError as error:  # NaN / Infinity, or nesting beyond what json itself takes
         if str(error).startswith("$"):
             raise structure_error(options, str(error), text) from None
-        raise ConversionError([Diagnostic("TC001", f"invalid JSON: {error}", path=name)]) from None
+        raise ConversionError([Diagnostic(SYNTAX_ERROR, f"invalid JSON: {error}", path=name)]) from None
 
 
 def _refuse_constant(name: str) -> NoReturn:

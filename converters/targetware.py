@@ -9,6 +9,8 @@ from targetcurves.core.diagnostics import Diagnostic
 from targetcurves.core.fileio import write_atomic
 from targetcurves.data.model import Table
 
+from .codes import Unrepresentable
+
 
 class TargetwareConverter(Converter):
     # name, description and suffixes: converters/manifest.json
@@ -56,5 +58,5 @@ def write_text(table: Table, source_name: str | None = None) -> str:
         return write_table(table)
     except WriteError as error:
         raise ConversionError(
-            [Diagnostic("TC803", f"cannot be written as Targetware: {error}", path=source_name)]
+            [Diagnostic(Unrepresentable.code, f"cannot be written as Targetware: {error}", path=source_name)]
         ) from None

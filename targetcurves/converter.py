@@ -86,10 +86,10 @@ def builtin_manifest() -> list[ManifestEntry]:
 class ConversionError(Exception):
     """A file that could not be converted: carries the diagnostics that say why."""
 
-    def __init__(self, diagnostics: list[Diagnostic], exit_status: int = 2):
+    def __init__(self, diagnostics: list[Diagnostic]):
+        #: what the command exits with follows from these, as in every command
+        #: (`targetcurves.cli.exit_status`: 2 for TC902, else 1)
         self.diagnostics = list(diagnostics)
-        #: 2: the input can't be read; 1: it was read and gives nothing (an error-level finding)
-        self.exit_status = exit_status
         super().__init__("; ".join(d.concise() for d in self.diagnostics) or "conversion failed")
 
 

@@ -165,7 +165,7 @@ def test_batch_goes_on_after_a_bad_file(tmp_path, capsys):
         ["convert", str(tmp_path / "good.graphics"), str(tmp_path / "bad.graphics"), "--to", "usda", "-o", str(out)]
     )
     err = capsys.readouterr().err
-    assert code == 2
+    assert code == 1  # an error-level finding (TC101), as in every command
     assert "bad.graphics:1:" in err and "TC101" in err and "1 of 2 files" in err
     assert (out / "good.graphics.usda").exists() and not (out / "bad.graphics.usda").exists()
 
@@ -179,7 +179,7 @@ def test_several_inputs_need_an_output_folder(tmp_path, capsys):
 def test_invalid_json_input_names_the_json_path(tmp_path, capsys):
     source = tmp_path / "doc.json"
     source.write_text('{"parts": [{"name": "x", "speed": null}]}')
-    assert main(["convert", str(source), "--to", "targetware"]) == 2
+    assert main(["convert", str(source), "--to", "targetware"]) == 1  # TC801, an error finding
     err = capsys.readouterr().err
     assert "doc.json" in err and "$.parts[1].speed" in err and "Traceback" not in err
 
@@ -246,7 +246,7 @@ def test_too_many_samples_is_a_message_not_a_huge_file(tmp_path, capsys):
     source = tmp_path / "m.graphics"
     source.write_text("move = { input = { 0, 1000 }, output = { 0, 1 } }\n")
     assert (
-        main(["convert", str(source), "-o", str(tmp_path / "x.usda"), "--animation", "samples", "--bake", "1e6"]) == 2
+        main(["convert", str(source), "-o", str(tmp_path / "x.usda"), "--animation", "samples", "--bake", "1e6"]) == 1
     )
     captured = capsys.readouterr()
     assert "TC804" in captured.out + captured.err

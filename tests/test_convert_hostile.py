@@ -19,11 +19,11 @@ CORPUS = ROOT / "tests" / "hostile" / "convert"
 
 #: file -> (exit status, a text the messages must hold)
 EXPECTED = {
-    "deep.json": (2, "TC801 $[0][0]"),
-    "deep-document.json": (2, "nested deeper than 256 levels"),
-    "long-keys.curves.json": (2, "$.curves[0].keys: more than"),
-    "prefix-keys.curves.json": (2, "$.curves[1].keys: a prefix of the keys of $.curves[0]"),
-    "prefix-keys-2.curves.json": (2, "$.curves[1].keys: inside the curve $.curves[0]"),
+    "deep.json": (1, "TC801 $[0][0]"),
+    "deep-document.json": (1, "nested deeper than 256 levels"),
+    "long-keys.curves.json": (1, "$.curves[0].keys: more than"),
+    "prefix-keys.curves.json": (1, "$.curves[1].keys: a prefix of the keys of $.curves[0]"),
+    "prefix-keys-2.curves.json": (1, "$.curves[1].keys: inside the curve $.curves[0]"),
     "dimension-huge.usda": (0, "TC805 /x.targetcurves:c: customData targetcurves.dimension"),
     "dimension-zero.usda": (0, "TC805 /x.targetcurves:c: customData targetcurves.dimension"),
     "component-out-of-range.usda": (1, "customData targetcurves.component: 7 is not below the dimension 2"),
@@ -35,13 +35,13 @@ EXPECTED = {
     "version-wrong-type.usda": (0, "customData targetcurves.version"),
     "document-deep.usda": (0, "the stored document can't be read ($: arrays or objects nested deeper than 256 levels)"),
     "document-not-json.usda": (0, "the stored document can't be read"),
-    "not-usd.usda": (2, "TC001 not a USD file USD can open"),
-    "non-utf8.usda": (2, "not valid UTF-8"),
-    "empty.usdc": (2, "TC001"),
-    "garbage.usdc": (2, "Sdf crate file corrupt"),
-    "truncated.usdc": (2, "possibly truncated"),
+    "not-usd.usda": (1, "TC001 not a USD file USD can open"),
+    "non-utf8.usda": (1, "not valid UTF-8"),
+    "empty.usdc": (1, "TC001"),
+    "garbage.usdc": (1, "Sdf crate file corrupt"),
+    "truncated.usdc": (1, "possibly truncated"),
     # a byte-flipped copy of the example that crashes usd-core 26.11's crate reader (SIGSEGV)
-    "segfault.usdc": (2, "usd-core crashes (SIGSEGV) reading this crate file: it is damaged"),
+    "segfault.usdc": (1, "usd-core crashes (SIGSEGV) reading this crate file: it is damaged"),
 }
 
 

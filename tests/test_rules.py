@@ -311,7 +311,7 @@ def test_rule_command_json(capsys):
     assert entry["code"] == "TC111" and entry["fixable"] is True and "pre_behavior" in entry["failing_example"]
     assert main(["rule", "--all", "--format", "json"]) == 0
     every = [e["code"] for e in json.loads(capsys.readouterr().out)]
-    assert every == [*(r.code for r in RULES), "TC801", "TC802", "TC803", "TC804", "TC805", "TC806", "TC901", "TC902"]
+    assert every == [*(r.code for r in RULES), "TC801", "TC802", "TC803", "TC804", "TC805", "TC806", "TC807", "TC901", "TC902"]
 
 
 def test_rule_command_usage_errors(capsys):

@@ -307,7 +307,7 @@ def test_animation_that_gives_no_curve_is_an_error_with_exit_1(tmp_path, capsys)
     stage.Save()
     with pytest.raises(ConversionError) as caught:
         read(tmp_path / "words.usda")
-    assert caught.value.exit_status == 1
+    assert [d.code for d in caught.value.diagnostics][-1] == "TC806"
     assert main(["convert", str(tmp_path / "words.usda"), "-o", str(tmp_path / "out.json")]) == 1
     captured = capsys.readouterr()
     text = captured.out + captured.err

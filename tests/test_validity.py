@@ -83,7 +83,7 @@ def test_a_new_error_rule_is_enforced_everywhere(
     assert main(["eval", "c.curve", "--at", "1"]) != 0
     assert "TC199" in capsys.readouterr().err
 
-    assert main(["convert", "c.curve", "--to", "curves-json", "-o", "c.curves.json"]) == 2
+    assert main(["convert", "c.curve", "--to", "curves-json", "-o", "c.curves.json"]) == 1  # an error finding, as eval
     assert "TC199" in capsys.readouterr().err
     assert not (curve_file.parent / "c.curves.json").exists()
 

@@ -13,7 +13,7 @@ from targetcurves.core.reading import read_bytes
 from targetcurves.data.model import Table
 
 from .crate import crate_crashes
-from .messages import Quiet, error_text
+from .messages import USD_UNREADABLE, USD_WRITE_FAILED, Quiet, error_text
 from .options import OPTIONS
 from .read import open_stage, read_stage
 from .write import build_layer
@@ -51,7 +51,9 @@ class _UsdConverter(Converter):
                 Path(path).write_bytes(source)
             crashed = crate_crashes(path)
             if crashed:
-                raise ConversionError([Diagnostic("TC001", f"not a USD file USD can open: {crashed}", path=name)])
+                raise ConversionError(
+                    [Diagnostic(USD_UNREADABLE, f"not a USD file USD can open: {crashed}", path=name)]
+                )
             try:
                 # reading a crate file authors its splines' knots: keep the handles as they are stored
                 with Ts.AntiRegressionAuthoringSelector(Ts.AntiRegressionNone):
@@ -60,7 +62,7 @@ class _UsdConverter(Converter):
                         table = read_stage(stage, options)
             except Tf.ErrorException as error:  # a damaged file USD opened but can't read through
                 error = ConversionError(
-                    [Diagnostic("TC001", f"USD can't read the file: {error_text(error)}", path=name)]
+                    [Diagnostic(USD_UNREADABLE, f"USD can't read the file: {error_text(error)}", path=name)]
                 )
                 rename_in(error.diagnostics + options.diagnostics, path, name)
                 raise error from None
@@ -72,13 +74,15 @@ class _UsdConverter(Converter):
 
     def write(self, table: Table, target: Path, options: Options) -> None:
         extension = self.default_extension or ".usda"
-        with Quiet(options.source_name or str(target)):
+        with Quiet(options.source_name or str(target), code=USD_WRITE_FAILED):
             layer = build_layer(table, options, extension)
             # Sdf writes to a path: export next to nothing, then move the bytes in atomically
             with tempfile.TemporaryDirectory(prefix="targetcurves-") as folder:
                 temporary = os.path.join(folder, "out" + extension)
                 if not layer.Export(temporary):
-                    raise ConversionError([Diagnostic("TC001", f"USD could not write {target}", path=str(target))])
+                    raise ConversionError(
+                        [Diagnostic(USD_WRITE_FAILED, f"USD could not write {target}", path=str(target))]
+                    )
                 data = read_bytes(temporary)
         write_atomic(target, data)
 
@@ -92,7 +96,7 @@ class UsdaConverter(_UsdConverter):
         return head.startswith(b"#usda")
 
     def dumps(self, table: Table, options: Options) -> str:
-        with Quiet(options.source_name or "<output>"):
+        with Quiet(options.source_name or "<output>", code=USD_WRITE_FAILED):
             return str(build_layer(table, options, ".usda").ExportToString())
 
 

@@ -14,17 +14,24 @@ from typing import Any
 
 from targetcurves.converter import ConversionError
 from targetcurves.core.diagnostics import Diagnostic
+from targetcurves.text.codes import SyntaxErrorCode
+
+from .. import codes
 
 #: a spline (or stage) feature with no Targetware equivalent, converted as told in the message
-USD_UNSUPPORTED = "TC802"
+USD_UNSUPPORTED = codes.UsdUnsupported.code
 #: a curve feature a Ts spline can't hold (a vertical handle), written as told in the message
-USD_UNREPRESENTABLE = "TC803"
+USD_UNREPRESENTABLE = codes.Unrepresentable.code
 #: samples mode would write more samples than MAX_SAMPLES for one curve
-USD_TOO_MANY_SAMPLES = "TC804"
+USD_TOO_MANY_SAMPLES = codes.TooManySamples.code
 #: customData of ours that is out of range or of the wrong type (a hostile or damaged layer)
-USD_BAD_METADATA = "TC805"
+USD_BAD_METADATA = codes.InvalidCustomData.code
+#: a layer USD cannot open: a syntax error of its file (usd-core's own message)
+USD_UNREADABLE = SyntaxErrorCode.code
+#: USD could not write a layer (Sdf's Export failed)
+USD_WRITE_FAILED = codes.WriteFailed.code
 #: a layer with animation that gives no curve at all
-USD_NO_CURVES = "TC806"
+USD_NO_CURVES = codes.NothingToConvert.code
 
 
 # Ts diagnostics that say nothing to our users (we author no inner loops; crate upgrades are
@@ -65,16 +72,18 @@ def error_text(error: BaseException) -> str:
 
 class Quiet:
     """Trap Tf diagnostics: drop the noise, report each warning once (TC802, through `report`),
-    turn errors into ConversionError (TC001) naming the file. With `report`, whatever USD
+    turn errors into ConversionError naming the file (`code`: TC001 while reading a layer,
+    TC807 while writing one). With `report`, whatever USD
     prints itself on the standard error stream (fd 2: crate and memory-mapping messages that
     bypass Tf) is captured too and reported the same way, escaped: never printed raw."""
 
     #: the most bytes of USD's own printing kept for the messages
     CAPTURE_LIMIT = 64 * 1024
 
-    def __init__(self, name: str, report: Callable[[Diagnostic], None] | None = None):
+    def __init__(self, name: str, report: Callable[[Diagnostic], None] | None = None, *, code: str = USD_UNREADABLE):
         self.name = name
         self.report = report
+        self.code = code
         self._saved: int | None = None
 
     def __enter__(self) -> Quiet:
@@ -120,4 +129,4 @@ class Quiet:
             for warning in dict.fromkeys(warnings + printed):
                 self.report(Diagnostic(USD_UNSUPPORTED, f"USD: {warning}", severity="warning", path=self.name))
         if errors and kind is None:
-            raise ConversionError([Diagnostic("TC001", f"USD: {errors[0]}", path=self.name)])
+            raise ConversionError([Diagnostic(self.code, f"USD: {errors[0]}", path=self.name)])

@@ -26,7 +26,7 @@ from ..curvedata import (
 )
 from .fit import fit_bezier, fit_held
 from .layout import DICT_KEY, FORMAT_VERSION, Keys, KnotRow, Report
-from .messages import USD_BAD_METADATA, USD_NO_CURVES, USD_UNSUPPORTED, Quiet, clean_text, error_text
+from .messages import USD_BAD_METADATA, USD_NO_CURVES, USD_UNREADABLE, USD_UNSUPPORTED, Quiet, clean_text, error_text
 from .options import ANIMATION_MODES, DEFAULT_FPS, MAX_RATE, frame_rate
 from .spline import (
     BEHAVIOUR_OF_LOOP,
@@ -73,10 +73,10 @@ def open_stage(path: str, name: str, report: Callable[[Diagnostic], None] | None
             stage = Usd.Stage.Open(path, Usd.Stage.LoadAll)
     except Tf.ErrorException as error:
         raise ConversionError(
-            [Diagnostic("TC001", f"not a USD file USD can open: {error_text(error)}", path=name)]
+            [Diagnostic(USD_UNREADABLE, f"not a USD file USD can open: {error_text(error)}", path=name)]
         ) from None
     if stage is None:
-        raise ConversionError([Diagnostic("TC001", "not a USD file USD can open", path=name)])
+        raise ConversionError([Diagnostic(USD_UNREADABLE, "not a USD file USD can open", path=name)])
     return stage
 
 
@@ -259,7 +259,7 @@ def read_stage(stage: Any, options: Options) -> Table:
             set_path(table, keys, curve_table(record))
     if animated and not find_curve_tables(table):
         message = f"{animated} animated attribute(s) and no curve could be made of any (the warnings say why)"
-        raise ConversionError([*options.diagnostics, Diagnostic(USD_NO_CURVES, message, path=name)], exit_status=1)
+        raise ConversionError([*options.diagnostics, Diagnostic(USD_NO_CURVES, message, path=name)])
     return table
 
 

@@ -13,7 +13,9 @@ import contextlib
 import importlib
 import os
 import sys
+from collections.abc import Iterable
 from pathlib import Path
+from typing import Any
 
 #: name -> (module, one-line help)
 COMMANDS = {
@@ -30,6 +32,21 @@ COMMANDS = {
 }
 
 EXIT_OK, EXIT_FINDINGS, EXIT_ERROR = 0, 1, 2
+
+
+def exit_status(findings: Iterable[Any]) -> int:
+    """The exit status findings give, the same in every command (README, Exit codes): 2 when a
+    file could not be read (TC902), 1 for an error-level finding (a syntax error is one), else
+    0. Findings are Diagnostics or lint Findings: anything with `code` and `severity`."""
+    from ..core.reading import IoError
+
+    status = EXIT_OK
+    for finding in findings:
+        if finding.code == IoError.code:
+            return EXIT_ERROR
+        if finding.severity == "error":
+            status = EXIT_FINDINGS
+    return status
 
 
 class UsageError(Exception):

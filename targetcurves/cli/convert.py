@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from . import EXIT_OK, UsageError
+from . import EXIT_OK, UsageError, exit_status
 from .common import Progress, print_diagnostics
 
 if TYPE_CHECKING:  # the registry is imported when the command runs, not for `--help` of others
@@ -281,7 +281,7 @@ def run(args: argparse.Namespace) -> int:
             progress.clear()
             print_diagnostics(error.diagnostics)
             failed += 1
-            status = max(status, error.exit_status)
+            status = max(status, exit_status(error.diagnostics))
             continue
         except ImportError as error:
             raise UsageError(f"{writer.name}: {error} (install the extra: pip install 'targetcurves[usd]')") from None

@@ -381,12 +381,14 @@ def _reads_stdin(args) -> bool:
 
 
 def _write(report, fmt: str, stream, args, output) -> None:
+    from ..lint import registry
+
     findings = report.findings
     unsafe = args.unsafe_fixes
     if args.diff:
         for diff in report.diffs:
             stream.write(diff)
-        problems = [f for f in findings if f.code == "TC902"]
+        problems = [f for f in findings if f.code == registry.IO_ERROR]
         if problems and not args.silent:
             sys.stderr.write(output.render_concise(problems))
         if not (args.quiet or args.silent):

@@ -60,7 +60,10 @@ class Code:
             raise TypeError(f"code {cls.code}: tags must be among {sorted(TAGS)}, aliases names or codes")
         known = _DECLARED.get(cls.code)
         same = known is not None and (known.__module__, known.__qualname__) == (cls.__module__, cls.__qualname__)
-        if known is not None and not same:
+        # the rule of a code that a lower layer reports (the parser's TC001) is that code's
+        # class, refined: it takes the code's place (its page, its check)
+        refines = known is not None and issubclass(cls, known) and cls.name == known.name
+        if known is not None and not same and not refines:
             raise TypeError(f"code {cls.code} is declared twice: by {_where(known)} and by {_where(cls)}")
         for name in (cls.name, *(a.lower() for a in cls.aliases)):
             if _NAMES.get(name, cls.code) != cls.code or (name.upper() in _DECLARED and name.upper() != cls.code):
@@ -124,6 +127,15 @@ def temporary_codes() -> AbstractContextManager[None]:
     return restored(*registries())
 
 
+def code_of(code: str) -> type[Code]:
+    """The class that declares `code` (a string such as `TC106`); TypeError for a code no class
+    declares: a Diagnostic can only be made of a declared code."""
+    found = _DECLARED.get(code)
+    if found is None:
+        raise TypeError(f"{code!r} is not a declared code: declare it as a `targetcurves.core.codes.Code` class")
+    return found
+
+
 def declared() -> list[type[Code]]:
     """Every code class declared so far (in the modules imported so far), in code order."""
     return [_DECLARED[code] for code in sorted(_DECLARED)]
@@ -135,6 +147,7 @@ __all__ = [
     "NAME_PATTERN",
     "SEVERITIES",
     "Code",
+    "code_of",
     "declared",
     "generation",
     "registries",

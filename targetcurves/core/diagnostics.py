@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+from .codes import code_of
 from .source import MAX_SHOWN_LINE, Span
 
 
@@ -49,6 +50,13 @@ class Diagnostic:
     #: how to build `fix` when someone asks (`resolve_fix`): a rule whose fixes cost more than
     #: finding the problem (TC114) builds them only for the runs that use them (docs/lint.md)
     fix_later: Callable[[], Fix | None] | None = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        # only a declared code (a `core.codes.Code` class, a rule) makes a Diagnostic: a code
+        # nobody declared would have no page, no name and no place in `select`
+        declared = code_of(self.code)
+        if not self.name:
+            self.name = declared.name
 
     def resolve_fix(self) -> Fix | None:
         """`fix`, built now if it was left for later."""

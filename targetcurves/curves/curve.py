@@ -36,7 +36,7 @@ from ..data.model import Table
 from ..facts.constants import BEHAVIOURS, INTERPOLATIONS
 from ..facts.curvefacts import CurveError, CurveFacts
 from ..facts.keepratio import correct_handles
-from ..rules import check_curve, plainly_fine
+from ..rules import check_curve, get_rule, plainly_fine
 
 __all__ = ["BEHAVIOURS", "INTERPOLATIONS", "Curve", "CurveError", "HandleCorrection", "curve_table"]
 
@@ -85,7 +85,7 @@ def curve_table(
         ("post_behaviour", post),
     ):
         if value is None and key in ("interpolation", "pre_behaviour", "post_behaviour"):
-            raise CurveError("", [Diagnostic("TC109", f"`{key}` must be a string, not None")])
+            raise CurveError("", [Diagnostic(get_rule("wrong-type").code, f"`{key}` must be a string, not None")])
         if value is not None:
             table.set(key, _table_value(value))
     return table

@@ -20,6 +20,7 @@ from typing import Any, cast
 
 from ..core.diagnostics import Diagnostic, ParseError
 from ..core.gcpause import gc_paused
+from ..text.codes import InvalidNumberCode
 from .model import Table
 
 _INT_KEY = re.compile(r"\[(-?[0-9]+)\]\Z")
@@ -118,7 +119,7 @@ def _encode(table: Table, problems: list[Diagnostic], path: str = "") -> Any:
             shown = table.value_text(key) or repr(value)
             problems.append(
                 Diagnostic(
-                    "TC004",
+                    InvalidNumberCode.code,
                     f"the number `{shown}` at `{where}` is not finite and has no JSON form",
                     span,
                     path=None if span is not None else "<data model>",

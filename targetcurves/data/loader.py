@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from ..core.codes import Code
 from ..core.diagnostics import Diagnostic, ParseError, unreadable_file_error
 from ..core.gcpause import gc_paused
 from ..core.reading import IoError, cannot_read, io_error, read_bytes, why
@@ -47,8 +48,24 @@ from ..text.syntax import (
 )
 from .model import Table
 
-INCLUDE_ERROR = "TC002"
-DUPLICATE_KEY = "TC003"
+
+class IncludeErrorCode(Code):
+    """An `include` that cannot be followed (docs/format.md#includes)."""
+
+    code = "TC002"
+    name = "include-error"
+
+
+class DuplicateKeyCode(Code):
+    """A key given twice in one table (docs/format.md#assignment-rules-later-wins-nil-removes)."""
+
+    code = "TC003"
+    name = "duplicate-key"
+    severity = "warning"
+
+
+INCLUDE_ERROR = IncludeErrorCode.code
+DUPLICATE_KEY = DuplicateKeyCode.code
 IO_ERROR = IoError.code
 #: Includes nested deeper than this are an error (docs/format.md#includes).
 MAX_INCLUDE_DEPTH = 64

@@ -25,10 +25,11 @@ from functools import lru_cache
 
 from ..core import codes as code_classes
 from ..core.codes import Code
+from ..text.codes import SyntaxErrorCode
 from . import codes as engine_codes
 
 SEVERITIES = code_classes.SEVERITIES
-SYNTAX_ERROR = "TC001"
+SYNTAX_ERROR = SyntaxErrorCode.code
 UNUSED_NOQA = engine_codes.UnusedNoqa.code
 IO_ERROR = engine_codes.IoError.code
 #: Findings that configuration cannot switch off or silence: without them nothing was linted.

@@ -38,6 +38,7 @@ from typing import TYPE_CHECKING
 
 from ..core.codes import generation
 from ..core.didyoumean import suggest
+from ..data.loader import INCLUDE_ERROR
 from ..data.model import Table
 from ..facts.curvefacts import CurveFacts, PlainCurve
 from ..facts.paths import find_curve_tables
@@ -161,7 +162,7 @@ def check(
     reported = {(d.code, d.filename, d.span.start) for d in found if d.span is not None}
     # A curve holding an include that failed lacks what that file holds: checking it would
     # only report the consequences.
-    failed_includes = [d.span for d in loaded.errors if d.code == "TC002" and d.span is not None]
+    failed_includes = [d.span for d in loaded.errors if d.code == INCLUDE_ERROR and d.span is not None]
     checks = _curve_checks(selected)
     for path, table in find_curve_tables(loaded.table):
         if failed_includes and _holds_any(table, failed_includes):

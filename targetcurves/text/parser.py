@@ -20,6 +20,7 @@ from typing import Any, cast
 from ..core.diagnostics import Diagnostic, ParseError
 from ..core.gcpause import gc_paused
 from ..core.source import DecodeError, SourceFile, decode, decode_replacing
+from .codes import InvalidNumberCode, SyntaxErrorCode
 from .lexer import MAX_DEPTH, MAX_ERRORS, Lexer, TooDeep, TooManyErrors
 from .numerals import may_overflow, numeral_value
 from .syntax import (
@@ -37,8 +38,8 @@ from .syntax import (
     TableNode,
 )
 
-SYNTAX_ERROR = "TC001"
-INVALID_NUMBER = "TC004"
+SYNTAX_ERROR = SyntaxErrorCode.code
+INVALID_NUMBER = InvalidNumberCode.code
 
 
 def grammar_path() -> Path:

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from ...text.codes import SyntaxErrorCode
 from ..base import DocumentRule
 
 if TYPE_CHECKING:  # pragma: no cover
     pass
 
 
-class UnparsableFile(DocumentRule):
+class UnparsableFile(DocumentRule, SyntaxErrorCode):
     """The file does not parse.
 
     The file is not valid Targetware syntax: an unbalanced brace, two separators in a row, an

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from ...data.loader import IncludeErrorCode
 from ..base import DocumentRule
 
 if TYPE_CHECKING:  # pragma: no cover
     pass
 
 
-class IncludeError(DocumentRule):
+class IncludeError(DocumentRule, IncludeErrorCode):
     """An `include` that cannot be followed.
 
     `include "path"` splices another file in where it stands. The path is resolved against

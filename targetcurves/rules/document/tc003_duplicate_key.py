@@ -4,13 +4,14 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from ...data.loader import DuplicateKeyCode
 from ..base import DocumentRule
 
 if TYPE_CHECKING:  # pragma: no cover
     pass
 
 
-class DuplicateKey(DocumentRule):
+class DuplicateKey(DocumentRule, DuplicateKeyCode):
     """A key given twice in one table.
 
     As in Lua, the later entry wins and the earlier one is silently ignored, which is rarely

@@ -6,13 +6,14 @@ from collections.abc import Iterator
 from typing import TYPE_CHECKING
 
 from ...core.diagnostics import Diagnostic
+from ...text.codes import InvalidNumberCode
 from ..base import DocumentRule, plain_parts_readable
 
 if TYPE_CHECKING:  # pragma: no cover
     from ...facts.curvefacts import CurveFacts, PlainCurve
 
 
-class InvalidNumber(DocumentRule):
+class InvalidNumber(DocumentRule, InvalidNumberCode):
     """A numeral that overflows to infinity.
 
     A number too large for a double (above about 1.8e308) reads as infinity, which no curve

@@ -6,14 +6,14 @@ from collections.abc import Iterator
 from typing import TYPE_CHECKING
 
 from ...core.diagnostics import Diagnostic
-from ...facts.curvefacts import ABSENT
+from ...facts.curvefacts import ABSENT, MissingKeyCode
 from ..base import CurveRule, plain_point_count
 
 if TYPE_CHECKING:  # pragma: no cover
     from ...facts.curvefacts import CurveFacts, PlainCurve
 
 
-class MissingKey(CurveRule):
+class MissingKey(CurveRule, MissingKeyCode):
     """A curve without `input` or without `output`, or with no points.
 
     A table that has `input` or `output` is a curve, and a curve needs both, with at least
