@@ -1,6 +1,6 @@
 """Codes are types: a Diagnostic is made only of a declared code (a `Code` class or a rule), no
 code is written as a string outside the class that declares it, and TC001 is only a syntax
-error (a USD write failure is TC807)."""
+error (a USD write failure is TC810)."""
 
 from __future__ import annotations
 
@@ -100,7 +100,7 @@ def test_a_code_declared_twice_by_unrelated_classes_is_refused():
 
 
 def test_tc001_is_only_a_syntax_error(monkeypatch, tmp_path):
-    """A USD layer that cannot be written is TC807, exit 1, never TC001."""
+    """A USD layer that cannot be written is TC810, exit 1, never TC001."""
     from oracle import need_module
 
     need_module("pxr", "the USD converter")
@@ -117,6 +117,6 @@ def test_tc001_is_only_a_syntax_error(monkeypatch, tmp_path):
     err = io.StringIO()
     with contextlib.redirect_stderr(err):
         status = main(["convert", str(source), "--to", "usda", "-o", str(tmp_path / "a.usda")])
-    assert "TC807" in err.getvalue() and "TC001" not in err.getvalue(), err.getvalue()
+    assert "TC810" in err.getvalue() and "TC001" not in err.getvalue(), err.getvalue()
     assert status == 1
     assert not (tmp_path / "a.usda").exists()

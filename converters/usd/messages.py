@@ -26,12 +26,18 @@ USD_UNREPRESENTABLE = codes.Unrepresentable.code
 USD_TOO_MANY_SAMPLES = codes.TooManySamples.code
 #: customData of ours that is out of range or of the wrong type (a hostile or damaged layer)
 USD_BAD_METADATA = codes.InvalidCustomData.code
-#: a layer USD cannot open: a syntax error of its file (usd-core's own message)
-USD_UNREADABLE = SyntaxErrorCode.code
 #: USD could not write a layer (Sdf's Export failed)
 USD_WRITE_FAILED = codes.WriteFailed.code
 #: a layer with animation that gives no curve at all
 USD_NO_CURVES = codes.NothingToConvert.code
+#: a layer of the stage that the composition policy does not open (docs/usd.md#composition)
+USD_LAYER_REFUSED = codes.UsdLayerRefused.code
+#: two prims of the stage claim one place (a duplicated prim, two roots with one name): read apart
+USD_DUPLICATE = codes.UsdDuplicate.code
+#: a converter option's pattern that matches no curve of the file
+USD_PATTERN_UNUSED = codes.PatternUnused.code
+#: a file usd-core can't open or read (its reason): a syntax error of that file
+USD_NOT_OPENED = SyntaxErrorCode.code
 
 
 # Ts diagnostics that say nothing to our users (we author no inner loops; crate upgrades are
@@ -72,15 +78,15 @@ def error_text(error: BaseException) -> str:
 
 class Quiet:
     """Trap Tf diagnostics: drop the noise, report each warning once (TC802, through `report`),
-    turn errors into ConversionError naming the file (`code`: TC001 while reading a layer,
-    TC807 while writing one). With `report`, whatever USD
+    turn errors into ConversionError naming the file (`code`: USD_NOT_OPENED while reading a
+    layer, USD_WRITE_FAILED while writing one). With `report`, whatever USD
     prints itself on the standard error stream (fd 2: crate and memory-mapping messages that
     bypass Tf) is captured too and reported the same way, escaped: never printed raw."""
 
     #: the most bytes of USD's own printing kept for the messages
     CAPTURE_LIMIT = 64 * 1024
 
-    def __init__(self, name: str, report: Callable[[Diagnostic], None] | None = None, *, code: str = USD_UNREADABLE):
+    def __init__(self, name: str, report: Callable[[Diagnostic], None] | None = None, *, code: str = USD_NOT_OPENED):
         self.name = name
         self.report = report
         self.code = code
