@@ -26,6 +26,7 @@ numpy only; no scipy, no usd-core.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import Any, Final, NamedTuple
 
@@ -173,6 +174,21 @@ def _inputs(x: Any) -> np.ndarray:
     names = {"b": "booleans", "U": "strings", "S": "bytes", "c": "complex numbers"}
     kind = names.get(probe.dtype.kind, str(probe.dtype))
     raise NotNumbersError(f"x must be numbers, not {kind}")
+
+
+_MAX: Final = float(np.finfo(float).max)
+# Inputs below 2^1020 leave room for every difference, period and loop hop of the evaluation;
+# values below 2^1017 for the power-form coefficients of a Bezier segment (at most 12 times
+# the largest value) and the behaviours' sums (docs/curves.md#near-the-float-limits).
+_X_LIMIT: Final = 1020
+_Y_LIMIT: Final = 1017
+
+
+def _scale(limit: int, *parts: np.ndarray | None) -> float:
+    """The power of two (at most 1) that brings every number of `parts` below 2^limit."""
+    largest = max((float(np.max(np.abs(p), initial=0.0)) for p in parts if p is not None), default=0.0)
+    exponent = math.frexp(largest)[1]  # largest < 2^exponent
+    return math.ldexp(1.0, limit - exponent) if exponent > limit else 1.0
 
 
 def _readonly(arr: np.ndarray) -> np.ndarray:
@@ -582,7 +598,6 @@ class Curve:
         self._name = name
         self._xs = _readonly(xs)
         self._ys = _readonly(ys)
-        self._Y = np.ascontiguousarray(Y, dtype=float)
         self._scalar = scalar
         self._D = D
         self._n = n
@@ -592,29 +607,36 @@ class Curve:
         self._post = post
         self._tin = None if tin is None else _readonly(tin)
         self._tout = None if tout is None else _readonly(tout)
+        self._domain = (float(xs[0]), float(xs[-1]))
+        # Near the float limits the curve is evaluated scaled by powers of two, exact but for
+        # subnormals (docs/curves.md#near-the-float-limits): from here on every x and y is scaled.
+        handle_x = handle_y = None
+        if tin is not None and tout is not None:
+            handle_x, handle_y = (np.concatenate([tin[:, k::2], tout[:, k::2]]) for k in (0, 1))
+        self._sx = _scale(_X_LIMIT, xs, handle_x)
+        self._sy = _scale(_Y_LIMIT, Y, handle_y)
+        if self._sx != 1.0 or self._sy != 1.0:
+            xs, Y = xs * self._sx, Y * self._sy
+            if tin is not None and tout is not None:
+                factors = np.tile([self._sx, self._sy], D)
+                tin, tout = tin * factors, tout * factors
+        self._Xs = xs
+        self._Y = np.ascontiguousarray(Y, dtype=float)
+        self._Tin, self._Tout = tin, tout
         self._x0 = float(xs[0])
         self._x1 = float(xs[-1])
+        self._L = self._x1 - self._x0
+        #: the largest value a scaled evaluation inside the range may round to (None: unscaled)
+        self._ceiling = _MAX * self._sy if self._sy != 1.0 else None
         with np.errstate(all="ignore"):
-            self._L = self._x1 - self._x0
-            spans: tuple[tuple[str, np.ndarray], ...] = (
-                ("input", np.diff(xs)),
-                ("input", np.array([self._L])),
-                ("output", np.diff(Y, axis=0)),
-            )
-            if tin is not None and tout is not None:
-                spans += (("in_tangent", tin[:, 0::2] - xs[:, None]), ("out_tangent", tout[:, 0::2] - xs[:, None]))
-            for what, span in spans:
-                if not np.all(np.isfinite(span)):
-                    raise ValueError(
-                        f"{what} spans more than the largest float (differences of its values overflow): "
-                        "scale the curve down"
-                    )
-        if n > 1:
-            with np.errstate(all="ignore"):
-                self._slope_pre = (Y[1] - Y[0]) / (xs[1] - xs[0])
-                self._slope_post = (Y[-1] - Y[-2]) / (xs[-1] - xs[-2])
-        else:
-            self._slope_pre = self._slope_post = np.zeros(D)
+            if n > 1:
+                self._rise_pre, self._run_pre = Y[1] - Y[0], float(xs[1] - xs[0])
+                self._rise_post, self._run_post = Y[-1] - Y[-2], float(xs[-1] - xs[-2])
+            else:
+                self._rise_pre = self._rise_post = np.zeros(D)
+                self._run_pre = self._run_post = 1.0
+            self._slope_pre = self._rise_pre / self._run_pre
+            self._slope_post = self._rise_post / self._run_post
         self._delta = Y[-1] - Y[0]
         self._corrections: tuple[HandleCorrection, ...] = ()
         self._cin: np.ndarray | None = None
@@ -634,7 +656,7 @@ class Curve:
             self._build_tables()
 
     def _build_tables(self) -> None:
-        xs, Y, D = np.asarray(self._xs), self._Y, self._D
+        xs, Y, D = self._Xs, self._Y, self._D
         h = np.diff(xs)
         ya, yb, yc, yd, XA, XB, XC, general = segment_coefficients(xs, Y, h, self._seg_interp, self._bez, self._handles)
 
@@ -733,8 +755,8 @@ class Curve:
         Bezier segments `bi` (all dimensions at once): `targetcurves.facts.keepratio`, the one
         implementation lint rule TC114 uses too (Ts_RegressionPreventerBatchAccess::
         ProcessSegment(..., KeepRatio), called by _EvalBezier in pxr/base/ts/eval.cpp)."""
-        xs, Y = np.asarray(self._xs), self._Y
-        tin, tout = np.asarray(self._tin), np.asarray(self._tout)
+        xs, Y = self._Xs, self._Y
+        tin, tout = np.asarray(self._Tin), np.asarray(self._Tout)
         done = correct_handles(
             xs[bi][:, None], Y[bi], xs[bi + 1][:, None], Y[bi + 1],
             tout[bi, 0::2], tout[bi, 1::2], tin[bi + 1, 0::2], tin[bi + 1, 1::2],
@@ -748,6 +770,9 @@ class Curve:
         cout = tout.copy()
         cout[bi, 0::2], cout[bi, 1::2] = ohx, ohy
         cin[bi + 1, 0::2], cin[bi + 1, 1::2] = ihx, ihy
+        if self._sx != 1.0 or self._sy != 1.0:  # as given: unscaled
+            factors = np.tile([self._sx, self._sy], self._D)
+            cin, cout = cin / factors, cout / factors
         self._cin, self._cout = _readonly(cin), _readonly(cout)
         return ohx, ohy, ihx, ihy
 
@@ -847,7 +872,7 @@ class Curve:
     @property
     def domain(self) -> tuple[float, float]:
         """(x_0, x_{n-1})."""
-        return (self._x0, self._x1)
+        return self._domain
 
     def corrected_handles(self) -> tuple[np.ndarray, np.ndarray] | None:
         """(in_tangent, out_tangent) as used for evaluation, shape (n, 2D) each, or None.
@@ -868,6 +893,7 @@ class Curve:
             return self._corrections
         bi, out_back, in_back, regressive, ohx, ohy, ihx, ihy = self._corr_arrays
         any_ = out_back | in_back | regressive
+        sx, sy = self._sx, self._sy
         result = []
         for s, d in zip(*np.nonzero(any_), strict=True):
             result.append(
@@ -877,8 +903,8 @@ class Curve:
                     bool(out_back[s, d]),
                     bool(in_back[s, d]),
                     bool(regressive[s, d]),
-                    (float(ohx[s, d]), float(ohy[s, d])),
-                    (float(ihx[s, d]), float(ihy[s, d])),
+                    (float(ohx[s, d]) / sx, float(ohy[s, d]) / sy),
+                    (float(ihx[s, d]) / sx, float(ihy[s, d]) / sy),
                 )
             )
         self._corrections = tuple(result)
@@ -890,7 +916,7 @@ class Curve:
         nm = f"name={self._name!r}, " if self._name is not None else ""
         return (
             f"Curve({nm}n_points={self._n}, {kind}, interpolation={interp!r}, "
-            f"domain=({self._x0!r}, {self._x1!r}), pre={self._pre!r}, post={self._post!r})"
+            f"domain=({self._domain[0]!r}, {self._domain[1]!r}), pre={self._pre!r}, post={self._post!r})"
         )
 
     # ------------------------------------------------------------------ evaluation
@@ -905,10 +931,14 @@ class Curve:
             raise ValueError(f"nu must be 0 or 1, got {nu!r}")
         xa = _inputs(x)
         flat = np.ascontiguousarray(xa).ravel()
-        res = self._evaluate(flat, nu)
+        sx, sy = self._sx, self._sy
+        with np.errstate(over="ignore"):  # an overflow is the ValueError below
+            res = self._evaluate(flat if sx == 1.0 else flat * sx, nu)
+            if sy != 1.0 or (nu and sx != 1.0):
+                res *= (1.0 / sy) if nu == 0 else (sx / sy)
         # (a derivative may be infinite: a vertical tangent; a value never, at a finite input)
-        if nu == 0 and not np.isfinite(res).all() and np.isfinite(flat).all():
-            raise ValueError("the curve's values overflow a float at these inputs: scale the curve down")
+        if nu == 0 and not np.isfinite(res).all():
+            self._refuse_overflow(flat, res)
         if self._scalar:
             res = res[:, 0]
             if xa.ndim == 0:
@@ -917,6 +947,23 @@ class Curve:
         if xa.ndim == 0:
             return res[0]
         return res.reshape(xa.shape + (self._D,))
+
+    def _refuse_overflow(self, x: np.ndarray, res: np.ndarray) -> None:
+        """Raise the ValueError that says at which input the value leaves the floats, and why
+        (only a behaviour can take a curve there: inside its range it stays within its points
+        and handles)."""
+        bad = np.flatnonzero(~np.isfinite(res).all(axis=1) & np.isfinite(x))
+        if not bad.size:
+            return
+        at = float(x[bad[0]])
+        x0, x1 = self._domain
+        if at < x0:
+            why = f"the pre behaviour `{self._pre}` takes the curve there"
+        elif at > x1:
+            why = f"the post behaviour `{self._post}` takes the curve there"
+        else:  # pragma: no cover - a value inside the range is bounded by the curve's numbers
+            why = "inside the curve's range (please report it)"
+        raise ValueError(f"the curve's value at x = {at!r} is beyond the largest float: {why}")
 
     def _evaluate(self, x: np.ndarray, nu: int) -> np.ndarray:
         m, D = x.size, self._D
@@ -933,6 +980,7 @@ class Curve:
         xmin, xmax = x.min(), x.max()
         if xmin >= x0 and (xmax <= x1 if nu == 0 else xmax < x1):
             self._core(x, out, nu, None)
+            self._bound(out, nu)
             return out
 
         nan = np.isnan(x)
@@ -990,6 +1038,7 @@ class Curve:
                 xm[badm] = x0
             xe[idx] = np.clip(xm, x0, x1)
         self._core(xe, out, nu, left)
+        self._bound(out, nu)
         for idx, kind, payload in fix:
             if kind == "set":
                 out[idx] = payload
@@ -997,19 +1046,27 @@ class Curve:
                 out[idx] += payload
             else:
                 xi, slope = payload
+                pre_side = kind == "gradient_pre"
                 nz = np.flatnonzero(slope != 0)
                 sub = out[np.ix_(idx, nz)]
-                if kind == "gradient_pre":
-                    # Ts _ExtrapolateLinear: value - slope * (time_knot - time)
-                    sub = sub - slope[nz][None, :] * (x0 - xi)[:, None]
-                else:
-                    sub = sub + slope[nz][None, :] * (xi - x1)[:, None]
-                out[np.ix_(idx, nz)] = sub
+                # Ts _ExtrapolateLinear: value - slope * (time_knot - time) (before; after, +)
+                away = ((x0 - xi) if pre_side else (xi - x1))[:, None]
+                step = slope[nz][None, :] * away
+                if not np.isfinite(step).all():  # a slope beyond floats: the rise times the runs
+                    rise, run = (self._rise_pre, self._run_pre) if pre_side else (self._rise_post, self._run_post)
+                    step = np.where(np.isfinite(step), step, rise[nz][None, :] * (away / run))
+                out[np.ix_(idx, nz)] = sub - step if pre_side else sub + step
         if negate is not None:
             out[negate] = -out[negate]
         if nan.any():
             out[nan] = np.nan
         return out
+
+    def _bound(self, out: np.ndarray, nu: int) -> None:
+        """Values inside the range of a scaled curve kept from rounding past the largest float
+        once unscaled (the true values lie within the curve's numbers, all finite)."""
+        if nu == 0 and self._ceiling is not None:
+            np.clip(out, -self._ceiling, self._ceiling, out=out)
 
     def _search(self, x: np.ndarray, w: _Work) -> np.ndarray:
         """Cell index of each x in [x_0, x_{n-1}]: the last cell start <= x (into w.j)."""

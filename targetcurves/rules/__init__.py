@@ -32,7 +32,7 @@ from ..core.didyoumean import suggest
 from ..data.model import Table
 from ..facts.curvefacts import CurveFacts, PlainCurve
 from ..facts.paths import find_curve_tables
-from . import document, names, shape, tangents  # noqa: F401 - importing registers the rules
+from . import document, limits, names, shape, tangents  # noqa: F401 - importing registers the rules
 from .base import CurveRule, DocumentRule, Rule, RuleDoc, all_rules, get_rule, temporary_rules
 
 if TYPE_CHECKING:  # pragma: no cover
