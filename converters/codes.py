@@ -42,7 +42,8 @@ class Unrepresentable(Code):
     """A Targetware feature (or value) that the target format cannot hold.
 
     Writing USD: a vertical handle (no width/slope form; written flat) or a non-finite number in
-    the stored document. Writing Targetware: a value the text form cannot hold (the message
+    the stored document (warnings); a knot time, tangent width or slope that is beyond the
+    largest float in USD's time codes (an error: the conversion stops, exit 1). Writing Targetware: a value the text form cannot hold (the message
     names its key path). See [docs/usd.md](../usd.md#messages).
     """
 

@@ -40,12 +40,15 @@ from __future__ import annotations
 import builtins
 import math
 import re
+import sys
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from .facts.spacing import evenly_spaced
 
 __all__ = [
     "INSTALL_HINT",
@@ -102,8 +105,11 @@ def default_range(curve) -> tuple[float, float]:
     period = x1 - x0
     if not period > 0:
         pad = max(1.0, abs(x0) * 0.5)
-        return (x0 - pad, x0 + pad)
-    return (x0 - period, x1 + period)
+        low, high = x0 - pad, x0 + pad
+    else:
+        low, high = x0 - period, x1 + period
+    # within the floats: a period beyond them reaches their ends (docs/curves.md#near-the-float-limits)
+    return (max(low, -sys.float_info.max), min(high, sys.float_info.max))
 
 
 def behaviour_regions(curve, lo: float, hi: float) -> list[tuple[str, str, float, float]]:
@@ -136,7 +142,7 @@ def sample_inputs(curve, lo: float, hi: float, samples: int = 1500) -> np.ndarra
     points = np.concatenate(special)
     points = points[np.isfinite(points)]
     around = np.concatenate([points, np.nextafter(points, -np.inf), np.nextafter(points, np.inf)])
-    grid = np.linspace(lo, hi, max(2, int(samples)))
+    grid = np.array(evenly_spaced(lo, hi, max(2, int(samples))))
     out = np.unique(np.concatenate([grid, around]))
     return out[(out >= lo) & (out <= hi)]
 

@@ -54,9 +54,13 @@ def test_inputs_beyond_any_float_are_a_value_error():
         {"input": [0, 1], "output": [[0, -1e308], [1, 1e308]]},
     ],
 )
-def test_spans_that_overflow_are_a_value_error(kwargs):
-    with pytest.raises(ValueError, match="spans more than the largest float"):
-        Curve(**kwargs)
+def test_spans_beyond_the_largest_float_evaluate_within_their_points(kwargs):
+    curve = Curve(**kwargs)  # rescaled internally (docs/curves.md#near-the-float-limits)
+    x0, x1 = curve.domain
+    inside = np.array([x0, x0 / 2 + x1 / 2, x1])
+    values = np.asarray(curve(inside))
+    assert np.isfinite(values).all()
+    assert np.array_equal(values[[0, -1]], np.asarray(curve.output)[[0, -1]])
 
 
 _huge = st.floats(-1.7e308, 1.7e308, allow_nan=False, allow_infinity=False)

@@ -4,6 +4,7 @@ do not need them go on, one resolution of curve names, one answer for a file wit
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -127,17 +128,17 @@ def test_curves_json_keeps_the_notes_of_findings(folder, capsys):
     assert finding["code"] == "TC002" and "notes" in finding
 
 
-def test_a_curve_the_evaluator_refuses_is_exit_1_with_its_reason(folder, capsys):
+def test_a_curve_spanning_beyond_the_floats_evaluates(folder, capsys):
     (folder / "huge.curve").write_text("input = { -1e308, 1e308 }\noutput = { 0, 1 }\n")
-    assert main(["eval", "huge.curve", "--at", "0"]) == 1
-    assert "cannot be evaluated: input spans more than the largest float" in capsys.readouterr().err
+    assert main(["eval", "huge.curve", "--range", "-1e308", "1e308", "--samples", "3", "--format", "json"]) == 0
+    assert json.loads(capsys.readouterr().out)["output"] == [0.0, 0.5, 1.0]
 
 
 def test_values_that_overflow_at_the_inputs_asked_are_refused_without_a_warning(folder, capsys):
-    (folder / "g.curve").write_text('input = { 0, 1 }\noutput = { 0, 1e308 }\npost_behaviour = "gradient"\n')
-    assert main(["eval", "g.curve", "--at", "0.5", "5"]) == 2
+    (folder / "g.curve").write_text('input = { 0, 1 }\noutput = { 0, 1e307 }\npost_behaviour = "gradient"\n')
+    assert main(["eval", "g.curve", "--at", "0.5", "100"]) == 2
     err = capsys.readouterr().err
-    assert (
-        err.strip()
-        == "targetcurves: error: cannot evaluate `(the file)`: the curve's values overflow a float at these inputs: scale the curve down"
+    assert err.strip() == (
+        "targetcurves: error: cannot evaluate `(the file)`: the curve's value at x = 100.0 is beyond the largest float: "
+        "the post behaviour `gradient` takes the curve there"
     )

@@ -80,10 +80,10 @@ def test_a_new_error_rule_is_enforced_everywhere(
     assert main(["lint", "--no-cache", "--output-format", "concise", "c.curve"]) == 1
     assert "c.curve:2:15: TC199 output 2 is above 4" in capsys.readouterr().out
 
-    assert main(["eval", "c.curve", "--at", "1"]) != 0
+    assert main(["eval", "c.curve", "--at", "1"]) == 1
     assert "TC199" in capsys.readouterr().err
 
-    assert main(["convert", "c.curve", "--to", "curves-json", "-o", "c.curves.json"]) == 2
+    assert main(["convert", "c.curve", "--to", "curves-json", "-o", "c.curves.json"]) == 1
     assert "TC199" in capsys.readouterr().err
     assert not (curve_file.parent / "c.curves.json").exists()
 

@@ -22,7 +22,7 @@ from ..curvedata import (
     curve_records,
     keys_of,
 )
-from .layout import DICT_KEY, FORMAT_VERSION, NAMESPACE, VARIANT_SET
+from .layout import DICT_KEY, FORMAT_VERSION, NAMESPACE, VARIANT_SET, KnotRow
 from .messages import USD_TOO_MANY_SAMPLES, USD_UNREPRESENTABLE
 from .names import SiblingNames, component_names, element_names, identifier, name_parts
 from .options import DEFAULT_FPS, MAX_RATE, MAX_SAMPLES, animation_mode, frame_rate
@@ -206,7 +206,24 @@ def _write_splines(Sdf: Any, placed: list[_Placed], prim_spec: _PrimSpecs, fps: 
         problems: list[str] = []
         for d, name in enumerate(_attribute_names(place)):
             attribute = attribute_spec(prim, name, double, varying, True)
-            attribute.SetSpline(make_spline(knot_rows(record, d, fps, problems), *extrapolations(record, d, fps)))
+            rows, ends = knot_rows(record, d, fps, problems), extrapolations(record, d, fps)
+            beyond = beyond_floats(rows, ends, fps)
+            if beyond is not None:
+                where = f" (component {d + 1})" if len(_attribute_names(place)) > 1 else ""
+                raise ConversionError(
+                    [
+                        Diagnostic(
+                            USD_UNREPRESENTABLE,
+                            f"curve `{record.path}`{where}: {beyond} beyond the largest float: USD cannot hold it "
+                            "(the curve itself is fine: scale it down, or choose another --fps)",
+                            record.table.span,
+                            severity="error",
+                            path=options.source_name,
+                        )
+                    ],
+                    exit_status=1,
+                )
+            attribute.SetSpline(make_spline(rows, *ends))
             info["component"] = d  # (the dictionary is copied into USD)
             attribute.customData = {DICT_KEY: info}
         for problem in dict.fromkeys(problems):
@@ -219,6 +236,24 @@ def _write_splines(Sdf: Any, placed: list[_Placed], prim_spec: _PrimSpecs, fps: 
                     path=options.source_name,
                 )
             )
+
+
+def beyond_floats(rows: list[KnotRow], ends: tuple[tuple[str, float], tuple[str, float]], fps: float) -> str | None:
+    """What of a component's spline overflows in USD's units (time codes at `fps`, tangent
+    widths in them, slopes per time code), in words; None when all are numbers. Ts refuses a
+    knot or tangent that is not finite (docs/usd.md#messages)."""
+    for i, (time, _value, _method, pre_w, pre_s, post_w, post_s) in enumerate(rows, 1):
+        if not math.isfinite(time):
+            return f"point {i}'s input at {fps:g} fps is a time code"
+        for side, width, slope in (("in", pre_w, pre_s), ("out", post_w, post_s)):
+            if not math.isfinite(width):
+                return f"the {side} handle of point {i} at {fps:g} fps is a tangent width"
+            if not math.isfinite(slope):
+                return f"the {side} handle of point {i} has a tangent slope (output per time code)"
+    for side, (_mode, slope) in zip(("pre", "post"), ends, strict=True):
+        if not math.isfinite(slope):
+            return f"the {side} behaviour `gradient` has a slope per time code"
+    return None
 
 
 def sample_times(

@@ -19,6 +19,7 @@ import re
 import sys
 from typing import TYPE_CHECKING, Any
 
+from ..facts.spacing import evenly_spaced
 from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError
 from .common import print_diagnostics
 from .curvefiles import add_include_root, label, listing, no_curves, print_table, read_file_curves, resolve_curve
@@ -59,9 +60,7 @@ def inputs(args: argparse.Namespace) -> list[float]:
             raise UsageError(f"--samples must be between 1 and {MAX_SAMPLES:,}")
         a, b = args.range
         n = args.samples
-        xs = [a] if n == 1 else [a + (b - a) * i / (n - 1) for i in range(n)]
-        if n > 1:
-            xs[-1] = b
+        xs = evenly_spaced(a, b, n)
     if not all(math.isfinite(x) for x in xs):
         raise UsageError("the inputs must be finite numbers")
     return xs
@@ -102,15 +101,11 @@ def run(args: argparse.Namespace) -> int:
         print_diagnostics(record.warnings, full=False)
     import numpy as np
 
-    try:
-        curve = record.to_curve()
-    except ValueError as error:  # the rules passed what the evaluator refuses (a span beyond floats)
-        print(f"targetcurves: the curve `{label(record.path)}` cannot be evaluated: {error}", file=sys.stderr)
-        return EXIT_FINDINGS
+    curve = record.to_curve()  # usable: the rules' word, which the evaluator keeps
     try:
         with np.errstate(all="ignore"):  # an overflow is the ValueError below, not a warning
             values = curve(np.asarray(xs, dtype=float))
-    except ValueError as error:  # the values overflow a float there
+    except ValueError as error:  # a behaviour takes the values beyond the floats there (which input, why)
         raise UsageError(f"cannot evaluate `{label(record.path)}`: {error}") from None
     outputs = [_number(v) for v in values] if values.ndim == 1 else [[_number(v) for v in row] for row in values]
     write(args.format, record.path, xs, outputs)

@@ -731,8 +731,10 @@ class Curve:
                     Gc = coefs.copy()
                     for k in range(1, _GUESS_DEGREE + 1):
                         Gc[:, k:] /= du[:, None]
-                # cells too short for the guess in x units: solved by the fallback
-                unfit = ~np.all(np.isfinite(Gc), axis=1)
+                # cells too short (the guess's coefficients in x units overflow) or too long for
+                # it (they underflow, losing their digits: spans beyond ~1e60): the fallback
+                lost = (coefs != 0) & (np.abs(Gc) < np.finfo(float).tiny * 2.0**52)
+                unfit = ~np.all(np.isfinite(Gc), axis=1) | np.any(lost, axis=1)
                 Gc[unfit] = 0.0
                 hard |= unfit
                 G[:-1] = Gc

@@ -220,6 +220,8 @@ def describe(value) -> str:
         return f"a boolean (`{'true' if value else 'false'}`)"
     if kind is int or kind is float:
         return "a number"
+    if kind is complex:  # only from the API (`Curve([0, 1j], ...)`): no file holds one
+        return f"a complex number (`{value!r}`)"
     if kind is str:
         shown = value if len(value) <= 40 else value[:37] + "..."
         return f'a string (`"{shown}"`)'

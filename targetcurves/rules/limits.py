@@ -62,8 +62,7 @@ class ValueOverflow(CurveRule):
     name = "value-overflow"
 
     def plainly_fine(self, plain: PlainCurve) -> bool:
-        behaviours = {plain.behaviour(side)[1] for side in ("pre", "post")}
-        if _UNBOUNDED.isdisjoint(behaviours):
+        if not any(_unbounded(plain.behaviour(side)[1]) for side in ("pre", "post")):
             return True
         if plain_point_count(plain) is None or not plain.all_finite:
             return False
@@ -89,7 +88,7 @@ class ValueOverflow(CurveRule):
         return min(xs[1] - xs[0], xs[-1] - xs[-2]) >= span * 2.0**-20
 
     def check(self, facts: CurveFacts) -> Iterator[Diagnostic]:
-        sides = [side for side in ("pre", "post") if facts.behaviour(side).value in _UNBOUNDED]
+        sides = [side for side in ("pre", "post") if _unbounded(facts.behaviour(side).value)]
         if not sides or not facts.geometry_ok:
             return
         xs: list[Any] = facts.input.items
@@ -98,7 +97,7 @@ class ValueOverflow(CurveRule):
         dimension = facts.dimension
         assert dimension is not None  # geometry_ok
         output = facts.output
-        rows: list[list[Any]] = [[y] for y in output.items] if output.scalar else list(output.rows)
+        rows: list[Any] = [[y] for y in output.items] if output.scalar else list(output.rows)  # geometry_ok: all rows
         for side in sides:
             behaviour = facts.behaviour(side)
             for d in range(dimension):
@@ -118,6 +117,10 @@ class ValueOverflow(CurveRule):
                 break
 
 
+def _unbounded(behaviour: object) -> bool:
+    return type(behaviour) is str and behaviour in _UNBOUNDED
+
+
 def range_ends(xs: list[Any]) -> tuple[Fraction, Fraction]:
     """The inputs a curve is shown over, exactly: its range and one period before and after,
     within the floats (docs/curves.md#near-the-float-limits)."""
@@ -127,7 +130,7 @@ def range_ends(xs: list[Any]) -> tuple[Fraction, Fraction]:
 
 
 def _reach(
-    facts: CurveFacts, xs: list[Any], rows: list[list[Any]], d: int, side: str, behaviour: str
+    facts: CurveFacts, xs: list[Any], rows: list[Any], d: int, side: str, behaviour: str
 ) -> tuple[Fraction, Fraction] | None:
     """(the value beyond the limit, and its input) that `behaviour` on `side` takes dimension d
     to within the shown range, or None when it stays within. Exact (fractions)."""
@@ -153,7 +156,7 @@ def _reach(
     return None
 
 
-def _hull(facts: CurveFacts, rows: list[list[Any]], d: int) -> tuple[Fraction, Fraction]:
+def _hull(facts: CurveFacts, rows: list[Any], d: int) -> tuple[Fraction, Fraction]:
     """The lowest and highest of dimension d's outputs and its Bezier segments' handles."""
     values = [row[d] for row in rows]
     methods = facts.segment_methods or []

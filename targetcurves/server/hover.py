@@ -13,6 +13,7 @@ from ..curves.reader import read_curve
 from ..data.model import Table
 from ..facts.constants import BEHAVIOURS, INTERPOLATIONS
 from ..facts.paths import find_curve_tables, parse_path
+from ..facts.spacing import evenly_spaced
 from ..lint import registry
 from .documents import LintState
 
@@ -129,7 +130,7 @@ def output_ranges(curve: Curve) -> list[tuple[float, float]]:
     import numpy as np
 
     x0, x1 = (float(v) for v in curve.domain)
-    xs = np.union1d(np.linspace(x0, x1, RANGE_SAMPLES), np.asarray(curve.input, dtype=float))
+    xs = np.union1d(evenly_spaced(x0, x1, RANGE_SAMPLES), np.asarray(curve.input, dtype=float))
     ys = np.asarray(curve(xs), dtype=float).reshape(len(xs), curve.dim)
     return [(float(ys[:, d].min()), float(ys[:, d].max())) for d in range(curve.dim)]
 
