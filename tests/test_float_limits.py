@@ -32,7 +32,7 @@ from targetcurves.data.loader import loads
 from targetcurves.facts.spacing import evenly_spaced
 from targetcurves.plot import default_range, sample_inputs
 from targetcurves.rules import check
-from targetcurves.rules.limits import range_ends
+from targetcurves.rules.limits.tc117_value_overflow import range_ends
 
 MAX = sys.float_info.max
 EDGES = [MAX, 1.7e308, 1e308, 8.99e307, 1e300, 2.0**1020, 1.0, 0.5, 2.2250738585072014e-308, 1e-310, 5e-324, 0.0]

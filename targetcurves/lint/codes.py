@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from ..core.codes import Code
+from ..core.reading import IoError  # TC902 is the reader's (core.reading): every command reports it
 
 
 class UnusedNoqa(Code):
@@ -18,20 +19,25 @@ class UnusedNoqa(Code):
     severity = "warning"
     fixable = True
     reporter = "the linter itself (`targetcurves lint`)"
+    tags = frozenset({"unnecessary"})
 
 
-class IoError(Code):
-    """A file or folder could not be read.
+class UnusedDeclaration(Code):
+    """A curve declaration that matches no curve of the project.
 
-    Like ruff's E902: a path given on the command line, or found while walking a folder, that
-    cannot be read (missing, permission denied, a folder that vanished during the run). It makes
-    the exit status 2; the other files are still linted. It cannot be switched off or silenced:
-    without it, nothing was linted and nothing says so.
+    Like an unused `noqa`: a `[tool.targetcurves.curves."pattern"]` table (docs/schema.md)
+    whose pattern matches none of the curves of the files linted is a typo
+    (`lights.*.intesity`) or a leftover, and whatever it declares is checked nowhere and
+    written nowhere. Reported only by a run that lints the configuration's whole folder
+    (`targetcurves lint .` at the project root, or the folder itself): a run over some files
+    cannot tell. The finding is at the table's line in the configuration file and names the
+    closest curve path when one is close. See [docs/schema.md](../schema.md#which-declaration-applies).
     """
 
-    code = "TC902"
-    name = "io-error"
-    reporter = "the linter itself (`targetcurves lint`)"
+    code = "TC903"
+    name = "unused-declaration"
+    severity = "warning"
+    reporter = "the linter itself (`targetcurves lint`), over a whole project"
 
 
-__all__ = ["IoError", "UnusedNoqa"]
+__all__ = ["IoError", "UnusedDeclaration", "UnusedNoqa"]

@@ -1,21 +1,24 @@
 """The rule framework: the `Rule` base class, the registry, and what rules share.
 
-A rule is one class: its code, name, severity, whether it has a fix, a docstring that is its
-documentation (with a failing and a passing example), and `check`. Document rules (TC001–TC004)
-look at a `Loaded` document; curve rules look at one curve (`targetcurves.facts.curvefacts.CurveFacts`).
+A rule is one class in a module of its own (`rules/<topic>/tc106_input_order.py`): its code,
+name, severity, whether it has a fix, its editor tags and former names, a docstring that is
+its documentation (with a failing and a passing example), the messages and fix titles it can
+give (declared templates, as ruff's `Violation::message`/`fix_title`), and `check`. Document
+rules (TC001–TC004) look at a `Loaded` document; curve rules look at one curve
+(`targetcurves.facts.curvefacts.CurveFacts`). The public API for plugins is docs/plugins.md.
 """
 
 from __future__ import annotations
 
 import re
-from collections.abc import Callable, Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from contextlib import AbstractContextManager
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar
 
-from ..core.codes import CODE_PATTERN, Code, registries, restored
+from ..core.codes import Code, registries, restored
 from ..core.diagnostics import Diagnostic, Edit, Fix
-from ..core.didyoumean import suggest
+from ..core.didyoumean import did_you_mean, suggest_code
 from ..core.source import Span
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -32,13 +35,32 @@ class Rule(Code):
 
     #: "document": `check(loaded)`; "curve": `check(facts)` once per curve
     scope: ClassVar[str] = "curve"
+    #: what the rule can say, by key: `str.format` templates (`self.message(key, **fields)`)
+    messages: ClassVar[Mapping[str, str]] = {}
+    #: the titles of its fixes, by key, likewise (`self.fix_title(key, **fields)`)
+    fix_titles: ClassVar[Mapping[str, str]] = {}
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)  # validates and declares the code
         if "code" not in cls.__dict__:
             return  # an intermediate base class
+        if cls.fix_titles and not cls.fixable:
+            raise TypeError(f"rule {cls.code}: it declares fix titles but is not `fixable`")
         _REGISTRY[cls.code] = cls
         _BY_NAME[cls.name] = cls
+        for alias in cls.aliases:
+            _BY_NAME[alias.lower()] = cls
+
+    @classmethod
+    def message(cls, key: str, /, **fields: Any) -> str:
+        """The message template `key` of `messages`, filled in (KeyError for an undeclared key
+        or a missing field: a rule says only what it declares)."""
+        return _filled(cls, "messages", cls.messages, key, fields)
+
+    @classmethod
+    def fix_title(cls, key: str, /, **fields: Any) -> str:
+        """The fix title template `key` of `fix_titles`, filled in."""
+        return _filled(cls, "fix_titles", cls.fix_titles, key, fields)
 
     def check(self, context) -> Iterable[Diagnostic]:  # pragma: no cover - abstract
         raise NotImplementedError
@@ -105,6 +127,16 @@ class DocumentRule(Rule):
                 yield diagnostic
 
 
+def _filled(rule: type[Rule], kind: str, templates: Mapping[str, str], key: str, fields: dict[str, Any]) -> str:
+    template = templates.get(key)
+    if template is None:
+        raise KeyError(f"rule {rule.code} declares no {kind} `{key}` (it has: {', '.join(templates) or 'none'})")
+    try:
+        return template.format(**fields)
+    except (KeyError, IndexError) as error:
+        raise KeyError(f"rule {rule.code}, {kind} `{key}`: no value for {error}") from None
+
+
 def temporary_rules() -> AbstractContextManager[None]:
     """Rules defined inside the `with` block are forgotten at its end: a scratch registry for
     tests (say, one that adds an error-level rule and shows every reader refuses the curve)."""
@@ -124,13 +156,8 @@ def get_rule(code_or_name: str) -> type[Rule]:
     rule = _REGISTRY.get(text.upper()) or _BY_NAME.get(text.lower())
     if rule is not None:
         return rule
-    suggestion = suggest(text.lower(), [*_BY_NAME, *(c.lower() for c in _REGISTRY)])[0]
-    hint = (
-        f"; did you mean `{suggestion.upper() if CODE_PATTERN.match(suggestion.upper()) else suggestion}`?"
-        if suggestion
-        else ""
-    )
-    raise KeyError(f"no rule `{code_or_name}`{hint} (`targetcurves rule --all` lists them)")
+    suggestion = suggest_code(text, list(_REGISTRY), list(_BY_NAME))
+    raise KeyError(f"no rule `{code_or_name}`{did_you_mean(suggestion)} (`targetcurves rule --all` lists them)")
 
 
 def replace_string_fix(span: Span | None, text: str, message: str) -> Fix | None:

@@ -9,8 +9,10 @@ information pointing at that place.
 
 from __future__ import annotations
 
+import atexit
 import os
 import re
+import shutil
 import tempfile
 from collections.abc import Iterable
 from pathlib import Path
@@ -21,6 +23,7 @@ from ..core.source import Span
 from ..data.loader import Loader
 from ..data.model import Table
 from ..facts.paths import parse_path
+from ..lint import registry
 from ..lint.config import Settings
 from ..lint.findings import NO_OFFSET, Finding
 from ..text.syntax import Entry, Include, Keyed, Positional, TableNode
@@ -31,9 +34,8 @@ SOURCE = "targetcurves"
 
 _SEVERITY = {"error": types.DiagnosticSeverity.Error, "warning": types.DiagnosticSeverity.Warning}
 
-#: findings an editor can fade out (they name something that does nothing) or strike through
-_UNNECESSARY = frozenset({"TC901", "TC115", "TC116"})
-_DEPRECATED = frozenset({"TC111"})
+#: the editor tags a code declares (`Code.tags`)
+_TAGS = {"unnecessary": types.DiagnosticTag.Unnecessary, "deprecated": types.DiagnosticTag.Deprecated}
 
 _CURVE_NOTE = re.compile(r"in the curve `(?P<path>.+)`\Z")
 _INCLUDED_AT = re.compile(r"in the file included at (?P<path>.+):(?P<line>\d+):(?P<column>\d+)\Z")
@@ -65,15 +67,28 @@ class RulePages:
 
 
 def _written_pages() -> Path:
+    """The rule pages written into a folder of this user only (docs/editors.md, "Rule pages"):
+    `rules-VERSION` in the user's cache folder when that is a real folder of this user, else a
+    new private temporary folder (never a predictable shared one: another user could choose
+    what is written where). A page is written as a new file (`write_unnamed`) unless the one
+    there, read without following a link, already holds its text."""
     from .. import __version__
     from ..catalogue import pages
-    from ..core.fileio import write_atomic
+    from ..core.fileio import WriteError, ensure_folder, user_cache_folder, write_unnamed
+    from ..core.reading import read_bytes
 
-    folder = Path(tempfile.gettempdir()) / f"targetcurves-{__version__}-rules"
-    folder.mkdir(parents=True, exist_ok=True)
+    try:
+        folder = ensure_folder(user_cache_folder() / f"rules-{__version__}")
+    except WriteError:
+        folder = Path(tempfile.mkdtemp(prefix="targetcurves-rules-"))
+        atexit.register(shutil.rmtree, folder, True)
     for name, text in pages().items():
-        if not (folder / name).is_file():
-            write_atomic(folder / name, text)
+        try:
+            if read_bytes(folder / name, follow_symlinks=False) == text.encode("utf-8"):
+                continue
+        except OSError:
+            pass
+        write_unnamed(folder / name, text)
     return folder
 
 
@@ -181,11 +196,7 @@ def _diagnostic(
     for note in finding.notes:
         location = _note_location(note, finding, places, state) or own or here
         related.append(types.DiagnosticRelatedInformation(location=location, message=note))
-    tags = []
-    if finding.code in _UNNECESSARY:
-        tags.append(types.DiagnosticTag.Unnecessary)
-    if finding.code in _DEPRECATED:
-        tags.append(types.DiagnosticTag.Deprecated)
+    tags = [_TAGS[tag] for tag in sorted(registry.info(finding.code).tags)]
     return types.Diagnostic(
         range=where,
         message=message,

@@ -1,4 +1,4 @@
-"""The float limits: a curve whose values leave the floats within one period of its range."""
+"""TC117 `value-overflow`: values beyond the largest float within one period of the curve's range."""
 
 from __future__ import annotations
 
@@ -8,11 +8,11 @@ from decimal import Decimal, localcontext
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
-from ..core.diagnostics import Diagnostic
-from .base import CurveRule, plain_point_count
+from ...core.diagnostics import Diagnostic
+from ..base import CurveRule, plain_point_count
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..facts.curvefacts import CurveFacts, PlainCurve
+    from ...facts.curvefacts import CurveFacts, PlainCurve
 
 _MAX = sys.float_info.max
 #: The largest value a curve may reach in its range, a hair below the largest float: the
@@ -61,6 +61,11 @@ class ValueOverflow(CurveRule):
     code = "TC117"
     name = "value-overflow"
 
+    messages = {
+        "overflow": '`{key} = "{behaviour}"` takes the curve{of_dimension} beyond the largest float within one '
+        "period {where} (to about {value} at x = {at}): scale its outputs down, or choose another behaviour"
+    }
+
     def plainly_fine(self, plain: PlainCurve) -> bool:
         if not any(_unbounded(plain.behaviour(side)[1]) for side in ("pre", "post")):
             return True
@@ -107,13 +112,16 @@ class ValueOverflow(CurveRule):
                 value, at = reach
                 of_dimension = f" (output dimension {d + 1})" if dimension > 1 else ""
                 where = "before its first point" if side == "pre" else "after its last point"
-                yield self.at(
-                    facts,
-                    f'`{behaviour.key} = "{behaviour.value}"` takes the curve{of_dimension} beyond the largest '
-                    f"float within one period {where} (to about {_approximately(value)} at x = {float(at)!r}): "
-                    "scale its outputs down, or choose another behaviour",
-                    facts.value_span(behaviour.key) if behaviour.key else None,
+                message = self.message(
+                    "overflow",
+                    key=behaviour.key,
+                    behaviour=behaviour.value,
+                    of_dimension=of_dimension,
+                    where=where,
+                    value=_approximately(value),
+                    at=repr(float(at)),
                 )
+                yield self.at(facts, message, facts.value_span(behaviour.key) if behaviour.key else None)
                 break
 
 
