@@ -562,7 +562,9 @@ async def on_hover(ls: TargetcurvesServer, params: types.HoverParams) -> types.H
     for key in hover.curve_keys(state):
         if key.start + state.bom <= offset <= key.end + state.bom:
             loop = asyncio.get_running_loop()
-            markdown = await loop.run_in_executor(None, hover.curve_hover, key)
+            curves = state.settings.curves if state.settings is not None else None
+            declaration = curves.for_path(key.path) if curves else None
+            markdown = await loop.run_in_executor(None, hover.curve_hover, key, declaration)
             return types.Hover(
                 contents=types.MarkupContent(kind=types.MarkupKind.Markdown, value=markdown),
                 range=index.range(key.start + state.bom, key.end + state.bom),
@@ -651,7 +653,11 @@ async def definition(ls: TargetcurvesServer, params: types.DefinitionParams) -> 
 )
 def on_completion(ls: TargetcurvesServer, params: types.CompletionParams) -> types.CompletionList:
     doc, index = ls.state_for_request(params.text_document.uri)
-    return types.CompletionList(is_incomplete=False, items=completion.complete(index, index.offset(params.position)))
+    # the declared curve names (docs/schema.md) of the configuration of the last lint
+    settings = doc.lint.settings if doc.lint is not None else None
+    declared = settings.curves if settings is not None and settings.curves else None
+    items = completion.complete(index, index.offset(params.position), declared)
+    return types.CompletionList(is_incomplete=False, items=items)
 
 
 def serve(tcp: tuple[str, int] | None = None) -> None:

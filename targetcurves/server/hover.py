@@ -1,4 +1,4 @@
-"""Hovers: a curve's facts and picture on its key, the meaning of a behaviour or interpolation
+"""Hovers: a curve's facts, declaration (docs/schema.md) and picture on its key, the meaning of a behaviour or interpolation
 name on its string, and a rule's summary on a code in a `noqa` comment."""
 
 from __future__ import annotations
@@ -12,6 +12,7 @@ from ..core.source import Span
 from ..curves.reader import read_curve
 from ..data.model import Table
 from ..facts.constants import BEHAVIOURS, INTERPOLATIONS
+from ..facts.declared import CurveDeclaration
 from ..facts.paths import find_curve_tables, parse_path
 from ..facts.spacing import evenly_spaced
 from ..lint import registry
@@ -88,10 +89,49 @@ def _g(value: float) -> str:
     return f"{value:.6g}"
 
 
-def curve_hover(curve_key: CurveKey) -> str:
-    """Markdown: path, points, dimension, interpolation, behaviours, ranges, and the picture."""
+def declaration_lines(declaration: CurveDeclaration) -> list[str]:
+    """Markdown: what the project declares the curve means (docs/schema.md): its description,
+    what it drives, its input, dimension and range, and the table(s) that say so."""
+    lines = []
+    if declaration.description:
+        lines += [declaration.description, ""]
+    usd = declaration.usd
+    if usd is not None:
+        prim = usd.prim_type or ("Xform" if usd.attribute.startswith("xformOp:") else None)
+        on = f" of a `{prim}`" if prim else ""
+        scale = f", outputs × {_g(usd.scale)}" if usd.scale != 1.0 else ""
+        lines.append(f"- drives: `{usd.attribute}`{on} in USD{scale}")
+    lines.append(
+        "- input: " + ("untimed (not seconds: no animation in USD)" if declaration.untimed else "time (seconds)")
+    )
+    if declaration.dimension is not None:
+        lines.append(f"- declared dimension: {declaration.dimension}")
+    if declaration.output_range is not None:
+        ranges = ", ".join(f"{_g(low)} … {_g(high)}" for low, high in declaration.output_range)
+        lines.append(f"- declared range: {ranges}")
+    tables = []
+    for table in [declaration, *declaration.origins.values()]:
+        shown = f'`curves."{table.pattern}"` ({_where(table)})'
+        if shown not in tables:
+            tables.append(shown)
+    lines.append(f"- declared by {', '.join(tables)}")
+    return lines
+
+
+def _where(table: CurveDeclaration) -> str:
+    if table.file is None:
+        return "the command line"
+    name = os.path.basename(table.file)
+    return f"{name}:{table.line}" if table.line is not None else name
+
+
+def curve_hover(curve_key: CurveKey, declaration: CurveDeclaration | None = None) -> str:
+    """Markdown: path, its declaration (when the project declares it), points, dimension,
+    interpolation, behaviours, ranges, and the picture."""
     record = read_curve(curve_key.table, curve_key.path)
     lines = [f"**curve** `{curve_key.path}`", ""]
+    if declaration is not None:
+        lines += [*declaration_lines(declaration), ""]
     points = record.point_count
     lines.append(f"- points: {points if points is not None else '?'}")
     if record.dimension is not None:

@@ -464,7 +464,7 @@ class CurveGlob:
     part, a quoted part literal. Matched by the same automaton as the path globs, over the
     path's parts with a separator no key can hold (a key may hold a `.` or a `/`)."""
 
-    __slots__ = ("pattern", "_automata", "_memo")
+    __slots__ = ("pattern", "_automata", "_memo", "last_name")
 
     def __init__(self, pattern: str) -> None:
         problem = curve_glob_problem(pattern)
@@ -473,6 +473,9 @@ class CurveGlob:
         self.pattern = pattern
         alternatives: list[list[tuple[Any, ...]]] = [[]]
         parts = _split_parts(pattern)
+        final, final_quoted = parts[-1]
+        #: the last part when it is one name, not a wildcard (what an editor can offer to type)
+        self.last_name: str | None = final if final_quoted or not re.search(r"[*?\[\]{}\\]", final) else None
         for index, (text, quoted) in enumerate(parts):
             if not quoted and text == "**":
                 last = index == len(parts) - 1
