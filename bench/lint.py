@@ -4,6 +4,7 @@
     python bench/lint.py --files 500     # a smaller repository, for a quick look
     python bench/lint.py --legacy        # the legacy repository of issue 15 (1,000 files, 43 MB)
     python bench/lint.py --legacy --files 200 --megabytes 8.6   # the same mix, smaller
+    python bench/lint.py --legacy --suppressions --files 600 --megabytes 26   # issue 23's figures
 
 Measured, each as the wall time of the real command in a fresh subprocess (best of --repeat):
 - cold, 1 process and 2 processes (`--no-cache --jobs N`): files per second, and their ratio;
@@ -377,6 +378,48 @@ def parallel_split(root: Path) -> tuple[float, float]:
         os.chdir(cwd)
 
 
+def legacy_suppressions(args) -> None:
+    """Issue 23's figures: `targetcurves lint .` as a user runs it (the default output with its
+    summary line, one process) on the legacy repository, without and after `--suppress-all`,
+    each against `convert --to json` of the same tree in the same run (CPU time of the one
+    process: steadier than wall time on a shared machine; best of --repeat)."""
+    folder = Path(tempfile.mkdtemp(prefix="targetcurves-suppressions-bench-"))
+    ENV["PYTHONPYCACHEPREFIX"] = str(folder / "pycache")
+    try:
+        repo = folder / "repo"
+        repo.mkdir()
+        size = make_legacy_repository(repo, args.files, args.megabytes)
+        convert = [sys.executable, "-m", "targetcurves", "convert", ".", "--to", "json", "-o", str(folder / "out")]
+        convert.append("--force")
+        lint = [*COMMAND, "--no-cache", "--jobs", "1", "."]
+        _, _, lines = peak(lint, repo)  # bytecode caches, and the count of lines printed
+        runs: dict[str, list[float]] = {"convert": [], "lint": [], "suppressed": []}
+        suppressions = repo / "targetcurves-suppressions.json"
+        for _ in range(args.repeat):  # interleaved: a change in the machine's load hits all alike
+            shutil.rmtree(folder / "out", ignore_errors=True)
+            runs["convert"].append(cpu(convert, repo))
+            suppressions.unlink(missing_ok=True)
+            runs["lint"].append(cpu(lint, repo))
+            wall([*COMMAND, "--no-cache", "-q", "--suppress-all", "."], repo)
+            runs["suppressed"].append(cpu(lint, repo))
+        convert_s, plain, suppressed = min(runs["convert"]), min(runs["lint"]), min(runs["suppressed"])
+        per_file = lines / max(1, args.files)
+        print(f"legacy repository: {args.files} files, {size / 1e6:.1f} MB, {lines} lines of output")
+        print()
+        print(
+            "| `targetcurves lint .` (default output, 1 process), CPU time | seconds | / convert --to json | target |"
+        )
+        print("|---|---|---|---|")
+        print(f"| convert --to json (the peer) | {convert_s:.2f} | 1.00x | |")
+        print(
+            f"| lint, no suppressions ({per_file:.0f} lines of output a file) | {plain:.2f} | {plain / convert_s:.2f}x | <= 2x |"
+        )
+        print(f"| lint after --suppress-all | {suppressed:.2f} | {suppressed / convert_s:.2f}x | <= 1.5x |")
+        print(f"| machine load (1-min average) | {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores | | |")
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument(
@@ -385,6 +428,11 @@ def main() -> None:
         help="the legacy repository of issue 15: lint against convert, peak memory, 2 processes",
     )
     parser.add_argument("--memory-only", action="store_true", help="with --legacy: measure only the peak memory")
+    parser.add_argument(
+        "--suppressions",
+        action="store_true",
+        help="with --legacy: lint as a user runs it, without and after --suppress-all, against convert",
+    )
     parser.add_argument("--files", type=int, default=None, help="default: 5,000 (legacy: 1,000)")
     parser.add_argument("--megabytes", type=float, default=None, help="default: 50 (legacy: 43)")
     parser.add_argument("--repeat", type=int, default=2, help="rounds of the repository measurements (best is kept)")
@@ -396,6 +444,8 @@ def main() -> None:
         args.megabytes = args.megabytes or 43.0
         if args.memory_only:
             legacy_memory(args.files, args.megabytes)
+        elif args.suppressions:
+            legacy_suppressions(args)
         else:
             legacy_main(args)
         return
