@@ -13,6 +13,12 @@ form it understands:
 - lupa (real Lua 5.4): `execute("return {...}")` plus conversion to Python objects
 - slpp (pure-Python Lua-table decoder) on the Lua-compatible form (1 MB only: it is slow)
 
+A recovery table (`--recovery`; part of every run) times files full of mistakes of about
+400 KB (runs of `[`, of `}`, keys with no values, a soup of random tokens, unclosed strings,
+`= =`; each as one long line and as one mistake a line) against a valid file of the same size:
+the time per byte of each as a multiple of the valid file's (at most 3, docs/format.md#limits).
+A parse reports one error a line and stops after MAX_ERRORS of them.
+
 A second table measures peak memory by kind of content (`--memory`; part of every run): a file
 made of nothing but one kind (strings, keys, empty tables, `{1}, `, comments ...), each read in
 its own subprocess, tracemalloc's peak and the growth of the resident set (ru_maxrss) both
@@ -61,6 +67,99 @@ MEMORY_KINDS = {
         f'c{i} = {{ input = {{ 0, 1 }} output = {{ 0, 1 }} interpolation = "bezier" }}' for i in range(n // 70)
     ),
 }
+
+
+#: Files full of mistakes, about `n` bytes each: what error recovery must pass over.
+_SOUP_TOKENS = ["{", "}", "[", "]", "=", ",", ";", "x", "1", '"s"', "true", "nil", "include", "--c\n", "1.5", "k ="]
+
+
+def _soup(n: int, line: int | None) -> str:
+    import random
+
+    rng = random.Random(3)
+    out, size, width = [], 0, 0
+    while size < n:
+        token = rng.choice(_SOUP_TOKENS)
+        out.append(token)
+        size += len(token) + 1
+        width += len(token) + 1
+        if line is not None and width >= line:
+            out.append("\n")
+            width = 0
+    return " ".join(out)
+
+
+MISTAKES = {
+    "runs of `[` (one line)": lambda n: "[" * n,
+    "runs of `[` (lines of 80)": lambda n: ("[" * 79 + "\n") * (n // 80),
+    "runs of `}` (one line)": lambda n: "}" * n,
+    "runs of `}` (lines of 80)": lambda n: ("}" * 79 + "\n") * (n // 80),
+    "keys with no values (one line)": lambda n: "".join(f"k{i} = " for i in range(n // 9)),
+    "keys with no values (a line each)": lambda n: "".join(f"k{i} =\n" for i in range(n // 8)),
+    "soup of random tokens (one line)": lambda n: _soup(n, None),
+    "soup of random tokens (lines of 80)": lambda n: _soup(n, 80),
+    "unclosed strings (a line each)": lambda n: "".join(f'k{i} = "abc\n' for i in range(n // 12)),
+    "unclosed strings (one line)": lambda n: 'k = "' + "abc " * (n // 4),
+    "`= =` (one line)": lambda n: "".join(f"k{i} = = {i}, " for i in range(n // 14)),
+    "`= =` (a line each)": lambda n: "".join(f"k{i} = = {i}\n" for i in range(n // 13)),
+    "a valid file with 40 mistakes spread": None,  # made from the valid file (recovery_table)
+}
+
+
+def _with_mistakes(valid: str, count: int) -> str:
+    lines = valid.split("\n")
+    step = max(1, len(lines) // count)
+    for i in range(step // 2, len(lines), step):
+        lines[i] = lines[i] + " = ="
+    return "\n".join(lines)
+
+
+def _recovery_child(path: str, repeats: int) -> None:
+    sys.path.insert(0, str(ROOT))
+    from targetcurves import ParseError, loads
+
+    text = Path(path).read_text(encoding="utf-8")
+    loads("a = 1")  # Lark's tables are set up once, not counted
+    times, errors = [], 0
+    for _ in range(repeats):
+        start = time.process_time()
+        try:
+            loads(text)
+            errors = 0
+        except ParseError as error:
+            errors = len(error.diagnostics)
+        times.append(time.process_time() - start)
+    print(json.dumps({"seconds": min(times), "errors": errors}))
+
+
+def recovery_table(size: int, repeats: int = 3) -> None:
+    """Files full of mistakes against a valid file of the same size, in time per byte."""
+    print(f"\n## error recovery: files full of mistakes, {size / 1e3:.0f} KB each, best of {repeats}")
+    valid = to_targetware(generate(size))
+    files = {"a valid file (the bench's content)": valid}
+    for kind, make in MISTAKES.items():
+        files[kind] = _with_mistakes(valid, 40) if make is None else make(size)
+    print(f"{'content':<40} {'KB':>6} {'time':>8} {'errors':>6} {'time per byte ÷ valid':>22}")
+    base = None
+    with tempfile.TemporaryDirectory() as folder:
+        for kind, text in files.items():
+            path = Path(folder) / "mistakes.graphics"
+            path.write_text(text, encoding="utf-8")
+            done = subprocess.run(
+                [sys.executable, __file__, "--recovery-child", str(path), str(repeats)],
+                capture_output=True,
+                text=True,
+                check=False,
+            )
+            if done.returncode != 0:
+                raise SystemExit(f"{kind} failed:\n{done.stderr}")
+            result = json.loads(done.stdout)
+            per_byte = result["seconds"] / len(text)
+            base = base or per_byte
+            print(
+                f"{kind:<40} {len(text) / 1e3:6.0f} {result['seconds'] * 1e3:6.1f}ms {result['errors']:6d}"
+                f" {per_byte / base:21.2f}x"
+            )
 
 
 def memory_of(kind: str, size: int) -> dict:
@@ -308,6 +407,9 @@ def main() -> None:
     if len(sys.argv) > 1 and sys.argv[1] == "--child":
         _child(sys.argv[2], sys.argv[3], int(sys.argv[4]))
         return
+    if len(sys.argv) > 1 and sys.argv[1] == "--recovery-child":
+        _recovery_child(sys.argv[2], int(sys.argv[3]))
+        return
     if len(sys.argv) > 1 and sys.argv[1] == "--memory-child":
         sys.path.insert(0, str(ROOT))
         print(json.dumps(memory_of(sys.argv[2], int(sys.argv[3]))))
@@ -316,9 +418,13 @@ def main() -> None:
     cli.add_argument("--quick", action="store_true", help="1 MB only, fewer repeats")
     cli.add_argument("--sizes", default=None, help="comma-separated sizes in MB (default 1,10)")
     cli.add_argument("--memory", type=float, default=None, metavar="MB", help="only the memory table, MB per kind")
+    cli.add_argument("--recovery", action="store_true", help="only the error-recovery table")
     args = cli.parse_args()
     if args.memory is not None:
         memory_table(int(args.memory * 1_000_000))
+        return
+    if args.recovery:
+        recovery_table(400_000)
         return
     sizes = [float(s) for s in (args.sizes or ("1" if args.quick else "1,10")).split(",")]
     from deps import missing_peers
@@ -361,6 +467,7 @@ def main() -> None:
                     f" {'1/%.2f' % (seconds / json_seconds):>13} {peak_mb:8.1f} {peak_mb * 1e6 / nbytes:10.1f}x"
                 )
     memory_table(1_000_000 if args.quick else 2_000_000)
+    recovery_table(400_000)
     print("\n## start-up (median of 15 runs, wall)")
     for label, wall in startup(15):
         print(f"{label:<42} {wall * 1e3:6.0f} ms")

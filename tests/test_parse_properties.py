@@ -175,3 +175,76 @@ def test_leading_runs_of_numbers_read_as_one_token_give_the_same_model(case):
         _check_only_parse_errors(text[: len(text) // 2])
     finally:
         lexer.HEAD_MIN = saved
+
+
+# ---- the fast path is the grammar's own path -------------------------------------------------
+
+
+def _shape(node) -> object:
+    """A syntax node as plain data with its spans, a table of numbers read as one token
+    (NumberTable) spelled out as the table of single numbers the grammar's rules make."""
+    from targetcurves.text.syntax import Include, Keyed, NumberTable, Positional, TableNode
+
+    if isinstance(node, NumberTable):
+        if node.nested:
+            rows = [
+                ("table", [("positional", ("number", v, type(v).__name__)) for v in row], node.row_offsets()[r])
+                for r, row in enumerate(node.values)
+            ]
+            return ("table", [("positional", row) for row in rows], (node.start, node.end))
+        numbers = [("positional", ("number", v, type(v).__name__)) for v in node.values]
+        return ("table", numbers, (node.start, node.end))
+    if isinstance(node, TableNode):
+        return ("table", [_shape(e) for e in node.entries], (node.start, node.end))
+    if isinstance(node, Keyed):
+        return ("keyed", node.key.form, node.key.value, (node.key.start, node.key.end), _shape(node.value))
+    if isinstance(node, Positional):
+        return ("positional", _shape(node.value))
+    if isinstance(node, Include):
+        return ("include", node.path.value)
+    if type(node.value) in (int, float):
+        return ("number", node.value, type(node.value).__name__)
+    return (type(node).__name__, node.value, (node.start, node.end))
+
+
+def _read(text: str, shortcuts: bool) -> object:
+    from targetcurves.text.parser import parse
+
+    try:
+        document = parse(text, shortcuts=shortcuts)
+    except ParseError as error:
+        return ("refused", error.diagnostics[0].line)
+    return [_shape(entry) for entry in document.entries], [c.text for c in document.comments]
+
+
+def _both_paths_agree(text: str) -> None:
+    from targetcurves.text import lexer
+
+    fast = _read(text, True)
+    assert fast == _read(text, False), text
+    saved = lexer.HEAD_MIN
+    lexer.HEAD_MIN = 1  # every table that starts with numbers takes the NUMBER_HEAD path
+    try:
+        assert _read(text, True) == fast, text
+    finally:
+        lexer.HEAD_MIN = saved
+
+
+@given(documents_with_text())
+@example(([], "t = { 1, 2.5, -3, 1e400 }, m = { {0, 1}; {2, 3}, }, h = { 1, 2, 3, x = 1 }"))
+@example(([], "t = { .5, 0x10, 1 }, m = { {0, 1}, {} }, e = {}, c = { 1 --[[x]], 2 }"))
+def test_the_fast_path_reads_what_the_grammar_alone_reads(case):
+    """The speed-only tokens (tables of numbers read by the JSON reader) give the very tree,
+    spans included, that the grammar's own tokens give; the plain path makes none of them."""
+    _, text = case
+    _both_paths_agree(text)
+
+
+@given(mutated())
+@example("t = { 1, 2 3 }")
+@example("t = { {1, 2}, {3 4} }")
+@example("t = { 1, 2, }, u = { 1,, 2 }")
+def test_on_broken_text_the_fast_path_and_the_grammar_alone_agree(text):
+    """On broken text too: both refuse, with the first error on the same line, or both read
+    the same tree."""
+    _both_paths_agree(text)

@@ -1,4 +1,4 @@
-"""Text to tokens, for the LALR parser: one regular expression built from the grammar's terminals.
+"""Text to tokens, for the LALR parser: Lark's lexer interface (`Lark(..., lexer=Lexer)`).
 
 Lark's own lexer counts lines and columns of every token and makes a separate match for every
 run of whitespace; this one skips whitespace inside the same match, keeps only offsets (lines
@@ -7,16 +7,17 @@ needs from the token stream: comments are collected, open braces are counted (ne
 MAX_DEPTH stops the parse here, so nothing later recurses that deep), and text that is no token
 at all is reported in the user's words and skipped, so that the parse goes on.
 
-The terminals, their priorities and which names are keywords all come from
-grammar/targetware.lark, exactly as Lark's basic lexer would read them. The tables of numbers
-(NUMBER_TABLE, NUMBER_MATRIX) are read here too, by the JSON parser: a candidate that JSON does
-not read is no such token, and the lexer reads `{` instead.
+Lark gives the lexer its terminals (grammar/targetware.lark); their order and which literals
+are keywords of which terminal are Lark's own (`BasicLexer`). The speed-only terminals
+(SHORTCUTS) change nothing that is accepted: a table of numbers that the JSON reader does not
+read is no such token, and the lexer reads `{` instead (docs/format.md#where-the-language-is-defined);
+`shortcuts=False` (the plain path) never makes them, and a property test holds both paths equal.
 """
 
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable
+from collections.abc import Iterator
 from typing import Any
 
 from .numerals import read_number_table
@@ -30,6 +31,9 @@ MAX_ERRORS = 50
 #: numbers) has them read as one NUMBER_HEAD token: a huge table with one odd entry, or one
 #: mistake, at its end is read in seconds, not minutes.
 HEAD_MIN = 1024
+#: The grammar's terminals that exist only for speed: each is a run of tokens of the general
+#: rules read at once (a table of numbers by the JSON reader). The plain path leaves them out.
+SHORTCUTS = frozenset({"NUMBER_TABLE", "NUMBER_MATRIX", "NUMBER_HEAD"})
 
 # What the grammar ignores between tokens, besides comments (which are kept).
 _SPACE = "[ \t\n\r\f\v]*+"
@@ -62,48 +66,72 @@ def _token_class():
     return _Token
 
 
-class Lexer:
-    """Built once per parser from Lark's terminal definitions; `lex` is what Lark calls.
+def lark_order(conf: Any) -> tuple[list[Any], dict[str, dict[str, str]]]:
+    """The terminals of Lark's lexer configuration `conf` in the order Lark's own lexer tries
+    them, without the literals that are keywords of a regex terminal, and those keywords
+    ({"NAME": {"true": "TRUE", ...}}): both as Lark's BasicLexer makes them."""
+    from copy import copy
 
-    The parse state (`ParseState` in parser.py) is set on `state` for the duration of a parse.
+    from lark.lexer import BasicLexer, UnlessCallback
+
+    terminals = BasicLexer(conf).terminals  # sorted by Lark
+    # Which literal is a keyword of which terminal: asked of Lark's scanner, over the terminals
+    # that can hold a keyword (the big ones of other priorities stay uncompiled: start-up time)
+    literal_priorities = {t.priority for t in terminals if t.pattern.type == "str"}
+    small = copy(conf)
+    small.terminals = [t for t in terminals if t.priority in literal_priorities and t.name not in conf.ignore]
+    small.skip_validation = True
+    probe = BasicLexer(small)
+    kept = {t.name for t in probe.scanner.terminals}
+    keywords = {
+        name: {t.pattern.value: t.name for t in callback.scanner.terminals}
+        for name, callback in probe.callback.items()
+        if isinstance(callback, UnlessCallback)
+    }
+    embedded = {t.name for t in small.terminals} - kept
+    return [t for t in terminals if t.name not in embedded], keywords
+
+
+class Lexer:
+    """Lark's lexer interface, as in Lark's examples/advanced/custom_lexer.py: built once per
+    parser from its terminals; `lex(data)` gets what `Lark.parse` was given, the `ParseState`
+    of parser.py (its source, and what the parse collects).
+
+    (It is a lark.lexer.Lexer by registration, done where lark is imported: importing this
+    module does not import lark.)
     """
 
-    def __init__(self, terminals: list[Any], ignore: Iterable[str]) -> None:
-        ignore = set(ignore)
-        regex_terminals = [t for t in terminals if t.pattern.type == "re"]
-        self.keywords: dict[str, dict[str, str]] = {}
+    #: whether the speed-only terminals are made (False: the plain path, for the property test)
+    shortcuts = True
+
+    def __init__(self, conf: Any) -> None:
+        ordered, self.keywords = lark_order(conf)
+        ignore = set(conf.ignore)
         scanned = []
         self.head: re.Pattern[str] | None = None
-        for terminal in terminals:
+        for terminal in ordered:
             if terminal.name in ignore and terminal.name != _KEPT_IGNORED:
                 continue  # whitespace: skipped by _SPACE in front of every token
+            if terminal.name in SHORTCUTS and not self.shortcuts:
+                continue
             if terminal.name == "NUMBER_HEAD":  # tried only after `{`, see _tokens
                 self.head = re.compile(terminal.pattern.to_regexp())
                 continue
-            if terminal.pattern.type == "str":
-                # A literal that a regex terminal of the same priority also matches whole
-                # (`true` and NAME) is a keyword of that terminal, as in Lark's lexer.
-                owner = next(
-                    (
-                        r
-                        for r in regex_terminals
-                        if r.priority == terminal.priority
-                        and re.fullmatch(r.pattern.to_regexp(), terminal.pattern.value)
-                    ),
-                    None,
-                )
-                if owner is not None:
-                    self.keywords.setdefault(owner.name, {})[terminal.pattern.value] = terminal.name
-                    continue
             scanned.append(terminal)
-        # Lark's order: priority, then the longer possible match first.
-        scanned.sort(key=lambda t: (-t.priority, -t.pattern.max_width, -len(t.pattern.value), t.name))
         alternatives = "|".join(f"(?P<{t.name}>{t.pattern.to_regexp()})" for t in scanned)
         self.pattern = re.compile(f"{_SPACE}(?:{alternatives})")
         self.space = re.compile(_SPACE)
         self.token_class = _token_class()
-        #: the ParseState of the parse under way (parser.py)
-        self.state: Any = None
+        self.terminals = {t.name: t for t in conf.terminals}
+        self.comment: re.Pattern[str] | None = None  # compiled on the first skip_line
+
+    def lex(self, data: Any) -> Iterator[Any]:
+        # Lark calls this again to resume after a syntax error: go on from the same generator,
+        # which stands just after the offending token.
+        if data.tokens is None:
+            data.lexer = self
+            data.tokens = self._tokens(data)
+        return data.tokens
 
     def find_unclosed_suspect(self, state) -> tuple[int, int] | None:
         """Lex the text of `state` (a fresh ParseState) once more, looking for the `{` most
@@ -117,13 +145,56 @@ class Lexer:
             pass
         return state.unclosed_suspect
 
-    def lex(self, lexer_state, parser_state):
-        # Lark calls this again to resume after a syntax error: go on from the same generator,
-        # which stands just after the offending token.
-        state = self.state
-        if state.tokens is None:
-            state.tokens = self._tokens(state)
-        return state.tokens
+    def token(self, kind: str, value: str, start: int, end: int) -> Any:
+        """A token made outside the scan (by the recovery: a `{` that panic mode skipped)."""
+        token = str.__new__(self.token_class, "")
+        token.type = kind
+        token.value = value
+        token.start_pos = start
+        token.end_pos = end
+        token.values = None
+        return token
+
+    def skip_line(self, state: Any, pos: int) -> int:
+        """Panic mode after a syntax error: where the parse goes on, the start of the next line
+        after `pos` (a line break inside a long comment or a string does not count), with the
+        braces on the way counted in `state.open_braces` as the lexer would (none inside a
+        string or comment). One search per run of braces, string or comment: linear, at C speed
+        between."""
+        text = state.source.text
+        open_braces = state.open_braces
+        search = _SKIP_STOP.search
+        if self.comment is None:
+            self.comment = re.compile(self.terminals["COMMENT"].pattern.to_regexp())
+        comment_at = self.comment.match
+        while True:
+            stop = search(text, pos)
+            if stop is None:
+                return len(text)
+            at = stop.start()
+            char = text[at]
+            if char == "\n" or char == "\r":
+                return at
+            if char == "{":  # a run of them
+                pos = stop.end()
+                if len(open_braces) + pos - at > MAX_DEPTH:
+                    at += MAX_DEPTH - len(open_braces)
+                    raise TooDeep(at, at + 1)
+                open_braces.extend(range(at, pos))
+            elif char == "}":  # a run of them
+                pos = stop.end()
+                del open_braces[max(0, len(open_braces) - (pos - at)) :]
+            elif char == '"':
+                closing = _STRING_END.match(text, at + 1)
+                if closing is None:  # unterminated: to the end of its line
+                    line_end = _LINE_END.search(text, at)
+                    return line_end.start() if line_end else len(text)
+                pos = closing.end()
+            else:
+                comment = comment_at(text, at)
+                if comment is None:
+                    return len(text)  # an unfinished long comment: the rest of the file
+                pos = comment.end()
 
     def _tokens(self, state):
         text = state.source.text
@@ -136,8 +207,7 @@ class Lexer:
         token_class = self.token_class
         comments = state.comments
         open_braces = state.open_braces
-        assert self.head is not None  # the grammar has NUMBER_HEAD
-        head_match = self.head.match
+        head_match = self.head.match if self.head is not None else None
         find_suspect = state.find_suspect
         pos = 0
         while True:
@@ -176,11 +246,12 @@ class Lexer:
                 open_braces.append(start)
                 # Not a whole table of numbers (NUMBER_TABLE comes first), but maybe one that
                 # starts with very many: take them as one token rather than two per number.
-                head = head_match(text, start)
-                if head is not None and head.end() - start >= HEAD_MIN:
-                    kind = "NUMBER_HEAD"
-                    pos = head.end()
-                    value = head.group()
+                if head_match is not None:
+                    head = head_match(text, start)
+                    if head is not None and head.end() - start >= HEAD_MIN:
+                        kind = "NUMBER_HEAD"
+                        pos = head.end()
+                        value = head.group()
             elif kind == "RBRACE":
                 state.closed_unopened = not open_braces
                 if open_braces:
@@ -201,6 +272,21 @@ class Lexer:
             state.prev = state.last
             state.last = token
             yield token
+            if state.resume_at >= 0:  # the recovery skipped ahead (skip_line)
+                pos = state.resume_at
+                state.resume_at = -1
+                state.last = None
+
+
+class PlainLexer(Lexer):
+    """The plain path: the grammar's own tokens, no shortcuts (what the fast path must equal)."""
+
+    shortcuts = False
+
+
+# Where panic mode stops to look: a brace, a string, a comment, a line break.
+_SKIP_STOP = re.compile(r'\{++|\}++|["\n\r]|--')
+_LINE_END = re.compile(r"[\n\r]")
 
 
 def closes_an_outer_table(text: str, opened: int, closing: int) -> tuple[int, int] | None:

@@ -20,7 +20,7 @@ from typing import Any, cast
 from ..core.diagnostics import Diagnostic, ParseError
 from ..core.gcpause import gc_paused
 from ..core.source import DecodeError, SourceFile, decode, decode_replacing
-from .lexer import MAX_DEPTH, MAX_ERRORS, Lexer, TooDeep, TooManyErrors
+from .lexer import MAX_DEPTH, MAX_ERRORS, SHORTCUTS, Lexer, PlainLexer, TooDeep, TooManyErrors
 from .numerals import may_overflow, numeral_value
 from .syntax import (
     Boolean,
@@ -104,30 +104,63 @@ def _unescape(body: str, at: int, errors: list[tuple[int, int, str]]) -> str:
 
 # ---- the parse state and the transformer --------------------------------------------------
 
+#: How a message names the grammar's terminals that are not one literal (a literal one, `=`, is
+#: named by its text; one missing here by its name in lower case: LONG_STRING, "a long string").
 _DESCRIPTIONS = {
     "NAME": "a name",
     "NUMBER": "a number",
     "STRING": "a string",
-    "EQUAL": "`=`",
-    "LBRACE": "`{`",
-    "RBRACE": "`}`",
-    "LSQB": "`[`",
-    "RSQB": "`]`",
     "_SEP": "a separator",
-    "TRUE": "`true`",
-    "FALSE": "`false`",
-    "NIL": "`nil`",
-    "INCLUDE": "`include`",
     "NUMBER_TABLE": "a table",
     "NUMBER_MATRIX": "a table",
     "NUMBER_HEAD": "a table",
     "$END": "end of file",
 }
 _LONG_BRACKET = re.compile(r"\[=*\[")
-_VALUE_START = frozenset(
-    {"NUMBER", "STRING", "LBRACE", "TRUE", "FALSE", "NIL", "NUMBER_TABLE", "NUMBER_MATRIX", "NUMBER_HEAD"}
-)
-_ENTRY_START = _VALUE_START | {"NAME", "LSQB", "INCLUDE"}
+
+
+class _Starts:
+    """What the grammar says can start an entry and a value (the rules `entry` and `value`),
+    and how each terminal is named: learnt from Lark's rules and terminals, once, at the
+    first message that needs them."""
+
+    def __init__(self, parser: Any) -> None:
+        first: dict[str, set[str]] = {}
+        nullable: set[str] = set()
+        changed = True
+        while changed:  # the FIRST sets, to a fixed point
+            changed = False
+            for rule in parser.rules:
+                origin = rule.origin.name
+                found = first.setdefault(origin, set())
+                before = (len(found), origin in nullable)
+                for symbol in rule.expansion:
+                    if symbol.is_term:
+                        found.add(symbol.name)
+                        break
+                    found |= first.get(symbol.name, set())
+                    if symbol.name not in nullable:
+                        break
+                else:
+                    nullable.add(origin)
+                changed |= before != (len(found), origin in nullable)
+        self.entry = frozenset(first["entry"])
+        self.value = frozenset(first["value"])
+        self.names = {
+            t.name: f"`{t.pattern.value}`" if t.pattern.type == "str" else "a " + t.name.lower().replace("_", " ")
+            for t in parser.terminals
+        }
+        self.names.update(_DESCRIPTIONS)
+
+
+_starts: _Starts | None = None
+
+
+def _grammar_starts(parser: Any) -> _Starts:
+    global _starts
+    if _starts is None:
+        _starts = _Starts(parser)
+    return _starts
 
 
 class ParseState:
@@ -144,14 +177,18 @@ class ParseState:
         #: looked for (`find_suspect`) only in a second pass of the lexer, after one is found
         self.unclosed_suspect: tuple[int, int] | None = None
         self.find_suspect = False
+        #: the lexer reading this text, and its token generator (Lark resumes it after an error)
         self.lexer: Lexer | None = None
-        #: the lexer's token generator (Lark resumes it after an error)
         self.tokens = None
+        #: where the token generator goes on after panic mode skipped ahead (-1: no skip)
+        self.resume_at = -1
         self.last = None
         self.prev = None
         self.error_lines: set[int] = set()
         self.closed_unopened = False
         self.last_error_line = 0
+        #: what the grammar says starts an entry or a value (set by `parse`, read by messages)
+        self.grammar: Any = None
         #: each distinct string value once: real files repeat a few thousands of times
         #: (`"bezier"`, `"cycle"`), and a file of strings then costs a pointer per repeat
         self.strings: dict[str, str] = {}
@@ -303,10 +340,10 @@ class _Builder:
 # ---- Lark, built once per process and reused --------------------------------------------
 
 _lock = threading.Lock()
-_idle: list[tuple[Any, _Builder, Lexer]] = []
+_idle: dict[type, list[tuple[Any, _Builder]]] = {Lexer: [], PlainLexer: []}
 
 
-def _cache_path() -> str | None:
+def _cache_path(lexer_class: type) -> str | None:
     """Where Lark keeps its analysis of the grammar: the user's cache folder, not the shared
     temporary folder (a cache file is a pickle: nobody else must be able to write it)."""
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
@@ -322,7 +359,7 @@ def _cache_path() -> str | None:
     from lark import __version__ as lark_version
 
     version = f"lark{lark_version}-py{sys.version_info[0]}.{sys.version_info[1]}"
-    return os.path.join(folder, f"grammar-{version}.cache")
+    return os.path.join(folder, f"grammar-{lexer_class.__name__}-{version}.cache")
 
 
 def _import_lark() -> Any:
@@ -332,17 +369,20 @@ def _import_lark() -> Any:
 
     if "lark" in sys.modules or "regex" in sys.modules:
         import lark
+    else:
+        sys.modules["regex"] = None  # type: ignore[assignment]
+        try:
+            import lark
+        finally:
+            del sys.modules["regex"]
+    import lark.lexer
 
-        return lark
-    sys.modules["regex"] = None  # type: ignore[assignment]
-    try:
-        import lark
-    finally:
-        del sys.modules["regex"]
+    # Our lexer implements Lark's interface (lex(data)) without importing lark at import time.
+    lark.lexer.Lexer.register(Lexer)
     return lark
 
 
-def _new_parser() -> tuple[Any, _Builder, Lexer]:
+def _new_parser(lexer_class: type) -> tuple[Any, _Builder]:
     lark = _import_lark()
     builder = _Builder()
     path = grammar_path()
@@ -350,8 +390,8 @@ def _new_parser() -> tuple[Any, _Builder, Lexer]:
         grammar = path.read_text(encoding="utf-8")
     except OSError as error:
         raise RuntimeError(f"targetcurves is installed without its grammar file ({path}): {error.strerror}") from None
-    options = dict(parser="lalr", lexer="basic", transformer=builder, maybe_placeholders=False)
-    cache = _cache_path()  # after _import_lark: it reads Lark's version
+    options = dict(parser="lalr", lexer=lexer_class, transformer=builder, maybe_placeholders=False)
+    cache = _cache_path(lexer_class)  # after _import_lark: it reads Lark's version
     parser = None
     if cache is not None:
         try:
@@ -360,23 +400,19 @@ def _new_parser() -> tuple[Any, _Builder, Lexer]:
             parser = None
     if parser is None:
         parser = lark.Lark(grammar, **options)
-    # Lark's basic lexer is replaced by ours, built from the same terminals (see lexer.py);
-    # done after construction so that Lark's cache still holds only Lark's own objects.
-    lexer = Lexer(parser.lexer_conf.terminals, parser.lexer_conf.ignore)
-    parser.parser.lexer = lexer
-    return parser, builder, lexer
+    return parser, builder
 
 
-def _acquire() -> tuple[Any, _Builder, Lexer]:
+def _acquire(lexer_class: type) -> tuple[Any, _Builder]:
     with _lock:
-        if _idle:
-            return _idle.pop()
-    return _new_parser()
+        if _idle[lexer_class]:
+            return _idle[lexer_class].pop()
+    return _new_parser(lexer_class)
 
 
-def _release(item: tuple[Any, _Builder, Lexer]) -> None:
+def _release(lexer_class: type, item: tuple[Any, _Builder]) -> None:
     with _lock:
-        _idle.append(item)
+        _idle[lexer_class].append(item)
 
 
 # ---- errors in the user's words -----------------------------------------------------------
@@ -389,7 +425,7 @@ def _describe_token(token: Any) -> str:
     if len(text) > 30:
         text = text[:27] + "..."
     kind = token.type
-    if kind in ("NUMBER_TABLE", "NUMBER_MATRIX", "NUMBER_HEAD"):
+    if kind in SHORTCUTS:  # a table read at once
         return "a table"
     if kind == "NAME":
         return f"name `{text}`"
@@ -400,20 +436,21 @@ def _describe_token(token: Any) -> str:
     return f"`{text}`"
 
 
-def _describe_expected(expected: Iterable[str]) -> str:
+def _describe_expected(state: ParseState, expected: Iterable[str]) -> str:
+    starts = _grammar_starts(state.grammar)
     names = set(expected)
     parts: list[str] = []
-    if names >= _ENTRY_START:
+    if names >= starts.entry:
         parts.append("an entry")
-        names -= _ENTRY_START
-    elif names >= _VALUE_START:
+        names -= starts.entry
+    elif names >= starts.value:
         parts.append("a value")
-        names -= _VALUE_START
+        names -= starts.value
     for name in ("EQUAL", "RBRACE", "RSQB", "STRING", "NUMBER", "NAME", "_SEP", "$END"):
         if name in names:
-            parts.append(_DESCRIPTIONS[name])
+            parts.append(starts.names[name])
             names.discard(name)
-    parts.extend(sorted(_DESCRIPTIONS.get(n, n) for n in names))
+    parts.extend(sorted(starts.names.get(n, n) for n in names))
     if not parts:
         return "something else"
     if len(parts) == 1:
@@ -468,7 +505,7 @@ def _token_message(state: ParseState, token: Any, expected: Iterable[str]) -> tu
             return f"expected `=` or a value after `{key}`, found {found}", token
         if prev.type == "EQUAL":
             context = " after `=`"
-    return f"expected {_describe_expected(expected)}{context}, found {found}", token
+    return f"expected {_describe_expected(state, expected)}{context}, found {found}", token
 
 
 def _unclosed_table(state: ParseState, end: int) -> Diagnostic:
@@ -498,7 +535,13 @@ def _unclosed_table(state: ParseState, end: int) -> Diagnostic:
     )
 
 
-# ---- error recovery -----------------------------------------------------------------------
+# ---- error recovery: panic mode -----------------------------------------------------------
+#
+# At a syntax error the message is made once (Lark's `accepts()`, a copy of the parser per
+# terminal: done only for an error that is reported), then the parse skips to the next line
+# (Lexer.skip_line, braces counted on the way) and the parser is set back to the innermost table
+# still open there: no work per skipped token. Only one error a line is reported, so nothing the
+# skip passes over would have been shown.
 
 
 def _try_feed(interactive: Any, types: Iterable[str]) -> Any:
@@ -515,20 +558,70 @@ def _try_feed(interactive: Any, types: Iterable[str]) -> Any:
 
 
 _COMPLETIONS = ((), ("NIL",), ("EQUAL", "NIL"), ("RSQB", "EQUAL", "NIL"))
+_OPENING = ("LBRACE", "NUMBER_HEAD")
 
 
-def _recover(state: ParseState, error: Any, text: str) -> bool:
+def _open_tables(parser_state: Any) -> list[int]:
+    """Indexes in the parser's value stack of the `{` of each table it has open."""
+    return [
+        i
+        for i, value in enumerate(parser_state.value_stack)
+        if isinstance(value, str) and getattr(value, "type", None) in _OPENING
+    ]
+
+
+def _resync(state: ParseState, parser_state: Any) -> bool:
+    """Set the parser back to the innermost table open where the skip ended: keep the tables
+    that the lexer still has open, drop the rest (the unfinished entry too), and open the
+    tables that the skipped text opened (each as a positional value, at its own `{`)."""
+    import lark
+
+    opened = state.open_braces
+    values, states = parser_state.value_stack, parser_state.state_stack
+    cut = kept = 0
+    for index in _open_tables(parser_state):
+        if kept < len(opened) and values[index].start_pos == opened[kept]:
+            kept += 1
+            cut = index + 1
+        else:
+            break
+    del values[cut:]
+    del states[cut + 1 :]
+    assert state.lexer is not None  # set when the lexer started
+    try:
+        for start in opened[kept:]:
+            parser_state.feed_token(state.lexer.token("LBRACE", "{", start, start + 1))
+    except lark.exceptions.UnexpectedInput:
+        return False
+    return True
+
+
+def _report(state: ParseState, interactive: Any, token: Any) -> None:
+    """Record the error at `token`, unless its line has one already (then the message, which
+    costs a copy of the parser per terminal, is not even made)."""
+    line_of = state.source.line_col
+    prev = state.prev
+    line = line_of(token.start_pos)[0]
+    if line in state.error_lines and (prev is None or line_of(prev.start_pos)[0] in state.error_lines):
+        state.last_error_line = line
+        return
+    message, marked = _token_message(state, token, interactive.accepts())
+    state.error(marked.start_pos, marked.end_pos, message)
+
+
+def _recover(state: ParseState, error: Any) -> bool:
     """Called by Lark at a syntax error: record it, then put the parser back on its feet.
     (Text that is no token at all never gets here: the lexer reports and skips it.)"""
     import lark
 
-    if len(state.errors) >= MAX_ERRORS:
+    if len(state.errors) >= MAX_ERRORS or not isinstance(error, lark.exceptions.UnexpectedToken):
         return False
     token = error.token
-    interactive = error.interactive_parser
-    expected = interactive.accepts()
+    interactive: Any = error.interactive_parser
+    text = state.source.text
     line_of = state.source.line_col
     if token.type == "$END":
+        expected = interactive.accepts()
         message, _ = _token_message(state, token, expected)
         last = state.last
         if state.open_braces and "RBRACE" in expected:  # never an echo of an error on its line
@@ -538,21 +631,16 @@ def _recover(state: ParseState, error: Any, text: str) -> bool:
         elif not (state.errors and last is not None and state.last_error_line == line_of(last.end_pos)[0]):
             # (an entry left unfinished by an error already reported on its line is no news)
             state.error(len(text), len(text), message)
-        # Close whatever is open so that the parse can end with what it has.
+        # Close whatever is open, so that the last entries are built (and their own errors
+        # found: a bad escape in the last string) and the parse ends.
+        closing = ("RBRACE",) * len(_open_tables(interactive.parser_state))
         for prefix in _COMPLETIONS:
-            fixed = _try_feed(interactive, prefix)
-            while fixed is not None and "$END" not in fixed.accepts() and "RBRACE" in fixed.accepts():
-                fixed.feed_token(lark.Token("RBRACE", ""))
+            fixed = _try_feed(interactive, prefix + closing)
             if fixed is not None and "$END" in fixed.accepts():
                 interactive.parser_state = fixed.parser_state
                 return True
         return False
     prev = state.prev
-    message, marked = _token_message(state, token, expected)
-
-    def report() -> None:
-        state.error(marked.start_pos, marked.end_pos, message)
-
     if prev is not None and line_of(prev.end_pos)[0] < line_of(token.start_pos)[0]:
         # An entry left unfinished on its line: complete it and go on with this token. When the
         # entry is unfinished because of an error already reported on its line, say nothing more.
@@ -561,19 +649,25 @@ def _recover(state: ParseState, error: Any, text: str) -> bool:
             fixed = _try_feed(interactive, prefix)
             if fixed is not None and token.type in fixed.accepts():
                 if not echo:
-                    report()
+                    _report(state, interactive, token)
                 interactive.parser_state = fixed.parser_state
                 interactive.feed_token(token)
                 return True
-    report()
-    return True  # drop the token
+    _report(state, interactive, token)
+    # Panic mode: on to the next line.
+    assert state.lexer is not None  # it made the token
+    state.resume_at = state.lexer.skip_line(state, token.end_pos)
+    return _resync(state, interactive.parser_state)
 
 
 # ---- the entry point ----------------------------------------------------------------------
 
 
-def parse(text: str | bytes, path: str | Path | None = None) -> Document:
-    """Parse a file's text (or bytes) into a `Document`; raises ParseError with every error."""
+def parse(text: str | bytes, path: str | Path | None = None, *, shortcuts: bool = True) -> Document:
+    """Parse a file's text (or bytes) into a `Document`; raises ParseError with every error.
+
+    `shortcuts=False` reads with the grammar's own tokens only (no table of numbers read at
+    once): slower, the same result (the property test that holds the fast path to it)."""
     has_bom = False
     if isinstance(text, (bytes, bytearray)):
         data = bytes(text)
@@ -599,15 +693,16 @@ def parse(text: str | bytes, path: str | Path | None = None) -> Document:
         )
     lark = _import_lark()
 
-    parser, builder, lexer = _acquire()
+    lexer_class = Lexer if shortcuts else PlainLexer
+    parser, builder = _acquire(lexer_class)
     state = ParseState(source)
+    state.grammar = parser
     builder.state = state
-    lexer.state = state
-    state.lexer = lexer
     entries: list[Any] = []
     try:
         with gc_paused():
-            entries = parser.parse(text, on_error=lambda e: _recover(state, e, text))
+            # (Lark hands `state` to the lexer: Lark(..., lexer=Lexer) takes any input)
+            entries = parser.parse(state, on_error=lambda e: _recover(state, e))
     except TooDeep as deep:
         state.errors.append(
             Diagnostic(
@@ -625,8 +720,7 @@ def parse(text: str | bytes, path: str | Path | None = None) -> Document:
             state.error(pos, pos + 1, "syntax error")
     finally:
         builder.state = cast(ParseState, None)
-        lexer.state = None
-        _release((parser, builder, lexer))
+        _release(lexer_class, (parser, builder))
     if state.errors:
         state.errors.sort(key=lambda d: d.span.start if d.span else 0)
         raise ParseError(state.errors)
