@@ -18,8 +18,8 @@ from pathlib import Path
 
 from . import rules as rule_classes
 from .converters import codes as converter_codes
-from .core.codes import CODE_PATTERN, Code, declared
-from .core.didyoumean import did_you_mean, suggest
+from .core.codes import Code, declared
+from .core.didyoumean import did_you_mean, suggest_code
 from .lint import codes as engine_codes
 from .rules.base import Rule
 from .rules.docs import GENERATED, rule_page
@@ -37,14 +37,14 @@ def get_code(code_or_name: str) -> type[Code]:
     """A code by code (`TC802`, any case) or name (`usd-unsupported`). Raises KeyError, whose
     message suggests the closest code."""
     text = code_or_name.strip()
-    by_name = {c.name: c for c in catalogue()}
+    by_name = {alias.lower(): c for c in catalogue() for alias in c.aliases}
+    by_name.update({c.name: c for c in catalogue()})
     by_code = {c.code: c for c in catalogue()}
     found = by_code.get(text.upper()) or by_name.get(text.lower())
     if found is not None:
         return found
-    suggestion = suggest(text.lower(), [*by_name, *(c.lower() for c in by_code)])[0]
-    shown = suggestion.upper() if suggestion and CODE_PATTERN.match(suggestion.upper()) else suggestion
-    raise KeyError(f"no code `{code_or_name}`{did_you_mean(shown)} (`targetcurves rule --all` lists them)")
+    suggestion = suggest_code(text, list(by_code), list(by_name))
+    raise KeyError(f"no code `{code_or_name}`{did_you_mean(suggestion)} (`targetcurves rule --all` lists them)")
 
 
 def code_page(declared_code: type[Code]) -> str:

@@ -260,7 +260,7 @@ def test_the_fit_stays_within_the_tolerance_and_says_how_many_knots_remain(tmp_p
 
 def _fitted_curve(xs, rows, tolerance, step):
     from targetcurves.converters.curvedata import make_record
-    from targetcurves.converters.usd import fit_bezier, fit_held
+    from targetcurves.converters.usd.fit import fit_bezier, fit_held
 
     if step:
         kept, method, tin, tout = fit_held(rows, tolerance), "step", None, None
@@ -307,7 +307,7 @@ def test_animation_that_gives_no_curve_is_an_error_with_exit_1(tmp_path, capsys)
     stage.Save()
     with pytest.raises(ConversionError) as caught:
         read(tmp_path / "words.usda")
-    assert caught.value.exit_status == 1
+    assert [d.code for d in caught.value.diagnostics][-1] == "TC806"
     assert main(["convert", str(tmp_path / "words.usda"), "-o", str(tmp_path / "out.json")]) == 1
     captured = capsys.readouterr()
     text = captured.out + captured.err

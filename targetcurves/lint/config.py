@@ -9,14 +9,15 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
+import os
 from pathlib import Path
 from typing import Any
 
+from ..core.didyoumean import suggest_code
 from ..settings.project import (
     ConfigError,
     Options,
     ProjectSettings,
-    _close,
     build_settings,
     check_options,
 )
@@ -50,8 +51,10 @@ def _check_selector(selector: str, where: str) -> None:
     try:
         registry.expand(selector)
     except KeyError:
-        known = list(registry.rules()) + [r.name for r in registry.rules().values()]
-        raise ConfigError(f"{where}: unknown rule or prefix `{selector}`{_close(selector, known)}") from None
+        rules = registry.rules()
+        suggestion = suggest_code(selector, list(rules), [r.name for r in rules.values()])
+        hint = f" (did you mean `{suggestion}`?)" if suggestion else ""
+        raise ConfigError(f"{where}: unknown rule or prefix `{selector}`{hint}") from None
 
 
 class Settings(ProjectSettings):
@@ -109,6 +112,8 @@ class Settings(ProjectSettings):
             list(self.include_roots),
             self.allow_outside_roots,
             str(self.base),
+            # the declarations' findings name their file relative to the current folder
+            [repr(table) for table in self.curves] + ([os.getcwd()] if self.curves else []),
         ]
         return hashlib.blake2b(json.dumps(data).encode(), digest_size=16).hexdigest()
 
@@ -145,7 +150,7 @@ def shown_settings(settings: Settings) -> list[tuple[str, object, str]]:
         return found[-1] if found else "default"
 
     rows += [
-        ("select (enabled rules)", sorted(settings.enabled), origin("select", "extend-select", "ignore")),
+        ("select", sorted(settings.enabled), origin("select", "extend-select", "ignore")),
         ("severity", dict(sorted(settings.severity.items())), origin("severity")),
         (
             "per-file-ignores",
@@ -161,5 +166,6 @@ def shown_settings(settings: Settings) -> list[tuple[str, object, str]]:
         ("output-format", settings.output_format or "full", origin("output-format")),
         ("cache-dir", settings.cache_dir, origin("cache-dir")),
         ("docs-url", settings.docs_url, origin("docs-url")),
+        ("curves (declarations)", {t.pattern: t.where for t in settings.curves}, origin("curves")),
     ]
     return rows
