@@ -18,18 +18,20 @@ from pathlib import Path
 
 from . import rules as rule_classes
 from .converters import codes as converter_codes
-from .core.codes import CODE_PATTERN, Code, declared
+from .core.codes import BUILTIN_PREFIX, CODE_PATTERN, Code, declared
 from .core.didyoumean import did_you_mean, suggest
 from .lint import codes as engine_codes
 from .rules.base import Rule
 from .rules.docs import GENERATED, rule_page
+from .rules.plugins import load_plugins
 
 #: The modules whose classes make up the catalogue (imported above).
 MODULES = (rule_classes, converter_codes, engine_codes)
 
 
 def catalogue() -> list[type[Code]]:
-    """Every code class, in code order."""
+    """Every code class, the rule plugins' too (`targetcurves.rules.plugins`), in code order."""
+    load_plugins()
     return declared()
 
 
@@ -91,7 +93,7 @@ def index_page() -> str:
         "| Code | Name | Severity | Fix | What it finds |",
         "|---|---|---|---|---|",
     ]
-    for entry in catalogue():
+    for entry in (c for c in catalogue() if c.code.startswith(BUILTIN_PREFIX)):
         fix = "yes" if entry.fixable else ""
         lines.append(
             f"| [{entry.code}]({entry.code}.md) | `{entry.name}` | {entry.severity} | {fix} | {entry.summary()} |"
@@ -101,8 +103,9 @@ def index_page() -> str:
 
 
 def pages() -> dict[str, str]:
-    """File name → content of every page."""
-    result = {f"{entry.code}.md": code_page(entry) for entry in catalogue()}
+    """File name → content of every page of the project's own codes (docs/rules/; a plugin's
+    pages are `targetcurves rule CODE`)."""
+    result = {f"{entry.code}.md": code_page(entry) for entry in catalogue() if entry.code.startswith(BUILTIN_PREFIX)}
     result["README.md"] = index_page()
     return result
 

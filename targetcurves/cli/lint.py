@@ -200,6 +200,7 @@ def _split_config(values: list[str] | None) -> tuple[str | None, dict]:
 
 
 def run(args) -> int:
+    _load_plugins()
     if args.jobs is not None and args.jobs < 1:
         raise UsageError("--jobs must be 1 or more")
     if args.max_warnings is not None and args.max_warnings < 0:
@@ -218,6 +219,16 @@ def run(args) -> int:
 
         return watch(args.paths or ["."], lambda: _run_watched(args))
     return _run_once(args)
+
+
+def _load_plugins() -> None:
+    """The rule plugins, first: one that cannot be used stops the run (exit 2) before any file."""
+    from ..rules.plugins import PluginError, load_plugins
+
+    try:
+        load_plugins()
+    except PluginError as error:
+        raise UsageError(str(error)) from None
 
 
 def _run_watched(args) -> int:

@@ -14,6 +14,7 @@ from typing import Any
 from ..catalogue import catalogue, code_page, get_code
 from ..core.codes import Code, renamed
 from ..rules.base import Rule, RuleDoc
+from ..rules.plugins import PluginError, load_plugins
 from . import EXIT_OK, UsageError
 
 
@@ -28,6 +29,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     if args.all == (args.rule is not None):
         raise UsageError("give one code (such as TC114), a name (such as regressive-tangent), or --all")
+    try:
+        load_plugins()
+    except PluginError as error:
+        raise UsageError(str(error)) from None
     if args.all:
         chosen = catalogue()
     else:

@@ -33,6 +33,10 @@ _NAMES: dict[str, str] = {}
 _GENERATION = [0]
 
 
+class DeclarationError(TypeError):
+    """A code class that cannot be declared: a bad code or name, or one that is taken."""
+
+
 class Code:
     """One message code. Subclasses set `code`, `name`, `severity`, `fixable`, `reporter` and
     a docstring; a class without `code` in its own body is an intermediate base class."""
@@ -55,16 +59,18 @@ class Code:
         if "code" not in cls.__dict__:
             return
         if not CODE_PATTERN.match(cls.code) or not NAME_PATTERN.match(cls.name) or cls.severity not in SEVERITIES:
-            raise TypeError(f"code {cls.__name__}: bad code, name or severity")
+            raise DeclarationError(f"code {cls.__name__}: bad code, name or severity")
         if not set(cls.tags) <= TAGS or not all(NAME_PATTERN.match(a) or CODE_PATTERN.match(a) for a in cls.aliases):
-            raise TypeError(f"code {cls.code}: tags must be among {sorted(TAGS)}, aliases names or codes")
+            raise DeclarationError(f"code {cls.code}: tags must be among {sorted(TAGS)}, aliases names or codes")
         known = _DECLARED.get(cls.code)
         same = known is not None and (known.__module__, known.__qualname__) == (cls.__module__, cls.__qualname__)
         if known is not None and not same:
-            raise TypeError(f"code {cls.code} is declared twice: by {_where(known)} and by {_where(cls)}")
+            raise DeclarationError(f"code {cls.code} is declared twice: by {_where(known)} and by {_where(cls)}")
         for name in (cls.name, *(a.lower() for a in cls.aliases)):
             if _NAMES.get(name, cls.code) != cls.code or (name.upper() in _DECLARED and name.upper() != cls.code):
-                raise TypeError(f"code {cls.code}: the name `{name}` is taken by {_NAMES.get(name, name.upper())}")
+                raise DeclarationError(
+                    f"code {cls.code}: the name `{name}` is taken by {_NAMES.get(name, name.upper())}"
+                )
         _DECLARED[cls.code] = cls
         _NAMES[cls.name] = cls.code
         for alias in cls.aliases:
@@ -135,6 +141,7 @@ __all__ = [
     "NAME_PATTERN",
     "SEVERITIES",
     "Code",
+    "DeclarationError",
     "declared",
     "generation",
     "registries",

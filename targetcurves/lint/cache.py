@@ -3,7 +3,8 @@
 A file's findings are reused when its bytes, the bytes of every file it included, its settings
 and the linter itself are all unchanged: an entry holds the file's content hash, its settings'
 fingerprint and the linter's fingerprint (the version, and the size and time of each of the
-package's source files, so that an edited checkout never reads stale results), and the hash of
+package's source files, so that an edited checkout never reads stale results, and the rule
+plugins installed with their versions), and the hash of
 each included file, all checked on use, and the places includes looked in before the file
 they found (a file appearing at one of them would now be included instead): each must still
 not be a file, one stat call each; and each include by the place it was found at, as written
@@ -29,6 +30,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
+from ..rules import plugins
 from .engine import content_hash
 from .findings import Finding
 from .results import FileResult
@@ -47,7 +49,10 @@ def linter_fingerprint() -> str:
 
     package = Path(targetcurves.__file__).resolve().parent
     parts = [targetcurves.__version__]
-    folders = [package] + [p for p in package.iterdir() if p.is_dir() and not p.name.startswith((".", "_"))]
+    # every folder of the package, at any depth (the rules live in rules/<topic>/)
+    folders = [package] + sorted(
+        Path(root) / name for root, names, _ in os.walk(package) for name in names if not name.startswith((".", "_"))
+    )
     grammar = package.parent / "grammar"
     if grammar.is_dir():
         folders.append(grammar)
@@ -60,6 +65,7 @@ def linter_fingerprint() -> str:
                         parts.append(f"{entry.path}:{stat.st_size}:{stat.st_mtime_ns}")
         except OSError:
             continue
+    parts.append(plugins.fingerprint())  # the rule plugins installed, and their versions
     return hashlib.blake2b("\n".join(parts).encode(), digest_size=16).hexdigest()
 
 

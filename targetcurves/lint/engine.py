@@ -18,6 +18,7 @@ from ..core.reading import IoError, cannot_read, read_file
 from ..core.source import DecodeError, SourceFile, decode
 from ..data.loader import INCLUDE_ERROR, Loaded, Loader
 from ..rules import all_rules, check
+from ..rules.plugins import load_plugins
 from . import registry
 from .config import Settings
 from .findings import Finding
@@ -41,6 +42,7 @@ def read_stamped(path: str) -> tuple[bytes, list[int]]:
 def _rule_check() -> tuple[Callable[..., list[Diagnostic]], frozenset[str]]:
     """The rules' check and the codes it can report (a seam for the tests). The rules are
     imported unconditionally: a rule module that fails to import fails the run."""
+    load_plugins()  # in a worker process started afresh, too
     return check, frozenset(rule.code for rule in all_rules())
 
 

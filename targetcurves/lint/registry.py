@@ -77,7 +77,9 @@ def rules() -> dict[str, RuleInfo]:
     are imported here, on first use, so that `format` (which reads the lint settings) imports
     none; unconditionally: a rule module that fails to import fails the run."""
     from .. import rules as rule_classes
+    from ..rules.plugins import load_plugins
 
+    load_plugins()  # a plugin that cannot be used stops the run (PluginError)
     if _RULES[0] != code_classes.generation():
         found = {rule.code: RuleInfo.of(rule) for rule in (*rule_classes.all_rules(), *ENGINE_CODES)}
         _RULES[:] = [code_classes.generation(), dict(sorted(found.items()))]

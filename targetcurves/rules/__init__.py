@@ -36,15 +36,16 @@ from collections.abc import Iterable
 from types import ModuleType
 from typing import TYPE_CHECKING
 
-from ..core.codes import generation
+from ..core.codes import BUILTIN_PREFIX, generation
+from ..core.diagnostics import Diagnostic, Edit, Fix
 from ..core.didyoumean import suggest
+from ..core.source import Span
 from ..data.model import Table
 from ..facts.curvefacts import CurveFacts, PlainCurve
 from ..facts.paths import find_curve_tables
 from .base import CurveRule, DocumentRule, Rule, RuleDoc, all_rules, get_rule, temporary_rules
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..core.diagnostics import Diagnostic
     from ..data.loader import Loaded
 
 #: a built-in rule's module: `tc` and its code's digits, then its name (`tc106_input_order`)
@@ -107,9 +108,16 @@ _ALL_CURVE_CHECKS: list = [-1, []]
 _ERROR_PREDICATES: list = [-1, []]
 
 
+def builtin_rules() -> list[type[Rule]]:
+    """The project's own rules (code prefix TC), without any plugin's: they alone decide what a
+    valid curve is for the readers (`check_curve`, `plainly_fine`); a plugin adds findings to
+    `lint` and the server (docs/plugins.md#what-a-plugin-rule-changes)."""
+    return [rule for rule in all_rules() if rule.code.startswith(BUILTIN_PREFIX)]
+
+
 def _all_curve_checks() -> list:
     if _ALL_CURVE_CHECKS[0] != generation():
-        _ALL_CURVE_CHECKS[:] = [generation(), _curve_checks(all_rules())]
+        _ALL_CURVE_CHECKS[:] = [generation(), _curve_checks(builtin_rules())]
     return _ALL_CURVE_CHECKS[1]
 
 
@@ -117,7 +125,7 @@ def _error_predicates() -> list:
     """The `plainly_fine` of every error-level rule that looks at curves."""
     if _ERROR_PREDICATES[0] != generation():
         predicates = []
-        for rule in all_rules():
+        for rule in builtin_rules():
             if rule.severity == "error" and (rule.scope == "curve" or hasattr(rule, "check_curve")):
                 predicates.append(_instance(rule).plainly_fine)
         _ERROR_PREDICATES[:] = [generation(), predicates]
@@ -134,8 +142,8 @@ def plainly_fine(curve: Table | PlainCurve) -> bool:
 def check_curve(
     facts: CurveFacts, rules: Iterable[str | type[Rule]] | None = None, *, lazy_fixes: bool = False
 ) -> list[Diagnostic]:
-    """Every finding of the curve rules (or of those named in `rules`) in one curve, in rule
-    order. With `lazy_fixes`, fixes that cost to build are left to `Diagnostic.resolve_fix`."""
+    """Every finding of the built-in curve rules (or of those named in `rules`) in one curve,
+    in rule order. With `lazy_fixes`, fixes that cost to build are left to `Diagnostic.resolve_fix`."""
     checks = _all_curve_checks() if rules is None else _curve_checks(_selected(rules))
     found: list[Diagnostic] = []
     for run in checks:
@@ -184,13 +192,20 @@ def _holds_any(table, spans) -> bool:
     return any(s.path == where.path and where.start <= s.start < where.end for s in spans)
 
 
+#: The public rule API (docs/plugins.md): the base classes and what `check` reads and makes.
 __all__ = [
+    "CurveFacts",
     "CurveRule",
+    "Diagnostic",
     "DocumentRule",
+    "Edit",
+    "Fix",
+    "Span",
     "Rule",
     "RuleDoc",
     "all_rules",
     "builtin_modules",
+    "builtin_rules",
     "check",
     "check_curve",
     "get_rule",

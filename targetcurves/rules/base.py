@@ -16,7 +16,7 @@ from contextlib import AbstractContextManager
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar
 
-from ..core.codes import CODE_PATTERN, Code, registries, restored
+from ..core.codes import CODE_PATTERN, Code, DeclarationError, registries, restored
 from ..core.diagnostics import Diagnostic, Edit, Fix
 from ..core.didyoumean import suggest
 from ..core.source import Span
@@ -45,7 +45,7 @@ class Rule(Code):
         if "code" not in cls.__dict__:
             return  # an intermediate base class
         if cls.fix_titles and not cls.fixable:
-            raise TypeError(f"rule {cls.code}: it declares fix titles but is not `fixable`")
+            raise DeclarationError(f"rule {cls.code}: it declares fix titles but is not `fixable`")
         _REGISTRY[cls.code] = cls
         _BY_NAME[cls.name] = cls
         for alias in cls.aliases:
@@ -141,6 +141,11 @@ def temporary_rules() -> AbstractContextManager[None]:
     """Rules defined inside the `with` block are forgotten at its end: a scratch registry for
     tests (say, one that adds an error-level rule and shows every reader refuses the curve)."""
     return restored(_REGISTRY, _BY_NAME, *registries())
+
+
+def rule_registries() -> tuple[dict[str, type[Rule]], dict[str, type[Rule]]]:
+    """The dicts that hold the declared rules (by code, by name), for `restored`."""
+    return _REGISTRY, _BY_NAME
 
 
 def all_rules() -> list[type[Rule]]:

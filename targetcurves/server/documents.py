@@ -20,6 +20,7 @@ from ..data.loader import Loaded
 from ..lint.config import ConfigError, ConfigResolver, Settings
 from ..lint.engine import check_text
 from ..lint.findings import Finding
+from ..rules.plugins import PluginError
 from ..settings.files import is_excluded
 from ..text.syntax import Document
 from .positions import UTF16, LineIndex, encoding_name
@@ -135,11 +136,15 @@ def lint_document(text: str, path: str, version: int | None, options: LintSettin
         settings = resolver.for_file(path) if path != UNTITLED else resolver.for_folder(resolver.cwd)
     except ConfigError as error:
         return LintState(version, text, [], None, None, problem=f"configuration error: {error}")
+    except PluginError as error:  # as `lint`: never a lint without the rules the user installed
+        return LintState(version, text, [], None, None, problem=f"rule plugin error: {error}")
     if path != UNTITLED and settings.force_exclude and is_excluded(os.path.abspath(path), settings):
         # as `lint --stdin-filename PATH` with force-exclude: an excluded file is not linted
         return LintState(version, text, [], None, settings, excluded=True)
     try:
         checked = check_text(body, path, settings)
+    except PluginError as error:
+        return LintState(version, text, [], None, settings, problem=f"rule plugin error: {error}")
     except Exception as error:  # a bug of ours: loud, and the server goes on
         detail = traceback.format_exc() if os.environ.get("TARGETCURVES_DEBUG") else f"{type(error).__name__}: {error}"
         return LintState(version, text, [], None, settings, problem=f"internal error while linting {path}: {detail}")
