@@ -32,7 +32,7 @@ from __future__ import annotations
 import importlib
 import pkgutil
 import re
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from types import ModuleType
 from typing import TYPE_CHECKING
 
@@ -40,8 +40,10 @@ from ..core.codes import BUILTIN_PREFIX, generation
 from ..core.diagnostics import Diagnostic, Edit, Fix
 from ..core.didyoumean import suggest
 from ..core.source import Span
+from ..data.loader import INCLUDE_ERROR
 from ..data.model import Table
 from ..facts.curvefacts import CurveFacts, PlainCurve
+from ..facts.declared import CurveDeclaration
 from ..facts.paths import find_curve_tables
 from .base import CurveRule, DocumentRule, Rule, RuleDoc, all_rules, get_rule, temporary_rules
 
@@ -155,11 +157,17 @@ def check_curve(
 
 
 def check(
-    loaded: Loaded, rules: Iterable[str | type[Rule]] | None = None, *, lazy_fixes: bool = False
+    loaded: Loaded,
+    rules: Iterable[str | type[Rule]] | None = None,
+    *,
+    lazy_fixes: bool = False,
+    declarations: Callable[[str], CurveDeclaration | None] | None = None,
 ) -> list[Diagnostic]:
     """Every finding in a loaded document: the loader's, then each curve's, sorted by
     position. Pure Python. With `lazy_fixes`, fixes that cost to build are left to
-    `Diagnostic.resolve_fix` (the lint engine builds them only for runs that use them)."""
+    `Diagnostic.resolve_fix` (the lint engine builds them only for runs that use them).
+    `declarations`: the declaration of a curve by its dotted path (the project's
+    `curves` setting, settings.curves), which the declaration rules (TC118, TC119) check."""
     selected = _selected(rules)
     found: list[Diagnostic] = []
     for rule in selected:
@@ -169,12 +177,12 @@ def check(
     reported = {(d.code, d.filename, d.span.start) for d in found if d.span is not None}
     # A curve holding an include that failed lacks what that file holds: checking it would
     # only report the consequences.
-    failed_includes = [d.span for d in loaded.errors if d.code == "TC002" and d.span is not None]
+    failed_includes = [d.span for d in loaded.errors if d.code == INCLUDE_ERROR and d.span is not None]
     checks = _curve_checks(selected)
     for path, table in find_curve_tables(loaded.table):
         if failed_includes and _holds_any(table, failed_includes):
             continue
-        facts = CurveFacts(table, path)
+        facts = CurveFacts(table, path, declarations(path) if declarations is not None else None)
         for diagnostic in (d for run in checks for d in run(facts)):
             if diagnostic.span is None or (diagnostic.code, diagnostic.filename, diagnostic.span.start) not in reported:
                 found.append(diagnostic)
