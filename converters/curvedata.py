@@ -30,7 +30,7 @@ def curve_records(table: Table) -> list[CurveRecord]:
             continue
         records.append(record)
     if errors:
-        raise ConversionError(errors, exit_status=1)  # read, and found unusable: a finding
+        raise ConversionError(errors)  # read, and found unusable: a finding (exit 1, cli.exit_status)
     return records
 
 

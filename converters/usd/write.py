@@ -231,8 +231,7 @@ def _write_splines(Sdf: Any, placed: list[_Placed], prim_spec: _PrimSpecs, fps: 
                             severity="error",
                             path=options.source_name,
                         )
-                    ],
-                    exit_status=1,
+                    ]
                 )
             attribute.SetSpline(make_spline(rows, *ends))
             info["component"] = d  # (the dictionary is copied into USD)
