@@ -39,13 +39,6 @@ def keys_of(record: CurveRecord) -> Keys:
     return parse_path(record.path)
 
 
-def point_methods(record: CurveRecord) -> list[str]:
-    """The method of every point (n entries; the last point's is never used)."""
-    if isinstance(record.interpolation, str):
-        return [record.interpolation] * (record.point_count or 0)
-    return list(record.interpolation)
-
-
 def make_record(
     keys: Keys,
     inputs: list[Any],

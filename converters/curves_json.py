@@ -159,7 +159,9 @@ def record_from_json(obj: Any, where: str) -> CurveRecord:
         f"{where}.scalar",
         "expected false for a curve of several components",
     )
-    last = methods[-1] if methods else "linear"
+    # The last point's method, which nothing uses: the last segment's; a curve of one point has
+    # no segment, and its tangents (kept) mean something only to a Bezier point (docs/json.md#the-way-back)
+    last = methods[-1] if methods else ("bezier" if has_tangents else "linear")
     record = make_record(
         tuple(keys),
         [float(x) for x in xs],

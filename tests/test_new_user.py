@@ -180,3 +180,38 @@ def test_ctrl_c_ends_watch_quietly(tmp_path):
     assert process.returncode == 0  # the last run's status: the file is fine
     assert err == "", err  # no traceback, no "interrupted", no watcher's warning
     assert "All checks passed!" in out
+
+
+# ---- invalid UTF-8 is shown with its line ------------------------------------------------------
+
+
+@pytest.mark.parametrize("command", [["lint", "--no-cache"], ["format", "--check"], ["curves"]])
+def test_invalid_utf8_is_shown_with_its_line_and_a_caret(command, tmp_path, monkeypatch, capsys):
+    """docs/format.md: the line, bad bytes as U+FFFD, and a caret under the first."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "bad.graphics").write_bytes(b'a = 1\nname = "caf\xe9"\n')
+    main([*command, "bad.graphics"])
+    shown = capsys.readouterr()
+    text = shown.out + shown.err
+    assert "bad.graphics:2:12: TC001 invalid UTF-8 (byte 0xe9 at byte offset 17)" in text
+    assert '2 | name = "caf\ufffd"\n  |            ^' in text
+
+
+# ---- the wiki's single-point Bezier curve through curves JSON ----------------------------------
+
+
+def test_curves_json_round_trip_of_the_single_point_bezier_curve_keeps_its_findings(tmp_path, capsys):
+    source = Path(__file__).resolve().parent.parent / "examples" / "common" / "effects.graphics"
+    out_json, back = tmp_path / "effects.curves.json", tmp_path / "effects.graphics"
+    assert main(["convert", str(source), "--to", "curves-json", "-o", str(out_json)]) == 0
+    assert main(["convert", str(out_json), "--to", "targetware", "-o", str(back)]) == 0
+    capsys.readouterr()
+
+    def codes(path: Path) -> list[str]:
+        main(["lint", "--no-cache", "--output-format", "json", str(path)])
+        import json
+
+        return sorted(f["code"] for f in json.loads(capsys.readouterr().out))
+
+    assert "TC115" not in codes(back)
+    assert codes(back) == codes(source) == ["TC116", "TC116"]  # the two of the README, nothing more

@@ -8,9 +8,6 @@ from typing import Any
 
 from targetcurves.curves.reader import CurveRecord
 
-from ..curvedata import (
-    point_methods,
-)
 from .layout import KnotRow
 from .timecodes import time_code
 
@@ -32,7 +29,7 @@ def knot_rows(record: CurveRecord, d: int, scale: float, problems: list[str] | N
     collapses onto it (as evaluation does); a vertical handle (no width, some height) can't
     be a Ts tangent: it is written flat, and said in `problems`."""
     xs, outputs = points_of(record)
-    methods = point_methods(record)
+    methods = record.point_interpolation
     ys = outputs if record.is_scalar else [row[d] for row in outputs]
     tin, tout = record.in_tangent or [], record.out_tangent or []  # a Bezier segment has both
     last = len(xs) - 1

@@ -186,11 +186,6 @@ def shortest(value: float, target: float | None = None, scale: float = 1.0) -> f
 # ---- curves to F-curves ---------------------------------------------------------------------
 
 
-def point_methods(record: CurveRecord) -> list[str]:
-    n = len(record.input or [])
-    return [record.interpolation] * n if isinstance(record.interpolation, str) else list(record.interpolation)
-
-
 def component(record: CurveRecord, d: int) -> list[float]:
     """The outputs of component d (a scalar curve has one)."""
     return [float(row[d]) for row in record.outputs]
@@ -258,7 +253,7 @@ def fcurves_of(record: CurveRecord, fps: float) -> list[FCurveData]:
     """The F-curves of a usable curve, one per component."""
     curve = record.to_curve()
     xs = [float(x) for x in record.input or []]
-    methods = point_methods(record)
+    methods = list(record.point_interpolation)
     corrected = curve.corrected_handles()
     result = []
     for d in range(record.dimension or 1):
@@ -713,7 +708,7 @@ def rebuild_curve(
         known = original is not None and original.input is not None and j is not None
         xs.append(original.input[j] if known else shortest(frame / fps, frame, fps))  # type: ignore[index,union-attr]
     methods = []
-    orig_methods = point_methods(original) if original is not None else []
+    orig_methods = list(original.point_interpolation) if original is not None else []
     for i in range(n):
         j = origin[i]
         if j is not None and all(untouched[d][i] for d in range(dim)):
@@ -875,7 +870,7 @@ def _curve_json(
     new["output"] = [row[0] for row in outputs] if scalar else [list(row) for row in outputs]
     if tangents is not None:
         new["in_tangent"], new["out_tangent"] = tangents
-    old_methods = point_methods(original) if original is not None else None
+    old_methods = list(original.point_interpolation) if original is not None else None
     if methods != old_methods:
         new["interpolation"] = methods[0] if len(set(methods)) == 1 else methods
     for side, behaviour in (("pre", pre), ("post", post)):

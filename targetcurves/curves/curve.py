@@ -36,6 +36,7 @@ from ..data.model import Table
 from ..facts.constants import BEHAVIOURS, INTERPOLATIONS
 from ..facts.curvefacts import CurveError, CurveFacts
 from ..facts.keepratio import correct_handles
+from ..facts.methods import point_methods, segment_methods
 from ..rules import check_curve, plainly_fine
 
 __all__ = ["BEHAVIOURS", "INTERPOLATIONS", "Curve", "CurveError", "HandleCorrection", "curve_table"]
@@ -572,12 +573,12 @@ class Curve:
         scalar = ys.ndim == 1
         Y = ys[:, None] if scalar else ys
         D = Y.shape[1]
-        methods = [interpolation] * n if isinstance(interpolation, str) else list(interpolation)
+        methods = point_methods(interpolation, n)
         tin = tout = None
         if in_tangent is not None:
             tin = np.array(in_tangent, dtype=float)
             tout = np.array(out_tangent, dtype=float)
-        seg_interp = tuple(methods[: n - 1])
+        seg_interp = tuple(segment_methods(interpolation, n))
 
         self._name = name
         self._xs = _readonly(xs)

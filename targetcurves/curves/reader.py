@@ -21,6 +21,7 @@ from ..core.diagnostics import Diagnostic
 from ..data.model import Table
 from ..facts.constants import ALTERNATE_SPELLINGS, BEHAVIOURS, CURVE_KEYS, INTERPOLATIONS, KNOWN_KEYS
 from ..facts.curvefacts import ABSENT, CurveError, CurveFacts, PlainCurve, RowsFacts
+from ..facts.methods import point_methods, segment_methods
 from ..facts.paths import find_curve_tables, format_path, is_curve_table, parse_path
 from ..rules import check_curve, plainly_fine
 
@@ -76,12 +77,14 @@ class CurveRecord:
         return len(self.input) if self.input is not None else None
 
     @property
+    def point_interpolation(self) -> tuple[str, ...]:
+        """The method of each of the n points (the last one's is never used)."""
+        return tuple(point_methods(self.interpolation, self.point_count or 0))
+
+    @property
     def segment_interpolation(self) -> tuple[str, ...]:
         """The method of each of the n−1 segments."""
-        n = self.point_count or 0
-        if isinstance(self.interpolation, str):
-            return (self.interpolation,) * max(n - 1, 0)
-        return tuple(self.interpolation[: max(n - 1, 0)])
+        return tuple(segment_methods(self.interpolation, self.point_count or 0))
 
     @property
     def outputs(self) -> list[list[Any]]:

@@ -21,6 +21,7 @@ from ..core.source import Span
 from ..data.model import Key, Table
 from .constants import INTERPOLATIONS, KNOWN_KEYS
 from .declared import CurveDeclaration
+from .methods import segment_methods
 
 _NUMBER_TYPES = frozenset((int, float))
 _T = TypeVar("_T")
@@ -335,11 +336,11 @@ class CurveFacts:
             return None
         facts = self.interpolation
         if facts.kind == "missing":
-            return ["linear"] * max(n - 1, 0)
+            return segment_methods(None, n)
         if facts.kind == "string":
-            return [facts.value] * max(n - 1, 0)
+            return segment_methods(facts.value, n)
         if facts.kind == "table":
-            return list(facts.items[: max(n - 1, 0)])
+            return segment_methods(facts.items, n)
         return None
 
     @property

@@ -29,7 +29,7 @@ from typing import Any, TextIO
 
 from ..core.diagnostics import render_excerpt
 from ..core.reading import read_bytes
-from ..core.source import DecodeError, SourceFile, decode
+from ..core.source import DecodeError, SourceFile, decode, decode_replacing
 from . import registry
 from .findings import EditRecord, Finding
 
@@ -86,11 +86,19 @@ class SourceCache:
             return self._known[path]
         if path in self._sources:
             return self._sources[path]
+        found: SourceFile | None = None
         try:
-            text, has_bom = decode(read_bytes(path))
-            found: SourceFile | None = SourceFile(text, path, has_bom=has_bom)
-        except (OSError, DecodeError):
-            found = None
+            data = read_bytes(path)
+        except OSError:
+            data = None
+        if data is not None:
+            try:
+                text, has_bom = decode(data)
+                found = SourceFile(text, path, has_bom=has_bom)
+            except DecodeError:
+                # shown anyway, bad bytes as U+FFFD (docs/format.md#encoding-line-endings-positions):
+                # the columns of the invalid-UTF-8 finding count the same way
+                found = SourceFile(decode_replacing(data), path)
         if len(self._sources) >= self.KEPT:
             del self._sources[next(iter(self._sources))]
         self._sources[path] = found

@@ -20,6 +20,7 @@ from ..core.codes import Code, registries, restored
 from ..core.diagnostics import Diagnostic, Edit, Fix
 from ..core.didyoumean import did_you_mean, suggest_code
 from ..core.source import Span
+from ..facts.methods import segment_methods
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..data.loader import Loaded
@@ -231,11 +232,9 @@ def plain_segment_methods(plain: PlainCurve) -> list[str] | None:
     interpolation = plain.interpolation
     if n is None or interpolation is None:
         return None
-    if type(interpolation) is str:
-        return [interpolation] * max(n - 1, 0)
-    if type(interpolation) is list:
-        return interpolation[: max(n - 1, 0)]
-    return ["linear"] * max(n - 1, 0)  # not given: the default
+    if type(interpolation) is str or type(interpolation) is list:
+        return segment_methods(interpolation, n)
+    return segment_methods(None, n)  # not given: the default
 
 
 def describe(value) -> str:

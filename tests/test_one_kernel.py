@@ -1,0 +1,48 @@
+"""One answer to each question the commands share (issue 18): the method of each point and
+segment, the spelling of a place, the time of a knot. Each is decided in one module; these
+tests hold the readers of a curve to it."""
+
+from __future__ import annotations
+
+from hypothesis import given
+from hypothesis import strategies as st
+
+import targetcurves
+from targetcurves.curves.reader import read_curve
+from targetcurves.facts.curvefacts import CurveFacts
+from targetcurves.facts.methods import point_methods, segment_methods
+
+METHODS = st.sampled_from(["step", "linear", "bezier"])
+
+
+def test_point_and_segment_methods():
+    assert point_methods("step", 3) == ["step"] * 3 and segment_methods("step", 3) == ["step"] * 2
+    assert point_methods(None, 2) == ["linear", "linear"] and segment_methods(None, 1) == []
+    assert segment_methods(["step", "bezier", "linear"], 3) == ["step", "bezier"]
+    assert segment_methods("bezier", 0) == []
+
+
+@given(
+    st.integers(1, 6).flatmap(
+        lambda n: st.tuples(st.just(n), st.one_of(METHODS, st.lists(METHODS, min_size=n, max_size=n)))
+    )
+)
+def test_every_reader_of_a_curve_tells_the_same_segments(case):
+    n, interpolation = case
+    written = (
+        f'"{interpolation}"'
+        if isinstance(interpolation, str)
+        else "{ " + ", ".join(f'"{m}"' for m in interpolation) + " }"
+    )
+    rows = ", ".join(f"{{ {i}, {i} }}" for i in range(n))
+    text = (
+        f"input = {{ {', '.join(str(i) for i in range(n))} }}\noutput = {{ {', '.join('0' for _ in range(n))} }}\n"
+        f"in_tangent = {{ {rows} }}\nout_tangent = {{ {rows} }}\ninterpolation = {written}\n"
+    )
+    table = targetcurves.loads(text)
+    record = read_curve(table, "")
+    expected = tuple(segment_methods(interpolation, n))
+    assert record.segment_interpolation == expected
+    assert record.point_interpolation == tuple(point_methods(interpolation, n))
+    assert tuple(CurveFacts(table, "").segment_methods or ()) == expected
+    assert record.to_curve().segment_interpolation == expected
