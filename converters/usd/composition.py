@@ -49,7 +49,7 @@ class Policy:
 
 
 def _refused(name: str, what: str, reason: str) -> ConversionError:
-    return ConversionError([Diagnostic(USD_LAYER_REFUSED, f"{what}: {reason}; not opened", path=name)], exit_status=1)
+    return ConversionError([Diagnostic(USD_LAYER_REFUSED, f"{what}: {reason}; not opened", path=name)])
 
 
 def check_layer_file(resolved: str, what: str, name: str, policy: Policy) -> None:

@@ -13,7 +13,7 @@ from targetcurves.core.reading import read_bytes
 from targetcurves.data.model import Table
 
 from .composition import Policy
-from .messages import USD_NOT_OPENED, Quiet, error_text
+from .messages import USD_NOT_OPENED, USD_WRITE_FAILED, Quiet, error_text
 from .options import OPTIONS
 from .read import open_stage, read_stage
 from .write import build_layer
@@ -71,14 +71,14 @@ class _UsdConverter(Converter):
 
     def write(self, table: Table, target: Path, options: Options) -> None:
         extension = self.default_extension or ".usda"
-        with Quiet(options.source_name or str(target)):
+        with Quiet(options.source_name or str(target), code=USD_WRITE_FAILED):
             layer = build_layer(table, options, extension)
             # Sdf writes to a path: export next to nothing, then move the bytes in atomically
             with tempfile.TemporaryDirectory(prefix="targetcurves-") as folder:
                 temporary = os.path.join(folder, "out" + extension)
                 if not layer.Export(temporary):
                     raise ConversionError(
-                        [Diagnostic(USD_NOT_OPENED, f"USD could not write {target}", path=str(target))]
+                        [Diagnostic(USD_WRITE_FAILED, f"USD could not write {target}", path=str(target))]
                     )
                 data = read_bytes(temporary)
         write_atomic(target, data)
@@ -93,7 +93,7 @@ class UsdaConverter(_UsdConverter):
         return head.startswith(b"#usda")
 
     def dumps(self, table: Table, options: Options) -> str:
-        with Quiet(options.source_name or "<output>"):
+        with Quiet(options.source_name or "<output>", code=USD_WRITE_FAILED):
             return str(build_layer(table, options, ".usda").ExportToString())
 
 

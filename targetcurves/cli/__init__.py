@@ -14,8 +14,9 @@ import importlib
 import os
 import re
 import sys
+from collections.abc import Iterable
 from pathlib import Path
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from ..core.didyoumean import did_you_mean, suggest
 
@@ -28,12 +29,28 @@ COMMANDS = {
     "curves": ("targetcurves.cli.curves", "list the curves of a file"),
     "plot": ("targetcurves.cli.plot", "draw curves with their knots, handles and behaviours"),
     "rule": ("targetcurves.cli.rule", "show the documentation of a lint rule"),
+    "merge-reports": ("targetcurves.cli.merge_reports", "merge the JSON or SARIF reports of a sharded lint run"),
     "completion": ("targetcurves.cli.completion", "print a shell completion script (bash, zsh, fish)"),
     "server": ("targetcurves.cli.server", "run the language server for editors (LSP, needs the lsp extra)"),
     "blender-addon": ("targetcurves.cli.blender_addon", "write the Blender add-on as an installable zip"),
 }
 
 EXIT_OK, EXIT_FINDINGS, EXIT_ERROR = 0, 1, 2
+
+
+def exit_status(findings: Iterable[Any]) -> int:
+    """The exit status findings give, the same in every command (README, Exit codes): 2 when a
+    file could not be read (TC902), 1 for an error-level finding (a syntax error is one), else
+    0. Findings are Diagnostics or lint Findings: anything with `code` and `severity`."""
+    from ..core.reading import IoError
+
+    status = EXIT_OK
+    for finding in findings:
+        if finding.code == IoError.code:
+            return EXIT_ERROR
+        if finding.severity == "error":
+            status = EXIT_FINDINGS
+    return status
 
 
 class UsageError(Exception):
