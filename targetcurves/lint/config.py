@@ -166,6 +166,6 @@ def shown_settings(settings: Settings) -> list[tuple[str, object, str]]:
         ("output-format", settings.output_format or "full", origin("output-format")),
         ("cache-dir", settings.cache_dir, origin("cache-dir")),
         ("docs-url", settings.docs_url, origin("docs-url")),
-        ("curves (declarations)", {t.pattern: t.where for t in settings.curves}, origin("curves")),
+        ("curves", {t.pattern: t.where for t in settings.curves}, origin("curves")),
     ]
     return rows
