@@ -16,10 +16,11 @@ from contextlib import AbstractContextManager
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar
 
-from ..core.codes import Code, registries, restored
+from ..core.codes import Code, DeclarationError, registries, restored
 from ..core.diagnostics import Diagnostic, Edit, Fix
 from ..core.didyoumean import did_you_mean, suggest_code
 from ..core.source import Span
+from ..facts.methods import segment_methods
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..data.loader import Loaded
@@ -45,7 +46,7 @@ class Rule(Code):
         if "code" not in cls.__dict__:
             return  # an intermediate base class
         if cls.fix_titles and not cls.fixable:
-            raise TypeError(f"rule {cls.code}: it declares fix titles but is not `fixable`")
+            raise DeclarationError(f"rule {cls.code}: it declares fix titles but is not `fixable`")
         _REGISTRY[cls.code] = cls
         _BY_NAME[cls.name] = cls
         for alias in cls.aliases:
@@ -143,6 +144,11 @@ def temporary_rules() -> AbstractContextManager[None]:
     return restored(_REGISTRY, _BY_NAME, *registries())
 
 
+def rule_registries() -> tuple[dict[str, type[Rule]], dict[str, type[Rule]]]:
+    """The dicts that hold the declared rules (by code, by name), for `restored`."""
+    return _REGISTRY, _BY_NAME
+
+
 def all_rules() -> list[type[Rule]]:
     """Every rule class, in code order."""
     return [_REGISTRY[code] for code in sorted(_REGISTRY)]
@@ -231,11 +237,9 @@ def plain_segment_methods(plain: PlainCurve) -> list[str] | None:
     interpolation = plain.interpolation
     if n is None or interpolation is None:
         return None
-    if type(interpolation) is str:
-        return [interpolation] * max(n - 1, 0)
-    if type(interpolation) is list:
-        return interpolation[: max(n - 1, 0)]
-    return ["linear"] * max(n - 1, 0)  # not given: the default
+    if type(interpolation) is str or type(interpolation) is list:
+        return segment_methods(interpolation, n)
+    return segment_methods(None, n)  # not given: the default
 
 
 def describe(value) -> str:
