@@ -30,20 +30,13 @@ def curve_records(table: Table) -> list[CurveRecord]:
             continue
         records.append(record)
     if errors:
-        raise ConversionError(errors)
+        raise ConversionError(errors)  # read, and found unusable: a finding (exit 1, cli.exit_status)
     return records
 
 
 def keys_of(record: CurveRecord) -> Keys:
     """The keys of a record's dotted path."""
     return parse_path(record.path)
-
-
-def point_methods(record: CurveRecord) -> list[str]:
-    """The method of every point (n entries; the last point's is never used)."""
-    if isinstance(record.interpolation, str):
-        return [record.interpolation] * (record.point_count or 0)
-    return list(record.interpolation)
 
 
 def make_record(
