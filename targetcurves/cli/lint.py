@@ -247,6 +247,7 @@ def _suppress_mode(args) -> str | None:
 
 
 def run(args) -> int:
+    _load_plugins()
     if args.jobs is not None and args.jobs < 1:
         raise UsageError("--jobs must be 1 or more")
     if args.max_warnings is not None and args.max_warnings < 0:
@@ -265,6 +266,16 @@ def run(args) -> int:
 
         return watch(args.paths or ["."], lambda: _run_watched(args))
     return _run_once(args)
+
+
+def _load_plugins() -> None:
+    """The rule plugins, first: one that cannot be used stops the run (exit 2) before any file."""
+    from ..rules.plugins import PluginError, load_plugins
+
+    try:
+        load_plugins()
+    except PluginError as error:
+        raise UsageError(str(error)) from None
 
 
 def _run_watched(args) -> int:
@@ -549,6 +560,10 @@ def _show_settings(path: str | None, options) -> int:
             print(f"# {name}: {shown} ({origin})")
         elif value is None:
             print(f"# {name} is not set  # {origin}")
+        elif name == "curves":  # the declarations, by where each is written (their tables are there)
+            print(f"# curves: {len(value)} declared ({origin})")
+            for pattern, where in value.items():
+                print(f"#   {_toml(pattern)} at {where}")
         else:
             print(f"{name} = {_toml(value)}  # {origin}")
     return EXIT_OK
