@@ -52,11 +52,18 @@ class TargetwareConverter(Converter):
 def write_text(table: Table, source_name: str | None = None) -> str:
     """Canonical Targetware text of a table (targetcurves.rewrite.writer); ConversionError naming the
     key path of a value Targetware can't hold."""
+    from targetcurves.gate.verify import RewriteRefused, verify
     from targetcurves.rewrite.writer import WriteError, write_table
 
     try:
-        return write_table(table)
+        text = write_table(table)
+        verify(table, text, "data", path=source_name)  # the rewrite gate: the text holds the data read
     except WriteError as error:
         raise ConversionError(
             [Diagnostic(Unrepresentable.code, f"cannot be written as Targetware: {error}", path=source_name)]
         ) from None
+    except RewriteRefused as refused:
+        raise ConversionError(
+            [Diagnostic(Unrepresentable.code, f"not written as Targetware: {refused}", path=source_name)]
+        ) from None
+    return text

@@ -10,13 +10,13 @@ from hypothesis import strategies as st
 
 from format_strategies import documents
 from targetcurves.core.diagnostics import ParseError
-from targetcurves.rewrite.edits import _own_data
+from targetcurves.gate.verify import layout_difference as difference
+from targetcurves.gate.verify import verify
 from targetcurves.rewrite.format import (
     FormatOptions,
     _pack_items,
     _packer,
     comment_text,
-    difference,
     format_text,
     line_ending,
     quote,
@@ -43,7 +43,7 @@ def test_formatting_is_idempotent(text, options):
 
 @given(documents(), OPTIONS)
 def test_formatting_keeps_the_data_model_and_the_includes(text, options):
-    assert _own_data(format_text(text, options=options), None, "") == _own_data(text, None, "")
+    verify(text, format_text(text, options=options), "data")  # the same model and includes
 
 
 @given(documents(), OPTIONS)
@@ -263,7 +263,7 @@ def test_a_fmt_off_region_is_kept_byte_for_byte(before, after, options):
     once = format_text(text, options=options).replace("\r\n", "\n").replace("\r", "\n")
     assert "-- fmt: off\n" + MESSY + "-- fmt: on" in once
     assert format_text(once, options=options) == once
-    assert _own_data(once, None, "") == _own_data(text, None, "")
+    verify(text, once, "data")
 
 
 def test_fmt_off_inside_a_table_runs_to_its_end_without_fmt_on():

@@ -27,6 +27,7 @@ from typing import Any
 from targetcurves.curves.reader import CurveRecord, find_curve_tables, parse_path, read_curve
 from targetcurves.data.jsonform import encode_key, from_json_value, to_json_value
 from targetcurves.data.model import Table
+from targetcurves.gate.verify import RewriteRefused, at_paths, verify
 from targetcurves.rewrite.writer import write_table
 
 #: a document JSON object (targetcurves.data.jsonform) or a plain settings dict
@@ -928,7 +929,8 @@ def export_document(state: Json, fcurves: dict[str, list[FCurveData]], foreign: 
     stored = from_json_value(document_json)
     originals = {path: read_curve(table, path) for path, table in find_curve_tables(stored)}
     messages = [f"F-curve {path} animates nothing this file holds: not exported" for path in foreign]
-    edited = []
+    edited: list[str] = []
+    edited_paths: list[str] = []
     for entry in state["curves"]:
         path, name = entry["path"], entry["property"]
         shown = path or WHOLE_FILE_CURVE
@@ -948,8 +950,15 @@ def export_document(state: Json, fcurves: dict[str, list[FCurveData]], foreign: 
             raise ExportRefused(f"curve `{shown}`: " + "; ".join(d.message for d in checked.errors))
         document_json = _json_set(document_json, parse_path(path), value)
         edited.append(shown)
+        edited_paths.append(path)
     document = from_json_value(document_json)
-    return ExportResult(write_table(document), document, messages, edited)
+    text = write_table(document)
+    try:  # the rewrite gate: only the edited curves change, and the text holds exactly that
+        verify(stored, document, "data", allowed=at_paths(*(parse_path(e) for e in edited_paths)))
+        verify(document, text, "data")
+    except RewriteRefused as refused:
+        raise ExportRefused(f"not exported: {refused}") from None
+    return ExportResult(text, document, messages, edited)
 
 
 def parse_state(text: str) -> Json:

@@ -136,7 +136,8 @@ def _format_file(job: _Job) -> _Outcome:
 def _format_bytes(data: bytes, display: str, options: FormatOptions, want_diff: bool) -> _Outcome:
     """Format one file's bytes. A change carries the new text as `message` (and the diff)."""
     from ..core.diagnostics import ParseError
-    from ..rewrite.format import difference, format_document
+    from ..gate.verify import RewriteRefused, verify
+    from ..rewrite.format import format_document
     from ..text.parser import parse
 
     try:
@@ -146,16 +147,14 @@ def _format_bytes(data: bytes, display: str, options: FormatOptions, want_diff: 
     text = format_document(document, options)
     if text.encode("utf-8") == data:
         return _Outcome(display, "unchanged")
-    try:
-        problem = difference(document, parse(text, display))
-    except ParseError as error:
-        problem = f"the result does not parse: {error}"
-    if problem is not None:  # a bug in the formatter: never write what it would lose
+    try:  # the rewrite gate: the layout only, and formatting the result again changes nothing
+        verify(document, text, "layout", path=display, again=lambda t: format_document(parse(t, display), options))
+    except RewriteRefused as refused:  # a bug in the formatter: never write what it would lose
         return _Outcome(
             display,
             "error",
             f"error: {display}: internal error: formatting would change more than the layout "
-            f"({problem}); the file is left as it is. Please report this.",
+            f"({refused.reason}); the file is left as it is. Please report this.",
         )
     diff = _unified_diff(data.decode("utf-8", errors="replace"), text, display) if want_diff else ""
     return _Outcome(display, "changed", text, diff)

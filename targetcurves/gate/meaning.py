@@ -16,7 +16,8 @@ from typing import TYPE_CHECKING
 
 from ..curves.reader import CurveRecord, read_curve
 from ..data.model import Table, same_value
-from ..facts.paths import find_curve_tables, format_path, is_curve_table
+from ..facts.paths import find_curve_tables
+from .differences import first_difference, shown
 
 if TYPE_CHECKING:
     import numpy as np
@@ -34,9 +35,9 @@ def meaning_changed(before: Table, after: Table) -> str | None:
     no curve comes or goes, and the data outside the curves is equal. A curve that was unusable
     before (an error-level finding) has no evaluation to keep: fixing its error is allowed to
     make it usable. numpy is imported only when a curve's table changed."""
-    outside = _difference_outside_curves(before, after)
+    outside = first_difference(before, after, curves_apart=True)
     if outside is not None:
-        return f"`{outside}`" if outside else "the top of the file"
+        return shown(outside)
     curves_after = dict(find_curve_tables(after))
     for path, table in find_curve_tables(before):
         other = curves_after.pop(path, None)
@@ -141,26 +142,6 @@ def _evaluated(curve: Curve, points: list[float], nu: int) -> list[list[float]] 
 
 def _shown_row(row: list[float]) -> str:
     return repr(row[0]) if len(row) == 1 else "(" + ", ".join(map(repr, row)) + ")"
-
-
-def _difference_outside_curves(a: Table, b: Table) -> str | None:
-    """The dotted path of the first difference between two data models outside their curve
-    tables ("" for the top), or None. Curve tables are compared by `curve_changed`."""
-    missing = object()
-    stack: list[tuple[Table, Table, tuple[int | str, ...]]] = [(a, b, ())]
-    while stack:
-        x, y, keys = stack.pop()
-        if is_curve_table(x) or is_curve_table(y):
-            if is_curve_table(x) != is_curve_table(y):
-                return format_path(keys)
-            continue
-        for key in [*x.keys(), *(k for k in y if k not in x)]:
-            u, v = x.get(key, missing), y.get(key, missing)
-            if type(u) is Table and type(v) is Table:
-                stack.append((u, v, keys + (key,)))
-            elif not same_value(u, v):
-                return format_path(keys + (key,))
-    return None
 
 
 __all__ = ["curve_changed", "meaning_changed", "sample_inputs"]

@@ -5,7 +5,7 @@ Each finding's codes go on the line where it starts: appended to the `noqa` dire
 there (merged, never repeated), or as ` -- noqa: CODE[, CODE]` at the end of the line (after
 any comment there). Findings that cannot be silenced (TC001, TC902, TC901 itself) or that have
 no place are left. A file is written only when the new text parses, holds the same data and
-the same includes (`edits.apply_and_verify`, what a layout change must pass) and has each new
+the same includes (`gate.verify` at the `data` level) and has each new
 directive where it was meant to be: a line that ends inside a long comment
 gets none (reported), and the rest of the file is still done. Written atomically, and only if
 the file still holds the bytes read (`fileio.write_atomic(expected=...)`).
@@ -21,7 +21,7 @@ from ..core.diagnostics import Edit
 from ..core.fileio import write_atomic
 from ..core.reading import read_bytes, why
 from ..core.source import DecodeError, SourceFile, decode
-from ..rewrite.edits import EditError, apply_and_verify
+from ..gate.verify import RewriteRefused, apply_verified
 from ..text.parser import parse
 from . import registry
 from .findings import Finding
@@ -133,8 +133,8 @@ def _attempt(text: str, path: str, edits: dict[int, Edit], lines: dict[int, set[
     """The edited text when it keeps the data and each line gets its codes, else None."""
     real_edits = [edit for edit in edits.values() if edit.text]
     try:
-        new_text = apply_and_verify(text, real_edits, path) if real_edits else text
-    except EditError:
+        new_text = apply_verified(text, real_edits, path) if real_edits else text
+    except RewriteRefused:
         return None
     covered: dict[int, set[str]] = defaultdict(set)
     for directive in parse_directives(parse(new_text, path)):

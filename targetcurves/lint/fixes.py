@@ -36,8 +36,8 @@ from ..core.fileio import ChangedError, write_atomic
 from ..data.loader import INCLUDE_ERROR
 from ..data.model import Table
 from ..facts.paths import find_curve_tables
-from ..gate.meaning import meaning_changed
-from ..rewrite.edits import apply_edits, changed_outside, shifted_offset
+from ..gate.verify import difference, inside_edits
+from ..rewrite.edits import apply_edits, shifted_offset
 from ..text.syntax import Entry, Include, TableNode
 from . import registry
 from .findings import Finding
@@ -289,11 +289,12 @@ def what_edits_change(before: Table, after: Table, edits: list[Edit], top: str, 
     edited text, and a safe edit must keep what the file means (every curve evaluates to the
     same numbers: `meaning.meaning_changed`). The one proof of `lint --fix` and of the
     language server's quick fixes."""
-    changed = changed_outside(before, after, edits, top)
+    allowed = inside_edits(edits, top)
+    changed = difference(before, after, "data", allowed=allowed)
     if changed is not None:
-        return f"it would change `{changed}`, which the fix does not edit"
+        return f"it would change {changed}, which the fix does not edit"
     if safe:
-        meaning = meaning_changed(before, after)
+        meaning = difference(before, after, "meaning", allowed=allowed)
         if meaning is not None:
             return f"it would change {meaning}"
     return None

@@ -587,33 +587,7 @@ def format_text(text: str | bytes, path: str | Path | None = None, options: Form
     return format_document(parse(text, path), options)
 
 
-def difference(before: Document, after: Document) -> str | None:
-    """What differs between two parses of one file beyond layout, in words; None when they
-    hold the same entries, keys, values (numerals by their text) and comments, in order.
-
-    The formatter's safety check: the canonical style may only change layout (and spell a
-    string's escapes, a long comment's line ends, trailing whitespace in its own way).
-    """
-    with _gc_paused():
-        old, new = _fingerprint(before.entries), _fingerprint(after.entries)
-    if old != new:
-        at = next((i for i, (a, b) in enumerate(zip(old, new, strict=False)) if a != b), min(len(old), len(new)))
-
-        def shown(items: list[object]) -> str:
-            return repr(items[at]) if at < len(items) else "the end of the file"
-
-        return f"the data differs: {shown(old)} became {shown(new)}"
-    old_comments = [comment_text(c) for c in before.comments]
-    new_comments = [comment_text(c) for c in after.comments]
-    if old_comments != new_comments:
-        lost = next((a for a, b in zip(old_comments, new_comments, strict=False) if a != b), None)
-        if lost is None:
-            lost = (old_comments + new_comments)[min(len(old_comments), len(new_comments))]
-        return f"the comments differ, from {lost[:60]!r} on"
-    return None
-
-
-def _fingerprint(entries: list[Entry]) -> list[object]:
+def fingerprint(entries: list[Entry]) -> list[object]:
     """The entries as a flat list: keys, values (numerals as written), table boundaries. A
     table of numbers (or of rows of numbers) is one string, `{1,2}` / `{{1,2}{3,4}}`, whether
     the lexer read it as one token or not (formatting may turn one kind into the other)."""
@@ -674,7 +648,7 @@ __all__ = [
     "FormatOptions",
     "Member",
     "comment_text",
-    "difference",
+    "fingerprint",
     "format_document",
     "format_text",
     "line_ending",

@@ -2,7 +2,7 @@
 
 Every edit is proved the way `lint --fix` proves a pass (targetcurves/lint/fixes.py): the edited
 text is linted again and must load without errors, its data model must differ from the
-original only where the edits touched the text (`edits.changed_outside`), and the finding must be
+original only where the edits touched the text (the rewrite gate, `gate.verify`), and the finding must be
 gone. "Fix all" runs the lint engine's own `--fix` on the buffer (`engine.lint_text(fix=True)`).
 A proof that fails gives no edit and a message saying why; nothing is ever applied unproved.
 """

@@ -2,9 +2,10 @@
 
 The whole document is `format.format_text` with the format options the configuration gives the
 file (`[tool.targetcurves.format]`). A range formats the top-level entries it touches (each
-replaced by its text in the formatted whole), and only when the result still holds the same
-entries, values and comments (`format.difference`); otherwise it declines, saying so. A file that does not parse
-is left alone, with the reason.
+replaced by its text in the formatted whole). Either passes the rewrite gate at the `layout`
+level (`gate.verify`, as `targetcurves format`: the same entries, values and comments, and the
+whole document formatted again unchanged); otherwise it declines, saying so. A file that does
+not parse is left alone, with the reason.
 """
 
 from __future__ import annotations
@@ -12,9 +13,10 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..core.diagnostics import Edit, ParseError
+from ..gate.verify import RewriteRefused, verify
 from ..lint.config import ConfigError
 from ..rewrite.edits import apply_edits
-from ..rewrite.format import difference, format_text
+from ..rewrite.format import format_text
 from ..settings.format import FormatConfig, FormatConfigError
 from ..text.parser import parse
 from .documents import BOM, UNTITLED, LintSettings
@@ -31,7 +33,12 @@ def formatted(body: str, path: str, options: LintSettings) -> str:
         resolver = options.resolver()
         formats = FormatConfig(resolver)
         settings = formats.for_file(path) if path != UNTITLED else formats.for_file(Path(resolver.cwd) / UNTITLED)
-        return format_text(body, None if path == UNTITLED else path, settings)
+        display = None if path == UNTITLED else path
+        result = format_text(body, display, settings)
+        verify(body, result, "layout", path=display, again=lambda text: format_text(text, display, settings))
+        return result
+    except RewriteRefused as refused:
+        raise NotFormatted(f"not formatted: formatting would change {refused.reason} (please report it)") from None
     except ParseError as error:
         first = error.diagnostics[0] if error.diagnostics else None
         where = f" (line {first.line}, column {first.column}: {first.message})" if first is not None else ""
@@ -55,17 +62,10 @@ def formatted_range(body: str, path: str, options: LintSettings, first_line: int
             edits.append(Edit(path, old.start, old.end, new.source.text[new.start : new.end]))
     result, _ = apply_edits(body, edits)
     if result != body:
-        changed = difference(before, parse(result, display)) if _parses(result, display) else "the syntax"
-        if changed is not None:
+        try:
+            verify(before, result, "layout", path=display)
+        except RewriteRefused as refused:
             raise NotFormatted(
-                f"not formatted: formatting only this range would change {changed}; format the whole document"
-            )
+                f"not formatted: formatting only this range would change {refused.reason}; format the whole document"
+            ) from None
     return result
-
-
-def _parses(text: str, path: str | None) -> bool:
-    try:
-        parse(text, path)
-    except ParseError:
-        return False
-    return True
