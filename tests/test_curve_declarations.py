@@ -233,3 +233,18 @@ def _braces(part: str) -> list[str]:
 def test_the_dialect_is_part_by_part_matching(parts, keys):
     pattern = ".".join(parts)
     assert CurveGlob(pattern).matches(format_path(keys)) is _reference(parts, keys)
+
+
+def test_pathological_curve_patterns_finish_at_once():
+    import time
+
+    cases = [
+        ("**." * 40 + "x", ".".join(["a"] * 3000)),
+        ("*a*a*a*a*a*a*a*a*a*b", "a" * 5000),
+        ("**.*a*a*a*a*a*a*b.**.c", ".".join(["a" * 300] * 30)),
+    ]
+    started = time.perf_counter()
+    for pattern, path in cases:
+        assert CurveGlob(pattern).matches(path) is False
+    # linear in the path: well under a second (a backtracking regular expression takes years)
+    assert time.perf_counter() - started < 10

@@ -216,6 +216,9 @@ def test_an_unused_declaration_is_reported_by_a_whole_project_run_only(here, cap
     assert "TC903" not in lint(capsys, "--output-format", "json", "a.graphics").out
     assert "TC903" not in lint(capsys, "--output-format", "json", "sub").out
     assert "TC903" not in lint(capsys, "--output-format", "json", "--ignore", "TC903", ".").out
+    # nor does a shard, or the files changed since a revision
+    for shard in ("1/2", "2/2"):
+        assert "TC903" not in lint(capsys, "--output-format", "json", "--shard", shard, ".").out
 
 
 def test_unused_declarations_come_from_the_cache_too(here, capsys):

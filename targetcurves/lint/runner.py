@@ -214,7 +214,8 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
         cache.save()
     findings = [Finding.for_path(registry.IO_ERROR, "io-error", path, message) for path, message in discovered.problems]
     findings += _merge(done, absolute, fixing, options.unsafe_fixes)
-    findings += unused_declarations(paths, discovered.files, done)  # type: ignore[arg-type]  # lint's Settings
+    if options.shard is None and options.changed_since is None:  # a run over some files cannot tell
+        findings += unused_declarations(paths, discovered.files, done)  # type: ignore[arg-type]  # lint's Settings
     findings.sort(key=Finding.sort_key)
     messages = [m for r in done for m in r.messages]
     if cache is not None and cache.refusal is not None:

@@ -54,6 +54,29 @@ def _turning_points(p0: float, p1: float, p2: float, p3: float) -> list[float]:
     return sorted(t for t in roots if 0.0 < t < 1.0)
 
 
+def _within(facts: CurveFacts, declaration: CurveDeclaration) -> bool:
+    """Whether every output and every handle's value lies within its component's range: then
+    no point is outside, and no Bezier segment either (a segment lies within its control
+    values; evaluation's correction of handles only moves them towards their points)."""
+    output = facts.output
+    columns = [list(output.items)] if output.scalar else [list(c) for c in zip(*output.rows)]  # type: ignore[arg-type]
+    if not output.scalar and len(columns) != facts.dimension:
+        return False
+    for tangent in (facts.in_tangent, facts.out_tangent):
+        if tangent.kind == "missing":
+            continue
+        if not tangent.clean:
+            return False
+        rows = tangent.rows
+        for component, values in enumerate(columns):
+            values.extend(row[2 * component + 1] for row in rows if row is not None and len(row) > 2 * component + 1)
+    for component, values in enumerate(columns):
+        bounds = declaration.range_of(component)
+        if bounds is not None and values and not (bounds[0] <= min(values) and max(values) <= bounds[1]):
+            return False
+    return True
+
+
 class OutputOutOfRange(CurveRule):
     """A curve's outputs leave the range its declaration gives.
 
@@ -138,6 +161,8 @@ class OutputOutOfRange(CurveRule):
         output = facts.output
         if not output.is_table:
             return
+        if output.clean and _within(facts, declaration):
+            return  # every output and handle inside: nor can a segment leave (the usual case)
         notes = (*facts.notes, declared_at(declaration, "output-range"))
         yield from self._points(facts, declaration, notes)
         if facts.geometry_ok and facts.has_tangents:
