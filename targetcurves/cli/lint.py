@@ -561,6 +561,7 @@ def _show_settings(path: str | None, options) -> int:
         elif value is None:
             print(f"# {name} is not set  # {origin}")
         elif name == "curves":  # the declarations, by where each is written (their tables are there)
+            assert isinstance(value, dict)  # shown_settings: pattern -> where
             print(f"# curves: {len(value)} declared ({origin})")
             for pattern, where in value.items():
                 print(f"#   {_toml(pattern)} at {where}")

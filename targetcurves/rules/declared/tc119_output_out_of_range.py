@@ -59,7 +59,8 @@ def _within(facts: CurveFacts, declaration: CurveDeclaration) -> bool:
     no point is outside, and no Bezier segment either (a segment lies within its control
     values; evaluation's correction of handles only moves them towards their points)."""
     output = facts.output
-    columns = [list(output.items)] if output.scalar else [list(c) for c in zip(*output.rows)]  # type: ignore[arg-type]
+    # (rows of other lengths make fewer columns than the dimension: then the slow path)
+    columns = [list(output.items)] if output.scalar else [list(c) for c in zip(*output.rows, strict=False)]
     if not output.scalar and len(columns) != facts.dimension:
         return False
     for tangent in (facts.in_tangent, facts.out_tangent):
