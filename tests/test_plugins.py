@@ -6,6 +6,7 @@ tests/test_plugin_install.py installs it into a fresh environment and drives it 
 from __future__ import annotations
 
 import json
+import os
 import sys
 from importlib.metadata import EntryPoint
 
@@ -205,3 +206,72 @@ def test_a_plugin_rule_does_not_decide_what_a_valid_curve_is(plugins):
     facts = CurveFacts(Table.from_python({"input": [0, 1], "output": [90, 180]}), "rotation")
     assert check_curve(facts) == []
     assert [d.code for d in check_curve(facts, ["ST102"])] == ["ST102"]
+
+
+DOCUMENT_RULE = '''
+from targetcurves.rules import DocumentRule
+
+
+class NoTabs(DocumentRule):
+    """A tab in a file.
+
+    The studio indents with spaces. The finding is at the first tab of each line.
+
+    **Failing example**
+
+    ```lua
+    curve = {
+    \tinput = { 0, 1 } output = { 0, 1 } }
+    ```
+
+    **Passing example**
+
+    ```lua
+    curve = { input = { 0, 1 } output = { 0, 1 } }
+    ```
+    """
+
+    code = "XY201"
+    name = "no-tabs"
+    severity = "warning"
+    messages = {"tab": "a tab: the studio indents with spaces"}
+
+    def check(self, loaded):
+        from targetcurves.rules import Span
+
+        for document in loaded.documents.values():
+            text = document.source.text
+            at = text.find("\\t")
+            while at >= 0:
+                yield self.finding(self.message("tab"), Span(document.source, at, at + 1))
+                at = text.find("\\t", text.find("\\n", at) + 1) if "\\n" in text[at:] else -1
+'''
+
+
+def test_a_plugins_document_rule(plugins, tmp_path, capsys):
+    """A DocumentRule of a plugin looks at the whole loaded document."""
+    (tmp_path / "broken_rules.py").write_text(DOCUMENT_RULE, encoding="utf-8")
+    plugins(EntryPoint(name="tabs", value="broken_rules", group=GROUP))
+    write(tmp_path, {"m.graphics": "a = {\n\tinput = { 0, 1 }\n\toutput = { 0, 1 }\n}\n"})
+    run = lint(capsys, "--output-format", "json", "m.graphics")
+    assert [(f["code"], f["location"]["row"]) for f in run.json()] == [("XY201", 2), ("XY201", 3)]
+    assert codes(capsys, "m.graphics", "--ignore", "no-tabs") == []
+
+
+def test_the_rule_api_is_typed_for_plugins():
+    """The example plugin passes `mypy --strict` against the public rule API (py.typed)."""
+    import subprocess
+
+    from oracle import need_module
+
+    need_module("mypy", "the type checker (extra `dev`)")
+    assert (ROOT / "targetcurves" / "py.typed").is_file()
+    done = subprocess.run(
+        [sys.executable, "-m", "mypy", "--strict", "--follow-imports=silent", "--no-incremental", "studio_rules"],
+        cwd=EXAMPLE,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert done.returncode == 0, done.stdout + done.stderr
