@@ -286,3 +286,21 @@ def test_an_added_key_and_a_changed_interpolation_reach_the_document(table, ipo)
     assert [float32(v) for v in after.outputs[i]] == [
         k.value for fc in fcurves["thing"] for k in fc.keys if k.frame == frame
     ]
+
+
+@pytest.mark.parametrize("newline", ["\n", "\r\n", "\r"])
+@pytest.mark.parametrize("bom", [False, True])
+def test_export_keeps_the_files_bom_and_line_endings(newline, bom):
+    text = ("\ufeff" if bom else "") + newline.join(
+        ["thing =", "{", "\tinput = { 0, 1 }", "\toutput = { 0, 2 }", "}", ""]
+    )
+    table = targetcurves.loads(text)
+    plan = plan_import(table, FPS, "test.graphics", newline=newline, bom=bom)
+    snapshots = {curve.path: [as_stored(fc) for fc in curve.fcurves] for curve in plan.curves}
+    state = json.loads(state_json(plan.state, snapshots))
+    fcurves = {curve.property: copy.deepcopy(snapshots[curve.path]) for curve in plan.curves}
+    written = export_document(state, fcurves, []).text
+    assert written.startswith("\ufeff") == bom
+    body = written.removeprefix("\ufeff")
+    assert newline in body and not {"\r", "\n"} & set(body.replace(newline, ""))  # every line ends so
+    assert targetcurves.loads(written) == table

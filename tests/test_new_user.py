@@ -215,3 +215,27 @@ def test_curves_json_round_trip_of_the_single_point_bezier_curve_keeps_its_findi
 
     assert "TC115" not in codes(back)
     assert codes(back) == codes(source) == ["TC116", "TC116"]  # the two of the README, nothing more
+
+
+# ---- the pre-commit snippets name a revision that a release has -------------------------------
+
+
+def test_the_pre_commit_snippets_rev_is_the_release_tag_and_their_hooks_exist():
+    """The `rev` of every snippet is the release's tag (`v` + the version: CONTRIBUTING.md, the
+    release tags it), and every hook it names is in .pre-commit-hooks.yaml."""
+    import re
+    import tomllib
+
+    root = Path(__file__).resolve().parent.parent
+    version = tomllib.loads((root / "pyproject.toml").read_text(encoding="utf-8"))["project"]["version"]
+    hooks = set(re.findall(r"^- id: (\S+)", (root / ".pre-commit-hooks.yaml").read_text(encoding="utf-8"), re.M))
+    found = 0
+    for page in [root / "README.md", *sorted((root / "docs").glob("*.md"))]:
+        for block in re.findall(r"```yaml\n(.*?)```", page.read_text(encoding="utf-8"), re.S):
+            if "targetcurves-" not in block or "rev:" not in block:
+                continue
+            found += 1
+            assert re.search(r"rev: (\S+)", block).group(1) == f"v{version}", page  # type: ignore[union-attr]
+            for hook in re.findall(r"id: (targetcurves-\S+)", block):
+                assert hook in hooks, (page, hook)
+    assert found >= 3

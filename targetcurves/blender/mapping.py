@@ -367,9 +367,10 @@ class ImportPlan:
     messages: list[tuple[str, str]]
 
 
-def plan_import(table: Table, fps: float, source: str) -> ImportPlan:
+def plan_import(table: Table, fps: float, source: str, *, newline: str = "\n", bom: bool = False) -> ImportPlan:
     """What importing a document creates. Unusable curves (error-level findings) are reported and
-    ride along in the document untouched."""
+    ride along in the document untouched. `newline` and `bom`: the file's line ending and BOM,
+    which the export keeps."""
     used: set[str] = set()
     curves, messages, entries = [], [], []
     for path, curve_table in find_curve_tables(table):
@@ -391,6 +392,8 @@ def plan_import(table: Table, fps: float, source: str) -> ImportPlan:
         "fps": fps,
         "document": to_json_value(table),
         "curves": entries,
+        "newline": newline,
+        "bom": bom,
     }
     messages.append(("INFO", f"imported {len(curves)} curve(s) from {source} at {fps:g} frames per unit"))
     return ImportPlan(curves, state, messages)
@@ -949,7 +952,11 @@ def export_document(state: Json, fcurves: dict[str, list[FCurveData]], foreign: 
         document_json = _json_set(document_json, parse_path(path), value)
         edited.append(shown)
     document = from_json_value(document_json)
-    return ExportResult(write_table(document), document, messages, edited)
+    # the file's line ending and BOM as imported (a state from before they were kept: LF, none)
+    newline = state.get("newline", "\n")
+    newline = newline if newline in ("\n", "\r\n", "\r") else "\n"  # the state is the user's to edit
+    text = write_table(document, newline=newline, bom=state.get("bom") is True)
+    return ExportResult(text, document, messages, edited)
 
 
 def parse_state(text: str) -> Json:

@@ -35,6 +35,7 @@ from targetcurves.blender.mapping import (
 from targetcurves.core.diagnostics import ParseError
 from targetcurves.core.fileio import write_atomic
 from targetcurves.data.loader import Loader
+from targetcurves.rewrite.format import line_ending
 from targetcurves.rewrite.writer import WriteError
 
 FILE_GLOB = "*.graphics;*.particles;*.curve;*.curves"
@@ -107,8 +108,10 @@ def import_file(context: Any, filepath: str, fps: float = 0.0) -> tuple[Any, lis
         raise TargetcurvesError("; ".join(d.concise() for d in loaded.errors))
     name = os.path.basename(filepath)
     fps = fps or scene_fps(context.scene)
+    top = next(iter(loaded.documents.values()), None)  # the file itself: its layout is kept on export
+    layout = {"newline": line_ending(top.source.text), "bom": top.source.has_bom} if top is not None else {}
     try:
-        plan = plan_import(loaded.table, fps, name)
+        plan = plan_import(loaded.table, fps, name, **layout)
     except ParseError as error:  # a number with no JSON form (inf, NaN) can't ride along
         raise TargetcurvesError("; ".join(d.concise() for d in error.diagnostics)) from None
     obj = bpy.data.objects.new(name, None)

@@ -26,8 +26,12 @@ class WriteError(ValueError):
     """A value with no Targetware form (inf, NaN, a nil under a key, ...), named by its path."""
 
 
-def write_table(table: Table, indent: str = "\t", line_length: int = 100) -> str:
-    """A file's text holding `table` as its top level, in the canonical style (docs/style.md).
+def write_table(
+    table: Table, indent: str = "\t", line_length: int = 100, *, newline: str = "\n", bom: bool = False
+) -> str:
+    """A file's text holding `table` as its top level, in the canonical style (docs/style.md);
+    its lines end with `newline`, and it starts with a BOM when `bom` (a file written back keeps
+    them, as `format` does).
 
     Raises WriteError for a number that is not finite, an integer beyond 64 bits, a nil value
     under a key (`key = nil` means no key), a string that is not valid Unicode text, or a value
@@ -41,7 +45,7 @@ def write_table(table: Table, indent: str = "\t", line_length: int = 100) -> str
         is_table = type(member.value) is Block
         member.blank_before = index > 0 and (is_table or previous_is_table)
         previous_is_table = is_table
-    return render(block, options)
+    return render(block, options, newline, bom)
 
 
 def key_text(key: int | str, path: str = "") -> str:
