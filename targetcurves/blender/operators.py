@@ -109,9 +109,10 @@ def import_file(context: Any, filepath: str, fps: float = 0.0) -> tuple[Any, lis
     name = os.path.basename(filepath)
     fps = fps or scene_fps(context.scene)
     top = next(iter(loaded.documents.values()), None)  # the file itself: its layout is kept on export
-    layout = {"newline": line_ending(top.source.text), "bom": top.source.has_bom} if top is not None else {}
+    newline = line_ending(top.source.text) if top is not None else "\n"
+    bom = top.source.has_bom if top is not None else False
     try:
-        plan = plan_import(loaded.table, fps, name, **layout)
+        plan = plan_import(loaded.table, fps, name, newline=newline, bom=bom)
     except ParseError as error:  # a number with no JSON form (inf, NaN) can't ride along
         raise TargetcurvesError("; ".join(d.concise() for d in error.diagnostics)) from None
     obj = bpy.data.objects.new(name, None)
