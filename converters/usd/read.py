@@ -43,7 +43,10 @@ from .spline import (
     extrapolations,
     knot_row,
     knot_rows,
+    scaled_extrapolations,
+    scaled_rows,
     spline_rows,
+    stored_row,
     used_tangents_only,
 )
 from .timecodes import seconds
@@ -63,6 +66,13 @@ class _Component:
     samples: tuple[list[float], list[list[float]]] | None = None
     #: whether USD holds its samples (ints and bools: USD interpolates only floating types)
     held: bool = False
+    #: the attribute's value type (`float` for a UsdLux input: its values are rounded to it)
+    value_type: str = "double"
+
+    @property
+    def factor(self) -> float:
+        """The attribute's units per curve unit (a declaration's `usd.scale`)."""
+        return float(self.info.get("scale", 1.0))
 
 
 @dataclass
@@ -102,6 +112,10 @@ _ATTRIBUTE_KEYS: dict[str, tuple[Any, str]] = {
     "component": (lambda v: _is_int(v) and -1 <= v < MAX_DIMENSION, "a component number"),
     "index": (lambda v: _is_int(v) and 0 <= v <= 2**53, "a position (an integer from 0)"),
     "scalar": (lambda v: type(v) is bool, "true or false"),
+    "scale": (
+        lambda v: type(v) in (int, float) and math.isfinite(v) and v != 0 and 1e-300 < abs(v) < 1e300,
+        "a finite factor other than 0",
+    ),
     "tangents": (lambda v: type(v) is bool, "true or false"),
     "timed": (lambda v: type(v) is bool, "true or false"),
     "samples": (lambda v: type(v) is bool, "true or false"),
@@ -255,14 +269,15 @@ def read_stage(stage: Any, options: Options, policy: Policy | None = None) -> Ta
             info = checked_info(raw, _ATTRIBUTE_KEYS, where, report_bad) if raw is not None else None
             if info is not None and (info.get("baked") or info.get("component") == -1):
                 continue  # the vector beside a curve's components (or a format-1 bake): not a curve of its own
+            value_type = str(attribute.GetTypeName())
             if has_spline:
-                component = _Component(where, info or {}, spline=attribute.GetSpline())
+                component = _Component(where, info or {}, spline=attribute.GetSpline(), value_type=value_type)
             else:
                 sampled = _sample_rows(attribute, report)
                 if sampled is None:
                     continue
                 codes, rows, held_type = sampled
-                component = _Component(where, info or {}, samples=(codes, rows), held=held_type)
+                component = _Component(where, info or {}, samples=(codes, rows), held=held_type, value_type=value_type)
             root = _owning_root(roots, prim.GetPath())
             if not info or "path" not in info or root is None:
                 foreign.append((root, component))
@@ -277,7 +292,9 @@ def read_stage(stage: Any, options: Options, policy: Policy | None = None) -> Ta
                     f"carries the curve path `{clean_text(info['path'], 200)}` (component {number}) of "
                     f"{first.attribute_path} too; read as a curve of its own, named by its prim and attribute",
                 )
-                foreign.append((root, _Component(where, {}, component.spline, component.samples, component.held)))
+                foreign.append(
+                    (root, _Component(where, {}, component.spline, component.samples, component.held, value_type))
+                )
                 continue
             slot[number] = component
     rate = _stage_rate(stage, roots, options, report)
@@ -337,7 +354,10 @@ class _Reading:
                 "the components' samples are at different times; one Targetware curve can't hold them; not converted",
             )
             return None
-        rows = [[v for s in samples for v in s[1][i]] for i in range(len(codes))]
+        # in the curve's units (a declaration's usd.scale undone)
+        rows = [
+            [v / c.factor for c, s in zip(components, samples, strict=True) for v in s[1][i]] for i in range(len(codes))
+        ]
         xs = [seconds(code, self.rate) for code in codes]
         if _collapsed(xs, codes, self.rate, where, "samples", self.report):
             return None
@@ -503,10 +523,11 @@ def _unchanged(stored: Table, keys: Keys, record: CurveRecord, scale: float, com
     if any(c.samples is not None for c in components.values()):
         return _same_samples(old_record, scale, components)
     for d, component in components.items():
-        spline = component.spline
-        if knot_rows(old_record, d, scale) != used_tangents_only(spline_rows(spline)):
+        spline, factor, kind = component.spline, component.factor, component.value_type
+        written = [stored_row(row, kind) for row in scaled_rows(knot_rows(old_record, d, scale), factor)]
+        if written != used_tangents_only(spline_rows(spline)):
             return False
-        if extrapolations(old_record, d, scale) != (
+        if scaled_extrapolations(extrapolations(old_record, d, scale), factor) != (
             extrapolation_of(spline.GetPreExtrapolation()),
             extrapolation_of(spline.GetPostExtrapolation()),
         ):
@@ -533,8 +554,9 @@ def _same_samples(record: CurveRecord, scale: float, components: dict[int, _Comp
         )
         if values.shape[1] <= d:
             return False
-        got = np.asarray([row[0] for row in rows], dtype=float)
-        if not np.allclose(values[:, d], got, rtol=1e-9, atol=1e-12):
+        got = np.asarray([row[0] for row in rows], dtype=float) / component.factor
+        single = component.value_type in ("float", "half")  # a UsdLux input: rounded to a float
+        if not np.allclose(values[:, d], got, rtol=1e-6 if single else 1e-9, atol=1e-30 if single else 1e-12):
             return False
     return True
 
@@ -553,9 +575,9 @@ def _end_slope(rows: list[KnotRow], side: str) -> float:
 
 
 def _behaviour(
-    side: str, extrapolation: Any, rows: list[KnotRow], stored: str | None, where: str, report: Report
+    side: str, extrapolation: tuple[str, float], rows: list[KnotRow], stored: str | None, where: str, report: Report
 ) -> str:
-    mode, slope = extrapolation_of(extrapolation)
+    mode, slope = extrapolation
     loop = BEHAVIOUR_OF_LOOP.get(mode)
     if loop is not None:
         return loop
@@ -635,7 +657,9 @@ def _record_from_splines(
     )
 
 
-def _knots_of(component: _Component, report: Report) -> tuple[list[KnotRow], Any, Any] | None:
+def _knots_of(
+    component: _Component, report: Report
+) -> tuple[list[KnotRow], tuple[str, float], tuple[str, float]] | None:
     """(knot rows, pre extrapolation, post extrapolation) of a spline, with what Targetware
     has no word for reported: inner loops (baked into knots), dual values, value blocks.
     Hermite tangents come with their widths (a third of the segment): Bezier handles, exactly."""
@@ -660,4 +684,8 @@ def _knots_of(component: _Component, report: Report) -> tuple[list[KnotRow], Any
         if knot.GetNextInterpolation() == Ts.InterpValueBlock:
             report(where, f"the segment after time {knot.GetTime()!r} is a value block (no value); read as `step`")
     rows = used_tangents_only([knot_row(knot) for knot in knots.values()])
-    return rows, spline.GetPreExtrapolation(), spline.GetPostExtrapolation()
+    unit = 1 / component.factor  # in the curve's units (a declaration's usd.scale undone)
+    pre, post = scaled_extrapolations(
+        (extrapolation_of(spline.GetPreExtrapolation()), extrapolation_of(spline.GetPostExtrapolation())), unit
+    )
+    return scaled_rows(rows, unit), pre, post

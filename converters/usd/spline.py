@@ -98,16 +98,65 @@ def extrapolations(record: CurveRecord, d: int, scale: float) -> tuple[tuple[str
     return out[0], out[1]
 
 
+def loop_end(record: CurveRecord, fps: float) -> str | None:
+    """What Ts can't hold of a curve that cycles after its last point (docs/usd.md#loops): at
+    exactly its last input, Ts evaluates a LoopReset spline's last knot as a copy of its first,
+    so where the last output differs from the first, USD gives the first there. None when not."""
+    xs, ys = points_of(record)
+    if record.post != "cycle" or ys[0] == ys[-1]:
+        return None
+    shown = (lambda y: f"{y!r}") if record.is_scalar else (lambda y: "{ " + ", ".join(map(repr, y)) + " }")
+    return (
+        f"it cycles after its last point and its last output differs from its first: at exactly its last input "
+        f"({xs[-1]!r} s, time code {time_code(xs[-1], fps)!r}) USD gives the first output, {shown(ys[0])}, where "
+        f"Targetware gives the last, {shown(ys[-1])} (Ts evaluates a looping spline's last knot as a copy of its "
+        "first; everywhere else they agree); --animation samples holds Targetware's value there"
+    )
+
+
+def scaled_rows(rows: list[KnotRow], scale: float) -> list[KnotRow]:
+    """Knot rows with the values (and slopes) times `scale`: a curve in an attribute's units."""
+    if scale == 1:
+        return rows
+    return [(t, y * scale, m, pw, ps * scale, qw, qs * scale) for t, y, m, pw, ps, qw, qs in rows]
+
+
+def scaled_extrapolations(
+    sides: tuple[tuple[str, float], tuple[str, float]], scale: float
+) -> tuple[tuple[str, float], tuple[str, float]]:
+    (pre, pre_slope), (post, post_slope) = sides
+    return (pre, pre_slope * scale), (post, post_slope * scale)
+
+
+def as_stored(value: float, value_type: str) -> float:
+    """`value` as an attribute (or spline) of `value_type` stores it: float and half rounded."""
+    if value_type not in ("float", "half"):
+        return value
+    import numpy as np
+
+    with np.errstate(over="ignore"):
+        return float(np.float32(value) if value_type == "float" else np.float16(value))
+
+
+def stored_row(row: KnotRow, value_type: str) -> KnotRow:
+    """A knot row as a spline of `value_type` stores it (values and slopes; times are doubles)."""
+    if value_type not in ("float", "half"):
+        return row
+    t, y, m, pw, ps, qw, qs = row
+    return (t, as_stored(y, value_type), m, pw, as_stored(ps, value_type), qw, as_stored(qs, value_type))
+
+
 class SplineMaker:
     """Ts splines from knot rows with little Python per knot: one `Ts.Knot` is reused (SetKnot
     copies it) through setters bound once, and the extrapolations without a slope are made once."""
 
-    def __init__(self) -> None:
+    def __init__(self, value_type: str = "double") -> None:
         from pxr import Ts
 
         self.Ts = Ts
+        self.value_type = value_type
         self.interp = {"step": Ts.InterpHeld, "linear": Ts.InterpLinear, "bezier": Ts.InterpCurve}
-        knot = self.knot = Ts.Knot(typeName="double")
+        knot = self.knot = Ts.Knot(typeName=value_type)
         self.setters = (
             knot.SetTime,
             knot.SetValue,
@@ -122,7 +171,7 @@ class SplineMaker:
     def __call__(self, rows: list[KnotRow], pre: tuple[str, float], post: tuple[str, float]) -> Any:
         Ts, interp, knot = self.Ts, self.interp, self.knot
         set_time, set_value, set_interp, set_pre_w, set_pre_s, set_post_w, set_post_s = self.setters
-        spline = Ts.Spline("double")
+        spline = Ts.Spline(self.value_type)
         spline.SetCurveType(Ts.CurveTypeBezier)
         set_knot = spline.SetKnot
         for time, value, method, pre_w, pre_s, post_w, post_s in rows:

@@ -4,7 +4,6 @@ component, the stage's metadata and the document JSON (docs/usd.md).
 
 from __future__ import annotations
 
-import fnmatch
 import json
 import math
 from dataclasses import dataclass
@@ -26,7 +25,8 @@ from .layout import DICT_KEY, FORMAT_VERSION, NAMESPACE, VARIANT_SET
 from .messages import USD_PATTERN_UNUSED, USD_TOO_MANY_SAMPLES, USD_UNREPRESENTABLE
 from .names import SiblingNames, component_names, element_names, identifier, name_parts
 from .options import DEFAULT_FPS, MAX_RATE, MAX_SAMPLES, animation_mode, frame_rate
-from .spline import SplineMaker, extrapolations, knot_rows, points_of
+from .spline import SplineMaker, extrapolations, knot_rows, loop_end, points_of, scaled_extrapolations, scaled_rows
+from .targets import Target, TargetError, op_rank, target_for
 from .timecodes import time_code
 
 # ---- writing --------------------------------------------------------------------------------
@@ -51,10 +51,14 @@ class _Placed:
     name: str
     info: dict[str, Any]
     timed: bool
+    #: what the curve drives, by its declaration (targets.py); None: its own attributes
+    target: Target | None = None
 
 
 def _is_untimed(path: str, patterns: list[str]) -> bool:
-    return any(fnmatch.fnmatchcase(path, pattern) for pattern in patterns)
+    from targetcurves.settings.globs import curve_glob
+
+    return any(curve_glob(pattern).matches(path) for pattern in patterns)
 
 
 def build_layer(table: Table, options: Options, extension: str) -> Any:
@@ -65,7 +69,8 @@ def build_layer(table: Table, options: Options, extension: str) -> Any:
         return _build_layer(table, options, extension)
 
 
-def _place(records: list[CurveRecord], table: Table, patterns: list[str]) -> list[_Placed]:
+def _place(records: list[CurveRecord], table: Table, patterns: list[str], options: Options) -> list[_Placed]:
+    declarations = options.get("curve_declarations")
     names = SiblingNames()
     key_paths = [keys_of(record) for record in records]
     named = element_names(table, key_paths)
@@ -77,7 +82,9 @@ def _place(records: list[CurveRecord], table: Table, patterns: list[str]) -> lis
         for part, length in parts[:-1]:
             prim_parts += (names.name(prim_parts, part, keys[:length]),)
         attribute_name = names.name(("attr", prim_parts), parts[-1][0], keys)
-        timed = not _is_untimed(record.path, patterns)
+        declared = declarations.for_path(record.path) if declarations else None
+        # `input = "untimed"` in the declaration, or --untimed (an override: it only adds)
+        timed = not _is_untimed(record.path, patterns) and not (declared is not None and declared.untimed)
         info: dict[str, Any] = {
             "path": record.path,
             "dimension": record.dimension,
@@ -93,8 +100,31 @@ def _place(records: list[CurveRecord], table: Table, patterns: list[str]) -> lis
             spelling = getattr(record, side + "_key")
             if spelling not in (None, CANONICAL_KEYS[side]):
                 info[side + "Key"] = spelling
-        placed.append(_Placed(record, prim_parts, attribute_name, info, timed))
+        place = _Placed(record, prim_parts, attribute_name, info, timed)
+        if declared is not None and declared.usd is not None:
+            place.target = _target(place, declared, options)
+            if place.target is not None and place.target.scale != 1:
+                info["scale"] = place.target.scale
+        placed.append(place)
     return placed
+
+
+def _target(place: _Placed, declared: Any, options: Options) -> Target | None:
+    """The target of a declared curve, or None (reported) when it can't drive the attribute."""
+    try:
+        return target_for(declared.usd, len(place.record.outputs[0]), _attribute_names(place))
+    except TargetError as error:
+        options.report(
+            Diagnostic(
+                USD_UNREPRESENTABLE,
+                f"curve `{place.record.path}`: the declaration at {declared.where} drives {declared.usd.attribute}: "
+                f"{error}; the curve is written as its own attribute",
+                place.record.table.span,
+                severity="warning",
+                path=options.source_name,
+            )
+        )
+        return None
 
 
 def _build_layer(table: Table, options: Options, extension: str) -> Any:
@@ -119,7 +149,7 @@ def _build_layer(table: Table, options: Options, extension: str) -> Any:
     source = options.source_name
     records = curve_records(table)
     patterns = list(options.get("untimed") or [])
-    placed = _place(records, table, patterns)
+    placed = _place(records, table, patterns, options)
     for pattern in patterns:
         if not any(_is_untimed(record.path, [pattern]) for record in records):
             options.report(
@@ -144,11 +174,15 @@ def _build_layer(table: Table, options: Options, extension: str) -> Any:
     start = end = None
     with Sdf.ChangeBlock(), Ts.AntiRegressionAuthoringSelector(Ts.AntiRegressionNone):
         for container, kind in containers:
-            prim_spec = _PrimSpecs(Sdf, container)
+            prim_spec = _PrimSpecs(Sdf, container, options, root)
             if kind == "splines":
                 _write_splines(Sdf, placed, prim_spec, fps, options)
+                # a vector a spline can't hold (a colour): its samples beside the exact splines
+                vectors = [place for place in placed if place.target is not None and not place.target.exact]
+                _write_samples(Sdf, vectors, prim_spec, fps, fps, None, options, vectors_only=True)
             else:
                 _write_samples(Sdf, placed, prim_spec, fps, rate, window, options)
+            prim_spec.finish()
         for place in placed:
             if not place.timed:
                 continue  # a stick deflection, not a time: it doesn't stretch the shot
@@ -186,11 +220,17 @@ def _build_layer(table: Table, options: Options, extension: str) -> Any:
 
 
 class _PrimSpecs:
-    """The Scope prim spec of a tuple of names below `container`, made on first use."""
+    """The prim spec of a tuple of names below `container`, made on first use: a Scope, or the
+    type a declared curve on it needs (the first one asked for), with its xformOps."""
 
-    def __init__(self, Sdf: Any, container: Any) -> None:
+    def __init__(self, Sdf: Any, container: Any, options: Options, root: Any) -> None:
         self.Sdf = Sdf
+        self.options = options
+        #: the root prim (outside the variants of `both`: its own type beats theirs)
+        self.root = root
         self.specs: dict[tuple[str, ...], Any] = {(): container}
+        self.types: dict[tuple[str, ...], tuple[str, str]] = {}  # parts -> (type, the curve that set it)
+        self.ops: dict[tuple[str, ...], list[str]] = {}
 
     def __call__(self, parts: tuple[str, ...]) -> Any:
         spec = self.specs.get(parts)
@@ -198,6 +238,40 @@ class _PrimSpecs:
             Sdf = self.Sdf
             spec = self.specs[parts] = Sdf.PrimSpec(self(parts[:-1]), parts[-1], Sdf.SpecifierDef, "Scope")
         return spec
+
+    def driving(self, place: _Placed, target: Target) -> Any:
+        """The prim of a declared curve, of the type its target needs. A type asked for after
+        another on the same prim is reported, and the first kept."""
+        spec = self(place.prim_parts)
+        if target.prim_type is not None:
+            given = self.types.get(place.prim_parts)
+            if given is None:
+                self.types[place.prim_parts] = (target.prim_type, place.record.path)
+                (spec if place.prim_parts else self.root).typeName = target.prim_type
+            elif given[0] != target.prim_type:
+                self.options.report(
+                    Diagnostic(
+                        USD_UNREPRESENTABLE,
+                        f"curve `{place.record.path}` needs a {target.prim_type} prim, and curve `{given[1]}` on the "
+                        f"same prim a {given[0]}; the prim is a {given[0]}",
+                        place.record.table.span,
+                        severity="warning",
+                        path=self.options.source_name,
+                    )
+                )
+        ops = self.ops.setdefault(place.prim_parts, [])
+        ops.extend(op for op in target.ops if op not in ops)
+        return spec
+
+    def finish(self) -> None:
+        """xformOpOrder on every prim with xformOps: translations, rotations, scales."""
+        Sdf = self.Sdf
+        for parts, ops in self.ops.items():
+            if ops:
+                order = Sdf.AttributeSpec(
+                    self(parts), "xformOpOrder", Sdf.ValueTypeNames.TokenArray, Sdf.VariabilityUniform
+                )
+                order.default = sorted(ops, key=op_rank)
 
 
 def _attribute_names(place: _Placed) -> list[str]:
@@ -208,23 +282,42 @@ def _attribute_names(place: _Placed) -> list[str]:
     return [f"{base}:{suffix}" for suffix in component_names(len(place.record.outputs[0]))]
 
 
+def _components(place: _Placed, prim_spec: _PrimSpecs) -> tuple[Any, list[tuple[str, str]], float]:
+    """The prim, (attribute name, value type) of each component, and the scale of a curve."""
+    target = place.target
+    if target is None:
+        return prim_spec(place.prim_parts), [(name, "double") for name in _attribute_names(place)], 1.0
+    prim = prim_spec.driving(place, target)
+    return prim, list(target.components), target.scale if target.exact else 1.0
+
+
+def _is_own(name: str) -> bool:
+    """Whether an attribute is one of ours (custom), not one a schema defines."""
+    return name.startswith(NAMESPACE + ":")
+
+
 def _write_splines(Sdf: Any, placed: list[_Placed], prim_spec: _PrimSpecs, fps: float, options: Options) -> None:
-    make_spline = SplineMaker()
-    attribute_spec, double, varying = Sdf.AttributeSpec, Sdf.ValueTypeNames.Double, Sdf.VariabilityVarying
+    makers: dict[str, SplineMaker] = {}
+    attribute_spec, varying = Sdf.AttributeSpec, Sdf.VariabilityVarying
     for place in placed:
         record, info = place.record, dict(place.info)
-        prim = prim_spec(place.prim_parts)
+        prim, components, scale = _components(place, prim_spec)
         problems: list[str] = []
-        for d, name in enumerate(_attribute_names(place)):
-            attribute = attribute_spec(prim, name, double, varying, True)
-            attribute.SetSpline(make_spline(knot_rows(record, d, fps, problems), *extrapolations(record, d, fps)))
+        for d, (name, type_name) in enumerate(components):
+            make_spline = makers.get(type_name) or makers.setdefault(type_name, SplineMaker(type_name))
+            attribute = attribute_spec(prim, name, Sdf.ValueTypeNames.Find(type_name), varying, _is_own(name))
+            rows = scaled_rows(knot_rows(record, d, fps, problems), scale)
+            pre, post = scaled_extrapolations(extrapolations(record, d, fps), scale)
+            attribute.SetSpline(make_spline(rows, pre, post))
             info["component"] = d  # (the dictionary is copied into USD)
             attribute.customData = {DICT_KEY: info}
-        for problem in dict.fromkeys(problems):
+        loop = loop_end(record, fps)
+        why = "; a Ts tangent has a width and a slope, so it is written flat (width 0)"
+        for problem in [*(p + why for p in dict.fromkeys(problems)), *([loop] if loop else [])]:
             options.report(
                 Diagnostic(
                     USD_UNREPRESENTABLE,
-                    f"curve `{record.path}`: {problem}; a Ts tangent has a width and a slope, so it is written flat (width 0)",
+                    f"curve `{record.path}`: {problem}",
                     record.table.span,
                     severity="warning",
                     path=options.source_name,
@@ -261,7 +354,11 @@ def _write_samples(
     rate: float,
     window: tuple[float, float] | None,
     options: Options,
+    vectors_only: bool = False,
 ) -> None:
+    """Time samples of each curve: of each component, and of the vector (D > 1) as one
+    attribute too, as a DCC wants a position or a colour (the declared attribute, where one is).
+    `vectors_only`: only the vectors of declared curves (beside their splines)."""
     import numpy as np
     from pxr import Gf, Vt
 
@@ -270,7 +367,7 @@ def _write_samples(
         3: (Sdf.ValueTypeNames.Double3, Gf.Vec3d),
         4: (Sdf.ValueTypeNames.Double4, Gf.Vec4d),
     }
-    attribute_spec, double, varying = Sdf.AttributeSpec, Sdf.ValueTypeNames.Double, Sdf.VariabilityVarying
+    attribute_spec, varying = Sdf.AttributeSpec, Sdf.VariabilityVarying
     for place in placed:
         record, info = place.record, dict(place.info)
         info["samples"] = True
@@ -292,18 +389,28 @@ def _write_samples(
             len(samples), -1
         )
         rows = values.tolist()
-        prim = prim_spec(place.prim_parts)
+        prim, components, scale = _components(place, prim_spec)
         layer = prim.layer
         set_sample = layer.SetTimeSample
-        for d, name in enumerate(_attribute_names(place)):
-            attribute = attribute_spec(prim, name, double, varying, True)
+        for d, (name, type_name) in enumerate([] if vectors_only else components):
+            attribute = attribute_spec(prim, name, Sdf.ValueTypeNames.Find(type_name), varying, _is_own(name))
             info["component"] = d
             attribute.customData = {DICT_KEY: info}
             path = attribute.path
             for code, row in zip(codes, rows, strict=True):
-                set_sample(path, code, row[d])
+                set_sample(path, code, row[d] * scale)
         dim = len(rows[0])
-        if not record.is_scalar and dim > 1:
+        target = place.target
+        if target is not None and target.vector is not None:
+            name, vector_type = target.vector
+            attribute = attribute_spec(prim, name, Sdf.ValueTypeNames.Find(vector_type), varying, False)
+            info["component"] = -1
+            attribute.customData = {DICT_KEY: info}
+            path, factor = attribute.path, target.scale
+            make = vector_types[dim][1]
+            for code, row in zip(codes, rows, strict=True):
+                set_sample(path, code, make(*(c * factor for c in row)))
+        elif not record.is_scalar and dim > 1 and not target:
             # the vector as one attribute too, as a DCC wants a position or a colour
             type_name, make = vector_types.get(dim, (Sdf.ValueTypeNames.DoubleArray, None))
             attribute = attribute_spec(prim, f"{NAMESPACE}:{place.name}", type_name, varying, True)

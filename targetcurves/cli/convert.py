@@ -265,18 +265,40 @@ def convert_one(job: Job, writer: Converter, values: dict[str, Any]) -> list[Dia
     return options.diagnostics + write_options.diagnostics
 
 
+class _Declarations:
+    """The curve declarations of each input's project (`[tool.targetcurves.curves."pattern"]`,
+    docs/schema.md), found as lint finds its configuration: the closest configuration file at
+    or above the input (the current folder for standard input). The USD writer drives the
+    declared attributes (docs/usd.md#declared-attributes)."""
+
+    def __init__(self) -> None:
+        from ..settings.project import ConfigResolver
+
+        self.resolver = ConfigResolver()
+
+    def of(self, job: Job) -> Any:
+        from ..settings.project import ConfigError
+
+        try:
+            settings = self.resolver.for_file(job.source) if job.source is not None else self.resolver.root
+        except ConfigError as error:
+            raise UsageError(str(error)) from None
+        return settings.curves
+
+
 def run(args: argparse.Namespace) -> int:
     from ..converter import ConversionError
 
     jobs, writer = plan(args)
     values = _option_values(args)
+    declarations = _Declarations()
     progress = Progress(len(jobs))
     failed = 0
     status = EXIT_OK
     for done, job in enumerate(jobs):
         progress.show(done, job.name)
         try:
-            diagnostics = convert_one(job, writer, values)
+            diagnostics = convert_one(job, writer, {**values, "curve_declarations": declarations.of(job)})
         except ConversionError as error:
             progress.clear()
             print_diagnostics(error.diagnostics)
