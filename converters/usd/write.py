@@ -71,6 +71,7 @@ def build_layer(table: Table, options: Options, extension: str) -> Any:
 
 def _place(records: list[CurveRecord], table: Table, patterns: list[str], options: Options) -> list[_Placed]:
     declarations = options.get("curve_declarations")
+    driven: dict[tuple[tuple[str, ...], str], str] = {}  # (prim, attribute) -> the curve driving it
     names = SiblingNames()
     key_paths = [keys_of(record) for record in records]
     named = element_names(table, key_paths)
@@ -102,17 +103,30 @@ def _place(records: list[CurveRecord], table: Table, patterns: list[str], option
                 info[side + "Key"] = spelling
         place = _Placed(record, prim_parts, attribute_name, info, timed)
         if declared is not None and declared.usd is not None:
-            place.target = _target(place, declared, options)
+            place.target = _target(place, declared, options, driven)
             if place.target is not None and place.target.scale != 1:
                 info["scale"] = place.target.scale
         placed.append(place)
     return placed
 
 
-def _target(place: _Placed, declared: Any, options: Options) -> Target | None:
-    """The target of a declared curve, or None (reported) when it can't drive the attribute."""
+def _target(
+    place: _Placed, declared: Any, options: Options, driven: dict[tuple[tuple[str, ...], str], str]
+) -> Target | None:
+    """The target of a declared curve, or None (reported) when it can't drive the attribute:
+    the attribute can't hold the curve, or another curve drives it on the same prim."""
     try:
-        return target_for(declared.usd, len(place.record.outputs[0]), _attribute_names(place))
+        target = target_for(declared.usd, len(place.record.outputs[0]), _attribute_names(place))
+        names = [name for name, _ in target.components if not _is_own(name)] + (
+            [target.vector[0]] if target.vector else []
+        )
+        for name in names:
+            other = driven.get((place.prim_parts, name))
+            if other is not None:
+                raise TargetError(f"curve `{other}` drives it on the same prim")
+        for name in names:
+            driven[(place.prim_parts, name)] = place.record.path
+        return target
     except TargetError as error:
         options.report(
             Diagnostic(
