@@ -42,7 +42,8 @@ class Unrepresentable(Code):
     """A Targetware feature (or value) that the target format cannot hold.
 
     Writing USD: a vertical handle (no width/slope form; written flat) or a non-finite number in
-    the stored document. Writing Targetware: a value the text form cannot hold (the message
+    the stored document (warnings); a knot time, tangent width or slope that is beyond the
+    largest float in USD's time codes (an error: the conversion stops, exit 1). Writing Targetware: a value the text form cannot hold (the message
     names its key path). See [docs/usd.md](../usd.md#messages).
     """
 
@@ -134,6 +135,19 @@ class PatternUnused(Code):
     reporter = _REPORTER
 
 
+class WriteFailed(Code):
+    """The output could not be written by the library that writes the format.
+
+    usd-core's Sdf refused to export the layer (or reported an error while it was built): the
+    message gives its words and the file. Nothing is written; the exit status is 1. See
+    [docs/usd.md](../usd.md#messages).
+    """
+
+    code = "TC810"
+    name = "write-failed"
+    reporter = _REPORTER
+
+
 __all__ = [
     "InvalidCustomData",
     "InvalidJsonStructure",
@@ -144,4 +158,5 @@ __all__ = [
     "UsdDuplicate",
     "UsdLayerRefused",
     "UsdUnsupported",
+    "WriteFailed",
 ]

@@ -320,7 +320,7 @@ def read_stage(stage: Any, options: Options, policy: Policy | None = None) -> Ta
             set_path(table, keys, curve_table(record))
     if animated and not find_curve_tables(table):
         message = f"{animated} animated attribute(s) and no curve could be made of any (the warnings say why)"
-        raise ConversionError([*options.diagnostics, Diagnostic(USD_NO_CURVES, message, path=name)], exit_status=1)
+        raise ConversionError([*options.diagnostics, Diagnostic(USD_NO_CURVES, message, path=name)])
     return table
 
 

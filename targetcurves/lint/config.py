@@ -13,11 +13,11 @@ import os
 from pathlib import Path
 from typing import Any
 
+from ..core.didyoumean import suggest_code
 from ..settings.project import (
     ConfigError,
     Options,
     ProjectSettings,
-    _close,
     build_settings,
     check_options,
 )
@@ -51,8 +51,10 @@ def _check_selector(selector: str, where: str) -> None:
     try:
         registry.expand(selector)
     except KeyError:
-        known = list(registry.rules()) + [r.name for r in registry.rules().values()]
-        raise ConfigError(f"{where}: unknown rule or prefix `{selector}`{_close(selector, known)}") from None
+        rules = registry.rules()
+        suggestion = suggest_code(selector, list(rules), [r.name for r in rules.values()])
+        hint = f" (did you mean `{suggestion}`?)" if suggestion else ""
+        raise ConfigError(f"{where}: unknown rule or prefix `{selector}`{hint}") from None
 
 
 class Settings(ProjectSettings):
@@ -148,7 +150,7 @@ def shown_settings(settings: Settings) -> list[tuple[str, object, str]]:
         return found[-1] if found else "default"
 
     rows += [
-        ("select (enabled rules)", sorted(settings.enabled), origin("select", "extend-select", "ignore")),
+        ("select", sorted(settings.enabled), origin("select", "extend-select", "ignore")),
         ("severity", dict(sorted(settings.severity.items())), origin("severity")),
         (
             "per-file-ignores",

@@ -15,6 +15,7 @@ from typing import Any
 from .engine import lint_file
 from .findings import Finding
 from .results import FileResult
+from .suppressions_file import Recorded
 
 _state: dict = {}
 
@@ -27,6 +28,11 @@ def default_jobs() -> int:
 
 
 def _initialise(settings_table, flags) -> None:
+    import signal
+
+    # Ctrl-C reaches the whole process group: the parent stops the run (quietly, under --watch);
+    # a worker that took it too would print its own traceback.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     _state["settings"] = settings_table
     _state["flags"] = flags
 
@@ -86,9 +92,10 @@ def lint_files(
     deferred: frozenset = frozenset(),
     fixes: bool = True,
     progress=None,
+    recorded: Recorded | None = None,
 ) -> list[FileResult]:
-    """Lint (path, settings) tasks; results in the same order. `protected`, `deferred`, `fixes`:
-    see lint_file. `progress(done, total, path)` is called after each."""
+    """Lint (path, settings) tasks; results in the same order. `protected`, `deferred`, `fixes`,
+    `recorded`: see lint_file. `progress(done, total, path)` is called after each."""
     flags: dict[str, Any] = {
         "fix": fix,
         "unsafe": unsafe,
@@ -96,6 +103,7 @@ def lint_files(
         "protected": protected,
         "deferred": deferred,
         "fixes": fixes,
+        "recorded": recorded,
     }
     workers = min(jobs, len(tasks))
     total = len(tasks)
