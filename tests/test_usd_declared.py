@@ -183,7 +183,9 @@ def test_untimed_in_the_declaration_replaces_the_option(tmp_path):
     assert stage.GetStartTimeCode() == 0  # the deflection's -1 does not stretch the shot
     # the option stays, as an override that adds
     convert(source, tmp_path / "again.usda", "--untimed", "lights.beacon.intensity")
-    attribute = opened(tmp_path / "again.usda").GetPrimAtPath("/aircraft/lights/beacon").GetAttribute("inputs:intensity")
+    attribute = (
+        opened(tmp_path / "again.usda").GetPrimAtPath("/aircraft/lights/beacon").GetAttribute("inputs:intensity")
+    )
     assert attribute.GetCustomDataByKey("targetcurves")["timed"] is False
 
 
