@@ -89,14 +89,17 @@ def _end_slope(facts: CurveFacts, side: str) -> tuple[int, float] | None:
         return None  # held flat up to the turning point
     scalar = facts.output.scalar
     rows: list[Any] = facts.output.items if scalar else facts.output.rows
+    # geometry_ok: both tangent tables are there, or neither
+    outs: list[Any] = facts.out_tangent.rows or []
+    ins: list[Any] = facts.in_tangent.rows or []
     for d in range(facts.dimension or 1):
         ys = [row if scalar else row[d] for row in rows]
         if method == "bezier" and facts.has_tangents:
             if side == "pre":
-                hx, hy = facts.out_tangent.rows[0][2 * d : 2 * d + 2]
+                hx, hy = outs[0][2 * d : 2 * d + 2]
                 dx, dy = hx - xs[0], hy - ys[0]
             else:
-                hx, hy = facts.in_tangent.rows[n - 1][2 * d : 2 * d + 2]
+                hx, hy = ins[n - 1][2 * d : 2 * d + 2]
                 dx, dy = xs[n - 1] - hx, ys[n - 1] - hy
             if dx <= 0:
                 continue  # a handle on its point (or behind it: regressive-tangent): no slope to tell
