@@ -1,7 +1,7 @@
 """Latency of the language server (`targetcurves server`), in one run.
 
-    python bench/lsp.py                  # a 1 MB file, a 100-point curve
-    python bench/lsp.py --size 200000    # a smaller file, for a quick look
+    python bench/lsp.py                  # a 1 MB file, a 100-point curve, typing on 1 MB and 10 MB
+    python bench/lsp.py --size 200000 --typing-sizes 200000   # a quick look
 
 Measured over stdio against the real server process (debounce 0):
 - diagnostics: from sending the whole new text of a 1 MB file (didChange) to receiving its
@@ -9,6 +9,12 @@ Measured over stdio against the real server process (debounce 0):
   in this process (`engine.check_text`, what `lint -` runs); target: at most 2x;
 - hover on the key of a 100-point Bezier curve: request to response (the first one, which
   imports numpy, shown apart); target: at most 100 ms.
+- typing: --keystrokes one-character incremental didChange notifications in the middle of a
+  1 MB and a 10 MB file, sent without a pause: the time until the server answers a request
+  sent after them (every keystroke accepted), and from the last keystroke to the diagnostics of
+  its version (debounce 0; at most one lint of a document runs, the newest text linted next);
+  the edit is applied where it is (positions.EditableText), so accepting a keystroke does not
+  grow with the file.
 Medians of --repeat runs. The machine is shared: the ratio, measured side by side, matters more
 than the seconds.
 """
@@ -134,6 +140,10 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", type=int, default=1_000_000, help="characters of the big file (default 1 MB)")
     parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--keystrokes", type=int, default=100, help="keystrokes typed in the typing measure")
+    parser.add_argument(
+        "--typing-sizes", type=int, nargs="*", default=[1_000_000, 10_000_000], help="file sizes typed in"
+    )
     args = parser.parse_args(argv)
 
     folder = tempfile.mkdtemp(prefix="bench-lsp-")
@@ -205,6 +215,7 @@ def main(argv: list[str] | None = None) -> int:
         start = time.perf_counter()
         connection.request("textDocument/hover", hover)
         hovers.append(time.perf_counter() - start)
+    typing = [typed_in(connection, folder, size, args.keystrokes) for size in args.typing_sizes]
     connection.close()
 
     print(f"file: {len(text):,} characters, {text.count(chr(10)):,} lines, {findings} findings")
@@ -219,7 +230,59 @@ def main(argv: list[str] | None = None) -> int:
     print(f"| hover, 100-point curve, first (imports numpy) | {first_hover * 1000:.0f} ms | |")
     print(f"| hover, 100-point curve, median | {statistics.median(hovers) * 1000:.1f} ms | ≤ 100 ms |")
     print(f"| hover picture (base64) | {picture_bytes:,} bytes | a few KB |")
+    for size, accepted, settled in typing:
+        print(
+            f"| typing {args.keystrokes} keystrokes in {size / 1e6:g} MB: all accepted | {accepted * 1000:.0f} ms "
+            f"({accepted * 1000 / args.keystrokes:.1f} ms each) | |"
+        )
+        print(f"| typing in {size / 1e6:g} MB: last keystroke → its diagnostics | {settled * 1000:.0f} ms | |")
     return 0
+
+
+def typed_in(connection: Connection, folder: str, size: int, keystrokes: int) -> tuple[int, float, float]:
+    """(size, seconds until every keystroke is accepted, seconds from the last keystroke to the
+    diagnostics of its version) for keystrokes typed in the middle of a file of `size`."""
+    text = big_file(size)
+    uri = Path(folder, f"typed-{size}.graphics").as_uri()
+    connection.send(
+        "textDocument/didOpen", {"textDocument": {"uri": uri, "languageId": "targetware", "version": 1, "text": text}}
+    )
+
+    def published(version: int):
+        return lambda m: (
+            m.get("method") == "textDocument/publishDiagnostics"
+            and m["params"]["uri"] == uri
+            and m["params"].get("version") == version
+        )
+
+    connection.until(published(1))
+    line = text.count("\n") // 2
+    start = time.perf_counter()
+    for number in range(keystrokes):
+        where = {"line": line, "character": number}
+        connection.send(
+            "textDocument/didChange",
+            {
+                "textDocument": {"uri": uri, "version": number + 2},
+                "contentChanges": [{"range": {"start": where, "end": where}, "text": " "}],
+            },
+        )
+    last = time.perf_counter()
+    ident = connection.send("targetcurves/status", None, request=True)
+    seen_last = False
+
+    def answered(message: dict) -> bool:
+        nonlocal seen_last
+        seen_last = seen_last or published(keystrokes + 1)(message)
+        return message.get("id") == ident
+
+    connection.until(answered)
+    accepted = time.perf_counter() - start
+    if not seen_last:
+        connection.until(published(keystrokes + 1))
+    settled = time.perf_counter() - last
+    connection.send("textDocument/didClose", {"textDocument": {"uri": uri}})
+    return size, accepted, settled
 
 
 if __name__ == "__main__":

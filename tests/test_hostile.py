@@ -169,3 +169,51 @@ def test_nothing_outside_the_project_is_ever_shown(corpus):
 
 def test_the_corpus_holds_files():
     assert len([p for p in CORPUS.rglob("*") if p.suffix in SUFFIXES]) >= 30
+
+
+# ---- the files a project holds besides its curves (issue 20): each read by the one reader ------
+
+_PROJECT_FILES = {
+    ".gitignore": "a .gitignore",
+    ".git/info/exclude": "git's own excludes",
+    "base.toml": "a configuration that `extend` names",
+    ".targetcurves_cache/lint-v2.json": "the lint cache",
+}
+
+
+@pytest.fixture(params=sorted(_PROJECT_FILES), ids=lambda name: name.replace("/", "_"))
+def hostile_project(request, tmp_path) -> tuple[Path, str]:
+    """A project whose `request.param` is a FIFO or a link to /dev/zero (both, in turn)."""
+    if not hasattr(os, "mkfifo"):
+        pytest.skip("FIFOs are needed")
+    return tmp_path, request.param
+
+
+@pytest.mark.parametrize("kind", ["fifo", "dev_zero"])
+def test_a_fifo_or_dev_zero_among_a_projects_own_files_never_hangs(hostile_project, kind):
+    root, name = hostile_project
+    (root / ".git" / "info").mkdir(parents=True)
+    (root / ".targetcurves_cache").mkdir()
+    (root / ".targetcurves_cache" / "CACHEDIR.TAG").write_text(
+        "Signature: 8a477f597d28d172789f06886806bc55\n# targetcurves\n"
+    )
+    (root / "targetcurves.toml").write_text('extend = "base.toml"\n' if name == "base.toml" else "")
+    (root / "a.curve").write_text("input = { 1, 0 }\noutput = { 0, 1 }\n")
+    if kind == "fifo":
+        os.mkfifo(root / name)
+    else:
+        os.symlink("/dev/zero", root / name)
+    argvs = [
+        ["lint", "."],
+        ["lint", "--no-cache", "a.curve"],
+        ["format", "--check", "."],
+        ["convert", "a.curve", "--to", "json"],
+    ]
+    results = _run(argvs, root)
+    problems = _check(results)
+    assert not problems, "\n".join(problems)
+    if name == "base.toml":  # said as it is: not "does not exist"
+        for result in results[:3]:  # the commands that read the configuration
+            assert "is not a regular file" in result["err"] and "does not exist" not in result["err"], result
+    else:
+        assert results[0]["code"] == 1 and "TC106" in results[0]["out"], results[0]

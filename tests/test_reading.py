@@ -158,10 +158,6 @@ NOT_INPUT = {
     "targetcurves/cli/lint.py": "--output-file, written",
     "targetcurves/cli/__init__.py": "os.devnull, written",
     "converters/usd/messages.py": "os.devnull, written (usd-core's own messages are silenced)",
-    # routed through the reader by the hardening work (issue 20); they read no curve file
-    "targetcurves/settings/project.py": "the configuration (TOML)",
-    "targetcurves/settings/files.py": "a .gitignore",
-    "targetcurves/lint/cache.py": "the lint cache",
 }
 _READERS = {"open", "read_bytes", "read_text"}
 

@@ -9,7 +9,10 @@ Modules, each a thin layer over the library:
 - `hover` and `picture`: a curve's facts and its SVG picture, names' meanings, rule summaries;
 - `outline`: symbols, folding ranges, go to an include; `completion`: names and curve keys;
 - `workspace`: the whole workspace's findings (pull model, with the lint cache);
-- `app`: the pygls server wiring them together.
+- `base`: the server's state (open documents, lints, settings) and its guards against what a
+  client sends (oversized messages, invalid parameters, requests before `initialize`);
+- `requests/`: the handlers, one module per request family (as ruff's server);
+- `app`: the server with every family's handlers registered, and `serve`.
 
-Importing this package imports neither pygls nor numpy; `app` imports pygls.
+Importing this package imports neither pygls nor numpy; `base`, `requests` and `app` import pygls.
 """

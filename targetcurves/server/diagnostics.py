@@ -13,12 +13,14 @@ import atexit
 import os
 import re
 import shutil
+import string
 import tempfile
 from collections.abc import Iterable
 from pathlib import Path
 
 from lsprotocol import types
 
+from ..core.didyoumean import did_you_mean, suggest
 from ..core.source import Span
 from ..data.loader import Loader
 from ..data.model import Table
@@ -51,6 +53,24 @@ class RulePages:
     def __init__(self, template: str | None = None):
         self.template = template
         self._folder: Path | None = None
+
+    @staticmethod
+    def problem(template: str) -> str | None:
+        """What is wrong with a `ruleDocsUrl` template, in words, or None: only `{code}` and
+        `{name}` may be replaced (no format spec, no conversion, no attribute); `{{` and `}}`
+        are a brace."""
+        try:
+            fields = [(name, spec, conversion) for _, name, spec, conversion in string.Formatter().parse(template)]
+        except ValueError as error:  # a stray `{` or `}`
+            return f"{error} (write {{{{ or }}}} for a brace)"
+        for name, spec, conversion in fields:
+            if name is None:
+                continue
+            if name not in ("code", "name") or spec or conversion:
+                field = "{" + name + (f"!{conversion}" if conversion else "") + (f":{spec}" if spec else "") + "}"
+                suggestion = did_you_mean(suggest(name, ("code", "name"))[0])
+                return f"`{field}` is not a field: only {{code}} and {{name}} are replaced{suggestion}"
+        return None
 
     def folder(self) -> Path:
         if self._folder is None:

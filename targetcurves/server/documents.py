@@ -16,13 +16,15 @@ import traceback
 from dataclasses import dataclass, field
 from urllib.parse import unquote, urlparse
 
+from lsprotocol import types
+
 from ..data.loader import Loaded
 from ..lint.config import ConfigError, ConfigResolver, Settings
 from ..lint.engine import check_text
 from ..lint.findings import Finding
 from ..settings.files import is_excluded
 from ..text.syntax import Document
-from .positions import UTF16, LineIndex, encoding_name
+from .positions import UTF16, EditableText, LineIndex, encoding_name
 
 BOM = "\ufeff"
 #: the name findings carry for a document that is not a file (as `lint -` names standard input)
@@ -98,7 +100,8 @@ class OpenDocument:
     def __init__(self, uri: str, text: str, version: int | None, language_id: str = ""):
         self.uri = uri
         self.path = uri_to_path(uri)
-        self.text = text
+        #: the text as the client edits it (incremental changes cost the edit, not the text)
+        self.editable = EditableText(text)
         self.version = version
         self.language_id = language_id
         self.lint: LintState | None = None
@@ -112,8 +115,19 @@ class OpenDocument:
     def lint_path(self) -> str:
         return self.path if self.path is not None else UNTITLED
 
+    @property
+    def text(self) -> str:
+        return self.editable.text
+
     def update(self, text: str, version: int | None) -> None:
-        self.text, self.version, self._index = text, version, None
+        """The whole new text (a change without a range)."""
+        self.editable, self.version, self._index = EditableText(text), version, None
+
+    def edit(self, start: types.Position, end: types.Position, new: str, encoding: str) -> None:
+        """One incremental change of the client, its range in the negotiated encoding."""
+        first, last = self.editable.offset(start, encoding), self.editable.offset(end, encoding)
+        self.editable.edit(first, last, new)
+        self._index = None
 
     def index(self, encoding: str = UTF16) -> LineIndex:
         if self._index is None or self._index.encoding != encoding_name(encoding) or self._index.text is not self.text:

@@ -174,13 +174,22 @@ def include_at(state: LintState, offset: int) -> Include | None:
 
 def include_target(state: LintState, include: Include, path: str) -> str | None:
     """The file an `include` loads, resolved as the loader resolves it; None when not found."""
+    return include_resolved(state, include, path)[0]
+
+
+def include_resolved(state: LintState, include: Include, path: str) -> tuple[str | None, str]:
+    """(the file an `include` loads, or None; when None, why not, in the loader's words: not
+    found, not a regular file (a FIFO), the file itself, outside the roots...)."""
     settings = state.settings
     if settings is None:
-        return None
+        return None, "the configuration could not be read"
     loader = Loader(settings.include_roots, None, settings.allow_outside_roots)
     loaded = loader.loads(f"include {include.path.text}\n", path)
     reached = list(loaded.documents)[1:]
-    return reached[0] if reached and os.path.isfile(reached[0]) else None
+    if reached and os.path.isfile(reached[0]):
+        return reached[0], ""
+    why = loaded.errors[0].message if loaded.errors else "no such file beside this one or in the include roots"
+    return None, why
 
 
-__all__ = ["folding_ranges", "include_at", "include_target", "is_curve_node", "symbols"]
+__all__ = ["folding_ranges", "include_at", "include_resolved", "include_target", "is_curve_node", "symbols"]

@@ -45,6 +45,65 @@ def _char_width(char: str, encoding: str) -> int:
     return 2 if code >= 0x10000 else 1
 
 
+def _characters(line_text: str, units: int, encoding: str) -> int:
+    """How many characters of a line the first `units` code units are (at most the line)."""
+    wanted = max(0, units)
+    if encoding == UTF32 or line_text.isascii():
+        return min(wanted, len(line_text))
+    count = 0
+    for index, char in enumerate(line_text):
+        if count >= wanted:
+            return index
+        count += _char_width(char, encoding)
+    return len(line_text)
+
+
+class EditableText:
+    """A document's text as the client edits it, with the starts of its lines found only as
+    far as an edit asks (docs/editors.md, "Typing"): an edit at line 10 of a 10 MB buffer
+    scans 10 lines, not the buffer, and forgets the line starts from the edit on. The cost of
+    an edit is then the copy of the text (a `str`), not a new line index."""
+
+    __slots__ = ("text", "_starts", "_complete")
+
+    def __init__(self, text: str):
+        self.text = text
+        self._starts = [0]
+        self._complete = False
+
+    def _reach(self, line: int) -> None:
+        """Find line starts until that of `line` + 1 is known (or the text ends)."""
+        starts = self._starts
+        if self._complete or len(starts) > line + 1:
+            return
+        for match in _NEWLINE.finditer(self.text, starts[-1]):
+            starts.append(match.end())
+            if len(starts) > line + 1:
+                return
+        self._complete = True
+
+    def offset(self, position: types.Position, encoding: str) -> int:
+        """The character offset of a position, as `LineIndex.offset` finds it."""
+        line = max(0, position.line)
+        self._reach(line)
+        starts = self._starts
+        if line >= len(starts):
+            return len(self.text)
+        start = starts[line]
+        end = starts[line + 1] if line + 1 < len(starts) else len(self.text)
+        while end > start and self.text[end - 1] in "\r\n":
+            end -= 1
+        return start + _characters(self.text[start:end], position.character, encoding)
+
+    def edit(self, start: int, end: int, new: str) -> None:
+        """Replace [start, end) by `new`. The line starts before `start` stay true (a line
+        break ends before them); those from `start` on are found again when asked for."""
+        self.text = self.text[:start] + new + self.text[max(start, end) :]
+        keep = max(1, bisect.bisect_left(self._starts, start))
+        del self._starts[keep:]
+        self._complete = False
+
+
 class LineIndex:
     """Line starts of a text, and conversions between character offsets and LSP positions."""
 
@@ -80,16 +139,7 @@ class LineIndex:
             return len(self.text)
         start = self.line_starts[max(0, position.line)]
         end = self.line_end(max(0, position.line))
-        wanted = max(0, position.character)
-        line_text = self.text[start:end]
-        if self.encoding == UTF32 or line_text.isascii():
-            return start + min(wanted, len(line_text))
-        units = 0
-        for index, char in enumerate(line_text):
-            if units >= wanted:
-                return start + index
-            units += _char_width(char, self.encoding)
-        return end
+        return start + _characters(self.text[start:end], position.character, self.encoding)
 
     def line_of(self, offset: int) -> int:
         """The 0-based line of an offset."""

@@ -21,7 +21,8 @@ import errno
 import os
 from dataclasses import dataclass, field
 
-from ..core.reading import NOT_REGULAR, cannot_read
+from ..core.reading import NOT_REGULAR, cannot_read, read_bytes
+from ..core.source import decode_replacing
 from .globs import Glob
 from .project import ConfigResolver, ProjectSettings
 
@@ -38,9 +39,8 @@ class Discovered:
 
 def read_ignore_file(path: str) -> list[tuple[Glob, bool]]:
     """The patterns of a .gitignore-style file as (glob, negated), in order."""
-    try:
-        with open(path, encoding="utf-8", errors="replace") as handle:
-            lines = handle.read().splitlines()
+    try:  # by the one reader: a FIFO or /dev/zero planted as .gitignore is not read
+        lines = decode_replacing(read_bytes(path)).splitlines()
     except OSError:
         return []
     rules = []

@@ -19,9 +19,12 @@ extended file may extend another; a cycle is a configuration error.
 from __future__ import annotations
 
 import os
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..core.reading import NOT_REGULAR, read_text, why
+from ..core.source import DecodeError
 from .curves import CurveDeclarations, DeclarationError, read_declarations
 from .globs import GlobSet, glob_problem
 
@@ -196,17 +199,29 @@ def _check_format_section(value, where: str, section: str) -> None:
         raise ConfigError(f"{where}`format` in {section} must be a table")
 
 
+def _not_a_file(path: Path) -> str:
+    """Why `path` is no configuration file, in words: it does not exist, is a folder, or is
+    something that is not a regular file (a FIFO, socket or device, never read)."""
+    try:
+        status = os.stat(path)
+    except OSError:
+        return "does not exist"
+    if stat.S_ISDIR(status.st_mode):
+        return "is a folder, not a file"
+    return f"is {NOT_REGULAR}"
+
+
 def read_config_file(path: Path, check=check_options) -> Options | None:
     """The settings of a configuration file, checked by `check`; None for a pyproject.toml
     without our section."""
     import tomllib
 
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        data = tomllib.loads(read_text(path))
     except OSError as error:
-        raise ConfigError(f"{path}: cannot read the configuration: {error.strerror or error}") from None
-    except UnicodeDecodeError as error:
-        raise ConfigError(f"{path}: the configuration is not UTF-8 ({error.reason} at byte {error.start})") from None
+        raise ConfigError(f"{path}: cannot read the configuration: {why(error)}") from None
+    except DecodeError as error:
+        raise ConfigError(f"{path}: the configuration is not text: {error.message}") from None
     except tomllib.TOMLDecodeError as error:
         raise ConfigError(f"{path}: invalid TOML: {error}") from None
     if path.name == "pyproject.toml":
@@ -380,7 +395,7 @@ class ConfigResolver:
         elif config is not None:
             path = Path(config)
             if not path.is_file():
-                raise ConfigError(f"{config}: the configuration file does not exist")
+                raise ConfigError(f"{config}: the configuration file {_not_a_file(path)}")
             self._fixed = self._build_chain(path, self.cwd)
 
     def _build(self, options: Options, base: Path, config: str | None) -> ProjectSettings:
@@ -409,7 +424,8 @@ class ConfigResolver:
             seen.append(real)
             if not current.is_file():
                 raise ConfigError(
-                    f"{found[0][0].source if found else current}: the configuration file {current} does not exist"
+                    f"{found[0][0].source if found else current}: the configuration file {current} "
+                    f"{_not_a_file(current)}"
                 )
             options = self.read(current)
             if options is None:  # a pyproject.toml without our section
