@@ -180,3 +180,62 @@ def test_ctrl_c_ends_watch_quietly(tmp_path):
     assert process.returncode == 0  # the last run's status: the file is fine
     assert err == "", err  # no traceback, no "interrupted", no watcher's warning
     assert "All checks passed!" in out
+
+
+# ---- invalid UTF-8 is shown with its line ------------------------------------------------------
+
+
+@pytest.mark.parametrize("command", [["lint", "--no-cache"], ["format", "--check"], ["curves"]])
+def test_invalid_utf8_is_shown_with_its_line_and_a_caret(command, tmp_path, monkeypatch, capsys):
+    """docs/format.md: the line, bad bytes as U+FFFD, and a caret under the first."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "bad.graphics").write_bytes(b'a = 1\nname = "caf\xe9"\n')
+    main([*command, "bad.graphics"])
+    shown = capsys.readouterr()
+    text = shown.out + shown.err
+    assert "bad.graphics:2:12: TC001 invalid UTF-8 (byte 0xe9 at byte offset 17)" in text
+    assert '2 | name = "caf\ufffd"\n  |            ^' in text
+
+
+# ---- the wiki's single-point Bezier curve through curves JSON ----------------------------------
+
+
+def test_curves_json_round_trip_of_the_single_point_bezier_curve_keeps_its_findings(tmp_path, capsys):
+    source = Path(__file__).resolve().parent.parent / "examples" / "common" / "effects.graphics"
+    out_json, back = tmp_path / "effects.curves.json", tmp_path / "effects.graphics"
+    assert main(["convert", str(source), "--to", "curves-json", "-o", str(out_json)]) == 0
+    assert main(["convert", str(out_json), "--to", "targetware", "-o", str(back)]) == 0
+    capsys.readouterr()
+
+    def codes(path: Path) -> list[str]:
+        main(["lint", "--no-cache", "--output-format", "json", str(path)])
+        import json
+
+        return sorted(f["code"] for f in json.loads(capsys.readouterr().out))
+
+    assert "TC115" not in codes(back)
+    assert codes(back) == codes(source) == ["TC116", "TC116"]  # the two of the README, nothing more
+
+
+# ---- the pre-commit snippets name a revision that a release has -------------------------------
+
+
+def test_the_pre_commit_snippets_rev_is_the_release_tag_and_their_hooks_exist():
+    """The `rev` of every snippet is the release's tag (`v` + the version: CONTRIBUTING.md, the
+    release tags it), and every hook it names is in .pre-commit-hooks.yaml."""
+    import re
+    import tomllib
+
+    root = Path(__file__).resolve().parent.parent
+    version = tomllib.loads((root / "pyproject.toml").read_text(encoding="utf-8"))["project"]["version"]
+    hooks = set(re.findall(r"^- id: (\S+)", (root / ".pre-commit-hooks.yaml").read_text(encoding="utf-8"), re.M))
+    found = 0
+    for page in [root / "README.md", *sorted((root / "docs").glob("*.md"))]:
+        for block in re.findall(r"```yaml\n(.*?)```", page.read_text(encoding="utf-8"), re.S):
+            if "targetcurves-" not in block or "rev:" not in block:
+                continue
+            found += 1
+            assert re.search(r"rev: (\S+)", block).group(1) == f"v{version}", page  # type: ignore[union-attr]
+            for hook in re.findall(r"id: (targetcurves-\S+)", block):
+                assert hook in hooks, (page, hook)
+    assert found >= 3

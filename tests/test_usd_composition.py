@@ -186,7 +186,7 @@ def test_a_damaged_crate_as_a_sublayer_is_a_finding_not_a_crash(tmp_path):
     shutil.copy(CORPUS / "segfault.usdc", tmp_path / "damaged.usdc")
     top = with_sublayer(tmp_path / "top.usda", "./damaged.usdc")
     run = convert_cli(top, cwd=tmp_path)
-    assert run.returncode == 2, run  # not 139 (SIGSEGV)
+    assert run.returncode == 1, run  # a TC001 finding (exit 1, as every command), not 139 (SIGSEGV)
     assert "the sublayer `./damaged.usdc`" in run.stderr and "usd-core crashes (SIGSEGV)" in run.stderr
 
 

@@ -186,11 +186,6 @@ def shortest(value: float, target: float | None = None, scale: float = 1.0) -> f
 # ---- curves to F-curves ---------------------------------------------------------------------
 
 
-def point_methods(record: CurveRecord) -> list[str]:
-    n = len(record.input or [])
-    return [record.interpolation] * n if isinstance(record.interpolation, str) else list(record.interpolation)
-
-
 def component(record: CurveRecord, d: int) -> list[float]:
     """The outputs of component d (a scalar curve has one)."""
     return [float(row[d]) for row in record.outputs]
@@ -258,7 +253,7 @@ def fcurves_of(record: CurveRecord, fps: float) -> list[FCurveData]:
     """The F-curves of a usable curve, one per component."""
     curve = record.to_curve()
     xs = [float(x) for x in record.input or []]
-    methods = point_methods(record)
+    methods = list(record.point_interpolation)
     corrected = curve.corrected_handles()
     result = []
     for d in range(record.dimension or 1):
@@ -372,9 +367,10 @@ class ImportPlan:
     messages: list[tuple[str, str]]
 
 
-def plan_import(table: Table, fps: float, source: str) -> ImportPlan:
+def plan_import(table: Table, fps: float, source: str, *, newline: str = "\n", bom: bool = False) -> ImportPlan:
     """What importing a document creates. Unusable curves (error-level findings) are reported and
-    ride along in the document untouched."""
+    ride along in the document untouched. `newline` and `bom`: the file's line ending and BOM,
+    which the export keeps."""
     used: set[str] = set()
     curves, messages, entries = [], [], []
     for path, curve_table in find_curve_tables(table):
@@ -396,6 +392,8 @@ def plan_import(table: Table, fps: float, source: str) -> ImportPlan:
         "fps": fps,
         "document": to_json_value(table),
         "curves": entries,
+        "newline": newline,
+        "bom": bom,
     }
     messages.append(("INFO", f"imported {len(curves)} curve(s) from {source} at {fps:g} frames per unit"))
     return ImportPlan(curves, state, messages)
@@ -713,7 +711,7 @@ def rebuild_curve(
         known = original is not None and original.input is not None and j is not None
         xs.append(original.input[j] if known else shortest(frame / fps, frame, fps))  # type: ignore[index,union-attr]
     methods = []
-    orig_methods = point_methods(original) if original is not None else []
+    orig_methods = list(original.point_interpolation) if original is not None else []
     for i in range(n):
         j = origin[i]
         if j is not None and all(untouched[d][i] for d in range(dim)):
@@ -875,7 +873,7 @@ def _curve_json(
     new["output"] = [row[0] for row in outputs] if scalar else [list(row) for row in outputs]
     if tangents is not None:
         new["in_tangent"], new["out_tangent"] = tangents
-    old_methods = point_methods(original) if original is not None else None
+    old_methods = list(original.point_interpolation) if original is not None else None
     if methods != old_methods:
         new["interpolation"] = methods[0] if len(set(methods)) == 1 else methods
     for side, behaviour in (("pre", pre), ("post", post)):
@@ -954,7 +952,11 @@ def export_document(state: Json, fcurves: dict[str, list[FCurveData]], foreign: 
         document_json = _json_set(document_json, parse_path(path), value)
         edited.append(shown)
     document = from_json_value(document_json)
-    return ExportResult(write_table(document), document, messages, edited)
+    # the file's line ending and BOM as imported (a state from before they were kept: LF, none)
+    newline = state.get("newline", "\n")
+    newline = newline if newline in ("\n", "\r\n", "\r") else "\n"  # the state is the user's to edit
+    text = write_table(document, newline=newline, bom=state.get("bom") is True)
+    return ExportResult(text, document, messages, edited)
 
 
 def parse_state(text: str) -> Json:

@@ -16,14 +16,24 @@ from itertools import chain, islice
 from operator import lt
 from typing import Any, Generic, TypeVar, cast, overload
 
+from ..core.codes import Code
 from ..core.diagnostics import Diagnostic, ParseError
 from ..core.source import Span
 from ..data.model import Key, Table
 from .constants import INTERPOLATIONS, KNOWN_KEYS
 from .declared import CurveDeclaration
+from .methods import segment_methods
 
 _NUMBER_TYPES = frozenset((int, float))
 _T = TypeVar("_T")
+
+
+class MissingKeyCode(Code):
+    """A curve without the keys a curve must have (docs/curves.md); the rule of this code
+    (`targetcurves.rules`, TC110) refines this class."""
+
+    code = "TC110"
+    name = "missing-key"
 
 
 class CurveError(ParseError):
@@ -32,7 +42,7 @@ class CurveError(ParseError):
     def __init__(self, path: str, diagnostics: list[Diagnostic]):
         self.path = path
         if not diagnostics:
-            diagnostics = [Diagnostic("TC110", f"`{path}` is not a curve")]
+            diagnostics = [Diagnostic(MissingKeyCode.code, f"`{path}` is not a curve")]
         super().__init__(diagnostics)
         if all(d.span is None and d.path is None for d in self.diagnostics):
             # a curve made in code (`Curve(...)`): no file to point at, the findings say it all
@@ -335,11 +345,11 @@ class CurveFacts:
             return None
         facts = self.interpolation
         if facts.kind == "missing":
-            return ["linear"] * max(n - 1, 0)
+            return segment_methods(None, n)
         if facts.kind == "string":
-            return [facts.value] * max(n - 1, 0)
+            return segment_methods(facts.value, n)
         if facts.kind == "table":
-            return list(facts.items[: max(n - 1, 0)])
+            return segment_methods(facts.items, n)
         return None
 
     @property

@@ -27,10 +27,11 @@ from functools import lru_cache
 
 from ..core import codes as code_classes
 from ..core.codes import Code
+from ..text.codes import SyntaxErrorCode
 from . import codes as engine_codes
 
 SEVERITIES = code_classes.SEVERITIES
-SYNTAX_ERROR = "TC001"
+SYNTAX_ERROR = SyntaxErrorCode.code
 UNUSED_NOQA = engine_codes.UnusedNoqa.code
 IO_ERROR = engine_codes.IoError.code
 UNUSED_DECLARATION = engine_codes.UnusedDeclaration.code
@@ -80,7 +81,9 @@ def rules() -> dict[str, RuleInfo]:
     are imported here, on first use, so that `format` (which reads the lint settings) imports
     none; unconditionally: a rule module that fails to import fails the run."""
     from .. import rules as rule_classes
+    from ..rules.plugins import load_plugins
 
+    load_plugins()  # a plugin that cannot be used stops the run (PluginError)
     if _RULES[0] != code_classes.generation():
         found = {rule.code: RuleInfo.of(rule) for rule in (*rule_classes.all_rules(), *ENGINE_CODES)}
         _RULES[:] = [code_classes.generation(), dict(sorted(found.items()))]

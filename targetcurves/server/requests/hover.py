@@ -41,7 +41,9 @@ async def on_hover(ls: TargetcurvesServer, params: types.HoverParams) -> types.H
     for key in hover.curve_keys(state):
         if key.start + state.bom <= offset <= key.end + state.bom:
             loop = asyncio.get_running_loop()
-            markdown = await loop.run_in_executor(None, hover.curve_hover, key)
+            curves = state.settings.curves if state.settings is not None else None
+            declaration = curves.for_path(key.path) if curves else None
+            markdown = await loop.run_in_executor(None, hover.curve_hover, key, declaration)
             return types.Hover(
                 contents=types.MarkupContent(kind=types.MarkupKind.Markdown, value=markdown),
                 range=index.range(key.start + state.bom, key.end + state.bom),
