@@ -20,7 +20,7 @@ import re
 from collections.abc import Iterator
 from typing import Any
 
-from .numerals import read_number_table
+from .numerals import may_hold_long_integers, read_number_table
 from .syntax import Comment
 
 #: Tables nested deeper than this are an error (docs/format.md#limits): found here, never by recursion.
@@ -209,6 +209,7 @@ class Lexer:
         open_braces = state.open_braces
         head_match = self.head.match if self.head is not None else None
         find_suspect = state.find_suspect
+        long_integers = may_hold_long_integers(text)  # one search of the file, not one per table
         pos = 0
         while True:
             found = match(text, pos)
@@ -232,7 +233,7 @@ class Lexer:
             values = None
             if kind == "NUMBER_TABLE" or kind == "NUMBER_MATRIX":
                 nested = kind == "NUMBER_MATRIX"
-                values = read_number_table(value, nested)
+                values = read_number_table(value, nested, long_integers)
                 if values is None or (nested and not all(values)):
                     # not all JSON numerals: just `{`, and the general rules read the rest
                     kind, pos, value, values = "LBRACE", start + 1, "{", None

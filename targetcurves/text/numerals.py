@@ -9,7 +9,9 @@ JSON does not read is left to the grammar's general rules, which apply `numeral_
 from __future__ import annotations
 
 import json
+import json.scanner
 import re
+from typing import Any
 
 _INT64 = 1 << 63
 
@@ -40,36 +42,60 @@ def numeral_value(text: str) -> int | float:
     return -value if negative else value
 
 
-_TO_JSON = str.maketrans("{};", "[],")
 _DIGITS_AS_ZERO = str.maketrans("123456789", "000000000")
-_NINETEEN_DIGITS = "0" * 19
 # A decimal without an exponent overflows a float only with more than 308 digits in a row.
 _OVERFLOWING_DIGITS = "0" * 309
 _TRAILING_COMMA = re.compile(r",([ \t\n\r]*)\]")
 _ROW_GAP = re.compile(r"\](?=[ \t\n\r\f\v]*\[)")
-_decode = json.JSONDecoder().decode
-_decode_lua_ints = json.JSONDecoder(parse_int=numeral_value).decode
+_NINETEEN_DIGITS = "0" * 19
+_DIGIT_RUN = re.compile(r"[0-9]*+")
+# The C scanner behind json.loads, called directly: a table is one call, not three (decode,
+# raw_decode and the scanner), which is most of what a small table costs.
+_scan: Any = json.scanner.make_scanner(json.JSONDecoder())  # type: ignore[arg-type]  # typeshed types the class, not its call
+_scan_lua_ints: Any = json.scanner.make_scanner(json.JSONDecoder(parse_int=numeral_value))  # type: ignore[arg-type]
 
 
-def read_number_table(text: str, nested: bool) -> list | None:
+def may_hold_long_integers(text: str) -> bool:
+    """Whether some integer of `text` (a whole file) may not fit 64 bits: a run of 19 digits.
+    Asked once per file; only then is each integer of a table read by `numeral_value`."""
+    # (digits made `0`, then each run of 19 found at C speed: a regular expression would try
+    # every digit; a run after `.` is a fraction, one before `.` or an exponent a float's, so
+    # only a run that stands alone may be an integer; most long runs in real files are fractions)
+    zeros = text.translate(_DIGITS_AS_ZERO)
+    start = zeros.find(_NINETEEN_DIGITS)
+    while start >= 0:
+        end = _DIGIT_RUN.match(text, start).end()  # type: ignore[union-attr]  # matches "" anywhere
+        if (start == 0 or text[start - 1] != ".") and text[end : end + 1] not in (".", "e", "E"):
+            return True
+        start = zeros.find(_NINETEEN_DIGITS, end)
+    return False
+
+
+def _decode(json_text: str, long_integers: bool) -> list | None:
+    try:
+        values, end = (_scan_lua_ints if long_integers else _scan)(json_text, 0)
+    except (StopIteration, ValueError):
+        return None
+    return values if end == len(json_text) else None
+
+
+def read_number_table(text: str, nested: bool, long_integers: bool = True) -> list | None:
     """The numbers of `{ 1, 2.5, -3 }` (or, `nested`, of `{ {0, 1}, {2, 3} }`) as Lua reads
     them; None when JSON does not read the text (`.5`, `0x1F`, numbers without separators...):
-    then the table is not a table of JSON numerals, and the grammar's general rules read it."""
-    json_text = text.translate(_TO_JSON)
-    if nested:  # rows may stand apart with no separator: JSON needs a comma there
+    then the table is not a table of JSON numerals, and the grammar's general rules read it.
+    `long_integers=False` says that the text holds no integer too long for 64 bits
+    (may_hold_long_integers of the whole file)."""
+    if nested:
+        json_text = text.replace("{", "[").replace("}", "]")
+        # rows may stand apart with no separator: JSON needs a comma there
         json_text = _ROW_GAP.sub("],", json_text)
-    # An integer of 19 digits or more may not fit 64 bits: then every integer goes through
-    # numeral_value (a run of 19 digits is found at C speed; most files have none).
-    decode = _decode_lua_ints if _NINETEEN_DIGITS in text.translate(_DIGITS_AS_ZERO) else _decode
-    try:
-        values = decode(json_text)
-    except ValueError:
-        if "," not in json_text:
-            return None
-        try:  # a trailing separator: JSON has none
-            values = decode(_TRAILING_COMMA.sub(r"\1]", json_text))
-        except ValueError:
-            return None
+    else:
+        json_text = "[" + text[1:-1] + "]"
+    if ";" in json_text:
+        json_text = json_text.replace(";", ",")
+    values = _decode(json_text, long_integers)
+    if values is None and "," in json_text:  # a trailing separator: JSON has none
+        values = _decode(_TRAILING_COMMA.sub(r"\1]", json_text), long_integers)
     return values if values else None
 
 
