@@ -368,9 +368,10 @@ class ImportPlan:
     messages: list[tuple[str, str]]
 
 
-def plan_import(table: Table, fps: float, source: str) -> ImportPlan:
+def plan_import(table: Table, fps: float, source: str, *, newline: str = "\n", bom: bool = False) -> ImportPlan:
     """What importing a document creates. Unusable curves (error-level findings) are reported and
-    ride along in the document untouched."""
+    ride along in the document untouched. `newline` and `bom`: the file's line ending and BOM,
+    which the export keeps."""
     used: set[str] = set()
     curves, messages, entries = [], [], []
     for path, curve_table in find_curve_tables(table):
@@ -392,6 +393,8 @@ def plan_import(table: Table, fps: float, source: str) -> ImportPlan:
         "fps": fps,
         "document": to_json_value(table),
         "curves": entries,
+        "newline": newline,
+        "bom": bom,
     }
     messages.append(("INFO", f"imported {len(curves)} curve(s) from {source} at {fps:g} frames per unit"))
     return ImportPlan(curves, state, messages)
@@ -952,10 +955,13 @@ def export_document(state: Json, fcurves: dict[str, list[FCurveData]], foreign: 
         edited.append(shown)
         edited_paths.append(path)
     document = from_json_value(document_json)
-    text = write_table(document)
+    # the file's line ending and BOM as imported (a state from before they were kept: LF, none)
+    newline = state.get("newline", "\n")
+    newline = newline if newline in ("\n", "\r\n", "\r") else "\n"  # the state is the user's to edit
+    text = write_table(document, newline=newline, bom=state.get("bom") is True)
     try:  # the rewrite gate: only the edited curves change, and the text holds exactly that
         verify(stored, document, "data", allowed=at_paths(*(parse_path(e) for e in edited_paths)))
-        verify(document, text, "data")
+        verify(document, text.removeprefix("\ufeff"), "data")
     except RewriteRefused as refused:
         raise ExportRefused(f"not exported: {refused}") from None
     return ExportResult(text, document, messages, edited)
