@@ -171,7 +171,7 @@ def test_the_blender_export_refuses_a_text_that_does_not_hold_the_document(monke
     state, fcurves = imported(table)
     assert targetcurves.loads(mapping.export_document(state, fcurves, []).text) == table
     real = mapping.write_table
-    monkeypatch.setattr(mapping, "write_table", lambda document: _spoil(real(document)))
+    monkeypatch.setattr(mapping, "write_table", lambda document, **style: _spoil(real(document, **style)))
     with pytest.raises(mapping.ExportRefused, match=r"not exported: the rewrite would change `c\.output\.3`"):
         mapping.export_document(state, fcurves, [])
 
@@ -181,7 +181,7 @@ def test_convert_to_targetware_refuses_a_text_that_does_not_hold_the_data(curve_
 
     assert main(["convert", "c.graphics", "--to", "curves-json", "-o", "c.json"]) == 0
     real = writer.write_table
-    monkeypatch.setattr(writer, "write_table", lambda table: _spoil(real(table)))
+    monkeypatch.setattr(writer, "write_table", lambda table, **style: _spoil(real(table, **style)))
     assert main(["convert", "c.json", "--to", "targetware", "-o", "back.graphics"]) == 1
     err = capsys.readouterr().err
     assert "TC803" in err and "not written as Targetware: the rewrite would change `c.output.3`" in err
