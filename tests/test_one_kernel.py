@@ -46,3 +46,30 @@ def test_every_reader_of_a_curve_tells_the_same_segments(case):
     assert record.point_interpolation == tuple(point_methods(interpolation, n))
     assert tuple(CurveFacts(table, "").segment_methods or ()) == expected
     assert record.to_curve().segment_interpolation == expected
+
+
+# ---- one time conversion: USD's time codes are Blender's frames ----------------------------------
+
+FINITE = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False)
+
+
+@given(st.lists(FINITE, min_size=1, max_size=5, unique=True), st.sampled_from([24.0, 25.0, 30.0, 29.97, 60.0, 1000.0]))
+def test_usd_and_blender_put_a_knot_at_the_same_time(inputs, fps):
+    from converters.usd.spline import knot_rows
+    from targetcurves.blender.mapping import fcurves_of
+    from targetcurves.facts.timecodes import seconds, time_code
+
+    xs = sorted(inputs)
+    text = f"input = {{ {', '.join(repr(x) for x in xs)} }}\noutput = {{ {', '.join('0' for _ in xs)} }}\n"
+    record = read_curve(targetcurves.loads(text), "")
+    frames = [key.frame for key in fcurves_of(record, fps)[0].keys]
+    codes = [row[0] for row in knot_rows(record, 0, fps)]
+    assert frames[: len(xs)] == codes == [time_code(x, fps) for x in xs]
+    for code, x in zip(codes, xs, strict=True):  # and back: the input, within a few ulps
+        assert abs(seconds(code, fps) - x) <= 1e-15 * max(1.0, abs(x))
+
+
+def test_the_conversion_keeps_the_numbers_as_written():
+    from targetcurves.facts.timecodes import seconds, time_code
+
+    assert time_code(0.1, 24) == 2.4 and seconds(2.4, 24) == 0.1  # not 2.4000000000000004

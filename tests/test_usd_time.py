@@ -150,7 +150,7 @@ def test_loops_evaluate_at_every_frame_of_a_shot_even_on_their_boundaries(tmp_pa
 @settings(max_examples=300)
 @given(x=st.floats(-1e6, 1e6), fps=st.sampled_from([24.0, 25.0, 30.0, 29.97, 12.5, 1000.0]))
 def test_time_codes_are_the_product_within_an_ulp_and_come_back(x, fps):
-    from targetcurves.converters.usd.timecodes import seconds, time_code
+    from targetcurves.facts.timecodes import seconds, time_code
 
     code = time_code(x, fps)
     assert code == pytest.approx(x * fps, rel=4e-16, abs=1e-300)

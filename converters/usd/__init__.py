@@ -19,11 +19,11 @@ our customData is checked (TC805) before use, and USD's own messages are caught 
 usd-core is imported only when a USD file is read or written.
 
 The package, by job: `options` (the command-line options), `layout` (the names a layer of ours
-uses), `names` (USD identifiers for key paths), `timecodes` (seconds and time codes),
-`spline` (the spline mapping, both ways), `write` (a layer from a document), `read` (a
+uses), `names` (USD identifiers for key paths), `spline` (the spline mapping, both ways), `write` (a layer from a document), `read` (a
 document from a stage), `fit` (sparse curves from time samples), `crate` (the crash guard for
 damaged crate files), `messages` (USD's messages and our codes), `converter` (the two
-converters of converters/manifest.json).
+converters of converters/manifest.json). Seconds and time codes are
+`targetcurves.facts.timecodes`, shared with the Blender add-on.
 """
 
 from __future__ import annotations

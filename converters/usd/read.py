@@ -15,6 +15,7 @@ from targetcurves.curves.reader import CurveRecord, read_curve
 from targetcurves.data.model import Table
 from targetcurves.facts.constants import BEHAVIOURS, KNOWN_KEYS
 from targetcurves.facts.paths import find_curve_tables, parse_path
+from targetcurves.facts.timecodes import seconds
 
 from ..curvedata import (
     curve_table,
@@ -49,7 +50,6 @@ from .spline import (
     stored_row,
     used_tangents_only,
 )
-from .timecodes import seconds
 
 # ---- reading --------------------------------------------------------------------------------
 

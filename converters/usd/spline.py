@@ -7,9 +7,9 @@ from __future__ import annotations
 from typing import Any
 
 from targetcurves.curves.reader import CurveRecord
+from targetcurves.facts.timecodes import time_code
 
 from .layout import KnotRow
-from .timecodes import time_code
 
 METHOD_OF_INTERP = {"Held": "step", "Linear": "linear", "Curve": "bezier"}
 LOOPS = {"cycle": "LoopReset", "cycle_relative": "LoopRepeat", "oscillate": "LoopOscillate"}

@@ -15,6 +15,7 @@ from targetcurves.core.diagnostics import Diagnostic
 from targetcurves.core.gcpause import gc_paused
 from targetcurves.curves.reader import CurveRecord
 from targetcurves.data.model import Table
+from targetcurves.facts.timecodes import time_code
 
 from ..curvedata import (
     CANONICAL_KEYS,
@@ -27,7 +28,6 @@ from .names import SiblingNames, component_names, element_names, identifier, nam
 from .options import DEFAULT_FPS, MAX_RATE, MAX_SAMPLES, animation_mode, frame_rate
 from .spline import SplineMaker, extrapolations, knot_rows, loop_end, points_of, scaled_extrapolations, scaled_rows
 from .targets import Target, TargetError, op_rank, target_for
-from .timecodes import time_code
 
 # ---- writing --------------------------------------------------------------------------------
 

@@ -27,6 +27,7 @@ from typing import Any
 from targetcurves.curves.reader import CurveRecord, find_curve_tables, parse_path, read_curve
 from targetcurves.data.jsonform import encode_key, from_json_value, to_json_value
 from targetcurves.data.model import Table
+from targetcurves.facts.timecodes import seconds, time_code
 from targetcurves.rewrite.writer import write_table
 
 #: a document JSON object (targetcurves.data.jsonform) or a plain settings dict
@@ -265,7 +266,7 @@ def fcurves_of(record: CurveRecord, fps: float) -> list[FCurveData]:
             left = [(float(row[2 * d]), float(row[2 * d + 1])) for row in tin]
             right = [(float(row[2 * d]), float(row[2 * d + 1])) for row in tout]
         keys = [
-            Key(x * fps, y, IPO_OF_METHOD[m], (lh[0] * fps, lh[1]), (rh[0] * fps, rh[1]))
+            Key(time_code(x, fps), y, IPO_OF_METHOD[m], (time_code(lh[0], fps), lh[1]), (time_code(rh[0], fps), rh[1]))
             for x, y, m, lh, rh in zip(xs, ys, methods, left, right, strict=True)
         ]
         extrapolation, modifiers = apply_behaviours(record, d, fps, keys)
@@ -709,7 +710,7 @@ def rebuild_curve(
     for i, frame in enumerate(frames):
         j = origin[i]
         known = original is not None and original.input is not None and j is not None
-        xs.append(original.input[j] if known else shortest(frame / fps, frame, fps))  # type: ignore[index,union-attr]
+        xs.append(original.input[j] if known else shortest(seconds(frame, fps), frame, fps))  # type: ignore[index,union-attr]
     methods = []
     orig_methods = list(original.point_interpolation) if original is not None else []
     for i in range(n):
@@ -812,7 +813,7 @@ def _rebuild_tangents(
                     rows += source[j][2 * d : 2 * d + 2]
                 else:
                     hx, hy = shown[d][0][i] if side == "in" else shown[d][1][i]
-                    rows += [shortest(hx / fps, hx, fps), shortest(hy)]
+                    rows += [shortest(seconds(hx, fps), hx, fps), shortest(hy)]
         tin.append(in_row)
         tout.append(out_row)
     return tin, tout

@@ -1,5 +1,6 @@
-"""Seconds to time codes and back, exactly where the numbers as written allow
-(docs/usd.md#time).
+"""Seconds to time codes (frames) and back, exactly where the numbers as written allow
+(docs/usd.md#time): the one time conversion of the USD converter and the Blender add-on. A
+curve's input is in seconds; a time code, and a Blender frame, is input × fps.
 """
 
 from __future__ import annotations
@@ -39,3 +40,6 @@ def seconds(code: float, fps: float) -> float:
     except (InvalidOperation, ValueError, ZeroDivisionError):
         return quotient
     return _shorter(quotient, decimal) if math.isfinite(decimal) else quotient
+
+
+__all__ = ["seconds", "time_code"]
