@@ -55,7 +55,7 @@ FINITE = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False)
 
 @given(st.lists(FINITE, min_size=1, max_size=5, unique=True), st.sampled_from([24.0, 25.0, 30.0, 29.97, 60.0, 1000.0]))
 def test_usd_and_blender_put_a_knot_at_the_same_time(inputs, fps):
-    from converters.usd.spline import knot_rows
+    from targetcurves.converters.usd.spline import knot_rows
     from targetcurves.blender.mapping import fcurves_of
     from targetcurves.facts.timecodes import seconds, time_code
 
