@@ -212,6 +212,9 @@ def test_an_unused_declaration_is_reported_by_a_whole_project_run_only(here, cap
     assert '`curves."lights.*.intesity"` matches none of the 2 curves linted' in finding["message"]
     assert "the closest curve is `lights.beacon.intensity`" in finding["message"]
     assert run.code == 0  # a warning
+    assert (finding["location"], finding["end_location"]) == ({"row": 1, "column": 1}, {"row": 1, "column": 29})
+    # the full view shows the table's line in the configuration file
+    assert '1 | [curves."lights.*.intesity"]' in lint(capsys, ".").out
     # a run over some files, or a folder below the configuration's, cannot tell
     assert "TC903" not in lint(capsys, "--output-format", "json", "a.graphics").out
     assert "TC903" not in lint(capsys, "--output-format", "json", "sub").out

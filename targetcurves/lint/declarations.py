@@ -14,6 +14,8 @@ import difflib
 import os
 from collections.abc import Iterable
 
+from ..core.reading import read_text
+from ..core.source import DecodeError, SourceFile
 from ..facts.declared import CurveDeclaration
 from ..settings.globs import curve_glob
 from . import registry
@@ -68,22 +70,28 @@ def unused_declarations(
             f'the declaration `curves."{table.pattern}"` matches none of the {count} '
             f"curve{'s' if count != 1 else ''} linted{hint}"
         )
-        line = table.line or 1
         severity = settings.severity.get(registry.UNUSED_DECLARATION, "warning")
         where = _shown(table.file) if table.file is not None else "-"
         found.append(
-            Finding(
-                registry.UNUSED_DECLARATION,
-                "unused-declaration",
-                severity,
-                message,
-                where,
-                NO_OFFSET,
-                NO_OFFSET,
-                line,
-                1,
-                line,
-                1,
-            )
+            Finding(registry.UNUSED_DECLARATION, "unused-declaration", severity, message, where, *_place(table))
         )
     return found
+
+
+def _place(table: CurveDeclaration) -> tuple[int, int, int, int, int, int]:
+    """(start, end, line, column, end line, end column) of the table's line in its file, its
+    text without the blanks around it (the full output shows it), or its line alone."""
+    line = table.line or 1
+    if table.file is None or table.line is None:
+        return NO_OFFSET, NO_OFFSET, line, 1, line, 1
+    try:
+        source = SourceFile(read_text(table.file), table.file)
+    except (OSError, DecodeError):  # changed since it was read: the line is all there is
+        return NO_OFFSET, NO_OFFSET, line, 1, line, 1
+    if line > len(source.line_starts):
+        return NO_OFFSET, NO_OFFSET, line, 1, line, 1
+    text = source.line_text(line)
+    column = len(text) - len(text.lstrip()) + 1
+    width = len(text.strip())
+    start = source.offset(line, column)
+    return start, start + width, line, column, line, column + width

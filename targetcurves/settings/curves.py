@@ -323,7 +323,7 @@ def _lines_of(source: str, prefix: tuple[str, ...], patterns: list[str]) -> dict
     holder: int | None = None
     table: list[str] = []
     in_string = None
-    for number, raw in enumerate(text.splitlines(), 1):
+    for number, raw in enumerate(re.split(r"\r\n|\r|\n", text), 1):  # the lines as SourceFile counts them
         line = raw.strip()
         if in_string is not None:
             if raw.count(in_string) % 2 == 1:
