@@ -275,3 +275,19 @@ def test_the_rule_api_is_typed_for_plugins():
         timeout=600,
     )
     assert done.returncode == 0, done.stdout + done.stderr
+
+
+def test_an_installed_distribution_is_found_without_being_named(plugins, tmp_path):
+    """The installed plugins are found from the distributions' metadata (importlib.metadata is
+    asked only when an entry_points.txt on the path names the group: a cheap look first)."""
+    from targetcurves.rules import plugins as module
+
+    assert not module._may_be_registered()  # nothing in this environment registers rules
+    info = tmp_path / "studio_rules-1.0.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: studio-rules\nVersion: 1.0\n")
+    (info / "entry_points.txt").write_text(f"[{GROUP}]\nstudio = studio_rules.rules\n")
+    assert module._may_be_registered()
+    forget_plugins()
+    (loaded,) = load_plugins()
+    assert (loaded.name, loaded.distribution, loaded.codes) == ("studio", "studio-rules", ("ST101", "ST102"))

@@ -16,14 +16,16 @@ from __future__ import annotations
 
 import hashlib
 import os
-import subprocess
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TypeVar
+from typing import TYPE_CHECKING, TypeVar
 
 from ..core.reading import read_bytes
 from ..data.loader import Loader
 from .config import ConfigError, Settings
+
+if TYPE_CHECKING:  # pragma: no cover
+    import subprocess
 
 T = TypeVar("T")
 
@@ -33,6 +35,8 @@ class SelectionError(ConfigError):
 
 
 def _git(folder: str, *args: str) -> subprocess.CompletedProcess[bytes]:
+    import subprocess  # only with --changed-since: not part of every lint's start-up
+
     try:
         return subprocess.run(["git", *args], cwd=folder, capture_output=True, check=False, timeout=600)
     except FileNotFoundError:

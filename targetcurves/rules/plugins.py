@@ -18,13 +18,18 @@ back as they were before it).
 
 from __future__ import annotations
 
-import importlib.metadata
+import os
+import sys
 from collections.abc import Iterable
 from dataclasses import dataclass
 from types import ModuleType
+from typing import TYPE_CHECKING
 
 from ..core.codes import BUILTIN_PREFIX, DeclarationError, registries
 from .base import Rule, RuleDoc, rule_registries
+
+if TYPE_CHECKING:  # pragma: no cover
+    import importlib.metadata
 
 GROUP = "targetcurves.rules"
 
@@ -59,7 +64,14 @@ def load_plugins(entry_points: Iterable[importlib.metadata.EntryPoint] | None = 
         raise _State.error
     if _State.plugins is not None:
         return _State.plugins
-    found = importlib.metadata.entry_points(group=GROUP) if entry_points is None else entry_points
+    if entry_points is not None:
+        found: Iterable[importlib.metadata.EntryPoint] = entry_points
+    elif _may_be_registered():
+        import importlib.metadata
+
+        found = importlib.metadata.entry_points(group=GROUP)
+    else:
+        found = ()
     loaded: list[Plugin] = []
     problems: list[str] = []
     for entry in sorted(found, key=lambda e: (e.name, e.value)):
@@ -72,6 +84,39 @@ def load_plugins(entry_points: Iterable[importlib.metadata.EntryPoint] | None = 
         raise _State.error
     _State.plugins = tuple(loaded)
     return _State.plugins
+
+
+def _may_be_registered() -> bool:
+    """Whether an installed distribution may register a plugin: an `entry_points.txt` of the
+    `*.dist-info` / `*.egg-info` folders on sys.path names the group, or something is there that
+    only importlib.metadata can look into (a zip on the path, a finder of distributions). Only
+    then is importlib.metadata imported (with email, zipfile, csv: a tenth of `lint`'s start-up)."""
+    if any(hasattr(finder, "find_distributions") and not _is_path_finder(finder) for finder in sys.meta_path):
+        return True
+    needle = f"[{GROUP}]"
+    for entry in sys.path:
+        folder = entry or "."
+        try:
+            with os.scandir(folder) as listing:
+                names = [item.name for item in listing if item.name.endswith((".dist-info", ".egg-info"))]
+        except NotADirectoryError:
+            return True  # a zip file: importlib.metadata reads it
+        except OSError:
+            continue
+        for name in names:
+            try:
+                with open(os.path.join(folder, name, "entry_points.txt"), encoding="utf-8", errors="replace") as file:
+                    if needle in file.read():
+                        return True
+            except OSError:
+                continue
+    return False
+
+
+def _is_path_finder(finder: object) -> bool:
+    from importlib.machinery import PathFinder
+
+    return finder is PathFinder or isinstance(finder, type) and issubclass(finder, PathFinder)
 
 
 def forget_plugins() -> None:
