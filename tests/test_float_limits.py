@@ -161,9 +161,17 @@ def test_near_the_limits_a_curve_evaluates_as_its_scaled_down_copy(xs, data, met
     ys = data.draw(st.lists(st.floats(-0.9, 0.9), min_size=n, max_size=n))
     tangents = {}
     if method == "bezier":
-        # handles of some width: next to a vertical tangent one ulp of x moves the value a lot
-        ins = [[x - data.draw(st.floats(0.05, 0.3)), data.draw(st.floats(-0.9, 0.9))] for x in xs]
-        outs = [[x + data.draw(st.floats(0.05, 0.3)), data.draw(st.floats(-0.9, 0.9))] for x in xs]
+        # handles within a third of the neighbouring segments, of some width: no correction,
+        # no vertical tangent (next to one, one ulp of x moves the value a lot)
+        gaps = [min(b - a for a, b in zip(xs, xs[1:], strict=False))] * n
+        ins = [
+            [x - data.draw(st.floats(0.05, 0.33)) * g, data.draw(st.floats(-0.9, 0.9))]
+            for x, g in zip(xs, gaps, strict=True)
+        ]
+        outs = [
+            [x + data.draw(st.floats(0.05, 0.33)) * g, data.draw(st.floats(-0.9, 0.9))]
+            for x, g in zip(xs, gaps, strict=True)
+        ]
         tangents = {"in_tangent": ins, "out_tangent": outs}
     small = Curve(xs, ys, interpolation=method, pre="constant", post=post, **tangents)
     sx, sy = 2.0**ex, 2.0**ey
