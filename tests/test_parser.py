@@ -858,3 +858,30 @@ def test_a_bare_name_as_a_value_suggests_the_quoted_string(name):
     assert errors(f"curve = {{ post_behaviour = {name} }}") == [
         (1, 28, f'expected a value after `=`, found name `{name}`: a string is written in quotes (`"{name}"`)')
     ]
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "[" * 20_000,
+        "}" * 20_000,
+        "x = = " * 4_000,
+        "k = " * 5_000,
+        '{ "a" = = { [ } ] = , ; true nil include 1.5 "s' * 1_000,
+        "a = {\n" + "  [ = 1, ] ] }}}\n" * 200 + "}",
+    ],
+    ids=["runs of [", "runs of }", "= =", "keys with no values", "soup", "a mistake a line"],
+)
+def test_recovery_does_no_work_per_skipped_token(text, monkeypatch):
+    """Panic mode: the parser is copied (to name what was expected, to complete an entry) a
+    bounded number of times per reported error, however many tokens the recovery skips."""
+    from lark.parsers.lalr_interactive_parser import InteractiveParser
+
+    copies = []
+    original = InteractiveParser.copy
+    monkeypatch.setattr(InteractiveParser, "copy", lambda self, *a, **k: copies.append(1) or original(self, *a, **k))
+    with pytest.raises(ParseError) as raised:
+        parse(text)
+    errors = len(raised.value.diagnostics)
+    assert 1 <= errors <= 50
+    assert len(copies) <= 100 * errors, (len(copies), errors)
