@@ -8,7 +8,7 @@ from __future__ import annotations
 import re
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from lint_support import lint, write
@@ -248,3 +248,67 @@ def test_pathological_curve_patterns_finish_at_once():
         assert CurveGlob(pattern).matches(path) is False
     # linear in the path: well under a second (a backtracking regular expression takes years)
     assert time.perf_counter() - started < 10
+
+
+# ---- the line of each table, however it is written ----------------------------------------------
+PATTERN_TEXT = st.text(alphabet=st.sampled_from(list("ab.*\"\\/ é😀\t'{}[]")), min_size=1, max_size=8)
+
+
+def _basic(text: str) -> str:
+    """`text` as a TOML basic string, with TOML's escapes (\\U for some characters)."""
+    out = []
+    for c in text:
+        if c in '"\\':
+            out.append("\\" + c)
+        elif c == "\t":
+            out.append("\\t")
+        elif c == "😀":
+            out.append("\\U0001F600")
+        else:
+            out.append(c)
+    return '"' + "".join(out) + '"'
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    st.lists(
+        st.tuples(PATTERN_TEXT, st.sampled_from(["header", "literal", "key", "dotted"]), st.integers(0, 2)),
+        min_size=1,
+        max_size=5,
+        unique_by=lambda t: t[0],
+    )
+)
+def test_each_tables_line_is_found_however_it_is_written(tmp_path_factory, tables):
+    import tomllib
+
+    from targetcurves.settings.curves import read_declarations
+
+    lines: list[str] = []
+    expected: dict[str, int] = {}
+    headers = [
+        (p, form, blank)
+        for p, form, blank in tables
+        if form in ("header", "literal") and not ("'" in p and form == "literal")
+    ]
+    keyed = [(p, form, blank) for p, form, blank in tables if (p, form, blank) not in headers]
+    for pattern, form, blank in headers:
+        lines += ["# a comment"] * blank
+        quoted = f"'{pattern}'" if form == "literal" else _basic(pattern)
+        expected[pattern] = len(lines) + 1
+        lines += [f"[curves.{quoted}]  # the table", "dimension = 1", ""]
+    if keyed:
+        lines.append("[curves]")
+        for pattern, form, blank in keyed:
+            lines += [""] * blank
+            expected[pattern] = len(lines) + 1
+            lines.append(
+                f"{_basic(pattern)} = {{ dimension = 2 }}" if form == "key" else f"{_basic(pattern)}.input = 'untimed'"
+            )
+    text = "\n".join(lines) + "\n"
+    data = tomllib.loads(text)
+    assume(all(curve_glob_problem(p) is None for p in data["curves"]))
+    assert set(data["curves"]) == set(expected)
+    path = tmp_path_factory.mktemp("lines") / "targetcurves.toml"
+    path.write_text(text, encoding="utf-8")
+    found = {t.pattern: t.line for t in read_declarations(data["curves"], str(path), "the file")}
+    assert found == expected, text

@@ -278,20 +278,53 @@ def _usd(value: object, name: str) -> UsdTarget:
 _BARE = re.compile(r"[A-Za-z0-9_-]+")
 
 
+_ESCAPES = {"b": "\b", "t": "\t", "n": "\n", "f": "\f", "r": "\r", "e": "\x1b", '"': '"', "\\": "\\"}
+
+
+def _basic_string(text: str, i: int) -> tuple[str, int] | None:
+    """TOML's basic string at text[i] (`"..."`, its escapes), and where it ends; None when it
+    is not one (then tomllib, which read the file, did not take this for a key)."""
+    out: list[str] = []
+    j, n = i + 1, len(text)
+    while j < n:
+        c = text[j]
+        if c == '"':
+            return "".join(out), j + 1
+        if c != "\\":
+            out.append(c)
+            j += 1
+            continue
+        kind = text[j + 1 : j + 2]
+        if kind in _ESCAPES:
+            out.append(_ESCAPES[kind])
+            j += 2
+        elif kind in ("u", "U", "x"):
+            width = {"u": 4, "U": 8, "x": 2}[kind]
+            digits = text[j + 2 : j + 2 + width]
+            if len(digits) != width or not all(d in "0123456789abcdefABCDEF" for d in digits):
+                return None
+            value = int(digits, 16)
+            if value > 0x10FFFF or 0xD800 <= value <= 0xDFFF:
+                return None
+            out.append(chr(value))
+            j += 2 + width
+        else:
+            return None
+    return None
+
+
 def _toml_key(text: str, i: int) -> tuple[list[str], int] | None:
     """The dotted key starting at text[i], and where it ends; None when there is none."""
-    import json
-
     keys: list[str] = []
     n = len(text)
     while True:
         while i < n and text[i] in " \t":
             i += 1
         if i < n and text[i] == '"':
-            try:
-                key, i = json.JSONDecoder().raw_decode(text, i)
-            except ValueError:
+            found = _basic_string(text, i)
+            if found is None:
                 return None
+            key, i = found
         elif i < n and text[i] == "'":
             end = text.find("'", i + 1)
             if end < 0:
