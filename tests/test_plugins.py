@@ -275,3 +275,31 @@ def test_the_rule_api_is_typed_for_plugins():
         timeout=600,
     )
     assert done.returncode == 0, done.stdout + done.stderr
+
+
+def test_the_quick_look_for_plugins_agrees_with_importlib_metadata(tmp_path, monkeypatch):
+    """`lint` asks importlib.metadata (slow to import) only when an entry_points.txt names the
+    group: the quick look must never miss a plugin importlib.metadata would find."""
+    import importlib.metadata
+
+    from targetcurves.rules import plugins as module
+
+    assert module._group_named() == bool(list(importlib.metadata.entry_points(group=GROUP)))
+    dist = tmp_path / "studio_rules-1.0.dist-info"
+    dist.mkdir()
+    (dist / "METADATA").write_text("Metadata-Version: 2.1\nName: studio-rules\nVersion: 1.0\n", encoding="utf-8")
+    (dist / "entry_points.txt").write_text(f"[{GROUP}]\nstudio = studio_rules.rules\n", encoding="utf-8")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    assert module._group_named()
+    assert [e.value for e in module._installed()] == ["studio_rules.rules"]
+
+
+def test_the_server_shows_a_plugin_that_cannot_be_used(plugins, tmp_path):
+    from targetcurves.server.documents import LintSettings, lint_document
+
+    (tmp_path / "broken_rules.py").write_text("import nowhere_at_all\n", encoding="utf-8")
+    with pytest.raises(PluginError):
+        plugins(EntryPoint(name="broken", value="broken_rules", group=GROUP))
+    state = lint_document(TEXT, str(tmp_path / "m.graphics"), 1, LintSettings())
+    assert state.problem is not None and state.problem.startswith("rule plugin error: the rule plugin `broken`")
+    assert "No module named 'nowhere_at_all'" in state.problem and state.findings == []

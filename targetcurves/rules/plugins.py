@@ -18,13 +18,18 @@ back as they were before it).
 
 from __future__ import annotations
 
-import importlib.metadata
+import os
+import sys
 from collections.abc import Iterable
 from dataclasses import dataclass
 from types import ModuleType
+from typing import TYPE_CHECKING
 
 from ..core.codes import BUILTIN_PREFIX, DeclarationError, registries
 from .base import Rule, RuleDoc, rule_registries
+
+if TYPE_CHECKING:  # pragma: no cover
+    from importlib.metadata import EntryPoint
 
 GROUP = "targetcurves.rules"
 
@@ -51,7 +56,7 @@ class _State:
     error: PluginError | None = None
 
 
-def load_plugins(entry_points: Iterable[importlib.metadata.EntryPoint] | None = None) -> tuple[Plugin, ...]:
+def load_plugins(entry_points: Iterable[EntryPoint] | None = None) -> tuple[Plugin, ...]:
     """Import every rule plugin (once per process; `entry_points`: the ones to use instead of
     the installed ones, for tests). Raises PluginError, each time it is asked, when one cannot
     be used."""
@@ -59,7 +64,7 @@ def load_plugins(entry_points: Iterable[importlib.metadata.EntryPoint] | None = 
         raise _State.error
     if _State.plugins is not None:
         return _State.plugins
-    found = importlib.metadata.entry_points(group=GROUP) if entry_points is None else entry_points
+    found = _installed() if entry_points is None else entry_points
     loaded: list[Plugin] = []
     problems: list[str] = []
     for entry in sorted(found, key=lambda e: (e.name, e.value)):
@@ -89,16 +94,49 @@ def fingerprint() -> str:
     return "\n".join(f"{p.name}={p.value} {p.distribution} {p.version} {','.join(p.codes)}" for p in plugins)
 
 
+def _installed() -> Iterable[EntryPoint]:
+    """The installed entry points of the group. importlib.metadata costs `lint` about 80 ms to
+    import and scan, so it is asked only when some distribution's entry_points.txt names the
+    group (or when sys.path holds an archive, whose contents this look does not see)."""
+    if not _group_named():
+        return ()
+    import importlib.metadata
+
+    return importlib.metadata.entry_points(group=GROUP)
+
+
+def _group_named() -> bool:
+    header = f"[{GROUP}]"
+    for folder in sys.path:
+        folder = folder or "."
+        if os.path.isfile(folder):
+            return True  # a zip on the path: let importlib.metadata look
+        try:
+            names = os.listdir(folder)
+        except OSError:
+            continue
+        for name in names:
+            if not name.endswith((".dist-info", ".egg-info")):
+                continue
+            try:
+                with open(os.path.join(folder, name, "entry_points.txt"), encoding="utf-8") as handle:
+                    if header in handle.read():
+                        return True
+            except OSError:
+                continue
+    return False
+
+
 class _Refused(Exception):
     pass
 
 
-def _from(entry: importlib.metadata.EntryPoint) -> str:
+def _from(entry: EntryPoint) -> str:
     dist = entry.dist
     return f", from {dist.name} {dist.version}" if dist is not None else ""
 
 
-def _load(entry: importlib.metadata.EntryPoint) -> Plugin:
+def _load(entry: EntryPoint) -> Plugin:
     saved = [dict(registry) for registry in (*registries(), *rule_registries())]
     try:
         rules = _rules_of(entry)
@@ -117,7 +155,7 @@ def _load(entry: importlib.metadata.EntryPoint) -> Plugin:
     )
 
 
-def _rules_of(entry: importlib.metadata.EntryPoint) -> list[type[Rule]]:
+def _rules_of(entry: EntryPoint) -> list[type[Rule]]:
     try:
         value = entry.load()
     except DeclarationError as error:
