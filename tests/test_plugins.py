@@ -277,21 +277,20 @@ def test_the_rule_api_is_typed_for_plugins():
     assert done.returncode == 0, done.stdout + done.stderr
 
 
-def test_the_quick_look_for_plugins_agrees_with_importlib_metadata(tmp_path, monkeypatch):
-    """`lint` asks importlib.metadata (slow to import) only when an entry_points.txt names the
-    group: the quick look must never miss a plugin importlib.metadata would find."""
-    import importlib.metadata
-
+def test_an_installed_distribution_is_found_without_being_named(plugins, tmp_path):
+    """The installed plugins are found from the distributions' metadata (importlib.metadata is
+    asked only when an entry_points.txt on the path names the group: a cheap look first)."""
     from targetcurves.rules import plugins as module
 
-    assert module._group_named() == bool(list(importlib.metadata.entry_points(group=GROUP)))
-    dist = tmp_path / "studio_rules-1.0.dist-info"
-    dist.mkdir()
-    (dist / "METADATA").write_text("Metadata-Version: 2.1\nName: studio-rules\nVersion: 1.0\n", encoding="utf-8")
-    (dist / "entry_points.txt").write_text(f"[{GROUP}]\nstudio = studio_rules.rules\n", encoding="utf-8")
-    monkeypatch.syspath_prepend(str(tmp_path))
-    assert module._group_named()
-    assert [e.value for e in module._installed()] == ["studio_rules.rules"]
+    assert not module._may_be_registered()  # nothing in this environment registers rules
+    info = tmp_path / "studio_rules-1.0.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: studio-rules\nVersion: 1.0\n")
+    (info / "entry_points.txt").write_text(f"[{GROUP}]\nstudio = studio_rules.rules\n")
+    assert module._may_be_registered()
+    forget_plugins()
+    (loaded,) = load_plugins()
+    assert (loaded.name, loaded.distribution, loaded.codes) == ("studio", "studio-rules", ("ST101", "ST102"))
 
 
 def test_the_server_shows_a_plugin_that_cannot_be_used(plugins, tmp_path):

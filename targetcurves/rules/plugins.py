@@ -29,7 +29,7 @@ from ..core.codes import BUILTIN_PREFIX, DeclarationError, registries
 from .base import Rule, RuleDoc, rule_registries
 
 if TYPE_CHECKING:  # pragma: no cover
-    from importlib.metadata import EntryPoint
+    import importlib.metadata
 
 GROUP = "targetcurves.rules"
 
@@ -56,7 +56,7 @@ class _State:
     error: PluginError | None = None
 
 
-def load_plugins(entry_points: Iterable[EntryPoint] | None = None) -> tuple[Plugin, ...]:
+def load_plugins(entry_points: Iterable[importlib.metadata.EntryPoint] | None = None) -> tuple[Plugin, ...]:
     """Import every rule plugin (once per process; `entry_points`: the ones to use instead of
     the installed ones, for tests). Raises PluginError, each time it is asked, when one cannot
     be used."""
@@ -64,7 +64,14 @@ def load_plugins(entry_points: Iterable[EntryPoint] | None = None) -> tuple[Plug
         raise _State.error
     if _State.plugins is not None:
         return _State.plugins
-    found = _installed() if entry_points is None else entry_points
+    if entry_points is not None:
+        found: Iterable[importlib.metadata.EntryPoint] = entry_points
+    elif _may_be_registered():
+        import importlib.metadata
+
+        found = importlib.metadata.entry_points(group=GROUP)
+    else:
+        found = ()
     loaded: list[Plugin] = []
     problems: list[str] = []
     for entry in sorted(found, key=lambda e: (e.name, e.value)):
@@ -77,6 +84,39 @@ def load_plugins(entry_points: Iterable[EntryPoint] | None = None) -> tuple[Plug
         raise _State.error
     _State.plugins = tuple(loaded)
     return _State.plugins
+
+
+def _may_be_registered() -> bool:
+    """Whether an installed distribution may register a plugin: an `entry_points.txt` of the
+    `*.dist-info` / `*.egg-info` folders on sys.path names the group, or something is there that
+    only importlib.metadata can look into (a zip on the path, a finder of distributions). Only
+    then is importlib.metadata imported (with email, zipfile, csv: a tenth of `lint`'s start-up)."""
+    if any(hasattr(finder, "find_distributions") and not _is_path_finder(finder) for finder in sys.meta_path):
+        return True
+    needle = f"[{GROUP}]"
+    for entry in sys.path:
+        folder = entry or "."
+        try:
+            with os.scandir(folder) as listing:
+                names = [item.name for item in listing if item.name.endswith((".dist-info", ".egg-info"))]
+        except NotADirectoryError:
+            return True  # a zip file: importlib.metadata reads it
+        except OSError:
+            continue
+        for name in names:
+            try:
+                with open(os.path.join(folder, name, "entry_points.txt"), encoding="utf-8", errors="replace") as file:
+                    if needle in file.read():
+                        return True
+            except OSError:
+                continue
+    return False
+
+
+def _is_path_finder(finder: object) -> bool:
+    from importlib.machinery import PathFinder
+
+    return finder is PathFinder or isinstance(finder, type) and issubclass(finder, PathFinder)
 
 
 def forget_plugins() -> None:
@@ -94,49 +134,16 @@ def fingerprint() -> str:
     return "\n".join(f"{p.name}={p.value} {p.distribution} {p.version} {','.join(p.codes)}" for p in plugins)
 
 
-def _installed() -> Iterable[EntryPoint]:
-    """The installed entry points of the group. importlib.metadata costs `lint` about 80 ms to
-    import and scan, so it is asked only when some distribution's entry_points.txt names the
-    group (or when sys.path holds an archive, whose contents this look does not see)."""
-    if not _group_named():
-        return ()
-    import importlib.metadata
-
-    return importlib.metadata.entry_points(group=GROUP)
-
-
-def _group_named() -> bool:
-    header = f"[{GROUP}]"
-    for folder in sys.path:
-        folder = folder or "."
-        if os.path.isfile(folder):
-            return True  # a zip on the path: let importlib.metadata look
-        try:
-            names = os.listdir(folder)
-        except OSError:
-            continue
-        for name in names:
-            if not name.endswith((".dist-info", ".egg-info")):
-                continue
-            try:
-                with open(os.path.join(folder, name, "entry_points.txt"), encoding="utf-8") as handle:
-                    if header in handle.read():
-                        return True
-            except OSError:
-                continue
-    return False
-
-
 class _Refused(Exception):
     pass
 
 
-def _from(entry: EntryPoint) -> str:
+def _from(entry: importlib.metadata.EntryPoint) -> str:
     dist = entry.dist
     return f", from {dist.name} {dist.version}" if dist is not None else ""
 
 
-def _load(entry: EntryPoint) -> Plugin:
+def _load(entry: importlib.metadata.EntryPoint) -> Plugin:
     saved = [dict(registry) for registry in (*registries(), *rule_registries())]
     try:
         rules = _rules_of(entry)
@@ -155,7 +162,7 @@ def _load(entry: EntryPoint) -> Plugin:
     )
 
 
-def _rules_of(entry: EntryPoint) -> list[type[Rule]]:
+def _rules_of(entry: importlib.metadata.EntryPoint) -> list[type[Rule]]:
     try:
         value = entry.load()
     except DeclarationError as error:
