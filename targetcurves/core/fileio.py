@@ -34,7 +34,6 @@ from __future__ import annotations
 
 import contextlib
 import errno
-import fcntl
 import os
 import signal
 import stat
@@ -48,6 +47,21 @@ from pathlib import Path
 MAX_LINKS = 40
 #: The effective user's id, where the system has one (not on Windows).
 _EUID = getattr(os, "geteuid", None)
+
+# The POSIX-only pieces, each with its fallback (docs/lint.md, "How files are written"): where
+# there is no `fcntl` (Windows), no advisory lock is taken (the bytes are still compared just
+# before the rename, and the file is closed first, since Windows renames over no open file);
+# where there is no O_NOFOLLOW, the lock's open follows a link (the identity check still sees a
+# swap); owners are not kept where there are none (no fchown); a folder is synced where it can
+# be opened (O_DIRECTORY).
+try:
+    import fcntl
+except ImportError:  # Windows
+    fcntl = None  # type: ignore[assignment]
+_O_NOFOLLOW = getattr(os, "O_NOFOLLOW", 0)
+_O_NONBLOCK = getattr(os, "O_NONBLOCK", 0)
+_O_NOCTTY = getattr(os, "O_NOCTTY", 0)
+_O_BINARY = getattr(os, "O_BINARY", 0)
 
 
 class WriteError(OSError):
@@ -172,10 +186,9 @@ def final_target(path: Path) -> Path:
 
 
 def _write_regular(target: Path, payload: bytes, expected: bytes | None, in_place: bool = False) -> None:
-    with _locked(target, follow=in_place) as (fd, status):
+    with _locked(target, follow=in_place) as (current, status):
         if not _may_write(target, status):
             raise WriteError(errno.EACCES, "permission denied: the file is read-only", target)
-        current = _read_all(fd)
         if expected is not None and current != expected:
             if current == payload:
                 return  # another run wrote the same text meanwhile: nothing is lost
@@ -204,7 +217,7 @@ def _replace(target: Path, payload: bytes, status: os.stat_result | None) -> boo
             mode = 0o666 & ~umask
         else:
             mode = stat.S_IMODE(status.st_mode)
-            if (status.st_uid, status.st_gid) != (os.geteuid(), os.getegid()):
+            if _EUID is not None and (status.st_uid, status.st_gid) != (_EUID(), os.getegid()):
                 try:
                     os.fchown(fd, status.st_uid, status.st_gid)
                 except PermissionError:
@@ -217,7 +230,10 @@ def _replace(target: Path, payload: bytes, status: os.stat_result | None) -> boo
             handle.write(payload)
             handle.flush()
             os.fsync(handle.fileno())
-            os.fchmod(handle.fileno(), mode)  # after fchown, which clears set-user-ID bits
+            if hasattr(os, "fchmod"):
+                os.fchmod(handle.fileno(), mode)  # after fchown, which clears set-user-ID bits
+        if not hasattr(os, "fchmod"):
+            os.chmod(temporary, mode)
         os.replace(temporary, target)
     except BaseException as error:
         if fd >= 0:
@@ -235,7 +251,7 @@ def _rewrite_in_place(target: Path, payload: bytes, original: bytes) -> None:
     """Write over the file's own bytes (hard links, another user's file). Not atomic: if the
     write fails half-way, the original bytes are put back."""
     try:
-        fd = os.open(target, os.O_WRONLY)
+        fd = os.open(target, os.O_WRONLY | _O_BINARY)
     except OSError as error:
         raise _write_error(error, target) from None
     try:
@@ -258,7 +274,7 @@ def _rewrite_in_place(target: Path, payload: bytes, original: bytes) -> None:
 def _write_into(target: Path, payload: bytes) -> None:
     """A device, FIFO or other special file: open it for writing and write, as `cat >` does."""
     try:
-        fd = os.open(target, os.O_WRONLY | os.O_NOCTTY)
+        fd = os.open(target, os.O_WRONLY | _O_NOCTTY | _O_BINARY)
     except OSError as error:
         raise _write_error(error, target) from None
     try:
@@ -273,27 +289,36 @@ def _write_into(target: Path, payload: bytes) -> None:
 
 
 @contextlib.contextmanager
-def _locked(target: Path, follow: bool = False) -> Iterator[tuple[int, os.stat_result]]:
-    """An exclusive advisory lock on the file now at `target` (its fd and status): another run
-    that replaced the file while this one waited is noticed, and the new file locked instead."""
-    flags = os.O_RDONLY | os.O_NONBLOCK | (0 if follow else os.O_NOFOLLOW)
+def _locked(target: Path, follow: bool = False) -> Iterator[tuple[bytes, os.stat_result]]:
+    """The bytes and status of the file now at `target`, under an exclusive advisory lock held
+    for the block: another run that replaced the file while this one waited is noticed, and
+    the new file locked instead. Without `fcntl` (Windows), no lock: the file is read and
+    closed before the block (the comparison with `expected` still guards the write)."""
+    flags = os.O_RDONLY | _O_NONBLOCK | _O_BINARY | (0 if follow else _O_NOFOLLOW)
     for _ in range(100):
         try:
             fd = os.open(target, flags)
         except OSError as error:
             raise _write_error(error, target) from None
+        held = True
         try:
-            fcntl.flock(fd, fcntl.LOCK_EX)
+            if fcntl is not None:
+                fcntl.flock(fd, fcntl.LOCK_EX)
             status = os.fstat(fd)
             try:
                 now = os.stat(target)
             except FileNotFoundError:
                 raise ChangedError(errno.ENOENT, "it was removed while being processed; run again", target) from None
             if (now.st_dev, now.st_ino) == (status.st_dev, status.st_ino):
-                yield fd, status
+                current = _read_all(fd)
+                if fcntl is None:
+                    os.close(fd)
+                    held = False
+                yield current, status
                 return
         finally:
-            os.close(fd)
+            if held:
+                os.close(fd)
     raise ChangedError(errno.EAGAIN, "it keeps being replaced by another program; run again", target)
 
 
@@ -301,18 +326,17 @@ def _may_write(target: Path, status: os.stat_result) -> bool:
     if not os.access(target, os.W_OK):
         return False
     # root may write anything: a file without any write bit is write-protected on purpose
-    return os.geteuid() != 0 or bool(status.st_mode & 0o222)
+    return _EUID is None or _EUID() != 0 or bool(status.st_mode & 0o222)
 
 
 def _read_all(fd: int) -> bytes:
+    os.lseek(fd, 0, os.SEEK_SET)  # (no os.pread on Windows)
     chunks: list[bytes] = []
-    offset = 0
     while True:
-        chunk = os.pread(fd, 1 << 20, offset)
+        chunk = os.read(fd, 1 << 20)
         if not chunk:
             return b"".join(chunks)
         chunks.append(chunk)
-        offset += len(chunk)
 
 
 def _write_all(fd: int, payload: bytes) -> None:
@@ -324,6 +348,8 @@ def _write_all(fd: int, payload: bytes) -> None:
 
 def _sync_folder(folder: Path) -> None:
     """Make the rename durable (best effort: some file systems cannot sync a folder)."""
+    if not hasattr(os, "O_DIRECTORY"):  # Windows: a folder cannot be opened (nor synced)
+        return
     try:
         fd = os.open(folder, os.O_RDONLY | os.O_DIRECTORY)
     except OSError:
