@@ -291,3 +291,14 @@ def test_an_installed_distribution_is_found_without_being_named(plugins, tmp_pat
     forget_plugins()
     (loaded,) = load_plugins()
     assert (loaded.name, loaded.distribution, loaded.codes) == ("studio", "studio-rules", ("ST101", "ST102"))
+
+
+def test_the_server_shows_a_plugin_that_cannot_be_used(plugins, tmp_path):
+    from targetcurves.server.documents import LintSettings, lint_document
+
+    (tmp_path / "broken_rules.py").write_text("import nowhere_at_all\n", encoding="utf-8")
+    with pytest.raises(PluginError):
+        plugins(EntryPoint(name="broken", value="broken_rules", group=GROUP))
+    state = lint_document(TEXT, str(tmp_path / "m.graphics"), 1, LintSettings())
+    assert state.problem is not None and state.problem.startswith("rule plugin error: the rule plugin `broken`")
+    assert "No module named 'nowhere_at_all'" in state.problem and state.findings == []
