@@ -92,6 +92,7 @@ def main(argv=None) -> int:
     ap.add_argument("--queries", type=int, default=1_000_000)
     ap.add_argument("--ts-queries", type=int, default=20_000)
     ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--memory-points", type=int, default=100_000, help="points of the memory measurement")
     args = ap.parse_args(argv)
     rng = np.random.default_rng(2024)
     n, m, R = args.points, args.queries, args.repeat
@@ -276,7 +277,29 @@ def main(argv=None) -> int:
     print(
         f"max |ours - Ts| on 2,000 general-Bezier queries: {err:.2e}; max |ours - scipy| (hermite-equivalent): {err_sp:.2e}"
     )
+    peak, kept = first_evaluation_memory(args.memory_points, rng)
+    print(
+        f"memory of the first evaluation of a {args.memory_points:,}-point general Bezier curve (tracemalloc): "
+        f"peak {peak:.0f} B per point, kept {kept:.0f} B per point (docs/curves.md: peak <= 3,000)"
+    )
     return 0
+
+
+def first_evaluation_memory(n: int, rng: np.random.Generator) -> tuple[float, float]:
+    """(peak, kept) bytes per point that the first evaluation of an n-point general Bezier curve
+    allocates: the evaluation tables, built then (docs/curves.md#precision-and-speed)."""
+    import tracemalloc
+
+    xs, ys, s_out, s_in = make_points(n, rng)
+    tin, tout = handles(xs, ys, s_out, s_in, rng.uniform(0.05, 0.9, n), rng.uniform(0.05, 0.9, n))
+    curve = Curve.construct_fast(xs, ys, tin, tout, "bezier")
+    tracemalloc.start()
+    try:
+        curve(xs[:1])
+        kept, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    return peak / n, kept / n
 
 
 if __name__ == "__main__":

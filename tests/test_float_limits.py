@@ -176,7 +176,8 @@ def test_near_the_limits_a_curve_evaluates_as_its_scaled_down_copy(xs, data, met
     small = Curve(xs, ys, interpolation=method, pre="constant", post=post, **tangents)
     sx, sy = 2.0**ex, 2.0**ey
     scaled = {k: [[h[0] * sx, h[1] * sy] for h in v] for k, v in tangents.items()}
-    big = Curve([x * sx for x in xs], [y * sy for y in ys], interpolation=method, post=post, **scaled)
+    # (inside the range only: outside, `gradient` may leave the floats, which TC117 refuses)
+    big = Curve.construct_fast([x * sx for x in xs], [y * sy for y in ys], interpolation=method, post=post, **scaled)
     at = np.array(evenly_spaced(xs[0], xs[-1], 33))
     reach = max(abs(y) for y in ys + [h[1] for v in tangents.values() for h in v]) or 1.0
     expected = np.asarray(small(at)) * sy
@@ -189,3 +190,26 @@ def test_a_complex_number_is_not_a_number_here() -> None:
 
     with pytest.raises(CurveError, match=r"TC109 input 2 is a complex number \(`1j`\), not a number"):
         Curve([0, 1j], [0, 1])
+
+
+def test_the_first_evaluation_takes_memory_proportional_to_the_points() -> None:
+    """docs/curves.md#precision-and-speed: the tables of a general Bezier curve are built in
+    chunks, about 2 KB a point at the peak (was 6 KB); the bound here is generous."""
+    import tracemalloc
+
+    n = 100_000
+    rng = np.random.default_rng(7)
+    xs = np.cumsum(rng.uniform(0.5, 1.5, n))
+    ys = rng.normal(size=n)
+    gaps_after, gaps_before = np.append(np.diff(xs), 1.0), np.insert(np.diff(xs), 0, 1.0)
+    out_x, in_x = xs + rng.uniform(0.05, 0.9, n) * gaps_after, xs - rng.uniform(0.05, 0.9, n) * gaps_before
+    tout = np.stack([out_x, ys + rng.normal(size=n) * (out_x - xs)], axis=1)
+    tin = np.stack([in_x, ys + rng.normal(size=n) * (in_x - xs)], axis=1)
+    curve = Curve.construct_fast(xs, ys, tin, tout, "bezier")
+    tracemalloc.start()
+    try:
+        curve(xs[:1])
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak / n < 4000, f"{peak / n:.0f} bytes per point"
