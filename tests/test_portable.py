@@ -78,3 +78,22 @@ def test_convert_curves_and_eval(project):
     assert windows_like(project, "curves", "ugly.curves").returncode == 0
     evaluated = windows_like(project, "eval", "ugly.curves", "--at", "0.5")
     assert evaluated.returncode == 0 and "0.5" in evaluated.stdout, evaluated.stderr
+
+
+def test_a_windows_born_repository_linted_here(tmp_path, monkeypatch, capsys):
+    from targetcurves.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "targetcurves.toml").write_text("")
+    (tmp_path / "Common").mkdir()
+    (tmp_path / "Common" / "Effects.graphics").write_text("fx = { input = { 1, 0 }, output = { 0, 1 } }\n")
+    (tmp_path / "top.graphics").write_text('include "common\\\\effects.graphics"\n')  # as written on Windows
+    assert main(["lint", "--no-cache", "--output-format", "concise", "top.graphics"]) == 1
+    out = capsys.readouterr().out
+    assert "TC005" in out and "TC006" in out and "TC106" in out  # followed: its curve is checked
+    assert main(["lint", "--no-cache", "--fix", "--output-format", "concise", "top.graphics"]) == 1
+    assert (tmp_path / "top.graphics").read_text() == 'include "Common/Effects.graphics"\n'
+    capsys.readouterr()
+    assert main(["lint", "--no-cache", "--output-format", "concise", "top.graphics"]) == 1
+    out = capsys.readouterr().out
+    assert "TC005" not in out and "TC006" not in out and "TC106" in out

@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from ..core.codes import Code
-from ..core.diagnostics import Diagnostic, ParseError, unreadable_file_error
+from ..core.diagnostics import Diagnostic, Edit, Fix, ParseError, unreadable_file_error
 from ..core.gcpause import gc_paused
 from ..core.reading import IoError, cannot_read, io_error, read_bytes, why
 from ..text.lexer import MAX_DEPTH
@@ -62,6 +62,24 @@ class DuplicateKeyCode(Code):
     code = "TC003"
     name = "duplicate-key"
     severity = "warning"
+
+
+class IncludeBackslashCode(Code):
+    """An include path with `\\` as a separator (docs/format.md#includes)."""
+
+    code = "TC005"
+    name = "include-backslash"
+    severity = "warning"
+    fixable = True
+
+
+class IncludeCaseCode(Code):
+    """An include path in another letter case than the file (docs/format.md#includes)."""
+
+    code = "TC006"
+    name = "include-case"
+    severity = "warning"
+    fixable = True
 
 
 INCLUDE_ERROR = IncludeErrorCode.code
@@ -446,6 +464,15 @@ class _Job:
         if "\x00" in target:
             self.error(entry, "include path with a NUL character")
             return None
+        if "\\" in target:  # a Windows-born file: `\` is a separator there (docs/format.md#includes)
+            written, target = target, target.replace("\\", "/")
+            self.rewritten(
+                entry,
+                IncludeBackslashCode,
+                f"include path `{written}` uses `\\` as a separator, which "
+                f"only Windows reads: write `/` (`{target}`), which every system reads",
+                target,
+            )
         candidate = Path(target)
         if candidate.is_absolute():
             if not loader.allow_outside_roots:
@@ -486,9 +513,29 @@ class _Job:
                 display = real
             self.loaded.places[os.path.join(os.getcwd(), place)] = real
             return display, real, (status.st_dev, status.st_ino)
+        if not candidate.is_absolute():
+            for base in [folder, *loader.include_roots]:
+                spelled = _spelled_on_disk(base, target)
+                if spelled is not None:  # found as Windows and macOS find it: in another case
+                    self.rewritten(
+                        entry,
+                        IncludeCaseCode,
+                        f"include path `{target}` names `{spelled}` in another "
+                        "letter case: found on Windows and macOS, not on Linux; write it as on disk",
+                        spelled,
+                    )
+                    return self.resolve(entry, spelled, folder)
         looked = ", ".join(str(p.parent) or "." for p in places)
         self.error(entry, f"included file `{target}` not found (looked in {looked})")
         return None
+
+    def rewritten(self, entry: Include, code: type[Code], message: str, path: str) -> None:
+        """A warning at the include's path whose safe fix writes `path` instead."""
+        span = entry.path.span
+        fix = None
+        if path.isprintable() and '"' not in path:  # else no fix: what to write is not plain
+            fix = Fix(f"write `{path}`", (Edit(span.path, span.start, span.end, f'"{path}"'),))
+        self.note(Diagnostic(code.code, message, span, severity="warning", notes=self.chain_notes(), fix=fix))
 
     def probed(self, place: Path) -> None:
         """Note a place looked in without finding a file. The path is made absolute but not
@@ -546,6 +593,31 @@ class _Job:
 
 
 # ---- the public functions ---------------------------------------------------------------------
+
+
+def _spelled_on_disk(base: Path, target: str) -> str | None:
+    """`target` (relative, `/`-separated) as spelled on disk under `base` when it names a
+    regular file there in another letter case, each part matching exactly one name; else None.
+    Only looked for when the include is not found: one folder listing per part."""
+    parts = [part for part in target.split("/") if part not in ("", ".")]
+    if not parts or ".." in parts:
+        return None
+    current, spelled = base, []
+    for part in parts:
+        if (current / part).exists():
+            name = part
+        else:
+            try:
+                matches = [e for e in os.listdir(current or ".") if e.casefold() == part.casefold()]
+            except OSError:
+                return None
+            if len(matches) != 1:
+                return None
+            name = matches[0]
+        spelled.append(name)
+        current = current / name
+    found = "/".join(spelled)
+    return found if found != "/".join(parts) and os.path.isfile(current) else None
 
 
 def loads(
