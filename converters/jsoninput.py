@@ -44,16 +44,59 @@ def too_deep(value: Any, limit: int = MAX_JSON_DEPTH) -> str | None:
 
 
 def parse_json_text(text: str) -> Any:
-    """json.loads with NaN/Infinity refused and nesting bounded: ValueError (JSONDecodeError for
-    a syntax error) with the JSON path, never RecursionError."""
+    """json.loads with NaN/Infinity refused, nesting bounded and a key given twice in one object
+    refused (json keeps the last one silently: docs/json.md#errors): ValueError (JSONDecodeError
+    for a syntax error) with the JSON path, never RecursionError."""
+    seen_twice: list[bool] = []
+
+    def pairs(items: list[tuple[str, Any]]) -> dict[str, Any]:
+        made = dict(items)
+        if len(made) == len(items):
+            return made
+        seen_twice.append(True)
+        counted: dict[str, int] = {}
+        for key, _ in items:
+            counted[key] = counted.get(key, 0) + 1
+        return _KeysTwice(made, [key for key, count in counted.items() if count > 1])
+
     try:
-        value = json.loads(text, parse_constant=_refuse_constant)
+        value = json.loads(text, parse_constant=_refuse_constant, object_pairs_hook=pairs)
     except RecursionError:
         raise ValueError(f"$: arrays or objects nested deeper than {MAX_JSON_DEPTH} levels") from None
     where = too_deep(value)
     if where is not None:
         raise TooDeep(where)
+    if seen_twice:
+        where, key = _first_key_twice(value)
+        raise ValueError(
+            f"{where}.{key}: the key `{key}` is given twice in one object; JSON would keep the last one "
+            "silently and lose the other: give it once"
+        )
     return value
+
+
+class _KeysTwice(dict):  # type: ignore[type-arg]
+    """An object in which some keys were given more than once (`twice`)."""
+
+    def __init__(self, made: dict[str, Any], twice: list[str]):
+        super().__init__(made)
+        self.twice = twice
+
+
+def _first_key_twice(value: Any) -> tuple[str, str]:
+    """(JSON path of the first object with a key given twice, that key); without recursion."""
+    stack: list[tuple[Any, str]] = [(value, "$")]
+    while stack:
+        item, where = stack.pop()
+        if isinstance(item, _KeysTwice):
+            return where, item.twice[0]
+        if isinstance(item, dict):
+            stack.extend((v, f"{where}.{k}") for k, v in reversed(item.items()) if isinstance(v, (dict, list)))
+        elif isinstance(item, list):
+            stack.extend(
+                (v, f"{where}[{i}]") for i, v in reversed(list(enumerate(item))) if isinstance(v, (dict, list))
+            )
+    raise AssertionError("a key given twice was seen but not found again")  # our bug: loud
 
 
 class TooDeep(ValueError):

@@ -58,6 +58,10 @@ def test_documents_with_curves_survive_json(document):
         ('{"a": 1, "b": [true, {"[x]": 2}]}', "$.b[2]"),
         ("[1, 2", None),
         ('"just a string"', "$"),
+        ('{"a": {"input": [0, 1], "input": [1, 0]}}', "$.a.input"),  # json would keep the last silently
+        ('[{"x": 1, "y": 2, "x": 3}]', "$[0].x"),
+        ('{"t": {"[1]": 5, "[01]": 6}}', "$.t"),  # one entry, written twice
+        ('{"t": {"[-0]": 5, "[0]": 6}}', "$.t"),
     ],
 )
 def test_invalid_document_json_is_named(text, where):
@@ -210,3 +214,17 @@ def test_locate_finds_every_value(value, data):
     line, column = locate(text, path)
     offset = sum(len(part) + 1 for part in text.split("\n")[: line - 1]) + column - 1
     assert json.JSONDecoder().raw_decode(text, offset)[0] == node
+
+
+@given(st.dictionaries(st.text(max_size=5), st.integers(), min_size=1, max_size=5), st.data())
+def test_a_key_given_twice_is_never_lost_silently(members, data):
+    """Any object with one of its keys repeated (at any place) is refused naming that key, in
+    document JSON and in curves JSON alike; the same object once each converts."""
+    twice = data.draw(st.sampled_from(sorted(members)))
+    body = [f"{json.dumps(k)}: {v}" for k, v in members.items()]
+    body.insert(data.draw(st.integers(0, len(body))), f"{json.dumps(twice)}: 0")
+    text = '{"doc": {' + ", ".join(body) + "}}"
+    for form in ("json", "curves-json"):
+        with pytest.raises(ConversionError) as caught:
+            read(text, form)
+        assert "given twice" in caught.value.diagnostics[0].message, (form, text)

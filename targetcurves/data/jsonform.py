@@ -154,12 +154,20 @@ def _decode(value: Any, where: str) -> Table:
         raise ValueError(f"{where}: a document is a JSON object or array, not {type(value).__name__}")
     table = Table()
     items = enumerate(value, 1) if isinstance(value, list) else value.items()
+    written: dict[int | str, str] = {}  # decoded key -> the key as written (`[1]` and `[01]` are one)
     for key, item in items:
         if isinstance(value, dict):
             try:
-                key = decode_key(cast(str, key))  # an object's keys are strings
+                decoded = decode_key(cast(str, key))  # an object's keys are strings
             except ValueError as error:
                 raise ValueError(f"{where}: {error}") from None
+            if decoded in written:
+                raise ValueError(
+                    f"{where}: the keys `{written[decoded]}` and `{key}` name the same entry; "
+                    "one of them would be lost: give it once"
+                )
+            written[decoded] = key
+            key = decoded
         path = f"{where}[{key}]" if isinstance(key, int) else f"{where}.{key}"
         if isinstance(item, (list, dict)):
             item = _decode(item, path)
