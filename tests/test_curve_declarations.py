@@ -5,6 +5,7 @@ values are configuration errors naming them."""
 
 from __future__ import annotations
 
+import json
 import re
 
 import pytest
@@ -251,7 +252,13 @@ def test_pathological_curve_patterns_finish_at_once():
 
 
 # ---- the line of each table, however it is written ----------------------------------------------
-PATTERN_TEXT = st.text(alphabet=st.sampled_from(list("ab.*\"\\/ é😀\t'{}[]")), min_size=1, max_size=8)
+_PART = st.text(alphabet=st.sampled_from(list("ab*/ é😀\t'\\")), min_size=1, max_size=4).filter(
+    lambda p: not p.endswith("\\")
+)
+#: patterns whose TOML keys need escapes: quoted parts (`"a.b"`), tabs, backslashes, astral characters
+PATTERN_TEXT = st.lists(
+    st.one_of(_PART, _PART.map(lambda p: json.dumps(p, ensure_ascii=False))), min_size=1, max_size=3
+).map(".".join)
 
 
 def _basic(text: str) -> str:
@@ -312,3 +319,18 @@ def test_each_tables_line_is_found_however_it_is_written(tmp_path_factory, table
     path.write_text(text, encoding="utf-8")
     found = {t.pattern: t.line for t in read_declarations(data["curves"], str(path), "the file")}
     assert found == expected, text
+
+
+def test_a_multi_line_string_holds_no_table(here):
+    quotes = '"' * 3
+    write(
+        here,
+        {
+            "targetcurves.toml": (
+                f'[curves."real"]\ndescription = {quotes}\n[curves."fake"]\nis text {quotes}\n'
+                f"[curves.\"other\"]\ndescription = '''one line'''\n"
+            )
+        },
+    )
+    curves = ConfigResolver().for_folder(here).curves
+    assert {t.pattern: t.line for t in curves} == {"real": 1, "other": 5}

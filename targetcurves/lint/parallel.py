@@ -126,9 +126,9 @@ def lint_files(
     # Chunks big enough to keep the pipes quiet, small enough to balance the load.
     chunksize = max(1, min(32, len(tasks) // (workers * 8)))
     import multiprocessing  # here, not at the top: the one-file case never needs it
-    from multiprocessing.context import BaseContext
     from concurrent.futures import ProcessPoolExecutor
     from concurrent.futures.process import BrokenProcessPool
+    from multiprocessing.context import BaseContext
 
     context: BaseContext | None = None
     if not hasattr(os, "fork"):  # Windows: workers are spawned (they import what they need)

@@ -362,9 +362,6 @@ def _lines_of(source: str, prefix: tuple[str, ...], patterns: list[str]) -> dict
             if raw.count(in_string) % 2 == 1:
                 in_string = None
             continue
-        for quotes in ('"""', "'''"):
-            if raw.count(quotes) % 2 == 1:
-                in_string = quotes
         if not line or line.startswith("#"):
             continue
         if line.startswith("[["):
@@ -381,6 +378,10 @@ def _lines_of(source: str, prefix: tuple[str, ...], patterns: list[str]) -> dict
             if parsed is None or not line[parsed[1] :].lstrip().startswith("="):
                 continue
             full = (*table, *parsed[0])
+            value = line[parsed[1] :].lstrip()[1:].lstrip()
+            for quotes in ('"""', "'''"):  # the lines of a multi-line string are no keys
+                if value.startswith(quotes) and value.count(quotes) % 2 == 1:
+                    in_string = quotes
         target = (*prefix, "curves")
         if full[: len(target) + 1] in wanted:
             pattern = wanted[full[: len(target) + 1]]
