@@ -28,6 +28,7 @@ from targetcurves.curves.reader import CurveRecord, find_curve_tables, parse_pat
 from targetcurves.data.jsonform import encode_key, from_json_value, to_json_value
 from targetcurves.data.model import Table
 from targetcurves.facts.timecodes import seconds, time_code
+from targetcurves.gate.verify import RewriteRefused, at_paths, verify
 from targetcurves.rewrite.writer import write_table
 
 #: a document JSON object (targetcurves.data.jsonform) or a plain settings dict
@@ -932,7 +933,8 @@ def export_document(state: Json, fcurves: dict[str, list[FCurveData]], foreign: 
     stored = from_json_value(document_json)
     originals = {path: read_curve(table, path) for path, table in find_curve_tables(stored)}
     messages = [f"F-curve {path} animates nothing this file holds: not exported" for path in foreign]
-    edited = []
+    edited: list[str] = []
+    edited_paths: list[str] = []
     for entry in state["curves"]:
         path, name = entry["path"], entry["property"]
         shown = path or WHOLE_FILE_CURVE
@@ -952,11 +954,17 @@ def export_document(state: Json, fcurves: dict[str, list[FCurveData]], foreign: 
             raise ExportRefused(f"curve `{shown}`: " + "; ".join(d.message for d in checked.errors))
         document_json = _json_set(document_json, parse_path(path), value)
         edited.append(shown)
+        edited_paths.append(path)
     document = from_json_value(document_json)
     # the file's line ending and BOM as imported (a state from before they were kept: LF, none)
     newline = state.get("newline", "\n")
     newline = newline if newline in ("\n", "\r\n", "\r") else "\n"  # the state is the user's to edit
     text = write_table(document, newline=newline, bom=state.get("bom") is True)
+    try:  # the rewrite gate: only the edited curves change, and the text holds exactly that
+        verify(stored, document, "data", allowed=at_paths(*(parse_path(e) for e in edited_paths)))
+        verify(document, text.removeprefix("\ufeff"), "data")
+    except RewriteRefused as refused:
+        raise ExportRefused(f"not exported: {refused}") from None
     return ExportResult(text, document, messages, edited)
 
 
