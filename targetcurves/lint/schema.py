@@ -17,6 +17,7 @@ from typing import Any
 from ..settings import curves as declarations
 from ..settings import format as format_settings
 from ..settings import project
+from ..rules.shape.tc106_input_order import InputOrder
 from . import registry
 
 SCHEMA_ID = "urn:targetcurves:schemas:config:1"
@@ -25,13 +26,17 @@ SCHEMA_ID = "urn:targetcurves:schemas:config:1"
 _SELECTOR_PATTERN = r"^\s*[A-Za-z][A-Za-z0-9]*(-[A-Za-z0-9]+)*\s*$"
 
 
+#: the rule the selectors' examples name (its code, a prefix of it, its name)
+_EXAMPLE = InputOrder
+
+
 def _selector() -> dict[str, Any]:
     # By its form, not a list of the codes: plugins bring codes of their own, and the copy for
     # SchemaStore stays the same when a rule is added (lint/config.py checks the rule exists).
     return {
         "type": "string",
         "pattern": _SELECTOR_PATTERN,
-        "examples": ["ALL", "TC1", "TC106", "input-order"],
+        "examples": ["ALL", _EXAMPLE.code[:3], _EXAMPLE.code, _EXAMPLE.name],
         "description": "A rule: its code (TC106), its name (input-order), a prefix (TC1) or ALL.",
     }
 
