@@ -59,8 +59,8 @@ def test_non_finite_numbers_are_refused_with_their_position():
         to_json_value(loads("a = 1\nb = { 1, -1e400 }\nc = { { 2e999 } }\nd = 1e309"))
     found = [(d.code, d.line, d.column, d.message) for d in caught.value.diagnostics]
     assert found == [
-        ("TC004", 2, 10, "the number `-1e400` at `b[2]` is not finite and has no JSON form"),
-        ("TC004", 3, 9, "the number `2e999` at `c[1][1]` is not finite and has no JSON form"),
+        ("TC004", 2, 10, "the number `-1e400` at `b.2` is not finite and has no JSON form"),
+        ("TC004", 3, 9, "the number `2e999` at `c.1.1` is not finite and has no JSON form"),
         ("TC004", 4, 5, "the number `1e309` at `d` is not finite and has no JSON form"),
     ]
 
@@ -69,7 +69,7 @@ def test_non_finite_numbers_of_a_model_made_in_code():
     with pytest.raises(ParseError) as caught:
         to_json_value(Table.from_python({"x": [1.0, float("nan")]}))
     (diagnostic,) = caught.value.diagnostics
-    assert "`x[2]`" in diagnostic.message and diagnostic.filename == "<data model>"
+    assert "`x.2`" in diagnostic.message and diagnostic.filename == "<data model>"
 
 
 @pytest.mark.parametrize(

@@ -55,8 +55,8 @@ FINITE = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False)
 
 @given(st.lists(FINITE, min_size=1, max_size=5, unique=True), st.sampled_from([24.0, 25.0, 30.0, 29.97, 60.0, 1000.0]))
 def test_usd_and_blender_put_a_knot_at_the_same_time(inputs, fps):
-    from targetcurves.converters.usd.spline import knot_rows
     from targetcurves.blender.mapping import fcurves_of
+    from targetcurves.converters.usd.spline import knot_rows
     from targetcurves.facts.timecodes import seconds, time_code
 
     xs = sorted(inputs)
@@ -73,3 +73,42 @@ def test_the_conversion_keeps_the_numbers_as_written():
     from targetcurves.facts.timecodes import seconds, time_code
 
     assert time_code(0.1, 24) == 2.4 and seconds(2.4, 24) == 0.1  # not 2.4000000000000004
+
+
+# ---- one spelling of a place ------------------------------------------------------------------
+
+KEYS = st.lists(st.one_of(st.integers(1, 40), st.text(min_size=0, max_size=8)), min_size=1, max_size=4)
+
+
+@given(KEYS)
+def test_a_place_reads_back_from_its_spelling(keys):
+    from targetcurves.data.places import at_place, format_path, parse_path, shown_place
+
+    assert parse_path(format_path(keys)) == tuple(keys)
+    assert shown_place(keys) == f"`{format_path(keys)}`" and at_place(keys) == f"at `{format_path(keys)}`"
+    assert shown_place(()) == "the top of the file"
+
+
+def test_the_writer_the_json_form_and_the_edits_name_a_place_alike():
+    import math
+
+    import pytest
+
+    from targetcurves.data.jsonform import to_json_value
+    from targetcurves.data.model import Table
+    from targetcurves.rewrite import edits
+    from targetcurves.rewrite.writer import WriteError, write_table
+
+    place = '`fx."muzzle flash".2`'
+    table = Table.from_python({"fx": {"muzzle flash": [0.0, math.inf]}})
+    with pytest.raises(WriteError, match=place.replace(".", r"\.")):
+        write_table(table)
+    text = 'fx = { ["muzzle flash"] = { 0, 1e999 } }\n'
+    problems = []
+    try:
+        to_json_value(targetcurves.loads(text))
+    except Exception as error:  # ParseError: the TC004 finding names the place
+        problems = [d.message for d in error.diagnostics]  # type: ignore[attr-defined]
+    assert any(place in message for message in problems), problems
+    before, after = (targetcurves.loads(f'fx = {{ ["muzzle flash"] = {{ 0, {y} }} }}\n') for y in (1, 2))
+    assert edits._unchanged(before, after) == place  # the first difference, as a fix refusal names it

@@ -100,6 +100,7 @@ def test_the_writer_accepts_numpy_like_numbers():
     [
         ({"x": {"y": [1.0, math.inf]}}, "x.y.2"),
         ({"x": math.nan}, "`x`"),
+        ({"muzzle flash": {"y": math.inf}}, '`"muzzle flash".y`'),  # the round-trip spelling
         ({"big": 2**63}, "64 bits"),
         ({"k": None}, "nil under a key"),
         ({"s": "\ud800"}, "surrogate"),

@@ -21,7 +21,8 @@ from typing import Any, cast
 from ..core.diagnostics import Diagnostic, ParseError
 from ..core.gcpause import gc_paused
 from ..text.codes import InvalidNumberCode
-from .model import Table
+from .model import Key, Table
+from .places import at_place
 
 _INT_KEY = re.compile(r"\[(-?[0-9]+)\]\Z")
 _INT64_MIN, _INT64_MAX = -(2**63), 2**63 - 1
@@ -101,7 +102,7 @@ def _plain(table: Table, check: bool) -> Any:
     return out
 
 
-def _encode(table: Table, problems: list[Diagnostic], path: str = "") -> Any:
+def _encode(table: Table, problems: list[Diagnostic], path: tuple[Key, ...] = ()) -> Any:
     if table._origins is None:
         # Read as one number token (or a row of one): plain numbers, copied at C speed.
         value: Any = table.to_python()
@@ -111,7 +112,7 @@ def _encode(table: Table, problems: list[Diagnostic], path: str = "") -> Any:
 
     def item(key, value):
         kind = type(value)
-        where = f"{path}[{key}]" if type(key) is int else (f"{path}.{key}" if path else key)
+        where = (*path, key)
         if kind is Table:
             return _encode(value, problems, where)
         if kind is float and not math.isfinite(value):
@@ -120,7 +121,7 @@ def _encode(table: Table, problems: list[Diagnostic], path: str = "") -> Any:
             problems.append(
                 Diagnostic(
                     InvalidNumberCode.code,
-                    f"the number `{shown}` at `{where}` is not finite and has no JSON form",
+                    f"the number `{shown}` {at_place(where)} is not finite and has no JSON form",
                     span,
                     path=None if span is not None else "<data model>",
                 )

@@ -17,6 +17,7 @@ from ..core.diagnostics import Diagnostic, Edit, ParseError
 from ..core.source import Span
 from ..data.loader import Loader
 from ..data.model import Table, same_value
+from ..data.places import shown_place
 
 #: A key of the data model: a name or an array position.
 Key = int | str
@@ -190,23 +191,19 @@ def _difference(a: object, b: object, path: tuple[Key, ...], allowed: set[tuple[
     if path in allowed:
         return None
     if type(a) is not Table or type(b) is not Table:
-        return None if same_value(a, b) else _shown(path)
+        return None if same_value(a, b) else shown_place(path)
     missing = object()
     for key in [*a.keys(), *(k for k in b if k not in a)]:
         inner = path + (key,)
         x, y = a.get(key, missing), b.get(key, missing)
         if x is missing or y is missing:
             if inner not in allowed:
-                return _shown(inner)
+                return shown_place(inner)
         else:
             found = _difference(x, y, inner, allowed)
             if found:
                 return found
     return None
-
-
-def _shown(path: tuple[Key, ...]) -> str:
-    return "`" + ".".join(str(k) for k in path) + "`" if path else "the top of the file"
 
 
 def _own_data(text: str, path: str | None, what: str) -> tuple[Table, list[str]]:

@@ -13,13 +13,16 @@ import numbers
 import re
 from typing import cast
 
-from ..data.model import Table
+from ..data.model import Key, Table
+from ..data.places import at_place
 from .format import Block, FormatOptions, Member, quote, render
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 _RESERVED = frozenset({"nil", "true", "false"})
 _SURROGATE = re.compile(r"[\ud800-\udfff]")
 _INT64 = 1 << 63
+#: where a value is: its keys from the top (named in messages by data.places)
+Keys = tuple[Key, ...]
 
 
 class WriteError(ValueError):
@@ -38,7 +41,7 @@ def write_table(
     of a type the data model does not have.
     """
     options = FormatOptions(indent=indent, line_length=line_length)
-    block = _block(table, "")
+    block = _block(table, ())
     # At the top, a table stands apart from its neighbours by a blank line, as in real files.
     previous_is_table = False
     for index, member in enumerate(block.members):
@@ -48,7 +51,7 @@ def write_table(
     return render(block, options, newline, bom)
 
 
-def key_text(key: int | str, path: str = "") -> str:
+def key_text(key: int | str, path: Keys = ()) -> str:
     """A key as written before `=`: a name as is (`speed`), other strings quoted
     (`"top speed"`, `"nil"`), integers in brackets (`[3]`)."""
     if type(key) is str:
@@ -57,26 +60,26 @@ def key_text(key: int | str, path: str = "") -> str:
         return _string(key, path)
     if isinstance(key, int) and type(key) is not bool:
         return f"[{_integer(key, path)}]"
-    raise WriteError(f"{_where(path)}: a key must be a string or an integer, not {type(key).__name__}")
+    raise WriteError(f"{at_place(path)}: a key must be a string or an integer, not {type(key).__name__}")
 
 
-def _block(table: Table, path: str) -> Block:
-    members = [Member("", _value(v, _join(path, k), True)) for k, v in enumerate(table.array(), 1)]
+def _block(table: Table, path: Keys) -> Block:
+    members = [Member("", _value(v, (*path, k), True)) for k, v in enumerate(table.array(), 1)]
     for key, value in table.hash_items():
-        inner = _join(path, key)
+        inner = (*path, key)
         members.append(Member(key_text(key, inner) + " = ", _value(value, inner, False)))
     return Block(members)
 
 
-def _value(value: object, path: str, positional: bool) -> list[str] | Block | str:
+def _value(value: object, path: Keys, positional: bool) -> list[str] | Block | str:
     if isinstance(value, Table):
         if value.is_array and not any(isinstance(v, Table) for v in value.array()):
-            return [_scalar(v, _join(path, k), True) for k, v in enumerate(value.array(), 1)]
+            return [_scalar(v, (*path, k), True) for k, v in enumerate(value.array(), 1)]
         return _block(value, path)
     return _scalar(value, path, positional)
 
 
-def _scalar(value: object, path: str, positional: bool) -> str:
+def _scalar(value: object, path: Keys, positional: bool) -> str:
     kind = type(value)  # exact types: a numpy float is a float, but its repr is not a numeral
     if kind is float:
         if math.isfinite(cast(float, value)):
@@ -90,36 +93,28 @@ def _scalar(value: object, path: str, positional: bool) -> str:
     elif value is None:
         if positional:
             return "nil"
-        raise WriteError(f"{_where(path)}: nil under a key cannot be written (`key = nil` means no key)")
+        raise WriteError(f"{at_place(path)}: nil under a key cannot be written (`key = nil` means no key)")
     elif isinstance(value, numbers.Integral):  # numpy integers and the like
         return _integer(int(value), path)
     elif isinstance(value, numbers.Real):
         return _scalar(float(value), path, positional)
     else:
-        raise WriteError(f"{_where(path)}: a {kind.__name__} has no Targetware form")
-    raise WriteError(f"{_where(path)}: the number {value} is not finite and has no Targetware form")
+        raise WriteError(f"{at_place(path)}: a {kind.__name__} has no Targetware form")
+    raise WriteError(f"{at_place(path)}: the number {value} is not finite and has no Targetware form")
 
 
-def _integer(value: int, path: str) -> str:
+def _integer(value: int, path: Keys) -> str:
     if not -_INT64 <= value < _INT64:
-        raise WriteError(f"{_where(path)}: the integer {value} does not fit 64 bits (Targetware reads it as a float)")
+        raise WriteError(f"{at_place(path)}: the integer {value} does not fit 64 bits (Targetware reads it as a float)")
     if value == -_INT64:
         return "0x8000000000000000"  # `-9223372036854775808` reads as a float, as in Lua
     return str(value)
 
 
-def _string(value: str, path: str) -> str:
+def _string(value: str, path: Keys) -> str:
     if _SURROGATE.search(value):
-        raise WriteError(f"{_where(path)}: the string holds a lone surrogate, which is not Unicode text")
+        raise WriteError(f"{at_place(path)}: the string holds a lone surrogate, which is not Unicode text")
     return quote(value)
-
-
-def _join(path: str, key: int | str) -> str:
-    return f"{path}.{key}" if path else str(key)
-
-
-def _where(path: str) -> str:
-    return f"at `{path}`" if path else "at the top of the file"
 
 
 __all__ = ["WriteError", "key_text", "write_table"]
