@@ -96,7 +96,7 @@ def test_the_writer_the_json_form_and_the_edits_name_a_place_alike():
 
     from targetcurves.data.jsonform import to_json_value
     from targetcurves.data.model import Table
-    from targetcurves.rewrite import edits
+    from targetcurves.gate.differences import first_difference, shown
     from targetcurves.rewrite.writer import WriteError, write_table
 
     place = '`fx."muzzle flash".2`'
@@ -111,4 +111,4 @@ def test_the_writer_the_json_form_and_the_edits_name_a_place_alike():
         problems = [d.message for d in error.diagnostics]  # type: ignore[attr-defined]
     assert any(place in message for message in problems), problems
     before, after = (targetcurves.loads(f'fx = {{ ["muzzle flash"] = {{ 0, {y} }} }}\n') for y in (1, 2))
-    assert edits._unchanged(before, after) == place  # the first difference, as a fix refusal names it
+    assert shown(first_difference(before, after) or ()) == place  # as the rewrite gate names it
