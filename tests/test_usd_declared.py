@@ -284,3 +284,62 @@ def test_shot_angles_match_the_curve_beyond_its_knots(tmp_path):
     angle = prim.GetAttribute("xformOp:rotateZ")
     assert angle.Get(30) == pytest.approx(3600, rel=1e-12)  # one second: ten turns
     assert math.isclose(angle.Get(45), 5400, rel_tol=1e-12)
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_the_example_with_its_declarations_is_valid_and_comes_back(tmp_path, mode):
+    """examples/targetcurves.toml declares the example's curves: the layer animates real
+    attributes, validates clean, and converts back to the document."""
+    from targetcurves.data.loader import Loader
+
+    example = Path(__file__).resolve().parent.parent / "examples" / "aircraft.graphics"
+    layer = tmp_path / "aircraft.usda"
+    convert(example, layer, "--animation", mode)
+    assert validate(layer) == []
+    stage = opened(layer)
+    assert stage.GetPrimAtPath("/aircraft/parts_propeller").IsA(UsdGeom.Xform)
+    assert UsdLux.SphereLight(stage.GetPrimAtPath("/aircraft/lights/beacon"))
+    back = tmp_path / "back.graphics"
+    assert main(["convert", str(layer), "-o", str(back), "--force"]) == 0
+    assert load(back) == Loader([example.parent]).load(example).table
+
+
+# ---- a property: whatever is declared, the way back gives the same document -------------------
+
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from convert_strategies import documents  # noqa: E402
+from targetcurves.converter import ConversionError  # noqa: E402
+from targetcurves.settings.curves import read_declarations  # noqa: E402
+
+TARGETS = [
+    {"attribute": "xformOp:rotateZ"},
+    {"attribute": "inputs:intensity", "prim-type": "SphereLight"},
+    {"attribute": "xformOp:translate"},
+    {"attribute": "inputs:color", "prim-type": "DiskLight"},
+]
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(
+    document=documents(),
+    target=st.sampled_from(TARGETS),
+    scale=st.sampled_from([1.0, 10.0, 0.01, -2.5, 1e-3]),
+    mode=st.sampled_from(MODES),
+)
+def test_any_declared_document_comes_back_the_same(tmp_path_factory, document, target, scale, mode):
+    from targetcurves.converters.targetware import write_text
+    from targetcurves.data.loader import loads
+
+    original = loads(write_text(document))
+    declarations = read_declarations({"**": {"usd": {**target, "scale": scale}}}, "", "the test")
+    path = tmp_path_factory.mktemp("declared") / "doc.usda"
+    options = Options({"animation": mode, "curve_declarations": declarations}, source_name="doc.graphics")
+    try:
+        get_converter("usda").write(original, path, options)
+    except ConversionError as error:  # only what USD can't hold, said as such
+        assert all(d.code == "TC803" and "USD cannot hold" in d.message for d in error.diagnostics), error
+        return
+    back = get_converter("usda").read(path, Options({}, source_name=str(path)))
+    assert back == original, (back.to_python(), original.to_python())

@@ -49,7 +49,7 @@ from .spline import (
     stored_row,
     used_tangents_only,
 )
-from .timecodes import seconds
+from .timecodes import seconds, time_code
 
 # ---- reading --------------------------------------------------------------------------------
 
@@ -541,17 +541,18 @@ def _unchanged(stored: Table, keys: Keys, record: CurveRecord, scale: float, com
 
 
 def _same_samples(record: CurveRecord, scale: float, components: dict[int, _Component]) -> bool:
-    """Whether the samples are what sampling the stored curve gives (to rounding: a time code
-    divided by the rate is not always the input it came from)."""
+    """Whether the samples are what sampling the stored curve gives (to rounding)."""
     import numpy as np
 
     for d, component in components.items():
         if component.samples is None:
             return False
         codes, rows = component.samples
-        values = np.asarray(record.to_curve()(np.asarray(codes, dtype=float) / scale), dtype=float).reshape(
-            len(codes), -1
-        )
+        # the inputs the writer sampled at: a knot's own where the time code is a knot's (a
+        # step there is on one side of it, and 1.2 / 24 is 0.049999999999999996, not 0.05)
+        knots = {time_code(x, scale): x for x in record.input or ()}
+        inputs = np.asarray([knots.get(code, seconds(code, scale)) for code in codes], dtype=float)
+        values = np.asarray(record.to_curve()(inputs), dtype=float).reshape(len(codes), -1)
         if values.shape[1] <= d:
             return False
         got = np.asarray([row[0] for row in rows], dtype=float) / component.factor

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -104,8 +105,8 @@ def _place(records: list[CurveRecord], table: Table, patterns: list[str], option
         place = _Placed(record, prim_parts, attribute_name, info, timed)
         if declared is not None and declared.usd is not None:
             place.target = _target(place, declared, options, driven)
-            if place.target is not None and place.target.scale != 1:
-                info["scale"] = place.target.scale
+            if place.target is not None and place.target.exact and place.target.scale != 1:
+                info["scale"] = place.target.scale  # (a vector's samples beside: not read back)
         placed.append(place)
     return placed
 
@@ -322,7 +323,7 @@ def _write_splines(Sdf: Any, placed: list[_Placed], prim_spec: _PrimSpecs, fps: 
             attribute = attribute_spec(prim, name, Sdf.ValueTypeNames.Find(type_name), varying, _is_own(name))
             rows = scaled_rows(knot_rows(record, d, fps, problems), scale)
             ends = scaled_extrapolations(extrapolations(record, d, fps), scale)
-            beyond = beyond_floats(rows, ends, fps)
+            beyond = beyond_floats(rows, ends, fps, type_name)
             if beyond is not None:
                 where = f" (component {d + 1})" if len(components) > 1 else ""
                 raise ConversionError(
@@ -354,20 +355,30 @@ def _write_splines(Sdf: Any, placed: list[_Placed], prim_spec: _PrimSpecs, fps: 
             )
 
 
-def beyond_floats(rows: list[KnotRow], ends: tuple[tuple[str, float], tuple[str, float]], fps: float) -> str | None:
+#: the largest finite value of each value type a spline or sample holds
+LARGEST = {"double": sys.float_info.max, "float": 3.4028234663852886e38, "half": 65504.0}
+
+
+def beyond_floats(
+    rows: list[KnotRow], ends: tuple[tuple[str, float], tuple[str, float]], fps: float, value_type: str = "double"
+) -> str | None:
     """What of a component's spline overflows in USD's units (time codes at `fps`, tangent
-    widths in them, slopes per time code), in words; None when all are numbers. Ts refuses a
-    knot or tangent that is not finite (docs/usd.md#messages)."""
-    for i, (time, _value, _method, pre_w, pre_s, post_w, post_s) in enumerate(rows, 1):
+    widths in them, values and slopes per time code in the attribute's type: a declared
+    `float` holds less than a double), in words; None when all are numbers. Ts refuses a knot
+    or tangent that is not finite (docs/usd.md#messages)."""
+    largest = LARGEST.get(value_type, sys.float_info.max)
+    for i, (time, value, _method, pre_w, pre_s, post_w, post_s) in enumerate(rows, 1):
         if not math.isfinite(time):
             return f"point {i}'s input at {fps:g} fps is a time code"
+        if not abs(value) <= largest:
+            return f"point {i}'s output in the attribute's units is a {value_type}"
         for side, width, slope in (("in", pre_w, pre_s), ("out", post_w, post_s)):
             if not math.isfinite(width):
                 return f"the {side} handle of point {i} at {fps:g} fps is a tangent width"
-            if not math.isfinite(slope):
+            if not abs(slope) <= largest:
                 return f"the {side} handle of point {i} has a tangent slope (output per time code)"
     for side, (_mode, slope) in zip(("pre", "post"), ends, strict=True):
-        if not math.isfinite(slope):
+        if not abs(slope) <= largest:
             return f"the {side} behaviour `gradient` has a slope per time code"
     return None
 
@@ -439,7 +450,21 @@ def _write_samples(
         prim, components, scale = _components(place, prim_spec)
         layer = prim.layer
         set_sample = layer.SetTimeSample
+        largest = max((abs(v) for row in rows for v in row), default=0.0) * abs(scale)
         for d, (name, type_name) in enumerate([] if vectors_only else components):
+            if not largest <= LARGEST.get(type_name, sys.float_info.max):
+                raise ConversionError(
+                    [
+                        Diagnostic(
+                            USD_UNREPRESENTABLE,
+                            f"curve `{record.path}`: its samples in the units of {name} ({largest:g}) are beyond "
+                            f"the largest {type_name}: USD cannot hold them (scale the curve or usd.scale down)",
+                            record.table.span,
+                            severity="error",
+                            path=options.source_name,
+                        )
+                    ]
+                )
             attribute = attribute_spec(prim, name, Sdf.ValueTypeNames.Find(type_name), varying, _is_own(name))
             info["component"] = d
             attribute.customData = {DICT_KEY: info}
