@@ -14,7 +14,8 @@ from collections.abc import Iterable, Sequence
 from ..core.diagnostics import Edit
 from ..core.source import Span
 from ..data.model import Table, same_value
-from ..facts.paths import format_path, is_curve_table
+from ..data.places import shown_place
+from ..facts.paths import is_curve_table
 from ..rewrite.edits import shifted_regions
 
 #: A key of the data model: a name or an array position; a key path from the top of a file.
@@ -112,9 +113,8 @@ def first_difference(
     return None
 
 
-def shown(keys: Keys) -> str:
-    """A key path in a message: `` `curve.input.2` ``, or "the top of the file"."""
-    return f"`{format_path(keys)}`" if keys else "the top of the file"
+#: A key path in a message: `` `curve.input.2` ``, or "the top of the file" (the one spelling).
+shown = shown_place
 
 
 __all__ = ["Allowed", "Key", "Keys", "at_paths", "first_difference", "inside_edits", "shown"]
