@@ -42,6 +42,7 @@ import io
 import math
 import re
 import sys
+import textwrap
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -260,6 +261,10 @@ def plot_curves(
             used |= _draw_raw(ax, curve, heading, marks, Line2D)
             continue
         bounds = (lo, hi) if range is not None else default_range(curve)
+        too_wide = _beyond_axes(curve, bounds)
+        if too_wide is not None:
+            _draw_unusable(ax, heading, marks, headline=f"cannot be drawn: {too_wide}")
+            continue
         used |= _draw_curve(ax, curve, bounds, heading, marks, samples, Line2D, Rectangle)
     for index in builtins.range(len(curves), rows * cols):
         axes[index // cols][index % cols].set_visible(False)
@@ -487,15 +492,36 @@ def _draw_handles(ax, curve, colours, Line2D) -> set[str]:
     return used
 
 
-def _draw_unusable(ax, heading, marks) -> None:
+def _beyond_axes(curve, bounds: tuple[float, float]) -> str | None:
+    """Why a curve's picture would not fit a plot's axes (matplotlib's transforms need the
+    distance across each axis to be a float), or None. Such a curve is fine
+    (docs/curves.md#near-the-float-limits): `eval` gives its values."""
+    lo, hi = bounds
+    if not math.isfinite(hi - lo):
+        return "its inputs span beyond the largest float, more than a plot's axes hold; `eval` gives its values"
+    parts = [np.asarray(_evaluate(curve, sample_inputs(curve, lo, hi, samples=64)), dtype=float).ravel()]
+    handles = curve.corrected_handles()
+    if handles is not None:  # drawn too: their outputs are on the same axis
+        parts += [np.asarray(h, dtype=float)[:, 1::2].ravel() for h in handles]
+        xs = np.concatenate([np.asarray(h, dtype=float)[:, 0::2].ravel() for h in handles])
+        if not math.isfinite(max(float(xs.max()), hi) - min(float(xs.min()), lo)):
+            return "its handles span beyond the largest float, more than a plot's axes hold; `eval` gives its values"
+    values = np.concatenate(parts)
+    values = values[np.isfinite(values)]
+    if values.size and not math.isfinite(float(values.max()) - float(values.min())):
+        return "its values span beyond the largest float, more than a plot's axes hold; `eval` gives them"
+    return None
+
+
+def _draw_unusable(ax, heading, marks, headline: str = "cannot be evaluated") -> None:
     _style_axes(ax)
     ax.set_xticks([])
     ax.set_yticks([])
-    lines = [f"{m.code} {m.message}" if m.message else m.code for m in marks] or ["cannot be evaluated"]
+    lines = [f"{m.code} {m.message}" if m.message else m.code for m in marks]
     ax.text(
         0.5,
         0.5,
-        "cannot be evaluated\n\n" + "\n".join(_shorten(t, 60) for t in lines[:8]),
+        "\n\n".join([textwrap.fill(headline, 60), *(_shorten(t, 60) for t in lines[:8])]),
         transform=ax.transAxes,
         ha="center",
         va="center",

@@ -213,3 +213,22 @@ def test_the_first_evaluation_takes_memory_proportional_to_the_points() -> None:
     finally:
         tracemalloc.stop()
     assert peak / n < 4000, f"{peak / n:.0f} bytes per point"
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "input = { -1e308, 1e308 }\noutput = { 0, 1 }\n",
+        'input = { 0, 1 }\noutput = { 1.7e308, -1.7e308 }\npost_behaviour = "cycle"\n',
+        'input = { 0, 1 }\noutput = { 0, 1 }\ninterpolation = "bezier"\n'
+        "in_tangent = { { 0, 0 }, { 0.7, 1e308 } }\nout_tangent = { { 0.3, -1e308 }, { 1, 1 } }\n",
+    ],
+)
+def test_plot_says_why_a_curve_wider_than_its_axes_is_not_drawn(text, tmp_path, monkeypatch) -> None:
+    pytest.importorskip("matplotlib", reason="plot needs matplotlib (the plot extra)")
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "wide.curve").write_text(text, encoding="utf-8")
+    status, _, err = run("plot", "wide.curve", "-o", "wide.svg")
+    assert status == 0, err
+    svg = (tmp_path / "wide.svg").read_text(encoding="utf-8")
+    assert "cannot be drawn" in svg and "beyond the largest float" in svg
