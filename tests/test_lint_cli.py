@@ -294,6 +294,43 @@ def test_lint_imports_no_heavy_module(tmp_path):
         assert heavy not in modules, heavy
 
 
+def test_lint_of_a_clean_file_loads_only_what_it_uses(tmp_path):
+    """Start-up time (docs/lint.md#start-up-time): a clean curve without an unbounded behaviour
+    needs no exact arithmetic (TC117), no fuzzy matching (did-you-mean), no other command's
+    module and nothing of the server or the converters."""
+    write(tmp_path, {"clean.curve": GOOD})
+    script = (
+        "import sys; from targetcurves.cli import main; code = main(['lint', '--no-cache', 'clean.curve']);"
+        "print('MODULES', code, ' '.join(sorted(sys.modules)))"
+    )
+    done = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, capture_output=True, text=True, timeout=60)
+    code, *names = done.stdout.split("MODULES", 1)[1].split()
+    modules = set(names)
+    assert code == "0" and "targetcurves.rules.limits.tc117_value_overflow" in modules
+    for unused in (
+        "fractions",
+        "decimal",
+        "difflib",
+        "pygls",
+        "lsprotocol",
+        "targetcurves.cli.format",
+        "targetcurves.server",
+    ):
+        assert unused not in modules, unused
+    assert not any(m.startswith("targetcurves.converters") for m in modules)
+
+
+def test_the_top_help_lists_every_command_even_before_a_command(capsys):
+    """Only the given command's parser is made when the arguments start with it; `-h lint`
+    is the top help, which lists them all."""
+    from targetcurves.cli import COMMANDS
+
+    with pytest.raises(SystemExit):
+        main(["-h", "lint"])
+    said = capsys.readouterr().out
+    assert all(name in said for name in COMMANDS)
+
+
 def test_plot_option(here, capsys):
     need_module("matplotlib", "lint --plot draws with it")
     write(here, {"bad.curve": "curve = {\n  input = { 0, 2, 1 }\n  output = { 0, 1, 2 }\n}\n"})

@@ -4,6 +4,8 @@ rules and their declared messages agree (a rule without cases fails here)."""
 
 from __future__ import annotations
 
+import importlib
+
 import pytest
 from rulecases import FOLDER, PATH, findings_of, fixed_by, read_cases, template_pattern
 
@@ -62,3 +64,38 @@ def test_one_rule_per_module_named_after_it():
         rule = declared[0]
         assert module.__name__.rpartition(".")[2] == f"{rule.code.lower()}_{rule.name.replace('-', '_')}"
     assert len(builtin_modules()) == len(RULES)
+
+
+def test_rule_modules_are_found_as_pkgutil_finds_them():
+    """The rules package lists its folders itself (start-up time); it finds what a walk with
+    pkgutil finds: every tc<NNN>_* module of every topic package, in the same order."""
+    import pkgutil
+
+    import targetcurves.rules as rules
+
+    walked = []
+    for topic in sorted(pkgutil.iter_modules(rules.__path__), key=lambda m: m.name):
+        if topic.ispkg:
+            package = importlib.import_module(f"targetcurves.rules.{topic.name}")
+            names = sorted(m.name for m in pkgutil.iter_modules(package.__path__))
+            walked += [f"{package.__name__}.{n}" for n in names if rules.RULE_MODULE.match(n)]
+    assert [m.__name__ for m in builtin_modules()] == walked
+    assert len(walked) >= 20
+
+
+def test_a_module_without_source_is_found_too(tmp_path):
+    """Bytecode-only and extension modules count, as for pkgutil; other files and folders
+    without an __init__ do not."""
+    from importlib.machinery import EXTENSION_SUFFIXES
+
+    from targetcurves.rules import _names_in
+
+    (tmp_path / "topic").mkdir()
+    (tmp_path / "topic" / "__init__.py").write_text("")
+    (tmp_path / "loose").mkdir()
+    (tmp_path / "compiled").mkdir()
+    (tmp_path / "compiled" / "__init__.pyc").write_bytes(b"")
+    for name in ("tc001_a.py", "tc002_b.pyc", "tc003_c" + EXTENSION_SUFFIXES[0], "notes.txt", "tc004_d.py~"):
+        (tmp_path / "topic" / name).write_bytes(b"")
+    assert _names_in([str(tmp_path)], packages=True) == ["compiled", "topic"]
+    assert _names_in([str(tmp_path / "topic")], packages=False) == ["tc001_a", "tc002_b", "tc003_c"]

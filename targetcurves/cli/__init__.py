@@ -92,15 +92,20 @@ def _unknown_options(parser: argparse.ArgumentParser, words: list[str]) -> str:
     return "unrecognized arguments: " + " ".join(words) + "".join(f"; {hint}" for hint in hints)
 
 
-def build_parser(command: str | None, *, every_command: bool = False) -> argparse.ArgumentParser:
-    """The parser, with the options of `command` (or of every command: shell completion)."""
+def build_parser(command: str | None, *, every_command: bool = False, alone: bool = False) -> argparse.ArgumentParser:
+    """The parser, with the options of `command` (or of every command: shell completion).
+    `alone`: the arguments start with `command`, so the other commands' parsers are not made
+    (only the top `--help` lists them, and it comes before a command)."""
     parser = _Parser(
         prog="targetcurves",
         description="Parse, lint, evaluate and convert the curves of Targetware configuration files.",
     )
     parser.add_argument("--version", action="version", version=f"targetcurves {_version()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for name, (module_name, help_text) in COMMANDS.items():
+    # start-up time: docs/lint.md#start-up-time
+    names = [command] if alone and command is not None and not every_command else list(COMMANDS)
+    for name in names:
+        module_name, help_text = COMMANDS[name]
         sub_parser = sub.add_parser(name, help=help_text, description=help_text[0].upper() + help_text[1:] + ".")
         if name == command or every_command:
             module = importlib.import_module(module_name)
@@ -156,7 +161,7 @@ def main(argv: list[str] | None = None) -> int:
     if command not in COMMANDS:
         command = None
     try:
-        parser = build_parser(command)
+        parser = build_parser(command, alone=bool(argv) and argv[0] == command)
         args, unknown = parser.parse_known_args(argv)
         if unknown:
             _subcommand(parser, command).error(_unknown_options(_subcommand(parser, command), unknown))

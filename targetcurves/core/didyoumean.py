@@ -6,7 +6,6 @@ unknown rule or curve). Pure Python; imports nothing of the project.
 
 from __future__ import annotations
 
-import difflib
 import re
 from collections.abc import Sequence
 
@@ -38,6 +37,8 @@ def suggest(value: str, choices: Sequence[str]) -> tuple[str | None, bool]:
         slips = [c for c in choices if _one_slip(normal, c)]
         if len(slips) == 1:
             return slips[0], True
+    import difflib  # only when no cheaper test decides (start-up time: docs/lint.md#start-up-time)
+
     ranked = sorted(((difflib.SequenceMatcher(None, normal, c).ratio(), c) for c in choices), reverse=True)
     if not ranked or ranked[0][0] < SUGGEST_RATIO:
         return None, False

@@ -10,7 +10,6 @@ matches; it is reported once, at its line in the file that writes it.
 
 from __future__ import annotations
 
-import difflib
 import os
 from collections.abc import Iterable
 
@@ -63,6 +62,8 @@ def unused_declarations(
     for table, used, known, settings in seen.values():
         if used:
             continue
+        import difflib  # only for an unused declaration (start-up time: docs/lint.md#start-up-time)
+
         close = difflib.get_close_matches(table.pattern, sorted(known), n=1, cutoff=0.6)
         hint = f"; the closest curve is `{close[0]}`" if close else ""
         count = len(known)

@@ -30,7 +30,8 @@ CONTRACT (shared by the linter engine and the curve reader; owned by the rules m
 from __future__ import annotations
 
 import importlib
-import pkgutil
+import importlib.machinery
+import os
 import re
 from collections.abc import Callable, Iterable
 from types import ModuleType
@@ -54,17 +55,49 @@ if TYPE_CHECKING:  # pragma: no cover
 RULE_MODULE = re.compile(r"tc[0-9]{3}(?:_[a-z]+)+\Z")
 
 
+#: what a module's file name ends with (pkgutil's reading: source, bytecode, extension)
+_MODULE_SUFFIXES = frozenset(importlib.machinery.all_suffixes())
+
+
+def _has_init(folder: str) -> bool:
+    return any(os.path.isfile(os.path.join(folder, "__init__" + suffix)) for suffix in (".py", ".pyc"))
+
+
+def _names_in(package_path: Iterable[str], *, packages: bool) -> list[str]:
+    """The names of the sub-packages (or of the modules) in a package's folders, by listing
+    the folders: what `pkgutil.iter_modules` finds, without its import and per-entry
+    inspection (start-up time: docs/lint.md#start-up-time). A package that is not in plain
+    folders (a zip) is walked with pkgutil."""
+    names: set[str] = set()
+    for folder in package_path:
+        try:
+            entries = os.scandir(folder)
+        except OSError:  # not a folder on disk: a zip, or another importer's place
+            import pkgutil
+
+            names.update(m.name for m in pkgutil.iter_modules([folder]) if m.ispkg == packages)
+            continue
+        with entries:
+            for entry in entries:
+                if packages:
+                    if entry.is_dir() and "." not in entry.name and _has_init(entry.path):
+                        names.add(entry.name)
+                elif entry.is_file():
+                    name, dot, suffix = entry.name.partition(".")
+                    if dot and f".{suffix}" in _MODULE_SUFFIXES and name != "__init__":
+                        names.add(name)
+    return sorted(names)
+
+
 def _import_builtins() -> tuple[ModuleType, ...]:
     """Import every rule module of the topic folders (importing one declares its rule). A
     module that fails to import fails the import of the rules: a rule is never silently lost."""
     found = []
-    for topic in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
-        if not topic.ispkg:
-            continue
-        package = importlib.import_module(f"{__name__}.{topic.name}")
-        for module in sorted(pkgutil.iter_modules(package.__path__), key=lambda m: m.name):
-            if RULE_MODULE.match(module.name):
-                found.append(importlib.import_module(f"{package.__name__}.{module.name}"))
+    for topic in _names_in(__path__, packages=True):
+        package = importlib.import_module(f"{__name__}.{topic}")
+        for module in _names_in(package.__path__, packages=False):
+            if RULE_MODULE.match(module):
+                found.append(importlib.import_module(f"{package.__name__}.{module}"))
     return tuple(found)
 
 

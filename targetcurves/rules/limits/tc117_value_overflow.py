@@ -2,22 +2,40 @@
 
 from __future__ import annotations
 
+import functools
 import sys
 from collections.abc import Iterator
-from decimal import Decimal, localcontext
-from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
 from ...core.diagnostics import Diagnostic
 from ..base import CurveRule, plain_point_count
 
 if TYPE_CHECKING:  # pragma: no cover
+    from fractions import Fraction
+
     from ...facts.curvefacts import CurveFacts, PlainCurve
 
+# fractions and decimal are imported when a curve has an unbounded behaviour, not with the
+# rules: a lint run of files without one never loads them (docs/lint.md#start-up-time).
+
 _MAX = sys.float_info.max
-#: The largest value a curve may reach in its range, a hair below the largest float: the
-#: evaluator's rounding there (a few ulps) must not take a value past it.
-LIMIT = Fraction(_MAX) * (1 - Fraction(1, 2**40))
+
+
+@functools.cache
+def _limit() -> Fraction:
+    """The largest value a curve may reach in its range, a hair below the largest float: the
+    evaluator's rounding there (a few ulps) must not take a value past it."""
+    from fractions import Fraction
+
+    return Fraction(_MAX) * (1 - Fraction(1, 2**40))
+
+
+def __getattr__(name: str) -> Any:
+    if name == "LIMIT":  # the module's constant, computed on first use
+        return _limit()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
 #: Below this (2^1000) no behaviour's value within one period can leave the floats, whatever the
 #: slopes: the cheap test of `plainly_fine`.
 _PLAINLY_SMALL = 2.0**1000
@@ -132,6 +150,8 @@ def _unbounded(behaviour: object) -> bool:
 def range_ends(xs: list[Any]) -> tuple[Fraction, Fraction]:
     """The inputs a curve is shown over, exactly: its range and one period before and after,
     within the floats (docs/curves.md#near-the-float-limits)."""
+    from fractions import Fraction
+
     x0, x1 = Fraction(xs[0]), Fraction(xs[-1])
     period = x1 - x0
     return max(x0 - period, Fraction(-_MAX)), min(x1 + period, Fraction(_MAX))
@@ -142,6 +162,9 @@ def _reach(
 ) -> tuple[Fraction, Fraction] | None:
     """(the value beyond the limit, and its input) that `behaviour` on `side` takes dimension d
     to within the shown range, or None when it stays within. Exact (fractions)."""
+    from fractions import Fraction
+
+    limit = _limit()
     low, high = range_ends(xs)
     if behaviour == "gradient":
         # the line through the two end points, at the far end of the shown range
@@ -150,22 +173,24 @@ def _reach(
         ya, yb = Fraction(rows[a][d]), Fraction(rows[b][d])
         at = low if side == "pre" else high
         value = ya + (yb - ya) * (at - xa) / (xb - xa)
-        return (value, at) if abs(value) > LIMIT else None
+        return (value, at) if abs(value) > limit else None
     # cycle_relative: one period away, the curve's values offset by -/+ (y_(n-1) - y_0); the
     # curve's values lie within its points and the handles of its Bezier segments
     delta = Fraction(rows[-1][d]) - Fraction(rows[0][d])
     if side == "pre":
         delta = -delta
     lowest, highest = _hull(facts, rows, d)
-    if highest + max(delta, Fraction(0)) > LIMIT:
+    if highest + max(delta, Fraction(0)) > limit:
         return highest + delta, low if side == "pre" else high
-    if lowest + min(delta, Fraction(0)) < -LIMIT:
+    if lowest + min(delta, Fraction(0)) < -limit:
         return lowest + delta, low if side == "pre" else high
     return None
 
 
 def _hull(facts: CurveFacts, rows: list[Any], d: int) -> tuple[Fraction, Fraction]:
     """The lowest and highest of dimension d's outputs and its Bezier segments' handles."""
+    from fractions import Fraction
+
     values = [row[d] for row in rows]
     methods = facts.segment_methods or []
     if "bezier" in methods and facts.has_tangents:
@@ -179,6 +204,8 @@ def _hull(facts: CurveFacts, rows: list[Any], d: int) -> tuple[Fraction, Fractio
 
 def _approximately(value: Fraction) -> str:
     """A number beyond the floats in three digits (`2e+308`)."""
+    from decimal import Decimal, localcontext
+
     with localcontext() as context:
         context.prec = 3
         return f"{(Decimal(value.numerator) / Decimal(value.denominator)).normalize():g}"
