@@ -75,7 +75,7 @@ def parse_json_text(text: str) -> Any:
     return value
 
 
-class _KeysTwice(dict):  # type: ignore[type-arg]
+class _KeysTwice(dict[str, Any]):
     """An object in which some keys were given more than once (`twice`)."""
 
     def __init__(self, made: dict[str, Any], twice: list[str]):

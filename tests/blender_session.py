@@ -186,6 +186,24 @@ def check_reload(case: dict) -> dict:
     return {"text": result.text, "messages": result.messages, "edited": result.edited}
 
 
+def check_damaged(case: dict) -> dict:
+    """The export operator with a damaged `_targetcurves` property: for each damage, what the
+    operator returned (and what it reported), or the exception that escaped it."""
+    done = {}
+    for name, text in case["damages"].items():
+        obj = import_file(case["file"], case["fps"])
+        obj[mapping.STATE_PROPERTY] = text
+        try:
+            outcome = sorted(bpy.ops.export_anim.targetware(filepath=case["target"], object_name=obj.name))
+        except RuntimeError as error:  # how bpy.ops hands a script the operator's ERROR report
+            text = str(error)
+            outcome = ["reported", text[:300]] if text.startswith("Error:") else [f"escaped: {text[:300]}"]
+        except Exception as error:  # noqa: BLE001 - what escaped is the finding
+            outcome = [f"escaped {type(error).__name__}: {error}"[:300]]
+        done[name] = outcome
+    return done
+
+
 def main() -> None:
     job_path, result_path = sys.argv[sys.argv.index("--") + 1 :]
     with open(job_path, encoding="utf-8") as handle:
@@ -207,6 +225,11 @@ def main() -> None:
             results["reload"] = check_reload(job["reload"])
         except Exception:  # noqa: BLE001
             results["errors"].append(f"reload: {traceback.format_exc()}")
+    if "damaged" in job:
+        try:
+            results["damaged"] = check_damaged(job["damaged"])
+        except Exception:  # noqa: BLE001
+            results["errors"].append(f"damaged: {traceback.format_exc()}")
     with open(result_path, "w", encoding="utf-8") as handle:
         json.dump(results, handle)
 

@@ -122,6 +122,19 @@ def blender_environment(*python_path: Path, cache: Path | None = None) -> dict[s
     return env
 
 
+#: `_targetcurves` properties a hand or a script damaged (issue 20): each must be refused with a
+#: message in the info area, no exception escaping the operator
+DAMAGES = {
+    "nested": "[" * 100_000 + "]" * 100_000,
+    "fps-zero": '{"version": 1, "fps": 0, "source": "x", "document": {}, "curves": []}',
+    "no-curves": '{"version": 1, "fps": 24, "source": "x", "document": {}}',
+    "fps-text": '{"version": 1, "fps": "fast", "source": "x", "document": {}, "curves": []}',
+    "bad-snapshot": '{"version": 1, "fps": 24, "source": "x", "document": {"c": {"input": [0, 1], "output": [0, 1]}},'
+    ' "curves": [{"path": "c", "property": "c", "dimension": 1, "snapshot": [{"index": 0, "keys": [[1]]}]}]}',
+    "not-json": "{{{",
+}
+
+
 @pytest.fixture(scope="module")
 def session(tmp_path_factory) -> dict:
     blender = need_executable("blender", "Debian's blender package: apt-get install -y blender python3-numpy")
@@ -139,6 +152,12 @@ def session(tmp_path_factory) -> dict:
             "broken": str(broken),
         },
         "reload": {"file": str(EXAMPLES / "aircraft.graphics"), "fps": FPS, "blend": str(folder / "saved.blend")},
+        "damaged": {
+            "file": str(EXAMPLES / "aircraft.graphics"),
+            "fps": FPS,
+            "target": str(folder / "damaged.graphics"),
+            "damages": DAMAGES,
+        },
     }
     (folder / "job.json").write_text(json.dumps(job), encoding="utf-8")
     env = blender_environment(ROOT, lark_folder(folder), cache=folder / "cache")
@@ -362,3 +381,14 @@ def test_a_saved_and_reloaded_blend_file_exports_the_same_document(session):
     reload = session["reload"]
     assert reload["edited"] == [] and reload["messages"] == []
     assert targetcurves.loads(reload["text"]) == targetcurves.load(EXAMPLES / "aircraft.graphics")
+
+
+def test_a_damaged_state_is_refused_in_the_info_area(session):
+    """Each damage is an ERROR report of the operator (what bpy.ops gives a script as
+    RuntimeError("Error: ...")), naming the damage; no exception of ours escapes."""
+    outcomes = session["damaged"]
+    assert set(outcomes) == set(DAMAGES)
+    for name, outcome in outcomes.items():
+        assert outcome[0] == "reported", (name, outcome)
+        assert "the state is damaged" in outcome[1] or "not a targetcurves state" in outcome[1], (name, outcome)
+    assert not Path(session["target"]).with_name("damaged.graphics").exists()

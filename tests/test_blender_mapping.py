@@ -304,3 +304,86 @@ def test_export_keeps_the_files_bom_and_line_endings(newline, bom):
     body = written.removeprefix("\ufeff")
     assert newline in body and not {"\r", "\n"} & set(body.replace(newline, ""))  # every line ends so
     assert targetcurves.loads(written) == table
+
+
+# ---- a damaged state (edited by hand or by a script): refused with a message, never a crash ----
+
+_GARBAGE = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(-3, 3),
+    st.sampled_from([0.0, -1.0, 1e308, "x", "", "24", [], {}, [[]], ["a"] * 8, [0] * 8, {"type": 1}]),
+)
+
+
+def _damage(value, path: list, replacement):
+    """`value` with the item at `path` replaced (or, `replacement` is `_DELETE`, removed)."""
+    if not path:
+        return replacement
+    head, *rest = path
+    copy_ = copy.copy(value)
+    if rest:
+        copy_[head] = _damage(value[head], rest, replacement)
+    elif replacement is _DELETE:
+        del copy_[head]
+    else:
+        copy_[head] = replacement
+    return copy_
+
+
+_DELETE = object()
+
+
+def _places(value, path=()):
+    """Every path into a JSON value (dict keys, list indices)."""
+    yield list(path)
+    if isinstance(value, dict):
+        for key, item in value.items():
+            yield from _places(item, (*path, key))
+    elif isinstance(value, list):
+        for index, item in enumerate(value):
+            yield from _places(item, (*path, index))
+
+
+_STATE_TABLE = one_curve(
+    targetcurves.loads(
+        'input = { 0, 1, 2 } output = { 0, 2, 1 } interpolation = "bezier" post_behaviour = "cycle"\n'
+        "in_tangent = { { -0.5, 0 }, { 0.5, 2 }, { 1.5, 1 } } out_tangent = { { 0.5, 0 }, { 1.5, 2 }, { 2.5, 1 } }\n"
+    )
+)
+
+
+@given(st.data(), st.one_of(_GARBAGE, st.just(_DELETE)))
+@settings(max_examples=300)
+def test_a_damaged_state_is_refused_with_a_message_never_a_crash(data, replacement):
+    state, fcurves = imported(_STATE_TABLE)
+    places = [p for p in _places(state) if p and not (replacement is _DELETE and isinstance(p[-1], int))]
+    where = data.draw(st.sampled_from(places))
+    damaged = json.dumps(_damage(state, where, replacement))
+    try:
+        parsed = mapping.parse_state(damaged)
+    except ValueError as refused:  # said: the add-on shows it in Blender's info area
+        assert str(refused), where
+        return
+    try:  # accepted: then it exports, or refuses with a message
+        export_document(parsed, fcurves, [])
+    except ExportRefused as refused:
+        assert str(refused), where
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "[" * 100_000 + "]" * 100_000,
+        '{"version": 1, "fps": 0, "document": {}, "curves": []}',
+        '{"version": 1, "fps": 24, "document": ' + "[" * 300 + "]" * 300 + ', "curves": []}',
+        '{"version": 1, "fps": 24, "document": {}, "curves": [{"path": "x", "property": "p", "dimension": 1}]}',
+        '{"version": 1, "fps": "24", "document": {}, "curves": []}',
+        "not json",
+    ],
+    ids=["nested 10^5 deep", "fps 0", "document too deep", "a curve the document lacks", "fps a string", "not JSON"],
+)
+def test_the_damages_reported_in_issue_20_are_named(text):
+    with pytest.raises(ValueError) as refused:
+        mapping.parse_state(text)
+    assert "damaged" in str(refused.value) or "not a targetcurves state" in str(refused.value)

@@ -102,6 +102,44 @@ def test_watch_lints_again_after_a_change(tmp_path):
     assert statuses[:2] == [0, 1] and status == 1
 
 
+@pytest.mark.parametrize("contents", ["an asset", "nothing it lints"])
+def test_watch_watches_again_after_its_folder_is_removed_and_made_again(tmp_path, contents):
+    need_module("watchfiles", "the watch extra")
+    import shutil
+
+    from targetcurves.lint.watch import watch
+
+    root = tmp_path / "project"
+    write(root, {"a.curve": GOOD} if contents == "an asset" else {"notes.txt": "x"})
+    stop = threading.Event()
+    seen: list[bool] = []
+    out = io.StringIO()
+
+    def lint_once() -> int:
+        seen.append((root / "b.curve").is_file() and BAD_ORDER in (root / "b.curve").read_text())
+        if seen[-1]:
+            stop.set()
+        return 1 if seen[-1] else 0
+
+    def replace_the_tree() -> None:
+        time.sleep(0.8)
+        shutil.rmtree(root)
+        time.sleep(1.5)
+        write(root, {"a.curve": GOOD})
+        time.sleep(2.5)  # the new folder watched (checked each second), then a change in it
+        (root / "b.curve").write_text(BAD_ORDER)
+
+    threading.Thread(target=replace_the_tree, daemon=True).start()
+    timer = threading.Timer(40, stop.set)  # the bound: a watch that never comes back fails below
+    timer.start()
+    try:
+        status = watch([str(root)], lint_once, stop=stop, out=out, debounce_ms=100)
+    finally:
+        timer.cancel()
+    assert seen[-1] is True and status == 1, (seen, out.getvalue())
+    assert "was removed or replaced: watching again" in out.getvalue()
+
+
 def test_watch_through_the_command_line(tmp_path):
     need_module("watchfiles")
     write(tmp_path, {"a.curve": GOOD})

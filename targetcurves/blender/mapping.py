@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import copy
 import json
+import math
 from array import array
 from dataclasses import dataclass, field
 from typing import Any
@@ -30,6 +31,7 @@ from targetcurves.data.model import Table
 from targetcurves.facts.timecodes import seconds, time_code
 from targetcurves.gate.verify import RewriteRefused, at_paths, verify
 from targetcurves.rewrite.writer import write_table
+from targetcurves.text.lexer import MAX_DEPTH
 
 #: a document JSON object (targetcurves.data.jsonform) or a plain settings dict
 Json = dict[str, Any]
@@ -969,8 +971,112 @@ def export_document(state: Json, fcurves: dict[str, list[FCurveData]], foreign: 
 
 
 def parse_state(text: str) -> Json:
-    """The state property of an imported object (ValueError when it isn't one)."""
-    state = json.loads(text)
+    """The state property of an imported object, checked (docs/blender.md, "A damaged state"):
+    ValueError, saying what is wrong, when it isn't one or is damaged (edited by hand, by a
+    script, cut short), so that the export refuses with a message in Blender's info area
+    instead of failing somewhere inside (RecursionError, KeyError, ZeroDivisionError...)."""
+    if not isinstance(text, str):
+        raise ValueError(f"the state is a {type(text).__name__}, not the text targetcurves stored")
+    try:
+        state = json.loads(text)
+    except RecursionError:
+        raise ValueError("the state is damaged: nested deeper than it can be read") from None
+    except json.JSONDecodeError as error:
+        raise ValueError(f"the state is damaged: not JSON ({error.msg} at character {error.pos})") from None
     if not isinstance(state, dict) or state.get("version") != STATE_VERSION:
         raise ValueError("not a targetcurves state (or one of another version)")
+    problem = _state_problem(state)
+    if problem is not None:
+        raise ValueError(f"the state is damaged: {problem}; import the file again")
     return state
+
+
+def _number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _state_problem(state: Json) -> str | None:
+    """What in a state is not as the import wrote it, in words, or None."""
+    if not _number(state.get("fps")) or state["fps"] <= 0:
+        return "`fps` is not a positive number"
+    for key in ("source", "path"):
+        if key in state and not isinstance(state[key], str):
+            return f"`{key}` is not a file name"
+    if not isinstance(state.get("document"), (dict, list)):
+        return "`document` is not a JSON object or array"
+    if _too_deep(state["document"]):
+        return f"`document` nests deeper than {MAX_DEPTH} levels"
+    try:
+        curve_paths = {path for path, _ in find_curve_tables(from_json_value(state["document"]))}
+    except ValueError as error:
+        return f"`document` is not a document ({error})"
+    curves = state.get("curves")
+    if not isinstance(curves, list):
+        return "`curves` is not a list"
+    for number, entry in enumerate(curves):
+        where = f"`curves[{number}]`"
+        if not isinstance(entry, dict) or not isinstance(entry.get("path"), str):
+            return f"{where} has no curve path"
+        if entry["path"] not in curve_paths:
+            return f"{where} names `{entry['path']}`, which is no curve of the stored document"
+        if not isinstance(entry.get("property"), str) or not entry["property"]:
+            return f"{where} has no property name"
+        dimension = entry.get("dimension")
+        if type(dimension) is not int or not 1 <= dimension <= 64:
+            return f"{where}: `dimension` is not a whole number from 1 to 64"
+        snapshots = entry.get("snapshot", [])
+        if not isinstance(snapshots, list) or any(_fcurve_problem(s) for s in snapshots):
+            found = next((_fcurve_problem(s) for s in snapshots), None) if isinstance(snapshots, list) else None
+            return f"{where}: `snapshot` {found or 'is not a list'}"
+        helpers = entry.get("helpers", [])
+        if not isinstance(helpers, list) or not all(
+            isinstance(frames, list) and all(_number(f) for f in frames) for frames in helpers
+        ):
+            return f"{where}: `helpers` is not a list of lists of frames"
+    if "newline" in state and not isinstance(state["newline"], str):
+        return "`newline` is not a line ending"
+    return None
+
+
+def _fcurve_problem(item: Any) -> str | None:
+    """What in one stored F-curve is not as the import wrote it, or None."""
+    if not isinstance(item, dict):
+        return "holds something that is not an F-curve"
+    if type(item.get("index")) is not int or item["index"] < 0:
+        return "has an F-curve without its index"
+    keys = item.get("keys")
+    if not isinstance(keys, list):
+        return "has an F-curve without its keys"
+    for key in keys:
+        if not (isinstance(key, list) and len(key) == 8 and all(_number(key[i]) for i in (0, 1, 3, 4, 5, 6))):
+            return "has a key that is not [frame, value, interpolation, 4 handle numbers, easing]"
+        if not isinstance(key[2], str) or not isinstance(key[7], str):
+            return "has a key whose interpolation or easing is not a name"
+    if not isinstance(item.get("extrapolation"), str) or not isinstance(item.get("mute"), bool):
+        return "has an F-curve without its extrapolation or mute"
+    modifiers = item.get("modifiers")
+    if not isinstance(modifiers, list) or not all(
+        isinstance(m, dict) and isinstance(m.get("type"), str) for m in modifiers
+    ):
+        return "has a modifier without its type"
+    for modifier in modifiers:
+        for name, value in modifier.items():
+            plain = isinstance(value, (str, bool)) or _number(value)
+            if not plain and not (isinstance(value, list) and all(_number(v) for v in value)):
+                return f"has a {modifier['type']} modifier whose `{name}` is not a setting"
+        if any(field not in modifier for field in MODIFIER_FIELDS.get(modifier["type"], ())):
+            return f"has a {modifier['type']} modifier without its settings"
+    return None
+
+
+def _too_deep(value: Any) -> bool:
+    """Does a JSON value nest deeper than the format's tables may (text.lexer.MAX_DEPTH)?
+    Without recursion, so any depth is safe to ask about."""
+    stack: list[tuple[Any, int]] = [(value, 1)]
+    while stack:
+        item, depth = stack.pop()
+        if depth > MAX_DEPTH:
+            return True
+        children = item.values() if isinstance(item, dict) else item if isinstance(item, list) else ()
+        stack.extend((child, depth + 1) for child in children if isinstance(child, (dict, list)))
+    return False

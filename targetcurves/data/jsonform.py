@@ -156,19 +156,19 @@ def _decode(value: Any, where: str) -> Table:
     table = Table()
     items = enumerate(value, 1) if isinstance(value, list) else value.items()
     written: dict[int | str, str] = {}  # decoded key -> the key as written (`[1]` and `[01]` are one)
-    for key, item in items:
+    for raw, item in items:
+        key: int | str = raw
         if isinstance(value, dict):
             try:
-                decoded = decode_key(cast(str, key))  # an object's keys are strings
+                key = decode_key(cast(str, raw))  # an object's keys are strings
             except ValueError as error:
                 raise ValueError(f"{where}: {error}") from None
-            if decoded in written:
+            if key in written:
                 raise ValueError(
-                    f"{where}: the keys `{written[decoded]}` and `{key}` name the same entry; "
+                    f"{where}: the keys `{written[key]}` and `{raw}` name the same entry; "
                     "one of them would be lost: give it once"
                 )
-            written[decoded] = key
-            key = decoded
+            written[key] = cast(str, raw)
         path = f"{where}[{key}]" if isinstance(key, int) else f"{where}.{key}"
         if isinstance(item, (list, dict)):
             item = _decode(item, path)
