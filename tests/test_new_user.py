@@ -239,3 +239,36 @@ def test_the_pre_commit_snippets_rev_is_the_release_tag_and_their_hooks_exist():
             for hook in re.findall(r"id: (targetcurves-\S+)", block):
                 assert hook in hooks, (page, hook)
     assert found >= 3
+
+
+# ---- lint --plot: the titles fit the figure -----------------------------------------------------
+
+
+@pytest.mark.parametrize("unusable", [False, True])
+def test_lint_plot_titles_fit_the_figure(unusable):
+    need_module("matplotlib", "draws the plots")
+    from types import SimpleNamespace
+
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    import targetcurves
+    from targetcurves.plot import plot_curve_findings
+
+    name = "some_very_long_table_name_for_engines." * 3 + "the_curve_with_a_long_name"
+    file = "assets/" + "a_rather_long_folder_name/" * 4 + "aircraft.graphics"
+    message = "unknown pre_behaviour `x`; did you mean `cycle`? " * 4
+    findings = [SimpleNamespace(code="TC107", message=message, span=None, severity="error")] * 5
+    curve = None if unusable else targetcurves.Curve([0.0, 1.0], [0.0, 1.0])
+    figure = plot_curve_findings(name, curve, findings, file=file)
+    FigureCanvasAgg(figure).draw()
+    renderer = figure.canvas.get_renderer()  # type: ignore[attr-defined]
+    box = figure.bbox
+    texts = [figure._suptitle] if figure._suptitle is not None else []
+    for ax in figure.axes:
+        texts += [ax.title, ax._left_title, ax._right_title]
+    shown = [t for t in texts if t is not None and t.get_text()]
+    assert shown
+    for text in shown:
+        extent = text.get_window_extent(renderer)
+        assert box.x0 - 1 <= extent.x0 and extent.x1 <= box.x1 + 1, (text.get_text(), extent, box)
+        assert extent.y1 <= box.y1 + 1, (text.get_text(), extent, box)
