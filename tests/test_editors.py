@@ -48,35 +48,6 @@ def project(tmp_path: Path) -> tuple[Path, dict[str, str]]:
     return tmp_path, env
 
 
-# Neovim 0.7 (Debian 12) lacks vim.lsp.start and vim.fs (0.8): defined here from 0.7's API, so
-# that the snippet itself runs unchanged.
-NEOVIM_SHIM = """
-vim.g.do_filetype_lua = 1
-if not vim.fs then
-  vim.fs = {}
-  function vim.fs.dirname(p) return vim.fn.fnamemodify(p, ":h") end
-  function vim.fs.find(names, opts)
-    local dir = opts.path
-    while dir and dir ~= "" do
-      for _, name in ipairs(names) do
-        if vim.loop.fs_stat(dir .. "/" .. name) then return { dir .. "/" .. name } end
-      end
-      local parent = vim.fn.fnamemodify(dir, ":h")
-      if parent == dir then break end
-      dir = parent
-    end
-    return {}
-  end
-end
-if not vim.lsp.start then
-  function vim.lsp.start(config)
-    local id = vim.lsp.start_client(config)
-    vim.lsp.buf_attach_client(0, id)
-    return id
-  end
-end
-"""
-
 NEOVIM_DRIVER = """
 vim.api.nvim_create_autocmd("VimEnter", { callback = function()
   vim.wait(60000, function() return #vim.diagnostic.get(0) > 0 end, 100)
@@ -95,7 +66,8 @@ def test_neovim_snippet_gets_the_diagnostics(project: tuple[Path, dict[str, str]
     folder, env = project
     out = folder / "out.txt"
     init = folder / "init.lua"
-    init.write_text(NEOVIM_SHIM + snippet("neovim") + NEOVIM_DRIVER.replace("OUT", str(out)), encoding="utf-8")
+    # the snippet as docs/editors.md has it, nothing before it: it runs on Neovim 0.7.2 as written
+    init.write_text(snippet("neovim") + NEOVIM_DRIVER.replace("OUT", str(out)), encoding="utf-8")
     subprocess.run(
         [nvim, "--headless", "-n", "-u", str(init), "lights.graphics"],
         cwd=folder,
