@@ -343,3 +343,25 @@ def test_any_declared_document_comes_back_the_same(tmp_path_factory, document, t
         return
     back = get_converter("usda").read(path, Options({}, source_name=str(path)))
     assert back == original, (back.to_python(), original.to_python())
+
+
+@pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize(
+    ("declaration", "document"),
+    [
+        (
+            '{ attribute = "inputs:intensity", prim-type = "SphereLight" }',
+            "lamp = { a = { input = { 0, 1 } output = { 0, 1e39 } } }\n",
+        ),
+        (
+            '{ attribute = "inputs:color", prim-type = "SphereLight", scale = 1e30 }',
+            "lamp = { a = { input = { 0, 1 } output = { { 0, 0, 0 }, { 1e9, 1, 1 } } } }\n",
+        ),
+    ],
+)
+def test_a_float_attribute_that_cannot_hold_the_curve_is_a_finding(tmp_path, capsys, mode, declaration, document):
+    source = project(tmp_path, document, f'[tool.targetcurves.curves."lamp.a"]\nusd = {declaration}\n')
+    assert main(["convert", str(source), "-o", str(tmp_path / "lamp.usda"), "--animation", mode]) == 1
+    err = capsys.readouterr().err
+    assert "TC803 curve `lamp.a`" in err and "beyond the largest float" in err and "internal error" not in err, err
+    assert not (tmp_path / "lamp.usda").exists()

@@ -404,6 +404,28 @@ def sample_times(
     return sorted(samples.items())
 
 
+#: the numbers of a vector value type, by its last letter (`color3f`)
+_SCALAR_OF = {"f": "float", "h": "half", "d": "double"}
+
+
+def _check_fits(record: CurveRecord, name: str, type_name: str, largest: float, options: Options) -> None:
+    """ConversionError (TC803) when samples as large as `largest` overflow an attribute of
+    `type_name` (a declared `float` holds less than a double)."""
+    if not largest <= LARGEST.get(type_name, sys.float_info.max):
+        raise ConversionError(
+            [
+                Diagnostic(
+                    USD_UNREPRESENTABLE,
+                    f"curve `{record.path}`: its samples in the units of {name} ({largest:g}) are beyond "
+                    f"the largest {type_name}: USD cannot hold them (scale the curve or usd.scale down)",
+                    record.table.span,
+                    severity="error",
+                    path=options.source_name,
+                )
+            ]
+        )
+
+
 def _write_samples(
     Sdf: Any,
     placed: list[_Placed],
@@ -450,21 +472,9 @@ def _write_samples(
         prim, components, scale = _components(place, prim_spec)
         layer = prim.layer
         set_sample = layer.SetTimeSample
-        largest = max((abs(v) for row in rows for v in row), default=0.0) * abs(scale)
+        peak = max((abs(v) for row in rows for v in row), default=0.0)
         for d, (name, type_name) in enumerate([] if vectors_only else components):
-            if not largest <= LARGEST.get(type_name, sys.float_info.max):
-                raise ConversionError(
-                    [
-                        Diagnostic(
-                            USD_UNREPRESENTABLE,
-                            f"curve `{record.path}`: its samples in the units of {name} ({largest:g}) are beyond "
-                            f"the largest {type_name}: USD cannot hold them (scale the curve or usd.scale down)",
-                            record.table.span,
-                            severity="error",
-                            path=options.source_name,
-                        )
-                    ]
-                )
+            _check_fits(record, name, type_name, peak * abs(scale), options)
             attribute = attribute_spec(prim, name, Sdf.ValueTypeNames.Find(type_name), varying, _is_own(name))
             info["component"] = d
             attribute.customData = {DICT_KEY: info}
@@ -475,6 +485,8 @@ def _write_samples(
         target = place.target
         if target is not None and target.vector is not None:
             name, vector_type = target.vector
+            # color3f holds floats, double3 doubles, ...
+            _check_fits(record, name, _SCALAR_OF.get(vector_type[-1], "double"), peak * abs(target.scale), options)
             attribute = attribute_spec(prim, name, Sdf.ValueTypeNames.Find(vector_type), varying, False)
             info["component"] = -1
             attribute.customData = {DICT_KEY: info}
