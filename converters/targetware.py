@@ -30,7 +30,8 @@ class TargetwareConverter(Converter):
         from targetcurves.data.loader import Loader
 
         roots = options.get("include_root", [])
-        loader = Loader(roots if isinstance(roots, (list, tuple)) else [roots])
+        outside = bool(options.get("allow_outside_roots", False))
+        loader = Loader(roots if isinstance(roots, (list, tuple)) else [roots], None, outside)
         loaded = loader.loads(source, options.source_name) if isinstance(source, bytes) else loader.load(source)
         if loaded.errors:
             raise ConversionError(loaded.errors)

@@ -93,17 +93,19 @@ MISSING = (
 
 def test_a_missing_include_does_not_block_the_curves_that_do_not_need_it(folder, capsys):
     (folder / "m.graphics").write_text(MISSING)
-    assert main(["eval", "m.graphics", "--curve", "a", "--at", "0.5"]) == 0
+    assert (
+        main(["eval", "m.graphics", "--curve", "a", "--at", "0.5"]) == 1
+    )  # the include that failed is an error finding
     out, err = capsys.readouterr()
     assert "0.5     1.0" in out
     assert "m.graphics:2:7: TC002 included file `gone.curves` not found" in err
     assert "1 of 2 curves lack what it holds" in err
-    assert main(["eval", "m.graphics", "--curve", "b", "--at", "0.5"]) == 2
+    assert main(["eval", "m.graphics", "--curve", "b", "--at", "0.5"]) == 1
     assert (
         "the curve `b` cannot be evaluated: it lacks what an include that failed holds (m.graphics:2:7"
         in capsys.readouterr().err
     )
-    assert main(["curves", "m.graphics"]) == 0
+    assert main(["curves", "m.graphics"]) == 1
     out = capsys.readouterr().out
     assert "unusable: TC002 (an include it holds failed)" in out.splitlines()[2] and " ok" in out.splitlines()[1]
 
@@ -119,7 +121,7 @@ def test_a_missing_include_in_plot_skips_only_what_needs_it(folder, capsys):
 
 def test_curves_json_keeps_the_notes_of_findings(folder, capsys):
     (folder / "m.graphics").write_text(MISSING)
-    assert main(["curves", "m.graphics", "--format", "json"]) == 0
+    assert main(["curves", "m.graphics", "--format", "json"]) == 1
     import json
 
     entries = {entry["curve"]: entry for entry in json.loads(capsys.readouterr().out)}

@@ -199,7 +199,7 @@ def test_records_keep_what_they_could_read_from_unusable_curves():
 
 
 def test_curves_command_lists_every_curve(document_file, capsys):
-    assert main(["curves", str(document_file)]) == 0
+    assert main(["curves", str(document_file)]) == 1  # a curve is unusable (TC106)
     lines = capsys.readouterr().out.splitlines()
     assert lines[0].split() == ["CURVE", "POINTS", "DIM", "INTERPOLATION", "PRE", "POST", "STATUS"]
     assert lines[1].split() == ["model.parts.2.rotation", "3", "3", "linear", "constant", "gradient", "ok"]
@@ -210,7 +210,7 @@ def test_curves_command_lists_every_curve(document_file, capsys):
 
 
 def test_curves_command_json(document_file, capsys):
-    assert main(["curves", str(document_file), "--format", "json"]) == 0
+    assert main(["curves", str(document_file), "--format", "json"]) == 1  # a curve is unusable (TC106)
     entries = json.loads(capsys.readouterr().out)
     assert [e["curve"] for e in entries] == ["model.parts.2.rotation", "curve_0", "broken", '"muzzle flash"']
     assert entries[0]["dimension"] == 3 and entries[0]["usable"] is True
@@ -223,7 +223,7 @@ def test_curves_command_json(document_file, capsys):
 def test_curves_command_on_a_file_that_does_not_parse(tmp_path, capsys):
     path = tmp_path / "bad.graphics"
     path.write_text("c = { input = { 0,, 1 } }\n")
-    assert main(["curves", str(path)]) == 2
+    assert main(["curves", str(path)]) == 1  # TC001
     assert "bad.graphics:1:19: TC001" in capsys.readouterr().err
 
 

@@ -85,7 +85,7 @@ def test_diff_marks_a_missing_final_newline(project, capsys):
 def test_a_file_that_does_not_parse_is_reported_and_left_alone(project, capsys):
     (project / "bad.graphics").write_text("a = {\n  b = ,\n")
     (project / "good.graphics").write_text(UGLY)
-    assert main(["format", "."]) == 2
+    assert main(["format", "."]) == 1  # a syntax error (TC001) is an error finding
     assert (project / "bad.graphics").read_text() == "a = {\n  b = ,\n"
     assert (project / "good.graphics").read_text() == PRETTY
     captured = capsys.readouterr()
@@ -101,7 +101,7 @@ def test_a_missing_path_is_an_error(project, capsys):
 
 def test_invalid_utf8_is_reported_with_its_position(project, capsys):
     (project / "a.graphics").write_bytes(b'a = 1\nb = "\xff"\n')
-    assert main(["format", "a.graphics"]) == 2
+    assert main(["format", "a.graphics"]) == 1  # a syntax error (TC001) is an error finding
     assert "a.graphics:2:6" in capsys.readouterr().err
 
 
@@ -116,7 +116,7 @@ def test_standard_input_check_and_errors(project, monkeypatch, capsys):
     assert main(["format", "--check", "--stdin-filename", "x.graphics"]) == 1
     assert capsys.readouterr().out == "Would reformat: x.graphics\n"
     monkeypatch.setattr(sys, "stdin", _Stdin(b"a = {"))
-    assert main(["format", "--stdin-filename", "x.graphics"]) == 2
+    assert main(["format", "--stdin-filename", "x.graphics"]) == 1  # a syntax error (TC001) is an error finding
     captured = capsys.readouterr()
     assert captured.out == "" and "x.graphics:1:5: TC001" in captured.err  # at the `{` never closed
 
@@ -165,14 +165,14 @@ def test_parallel_formatting_reports_in_a_fixed_order(project, capsys, monkeypat
     for index in range(12):
         (project / f"f{index:02}.graphics").write_text(UGLY if index % 3 else PRETTY)
     (project / "f05.graphics").write_text("broken = {")
-    assert main(["format", "--check", "."]) == 2
+    assert main(["format", "--check", "."]) == 1  # a syntax error (TC001) is an error finding
     first = capsys.readouterr()
-    assert main(["format", "--check", "."]) == 2
+    assert main(["format", "--check", "."]) == 1  # a syntax error (TC001) is an error finding
     second = capsys.readouterr()
     assert first == second
     listed = [line.split(": ")[1] for line in first.out.splitlines() if line.startswith("Would")]
     assert listed == sorted(listed) and len(listed) == 7
-    assert main(["format", "."]) == 2
+    assert main(["format", "."]) == 1  # a syntax error (TC001) is an error finding
     assert all((project / f"f{i:02}.graphics").read_text() == PRETTY for i in range(12) if i != 5)
 
 

@@ -388,11 +388,11 @@ def test_a_finding_is_placed_at_the_point_its_span_lies_in(tmp_path):
     path, table = _loaded(tmp_path, FILE)
     bent = table["bent"]
     at_tangent = _diagnostic("TC114", "regressive tangent", bent["out_tangent"].value_span(1))
-    at_curve = _diagnostic("TC999", "about the whole curve", bent.span)
+    at_curve = _diagnostic("TC110", "about the whole curve", bent.span)
     fig = plot_curve_findings("bent", Curve(**REGRESSIVE), [at_tangent, at_curve], table=bent, file=str(path))
     ax = only_axes(fig)
     assert "finding:TC114:0" in lines(ax)
-    assert "TC999" in ax.get_title(loc="right")
+    assert "TC110" in ax.get_title(loc="right")
     # a number inside a flat table: the third input is point 2
     backwards = table["backwards"]
     third = _diagnostic("TC106", "inputs not increasing", backwards["input"].value_span(3))
@@ -536,7 +536,7 @@ def test_cli_skips_curves_that_cannot_be_evaluated(tmp_path, capsys):
 def test_cli_bad_input_is_reported_with_its_position(tmp_path, capsys):
     path = tmp_path / "broken.graphics"
     path.write_text("c = { input = { 0, 1 }, output = { 0, 1 }\n")
-    assert run_cli(path, "-o", tmp_path / "x.png") == 2
+    assert run_cli(path, "-o", tmp_path / "x.png") == 1  # TC001
     err = capsys.readouterr().err
     assert f"{path}:" in err and "Traceback" not in err
     assert not (tmp_path / "x.png").exists()

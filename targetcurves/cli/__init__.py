@@ -2,8 +2,10 @@
 
 Each subcommand lives in its own module with `configure(parser)` and `run(args) -> int`; only
 the module of the command being run is imported, so `lint` and `format` start without numpy,
-usd-core or matplotlib. Exit codes follow ESLint and ruff: 0 clean (or warnings only),
-1 findings or a failed check, 2 bad usage, bad configuration, unreadable input, internal error.
+usd-core or matplotlib. Exit codes follow ESLint and ruff, the same in every command (decided
+by `exit_status` for findings): 0 clean (or warnings only), 1 an error-level finding (a syntax
+error too) or a failed check, 2 bad usage, bad configuration, unreadable input (TC902),
+internal error.
 """
 
 from __future__ import annotations

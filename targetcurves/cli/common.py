@@ -1,20 +1,75 @@
-"""What several commands share: printing diagnostics, progress on a terminal."""
+"""What every command shares: its configuration, printing findings, progress on a terminal.
+
+The contract of the command line (README, "Exit codes"; `targetcurves.cli.exit_status`) is kept
+here for the commands that are not `lint`: they read the same configuration as `lint` (the
+closest configuration file, `--config FILE`, `--isolated`; an unknown setting is an error, exit
+2; its `include-roots` resolve includes, `--include-root` replacing them as in `lint`), and print
+findings sorted by file and position, each once however many files include its file.
+"""
 
 from __future__ import annotations
 
+import argparse
 import sys
 import time
 from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
 from ..core.diagnostics import Diagnostic
+from . import UsageError
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..lint.config import Settings
 
 
-def print_diagnostics(diagnostics: Iterable[Diagnostic], *, full: bool = True, file=None) -> None:
+def ordered(diagnostics: Iterable[Diagnostic]) -> list[Diagnostic]:
+    """Findings sorted by file, position and code, each once (an included file's finding comes
+    once however many curves or files lead to it): the order of every command's report."""
+    unique = {(d.filename, d.line, d.column, d.code, d.message): d for d in reversed(list(diagnostics))}
+    return sorted(unique.values(), key=lambda d: (d.filename, d.line, d.column, d.code, d.message))
+
+
+def print_diagnostics(
+    diagnostics: Iterable[Diagnostic], *, full: bool = True, file=None, seen: set | None = None
+) -> None:
+    """Print findings in the order of every command (`ordered`); with `seen` (one set for a
+    run), a finding printed before in the run is not printed again."""
     out = file or sys.stderr
-    for diagnostic in diagnostics:
+    for diagnostic in ordered(diagnostics):
+        if seen is not None:
+            key = (diagnostic.filename, diagnostic.line, diagnostic.column, diagnostic.code, diagnostic.message)
+            if key in seen:
+                continue
+            seen.add(key)
         print(diagnostic.render() if full else diagnostic.concise(), file=out)
         if full:
             print(file=out)
+
+
+def add_configuration(parser: argparse.ArgumentParser) -> None:
+    """`--config FILE` and `--isolated`, as `lint` and `format` have them."""
+    group = parser.add_argument_group("configuration")
+    group.add_argument(
+        "--config", metavar="FILE", help="the configuration file to use (default: the closest one upward)"
+    )
+    group.add_argument("--isolated", action="store_true", help="read no configuration file")
+
+
+def configuration(args: argparse.Namespace, path: str | None) -> Settings:
+    """The settings that govern `path` (None: the current folder), read as `lint` reads them:
+    every setting checked (an unknown one is a UsageError, exit 2), `--include-root` over the
+    configuration's `include-roots`."""
+    from ..lint.config import ConfigError, ConfigResolver
+
+    roots = getattr(args, "include_root", None)
+    overrides = {"include-roots": list(roots)} if roots else {}
+    try:
+        resolver = ConfigResolver(
+            config=getattr(args, "config", None), isolated=getattr(args, "isolated", False), overrides=overrides
+        )
+        return resolver.for_file(path) if path is not None else resolver.root
+    except ConfigError as error:
+        raise UsageError(str(error)) from None
 
 
 class Progress:

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from . import EXIT_OK, UsageError, exit_status
-from .common import Progress, print_diagnostics
+from .common import Progress, add_configuration, configuration, print_diagnostics
 
 if TYPE_CHECKING:  # the registry is imported when the command runs, not for `--help` of others
     from ..converter import Converter, Option
@@ -69,6 +69,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
         "-o", "--output", metavar="OUT", help="output file, or folder for several inputs (default: standard output)"
     )
     parser.add_argument("--force", action="store_true", help="overwrite outputs that exist")
+    add_configuration(parser)
     # each option once, in a group named after the formats that declare it ("usda, usdc options")
     declared: dict[str, tuple[Option, list[str]]] = {}
     for converter in converters:
@@ -275,21 +276,27 @@ def run(args: argparse.Namespace) -> int:
     progress = Progress(len(jobs))
     failed = 0
     status = EXIT_OK
+    printed: set = set()  # a file included by several inputs: its findings once in the run
     for done, job in enumerate(jobs):
         progress.show(done, job.name)
+        # the configuration `lint` reads for this file: its include roots (--include-root over them)
+        settings = configuration(args, str(job.source) if job.source is not None else None)
+        values = {**values, "include_root": list(settings.include_roots)}
+        values["allow_outside_roots"] = settings.allow_outside_roots
         try:
             diagnostics = convert_one(job, writer, values)
         except ConversionError as error:
             progress.clear()
-            print_diagnostics(error.diagnostics)
+            print_diagnostics(error.diagnostics, seen=printed)
             failed += 1
             status = max(status, exit_status(error.diagnostics))
             continue
         except ImportError as error:
             raise UsageError(f"{writer.name}: {error} (install the extra: pip install 'targetcurves[usd]')") from None
+        status = max(status, exit_status(diagnostics))
         if diagnostics:
             progress.clear()
-            print_diagnostics(diagnostics)
+            print_diagnostics(diagnostics, seen=printed)
     progress.show(len(jobs), "")
     progress.clear()
     if failed and len(jobs) > 1:

@@ -1,10 +1,11 @@
 """What the commands that read a file's curves share (`curves`, `eval`, `plot`;
 docs/curves.md, "Curves in files"):
 
-- reading a file's curves (`read_file_curves`): a file that cannot be read (TC902: missing, a
-  folder, a FIFO or a device, too large) or does not parse is exit 2; an include that failed
-  is reported as a warning and the rest goes on: the curves that lack what it holds
-  (`Loaded.failure_in`) are unusable, the others are used;
+- reading a file's curves (`read_file_curves`) with the configuration `lint` reads
+  (`common.configuration`: its include roots): a file that cannot be read (TC902: missing, a
+  folder, a FIFO or a device, too large) is exit 2, one that does not parse (TC001) exit 1; an
+  include that failed is reported and the rest goes on (exit 1 at the end, an error finding):
+  the curves that lack what it holds (`Loaded.failure_in`) are unusable, the others are used;
 - one resolution of curve names (`resolve_curve`): the dotted path, in any spelling that
   `parse_path` reads, or a unique last part of it (`deflection` for `parts.1.deflection`);
 - one way of saying that a file has no curves (`no_curves`): a message, exit 1.
@@ -17,12 +18,12 @@ from __future__ import annotations
 import argparse
 import difflib
 import sys
-from collections.abc import Container, Iterable, Sequence
+from collections.abc import Container, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-from . import EXIT_ERROR, EXIT_FINDINGS, UsageError
-from .common import print_diagnostics
+from . import EXIT_FINDINGS, EXIT_OK, UsageError, exit_status
+from .common import add_configuration, configuration, print_diagnostics
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..core.diagnostics import Diagnostic
@@ -33,13 +34,15 @@ FILE_CURVE_LABEL = "(the file)"
 
 
 def add_include_root(parser: argparse.ArgumentParser) -> None:
+    """`--include-root` (over the configuration's `include-roots`), `--config`, `--isolated`."""
     parser.add_argument(
         "--include-root",
         action="append",
         default=[],
         metavar="DIR",
-        help="a folder to resolve includes against (repeatable)",
+        help="a folder to resolve includes against (repeatable; replaces the configuration's include-roots)",
     )
+    add_configuration(parser)
 
 
 @dataclass
@@ -50,21 +53,27 @@ class FileCurves:
     #: curve path -> the include error whose entries the curve lacks (it is unusable)
     lacking: dict[str, Diagnostic] = field(default_factory=dict)
 
+    #: EXIT_FINDINGS when an error-level finding was reported while reading (an include failed)
+    status: int = EXIT_OK
+
     def usable(self, record: CurveRecord) -> bool:
         return record.usable and record.path not in self.lacking
 
 
-def read_file_curves(path: str, include_roots: Iterable[str]) -> FileCurves | int:
-    """The curves of a file; or the exit code after reporting why the file can't be read."""
+def read_file_curves(path: str, args: argparse.Namespace) -> FileCurves | int:
+    """The curves of a file, read with its configuration (`args`: --include-root, --config,
+    --isolated); or the exit code after reporting why the file can't be read."""
     from ..curves.reader import read_curves
     from ..data.loader import Loader
 
-    loaded = Loader(include_roots).load(path)
+    settings = configuration(args, path)
+    loaded = Loader(settings.include_roots, None, settings.allow_outside_roots).load(path)
     if loaded.read_error is not None or (loaded.errors and not loaded.documents):
         print_diagnostics(loaded.errors)
-        return EXIT_ERROR
+        return exit_status(loaded.errors)
     found = FileCurves(read_curves(loaded.table))
     if loaded.errors:  # includes that failed: what does not depend on them goes on
+        found.status = exit_status(loaded.errors)
         print_diagnostics(loaded.errors)
         for record in found.records:
             failure = loaded.failure_in(record.table)

@@ -14,8 +14,8 @@ import json
 import sys
 from typing import TYPE_CHECKING, Any
 
-from . import EXIT_OK
-from .curvefiles import add_include_root, label, no_curves, print_table, read_file_curves
+from . import EXIT_FINDINGS, EXIT_OK
+from .curvefiles import FileCurves, add_include_root, label, no_curves, print_table, read_file_curves
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..core.diagnostics import Diagnostic
@@ -49,7 +49,7 @@ def status(record: CurveRecord, lacking: Diagnostic | None = None) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    found = read_file_curves(args.input, args.include_root)
+    found = read_file_curves(args.input, args)
     if isinstance(found, int):
         return found
     records = found.records
@@ -57,7 +57,7 @@ def run(args: argparse.Namespace) -> int:
         entries = [_json_entry(r, found.lacking.get(r.path)) for r in records]
         json.dump(entries, sys.stdout, indent=2, ensure_ascii=False)
         sys.stdout.write("\n")
-        return EXIT_OK if records else no_curves(args.input)
+        return _status(found) if records else no_curves(args.input)
     if not records:
         return no_curves(args.input)
     rows = [("CURVE", "POINTS", "DIM", "INTERPOLATION", "PRE", "POST", "STATUS")]
@@ -74,7 +74,14 @@ def run(args: argparse.Namespace) -> int:
             )
         )
     print_table(rows, right_aligned={1, 2})
-    return EXIT_OK
+    return _status(found)
+
+
+def _status(found: FileCurves) -> int:
+    """1 when a curve is unusable (an error-level finding) or an include failed, as in every
+    command; warnings alone are 0."""
+    unusable = any(not found.usable(record) for record in found.records)
+    return max(found.status, EXIT_FINDINGS if unusable else EXIT_OK)
 
 
 def _count(value: int | None) -> str:

@@ -20,7 +20,7 @@ import sys
 from typing import TYPE_CHECKING, Any
 
 from ..facts.spacing import evenly_spaced
-from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError
+from . import EXIT_FINDINGS, UsageError
 from .common import print_diagnostics
 from .curvefiles import add_include_root, label, listing, no_curves, print_table, read_file_curves, resolve_curve
 
@@ -79,7 +79,7 @@ def choose(records: list[CurveRecord], name: str | None, path: str) -> CurveReco
 
 def run(args: argparse.Namespace) -> int:
     xs = inputs(args)
-    found = read_file_curves(args.input, args.include_root)
+    found = read_file_curves(args.input, args)
     if isinstance(found, int):
         return found
     if not found.records:
@@ -92,7 +92,7 @@ def run(args: argparse.Namespace) -> int:
             f"that failed holds ({lacking.filename}:{lacking.line}:{lacking.column}, above)",
             file=sys.stderr,
         )
-        return EXIT_ERROR
+        return EXIT_FINDINGS
     if not record.usable:
         print(f"targetcurves: the curve `{label(record.path)}` cannot be evaluated:", file=sys.stderr)
         print_diagnostics(record.errors)
@@ -109,7 +109,7 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"cannot evaluate `{label(record.path)}`: {error}") from None
     outputs = [_number(v) for v in values] if values.ndim == 1 else [[_number(v) for v in row] for row in values]
     write(args.format, record.path, xs, outputs)
-    return EXIT_OK
+    return found.status  # an include that failed is an error finding, though this curve is fine
 
 
 def _number(value: Any) -> float | None:

@@ -18,7 +18,7 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError
+from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError, exit_status
 
 if TYPE_CHECKING:
     from ..rewrite.format import FormatOptions
@@ -61,11 +61,15 @@ class _Outcome:
     status: str
     message: str = ""
     diff: str = ""
+    #: for an error: the exit status it gives (cli.exit_status: 1 for a syntax error, TC001;
+    #: 2 for a file that cannot be read or written, or an internal error)
+    exit: int = EXIT_ERROR
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..lint.config import ConfigResolver  # lint's: every setting checked, as in every command
     from ..settings.format import FormatConfig, FormatConfigError
-    from ..settings.project import ConfigError, ConfigResolver
+    from ..settings.project import ConfigError
 
     overrides = {}
     if args.line_length is not None:
@@ -125,9 +129,11 @@ def _format_file(job: _Job) -> _Outcome:
         try:
             write_atomic(path, outcome.message, expected=data)
         except ChangedError as error:
-            return _Outcome(display, "error", f"error: {display}: {error}")
+            return _Outcome(display, "error", f"targetcurves: error: {display}: {error}")
         except OSError as error:
-            return _Outcome(display, "error", f"error: {display}: cannot write: {error.strerror or error}")
+            return _Outcome(
+                display, "error", f"targetcurves: error: {display}: cannot write: {error.strerror or error}"
+            )
     if outcome.status == "changed":  # the new text stays here: only the diff travels back
         return _Outcome(display, "changed", diff=outcome.diff)
     return outcome
@@ -142,7 +148,7 @@ def _format_bytes(data: bytes, display: str, options: FormatOptions, want_diff: 
     try:
         document = parse(data, display)
     except ParseError as error:
-        return _Outcome(display, "error", error.render())
+        return _Outcome(display, "error", error.render(), exit=exit_status(error.diagnostics))
     text = format_document(document, options)
     if text.encode("utf-8") == data:
         return _Outcome(display, "unchanged")
@@ -154,7 +160,7 @@ def _format_bytes(data: bytes, display: str, options: FormatOptions, want_diff: 
         return _Outcome(
             display,
             "error",
-            f"error: {display}: internal error: formatting would change more than the layout "
+            f"targetcurves: error: {display}: internal error: formatting would change more than the layout "
             f"({problem}); the file is left as it is. Please report this.",
         )
     diff = _unified_diff(data.decode("utf-8", errors="replace"), text, display) if want_diff else ""
@@ -178,7 +184,7 @@ def _run_stdin(name: str, options: FormatOptions, args: argparse.Namespace) -> i
     outcome = _format_bytes(data, name, options, args.diff)
     if outcome.status == "error":
         print(outcome.message, file=sys.stderr)
-        return EXIT_ERROR
+        return outcome.exit
     changed = outcome.status == "changed"
     if args.diff:
         sys.stdout.write(outcome.diff)
@@ -193,9 +199,11 @@ def _run_stdin(name: str, options: FormatOptions, args: argparse.Namespace) -> i
 
 def _report(outcomes: list[_Outcome], mode: str, quiet: bool, problems: bool) -> int:
     changed = unchanged = failed = 0
+    status = EXIT_ERROR if problems else EXIT_OK
     for outcome in outcomes:
         if outcome.status == "error":
             failed += 1
+            status = max(status, outcome.exit)
             print(outcome.message, file=sys.stderr)
             print(file=sys.stderr)
         elif outcome.status == "changed":
@@ -217,11 +225,9 @@ def _report(outcomes: list[_Outcome], mode: str, quiet: bool, problems: bool) ->
             parts.append(f"{_files(failed)} could not be formatted")
         # with --diff, standard output is the patch alone
         print(", ".join(parts), file=sys.stderr if mode == "diff" else sys.stdout)
-    if failed or problems:
-        return EXIT_ERROR
     if changed and mode != "write":
-        return EXIT_FINDINGS
-    return EXIT_OK
+        status = max(status, EXIT_FINDINGS)
+    return status
 
 
 def _files(count: int) -> str:

@@ -549,7 +549,7 @@ def _show_settings(path: str | None, options) -> int:
             print(f"# {name}: {shown} ({origin})")
         elif value is None:
             print(f"# {name} is not set  # {origin}")
-        elif name == "curves":  # the declarations, by where each is written (their tables are there)
+        elif name == "curves" and isinstance(value, dict):  # the declarations, by where each is written
             print(f"# curves: {len(value)} declared ({origin})")
             for pattern, where in value.items():
                 print(f"#   {_toml(pattern)} at {where}")

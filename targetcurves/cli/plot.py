@@ -81,7 +81,7 @@ def run(args) -> int:
         plot.require_matplotlib()
     except ImportError:
         raise UsageError(plot.INSTALL_HINT) from None
-    found = read_file_curves(args.input, args.include_root)
+    found = read_file_curves(args.input, args)
     if isinstance(found, int):
         return found
     records = {record.path: record for record in found.records}
@@ -114,7 +114,7 @@ def run(args) -> int:
     if not curves:
         print("targetcurves: nothing to plot", file=sys.stderr)
         return EXIT_FINDINGS
-    code = EXIT_FINDINGS if skipped else EXIT_OK
+    code = max(found.status, EXIT_FINDINGS if skipped else EXIT_OK)
 
     options = dict(range=args.range, file=args.input, title=args.title, samples=args.samples)
     if out is None and _has_display() and _show(curves, options):

@@ -246,6 +246,7 @@ def _use_suppressions(
     if options.suppress in ("all", "rule"):
         codes = None if options.suppress == "all" else options.suppress_codes
         outcome.written = suppressions_file.record(recorded, tally, files, codes)
+
         # what is recorded now is suppressed from this run on (what the engine counted)
         def now_recorded(f: Finding) -> bool:
             key = (recorded.file_key(f.path), f.code, suppressions_file.curve_of(f.notes))
