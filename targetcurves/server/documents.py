@@ -16,14 +16,17 @@ import traceback
 from dataclasses import dataclass, field
 from urllib.parse import unquote, urlparse
 
+from lsprotocol import types
+
 from ..data.loader import Loaded
 from ..lint import suppressions_file
 from ..lint.config import ConfigError, ConfigResolver, Settings
 from ..lint.engine import check_text
 from ..lint.findings import Finding
+from ..rules.plugins import PluginError
 from ..settings.files import is_excluded
 from ..text.syntax import Document
-from .positions import UTF16, LineIndex, encoding_name
+from .positions import UTF16, EditableText, LineIndex, encoding_name
 
 BOM = "\ufeff"
 #: the name findings carry for a document that is not a file (as `lint -` names standard input)
@@ -99,7 +102,8 @@ class OpenDocument:
     def __init__(self, uri: str, text: str, version: int | None, language_id: str = ""):
         self.uri = uri
         self.path = uri_to_path(uri)
-        self.text = text
+        #: the text as the client edits it (incremental changes cost the edit, not the text)
+        self.editable = EditableText(text)
         self.version = version
         self.language_id = language_id
         self.lint: LintState | None = None
@@ -113,8 +117,19 @@ class OpenDocument:
     def lint_path(self) -> str:
         return self.path if self.path is not None else UNTITLED
 
+    @property
+    def text(self) -> str:
+        return self.editable.text
+
     def update(self, text: str, version: int | None) -> None:
-        self.text, self.version, self._index = text, version, None
+        """The whole new text (a change without a range)."""
+        self.editable, self.version, self._index = EditableText(text), version, None
+
+    def edit(self, start: types.Position, end: types.Position, new: str, encoding: str) -> None:
+        """One incremental change of the client, its range in the negotiated encoding."""
+        first, last = self.editable.offset(start, encoding), self.editable.offset(end, encoding)
+        self.editable.edit(first, last, new)
+        self._index = None
 
     def index(self, encoding: str = UTF16) -> LineIndex:
         if self._index is None or self._index.encoding != encoding_name(encoding) or self._index.text is not self.text:
@@ -136,6 +151,8 @@ def lint_document(text: str, path: str, version: int | None, options: LintSettin
         settings = resolver.for_file(path) if path != UNTITLED else resolver.for_folder(resolver.cwd)
     except ConfigError as error:
         return LintState(version, text, [], None, None, problem=f"configuration error: {error}")
+    except PluginError as error:  # as `lint`: never a lint without the rules the user installed
+        return LintState(version, text, [], None, None, problem=f"rule plugin error: {error}")
     if path != UNTITLED and settings.force_exclude and is_excluded(os.path.abspath(path), settings):
         # as `lint --stdin-filename PATH` with force-exclude: an excluded file is not linted
         return LintState(version, text, [], None, settings, excluded=True)
@@ -146,6 +163,8 @@ def lint_document(text: str, path: str, version: int | None, options: LintSettin
         return LintState(version, text, [], None, settings, problem=f"configuration error: {error}")
     try:
         checked = check_text(body, path, settings, recorded=recorded)
+    except PluginError as error:
+        return LintState(version, text, [], None, settings, problem=f"rule plugin error: {error}")
     except Exception as error:  # a bug of ours: loud, and the server goes on
         detail = traceback.format_exc() if os.environ.get("TARGETCURVES_DEBUG") else f"{type(error).__name__}: {error}"
         return LintState(version, text, [], None, settings, problem=f"internal error while linting {path}: {detail}")
