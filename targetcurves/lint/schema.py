@@ -28,10 +28,13 @@ _SELECTOR_PATTERN = r"^\s*[A-Za-z][A-Za-z0-9]*(-[A-Za-z0-9]+)*\s*$"
 def _selector() -> dict[str, Any]:
     # By its form, not a list of the codes: plugins bring codes of their own, and the copy for
     # SchemaStore stays the same when a rule is added (lint/config.py checks the rule exists).
+    from ..rules import get_rule
+
+    example = get_rule("input-order")  # a code by its class, as everywhere (no code strings)
     return {
         "type": "string",
         "pattern": _SELECTOR_PATTERN,
-        "examples": ["ALL", "TC1", "TC106", "input-order"],
+        "examples": ["ALL", "TC1", example.code, example.name],
         "description": "A rule: its code (TC106), its name (input-order), a prefix (TC1) or ALL.",
     }
 
