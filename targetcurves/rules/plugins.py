@@ -26,6 +26,7 @@ from types import ModuleType
 from typing import TYPE_CHECKING
 
 from ..core.codes import BUILTIN_PREFIX, DeclarationError, registries
+from ..core.reading import read_bytes
 from .base import Rule, RuleDoc, rule_registries
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -105,9 +106,8 @@ def _may_be_registered() -> bool:
             continue
         for name in names:
             try:
-                with open(os.path.join(folder, name, "entry_points.txt"), encoding="utf-8", errors="replace") as file:
-                    if needle in file.read():
-                        return True
+                if needle.encode() in read_bytes(os.path.join(folder, name, "entry_points.txt")):
+                    return True
             except OSError:
                 continue
     return False
