@@ -26,6 +26,7 @@ from ..data.loader import Loader
 from ..data.model import Table
 from ..rewrite.edits import apply_edits
 from ..rewrite.format import comment_text, fingerprint
+from ..text.codes import SyntaxErrorCode
 from ..text.parser import parse
 from ..text.syntax import Document
 from .differences import Allowed, at_paths, first_difference, inside_edits, shown
@@ -167,7 +168,7 @@ def _data(
     if isinstance(source, Table):
         return source, None
     loaded = Loader(follow_includes=follow).loads(source, path)
-    parse_errors = [d for d in loaded.errors if d.code == "TC001"] if follow else loaded.errors
+    parse_errors = [d for d in loaded.errors if d.code == SyntaxErrorCode.code] if follow else loaded.errors
     if parse_errors:
         return _unparsed(what, ParseError(parse_errors))
     return loaded.table, loaded.includes
