@@ -14,10 +14,10 @@ from __future__ import annotations
 import json
 from typing import Any
 
+from ..rules.shape.tc106_input_order import InputOrder
 from ..settings import curves as declarations
 from ..settings import format as format_settings
 from ..settings import project
-from ..rules.shape.tc106_input_order import InputOrder
 from . import registry
 
 SCHEMA_ID = "urn:targetcurves:schemas:config:1"
