@@ -134,7 +134,7 @@ def render_excerpt(span: Span) -> list[str]:
     width = min(width, max(1, len(text) - caret_column))
     # One character for one: a tab as a space, other control characters as their visible
     # symbols (a NUL byte must not reach the terminal), so the caret stays in its column.
-    shown_text = text.translate(_VISIBLE)
+    shown_text = text if text.isprintable() else text.translate(_VISIBLE)  # most lines: nothing to map
     gutter = str(line)
     pad = " " * len(gutter)
     return [

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from collections import Counter
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from itertools import chain, islice
 from operator import lt
@@ -407,6 +407,22 @@ class CurveFacts:
         if type(inner) is int and 1 <= inner <= row.array_length:
             return row.value_span(inner)
         return row.key_span(inner) or row.span
+
+    def item_spans(self, key: str, position: Key, inners: Sequence[Key]) -> list[Span | None]:
+        """`item_span(key, position, inner)` for each of `inners`, the item looked up once: a
+        finding that names several numbers of one row (TC114's handle and its fix) asks for them
+        together."""
+        table = self.table.get(key)
+        if type(table) is not Table:
+            return [self.value_span(key)] * len(inners)
+        row = table.get(position)
+        if type(row) is not Table:
+            return [table.value_span(position)] * len(inners)
+        length = row.array_length
+        return [
+            row.value_span(inner) if type(inner) is int and 1 <= inner <= length else row.key_span(inner) or row.span
+            for inner in inners
+        ]
 
     def item_text(self, key: str, position: Key, inner: Key | None = None) -> str:
         """An item's source text (a numeral as written), or its Python form when unknown."""

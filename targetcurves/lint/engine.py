@@ -99,9 +99,10 @@ def check_text(
             kept += suppressions.unused(top, enabled, protected)
     findings = []
     notes: dict[tuple[str, ...], tuple[str, ...]] = {}  # one tuple per curve, not per finding
+    infos = registry.rules()  # looked up once a file, not once a finding
     for diagnostic in kept:
         code = diagnostic.code
-        rule = registry.info(code)
+        rule = infos.get(code) or registry.info(code)
         severity = settings.severity.get(code, diagnostic.severity or rule.severity)
         finding = Finding.from_diagnostic(diagnostic, diagnostic.name or rule.name, severity)
         finding.notes = notes.setdefault(finding.notes, finding.notes)

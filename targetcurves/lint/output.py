@@ -29,7 +29,7 @@ from typing import Any, TextIO
 
 from ..core.diagnostics import render_excerpt
 from ..core.reading import read_bytes
-from ..core.source import DecodeError, SourceFile, decode, decode_replacing
+from ..core.source import DecodeError, SourceFile, Span, decode, decode_replacing
 from . import registry
 from .findings import EditRecord, Finding
 
@@ -128,7 +128,8 @@ def stream_full(
     texts = SourceCache(sources)
     for finding in findings:
         tone = "red" if finding.severity == "error" else "yellow"
-        marker = paint("[*] ", "cyan") if _fixable(finding, unsafe) else ""
+        fixable = _fixable(finding, unsafe)
+        marker = paint("[*] ", "cyan") if fixable else ""
         head = (
             f"{paint(_shown_path(finding.path), 'bold')}:{finding.line}:{finding.column}: "
             f"{paint(finding.code, 'bold', tone)} {marker}{finding.message}"
@@ -136,9 +137,12 @@ def stream_full(
         lines = [head]
         label = f"{finding.severity}: {finding.name}" if finding.name else finding.severity
         source = texts.get(finding.path) if finding.start >= 0 else None
-        diagnostic = finding.to_diagnostic(source)
-        if diagnostic.span is not None:
-            excerpt = render_excerpt(diagnostic.span)
+        # the span as Finding.to_diagnostic finds it, without making the Diagnostic
+        span = None
+        if source is not None and 0 <= finding.start <= finding.end <= len(source.text):
+            span = Span(source, finding.start, finding.end)
+        if span is not None:
+            excerpt = render_excerpt(span)
             excerpt[-1] += " " + paint(label, tone)
             lines += [paint(excerpt[0], "blue"), excerpt[1], excerpt[2]]
             pad = excerpt[0].rstrip("|")
@@ -147,9 +151,9 @@ def stream_full(
             lines.append(f"{pad}= {label}")
         extra = [f"{pad}= {note}" for note in finding.notes]
         if finding.fix is not None:
-            kind = "" if _fixable(finding, unsafe) else f" ({finding.fix.applicability} fix: `--unsafe-fixes`)"
+            kind = "" if fixable else f" ({finding.fix.applicability} fix: `--unsafe-fixes`)"
             extra.append(f"{pad}= help: {finding.fix.message}{kind}")
-        if extra and diagnostic.span is not None:
+        if extra and span is not None:
             lines.append(paint(excerpt[0], "blue"))
         lines += extra
         yield "\n".join(lines) + "\n\n"

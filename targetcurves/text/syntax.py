@@ -122,15 +122,13 @@ class NumberTable(Node):
         self._row_offsets: dict[int, list[tuple[int, int]]] | None = None
 
     def _numeral_offsets(self, start: int, end: int) -> list[tuple[int, int]]:
-        text = self.source.text
-        return [(start + m.start(), start + m.end()) for m in _NUMERAL.finditer(text[start:end])]
+        # pos/endpos instead of a slice: the spans come out as offsets of the whole text
+        return [m.span() for m in _NUMERAL.finditer(self.source.text, start, end)]
 
     def row_offsets(self) -> list[tuple[int, int]]:
         """[start, end) of each inner `{...}` of a nested table."""
         if self._row_spans is None:
-            inner_start = self.start + 1
-            body = self.source.text[inner_start : self.end - 1]
-            self._row_spans = [(inner_start + m.start(), inner_start + m.end()) for m in _ROW.finditer(body)]
+            self._row_spans = [m.span() for m in _ROW.finditer(self.source.text, self.start + 1, self.end - 1)]
         return self._row_spans
 
     def element_offsets(self, row: int | None = None) -> list[tuple[int, int]]:

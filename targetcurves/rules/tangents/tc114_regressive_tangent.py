@@ -12,6 +12,7 @@ from ..base import CurveRule
 from ..regression import SegmentCorrection, correct_segment, settled_handles
 
 if TYPE_CHECKING:  # pragma: no cover
+    from ...core.source import Span
     from ...facts.curvefacts import CurveFacts
 
 
@@ -135,11 +136,11 @@ class RegressiveTangent(CurveRule):
                 of_dimension=of_dimension,
                 and_shortens=" and shortens the other handle" if c.overreach else "",
             )
-        span = (
-            facts.item_span("out_tangent", first, 2 * d + 1)
-            if at_out
-            else facts.item_span("in_tangent", second, 2 * d + 1)
-        )
+        # the handle's two numbers, looked up together: the finding is at the first, and its
+        # fix edits both (facts.item_spans; a finding costs little more than finding it)
+        key = "out_tangent" if at_out else "in_tangent"
+        spans = {key: facts.item_spans(key, first if at_out else second, (2 * d + 1, 2 * d + 2))}
+        span = spans[key][0]
         xs = facts.input.items
         rows: list[Any] = facts.output.rows
         ys = {p: facts.output.items[p] if facts.output.scalar else rows[p][d] for p in (i, i + 1)}
@@ -151,12 +152,23 @@ class RegressiveTangent(CurveRule):
         # curve evaluates to the same numbers); on the fringe they are a little shorter: unsafe.
         exact = settled == (tuple(c.out_handle), tuple(c.in_handle))
         applicability = "safe" if exact else "unsafe"
-        return self.at(facts, message, span, fix_later=lambda: self._fix(facts, i, d, settled, xs, ys, applicability))
+        return self.at(
+            facts, message, span, fix_later=lambda: self._fix(facts, i, d, settled, xs, ys, applicability, spans)
+        )
 
     def _fix(
-        self, facts: CurveFacts, i: int, d: int, settled, xs: list, ys: dict, applicability: str = "safe"
+        self,
+        facts: CurveFacts,
+        i: int,
+        d: int,
+        settled,
+        xs: list,
+        ys: dict,
+        applicability: str = "safe",
+        spans: dict[str, list[Span | None]] | None = None,
     ) -> Fix | None:
-        """Edits that write the settled handles (see `settled_handles`) over the handles."""
+        """Edits that write the settled handles (see `settled_handles`) over the handles;
+        `spans`: the spans of a handle's two numbers already looked up, by key."""
         edits = []
         for key, point, handle in (("out_tangent", i + 1, settled[0]), ("in_tangent", i + 2, settled[1])):
             row: Any = facts.tangent(key).rows[point - 1]
@@ -166,8 +178,10 @@ class RegressiveTangent(CurveRule):
                 texts = (facts.item_text("input", point), _point_output_text(facts, point, d))
             else:
                 texts = (_numeral(handle[0]), _numeral(handle[1]))
-            for inner, text, value in zip((2 * d + 1, 2 * d + 2), texts, handle, strict=True):
-                span = facts.item_span(key, point, inner)
+            found = spans.get(key) if spans is not None else None
+            if found is None:
+                found = facts.item_spans(key, point, (2 * d + 1, 2 * d + 2))
+            for inner, text, value, span in zip((2 * d + 1, 2 * d + 2), texts, handle, found, strict=True):
                 if span is None:
                     return None
                 if row[inner - 1] != value and span.text != text:
