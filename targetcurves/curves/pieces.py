@@ -260,8 +260,9 @@ def _certify(
 
 
 #: cells certified at once: the samples' temporaries (about 20 arrays of 16 floats a cell) stay
-#: within a few MB, whatever the curve's size (docs/curves.md#precision-and-speed: memory)
-_CERTIFY_CHUNK = 4096
+#: within about 40 MB whatever the curve's size, and the loops are few (faster than unchunked,
+#: as the arrays stay in cache; docs/curves.md#precision-and-speed)
+_CERTIFY_CHUNK = 16384
 
 
 def certified(
