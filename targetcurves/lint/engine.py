@@ -15,6 +15,7 @@ from collections.abc import Callable
 from functools import partial
 
 from ..core.diagnostics import Diagnostic
+from ..core.gcpause import gc_paused
 from ..core.reading import IoError, cannot_read, read_file
 from ..core.source import DecodeError, SourceFile, decode
 from ..data.loader import INCLUDE_ERROR, Loaded, Loader
@@ -146,6 +147,37 @@ def lint_file(
     """Lint (and with `fix` or `diff`, fix) one file. Never raises for bad input. `fixes`:
     whether the findings carry their fixes (always with `fix` or `diff`); `recorded`: the
     suppressions file's counts."""
+    # A file's work makes many objects that live until its end, and no lasting cycles: with
+    # the collector on, they would survive its passes into the oldest generation and make it
+    # walk the findings of every file linted before, again and again (a quarter of the time
+    # of a one-process run of a legacy repository, docs/lint.md#parallel-runs). Reference counting
+    # frees them when the file is done, before the collector runs again.
+    with gc_paused():
+        return _lint_file(
+            path,
+            settings,
+            fix=fix,
+            unsafe=unsafe,
+            diff=diff,
+            protected=protected,
+            deferred=deferred,
+            fixes=fixes,
+            recorded=recorded,
+        )
+
+
+def _lint_file(
+    path: str,
+    settings: Settings,
+    *,
+    fix: bool,
+    unsafe: bool,
+    diff: bool,
+    protected: frozenset,
+    deferred: frozenset,
+    fixes: bool,
+    recorded: Recorded | None,
+) -> FileResult:
     result = FileResult(path)
     try:
         data, result.stamp = read_stamped(path)
