@@ -272,3 +272,30 @@ def test_lint_plot_titles_fit_the_figure(unusable):
         extent = text.get_window_extent(renderer)
         assert box.x0 - 1 <= extent.x0 and extent.x1 <= box.x1 + 1, (text.get_text(), extent, box)
         assert extent.y1 <= box.y1 + 1, (text.get_text(), extent, box)
+
+
+# ---- --animation samples says which behaviours the samples lose --------------------------------
+
+
+def test_samples_warn_per_curve_when_behaviours_past_the_baked_range_are_lost(tmp_path, capsys):
+    need_module("pxr", "writes the USD layer")
+    source = tmp_path / "fx.graphics"
+    source.write_text(
+        'wing = { input = { 0, 1, 2 }, output = { 0, 1, 0 }, post_behaviour = "cycle" }\n'
+        "flat = { input = { 0, 1 }, output = { 0, 1 } }\n"
+        'ramp = { input = { 0, 1 }, output = { 0, 1 }, pre_behaviour = "gradient" }\n'
+    )
+    out = tmp_path / "fx.usda"
+    assert main(["convert", str(source), "--animation", "samples", "-o", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "curve `wing`: its post behaviour `cycle` is lost after 2 s" in err
+    assert "curve `ramp`: its pre behaviour `gradient` is lost before 0 s" in err
+    assert "`flat`" not in err and err.count("TC803") == 2
+    # a range reaching past the knots keeps them there; splines (the default) keep them anyway
+    assert (
+        main(["convert", str(source), "--animation", "samples", "--bake-range", "-5", "10", "-o", str(out), "--force"])
+        == 0
+    )
+    assert "TC803" not in capsys.readouterr().err
+    assert main(["convert", str(source), "-o", str(out), "--force"]) == 0
+    assert "is lost" not in capsys.readouterr().err

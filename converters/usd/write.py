@@ -196,7 +196,8 @@ def _build_layer(table: Table, options: Options, extension: str) -> Any:
                 vectors = [place for place in placed if place.target is not None and not place.target.exact]
                 _write_samples(Sdf, vectors, prim_spec, fps, fps, None, options, vectors_only=True)
             else:
-                _write_samples(Sdf, placed, prim_spec, fps, rate, window, options)
+                # only samples: say what they lose (with both, the selected splines keep it)
+                _write_samples(Sdf, placed, prim_spec, fps, rate, window, options, warn_lost=mode == "samples")
             prim_spec.finish()
         for place in placed:
             if not place.timed:
@@ -426,6 +427,26 @@ def _check_fits(record: CurveRecord, name: str, type_name: str, largest: float, 
         )
 
 
+def _behaviours_lost(record: CurveRecord, window: tuple[float, float] | None) -> list[str]:
+    """What time samples lose of a curve's behaviours: outside the samples USD holds the end
+    values, so a behaviour other than `constant` on a side the samples do not reach past the
+    knots is gone there (docs/usd.md#samples). One point is constant whatever its behaviours."""
+    xs = points_of(record)[0]
+    if len(xs) < 2:
+        return []
+    lo, hi = (min(window), max(window)) if window is not None else (xs[0], xs[-1])
+    lost = []
+    for side, behaviour, reached in (("pre", record.pre, lo < xs[0]), ("post", record.post, hi > xs[-1])):
+        if behaviour != "constant" and not reached:
+            edge = "before" if side == "pre" else "after"
+            at = lo if side == "pre" else hi
+            lost.append(
+                f"its {side} behaviour `{behaviour}` is lost {edge} {at:g} s, where the samples end "
+                "(USD holds the end value there); give --bake-range covering the shot"
+            )
+    return lost
+
+
 def _write_samples(
     Sdf: Any,
     placed: list[_Placed],
@@ -435,6 +456,7 @@ def _write_samples(
     window: tuple[float, float] | None,
     options: Options,
     vectors_only: bool = False,
+    warn_lost: bool = False,
 ) -> None:
     """Time samples of each curve: of each component, and of the vector (D > 1) as one
     attribute too, as a DCC wants a position or a colour (the declared attribute, where one is).
@@ -464,6 +486,17 @@ def _write_samples(
                     )
                 ]
             ) from None
+        if warn_lost:
+            for lost in _behaviours_lost(record, window):
+                options.report(
+                    Diagnostic(
+                        USD_UNREPRESENTABLE,
+                        f"curve `{record.path}`: {lost}",
+                        record.table.span,
+                        severity="warning",
+                        path=options.source_name,
+                    )
+                )
         codes = [code for code, _ in samples]
         values = np.asarray(record.to_curve()(np.asarray([x for _, x in samples], dtype=float)), dtype=float).reshape(
             len(samples), -1
