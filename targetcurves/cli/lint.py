@@ -13,7 +13,7 @@ import argparse
 import os
 import sys
 
-from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError
+from . import EXIT_ERROR, EXIT_FINDINGS, EXIT_OK, UsageError, exit_status
 
 FORMATS = ("full", "concise", "json", "sarif", "github", "gitlab", "junit", "rdjson", "pylint")
 
@@ -383,13 +383,14 @@ def _run_once(args) -> int:
     if args.plot:
         _plot(report, args.plot)
 
-    if report.internal_errors or report.unreadable:
+    found = exit_status(report.findings)  # the findings' status, as in every command
+    if report.internal_errors or found == EXIT_ERROR:
         return EXIT_ERROR
     if args.diff:
         return EXIT_FINDINGS if report.diffs else EXIT_OK
     if args.exit_zero:
         return EXIT_OK
-    if report.count("error"):
+    if found == EXIT_FINDINGS:
         return EXIT_FINDINGS
     warnings = report.count("warning")
     if args.max_warnings is not None and warnings > args.max_warnings:
@@ -539,8 +540,10 @@ def _show_files(paths, options) -> int:
     select(found, options, resolver)  # --changed-since, --shard
     for path, _ in sorted(found.files):
         print(path)
-    for path, message in found.problems:
-        print(f"{path}: {message}", file=sys.stderr)
+    from ..core.reading import io_error
+
+    for path, message in found.problems:  # worded as every command words them (TC902)
+        print(io_error(path, message).concise(), file=sys.stderr)
     return EXIT_ERROR if found.problems else EXIT_OK
 
 
