@@ -196,7 +196,8 @@ def _build_layer(table: Table, options: Options, extension: str) -> Any:
                 vectors = [place for place in placed if place.target is not None and not place.target.exact]
                 _write_samples(Sdf, vectors, prim_spec, fps, fps, None, options, vectors_only=True)
             else:
-                _write_samples(Sdf, placed, prim_spec, fps, rate, window, options)
+                # only samples: say what they lose (with both, the selected splines keep it)
+                _write_samples(Sdf, placed, prim_spec, fps, rate, window, options, warn_lost=mode == "samples")
             prim_spec.finish()
         for place in placed:
             if not place.timed:
@@ -404,6 +405,48 @@ def sample_times(
     return sorted(samples.items())
 
 
+#: the numbers of a vector value type, by its last letter (`color3f`)
+_SCALAR_OF = {"f": "float", "h": "half", "d": "double"}
+
+
+def _check_fits(record: CurveRecord, name: str, type_name: str, largest: float, options: Options) -> None:
+    """ConversionError (TC803) when samples as large as `largest` overflow an attribute of
+    `type_name` (a declared `float` holds less than a double)."""
+    if not largest <= LARGEST.get(type_name, sys.float_info.max):
+        raise ConversionError(
+            [
+                Diagnostic(
+                    USD_UNREPRESENTABLE,
+                    f"curve `{record.path}`: its samples in the units of {name} ({largest:g}) are beyond "
+                    f"the largest {type_name}: USD cannot hold them (scale the curve or usd.scale down)",
+                    record.table.span,
+                    severity="error",
+                    path=options.source_name,
+                )
+            ]
+        )
+
+
+def _behaviours_lost(record: CurveRecord, window: tuple[float, float] | None) -> list[str]:
+    """What time samples lose of a curve's behaviours: outside the samples USD holds the end
+    values, so a behaviour other than `constant` on a side the samples do not reach past the
+    knots is gone there (docs/usd.md#samples). One point is constant whatever its behaviours."""
+    xs = points_of(record)[0]
+    if len(xs) < 2:
+        return []
+    lo, hi = (min(window), max(window)) if window is not None else (xs[0], xs[-1])
+    lost = []
+    for side, behaviour, reached in (("pre", record.pre, lo < xs[0]), ("post", record.post, hi > xs[-1])):
+        if behaviour != "constant" and not reached:
+            edge = "before" if side == "pre" else "after"
+            at = lo if side == "pre" else hi
+            lost.append(
+                f"its {side} behaviour `{behaviour}` is lost {edge} {at:g} s, where the samples end "
+                "(USD holds the end value there); give --bake-range covering the shot"
+            )
+    return lost
+
+
 def _write_samples(
     Sdf: Any,
     placed: list[_Placed],
@@ -413,6 +456,7 @@ def _write_samples(
     window: tuple[float, float] | None,
     options: Options,
     vectors_only: bool = False,
+    warn_lost: bool = False,
 ) -> None:
     """Time samples of each curve: of each component, and of the vector (D > 1) as one
     attribute too, as a DCC wants a position or a colour (the declared attribute, where one is).
@@ -442,6 +486,17 @@ def _write_samples(
                     )
                 ]
             ) from None
+        if warn_lost:
+            for lost in _behaviours_lost(record, window):
+                options.report(
+                    Diagnostic(
+                        USD_UNREPRESENTABLE,
+                        f"curve `{record.path}`: {lost}",
+                        record.table.span,
+                        severity="warning",
+                        path=options.source_name,
+                    )
+                )
         codes = [code for code, _ in samples]
         values = np.asarray(record.to_curve()(np.asarray([x for _, x in samples], dtype=float)), dtype=float).reshape(
             len(samples), -1
@@ -450,21 +505,9 @@ def _write_samples(
         prim, components, scale = _components(place, prim_spec)
         layer = prim.layer
         set_sample = layer.SetTimeSample
-        largest = max((abs(v) for row in rows for v in row), default=0.0) * abs(scale)
+        peak = max((abs(v) for row in rows for v in row), default=0.0)
         for d, (name, type_name) in enumerate([] if vectors_only else components):
-            if not largest <= LARGEST.get(type_name, sys.float_info.max):
-                raise ConversionError(
-                    [
-                        Diagnostic(
-                            USD_UNREPRESENTABLE,
-                            f"curve `{record.path}`: its samples in the units of {name} ({largest:g}) are beyond "
-                            f"the largest {type_name}: USD cannot hold them (scale the curve or usd.scale down)",
-                            record.table.span,
-                            severity="error",
-                            path=options.source_name,
-                        )
-                    ]
-                )
+            _check_fits(record, name, type_name, peak * abs(scale), options)
             attribute = attribute_spec(prim, name, Sdf.ValueTypeNames.Find(type_name), varying, _is_own(name))
             info["component"] = d
             attribute.customData = {DICT_KEY: info}
@@ -475,6 +518,8 @@ def _write_samples(
         target = place.target
         if target is not None and target.vector is not None:
             name, vector_type = target.vector
+            # color3f holds floats, double3 doubles, ...
+            _check_fits(record, name, _SCALAR_OF.get(vector_type[-1], "double"), peak * abs(target.scale), options)
             attribute = attribute_spec(prim, name, Sdf.ValueTypeNames.Find(vector_type), varying, False)
             info["component"] = -1
             attribute.customData = {DICT_KEY: info}
