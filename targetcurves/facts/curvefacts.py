@@ -439,9 +439,9 @@ class CurveFacts:
     def curve_span(self) -> Span | None:
         return self.table.span
 
-    @property
+    @cached_property
     def notes(self) -> tuple[str, ...]:
-        """The note every finding of this curve carries: which curve it is."""
+        """The note every finding of this curve carries: which curve it is (one tuple a curve)."""
         return (f"in the curve `{self.path}`",) if self.path else ()
 
 

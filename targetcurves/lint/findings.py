@@ -63,7 +63,7 @@ class Finding:
         span = diagnostic.span
         fix = None
         if diagnostic.fix is not None:
-            edits = tuple(EditRecord(e.path, e.start, e.end, e.text) for e in diagnostic.fix.edits)
+            edits = tuple([EditRecord(e.path, e.start, e.end, e.text) for e in diagnostic.fix.edits])
             fix = FixRecord(diagnostic.fix.message, diagnostic.fix.applicability, edits)
         if span is not None:
             # one bisection per end, not one per property as Span's line/column would

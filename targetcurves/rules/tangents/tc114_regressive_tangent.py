@@ -108,12 +108,15 @@ class RegressiveTangent(CurveRule):
                 y1 = ys[i + 1] if scalar else ys[i + 1][d]
                 correction = correct_segment((x0, y0), (ox, out_row[2 * d + 1]), (ix, in_row[2 * d + 1]), (x1, y1))
                 if correction is not None:
-                    yield self._finding(facts, i, d, dimension, x1 - x0, correction)
+                    yield self._finding(facts, i, d, dimension, (y0, y1), correction)
 
     def _finding(
-        self, facts: CurveFacts, i: int, d: int, dimension: int, width: float, c: SegmentCorrection
+        self, facts: CurveFacts, i: int, d: int, dimension: int, outputs: tuple[Any, Any], c: SegmentCorrection
     ) -> Diagnostic:
+        """The finding of segment i (0-based) in output dimension d; `outputs`: its points' outputs there."""
         first, second = i + 1, i + 2  # 1-based point numbers
+        xs = facts.input.items
+        width = xs[i + 1] - xs[i]
         of_dimension = f" (output dimension {d + 1})" if dimension > 1 else ""
         if c.overreach and not (c.out_backwards or c.in_backwards):
             at_out = c.width_out >= c.width_in
@@ -141,9 +144,7 @@ class RegressiveTangent(CurveRule):
         key = "out_tangent" if at_out else "in_tangent"
         spans = {key: facts.item_spans(key, first if at_out else second, (2 * d + 1, 2 * d + 2))}
         span = spans[key][0]
-        xs = facts.input.items
-        rows: list[Any] = facts.output.rows
-        ys = {p: facts.output.items[p] if facts.output.scalar else rows[p][d] for p in (i, i + 1)}
+        ys = {i: outputs[0], i + 1: outputs[1]}
         settled = settled_handles((xs[i], ys[i]), (xs[i + 1], ys[i + 1]), c)
         if settled is None:
             message = self.message("no-fix", message=message)
