@@ -105,6 +105,11 @@ class SourceCache:
         return found
 
 
+def _unpainted(text: str, *styles: str) -> str:
+    """What `_Paint(False)` does."""
+    return text
+
+
 def _fixable(finding: Finding, unsafe: bool) -> bool:
     return finding.fix is not None and finding.fix.applies(unsafe)
 
@@ -124,7 +129,7 @@ def stream_full(
     sources: dict[str, SourceFile] | None = None,
 ) -> Iterator[str]:
     """The full view, one finding's block at a time."""
-    paint = _Paint(color)
+    paint = _Paint(color) if color else _unpainted  # a few calls a finding: a plain function
     texts = SourceCache(sources)
     for finding in findings:
         tone = "red" if finding.severity == "error" else "yellow"
