@@ -121,6 +121,9 @@ class Options:
         self.values = dict(values or {})
         #: how to name the input in messages (a path, or `<stdin>`)
         self.source_name = source_name
+        #: set by a reader: the name of the file the input says it was converted from (a USD
+        #: layer's recorded `source`), which names the output of the way back into a folder
+        self.recorded_name: str | None = None
         self.diagnostics: list[Diagnostic] = []
 
     def get(self, name: str, default: Any = None) -> Any:

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 
+import targetcurves
 from oracle import need_executable, need_module
 from targetcurves.cli import main
 from targetcurves.core.didyoumean import edit_distance, suggest_code
@@ -299,3 +300,24 @@ def test_samples_warn_per_curve_when_behaviours_past_the_baked_range_are_lost(tm
     assert "TC803" not in capsys.readouterr().err
     assert main(["convert", str(source), "-o", str(out), "--force"]) == 0
     assert "is lost" not in capsys.readouterr().err
+
+
+# ---- convert back from USD names its output after the recorded source --------------------------
+
+
+def test_convert_back_from_usd_names_the_output_after_the_recorded_source(tmp_path, capsys):
+    need_module("pxr", "writes and reads the USD layer")
+    source = tmp_path / "aircraft.graphics"
+    source.write_text("flap = { input = { 0, 1 }, output = { 0, 2 } }\n")
+    layer = tmp_path / "plane.usda"
+    assert main(["convert", str(source), "-o", str(layer)]) == 0
+    back = tmp_path / "back"
+    assert main(["convert", str(layer), "--to", "targetware", "-o", f"{back}/"]) == 0
+    assert sorted(p.name for p in back.iterdir()) == ["aircraft.graphics"]
+    assert targetcurves.loads((back / "aircraft.graphics").read_text()) == targetcurves.loads(source.read_text())
+    # a file of that name there already: the layer's own name, nothing replaced
+    (back / "aircraft.graphics").write_text("mine = 1\n")
+    assert main(["convert", str(layer), "--to", "targetware", "-o", f"{back}/"]) == 0
+    assert (back / "aircraft.graphics").read_text() == "mine = 1\n"
+    assert (back / "plane.targetware").exists()
+    capsys.readouterr()

@@ -306,6 +306,9 @@ def read_stage(stage: Any, options: Options, policy: Policy | None = None) -> Ta
     if len(documents) == 1:
         (only,) = documents
         table = documents[only]
+        # the file it was converted from, by name: the way back names its output so
+        recorded = roots[only].info.get("source")
+        options.recorded_name = recorded if isinstance(recorded, str) else None
     else:
         table = Table()
         for key, path in document_keys(list(documents), report_twice).items():

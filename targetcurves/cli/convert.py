@@ -113,6 +113,8 @@ class Job:
     source: Path | None  # None: standard input
     reader: Converter
     target: Path | None  # None: standard output
+    #: the target's name is ours to choose (an output folder), not the user's (`-o FILE`)
+    named: bool = False
 
     @property
     def name(self) -> str:
@@ -201,6 +203,7 @@ def plan(args: argparse.Namespace) -> tuple[list[Job], Converter]:
         if not reader.can_read():
             raise UsageError(f"{reader.name} can't be read")
         target: Path | None
+        named = True
         if batch and source is not None and out is not None:  # (standard input is never a batch)
             relative = source.relative_to(folder).parent if folder is not None else Path()
             target = out / relative / writer.output_name(source, reader)
@@ -208,8 +211,8 @@ def plan(args: argparse.Namespace) -> tuple[list[Job], Converter]:
             name = writer.output_name(source or Path("stdin"), reader)
             target = out / name
         else:
-            target = out
-        jobs.append(Job(source, reader, target))
+            target, named = out, False
+        jobs.append(Job(source, reader, target, named))
     if out is None and writer.binary:
         raise UsageError(f"{writer.name} is binary: give the output file with -o OUT")
     _check_targets(jobs, args.force)
@@ -243,8 +246,11 @@ def _option_values(args: argparse.Namespace) -> dict[str, Any]:
     return values
 
 
-def convert_one(job: Job, writer: Converter, values: dict[str, Any]) -> list[Diagnostic]:
-    """Convert one file; returns the diagnostics (warnings) it gave. ConversionError on failure."""
+def convert_one(
+    job: Job, writer: Converter, values: dict[str, Any], taken: set[Path] | None = None, force: bool = False
+) -> list[Diagnostic]:
+    """Convert one file; returns the diagnostics (warnings) it gave. ConversionError on failure.
+    `taken`: the outputs of the run (an output named after its input's record takes none of them)."""
     from ..converter import ConversionError, Options
     from ..core.reading import check_file, io_error
 
@@ -256,6 +262,8 @@ def convert_one(job: Job, writer: Converter, values: dict[str, Any]) -> list[Dia
             raise ConversionError([io_error(job.name, error)]) from None
     source = job.source if job.source is not None else sys.stdin.buffer.read()
     table = job.reader.read(source, options)
+    if taken is not None:
+        _name_after_the_record(job, writer, options.recorded_name, taken, force)
     write_options = Options(values, source_name=job.name)
     if job.target is None:
         text = writer.dumps(table, write_options)
@@ -266,6 +274,21 @@ def convert_one(job: Job, writer: Converter, values: dict[str, Any]) -> list[Dia
         job.target.parent.mkdir(parents=True, exist_ok=True)
         writer.write(table, job.target, write_options)
     return options.diagnostics + write_options.diagnostics
+
+
+def _name_after_the_record(job: Job, writer: Converter, recorded: str | None, taken: set[Path], force: bool) -> None:
+    """The way back into a folder names its output after the file the input records it was made
+    from (`plane.usda` made of `aircraft.graphics` gives `aircraft.graphics`), when that is a
+    plain name of the output's format and takes no other file's place (docs/usd.md#the-way-back)."""
+    if not (job.named and writer.keep_name and recorded and job.target is not None):
+        return
+    name = Path(recorded).name
+    if name in ("", ".", "..") or "\0" in name or not name.lower().endswith(tuple(writer.extensions)):
+        return
+    target = job.target.parent / name
+    if target != job.target and target.resolve() not in taken and (force or not os.path.lexists(target)):
+        taken.add(target.resolve())
+        job.target = target
 
 
 class _Declarations:
@@ -295,6 +318,7 @@ def run(args: argparse.Namespace) -> int:
     jobs, writer = plan(args)
     values = _option_values(args)
     declarations = _Declarations()
+    taken = {job.target.resolve() for job in jobs if job.target is not None}  # planned: none is renamed onto
     progress = Progress(len(jobs))
     failed = 0
     status = EXIT_OK
@@ -306,7 +330,9 @@ def run(args: argparse.Namespace) -> int:
         values = {**values, "include_root": list(settings.include_roots)}
         values["allow_outside_roots"] = settings.allow_outside_roots
         try:
-            diagnostics = convert_one(job, writer, {**values, "curve_declarations": declarations.of(job)})
+            diagnostics = convert_one(
+                job, writer, {**values, "curve_declarations": declarations.of(job)}, taken, args.force
+            )
         except ConversionError as error:
             progress.clear()
             print_diagnostics(error.diagnostics, seen=printed)
