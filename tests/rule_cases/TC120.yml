@@ -3,13 +3,17 @@
 rule: TC120
 failing_example:
   findings:
-  - '4:20 TC120 "oscillate" turns the curve back at its last point (input 2) where its slope is 2: a corner; flatten that end for a smooth turn'
+  - '7:20 TC120 "oscillate" turns the curve back at its last point (input 1) where its slope is 1: a corner; flatten that end for a smooth turn'
 cases:
   first-point-of-a-2d-curve:
     fail: |
-      c = { input = { 0, 1 } output = { { 0, 2 }, { 0, 1 } } pre_behaviour = "oscillate" }
+      c = { input = { 0, 1 } output = { { 0, 2 }, { 0, 1 } } interpolation = "bezier"
+        in_tangent = { { 0, 0, 0, 2 }, { 0.5, 0, 0.5, 1 } } out_tangent = { { 0.5, 0, 0.5, 1.5 }, { 1, 0, 1, 1 } } pre_behaviour = "oscillate" }
     findings:
-    - '1:72 TC120 "oscillate" turns the curve back at its first point (input 0) where its slope is -1 (output dimension 2): a corner; flatten that end for a smooth turn'
+    - '2:126 TC120 "oscillate" turns the curve back at its first point (input 0) where its slope is -1 (output dimension 2): a corner; flatten that end for a smooth turn'
+  a-linear-sweep-is-the-triangle-wave-asked-for:
+    pass: |
+      c = { input = { 0, 1 } output = { 0, 1 } post_behaviour = "oscillate" }
   a-bezier-handle-with-a-slope:
     fail: |
       c = { input = { 0, 1 } output = { 0, 1 } interpolation = "bezier"

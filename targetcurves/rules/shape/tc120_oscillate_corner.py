@@ -13,22 +13,27 @@ if TYPE_CHECKING:  # pragma: no cover
 
 
 class OscillateCorner(CurveRule):
-    """An `oscillate` behaviour where the curve ends with a slope.
+    """An `oscillate` behaviour where a smooth curve ends with a slope.
 
     `"oscillate"` runs the curve backwards on every other repetition (docs/curves.md): at its
     first point (`pre_behaviour`) or its last (`post_behaviour`) the curve turns back, so its
     slope there flips sign. The value goes on smoothly, the slope does not: unless the curve is
     flat at that end, it has a corner, where a swinging part jerks. The finding is at the
-    behaviour, with the slope of the end segment (linear: the segment's; bezier: its handle's;
-    a step segment is flat). Flatten the end (equal outputs, or a level handle), or use
-    `"cycle"` if the curve's first and last outputs and slopes already match.
+    behaviour, with the slope of the end segment's handle. Only a Bezier end segment is judged:
+    a linear curve has a corner at every point already, and turning back at its end is the
+    triangle wave it was written for (a light that sweeps back and forth); a step segment is
+    flat. Flatten the end (a level handle), or use `"cycle"` if the curve's first and last
+    outputs and slopes already match.
 
     **Failing example**
 
     ```lua
     curve = {
-      input = { 0, 1, 2 }
-      output = { 0, 1, 3 }
+      input = { 0, 1 }
+      output = { 0, 1 }
+      interpolation = "bezier"
+      in_tangent = { { 0, 0 }, { 0.5, 0.5 } }
+      out_tangent = { { 0.5, 0 }, { 1, 1 } }
       post_behaviour = "oscillate"
     }
     ```
@@ -37,8 +42,11 @@ class OscillateCorner(CurveRule):
 
     ```lua
     curve = {
-      input = { 0, 1, 2 }
-      output = { 0, 3, 3 }
+      input = { 0, 1 }
+      output = { 0, 1 }
+      interpolation = "bezier"
+      in_tangent = { { 0, 0 }, { 0.5, 1 } }
+      out_tangent = { { 0.5, 0 }, { 1, 1 } }
       post_behaviour = "oscillate"
     }
     ```
@@ -85,8 +93,8 @@ def _end_slope(facts: CurveFacts, side: str) -> tuple[int, float] | None:
     n = len(xs)
     segment = 0 if side == "pre" else n - 2
     method = (facts.segment_methods or [])[segment]
-    if method == "step":
-        return None  # held flat up to the turning point
+    if method != "bezier" or not facts.has_tangents:
+        return None  # step: held flat; linear: a corner at every point, the turn is the triangle wave asked for
     scalar = facts.output.scalar
     rows: list[Any] = facts.output.items if scalar else facts.output.rows
     # geometry_ok: both tangent tables are there, or neither
@@ -94,17 +102,14 @@ def _end_slope(facts: CurveFacts, side: str) -> tuple[int, float] | None:
     ins: list[Any] = facts.in_tangent.rows or []
     for d in range(facts.dimension or 1):
         ys = [row if scalar else row[d] for row in rows]
-        if method == "bezier" and facts.has_tangents:
-            if side == "pre":
-                hx, hy = outs[0][2 * d : 2 * d + 2]
-                dx, dy = hx - xs[0], hy - ys[0]
-            else:
-                hx, hy = ins[n - 1][2 * d : 2 * d + 2]
-                dx, dy = xs[n - 1] - hx, ys[n - 1] - hy
-            if dx <= 0:
-                continue  # a handle on its point (or behind it: regressive-tangent): no slope to tell
+        if side == "pre":
+            hx, hy = outs[0][2 * d : 2 * d + 2]
+            dx, dy = hx - xs[0], hy - ys[0]
         else:
-            dx, dy = xs[segment + 1] - xs[segment], ys[segment + 1] - ys[segment]
+            hx, hy = ins[n - 1][2 * d : 2 * d + 2]
+            dx, dy = xs[n - 1] - hx, ys[n - 1] - hy
+        if dx <= 0:
+            continue  # a handle on its point (or behind it: regressive-tangent): no slope to tell
         if dy != 0:
             return d, dy / dx
     return None
