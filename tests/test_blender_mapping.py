@@ -387,3 +387,22 @@ def test_the_damages_reported_in_issue_20_are_named(text):
     with pytest.raises(ValueError) as refused:
         mapping.parse_state(text)
     assert "damaged" in str(refused.value) or "not a targetcurves state" in str(refused.value)
+
+
+def test_an_edit_that_ends_a_flat_gradient_says_the_behaviour_changed():
+    """A flat end imports `gradient` as constant extrapolation (the same curve); an edit that
+    makes the end slope leaves Blender holding it constant, and the export says so (was a
+    flaky case of the property above)."""
+    table = targetcurves.loads(
+        "input = { 0.0, 1.0 }\noutput = { 0.0, 0.0 }\nin_tangent = { { 0.0, 0.0 }, { 1.0, 0.0 } }\n"
+        'out_tangent = { { 0.0, 0.0 }, { 1.0, 0.0 } }\ninterpolation = "bezier"\npre_behavior = "gradient"\n'
+    )
+    state, fcurves = imported(one_curve(table))
+    key = fcurves["thing"][0].keys[0]
+    key.value = float32(key.value + 1.5)
+    key.left = (key.left[0], float32(key.left[1] + 1.5))
+    key.right = (key.right[0], float32(key.right[1] + 1.5))
+    result = export_document(state, fcurves, [])
+    after = read_curve(targetcurves.loads(result.text)["thing"], "thing")
+    assert after.pre == "constant"
+    assert any("the pre behaviour `gradient` is written `constant`" in m for m in result.messages), result.messages
