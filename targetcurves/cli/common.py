@@ -3,7 +3,7 @@
 The contract of the command line (README, "Exit codes"; `targetcurves.cli.exit_status`) is kept
 here for the commands that are not `lint`: they read the same configuration as `lint` (the
 closest configuration file, `--config FILE`, `--isolated`; an unknown setting is an error, exit
-2; its `include-roots` resolve includes, `--include-root` replacing them as in `lint`), and print
+2; its `include-roots` resolve includes, `--include-root` adding to them as in `lint`), and print
 findings sorted by file and position, each once however many files include its file.
 """
 
@@ -19,7 +19,7 @@ from ..core.diagnostics import Diagnostic
 from . import UsageError
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..lint.config import Settings
+    from ..lint.config import ConfigResolver, Settings
 
 
 def ordered(diagnostics: Iterable[Diagnostic]) -> list[Diagnostic]:
@@ -55,19 +55,30 @@ def add_configuration(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--isolated", action="store_true", help="read no configuration file")
 
 
-def configuration(args: argparse.Namespace, path: str | None) -> Settings:
+def configuration(args: argparse.Namespace, path: str | None, resolver: ConfigResolver | None = None) -> Settings:
     """The settings that govern `path` (None: the current folder), read as `lint` reads them:
-    every setting checked (an unknown one is a UsageError, exit 2), `--include-root` over the
-    configuration's `include-roots`."""
+    every setting checked (an unknown one is a UsageError, exit 2), `--include-root` added to
+    the configuration's `include-roots`. `resolver` (from `resolver_for`): one for a run of
+    several files, so each configuration file is read once."""
+    from ..lint.config import ConfigError
+
+    try:
+        found = resolver or resolver_for(args)
+        return found.for_file(path) if path is not None else found.root
+    except ConfigError as error:
+        raise UsageError(str(error)) from None
+
+
+def resolver_for(args: argparse.Namespace) -> ConfigResolver:
+    """lint's resolver for the command's `--config`, `--isolated` and `--include-root`."""
     from ..lint.config import ConfigError, ConfigResolver
 
     roots = getattr(args, "include_root", None)
     overrides = {"include-roots": list(roots)} if roots else {}
     try:
-        resolver = ConfigResolver(
+        return ConfigResolver(
             config=getattr(args, "config", None), isolated=getattr(args, "isolated", False), overrides=overrides
         )
-        return resolver.for_file(path) if path is not None else resolver.root
     except ConfigError as error:
         raise UsageError(str(error)) from None
 

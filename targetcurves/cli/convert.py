@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from . import EXIT_OK, UsageError, exit_status
-from .common import Progress, add_configuration, configuration, print_diagnostics
+from .common import Progress, add_configuration, configuration, print_diagnostics, resolver_for
 
 if TYPE_CHECKING:  # the registry is imported when the command runs, not for `--help` of others
     from ..converter import Converter, Option
@@ -268,45 +268,25 @@ def convert_one(job: Job, writer: Converter, values: dict[str, Any]) -> list[Dia
     return options.diagnostics + write_options.diagnostics
 
 
-class _Declarations:
-    """The curve declarations of each input's project (`[tool.targetcurves.curves."pattern"]`,
-    docs/schema.md), found as lint finds its configuration: the closest configuration file at
-    or above the input (the current folder for standard input). The USD writer drives the
-    declared attributes (docs/usd.md#declared-attributes)."""
-
-    def __init__(self) -> None:
-        from ..settings.project import ConfigResolver
-
-        self.resolver = ConfigResolver()
-
-    def of(self, job: Job) -> Any:
-        from ..settings.project import ConfigError
-
-        try:
-            settings = self.resolver.for_file(job.source) if job.source is not None else self.resolver.root
-        except ConfigError as error:
-            raise UsageError(str(error)) from None
-        return settings.curves
-
-
 def run(args: argparse.Namespace) -> int:
     from ..converter import ConversionError
 
     jobs, writer = plan(args)
     values = _option_values(args)
-    declarations = _Declarations()
+    resolver = resolver_for(args)  # the configuration `lint` reads, each file's once
     progress = Progress(len(jobs))
     failed = 0
     status = EXIT_OK
     printed: set = set()  # a file included by several inputs: its findings once in the run
     for done, job in enumerate(jobs):
         progress.show(done, job.name)
-        # the configuration `lint` reads for this file: its include roots (--include-root over them)
-        settings = configuration(args, str(job.source) if job.source is not None else None)
+        # the configuration `lint` reads for this file (the current folder's for standard input):
+        # its include roots (with --include-root), its curve declarations (docs/schema.md)
+        settings = configuration(args, str(job.source) if job.source is not None else None, resolver)
         values = {**values, "include_root": list(settings.include_roots)}
         values["allow_outside_roots"] = settings.allow_outside_roots
         try:
-            diagnostics = convert_one(job, writer, {**values, "curve_declarations": declarations.of(job)})
+            diagnostics = convert_one(job, writer, {**values, "curve_declarations": settings.curves})
         except ConversionError as error:
             progress.clear()
             print_diagnostics(error.diagnostics, seen=printed)

@@ -40,7 +40,7 @@ def add_include_root(parser: argparse.ArgumentParser) -> None:
         action="append",
         default=[],
         metavar="DIR",
-        help="a folder to resolve includes against (repeatable; replaces the configuration's include-roots)",
+        help="a folder to resolve includes against (repeatable; added to the configuration's include-roots)",
     )
     add_configuration(parser)
 
