@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from . import EXIT_OK, UsageError, exit_status
-from .common import Progress, add_configuration, configuration, print_diagnostics
+from .common import Progress, add_configuration, configuration, print_diagnostics, resolver_for
 
 if TYPE_CHECKING:  # the registry is imported when the command runs, not for `--help` of others
     from ..converter import Converter, Option
@@ -291,33 +291,12 @@ def _name_after_the_record(job: Job, writer: Converter, recorded: str | None, ta
         job.target = target
 
 
-class _Declarations:
-    """The curve declarations of each input's project (`[tool.targetcurves.curves."pattern"]`,
-    docs/schema.md), found as lint finds its configuration: the closest configuration file at
-    or above the input (the current folder for standard input). The USD writer drives the
-    declared attributes (docs/usd.md#declared-attributes)."""
-
-    def __init__(self) -> None:
-        from ..settings.project import ConfigResolver
-
-        self.resolver = ConfigResolver()
-
-    def of(self, job: Job) -> Any:
-        from ..settings.project import ConfigError
-
-        try:
-            settings = self.resolver.for_file(job.source) if job.source is not None else self.resolver.root
-        except ConfigError as error:
-            raise UsageError(str(error)) from None
-        return settings.curves
-
-
 def run(args: argparse.Namespace) -> int:
     from ..converter import ConversionError
 
     jobs, writer = plan(args)
     values = _option_values(args)
-    declarations = _Declarations()
+    resolver = resolver_for(args)  # the configuration `lint` reads, each file's once
     taken = {job.target.resolve() for job in jobs if job.target is not None}  # planned: none is renamed onto
     progress = Progress(len(jobs))
     failed = 0
@@ -325,14 +304,13 @@ def run(args: argparse.Namespace) -> int:
     printed: set = set()  # a file included by several inputs: its findings once in the run
     for done, job in enumerate(jobs):
         progress.show(done, job.name)
-        # the configuration `lint` reads for this file: its include roots (--include-root over them)
-        settings = configuration(args, str(job.source) if job.source is not None else None)
+        # the configuration `lint` reads for this file (the current folder's for standard input):
+        # its include roots (with --include-root), its curve declarations (docs/schema.md)
+        settings = configuration(args, str(job.source) if job.source is not None else None, resolver)
         values = {**values, "include_root": list(settings.include_roots)}
         values["allow_outside_roots"] = settings.allow_outside_roots
         try:
-            diagnostics = convert_one(
-                job, writer, {**values, "curve_declarations": declarations.of(job)}, taken, args.force
-            )
+            diagnostics = convert_one(job, writer, {**values, "curve_declarations": settings.curves}, taken, args.force)
         except ConversionError as error:
             progress.clear()
             print_diagnostics(error.diagnostics, seen=printed)
