@@ -51,6 +51,9 @@ EXPECTED = {
     "collapsed-knots.usda": (0, "TC802 /x.tiny: the knots at time codes 0.0 and 5e-324 are the same input"),
     "two-roots-one-name.usda": (0, "TC808 /Shot/B/Plane: another converted file's root prim has the name `Plane`"),
     "duplicated-prim.usda": (0, "TC808 /Plane/wing_copy.targetcurves:a: carries the curve path `wing.a`"),
+    # JSON keeps the last of two keys silently: a finding instead (docs/json.md#errors)
+    "duplicate-keys.json": (1, "TC801 $.wing.input: the key `input` is given twice in one object"),
+    "duplicate-index.json": (1, "TC801 $.t: the keys `[1]` and `[01]` name the same entry"),
 }
 
 
