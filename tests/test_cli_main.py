@@ -16,3 +16,34 @@ def test_the_installed_entry_point_exits_2_without_a_subcommand():
     done = subprocess.run([sys.executable, "-m", "targetcurves"], capture_output=True, text=True)
     assert done.returncode == 2
     assert "usage: targetcurves" in done.stderr
+
+
+def test_the_command_runs_with_the_collector_on_and_start_up_frozen(tmp_path):
+    """Run as the command, start-up is frozen (docs/lint.md#start-up-time) and the command's
+    work runs with the collector on, as it was."""
+    (tmp_path / "x.curve").write_text("input = { 0, 1 }\noutput = { 0, 1 }\n")
+    script = (
+        "import gc, sys\n"
+        "import targetcurves.cli.lint as command\n"
+        "real = command.run\n"
+        "def run(args):\n"
+        "    print('RUN', gc.isenabled(), gc.get_freeze_count() > 1000)\n"
+        "    return real(args)\n"
+        "command.run = run\n"
+        "sys.argv = ['targetcurves', 'lint', '--no-cache', 'x.curve']\n"
+        "from targetcurves.cli import main\n"
+        "code = main()\n"
+        "print('END', code, gc.isenabled())\n"
+    )
+    done = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, capture_output=True, text=True, timeout=60)
+    assert "RUN True True" in done.stdout and "END 0 True" in done.stdout, done.stdout + done.stderr
+
+
+def test_called_with_arguments_the_collector_is_left_alone(tmp_path, monkeypatch, capsys):
+    import gc
+
+    (tmp_path / "x.curve").write_text("input = { 0, 1 }\noutput = { 0, 1 }\n")
+    monkeypatch.chdir(tmp_path)
+    frozen = gc.get_freeze_count()
+    assert main(["lint", "--no-cache", "x.curve"]) == 0
+    assert gc.isenabled() and gc.get_freeze_count() == frozen

@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from ..core.didyoumean import did_you_mean, suggest
+from ..core.gcpause import StartUp
 
 #: name -> (module, one-line help)
 COMMANDS = {
@@ -158,7 +159,18 @@ def _module_of(path: Path, roots: dict[Path, str]) -> str | None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv[1:] if argv is None else list(argv)
+    # Run as the command (the console script, `python -m targetcurves`): start-up pauses the
+    # collector (core/gcpause.StartUp). Called with arguments (tests, other programs), the
+    # process is not ours and its collector is left alone.
+    start_up = StartUp() if argv is None else None
+    try:
+        return _main(sys.argv[1:] if argv is None else list(argv), start_up)
+    finally:
+        if start_up is not None:
+            start_up.done()
+
+
+def _main(argv: list[str], start_up: StartUp | None) -> int:
     command = next((a for a in argv if not a.startswith("-")), None)
     if command not in COMMANDS:
         command = None
@@ -171,6 +183,8 @@ def main(argv: list[str] | None = None) -> int:
             # no subcommand is a usage error (as git and ruff): the help, then status 2
             parser.print_help(sys.stderr)
             return EXIT_ERROR
+        if start_up is not None:
+            start_up.done()
         return int(args._run(args) or 0)
     except UsageError as error:
         print(f"targetcurves: error: {error}", file=sys.stderr)
