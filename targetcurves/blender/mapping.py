@@ -755,10 +755,10 @@ def rebuild_curve(
         post = original.post if _same_effect(original.post, post, n, outputs[-2:]) else post
         # a flat end imported as Blender's constant extrapolation (the same curve), no longer flat
         # after an edit: Blender holds it constant now, and the file says so; tell the user
-        for end, was, now in (("pre", original.pre, pre), ("post", original.post, post)):
-            if now != was:
+        for end, before, now in (("pre", original.pre, pre), ("post", original.post, post)):
+            if now != before:
                 messages.append(
-                    f"{where}: the {end} behaviour `{was}` is written `{now}`, as Blender extrapolates the edited keys"
+                    f"{where}: the {end} behaviour `{before}` is written `{now}`, as Blender extrapolates the edited keys"
                 )
     scalar = original.is_scalar if original is not None and original.dimension == dim else dim == 1
     return _curve_json(original, xs, outputs, scalar, methods, tangents, pre, post)
