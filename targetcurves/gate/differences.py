@@ -92,6 +92,8 @@ def first_difference(
     if same_value(before, after):
         return None
     allow = allowed or Allowed()
+    if allow.subtree(()):  # the top allowed (a file that is itself one curve, edited): all may change
+        return None
     stack: list[tuple[Table, Table, Keys]] = [(before, after, ())]
     while stack:
         x, y, keys = stack.pop()
