@@ -10,7 +10,8 @@ from pathlib import Path
 import pytest
 from conftest import EXAMPLES, ROOT
 
-from targetcurves.rewrite.format import difference, format_text
+from targetcurves.gate.verify import layout_difference
+from targetcurves.rewrite.format import format_text
 from targetcurves.text.parser import parse
 
 GOLDEN = ROOT / "tests" / "golden"
@@ -26,7 +27,7 @@ def _check(source: Path, expected_path: Path) -> None:
     expected = expected_path.read_bytes().decode("utf-8")
     assert formatted == expected
     assert format_text(formatted) == formatted  # the golden output is itself canonical
-    assert difference(parse(data), parse(formatted)) is None
+    assert layout_difference(parse(data), parse(formatted)) is None
 
 
 def test_every_construct_has_a_golden_case():

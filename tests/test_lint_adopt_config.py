@@ -167,8 +167,10 @@ def test_config_resolver_refuses_a_cycle_directly(here):
 
 
 def test_format_reads_the_shared_settings_without_the_linter(tmp_path):
-    """The configuration lint and format share is targetcurves.settings: `format` imports no
-    part of the linter (issue 12)."""
+    """Every command reads lint's configuration, so that an unknown setting or rule is an error
+    everywhere (the one CLI contract): `format` imports the configuration and the catalogue of
+    codes it checks selectors against, and no other part of the linter (no engine, runner,
+    cache or output)."""
     import subprocess
     import sys
 
@@ -179,5 +181,6 @@ def test_format_reads_the_shared_settings_without_the_linter(tmp_path):
     )
     done = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path, capture_output=True, text=True)
     lines = done.stdout.splitlines()
-    assert lines[-2] == "[]", done.stdout + done.stderr
+    allowed = ["targetcurves.lint", "targetcurves.lint.codes", "targetcurves.lint.config", "targetcurves.lint.registry"]
+    assert set(eval(lines[-2])) <= set(allowed), done.stdout + done.stderr
     assert lines[-1] in ("0", "1")
