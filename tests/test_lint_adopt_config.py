@@ -171,6 +171,7 @@ def test_format_reads_the_shared_settings_without_the_linter(tmp_path):
     everywhere (the one CLI contract): `format` imports the configuration and the catalogue of
     codes it checks selectors against, and no other part of the linter (no engine, runner,
     cache or output)."""
+    import ast
     import subprocess
     import sys
 
@@ -182,5 +183,5 @@ def test_format_reads_the_shared_settings_without_the_linter(tmp_path):
     done = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path, capture_output=True, text=True)
     lines = done.stdout.splitlines()
     allowed = ["targetcurves.lint", "targetcurves.lint.codes", "targetcurves.lint.config", "targetcurves.lint.registry"]
-    assert set(eval(lines[-2])) <= set(allowed), done.stdout + done.stderr
+    assert set(ast.literal_eval(lines[-2])) <= set(allowed), done.stdout + done.stderr
     assert lines[-1] in ("0", "1")
