@@ -210,3 +210,28 @@ def test_the_picture_of_extreme_curves_has_only_numbers():
         ET.fromstring(svg)
         drawn += 1
     assert drawn >= 4
+
+
+def test_a_finished_lint_of_an_older_text_does_not_spin_the_loop(tmp_path):
+    """`linted` while the document's running lint (of an older text) is done but its
+    done-callback has not run yet: awaiting a done future does not yield to the loop, so the
+    server must yield itself, or it spins at 100% and answers nothing (found in the suite)."""
+    import asyncio
+
+    from targetcurves.server.base import TargetcurvesServer
+    from targetcurves.server.documents import OpenDocument
+
+    server = TargetcurvesServer()
+    path = tmp_path / "a.curve"
+    doc = OpenDocument(path.as_uri(), "input = { 0, 1 }\noutput = { 0, 1 }\n", 2)
+
+    async def scenario():
+        loop = asyncio.get_running_loop()
+        old = loop.create_future()
+        doc.running = (1, "an older text", old)
+        old.add_done_callback(lambda done: loop.call_soon(lambda: None))  # a callback that never clears it
+        old.set_result(None)  # done; `finished` (which would clear doc.running) never ran
+        return await asyncio.wait_for(server.linted(doc), timeout=60)
+
+    state = asyncio.run(scenario())
+    assert state.version == 2 and state.findings == []

@@ -222,8 +222,10 @@ def test_a_cycle_whose_last_output_differs_is_reported_and_samples_hold_it(tmp_p
     assert float(value(0.5)) == 4 and attribute.Get(12) == 3  # what the message says
     for frame in (0, 6, 11, 13, 24, 30, 36):  # everywhere else they agree
         assert attribute.Get(frame) == float(value(frame / 24)), frame
-    convert(source, tmp_path / "samples.usda", "--animation", "samples")
-    assert "TC803" not in capsys.readouterr().err
+    convert(source, tmp_path / "samples.usda", "--animation", "samples", "--bake-range", "0", "2")
+    err = capsys.readouterr().err
+    assert "it cycles after its last point" not in err  # samples hold Targetware's value at 0.5 s
+    assert "TC803" not in err  # and the baked range covers what the shot shows
     samples = opened(tmp_path / "samples.usda").GetPrimAtPath("/aircraft").GetAttribute("xformOp:rotateZ")
     assert samples.Get(12) == 4
 

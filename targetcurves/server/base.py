@@ -254,6 +254,14 @@ class TargetcurvesServer(LanguageServer):
             if running[0] == version and running[1] is text:
                 # a lint of this very text is under way (a debounced check, a hover): share it
                 return await asyncio.shield(running[2])
+            if running[2].done():
+                # a lint of an older text finished, and its done-callback (`finished`, which
+                # clears `doc.running`) is scheduled but has not run: awaiting a done future
+                # does not yield, so yield once, or this loop would spin without letting it run
+                await asyncio.sleep(0)
+                if doc.running is running:
+                    doc.running = None
+                continue
             with contextlib.suppress(Exception):  # its own caller hears of its failure
                 await asyncio.shield(running[2])
         loop = asyncio.get_running_loop()
