@@ -133,17 +133,20 @@ def sample_inputs(curve, lo: float, hi: float, samples: int = 1500) -> np.ndarra
     x0, x1 = float(xs[0]), float(xs[-1])
     special = [xs, np.array([lo, hi])]
     period = x1 - x0
-    looping = {b for b in (curve.pre, curve.post) if b in ("cycle", "oscillate", "cycle_relative")}
-    if looping and period > 0:
-        start, stop = (lo - x0) / period, (hi - x0) / period
-        if math.isfinite(start) and math.isfinite(stop) and (stop - start + 3) * xs.size <= MAX_IMAGES:
-            shifts = np.arange(math.floor(start) - 1, math.ceil(stop) + 2, dtype=float) * period
-            special.append((xs[None, :] + shifts[:, None]).ravel())
-            if "oscillate" in looping:  # odd periods run backwards: the knots mirrored
-                special.append((((x0 + x1) - xs)[None, :] + shifts[:, None]).ravel())
-    points = np.concatenate(special)
-    points = points[np.isfinite(points)]
-    around = np.concatenate([points, np.nextafter(points, -np.inf), np.nextafter(points, np.inf)])
+    # near the float limits the images of the knots overflow to ±inf, which are dropped below
+    # (not finite, or outside [lo, hi]): no warning for a user to read
+    with np.errstate(over="ignore", invalid="ignore"):
+        looping = {b for b in (curve.pre, curve.post) if b in ("cycle", "oscillate", "cycle_relative")}
+        if looping and period > 0:
+            start, stop = (lo - x0) / period, (hi - x0) / period
+            if math.isfinite(start) and math.isfinite(stop) and (stop - start + 3) * xs.size <= MAX_IMAGES:
+                shifts = np.arange(math.floor(start) - 1, math.ceil(stop) + 2, dtype=float) * period
+                special.append((xs[None, :] + shifts[:, None]).ravel())
+                if "oscillate" in looping:  # odd periods run backwards: the knots mirrored
+                    special.append((((x0 + x1) - xs)[None, :] + shifts[:, None]).ravel())
+        points = np.concatenate(special)
+        points = points[np.isfinite(points)]
+        around = np.concatenate([points, np.nextafter(points, -np.inf), np.nextafter(points, np.inf)])
     grid = np.array(evenly_spaced(lo, hi, max(2, int(samples))))
     out = np.unique(np.concatenate([grid, around]))
     return out[(out >= lo) & (out <= hi)]
