@@ -6,7 +6,7 @@ set -uo pipefail
 
 # An embedded Python looks for its home along PATH: keep another Python (pyenv, a venv) out of
 # Blender's way, as tests/test_blender.py does.
-blender_numpy() { env PATH=/usr/bin:/bin blender -b --factory-startup --python-expr "import numpy; print('numpy', numpy.__version__)" 2>&1 | grep -q "^numpy "; }
+blender_numpy() { env PATH=/usr/bin:/bin blender -b --factory-startup --python-expr "import numpy; print('numpy', numpy.__version__)" 2>&1 | grep "^numpy " >/dev/null; }
 
 if command -v blender >/dev/null 2>&1 && blender_numpy; then
   echo "== blender: $(blender --version 2>/dev/null | head -1), with numpy: nothing to install"
