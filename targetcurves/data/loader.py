@@ -105,6 +105,12 @@ def find_project_root(start: Path) -> Path:
     return start
 
 
+def project_folder(config: str | None, start: Path) -> Path:
+    """The project's root for a configuration file (its folder) or, with none, the folder
+    `find_project_root` finds from `start`: where the lint cache and the suppressions file live."""
+    return Path(config).resolve().parent if config else find_project_root(start)
+
+
 @dataclass
 class Loaded:
     """What loading a file gives: the table, and everything found on the way."""

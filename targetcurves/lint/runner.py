@@ -13,7 +13,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..data.loader import find_project_root
+from ..data.loader import project_folder as project_folder_of
 from ..settings.files import discover
 from . import registry, selection, suppressions_file
 from .config import ConfigError, ConfigResolver
@@ -112,7 +112,7 @@ def project_folder(resolver: ConfigResolver) -> Path:
     """The project's root: the folder of the configuration that applies here, or the folder
     `find_project_root` finds (where the cache and the suppressions file live)."""
     config = resolver.root.config
-    return Path(config).resolve().parent if config else find_project_root(resolver.cwd)
+    return project_folder_of(config, resolver.cwd)
 
 
 def suppressions_path(options: LintOptions, resolver: ConfigResolver) -> Path:

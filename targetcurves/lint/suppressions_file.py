@@ -138,9 +138,9 @@ def for_file(config: str | None, path: str) -> Recorded | None:
     """The suppressions file that applies to one file (the language server): beside the
     configuration that applies to it, or at its project's root; None when there is none. Read
     again only when it changed (size and time)."""
-    from ..data.loader import find_project_root
+    from ..data.loader import project_folder
 
-    folder = Path(config).resolve().parent if config else find_project_root(Path(path).resolve().parent)
+    folder = project_folder(config, Path(path).resolve().parent)
     where = folder / FILE_NAME
     try:
         status = os.stat(where)
