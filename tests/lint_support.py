@@ -14,6 +14,15 @@ GOOD = "input = { 0, 1 }\noutput = { 0, 1 }\n"
 BAD_ORDER = "input = { 1, 0 }\noutput = { 0, 1 }\n"
 #: TC111 (warning, safe fix) at 3:1
 MISSPELT = 'input = { 0, 1 }\noutput = { 0, 1 }\npre_behavior = "constant"\n'
+#: TC114 (warning, safe fix) at 6:21: handles that overreach (the rule's failing example)
+REGRESSIVE = """curve = {
+  input = { 0, 1 }
+  output = { 0, 1 }
+  interpolation = "bezier"
+  in_tangent = { { 0, 0 }, { 0.5, 1 } }
+  out_tangent = { { 1.5, 0 }, { 1, 1 } }
+}
+"""
 
 
 def write(root: Path, files: dict[str, str | bytes]) -> None:

@@ -12,7 +12,7 @@ from pathlib import Path
 import jsonschema
 import pytest
 
-from lint_support import lint, write
+from lint_support import REGRESSIVE, lint, write
 from oracle import need_module
 
 DATA = Path(__file__).parent / "data"
@@ -23,14 +23,6 @@ GITLAB = json.loads((DATA / "gitlab-codequality.schema.json").read_text())
 SARIF = json.loads((DATA / "sarif-schema-2.1.0.json").read_text())
 
 MIXED = 'input = { 1, 0 }\noutput = { 0, 1 }\npre_behavior = "constant"\ncolour = 1\n'
-REGRESSIVE = """curve = {
-  input = { 0, 1 }
-  output = { 0, 1 }
-  interpolation = "bezier"
-  in_tangent = { { 0, 0 }, { 0.5, 1 } }
-  out_tangent = { { 1.5, 0 }, { 1, 1 } }
-}
-"""
 
 
 @pytest.fixture
@@ -183,9 +175,9 @@ def test_fixes_are_built_only_for_the_runs_that_show_them(here, capsys, monkeypa
     built = []
     real = RegressiveTangent._fix
 
-    def counting(self, *args):
-        built.append(1)
-        return real(self, *args)
+    def counting(self, *args, edits=True):
+        built.append(edits)
+        return real(self, *args, edits=edits)
 
     monkeypatch.setattr(RegressiveTangent, "_fix", counting)
     for fmt in ("github", "pylint", "gitlab", "junit"):
@@ -194,9 +186,9 @@ def test_fixes_are_built_only_for_the_runs_that_show_them(here, capsys, monkeypa
     assert lint(capsys, "--output-format", "concise", "-q", "sub/r.graphics").out.count("TC114") == 1
     assert built == []  # none of these shows a fix or counts the fixable ones
     concise = lint(capsys, "--output-format", "concise", "sub/r.graphics").out
-    assert "1 fixable with `--fix`" in concise and built == [1]
+    assert "1 fixable with `--fix`" in concise and built == [False]  # the count needs no edits
     items = lint(capsys, "--output-format", "json", "sub/r.graphics").json()
-    assert items[0]["fix"]["edits"] and len(built) == 2
+    assert items[0]["fix"]["edits"] and built == [False, True]
 
 
 def test_results_cached_without_fixes_never_serve_a_run_that_shows_fixes(here, capsys):

@@ -59,9 +59,9 @@ def test_the_collector_is_paused_while_linting_and_given_back_as_it_was(legacy, 
     seen: list[bool] = []
     real = Diagnostic.resolve_fix
 
-    def resolve(self):  # runs while the file is linted
+    def resolve(self, *args):  # runs while the file is linted
         seen.append(gc.isenabled())
-        return real(self)
+        return real(self, *args)
 
     monkeypatch.setattr(Diagnostic, "resolve_fix", resolve)
     was = gc.isenabled()

@@ -9,6 +9,7 @@ import sys
 
 import pytest
 from conftest import ROOT
+from curve_texts import bezier_curve_text, lua_text
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
@@ -251,23 +252,6 @@ _curve_keys = {
 _curves = st.fixed_dictionaries({}, optional=_curve_keys)
 
 
-def _lua(value) -> str:
-    """Targetware text of a Python value (so the findings have real positions)."""
-    if value is None:
-        return "nil"
-    if value is True or value is False:
-        return "true" if value else "false"
-    if isinstance(value, (int, float)):
-        return repr(value)
-    if isinstance(value, str):
-        return json.dumps(value)
-    if isinstance(value, list):
-        return "{ " + ", ".join(_lua(v) for v in value) + " }"
-    return (
-        "{ " + ", ".join(f"[{json.dumps(k) if isinstance(k, str) else k}] = {_lua(v)}" for k, v in value.items()) + " }"
-    )
-
-
 @given(_curves)
 def test_random_curve_tables_never_crash_and_usable_ones_evaluate(data):
     table = Table.from_python(data) if data else Table.from_python({"input": []})
@@ -279,7 +263,7 @@ def test_random_curve_tables_never_crash_and_usable_ones_evaluate(data):
 
 @given(_curves)
 def test_random_curve_text_never_crashes(data):
-    text = "c = " + _lua(data) + "\n"
+    text = "c = " + lua_text(data) + "\n"
     loaded = Loader().loads(text, "random.graphics")
     for diagnostic in check(loaded):
         assert diagnostic.span is not None or diagnostic.code == "TC001"
@@ -363,34 +347,6 @@ def test_every_code_in_the_source_is_in_the_catalogue():
         for path in (root / folder).rglob("*.py"):
             used |= set(re.findall(r"[\"'](TC[0-9]{3})[\"']", path.read_text(encoding="utf-8")))
     assert used and used <= known, f"codes without a class: {sorted(used - known)}"
-
-
-@st.composite
-def bezier_curve_text(draw):
-    """A well-formed bezier curve of 1–3 dimensions with handles anywhere near their segment."""
-    n = draw(st.integers(2, 5))
-    dimension = draw(st.integers(1, 3))
-    steps = draw(st.lists(st.floats(0.1, 5), min_size=n - 1, max_size=n - 1))
-    xs = [0.0]
-    for step in steps:
-        xs.append(xs[-1] + step)
-    value = st.floats(-3, 3)
-    ys = [[draw(value) for _ in range(dimension)] for _ in xs]
-    reach = st.floats(-0.5, 2.0)
-    in_rows, out_rows = [], []
-    for i, x in enumerate(xs):
-        width_before = x - xs[i - 1] if i else 1.0
-        width_after = xs[i + 1] - x if i + 1 < n else 1.0
-        in_rows.append([c for d in range(dimension) for c in (x - draw(reach) * width_before, draw(value))])
-        out_rows.append([c for d in range(dimension) for c in (x + draw(reach) * width_after, draw(value))])
-    output = [y[0] for y in ys] if dimension == 1 and draw(st.booleans()) else ys
-    return (
-        "c = "
-        + _lua(
-            {"input": xs, "output": output, "interpolation": "bezier", "in_tangent": in_rows, "out_tangent": out_rows}
-        )
-        + "\n"
-    )
 
 
 @given(bezier_curve_text())

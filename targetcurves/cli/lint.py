@@ -310,6 +310,7 @@ def _run_once(args) -> int:
     )
     fmt = args.output_format  # the configuration's output-format is known after the run: see _needs_fixes
     options.fixes = _needs_fixes(args, fmt)
+    options.fix_edits = _needs_edits(args, fmt)
     from .common import Progress
 
     shown: list[Progress] = []
@@ -474,6 +475,17 @@ def _needs_fixes(args, fmt: str | None) -> bool:
     if fmt in ("full", "json", "sarif", "rdjson"):
         return True
     return fmt == "concise" and not (args.quiet or args.silent)
+
+
+def _needs_edits(args, fmt: str | None) -> bool | None:
+    """Whether the fixes must carry their edits: for --fix and --diff, and the formats that show
+    them (output.SHOWS_EDITS); None: as the configuration's output-format asks. The full view,
+    the summary line and --statistics show only a fix's title and whether it applies."""
+    from ..lint.output import SHOWS_EDITS
+
+    if args.fix or args.diff:
+        return True
+    return None if fmt is None else fmt in SHOWS_EDITS
 
 
 def _reads_stdin(args) -> bool:

@@ -48,8 +48,10 @@ class Diagnostic:
     position: tuple[int, int] | None = None
     name: str = field(default="")
     #: how to build `fix` when someone asks (`resolve_fix`): a rule whose fixes cost more than
-    #: finding the problem (TC114) builds them only for the runs that use them (docs/lint.md)
-    fix_later: Callable[[], Fix | None] | None = field(default=None, repr=False, compare=False)
+    #: finding the problem (TC114) builds them only for the runs that use them (docs/lint.md).
+    #: Called as `fix_later(edits)`: with `edits` False only whether there is a fix, its title and
+    #: its applicability are asked (the full view, the summary line), and its edits may be left out
+    fix_later: Callable[[bool], Fix | None] | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         # only a declared code (a `core.codes.Code` class, a rule) makes a Diagnostic: a code
@@ -58,11 +60,14 @@ class Diagnostic:
         if not self.name:
             self.name = declared.name
 
-    def resolve_fix(self) -> Fix | None:
-        """`fix`, built now if it was left for later."""
-        if self.fix_later is not None:
-            self.fix = self.fix_later()
-            self.fix_later = None
+    def resolve_fix(self, edits: bool = True) -> Fix | None:
+        """`fix`, built now if it was left for later. Without `edits`, a fix left for later may
+        come without its edits (`fix_later`); asked again with them, it is built whole."""
+        later = self.fix_later
+        if later is not None:
+            self.fix = later(edits)
+            if edits:
+                self.fix_later = None
         return self.fix
 
     @property

@@ -58,12 +58,15 @@ def check_text(
     *,
     fixes: bool = True,
     recorded: Recorded | None = None,
+    edits: bool = True,
 ) -> Checked:
     """Lint the text of the file at `path` (its includes are read from disk); `protected`:
     noqa directives other files of the run used (Suppressions.unused). Without `fixes`, the
     findings carry no fix: the rules do not build the fixes that cost (TC114's), and with them
-    only the findings reported build theirs. `recorded`: the suppressions file's counts; what
-    it suppresses is neither reported nor fixed (docs/lint.md#suppressions-file)."""
+    only the findings reported build theirs. Without `edits`, the fixes left for later carry
+    their title and applicability only (what the full view and the summary line show).
+    `recorded`: the suppressions file's counts; what it suppresses is neither reported nor
+    fixed (docs/lint.md#suppressions-file)."""
     loader = Loader(settings.include_roots, None, settings.allow_outside_roots)
     loaded = loader.loads(data, path)
     diagnostics = list(loaded.errors) + list(loaded.notes)
@@ -92,7 +95,7 @@ def check_text(
         suppressed = before - len(kept)
     if fixes:
         for diagnostic in kept:
-            diagnostic.resolve_fix()
+            diagnostic.resolve_fix(edits)
     top = next(iter(loaded.documents), None)
     if top is not None:
         enabled = settings.enabled_for(path)
@@ -143,10 +146,11 @@ def lint_file(
     deferred: frozenset = frozenset(),
     fixes: bool = True,
     recorded: Recorded | None = None,
+    edits: bool = True,
 ) -> FileResult:
     """Lint (and with `fix` or `diff`, fix) one file. Never raises for bad input. `fixes`:
-    whether the findings carry their fixes (always with `fix` or `diff`); `recorded`: the
-    suppressions file's counts."""
+    whether the findings carry their fixes, `edits`: whether those carry their edits (both
+    always with `fix` or `diff`); `recorded`: the suppressions file's counts."""
     # A file's work makes many objects that live until its end, and no lasting cycles: with
     # the collector on, they would survive its passes into the oldest generation and make it
     # walk the findings of every file linted before, again and again (a quarter of the time
@@ -163,6 +167,7 @@ def lint_file(
             deferred=deferred,
             fixes=fixes,
             recorded=recorded,
+            edits=edits,
         )
 
 
@@ -177,6 +182,7 @@ def _lint_file(
     deferred: frozenset,
     fixes: bool,
     recorded: Recorded | None,
+    edits: bool,
 ) -> FileResult:
     result = FileResult(path)
     try:
@@ -198,6 +204,7 @@ def _lint_file(
         deferred=deferred,
         fixes=fixes or fix or diff,
         recorded=recorded,
+        edits=edits or fix or diff,
     )
     if checked is None:
         return result
@@ -265,10 +272,11 @@ def _check(
     deferred: frozenset = frozenset(),
     fixes: bool = True,
     recorded: Recorded | None = None,
+    edits: bool = True,
 ) -> Checked | None:
     """Check (and fix) `data` into `result`; None after an internal error (recorded there)."""
     try:
-        checked = check_text(data, path, settings, protected, fixes=fixes, recorded=recorded)
+        checked = check_text(data, path, settings, protected, fixes=fixes, recorded=recorded, edits=edits)
         if fix or diff:
             from .fixes import fix_file
 

@@ -34,6 +34,8 @@ from . import registry
 from .findings import EditRecord, Finding
 
 FORMATS = ("full", "concise", "json", "sarif", "github", "gitlab", "junit", "rdjson", "pylint")
+#: the formats that show a fix's edits; the others show at most its title and whether it applies
+SHOWS_EDITS = ("json", "sarif", "rdjson")
 
 
 def rule_url(code: str, docs_url: str | None) -> str | None:

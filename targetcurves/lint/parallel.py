@@ -93,9 +93,10 @@ def lint_files(
     fixes: bool = True,
     progress=None,
     recorded: Recorded | None = None,
+    edits: bool = True,
 ) -> list[FileResult]:
     """Lint (path, settings) tasks; results in the same order. `protected`, `deferred`, `fixes`,
-    `recorded`: see lint_file. `progress(done, total, path)` is called after each."""
+    `recorded`, `edits`: see lint_file. `progress(done, total, path)` is called after each."""
     flags: dict[str, Any] = {
         "fix": fix,
         "unsafe": unsafe,
@@ -104,6 +105,7 @@ def lint_files(
         "deferred": deferred,
         "fixes": fixes,
         "recorded": recorded,
+        "edits": edits,
     }
     workers = min(jobs, len(tasks))
     total = len(tasks)

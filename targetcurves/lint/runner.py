@@ -19,6 +19,7 @@ from . import registry, selection, suppressions_file
 from .config import ConfigError, ConfigResolver
 from .declarations import unused_declarations
 from .findings import Finding
+from .output import SHOWS_EDITS
 from .parallel import default_jobs, lint_files
 from .results import FileResult
 from .suppressions_file import Outcome, Recorded
@@ -42,6 +43,10 @@ class LintOptions:
     #: or counts shows them (TC114's fixes cost more than finding the problem); always with
     #: `fix` or `diff`
     fixes: bool = True
+    #: whether those fixes carry their edits: the full view, the summary line and --statistics
+    #: show only a fix's title and whether it applies (output.SHOWS_EDITS show the edits);
+    #: always with `fix` or `diff`. None: as the configuration's `output-format` asks
+    fix_edits: bool | None = True
     #: called as progress(done, total, path) after each file linted (a progress display)
     progress: Callable[[int, int, str], None] | None = None
     #: the suppressions file (docs/lint.md#suppressions-file): where it is (None: beside the
@@ -143,6 +148,10 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     select(discovered, options, resolver)
     fixing = options.fix or options.diff
     fixes = options.fixes or fixing
+    if options.fix_edits is None:  # as the configuration's output-format asks
+        edits = fixing or (resolver.root.output_format or "full") in SHOWS_EDITS
+    else:
+        edits = fixing or options.fix_edits
     where, recorded = _recorded(options, resolver)
     cache = None
     if options.cache:
@@ -157,9 +166,12 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
     # the suppressions file changes what is reported: its counts are part of the key
     suppressed_by = "" if recorded is None else f"/suppressions:{recorded.folder}:{recorded.digest}"
 
+    # results without fixes, or with fixes without their edits, are kept apart: they serve
+    # only runs that need no more
+    kept_apart = "/without-fixes" if not fixes else "" if edits else "/fix-titles"
+
     def fingerprint(settings) -> str:
-        # results without fixes are kept apart: they serve only runs that need no fixes
-        return (settings.fingerprint if fixes else settings.fingerprint + "/without-fixes") + suppressed_by
+        return settings.fingerprint + kept_apart + suppressed_by
 
     for index, (path, settings) in enumerate(discovered.files):
         if cache is not None:
@@ -183,6 +195,7 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
         diff=options.diff,
         deferred=deferred,
         fixes=fixes,
+        edits=edits,
         progress=options.progress,
         recorded=recorded,
     )
@@ -200,6 +213,7 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
             diff=options.diff,
             protected=protected,
             fixes=fixes,
+            edits=edits,
             recorded=recorded,
         )
         for index, result in zip(again, relinted, strict=True):

@@ -84,9 +84,10 @@ class Rule(Code):
         notes: Sequence[str] = (),
         fix: Fix | None = None,
         path: str | None = None,
-        fix_later: Callable[[], Fix | None] | None = None,
+        fix_later: Callable[[bool], Fix | None] | None = None,
     ) -> Diagnostic:
-        """A Diagnostic of this rule at `span`; `fix_later` builds its fix when asked for."""
+        """A Diagnostic of this rule at `span`; `fix_later(edits)` builds its fix when asked for
+        (`Diagnostic.fix_later`: without `edits`, its title and applicability are enough)."""
         return Diagnostic(
             self.code, message, span, self.severity, tuple(notes), fix, path=path, name=self.name, fix_later=fix_later
         )
@@ -109,7 +110,7 @@ class CurveRule(Rule):
         span: Span | None,
         fix: Fix | None = None,
         *,
-        fix_later: Callable[[], Fix | None] | None = None,
+        fix_later: Callable[[bool], Fix | None] | None = None,
     ) -> Diagnostic:
         """A finding in a curve: at `span`, or at the curve when the value has no position."""
         return self.finding(message, span or facts.curve_span, notes=facts.notes, fix=fix, fix_later=fix_later)

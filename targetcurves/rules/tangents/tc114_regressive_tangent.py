@@ -154,7 +154,10 @@ class RegressiveTangent(CurveRule):
         exact = settled == (tuple(c.out_handle), tuple(c.in_handle))
         applicability = "safe" if exact else "unsafe"
         return self.at(
-            facts, message, span, fix_later=lambda: self._fix(facts, i, d, settled, xs, ys, applicability, spans)
+            facts,
+            message,
+            span,
+            fix_later=lambda edits: self._fix(facts, i, d, settled, xs, ys, applicability, spans, edits=edits),
         )
 
     def _fix(
@@ -167,31 +170,40 @@ class RegressiveTangent(CurveRule):
         ys: dict,
         applicability: str = "safe",
         spans: dict[str, list[Span | None]] | None = None,
+        *,
+        edits: bool = True,
     ) -> Fix | None:
         """Edits that write the settled handles (see `settled_handles`) over the handles;
-        `spans`: the spans of a handle's two numbers already looked up, by key."""
-        edits = []
+        `spans`: the spans of a handle's two numbers already looked up, by key. Without
+        `edits`, the fix comes without them: whether there is one is decided the same way."""
+        made: list[Edit] = []
+        changed = False
         for key, point, handle in (("out_tangent", i + 1, settled[0]), ("in_tangent", i + 2, settled[1])):
             row: Any = facts.tangent(key).rows[point - 1]
             if handle == (row[2 * d], row[2 * d + 1]):
                 continue
-            if handle == (xs[point - 1], ys[point - 1]):  # onto its point: the point's own numerals
-                texts = (facts.item_text("input", point), _point_output_text(facts, point, d))
-            else:
-                texts = (_numeral(handle[0]), _numeral(handle[1]))
             found = spans.get(key) if spans is not None else None
             if found is None:
                 found = facts.item_spans(key, point, (2 * d + 1, 2 * d + 2))
-            for inner, text, value, span in zip((2 * d + 1, 2 * d + 2), texts, handle, found, strict=True):
-                if span is None:
-                    return None
-                if row[inner - 1] != value and span.text != text:
-                    edits.append(Edit(span.path, span.start, span.end, text))
-        if not edits:
+            first, second = found
+            if first is None or second is None:
+                return None
+            if handle == (xs[point - 1], ys[point - 1]):  # onto its point: the point's own numerals
+                texts = (facts.item_text("input", point), _point_output_text(facts, point, d)) if edits else ()
+            else:
+                texts = (_numeral(handle[0]), _numeral(handle[1])) if edits else ()
+            for n, (value, span) in enumerate(((handle[0], first), (handle[1], second))):
+                # A number that differs is written with a numeral that differs (each numeral
+                # reads as one number): where the number is the same, nothing is written.
+                if row[2 * d + n] != value:
+                    changed = True
+                    if edits:
+                        made.append(Edit(span.path, span.start, span.end, texts[n]))
+        if not changed:
             return None
         if applicability == "safe":
-            return Fix(self.fix_title("exact"), tuple(edits))
-        return Fix(self.fix_title("inside"), tuple(edits), applicability)
+            return Fix(self.fix_title("exact"), tuple(made))
+        return Fix(self.fix_title("inside"), tuple(made), applicability)
 
 
 def _numeral(value: float) -> str:
