@@ -8,55 +8,91 @@ full view the source line with a caret under the offending text.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
 
 from .codes import code_of
+from .records import FrozenRecord, Record
+from .records import set_field as _set
 from .source import MAX_SHOWN_LINE, Span
 
 
-@dataclass(frozen=True, slots=True)
-class Edit:
+class Edit(FrozenRecord):
     """Replace [start, end) of a file's text with `text` (character offsets)."""
 
+    __slots__ = ("path", "start", "end", "text")
     path: str
     start: int
     end: int
     text: str
 
+    def __init__(self, path: str, start: int, end: int, text: str) -> None:
+        _set(self, "path", path)
+        _set(self, "start", start)
+        _set(self, "end", end)
+        _set(self, "text", text)
 
-@dataclass(frozen=True, slots=True)
-class Fix:
+
+class Fix(FrozenRecord):
     """What a fix does, in words, and the edits that do it."""
 
+    __slots__ = ("message", "edits", "applicability")
     message: str
     edits: tuple[Edit, ...]
-    applicability: str = "safe"
+    applicability: str
+
+    def __init__(self, message: str, edits: tuple[Edit, ...], applicability: str = "safe") -> None:
+        _set(self, "message", message)
+        _set(self, "edits", edits)
+        _set(self, "applicability", applicability)
 
 
-@dataclass(slots=True)
-class Diagnostic:
+class Diagnostic(Record):
+    """One problem at one place: its code, message and where (a span, or a path and position)."""
+
+    __slots__ = ("code", "message", "span", "severity", "notes", "fix", "path", "position", "name", "fix_later")
+    _uncompared = ("fix_later",)
     code: str
     message: str
-    span: Span | None = None
-    severity: str = "error"
+    span: Span | None
+    severity: str
     #: Extra lines shown under the message: the chain of includes, a hint.
-    notes: tuple[str, ...] = ()
-    fix: Fix | None = None
+    notes: tuple[str, ...]
+    fix: Fix | None
     #: The file to name when there is no span (an unreadable file, say).
-    path: str | None = None
+    path: str | None
     #: 1-based position when there is no span (a decoding error knows only these).
-    position: tuple[int, int] | None = None
-    name: str = field(default="")
+    position: tuple[int, int] | None
+    name: str
     #: how to build `fix` when someone asks (`resolve_fix`): a rule whose fixes cost more than
-    #: finding the problem (TC114) builds them only for the runs that use them (docs/lint.md)
-    fix_later: Callable[[], Fix | None] | None = field(default=None, repr=False, compare=False)
+    #: finding the problem (TC114) builds them only for the runs that use them (docs/lint.md);
+    #: neither compared nor shown
+    fix_later: Callable[[], Fix | None] | None
 
-    def __post_init__(self) -> None:
+    def __init__(
+        self,
+        code: str,
+        message: str,
+        span: Span | None = None,
+        severity: str = "error",
+        notes: tuple[str, ...] = (),
+        fix: Fix | None = None,
+        path: str | None = None,
+        position: tuple[int, int] | None = None,
+        name: str = "",
+        fix_later: Callable[[], Fix | None] | None = None,
+    ) -> None:
         # only a declared code (a `core.codes.Code` class, a rule) makes a Diagnostic: a code
         # nobody declared would have no page, no name and no place in `select`
-        declared = code_of(self.code)
-        if not self.name:
-            self.name = declared.name
+        declared = code_of(code)
+        self.code = code
+        self.message = message
+        self.span = span
+        self.severity = severity
+        self.notes = notes
+        self.fix = fix
+        self.path = path
+        self.position = position
+        self.name = name or declared.name
+        self.fix_later = fix_later
 
     def resolve_fix(self) -> Fix | None:
         """`fix`, built now if it was left for later."""

@@ -13,10 +13,11 @@ from __future__ import annotations
 import errno
 import os
 import stat
-from dataclasses import dataclass
 
 from .codes import Code
 from .diagnostics import Diagnostic
+from .records import FrozenRecord
+from .records import set_field as _set
 from .source import decode
 
 #: The most bytes read from one file (docs/format.md#limits): a larger file is refused unread.
@@ -43,12 +44,16 @@ class IoError(Code):
     reporter = "every command that reads a file (`targetcurves lint`, `format`, `convert`, ...)"
 
 
-@dataclass(frozen=True, slots=True)
-class FileBytes:
+class FileBytes(FrozenRecord):
     """What reading a file gives: its bytes, and the status of the file they were read from."""
 
+    __slots__ = ("data", "status")
     data: bytes
     status: os.stat_result
+
+    def __init__(self, data: bytes, status: os.stat_result) -> None:
+        _set(self, "data", data)
+        _set(self, "status", status)
 
 
 def read_file(

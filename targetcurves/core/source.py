@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import bisect
 import re
-from dataclasses import dataclass
 from pathlib import Path
+
+from .records import FrozenRecord
+from .records import set_field as _set
 
 _NEWLINE = re.compile(r"\r\n|\r|\n")
 
@@ -59,13 +61,18 @@ class SourceFile:
         return f"SourceFile({self.path!r}, {len(self.text)} chars)"
 
 
-@dataclass(frozen=True, slots=True)
-class Span:
+class Span(FrozenRecord):
     """A range of a source file: [start, end) in characters, with lines and columns on demand."""
 
+    __slots__ = ("source", "start", "end")
     source: SourceFile
     start: int
     end: int
+
+    def __init__(self, source: SourceFile, start: int, end: int) -> None:
+        _set(self, "source", source)
+        _set(self, "start", start)
+        _set(self, "end", end)
 
     @property
     def path(self) -> str:

@@ -1,0 +1,147 @@
+"""Start-up of `targetcurves lint` on one small file, installed as a user installs it, in one run.
+
+    python bench/startup.py                  # build the wheel, install it, 21 runs of each
+    python bench/startup.py --runs 41        # more runs
+    python bench/startup.py --venv /tmp/v    # reuse a virtual environment made by an earlier run
+
+The checkout is built into a wheel (`pip wheel --no-deps --no-build-isolation`) and installed
+with its dependencies into a fresh virtual environment, whose site-packages is then compiled
+(`compileall`: an installer writes the bytecode, but PYTHONDONTWRITEBYTECODE, set on this
+machine, would make every run compile instead). The Lark grammar cache is warmed by one run.
+
+Then `targetcurves lint small.graphics` on the file just edited (the pre-commit case: parsed and
+checked), the same again (found in the lint cache) and `python -c pass` run alternately (the machine is
+shared: neighbours slow both alike), and the table gives the median user + system CPU time of
+each (os.wait4 of that one process: steadier than wall time) and their ratio. Target (issue 19):
+lint at most 100 ms. Last, `-X importtime` of one
+run on the file just edited, its self times summed by who owns the
+module (the standard library, targetcurves, lark) and the largest self times.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+SMALL = 'curve =\n{\n\tinput = { 0, 1, 2 },\n\toutput = { 0, 0.5, 1 },\n\tinterpolation = "linear",\n}\n'
+ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
+def install(venv: Path) -> None:
+    """A fresh virtual environment with the wheel of this checkout, its bytecode compiled."""
+    with tempfile.TemporaryDirectory() as wheels:
+        subprocess.run(
+            [sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "--no-build-isolation", "-w", wheels, str(ROOT)],
+            check=True,
+        )
+        subprocess.run([sys.executable, "-m", "venv", "--clear", str(venv)], check=True)
+        wheel = next(Path(wheels).glob("*.whl"))
+        subprocess.run([str(venv / "bin" / "pip"), "install", "-q", str(wheel)], check=True)
+    subprocess.run([str(venv / "bin" / "python"), "-m", "compileall", "-q", *site_packages(venv)], check=True)
+
+
+def site_packages(venv: Path) -> list[str]:
+    return [str(p) for p in (venv / "lib").glob("python*/site-packages")]
+
+
+def cpu(argv: list[str], cwd: Path) -> float:
+    """User + system CPU seconds of one process (os.wait4 of that process alone)."""
+    process = subprocess.Popen(argv, cwd=cwd, env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    _, status, usage = os.wait4(process.pid, 0)
+    assert process.stderr is not None
+    error = process.stderr.read()
+    process.stderr.close()
+    if os.waitstatus_to_exitcode(status) not in (0, 1):
+        raise SystemExit(f"{' '.join(argv)} failed: {error.decode()[-2000:]}")
+    return usage.ru_utime + usage.ru_stime
+
+
+def owner(module: str) -> str:
+    top = module.split(".")[0]
+    if top in ("targetcurves", "lark"):
+        return top
+    return "stdlib" if top in sys.stdlib_module_names or top.startswith("_") else "other"
+
+
+def importtime(python: Path, lint: list[str], cwd: Path) -> tuple[dict[str, float], list[tuple[float, str]]]:
+    """Self time of every module `-X importtime` lists for one lint run, summed by owner (ms),
+    and the list of (ms, module)."""
+    done = subprocess.run(
+        [
+            str(python),
+            "-X",
+            "importtime",
+            "-c",
+            "import sys; from targetcurves.cli import main; sys.exit(main())",
+            *lint,
+        ],
+        cwd=cwd,
+        env=ENV,
+        capture_output=True,
+        text=True,
+    )
+    by_owner: dict[str, float] = {}
+    modules = []
+    for line in done.stderr.splitlines():
+        if not line.startswith("import time:") or "self [us]" in line:
+            continue
+        self_us, _cumulative, name = line.removeprefix("import time:").split("|")
+        module = name.strip()
+        ms = int(self_us) / 1000
+        by_owner[owner(module)] = by_owner.get(owner(module), 0.0) + ms
+        modules.append((ms, module))
+    return by_owner, sorted(modules, reverse=True)
+
+
+def main() -> None:
+    cli = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    cli.add_argument("--runs", type=int, default=21, help="runs of each command (median)")
+    cli.add_argument("--venv", type=Path, default=None, help="use this environment as it is (made when absent)")
+    cli.add_argument("--top", type=int, default=15, help="modules of largest self time listed")
+    args = cli.parse_args()
+    with tempfile.TemporaryDirectory() as folder:
+        work = Path(folder)
+        venv = args.venv or work / "venv"
+        if not (venv / "bin" / "targetcurves").exists():
+            install(venv)
+        (work / "small.graphics").write_text(SMALL, encoding="utf-8")
+        python, command = venv / "bin" / "python", venv / "bin" / "targetcurves"
+        small = work / "small.graphics"
+        commands = {
+            "`targetcurves lint small.graphics`, the file just edited": [str(command), "lint", "small.graphics"],
+            "`targetcurves lint small.graphics`, cached": [str(command), "lint", "small.graphics"],
+            "`python -c pass`": [str(python), "-c", "pass"],
+        }
+        for argv in commands.values():
+            cpu(argv, work)  # warms the Lark grammar cache and fills the lint cache
+        runs: dict[str, list[float]] = {label: [] for label in commands}
+        for run in range(args.runs):
+            for label, argv in commands.items():
+                if label.endswith("just edited"):  # not in the lint cache: parsed and checked
+                    small.write_text(f"-- edit {run}\n{SMALL}", encoding="utf-8")
+                runs[label].append(cpu(argv, work))
+        medians = {label: statistics.median(times) * 1000 for label, times in runs.items()}
+        bare = medians["`python -c pass`"]
+        print(f"| median CPU (user + sys) of {args.runs} alternating runs | ms | x python -c pass |")
+        print("|---|---|---|")
+        for label, ms in medians.items():
+            print(f"| {label} | {ms:.0f} | {ms / bare:.1f} |")
+        small.write_text(f"-- edit {args.runs}\n{SMALL}", encoding="utf-8")
+        lint = ["lint", "small.graphics"]
+        by_owner, modules = importtime(python, lint, work)
+        print("\n`-X importtime` of one lint run, self time by owner (ms):")
+        for who, ms in sorted(by_owner.items(), key=lambda item: -item[1]):
+            print(f"  {who:<13} {ms:6.1f}")
+        print(f"\nlargest self times ({len(modules)} modules):")
+        for ms, module in modules[: args.top]:
+            print(f"  {ms:6.1f}  {module}")
+
+
+if __name__ == "__main__":
+    main()
