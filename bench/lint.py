@@ -221,9 +221,9 @@ def legacy_memory(files: int, megabytes: float) -> None:
 
 
 _SPLIT = """
-import dataclasses, json, resource, time
+import inspect, json, resource, time
 from targetcurves.lint import LintOptions, lint_paths
-extra = {"fixes": False} if "fixes" in {f.name for f in dataclasses.fields(LintOptions)} else {}
+extra = {"fixes": False} if "fixes" in inspect.signature(LintOptions).parameters else {}
 own = time.process_time()
 lint_paths(["."], LintOptions(jobs=2, cache=False, **extra))
 children = resource.getrusage(resource.RUSAGE_CHILDREN)

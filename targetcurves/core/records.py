@@ -7,7 +7,8 @@ on its own modules (docs/lint.md#start-up-time). A `Record` lists its fields in 
 like any code; what `@dataclass` would add comes from here, computed over those fields:
 
 - `==` between two instances of the same class compares the fields (others: NotImplemented);
-- `repr` is `Name(field=value, ...)`, as a dataclass shows itself;
+- `repr` is `Name(field=value, ...)`, as a dataclass shows itself; `replaced(**changes)` is
+  `dataclasses.replace`;
 - a `FrozenRecord` refuses assignment after `__init__` (which sets its fields with
   `object.__setattr__`), hashes its fields, and pickles and copies through its fields.
 
@@ -18,7 +19,7 @@ callback). A subclass without `__slots__` (a plugin's) works: its own attributes
 from __future__ import annotations
 
 from operator import attrgetter
-from typing import Any, ClassVar, NoReturn
+from typing import Any, ClassVar, NoReturn, Self
 
 
 def _no_fields(_: object) -> tuple[()]:
@@ -54,6 +55,11 @@ class Record:
         if other.__class__ is self.__class__:
             return bool(self._key(self) == self._key(other))
         return NotImplemented
+
+    def replaced(self, **changes: Any) -> Self:
+        """A copy with some fields changed (what `dataclasses.replace` does): the class's
+        `__init__` takes every field by its name."""
+        return type(self)(**{name: getattr(self, name) for name in self._fields} | changes)
 
     def __repr__(self) -> str:
         shown = ", ".join(f"{name}={getattr(self, name)!r}" for name in self._compared)

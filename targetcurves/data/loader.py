@@ -24,7 +24,6 @@ import errno
 import os
 import stat
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -32,6 +31,7 @@ from ..core.codes import Code
 from ..core.diagnostics import Diagnostic, Edit, Fix, ParseError, unreadable_file_error
 from ..core.gcpause import gc_paused
 from ..core.reading import IoError, cannot_read, io_error, read_bytes, why
+from ..core.records import Record
 from ..text.lexer import MAX_DEPTH
 from ..text.parser import parse
 from ..text.syntax import (
@@ -111,33 +111,55 @@ def project_folder(config: str | None, start: Path) -> Path:
     return Path(config).resolve().parent if config else find_project_root(start)
 
 
-@dataclass
-class Loaded:
+class Loaded(Record):
     """What loading a file gives: the table, and everything found on the way."""
 
+    __slots__ = ("table", "errors", "notes", "documents", "probes", "places", "includes", "failures", "read_error")
     table: Table
     #: errors: the file or an include could not be read (TC001, TC002, TC902)
-    errors: list[Diagnostic] = field(default_factory=list)
+    errors: list[Diagnostic]
     #: findings that do not stop loading (TC003 duplicate keys, TC004 numerals), each place once
-    notes: list[Diagnostic] = field(default_factory=list)
+    notes: list[Diagnostic]
     #: every file read, by resolved path: the top file first
-    documents: dict[str, Document] = field(default_factory=dict)
+    documents: dict[str, Document]
     #: the places an include looked in and found no file, as absolute paths, in the order
     #: probed (each once): those before the place it was found in, all of them for an include
     #: not found. A file appearing at one of them would change what is loaded (it would shadow
     #: the file used), which is why the lint cache checks that they are still not files.
-    probes: list[str] = field(default_factory=list)
+    probes: list[str]
     #: each place an include was found at (absolute, as looked in: not normalised) -> the real
     #: path read there; the lint cache checks that each place still leads to the same file
-    places: dict[str, str] = field(default_factory=dict)
+    places: dict[str, str]
     #: with `Loader(follow_includes=False)`: the paths of the includes, as written, in order
-    includes: list[str] = field(default_factory=list)
+    includes: list[str]
     #: each include that failed: (the nodes that led there, top file first — include
     #: statements, or the table that nests too deep — and its error); no nodes: the whole
     #: document is incomplete (the expansion limit stopped it)
-    failures: list[tuple[tuple[Node, ...], Diagnostic]] = field(default_factory=list)
+    failures: list[tuple[tuple[Node, ...], Diagnostic]]
     #: the system's error when the top file itself could not be read (then `errors` is TC902)
-    read_error: OSError | ValueError | None = None
+    read_error: OSError | ValueError | None
+
+    def __init__(
+        self,
+        table: Table,
+        errors: list[Diagnostic] | None = None,
+        notes: list[Diagnostic] | None = None,
+        documents: dict[str, Document] | None = None,
+        probes: list[str] | None = None,
+        places: dict[str, str] | None = None,
+        includes: list[str] | None = None,
+        failures: list[tuple[tuple[Node, ...], Diagnostic]] | None = None,
+        read_error: OSError | ValueError | None = None,
+    ) -> None:
+        self.table = table
+        self.errors = [] if errors is None else errors
+        self.notes = [] if notes is None else notes
+        self.documents = {} if documents is None else documents
+        self.probes = [] if probes is None else probes
+        self.places = {} if places is None else places
+        self.includes = [] if includes is None else includes
+        self.failures = [] if failures is None else failures
+        self.read_error = read_error
 
     def raise_errors(self) -> Table:
         """The table; or ParseError with every error (an UnreadableFileError, which is also

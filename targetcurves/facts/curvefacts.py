@@ -11,13 +11,13 @@ from __future__ import annotations
 import math
 from collections import Counter
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass, field
 from itertools import chain, islice
 from operator import lt
 from typing import Any, Generic, TypeVar, cast, overload
 
 from ..core.codes import Code
 from ..core.diagnostics import Diagnostic, ParseError
+from ..core.records import Record
 from ..core.source import Span
 from ..data.model import Key, Table
 from .constants import INTERPOLATIONS, KNOWN_KEYS
@@ -53,22 +53,40 @@ class CurveError(ParseError):
 _MISSING = object()
 
 
-@dataclass
-class ItemsFacts:
+class ItemsFacts(Record):
     """One key of a curve whose value should be a table of items (numbers, rows or strings)."""
 
+    __slots__ = ("key", "kind", "value", "items", "extra_keys", "bad", "nonfinite")
     key: str
     #: "missing", "wrong-type" (not a table) or "table"
     kind: str
-    value: Any = None
+    value: Any
     #: the array part (items 1..n)
-    items: list[Any] = field(default_factory=list)
+    items: list[Any]
     #: keys of the table outside 1..n: a curve's item tables are lists
-    extra_keys: list[Key] = field(default_factory=list)
+    extra_keys: list[Key]
     #: 1-based positions of items of the wrong type
-    bad: list[int] = field(default_factory=list)
+    bad: list[int]
     #: (position, inner position or None) of items that are not finite numbers
-    nonfinite: list[tuple[int, int | None]] = field(default_factory=list)
+    nonfinite: list[tuple[int, int | None]]
+
+    def __init__(
+        self,
+        key: str,
+        kind: str,
+        value: Any = None,
+        items: list[Any] | None = None,
+        extra_keys: list[Key] | None = None,
+        bad: list[int] | None = None,
+        nonfinite: list[tuple[int, int | None]] | None = None,
+    ) -> None:
+        self.key = key
+        self.kind = kind
+        self.value = value
+        self.items = [] if items is None else items
+        self.extra_keys = [] if extra_keys is None else extra_keys
+        self.bad = [] if bad is None else bad
+        self.nonfinite = [] if nonfinite is None else nonfinite
 
     @property
     def is_table(self) -> bool:
@@ -80,35 +98,51 @@ class ItemsFacts:
         return self.kind == "table" and not self.extra_keys and not self.bad and not self.nonfinite
 
 
-@dataclass
 class RowsFacts(ItemsFacts):
     """An item table whose items may be rows (tables of numbers): `output`, the tangents."""
 
+    __slots__ = ("scalar", "mixed", "lengths", "inner_bad", "rows")
     #: True: the items are numbers (a scalar `output`)
-    scalar: bool = False
+    scalar: bool
     #: 1-based positions of the kind in the minority: numbers among rows or rows among numbers
-    mixed: list[int] = field(default_factory=list)
+    mixed: list[int]
     #: the number of numbers of each row item (None for a non-row)
-    lengths: list[int | None] = field(default_factory=list)
+    lengths: list[int | None]
     #: (row, position) of row entries that are not numbers; (row, key) of rows' extra keys
-    inner_bad: list[tuple[int, Any]] = field(default_factory=list)
+    inner_bad: list[tuple[int, Any]]
     #: the rows' numbers as lists (None for an item that is not a row); empty when scalar
-    rows: list[list[Any] | None] = field(default_factory=list)
+    rows: list[list[Any] | None]
+
+    def __init__(self, key: str, kind: str, value: Any = None, items: list[Any] | None = None, *more: Any) -> None:
+        # the rows' facts start empty: _read_rows fills them in
+        super().__init__(key, kind, value, items, *more)
+        self.scalar = False
+        self.mixed = []
+        self.lengths = []
+        self.inner_bad = []
+        self.rows = []
 
     @property
     def clean(self) -> bool:
         return super().clean and not self.mixed and not self.inner_bad
 
 
-@dataclass
-class BehaviourFacts:
+class BehaviourFacts(Record):
+    __slots__ = ("side", "canonical", "keys", "key", "value")
     side: str  # "pre" or "post"
     canonical: str  # "pre_behaviour"
     #: the spellings present, in the order the curve writes them
     keys: list[str]
     #: the spelling whose value counts (the canonical one when both are present)
     key: str | None
-    value: Any = None
+    value: Any
+
+    def __init__(self, side: str, canonical: str, keys: list[str], key: str | None, value: Any = None) -> None:
+        self.side = side
+        self.canonical = canonical
+        self.keys = keys
+        self.key = key
+        self.value = value
 
 
 def _finite(value: Any) -> bool:

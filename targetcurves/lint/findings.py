@@ -8,42 +8,82 @@ reads the file again to show the line.
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
 from typing import Any
 
 from ..core.diagnostics import Diagnostic
+from ..core.records import FrozenRecord, Record
+from ..core.records import set_field as _set
 from ..core.source import SourceFile
 
 NO_OFFSET = -1
 
 
-@dataclass(frozen=True, slots=True)
-class EditRecord:
+class EditRecord(FrozenRecord):
     """An edit of a fix: character offsets; line and column (0: not worked out) are found
     from the file's text only by the outputs that show them (json, sarif)."""
 
+    __slots__ = ("path", "start", "end", "content", "line", "column", "end_line", "end_column")
     path: str
     start: int
     end: int
     content: str
-    line: int = 0
-    column: int = 0
-    end_line: int = 0
-    end_column: int = 0
+    line: int
+    column: int
+    end_line: int
+    end_column: int
+
+    def __init__(
+        self,
+        path: str,
+        start: int,
+        end: int,
+        content: str,
+        line: int = 0,
+        column: int = 0,
+        end_line: int = 0,
+        end_column: int = 0,
+    ) -> None:
+        _set(self, "path", path)
+        _set(self, "start", start)
+        _set(self, "end", end)
+        _set(self, "content", content)
+        _set(self, "line", line)
+        _set(self, "column", column)
+        _set(self, "end_line", end_line)
+        _set(self, "end_column", end_column)
 
 
-@dataclass(frozen=True, slots=True)
-class FixRecord:
+class FixRecord(FrozenRecord):
+    __slots__ = ("message", "applicability", "edits")
     message: str
     applicability: str
     edits: tuple[EditRecord, ...]
+
+    def __init__(self, message: str, applicability: str, edits: tuple[EditRecord, ...]) -> None:
+        _set(self, "message", message)
+        _set(self, "applicability", applicability)
+        _set(self, "edits", edits)
 
     def applies(self, unsafe: bool) -> bool:
         return self.applicability == "safe" or (unsafe and self.applicability == "unsafe")
 
 
-@dataclass(slots=True)
-class Finding:
+class Finding(Record):
+    __slots__ = (
+        "code",
+        "name",
+        "severity",
+        "message",
+        "path",
+        "start",
+        "end",
+        "line",
+        "column",
+        "end_line",
+        "end_column",
+        "notes",
+        "fix",
+    )
     code: str
     name: str
     severity: str
@@ -55,8 +95,38 @@ class Finding:
     column: int
     end_line: int
     end_column: int
-    notes: tuple[str, ...] = ()
-    fix: FixRecord | None = None
+    notes: tuple[str, ...]
+    fix: FixRecord | None
+
+    def __init__(
+        self,
+        code: str,
+        name: str,
+        severity: str,
+        message: str,
+        path: str,
+        start: int,
+        end: int,
+        line: int,
+        column: int,
+        end_line: int,
+        end_column: int,
+        notes: tuple[str, ...] = (),
+        fix: FixRecord | None = None,
+    ) -> None:
+        self.code = code
+        self.name = name
+        self.severity = severity
+        self.message = message
+        self.path = path
+        self.start = start
+        self.end = end
+        self.line = line
+        self.column = column
+        self.end_line = end_line
+        self.end_column = end_column
+        self.notes = notes
+        self.fix = fix
 
     @classmethod
     def from_diagnostic(cls, diagnostic: Diagnostic, name: str, severity: str) -> Finding:

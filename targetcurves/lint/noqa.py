@@ -23,9 +23,9 @@ from __future__ import annotations
 
 import os
 import re
-from dataclasses import dataclass, field
 
 from ..core.diagnostics import Diagnostic, Edit, Fix
+from ..core.records import Record
 from ..core.source import SourceFile
 from ..text.syntax import Document
 from . import registry
@@ -42,8 +42,22 @@ _ITEM = re.compile(r"([\s,]*)(\w[\w-]*)")
 _PLAIN_WORD = re.compile(r"[A-Za-z]*[a-z][A-Za-z]*")
 
 
-@dataclass
-class Directive:
+class Directive(Record):
+    __slots__ = (
+        "source",
+        "comment_start",
+        "comment_end",
+        "start",
+        "end",
+        "file_wide",
+        "tokens",
+        "used",
+        "kind",
+        "opens",
+        "ends",
+        "repeated",
+        "unmatched",
+    )
     source: SourceFile
     comment_start: int
     comment_end: int
@@ -53,16 +67,46 @@ class Directive:
     file_wide: bool
     #: (text, start, end) of each code; None for a bare directive
     tokens: list[tuple[str, int, int]] | None
-    used: set[str] = field(default_factory=set)
+    used: set[str]
     #: "noqa" (a line or file-wide `noqa`), "disable" or "enable" (a region's ends)
-    kind: str = "noqa"
+    kind: str
     #: a `disable`: the code of each region it opens ("*" for every rule), and the line its
     #: `enable` closes it on (absent: the end of the file)
-    opens: list[str] = field(default_factory=list)
-    ends: dict[str, int] = field(default_factory=dict)
+    opens: list[str]
+    ends: dict[str, int]
     #: codes this directive names again (`disable`) or closes without a region (`enable`)
-    repeated: list[str] = field(default_factory=list)
-    unmatched: list[str] = field(default_factory=list)
+    repeated: list[str]
+    unmatched: list[str]
+
+    def __init__(
+        self,
+        source: SourceFile,
+        comment_start: int,
+        comment_end: int,
+        start: int,
+        end: int,
+        file_wide: bool,
+        tokens: list[tuple[str, int, int]] | None,
+        used: set[str] | None = None,
+        kind: str = "noqa",
+        opens: list[str] | None = None,
+        ends: dict[str, int] | None = None,
+        repeated: list[str] | None = None,
+        unmatched: list[str] | None = None,
+    ) -> None:
+        self.source = source
+        self.comment_start = comment_start
+        self.comment_end = comment_end
+        self.start = start
+        self.end = end
+        self.file_wide = file_wide
+        self.tokens = tokens
+        self.used = set() if used is None else used
+        self.kind = kind
+        self.opens = [] if opens is None else opens
+        self.ends = {} if ends is None else ends
+        self.repeated = [] if repeated is None else repeated
+        self.unmatched = [] if unmatched is None else unmatched
 
     @property
     def line(self) -> int:

@@ -55,7 +55,8 @@ def expand(data: tuple) -> FileResult:
     result = FileResult.__new__(FileResult)
     fields = dict(zip(_FIELDS, data, strict=True))
     records = fields.pop("findings")
-    result.__dict__.update(fields)
+    for name, value in fields.items():
+        setattr(result, name, value)
     result.findings = [Finding.from_record(record) for record in records]
     notes: dict[tuple[str, ...], tuple[str, ...]] = {}  # one tuple per curve, not per finding
     for finding in result.findings:
@@ -63,7 +64,7 @@ def expand(data: tuple) -> FileResult:
     return result
 
 
-_FIELDS = tuple(FileResult.__dataclass_fields__)
+_FIELDS = FileResult._fields
 
 
 def _warm_up() -> None:

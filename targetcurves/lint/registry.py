@@ -22,11 +22,12 @@ layer below.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
 from functools import lru_cache
 
 from ..core import codes as code_classes
 from ..core.codes import Code
+from ..core.records import FrozenRecord
+from ..core.records import set_field as _set
 from ..text.codes import SyntaxErrorCode
 from . import codes as engine_codes
 
@@ -39,20 +40,40 @@ UNUSED_DECLARATION = engine_codes.UnusedDeclaration.code
 ALWAYS_ON = frozenset({SYNTAX_ERROR, IO_ERROR})
 
 
-@dataclass(frozen=True, slots=True)
-class RuleInfo:
+class RuleInfo(FrozenRecord):
     """What the linter needs of one code (read from its class)."""
 
+    __slots__ = ("code", "name", "severity", "fixable", "summary", "doc", "tags", "aliases")
     code: str
     name: str
     severity: str
     fixable: bool
     summary: str
-    doc: str = ""
+    doc: str
     #: editor tags ("unnecessary", "deprecated")
-    tags: frozenset[str] = frozenset()
+    tags: frozenset[str]
     #: names and codes it had before (they still name it)
-    aliases: tuple[str, ...] = ()
+    aliases: tuple[str, ...]
+
+    def __init__(
+        self,
+        code: str,
+        name: str,
+        severity: str,
+        fixable: bool,
+        summary: str,
+        doc: str = "",
+        tags: frozenset[str] = frozenset(),
+        aliases: tuple[str, ...] = (),
+    ) -> None:
+        _set(self, "code", code)
+        _set(self, "name", name)
+        _set(self, "severity", severity)
+        _set(self, "fixable", fixable)
+        _set(self, "summary", summary)
+        _set(self, "doc", doc)
+        _set(self, "tags", tags)
+        _set(self, "aliases", aliases)
 
     @classmethod
     def of(cls, declared: type[Code]) -> RuleInfo:
@@ -136,13 +157,23 @@ def expand(selector: str) -> tuple[int, frozenset[str]]:
 _PREFIX = re.compile(r"(?P<letters>[A-Z]+)[0-9]{0,3}")
 
 
-@dataclass(frozen=True)
-class SelectionLayer:
+class SelectionLayer(FrozenRecord):
     """One layer of selectors (a configuration file, or the command line)."""
 
-    select: tuple[str, ...] | None = None
-    extend_select: tuple[str, ...] = ()
-    ignore: tuple[str, ...] = ()
+    __slots__ = ("select", "extend_select", "ignore")
+    select: tuple[str, ...] | None
+    extend_select: tuple[str, ...]
+    ignore: tuple[str, ...]
+
+    def __init__(
+        self,
+        select: tuple[str, ...] | None = None,
+        extend_select: tuple[str, ...] = (),
+        ignore: tuple[str, ...] = (),
+    ) -> None:
+        _set(self, "select", select)
+        _set(self, "extend_select", extend_select)
+        _set(self, "ignore", ignore)
 
 
 def resolve_selection(layers: list[SelectionLayer]) -> frozenset[str]:

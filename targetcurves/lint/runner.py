@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..core.records import Record
 from ..data.loader import project_folder as project_folder_of
 from ..settings.files import discover
 from . import registry, selection, suppressions_file
@@ -24,47 +24,122 @@ from .results import FileResult
 from .suppressions_file import Outcome, Recorded
 
 
-@dataclass
-class LintOptions:
-    fix: bool = False
-    unsafe_fixes: bool = False
-    diff: bool = False
-    jobs: int | None = None
-    cache: bool = True
-    cache_dir: str | None = None
-    config: str | None = None
-    isolated: bool = False
+class LintOptions(Record):
+    __slots__ = (
+        "fix",
+        "unsafe_fixes",
+        "diff",
+        "jobs",
+        "cache",
+        "cache_dir",
+        "config",
+        "isolated",
+        "overrides",
+        "force_exclude",
+        "respect_gitignore",
+        "fixes",
+        "progress",
+        "suppressions_location",
+        "suppress",
+        "suppress_codes",
+        "changed_since",
+        "shard",
+    )
+    fix: bool
+    unsafe_fixes: bool
+    diff: bool
+    jobs: int | None
+    cache: bool
+    cache_dir: str | None
+    config: str | None
+    isolated: bool
     #: settings given on the command line (kebab-case keys, as in a configuration file)
-    overrides: dict = field(default_factory=dict)
-    force_exclude: bool | None = None
-    respect_gitignore: bool | None = None
+    overrides: dict
+    force_exclude: bool | None
+    respect_gitignore: bool | None
     #: whether findings carry their fixes: the command asks for them only when what it prints
     #: or counts shows them (TC114's fixes cost more than finding the problem); always with
     #: `fix` or `diff`
-    fixes: bool = True
+    fixes: bool
     #: called as progress(done, total, path) after each file linted (a progress display)
-    progress: Callable[[int, int, str], None] | None = None
+    progress: Callable[[int, int, str], None] | None
     #: the suppressions file (docs/lint.md#suppressions-file): where it is (None: beside the
     #: configuration at the project root), and what to do with it: None (apply it), "all"
     #: (--suppress-all), "rule" (--suppress-rule, `suppress_codes`), "prune"
-    suppressions_location: str | None = None
-    suppress: str | None = None
-    suppress_codes: frozenset[str] = frozenset()
+    suppressions_location: str | None
+    suppress: str | None
+    suppress_codes: frozenset[str]
     #: lint only the files changed since this git revision, and those that include them
-    changed_since: str | None = None
+    changed_since: str | None
     #: lint only this shard (K, N) of the files: the K-th of N, from 1
-    shard: tuple[int, int] | None = None
+    shard: tuple[int, int] | None
+
+    def __init__(
+        self,
+        fix: bool = False,
+        unsafe_fixes: bool = False,
+        diff: bool = False,
+        jobs: int | None = None,
+        cache: bool = True,
+        cache_dir: str | None = None,
+        config: str | None = None,
+        isolated: bool = False,
+        overrides: dict | None = None,
+        force_exclude: bool | None = None,
+        respect_gitignore: bool | None = None,
+        fixes: bool = True,
+        progress: Callable[[int, int, str], None] | None = None,
+        suppressions_location: str | None = None,
+        suppress: str | None = None,
+        suppress_codes: frozenset[str] = frozenset(),
+        changed_since: str | None = None,
+        shard: tuple[int, int] | None = None,
+    ) -> None:
+        self.fix = fix
+        self.unsafe_fixes = unsafe_fixes
+        self.diff = diff
+        self.jobs = jobs
+        self.cache = cache
+        self.cache_dir = cache_dir
+        self.config = config
+        self.isolated = isolated
+        self.overrides = {} if overrides is None else overrides
+        self.force_exclude = force_exclude
+        self.respect_gitignore = respect_gitignore
+        self.fixes = fixes
+        self.progress = progress
+        self.suppressions_location = suppressions_location
+        self.suppress = suppress
+        self.suppress_codes = suppress_codes
+        self.changed_since = changed_since
+        self.shard = shard
 
 
-@dataclass
-class LintReport:
+class LintReport(Record):
+    __slots__ = ("findings", "results", "resolver", "messages", "suppressions", "suppressions_path")
     findings: list[Finding]
     results: list[FileResult]
     resolver: ConfigResolver
-    messages: list[str] = field(default_factory=list)
+    messages: list[str]
     #: what the run did with the suppressions file (None: there is none)
-    suppressions: Outcome | None = None
-    suppressions_path: Path | None = None
+    suppressions: Outcome | None
+    suppressions_path: Path | None
+
+    def __init__(
+        self,
+        findings: list[Finding],
+        results: list[FileResult],
+        resolver: ConfigResolver,
+        messages: list[str] | None = None,
+        suppressions: Outcome | None = None,
+        suppressions_path: Path | None = None,
+    ) -> None:
+        self.findings = findings
+        self.results = results
+        self.resolver = resolver
+        self.messages = [] if messages is None else messages
+        self.suppressions = suppressions
+        self.suppressions_path = suppressions_path
 
     @property
     def files(self) -> list[str]:

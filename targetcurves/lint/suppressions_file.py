@@ -29,12 +29,13 @@ from __future__ import annotations
 import json
 import os
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..core.diagnostics import Diagnostic
 from ..core.fileio import write_atomic
 from ..core.reading import cannot_read, read_bytes
+from ..core.records import FrozenRecord, Record
+from ..core.records import set_field as _set
 from . import registry
 
 FILE_NAME = "targetcurves-suppressions.json"
@@ -67,15 +68,25 @@ def countable(code: str) -> bool:
     return code not in registry.ALWAYS_ON and code != registry.UNUSED_NOQA
 
 
-@dataclass(frozen=True)
-class Recorded:
+class Recorded(FrozenRecord):
     """What a lint run suppresses: the counts, and the folder their paths are relative to.
     Plain data: it travels to the worker processes once per run."""
 
+    __slots__ = ("folder", "counts", "digest")
     folder: str
-    counts: Mapping[str, Mapping[str, Mapping[str, int]]] = field(default_factory=dict)
+    counts: Mapping[str, Mapping[str, Mapping[str, int]]]
     #: a digest of the counts, for the cache key (a changed file is a new key)
-    digest: str = ""
+    digest: str
+
+    def __init__(
+        self,
+        folder: str,
+        counts: Mapping[str, Mapping[str, Mapping[str, int]]] | None = None,
+        digest: str = "",
+    ) -> None:
+        _set(self, "folder", folder)
+        _set(self, "counts", {} if counts is None else counts)
+        _set(self, "digest", digest)
 
     def file_key(self, path: str) -> str:
         relative = os.path.relpath(os.path.abspath(path), self.folder)
@@ -201,16 +212,28 @@ def save(path: Path, counts: Mapping[str, Mapping[str, Mapping[str, int]]]) -> N
     write_atomic(path, dumps(counts))
 
 
-@dataclass
-class Outcome:
+class Outcome(Record):
     """What a run did with the suppressions file."""
 
-    suppressed: int = 0
+    __slots__ = ("suppressed", "unused", "written", "recorded_now")
+    suppressed: int
     #: recorded counts above what was found, in the files this run looked at
-    unused: int = 0
+    unused: int
     #: --suppress-all / --suppress-rule / --prune-suppressions: the counts written
-    written: Counts | None = None
-    recorded_now: int = 0
+    written: Counts | None
+    recorded_now: int
+
+    def __init__(
+        self,
+        suppressed: int = 0,
+        unused: int = 0,
+        written: Counts | None = None,
+        recorded_now: int = 0,
+    ) -> None:
+        self.suppressed = suppressed
+        self.unused = unused
+        self.written = written
+        self.recorded_now = recorded_now
 
 
 def tallies_of(results: Iterable) -> dict[Key, int]:

@@ -13,12 +13,13 @@ from __future__ import annotations
 import re
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from contextlib import AbstractContextManager
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from ..core.codes import Code, DeclarationError, registries, restored
 from ..core.diagnostics import Diagnostic, Edit, Fix
 from ..core.didyoumean import did_you_mean, suggest_code
+from ..core.records import FrozenRecord
+from ..core.records import set_field as _set
 from ..core.source import Span
 from ..facts.methods import segment_methods
 
@@ -179,8 +180,8 @@ _SECTION = re.compile(r"^\*\*(Failing|Passing) example\*\*\s*$", re.MULTILINE)
 _FENCE = re.compile(r"```[a-z]*\n(.*?)\n```", re.DOTALL)
 
 
-@dataclass(frozen=True)
-class RuleDoc:
+class RuleDoc(FrozenRecord):
+    __slots__ = ("code", "name", "severity", "fixable", "summary", "explanation", "failing_example", "passing_example")
     code: str
     name: str
     severity: str
@@ -191,6 +192,26 @@ class RuleDoc:
     explanation: str
     failing_example: str
     passing_example: str
+
+    def __init__(
+        self,
+        code: str,
+        name: str,
+        severity: str,
+        fixable: bool,
+        summary: str,
+        explanation: str,
+        failing_example: str,
+        passing_example: str,
+    ) -> None:
+        _set(self, "code", code)
+        _set(self, "name", name)
+        _set(self, "severity", severity)
+        _set(self, "fixable", fixable)
+        _set(self, "summary", summary)
+        _set(self, "explanation", explanation)
+        _set(self, "failing_example", failing_example)
+        _set(self, "passing_example", passing_example)
 
     @classmethod
     def of(cls, rule: type[Rule]) -> RuleDoc:

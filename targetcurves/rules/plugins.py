@@ -21,12 +21,13 @@ from __future__ import annotations
 import os
 import sys
 from collections.abc import Iterable
-from dataclasses import dataclass
 from types import ModuleType
 from typing import TYPE_CHECKING
 
 from ..core.codes import BUILTIN_PREFIX, DeclarationError, registries
 from ..core.reading import read_bytes
+from ..core.records import FrozenRecord
+from ..core.records import set_field as _set
 from .base import Rule, RuleDoc, rule_registries
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -39,15 +40,22 @@ class PluginError(Exception):
     """Rule plugins that cannot be used; the message names each and why."""
 
 
-@dataclass(frozen=True)
-class Plugin:
+class Plugin(FrozenRecord):
     """One loaded plugin: its entry point, the distribution that registered it, its rules."""
 
+    __slots__ = ("name", "value", "distribution", "version", "codes")
     name: str
     value: str
     distribution: str
     version: str
     codes: tuple[str, ...]
+
+    def __init__(self, name: str, value: str, distribution: str, version: str, codes: tuple[str, ...]) -> None:
+        _set(self, "name", name)
+        _set(self, "value", value)
+        _set(self, "distribution", distribution)
+        _set(self, "version", version)
+        _set(self, "codes", codes)
 
 
 class _State:

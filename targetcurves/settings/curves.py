@@ -20,9 +20,10 @@ import math
 import os
 import re
 from collections.abc import Iterable, Iterator
-from dataclasses import dataclass, replace
 
 from ..core.reading import read_text
+from ..core.records import FrozenRecord
+from ..core.records import set_field as _set
 from ..core.source import DecodeError
 from ..facts.declared import INPUTS, CurveDeclaration, UsdTarget
 from .globs import curve_glob, curve_glob_problem
@@ -107,11 +108,14 @@ _FIELDS = {"input": "input", "dimension": "dimension", "output-range": "output_r
 _FIELDS["description"] = "description"
 
 
-@dataclass(frozen=True)
-class CurveDeclarations:
+class CurveDeclarations(FrozenRecord):
     """The declarations that govern one configuration's curves, in order."""
 
-    tables: tuple[CurveDeclaration, ...] = ()
+    __slots__ = ("tables",)
+    tables: tuple[CurveDeclaration, ...]
+
+    def __init__(self, tables: tuple[CurveDeclaration, ...] = ()) -> None:
+        _set(self, "tables", tables)
 
     def __bool__(self) -> bool:
         return bool(self.tables)
@@ -141,7 +145,7 @@ class CurveDeclarations:
                 values[_FIELDS[key]] = getattr(table, _FIELDS[key])
                 origins[key] = table
         last = tables[-1]
-        return replace(last, keys=frozenset(origins), origins=origins, **values)  # type: ignore[arg-type]
+        return last.replaced(keys=frozenset(origins), origins=origins, **values)
 
     def unmatched(self, paths: Iterable[str]) -> list[CurveDeclaration]:
         """The tables that match none of `paths` (a whole project's curves), in order."""

@@ -19,9 +19,9 @@ from __future__ import annotations
 
 import errno
 import os
-from dataclasses import dataclass, field
 
 from ..core.reading import NOT_REGULAR, cannot_read, read_bytes
+from ..core.records import Record
 from ..core.source import decode_replacing
 from .globs import Glob
 from .project import ConfigResolver, ProjectSettings
@@ -29,12 +29,20 @@ from .project import ConfigResolver, ProjectSettings
 NEVER_SEARCHED = frozenset({".git", ".hg", ".svn", ".targetcurves_cache"})
 
 
-@dataclass
-class Discovered:
+class Discovered(Record):
+    __slots__ = ("files", "problems")
     #: (path as shown, its settings), in a stable order, each file once
-    files: list[tuple[str, ProjectSettings]] = field(default_factory=list)
+    files: list[tuple[str, ProjectSettings]]
     #: (path, message) of paths that could not be read
-    problems: list[tuple[str, str]] = field(default_factory=list)
+    problems: list[tuple[str, str]]
+
+    def __init__(
+        self,
+        files: list[tuple[str, ProjectSettings]] | None = None,
+        problems: list[tuple[str, str]] | None = None,
+    ) -> None:
+        self.files = [] if files is None else files
+        self.problems = [] if problems is None else problems
 
 
 def read_ignore_file(path: str) -> list[tuple[Glob, bool]]:

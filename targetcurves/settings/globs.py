@@ -23,9 +23,10 @@ import functools
 import json
 import re
 from collections.abc import Iterable
-from dataclasses import dataclass
 from typing import Any
 
+from ..core.records import FrozenRecord
+from ..core.records import set_field as _set
 from ..facts.paths import parse_path
 
 
@@ -309,15 +310,27 @@ class _LinearPattern:
         return True if any(a.matches(subject) for a in self.automata) else None
 
 
-@dataclass(frozen=True, slots=True)
-class Glob:
+class Glob(FrozenRecord):
     """One compiled pattern: matched against a name, or against a path relative to its base."""
 
+    __slots__ = ("pattern", "regex", "anchored", "directory_only")
     pattern: str
     #: a compiled regular expression, or a _LinearPattern (several stars)
     regex: re.Pattern[str] | _LinearPattern
     anchored: bool
     directory_only: bool
+
+    def __init__(
+        self,
+        pattern: str,
+        regex: re.Pattern[str] | _LinearPattern,
+        anchored: bool,
+        directory_only: bool,
+    ) -> None:
+        _set(self, "pattern", pattern)
+        _set(self, "regex", regex)
+        _set(self, "anchored", anchored)
+        _set(self, "directory_only", directory_only)
 
     @classmethod
     def compile(cls, pattern: str) -> Glob:

@@ -20,10 +20,11 @@ from __future__ import annotations
 
 import os
 import stat
-from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..core.reading import NOT_REGULAR, read_text, why
+from ..core.records import FrozenRecord
+from ..core.records import set_field as _set
 from ..core.source import DecodeError
 from .curves import CurveDeclarations, DeclarationError, read_declarations
 from .globs import GlobSet, glob_problem
@@ -117,14 +118,19 @@ class ConfigError(Exception):
     """A configuration that cannot be used; the message names the file and the setting."""
 
 
-@dataclass(frozen=True)
-class Options:
+class Options(FrozenRecord):
     """Settings as written (kebab-case keys), checked, from one source."""
 
+    __slots__ = ("values", "source", "curves")
     values: dict
     source: str  # the file, or "the command line"
     #: the `curves` setting, read (settings/curves.py)
-    curves: CurveDeclarations = field(default_factory=CurveDeclarations)
+    curves: CurveDeclarations
+
+    def __init__(self, values: dict, source: str, curves: CurveDeclarations | None = None) -> None:
+        _set(self, "values", values)
+        _set(self, "source", source)
+        _set(self, "curves", CurveDeclarations() if curves is None else curves)
 
     def get(self, key, default=None):
         return self.values.get(key, default)
@@ -268,11 +274,11 @@ def read_config_file(path: Path, check=check_options) -> Options | None:
     return check(data, str(path), "the file")
 
 
-@dataclass(eq=False)
 class ProjectSettings:
     """What governs the files under one configuration, for every command: where paths are
     relative to, which files, includes, output and cache. (The linter's own settings:
-    lint.config.Settings, built from `rule_settings`.)"""
+    lint.config.Settings, built from `rule_settings`.) Equal only to itself. A plain class,
+    not a dataclass (docs/lint.md#start-up-time)."""
 
     config: str | None
     #: relative paths and globs resolve against this folder
@@ -286,17 +292,51 @@ class ProjectSettings:
     allow_outside_roots: bool
     respect_gitignore: bool
     force_exclude: bool
-    output_format: str | None = None
-    cache_dir: str | None = None
-    docs_url: str | None = None
+    output_format: str | None
+    cache_dir: str | None
+    docs_url: str | None
     #: what the curves mean (`[tool.targetcurves.curves."pattern"]`): `curves.for_path(path)`
-    curves: CurveDeclarations = field(default_factory=CurveDeclarations)
+    curves: CurveDeclarations
     #: setting -> where its value comes from (a file, "extended from ...", the command line)
-    origins: dict[str, str] = field(default_factory=dict, repr=False)
+    origins: dict[str, str]
     #: the configuration files read for these settings, extended ones first
-    chain: tuple[str, ...] = ()
-    _memo: dict = field(default_factory=dict, repr=False)
-    _globs: dict = field(default_factory=dict, repr=False)
+    chain: tuple[str, ...]
+
+    def __init__(
+        self,
+        config: str | None,
+        base: Path,
+        rule_settings: tuple,
+        include: tuple[str, ...],
+        exclude: tuple[str, ...],
+        include_roots: tuple[str, ...],
+        allow_outside_roots: bool,
+        respect_gitignore: bool,
+        force_exclude: bool,
+        output_format: str | None = None,
+        cache_dir: str | None = None,
+        docs_url: str | None = None,
+        curves: CurveDeclarations | None = None,
+        origins: dict[str, str] | None = None,
+        chain: tuple[str, ...] = (),
+    ) -> None:
+        self.config = config
+        self.base = base
+        self.rule_settings = rule_settings
+        self.include = include
+        self.exclude = exclude
+        self.include_roots = include_roots
+        self.allow_outside_roots = allow_outside_roots
+        self.respect_gitignore = respect_gitignore
+        self.force_exclude = force_exclude
+        self.output_format = output_format
+        self.cache_dir = cache_dir
+        self.docs_url = docs_url
+        self.curves = CurveDeclarations() if curves is None else curves
+        self.origins = {} if origins is None else origins
+        self.chain = chain
+        self._memo: dict = {}
+        self._globs: dict = {}
 
     def __getstate__(self):  # compiled globs and memos are rebuilt on the other side
         state = dict(self.__dict__)
