@@ -320,6 +320,40 @@ def test_lint_of_a_clean_file_loads_only_what_it_uses(tmp_path):
     assert not any(m.startswith("targetcurves.converters") for m in modules)
 
 
+_MODULES_AND_DATACLASSES = (
+    "import sys; from targetcurves.cli import main; code = main(['lint', 'clean.curve']);"
+    "ours = [m for n, m in list(sys.modules.items()) if n.startswith('targetcurves')];"
+    "data = [f'{m.__name__}.{k}' for m in ours for k, v in vars(m).items()"
+    " if isinstance(v, type) and v.__module__ == m.__name__ and '__dataclass_fields__' in vars(v)];"
+    "print('MODULES', code, ' '.join(sorted(sys.modules)), 'DATACLASSES', ' '.join(data))"
+)
+
+
+def test_a_cached_lint_loads_neither_lark_nor_what_only_writing_or_a_bug_needs(tmp_path):
+    """Start-up time (docs/lint.md#start-up-time): no class on lint's path is a dataclass (each
+    costs a compile at every import; core/records.py instead), and a file found in the cache is
+    not parsed: no Lark, no dataclasses or inspect, no OpenSSL (the digests are BLAKE2b from
+    core/digest.py), no tempfile or shutil (core/fileio.py, cli's help formatter), no traceback."""
+    write(tmp_path, {"clean.curve": GOOD})
+    runs = []
+    for _ in range(2):  # the first fills the cache, the second finds the file there
+        done = subprocess.run(
+            [sys.executable, "-c", _MODULES_AND_DATACLASSES], cwd=tmp_path, capture_output=True, text=True, timeout=60
+        )
+        modules, _, dataclasses = done.stdout.split("MODULES", 1)[1].partition("DATACLASSES")
+        code, *names = modules.split()
+        assert code == "0", done.stderr
+        assert dataclasses.split() == []
+        runs.append(set(names))
+    assert "lark" in runs[0] and "targetcurves.rules" in runs[1]
+    # what the interpreter loads before any code of ours (a site-packages .pth may load some)
+    bare = subprocess.run([sys.executable, "-c", "import sys; print(*sys.modules)"], capture_output=True, text=True)
+    for unused in {"lark", "dataclasses", "inspect", "_hashlib", "tempfile", "shutil", "traceback"} - set(
+        bare.stdout.split()
+    ):
+        assert unused not in runs[1], unused
+
+
 def test_the_top_help_lists_every_command_even_before_a_command(capsys):
     """Only the given command's parser is made when the arguments start with it; `-h lint`
     is the top help, which lists them all."""

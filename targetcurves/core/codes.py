@@ -11,7 +11,6 @@ Pure Python, imports nothing of the project: every layer may declare codes.
 
 from __future__ import annotations
 
-import inspect
 import re
 from collections.abc import Iterator
 from contextlib import AbstractContextManager, contextmanager
@@ -83,11 +82,15 @@ class Code:
     @classmethod
     def summary(cls) -> str:
         """The docstring's first line."""
-        return inspect.cleandoc(cls.__doc__ or "").partition("\n")[0].strip()
+        # what inspect.cleandoc's first line is, without importing inspect (ast, dis, tokenize:
+        # several ms of lint's start-up, docs/lint.md#start-up-time)
+        return (cls.__doc__ or "").strip().partition("\n")[0].strip()
 
     @classmethod
     def explanation(cls) -> str:
         """The docstring after its first line (Markdown)."""
+        import inspect  # only a rule's page needs it (docs/lint.md#start-up-time)
+
         return inspect.cleandoc(cls.__doc__ or "").partition("\n")[2].strip()
 
 

@@ -35,11 +35,8 @@ from __future__ import annotations
 import contextlib
 import errno
 import os
-import signal
 import stat
 import sys
-import tempfile
-import threading
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -199,12 +196,30 @@ def _write_regular(target: Path, payload: bytes, expected: bytes | None, in_plac
             _rewrite_in_place(target, payload, current)
 
 
+#: how a temporary file is opened: created here (never an existing file or a planted link)
+_NEW_FILE = os.O_RDWR | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0)
+_NEW_FILE |= getattr(os, "O_BINARY", 0)
+
+
+def _new_temporary(folder: Path, name: str) -> tuple[int, str]:
+    """A new file `.NAME.RANDOM.tmp` in `folder`, readable by its owner only, and its path: what
+    tempfile.mkstemp makes, without importing tempfile (and shutil, random: start-up time,
+    docs/lint.md#start-up-time)."""
+    for _ in range(100):
+        path = os.path.abspath(os.path.join(folder, f".{name}.{os.urandom(6).hex()}.tmp"))
+        try:
+            return os.open(path, _NEW_FILE, 0o600), path
+        except FileExistsError:
+            continue  # taken: another name
+    raise FileExistsError(errno.EEXIST, "no unused name for a temporary file", str(folder))
+
+
 def _replace(target: Path, payload: bytes, status: os.stat_result | None) -> bool:
     """Write through a temporary file renamed over `target`; False (nothing done) when the
     new file cannot be given the old one's owner and group."""
     folder = target.parent if str(target.parent) else Path(".")
     try:
-        fd, temporary = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
+        fd, temporary = _new_temporary(folder, target.name)
     except OSError as error:
         if error.errno in (errno.EACCES, errno.EPERM, errno.EROFS):
             reason = f"the folder {folder} is not writable ({(error.strerror or 'permission denied').lower()})"
@@ -381,6 +396,9 @@ def _terminate(signum: int, frame: object) -> None:
 def _temporaries_removed_on_sigterm() -> Iterator[None]:
     """While a file is written, SIGTERM unwinds like Ctrl-C does, so the temporary file is
     removed; where the signal is already handled (or outside the main thread), as it is."""
+    import signal  # only while writing (docs/lint.md#start-up-time)
+    import threading
+
     main = threading.current_thread() is threading.main_thread()
     if not main or signal.getsignal(signal.SIGTERM) is not signal.SIG_DFL:
         yield

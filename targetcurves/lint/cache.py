@@ -31,7 +31,6 @@ into place (`fileio.write_unnamed`), never through a link planted in the folder.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 import stat
@@ -39,6 +38,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
+from ..core.digest import digest
 from ..core.reading import read_bytes
 from ..rules import plugins
 from .engine import content_hash
@@ -80,7 +80,7 @@ def linter_fingerprint() -> str:
         except OSError:
             continue
     parts.append(plugins.fingerprint())  # the rule plugins installed, and their versions
-    return hashlib.blake2b("\n".join(parts).encode(), digest_size=16).hexdigest()
+    return digest("\n".join(parts).encode())
 
 
 def _unnamed(record: list[Any], top: str) -> list[Any]:

@@ -7,13 +7,13 @@ Which file governs which folder, `extend`, files and excludes are settings/proje
 from __future__ import annotations
 
 import functools
-import hashlib
 import json
 import os
 from pathlib import Path
 from typing import Any
 
 from ..core.didyoumean import suggest_code
+from ..core.digest import digest
 from ..settings.project import (
     ConfigError,
     Options,
@@ -115,7 +115,7 @@ class Settings(ProjectSettings):
             # the declarations' findings name their file relative to the current folder
             [repr(table) for table in self.curves] + ([os.getcwd()] if self.curves else []),
         ]
-        return hashlib.blake2b(json.dumps(data).encode(), digest_size=16).hexdigest()
+        return digest(json.dumps(data).encode())
 
 
 class ConfigResolver(ProjectResolver):

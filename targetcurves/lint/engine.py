@@ -7,14 +7,13 @@ worker process, or taken from the cache.
 
 from __future__ import annotations
 
-import hashlib
 import os
 import time
-import traceback
 from collections.abc import Callable
 from functools import partial
 
 from ..core.diagnostics import Diagnostic
+from ..core.digest import digest
 from ..core.gcpause import gc_paused
 from ..core.reading import IoError, cannot_read, read_file
 from ..core.source import DecodeError, SourceFile, decode
@@ -31,7 +30,7 @@ from .suppressions_file import Recorded
 
 
 def content_hash(data: bytes) -> str:
-    return hashlib.sha256(data).hexdigest()[:32]
+    return digest(data)
 
 
 def read_stamped(path: str) -> tuple[bytes, list[int]]:
@@ -285,7 +284,12 @@ def _check(
                 deferred=deferred,
             )
     except Exception as error:  # a bug: reported with the file's name, the run goes on
-        detail = traceback.format_exc() if os.environ.get("TARGETCURVES_DEBUG") else f"{type(error).__name__}: {error}"
+        if os.environ.get("TARGETCURVES_DEBUG"):
+            import traceback  # only for a bug's report (docs/lint.md#start-up-time)
+
+            detail = traceback.format_exc()
+        else:
+            detail = f"{type(error).__name__}: {error}"
         result.internal_error = f"while linting {path}: {detail}"
         return None
     result.findings = checked.findings

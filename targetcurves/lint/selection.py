@@ -14,7 +14,6 @@ next to a boundary (the order of the others does not change, on any machine).
 
 from __future__ import annotations
 
-import hashlib
 import os
 from collections.abc import Sequence
 from pathlib import Path
@@ -112,6 +111,8 @@ def parse_shard(text: str) -> tuple[int, int]:
 
 def shard(files: Sequence[T], paths: Sequence[str], root: Path, number: int, total: int) -> list[T]:
     """The `number`-th (from 1) of `total` shards of `files` (`paths`: their paths)."""
+
+    import hashlib  # only --shard needs it (docs/lint.md#start-up-time)
 
     def rank(item: tuple[int, str]) -> tuple[str, str]:
         relative = os.path.relpath(os.path.abspath(item[1]), root).replace(os.sep, "/")
