@@ -83,3 +83,35 @@ def test_the_configured_output_format_decides_whether_fixes_carry_edits(tmp_path
     (tmp_path / "targetcurves.toml").write_text('output-format = "full"\n')
     report = lint_paths(["."], LintOptions(cache=False, fix_edits=None))
     assert report.findings[0].fix is not None and not report.findings[0].fix.edits
+
+
+TANGENT_ROWS = [
+    "{ { 0, 0 }, { 0.5, 1 } }",  # one token of numbers
+    "{ { 0, 0 }, { [1] = 0.5, [2] = 1 } }",  # a row with keys
+    "{ { 0, 0 }, { 0.5, 1 } -- a comment keeps it from being one token\n}",
+    "{ { 0, 0 }, { 0.5 } }",  # a short row: its second entry has no place
+    "{ 0, 1 }",  # numbers, not rows
+    '"rows"',  # not a table
+]
+
+
+def test_whether_a_handle_has_its_places_is_told_as_finding_them_would() -> None:
+    from targetcurves.data.loader import Loader
+    from targetcurves.data.model import Table
+    from targetcurves.facts.curvefacts import CurveFacts
+
+    def facts_of(table) -> CurveFacts:
+        return CurveFacts(table, "c")
+
+    tables = [Loader().loads(f"c = {{ in_tangent = {rows} }}\n", "c.curves").table["c"] for rows in TANGENT_ROWS]
+    tables.append(Table.from_python({"in_tangent": [[0, 0], [0.5, 1]]}))  # made in code: no places
+    answers = set()
+    for table in tables:
+        facts = facts_of(table)
+        for position in (1, 2, 3, "x"):
+            for inners in ((1, 2), (2, 3), (1, "y")):
+                found = facts.item_spans("in_tangent", position, inners)
+                placed = facts.items_placed("in_tangent", position, inners)
+                assert placed == all(span is not None for span in found), (table, position, inners)
+                answers.add(placed)
+    assert answers == {True, False}

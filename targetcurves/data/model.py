@@ -199,6 +199,12 @@ class Table:
     # ---- positions -------------------------------------------------------------------------
 
     @property
+    def numbers_placed(self) -> bool:
+        """Whether the table was read as one token of numbers (or is a row of one): then each
+        of its items 1..n has a place, and `value_span` of such a key is never None."""
+        return self._origins is None and self.node is not None
+
+    @property
     def span(self) -> Span | None:
         """Where the table is written: its braces (for a whole file, the file)."""
         node = self.node

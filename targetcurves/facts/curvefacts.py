@@ -458,6 +458,18 @@ class CurveFacts:
             for inner in inners
         ]
 
+    def items_placed(self, key: str, position: Key, inners: Sequence[Key]) -> bool:
+        """Whether `item_spans(key, position, inners)` holds no None, told without finding
+        the spans when the row was read as one token of numbers (a fix that only asks whether
+        it could be written, docs/lint.md#parallel-runs)."""
+        table = self.table.get(key)
+        row = table.get(position) if type(table) is Table else None
+        if type(row) is Table and row.numbers_placed:
+            length = row.array_length
+            if all(type(inner) is int and 1 <= inner <= length for inner in inners):
+                return True
+        return all(span is not None for span in self.item_spans(key, position, inners))
+
     def item_text(self, key: str, position: Key, inner: Key | None = None) -> str:
         """An item's source text (a numeral as written), or its Python form when unknown."""
         span = self.item_span(key, position, inner)

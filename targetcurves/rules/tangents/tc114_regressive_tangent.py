@@ -182,23 +182,30 @@ class RegressiveTangent(CurveRule):
             row: Any = facts.tangent(key).rows[point - 1]
             if handle == (row[2 * d], row[2 * d + 1]):
                 continue
+            # a number of the handle differs (a handle's numbers are finite: `geometry_ok`)
+            changed = True
+            inners = (2 * d + 1, 2 * d + 2)
             found = spans.get(key) if spans is not None else None
             if found is None:
-                found = facts.item_spans(key, point, (2 * d + 1, 2 * d + 2))
+                if not edits:  # only whether the fix could be written is asked, not where
+                    if not facts.items_placed(key, point, inners):
+                        return None
+                    continue
+                found = facts.item_spans(key, point, inners)
             first, second = found
             if first is None or second is None:
                 return None
+            if not edits:
+                continue
             if handle == (xs[point - 1], ys[point - 1]):  # onto its point: the point's own numerals
-                texts = (facts.item_text("input", point), _point_output_text(facts, point, d)) if edits else ()
+                texts = (facts.item_text("input", point), _point_output_text(facts, point, d))
             else:
-                texts = (_numeral(handle[0]), _numeral(handle[1])) if edits else ()
+                texts = (_numeral(handle[0]), _numeral(handle[1]))
             for n, (value, span) in enumerate(((handle[0], first), (handle[1], second))):
                 # A number that differs is written with a numeral that differs (each numeral
                 # reads as one number): where the number is the same, nothing is written.
                 if row[2 * d + n] != value:
-                    changed = True
-                    if edits:
-                        made.append(Edit(span.path, span.start, span.end, texts[n]))
+                    made.append(Edit(span.path, span.start, span.end, texts[n]))
         if not changed:
             return None
         if applicability == "safe":
