@@ -46,4 +46,5 @@ def test_called_with_arguments_the_collector_is_left_alone(tmp_path, monkeypatch
     monkeypatch.chdir(tmp_path)
     frozen = gc.get_freeze_count()
     assert main(["lint", "--no-cache", "x.curve"]) == 0
-    assert gc.isenabled() and gc.get_freeze_count() == frozen
+    # nothing frozen: the count may only fall (objects an earlier test froze, freed since)
+    assert gc.isenabled() and gc.get_freeze_count() <= frozen
