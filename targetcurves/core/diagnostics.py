@@ -63,9 +63,11 @@ class Diagnostic(Record):
     position: tuple[int, int] | None
     name: str
     #: how to build `fix` when someone asks (`resolve_fix`): a rule whose fixes cost more than
-    #: finding the problem (TC114) builds them only for the runs that use them (docs/lint.md);
-    #: neither compared nor shown
-    fix_later: Callable[[], Fix | None] | None
+    #: finding the problem (TC114) builds them only for the runs that use them (docs/lint.md).
+    #: Called as `fix_later(edits)`: with `edits` False only whether there is a fix, its title and
+    #: its applicability are asked (the full view, the summary line), and its edits may be left
+    #: out; neither compared nor shown
+    fix_later: Callable[[bool], Fix | None] | None
 
     def __init__(
         self,
@@ -78,7 +80,7 @@ class Diagnostic(Record):
         path: str | None = None,
         position: tuple[int, int] | None = None,
         name: str = "",
-        fix_later: Callable[[], Fix | None] | None = None,
+        fix_later: Callable[[bool], Fix | None] | None = None,
     ) -> None:
         # only a declared code (a `core.codes.Code` class, a rule) makes a Diagnostic: a code
         # nobody declared would have no page, no name and no place in `select`
@@ -94,11 +96,14 @@ class Diagnostic(Record):
         self.name = name or declared.name
         self.fix_later = fix_later
 
-    def resolve_fix(self) -> Fix | None:
-        """`fix`, built now if it was left for later."""
-        if self.fix_later is not None:
-            self.fix = self.fix_later()
-            self.fix_later = None
+    def resolve_fix(self, edits: bool = True) -> Fix | None:
+        """`fix`, built now if it was left for later. Without `edits`, a fix left for later may
+        come without its edits (`fix_later`); asked again with them, it is built whole."""
+        later = self.fix_later
+        if later is not None:
+            self.fix = later(edits)
+            if edits:
+                self.fix_later = None
         return self.fix
 
     @property
