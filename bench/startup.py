@@ -12,10 +12,10 @@ machine, would make every run compile instead). The Lark grammar cache is warmed
 Then `targetcurves lint small.graphics` on the file just edited (the pre-commit case: parsed and
 checked), the same again (found in the lint cache) and `python -c pass` run alternately (the machine is
 shared: neighbours slow both alike), and the table gives the median user + system CPU time of
-each (os.wait4 of that one process: steadier than wall time) and their ratio. Target (issue 19):
-lint at most 100 ms. Last, `-X importtime` of one
-run on the file just edited, its self times summed by who owns the
-module (the standard library, targetcurves, lark) and the largest self times.
+each (os.wait4 of that one process: steadier than wall time) and its least, with their ratios. Target (issue 19):
+lint at most 100 ms. Last, `-X importtime` of lint
+on the file just edited: each module's least self time over several runs, summed by who owns
+the module (the standard library, targetcurves, lark), and the largest.
 """
 
 from __future__ import annotations
@@ -26,6 +26,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -69,9 +70,24 @@ def owner(module: str) -> str:
     return "stdlib" if top in sys.stdlib_module_names or top.startswith("_") else "other"
 
 
-def importtime(python: Path, lint: list[str], cwd: Path) -> tuple[dict[str, float], list[tuple[float, str]]]:
-    """Self time of every module `-X importtime` lists for one lint run, summed by owner (ms),
-    and the list of (ms, module)."""
+def importtime(
+    python: Path, lint: list[str], cwd: Path, runs: int, before: Callable[[int], None]
+) -> tuple[dict[str, float], list[tuple[float, str]]]:
+    """Self time of every module `-X importtime` lists for a lint run, the least of `runs` runs
+    (the machine is shared: the least is the module's own cost), summed by owner (ms), and the
+    list of (ms, module)."""
+    least: dict[str, float] = {}
+    for run in range(runs):
+        before(run)
+        for module, ms in _importtime_once(python, lint, cwd).items():
+            least[module] = min(ms, least.get(module, ms))
+    by_owner: dict[str, float] = {}
+    for module, ms in least.items():
+        by_owner[owner(module)] = by_owner.get(owner(module), 0.0) + ms
+    return by_owner, sorted(((ms, module) for module, ms in least.items()), reverse=True)
+
+
+def _importtime_once(python: Path, lint: list[str], cwd: Path) -> dict[str, float]:
     done = subprocess.run(
         [
             str(python),
@@ -86,17 +102,13 @@ def importtime(python: Path, lint: list[str], cwd: Path) -> tuple[dict[str, floa
         capture_output=True,
         text=True,
     )
-    by_owner: dict[str, float] = {}
-    modules = []
+    modules: dict[str, float] = {}
     for line in done.stderr.splitlines():
         if not line.startswith("import time:") or "self [us]" in line:
             continue
         self_us, _cumulative, name = line.removeprefix("import time:").split("|")
-        module = name.strip()
-        ms = int(self_us) / 1000
-        by_owner[owner(module)] = by_owner.get(owner(module), 0.0) + ms
-        modules.append((ms, module))
-    return by_owner, sorted(modules, reverse=True)
+        modules[name.strip()] = modules.get(name.strip(), 0.0) + int(self_us) / 1000
+    return modules
 
 
 def main() -> None:
@@ -104,6 +116,7 @@ def main() -> None:
     cli.add_argument("--runs", type=int, default=21, help="runs of each command (median)")
     cli.add_argument("--venv", type=Path, default=None, help="use this environment as it is (made when absent)")
     cli.add_argument("--top", type=int, default=15, help="modules of largest self time listed")
+    cli.add_argument("--import-runs", type=int, default=7, help="-X importtime runs (the least of each module)")
     args = cli.parse_args()
     with tempfile.TemporaryDirectory() as folder:
         work = Path(folder)
@@ -128,14 +141,18 @@ def main() -> None:
                 runs[label].append(cpu(argv, work))
         medians = {label: statistics.median(times) * 1000 for label, times in runs.items()}
         bare = medians["`python -c pass`"]
-        print(f"| median CPU (user + sys) of {args.runs} alternating runs | ms | x python -c pass |")
-        print("|---|---|---|")
+        least = {label: min(times) * 1000 for label, times in runs.items()}
+        print(f"| CPU (user + sys) of {args.runs} alternating runs | median ms | x python -c pass | least ms | x |")
+        print("|---|---|---|---|---|")
         for label, ms in medians.items():
-            print(f"| {label} | {ms:.0f} | {ms / bare:.1f} |")
-        small.write_text(f"-- edit {args.runs}\n{SMALL}", encoding="utf-8")
-        lint = ["lint", "small.graphics"]
-        by_owner, modules = importtime(python, lint, work)
-        print("\n`-X importtime` of one lint run, self time by owner (ms):")
+            ratio = least[label] / least["`python -c pass`"]
+            print(f"| {label} | {ms:.0f} | {ms / bare:.1f} | {least[label]:.0f} | {ratio:.1f} |")
+
+        def edit(run: int) -> None:
+            small.write_text(f"-- edit {args.runs + run}\n{SMALL}", encoding="utf-8")
+
+        by_owner, modules = importtime(python, ["lint", "small.graphics"], work, args.import_runs, edit)
+        print(f"\n`-X importtime` of lint on the file just edited, least self time of {args.import_runs} runs (ms):")
         for who, ms in sorted(by_owner.items(), key=lambda item: -item[1]):
             print(f"  {who:<13} {ms:6.1f}")
         print(f"\nlargest self times ({len(modules)} modules):")

@@ -97,6 +97,32 @@ def test_a_new_linter_misses(here, monkeypatch):
         cache.linter_fingerprint.cache_clear()
 
 
+def test_an_installed_linter_is_known_by_its_record(tmp_path, monkeypatch):
+    """An installed copy (its dist-info beside it) is fingerprinted by its RECORD alone, which
+    every install writes anew: no walk over its source files (docs/lint.md#cache)."""
+    import targetcurves
+
+    package = tmp_path / "site-packages" / "targetcurves"
+    package.mkdir(parents=True)
+    (package / "__init__.py").write_text("")
+    record = tmp_path / "site-packages" / f"targetcurves-{targetcurves.__version__}.dist-info" / "RECORD"
+    record.parent.mkdir()
+    record.write_text("targetcurves/__init__.py,sha256=one,0\n")
+    monkeypatch.setattr(targetcurves, "__file__", str(package / "__init__.py"))
+    monkeypatch.setattr(cache.os, "walk", lambda *a, **k: pytest.fail("walked the installed package"))
+    try:
+        cache.linter_fingerprint.cache_clear()
+        first = cache.linter_fingerprint()
+        cache.linter_fingerprint.cache_clear()
+        assert cache.linter_fingerprint() == first
+        record.write_text("targetcurves/__init__.py,sha256=another,0\n")  # installed again
+        cache.linter_fingerprint.cache_clear()
+        assert cache.linter_fingerprint() != first
+    finally:
+        monkeypatch.undo()
+        cache.linter_fingerprint.cache_clear()
+
+
 def test_include_errors_are_not_cached(here):
     write(here, {"uses.graphics": 'include "missing.curves"\n'})
     run()

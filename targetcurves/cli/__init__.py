@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import functools
 import importlib
 import os
 import re
@@ -70,9 +71,10 @@ def _version() -> str:
 _INVALID_CHOICE = re.compile(r"invalid choice: '(.*)' \(choose from (.*)\)\Z", re.DOTALL)
 
 
+@functools.cache
 def _columns() -> int:
     """The terminal's width as shutil.get_terminal_size finds it ($COLUMNS, then the terminal
-    of standard output, else 80)."""
+    of standard output, else 80), asked once: argparse makes a formatter for every option."""
     try:
         columns = int(os.environ.get("COLUMNS", "0"))
     except ValueError:

@@ -11,8 +11,8 @@ and output dimension at once, as `targetcurves.curves.curve.Curve` does. Both ar
 the rule and evaluation cannot drift apart. Pure Python: numpy is passed in, never imported.
 """
 
-from __future__ import annotations
-
+# no `from __future__ import annotations`: a NamedTuple's string annotations are compiled one
+# by one when the class is made (start-up time, docs/lint.md#start-up-time)
 import math
 from typing import Any, NamedTuple
 

@@ -31,6 +31,7 @@ into place (`fileio.write_unnamed`), never through a link planted in the folder.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import stat
@@ -63,6 +64,15 @@ def linter_fingerprint() -> str:
 
     package = Path(targetcurves.__file__).resolve().parent
     parts = [targetcurves.__version__]
+    # An installed copy changes only when it is installed again, which writes its RECORD (the
+    # list of its files with their hashes) anew: one stat instead of one for each of the ~180
+    # source files (start-up time, docs/lint.md#start-up-time). A checkout: each file.
+    record = package.parent / f"targetcurves-{targetcurves.__version__}.dist-info" / "RECORD"
+    with contextlib.suppress(OSError):
+        stat = record.stat()
+        parts.append(f"{record}:{stat.st_size}:{stat.st_mtime_ns}")
+        parts.append(plugins.fingerprint())
+        return digest("\n".join(parts).encode())
     # every folder of the package, at any depth (the rules live in rules/<topic>/)
     folders = [package] + sorted(
         Path(root) / name for root, names, _ in os.walk(package) for name in names if not name.startswith((".", "_"))

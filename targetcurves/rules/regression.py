@@ -8,8 +8,8 @@ anti-regression "Keep Ratio". Here: what was corrected, and handles a fix can wr
 evaluation uses them as written.
 """
 
-from __future__ import annotations
-
+# no `from __future__ import annotations`: a NamedTuple's string annotations are compiled one
+# by one when the class is made (start-up time, docs/lint.md#start-up-time)
 from typing import NamedTuple
 
 from ..facts.keepratio import correct_handles, widths_regressive
