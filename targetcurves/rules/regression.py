@@ -101,29 +101,39 @@ def settled_handles(
     if ix > x1:
         ix, iy = x1, y1
     interval = x1 - x0
-
-    def shortened(shrink: float) -> tuple[tuple[float, float], tuple[float, float]]:
-        keep = 1.0 - shrink
-        return (x0 + (ox - x0) * keep, y0 + (oy - y0) * keep), (x1 + (ix - x1) * keep, y1 + (iy - y1) * keep)
-
-    def regressive(shrink: float) -> bool:
-        out_handle, in_handle = shortened(shrink)
-        return widths_regressive((out_handle[0] - x0) / interval, (x1 - in_handle[0]) / interval)
-
     if not widths_regressive((ox - x0) / interval, (x1 - ix) / interval):  # as evaluation tests them
         settled = (ox, oy), (ix, iy)
     else:
+        segment = (x0, y0, x1, y1, ox, oy, ix, iy)
         low, high = 0.0, 1e-7
-        while regressive(high):  # bracket the least shortening that passes, then bisect to it
+        while _regressive(segment, high):  # bracket the least shortening that passes, then bisect to it
             low, high = high, high * 2
             if high > SETTLE_TOLERANCE:
                 return None
         for _ in range(40):
             middle = 0.5 * (low + high)
-            low, high = (middle, high) if regressive(middle) else (low, middle)
-        settled = shortened(high)
+            low, high = (middle, high) if _regressive(segment, middle) else (low, middle)
+        settled = _shortened(segment, high)
     extent = max(y0, y1, used[0][1], used[1][1]) - min(y0, y1, used[0][1], used[1][1])
     for (sx, sy), (ux, uy) in zip(settled, used, strict=True):
         if abs(sx - ux) > SETTLE_TOLERANCE * interval or abs(sy - uy) > SETTLE_TOLERANCE * extent:
             return None
     return settled
+
+
+# (module functions, not closures in settled_handles: most calls take no bisection, and a
+# closure would make each of them build two functions and reach its numbers through cells)
+def _shortened(segment: tuple[float, ...], shrink: float) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Both handles of the segment (x0, y0, x1, y1, out x, out y, in x, in y) shortened by
+    the fraction `shrink`."""
+    x0, y0, x1, y1, ox, oy, ix, iy = segment
+    keep = 1.0 - shrink
+    return (x0 + (ox - x0) * keep, y0 + (oy - y0) * keep), (x1 + (ix - x1) * keep, y1 + (iy - y1) * keep)
+
+
+def _regressive(segment: tuple[float, ...], shrink: float) -> bool:
+    """Whether evaluation finds the handles shortened by `shrink` regressive."""
+    x0, x1 = segment[0], segment[2]
+    out_handle, in_handle = _shortened(segment, shrink)
+    interval = x1 - x0
+    return widths_regressive((out_handle[0] - x0) / interval, (x1 - in_handle[0]) / interval)
