@@ -466,7 +466,10 @@ class CurveFacts:
         row = table.get(position) if type(table) is Table else None
         if type(row) is Table and row.numbers_placed:
             length = row.array_length
-            if all(type(inner) is int and 1 <= inner <= length for inner in inners):
+            for inner in inners:
+                if type(inner) is not int or not 1 <= inner <= length:
+                    break
+            else:
                 return True
         return all(span is not None for span in self.item_spans(key, position, inners))
 

@@ -139,11 +139,10 @@ class RegressiveTangent(CurveRule):
                 of_dimension=of_dimension,
                 and_shortens=" and shortens the other handle" if c.overreach else "",
             )
-        # the handle's two numbers, looked up together: the finding is at the first, and its
-        # fix edits both (facts.item_spans; a finding costs little more than finding it)
+        # the finding is at the handle's input; its fix edits the handle's two numbers (and
+        # finds the second only when its edits are asked for: `_fix`)
         key = "out_tangent" if at_out else "in_tangent"
-        spans = {key: facts.item_spans(key, first if at_out else second, (2 * d + 1, 2 * d + 2))}
-        span = spans[key][0]
+        span = facts.item_span(key, first if at_out else second, 2 * d + 1)
         ys = {i: outputs[0], i + 1: outputs[1]}
         settled = settled_handles((xs[i], ys[i]), (xs[i + 1], ys[i + 1]), c)
         if settled is None:
@@ -157,7 +156,7 @@ class RegressiveTangent(CurveRule):
             facts,
             message,
             span,
-            fix_later=lambda edits: self._fix(facts, i, d, settled, xs, ys, applicability, spans, edits=edits),
+            fix_later=lambda edits: self._fix(facts, i, d, settled, xs, ys, applicability, (key, span), edits=edits),
         )
 
     def _fix(
@@ -169,13 +168,14 @@ class RegressiveTangent(CurveRule):
         xs: list,
         ys: dict,
         applicability: str = "safe",
-        spans: dict[str, list[Span | None]] | None = None,
+        found: tuple[str, Span | None] | None = None,
         *,
         edits: bool = True,
     ) -> Fix | None:
         """Edits that write the settled handles (see `settled_handles`) over the handles;
-        `spans`: the spans of a handle's two numbers already looked up, by key. Without
-        `edits`, the fix comes without them: whether there is one is decided the same way."""
+        `found`: a handle's table and where its input is, already looked up. Without `edits`,
+        the fix comes without them: whether there is one is decided the same way, from whether
+        the numbers have places (not where)."""
         made: list[Edit] = []
         changed = False
         for key, point, handle in (("out_tangent", i + 1, settled[0]), ("in_tangent", i + 2, settled[1])):
@@ -185,18 +185,16 @@ class RegressiveTangent(CurveRule):
             # a number of the handle differs (a handle's numbers are finite: `geometry_ok`)
             changed = True
             inners = (2 * d + 1, 2 * d + 2)
-            found = spans.get(key) if spans is not None else None
-            if found is None:
-                if not edits:  # only whether the fix could be written is asked, not where
-                    if not facts.items_placed(key, point, inners):
-                        return None
-                    continue
-                found = facts.item_spans(key, point, inners)
-            first, second = found
+            if not edits:  # only whether the fix could be written is asked, not where
+                if not facts.items_placed(key, point, inners):
+                    return None
+                continue
+            if found is not None and found[0] == key:
+                first, second = found[1], facts.item_span(key, point, inners[1])
+            else:
+                first, second = facts.item_spans(key, point, inners)
             if first is None or second is None:
                 return None
-            if not edits:
-                continue
             if handle == (xs[point - 1], ys[point - 1]):  # onto its point: the point's own numerals
                 texts = (facts.item_text("input", point), _point_output_text(facts, point, d))
             else:
