@@ -31,12 +31,32 @@ def test_the_command_runs_with_the_collector_on_and_start_up_frozen(tmp_path):
         "    return real(args)\n"
         "command.run = run\n"
         "sys.argv = ['targetcurves', 'lint', '--no-cache', 'x.curve']\n"
+        "import atexit\n"
+        "atexit.register(lambda: print('END', gc.isenabled()))\n"
         "from targetcurves.cli import main\n"
-        "code = main()\n"
-        "print('END', code, gc.isenabled())\n"
+        "main()\n"
+        "print('main() returned')\n"
     )
     done = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, capture_output=True, text=True, timeout=60)
-    assert "RUN True True" in done.stdout and "END 0 True" in done.stdout, done.stdout + done.stderr
+    assert "RUN True True" in done.stdout and "END True" in done.stdout, done.stdout + done.stderr
+    # the command's process ends in main() (docs/lint.md#start-up-time), its exit functions run
+    assert done.returncode == 0 and "main() returned" not in done.stdout
+
+
+def test_the_command_ends_its_process_with_its_output_and_status(tmp_path):
+    """Ended without the interpreter's teardown, the process still writes all it printed
+    (buffered in a pipe) and exits with the command's status."""
+    text = "".join(f"c{i} = {{ input = {{ 1, 0 }}, output = {{ 0, 1 }} }}\n" for i in range(400))
+    (tmp_path / "many.graphics").write_text(text)
+    done = subprocess.run(
+        [sys.executable, "-m", "targetcurves", "lint", "--no-cache", "--output-format", "concise", "many.graphics"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 1
+    assert done.stdout.count(" TC106 ") == 400 and done.stdout.endswith("\n"), done.stderr
 
 
 def test_called_with_arguments_the_collector_is_left_alone(tmp_path, monkeypatch, capsys):

@@ -11,6 +11,7 @@ internal error.
 from __future__ import annotations
 
 import argparse
+import atexit
 import contextlib
 import functools
 import importlib
@@ -68,7 +69,8 @@ def _version() -> str:
     return __version__
 
 
-_INVALID_CHOICE = re.compile(r"invalid choice: '(.*)' \(choose from (.*)\)\Z", re.DOTALL)
+# compiled where it is used, on the first run that needs it (re keeps it): docs/lint.md#start-up-time
+_INVALID_CHOICE = r"invalid choice: '(.*)' \(choose from (.*)\)\Z"
 
 
 @functools.cache
@@ -105,7 +107,7 @@ class _Parser(argparse.ArgumentParser):
         super().__init__(*args, **kwargs)
 
     def error(self, message: str) -> NoReturn:
-        found = _INVALID_CHOICE.search(message)
+        found = re.compile(_INVALID_CHOICE, re.DOTALL).search(message)
         if found is not None:
             choices = [choice.strip().strip("'") for choice in found.group(2).split(",")]
             message += did_you_mean(suggest(found.group(1), choices)[0])
@@ -190,14 +192,46 @@ def _module_of(path: Path, roots: dict[Path, str]) -> str | None:
 
 def main(argv: list[str] | None = None) -> int:
     # Run as the command (the console script, `python -m targetcurves`): start-up pauses the
-    # collector (core/gcpause.StartUp). Called with arguments (tests, other programs), the
-    # process is not ours and its collector is left alone.
+    # collector (core/gcpause.StartUp), and the process ends here (`_exit_now`). Called with
+    # arguments (tests, other programs), the process is not ours: its collector is left alone
+    # and the status is returned.
     start_up = StartUp() if argv is None else None
     try:
-        return _main(sys.argv[1:] if argv is None else list(argv), start_up)
+        status = _main(sys.argv[1:] if argv is None else list(argv), start_up)
     finally:
         if start_up is not None:
             start_up.done()
+    if argv is None:
+        _exit_now(status)
+    return status
+
+
+def _exit_now(status: int) -> None:
+    """End the command's process with `status` once its output is out and the exit functions
+    (atexit: another library's, a coverage tool's) have run, without tearing down every module
+    and object one by one: a few milliseconds of each run (docs/lint.md#start-up-time). Returns
+    (the interpreter then exits as usual) when that cannot be done safely: the output cannot be
+    flushed, a thread of the program is still running, or this Python lacks the means."""
+    run_exit_functions = getattr(atexit, "_run_exitfuncs", None)
+    threading = sys.modules.get("threading")
+    if run_exit_functions is None or sys.flags.inspect:
+        return
+    if threading is not None:
+        main_thread = threading.main_thread()
+        if any(t is not main_thread and t.is_alive() and not t.daemon for t in threading.enumerate()):
+            return
+    try:
+        for stream in (sys.stdout, sys.stderr):
+            if stream is not None:
+                stream.flush()
+    except (OSError, ValueError):  # a closed pipe, a closed stream: the usual exit reports it
+        return
+    run_exit_functions()
+    with contextlib.suppress(OSError, ValueError):
+        for stream in (sys.stdout, sys.stderr):  # what the exit functions printed
+            if stream is not None:
+                stream.flush()
+    os._exit(status)
 
 
 def _main(argv: list[str], start_up: StartUp | None) -> int:

@@ -63,7 +63,8 @@ def _one_slip(a: str, b: str) -> bool:
 
 #: Letters typed for the digits they look like, in a code (`TC1O6` is `TC106`).
 _LOOKALIKES = str.maketrans({"O": "0", "I": "1", "L": "1"})
-_CODE_LIKE = re.compile(r"([A-Z]*?)([0-9OIL]{1,4})\Z")
+# compiled where it is used, on the first run that needs it (re keeps it): docs/lint.md#start-up-time
+_CODE_LIKE = r"([A-Z]*?)([0-9OIL]{1,4})\Z"
 
 
 def suggest_code(text: str, codes: Sequence[str], names: Sequence[str] = ()) -> str | None:
@@ -74,7 +75,7 @@ def suggest_code(text: str, codes: Sequence[str], names: Sequence[str] = ()) -> 
     lower code on a tie; without its letters (`106`) a code is matched by its digits. Anything
     else is matched against the names as `suggest` does."""
     shown = text.strip().upper()
-    looks = _CODE_LIKE.match(shown)
+    looks = re.compile(_CODE_LIKE).match(shown)
     if looks is not None:
         prefix, digits = looks.group(1), looks.group(2).translate(_LOOKALIKES)
         ranked = sorted(

@@ -30,16 +30,19 @@ from ..core.source import SourceFile
 from ..text.syntax import Document
 from . import registry
 
-_LINE = re.compile(r"(?:^|(?<=\s))--\s*noqa(?![\w-])(?:\s*:)?", re.IGNORECASE)
-_FILE = re.compile(r"(?:^|(?<=\s))--\s*targetcurves\s*:\s*noqa(?![\w-])(?:\s*:)?", re.IGNORECASE)
-_REGION = re.compile(r"(?:^|(?<=\s))--\s*targetcurves\s*:\s*(disable|enable)(?![\w-])(?:\s*=)?", re.IGNORECASE)
+# The directives' patterns are compiled on the first comment that may hold one (re keeps them
+# then): most files have none, and compiling them is a part of every lint's start-up
+# (docs/lint.md#start-up-time).
+_LINE = r"(?:^|(?<=\s))--\s*noqa(?![\w-])(?:\s*:)?"
+_FILE = r"(?:^|(?<=\s))--\s*targetcurves\s*:\s*noqa(?![\w-])(?:\s*:)?"
+_REGION = r"(?:^|(?<=\s))--\s*targetcurves\s*:\s*(disable|enable)(?![\w-])(?:\s*=)?"
 #: A region that no `enable` closes runs to the end of the file.
 _END = 1 << 62
 # One item of a code list: a run of letters, digits, `_` and `-` (a code, a kebab-case name, or
 # a mistyped code such as `TC1O6`, `TC106x` or `TC`), after separators (commas, spaces).
-_ITEM = re.compile(r"([\s,]*)(\w[\w-]*)")
+_ITEM = r"([\s,]*)(\w[\w-]*)"
 # A plain word (letters only, not all capitals): after the codes, it begins an explanation.
-_PLAIN_WORD = re.compile(r"[A-Za-z]*[a-z][A-Za-z]*")
+_PLAIN_WORD = r"[A-Za-z]*[a-z][A-Za-z]*"
 
 
 class Directive(Record):
@@ -122,7 +125,7 @@ def parse_directives(document: Document) -> list[Directive]:
         lowered = text.lower()
         if comment.is_long or ("noqa" not in lowered and "targetcurves" not in lowered):
             continue
-        region = _REGION.search(text)
+        region = re.compile(_REGION, re.IGNORECASE).search(text)
         tokens: list[tuple[str, int, int]] | None = None
         if region is not None:
             end = region.end()
@@ -142,7 +145,7 @@ def parse_directives(document: Document) -> list[Directive]:
             )
             continue
         for pattern, file_wide in ((_FILE, True), (_LINE, False)):
-            match = pattern.search(text)
+            match = re.compile(pattern, re.IGNORECASE).search(text)
             if match is None:
                 continue
             end = match.end()
@@ -171,12 +174,13 @@ def _code_list(text: str, position: int, offset: int) -> tuple[list[tuple[str, i
     hand`: an explanation)."""
     tokens: list[tuple[str, int, int]] = []
     end = position
+    items, plain_word = re.compile(_ITEM), re.compile(_PLAIN_WORD)
     while True:
-        item = _ITEM.match(text, position)
+        item = items.match(text, position)
         if item is None:
             return tokens, end
         separator, word = item.group(1), item.group(2)
-        if tokens and "," not in separator and _PLAIN_WORD.fullmatch(word):
+        if tokens and "," not in separator and plain_word.fullmatch(word):
             return tokens, end  # a plain word after the codes: the explanation begins
         tokens.append((word, offset + item.start(2), offset + item.end(2)))
         position = end = item.end()

@@ -15,9 +15,8 @@ from pathlib import Path
 from ..core.records import Record
 from ..data.loader import project_folder as project_folder_of
 from ..settings.files import discover
-from . import registry, selection, suppressions_file
+from . import registry, suppressions_file
 from .config import ConfigError, ConfigResolver
-from .declarations import unused_declarations
 from .findings import Finding
 from .output import SHOWS_EDITS
 from .parallel import default_jobs, lint_files
@@ -306,7 +305,11 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
         cache.save()
     findings = [Finding.for_path(registry.IO_ERROR, "io-error", path, message) for path, message in discovered.problems]
     findings += _merge(done, absolute, fixing, options.unsafe_fixes)
-    if options.shard is None and options.changed_since is None:  # a run over some files cannot tell
+    # a run over some files cannot tell; a run where nothing declares curves has none to tell
+    # of (only then is the module imported: docs/lint.md#start-up-time)
+    if options.shard is None and options.changed_since is None and any(s.curves for _, s in discovered.files):
+        from .declarations import unused_declarations
+
         findings += unused_declarations(paths, discovered.files, done)  # type: ignore[arg-type]  # lint's Settings
     findings.sort(key=Finding.sort_key)
     messages = [m for r in done for m in r.messages]
@@ -320,6 +323,10 @@ def lint_paths(paths, options: LintOptions | None = None) -> LintReport:
 
 def select(discovered, options: LintOptions, resolver: ConfigResolver) -> None:
     """--changed-since and --shard: keep the files this run is to lint (docs/lint.md#linting-what-changed)."""
+    if options.changed_since is None and options.shard is None:
+        return
+    from . import selection  # only these runs need it (docs/lint.md#start-up-time)
+
     if options.changed_since is not None:
         changed = selection.changed_files(options.changed_since, str(resolver.cwd))
         discovered.files = selection.touched_by(discovered.files, changed)

@@ -177,8 +177,9 @@ def replace_string_fix(span: Span | None, text: str, message: str) -> Fix | None
 
 # ---- documentation from docstrings -----------------------------------------------------------
 
-_SECTION = re.compile(r"^\*\*(Failing|Passing) example\*\*\s*$", re.MULTILINE)
-_FENCE = re.compile(r"```[a-z]*\n(.*?)\n```", re.DOTALL)
+# compiled where it is used, on the first run that needs it (re keeps it): docs/lint.md#start-up-time
+_SECTION = r"^\*\*(Failing|Passing) example\*\*\s*$"
+_FENCE = r"```[a-z]*\n(.*?)\n```"
 
 
 class RuleDoc(FrozenRecord):
@@ -220,10 +221,10 @@ class RuleDoc(FrozenRecord):
 
         doc = inspect.cleandoc(rule.__doc__ or "")
         summary, _, rest = doc.partition("\n")
-        parts = _SECTION.split(rest)
+        parts = re.compile(_SECTION, re.MULTILINE).split(rest)
         examples = {}
         for heading, body in zip(parts[1::2], parts[2::2], strict=True):
-            fence = _FENCE.search(body)
+            fence = re.compile(_FENCE, re.DOTALL).search(body)
             examples[heading.lower()] = fence.group(1) if fence else ""
         if set(examples) != {"failing", "passing"}:
             raise ValueError(f"{rule.code}: the docstring needs a failing and a passing example")

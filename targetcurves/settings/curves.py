@@ -88,8 +88,9 @@ DECLARATION_KEYS: dict[str, tuple[dict, str]] = {
     "description": ({"type": "string"}, "What the curve is, shown on hover in the editor."),
 }
 USD_KEYS = ("attribute", "prim-type", "scale")
-_ATTRIBUTE = re.compile(r"[A-Za-z_][A-Za-z0-9_]*(:[A-Za-z_][A-Za-z0-9_]*)*\Z")
-_PRIM_TYPE = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+# compiled where it is used, on the first run that needs it (re keeps it): docs/lint.md#start-up-time
+_ATTRIBUTE = r"[A-Za-z_][A-Za-z0-9_]*(:[A-Za-z_][A-Za-z0-9_]*)*\Z"
+_PRIM_TYPE = r"[A-Za-z_][A-Za-z0-9_]*\Z"
 
 
 def _hint(word: str, choices: Iterable[str]) -> str:
@@ -260,12 +261,12 @@ def _usd(value: object, name: str) -> UsdTarget:
                 f"{name}: unknown key `usd.{key}`{hint}; `usd` has `attribute`, `prim-type` and `scale`"
             )
     attribute = value.get("attribute")
-    if not isinstance(attribute, str) or not _ATTRIBUTE.match(attribute):
+    if not isinstance(attribute, str) or not re.compile(_ATTRIBUTE).match(attribute):
         raise DeclarationError(
             f"{name}: `usd.attribute` must name a USD attribute (such as xformOp:rotateZ or inputs:intensity), not {attribute!r}"
         )
     prim_type = value.get("prim-type")
-    if prim_type is not None and not (isinstance(prim_type, str) and _PRIM_TYPE.match(prim_type)):
+    if prim_type is not None and not (isinstance(prim_type, str) and re.compile(_PRIM_TYPE).match(prim_type)):
         raise DeclarationError(
             f"{name}: `usd.prim-type` must name a prim type (such as SphereLight), not {prim_type!r}"
         )
@@ -279,7 +280,8 @@ def _usd(value: object, name: str) -> UsdTarget:
 # tomllib gives no positions; the lines are found by reading the file's keys: a table header
 # `[a."b".c]` sets the table, a `key.path = ...` line is a key in it (tables in arrays and
 # multi-line strings are skipped).
-_BARE = re.compile(r"[A-Za-z0-9_-]+")
+# compiled where it is used, on the first run that needs it (re keeps it): docs/lint.md#start-up-time
+_BARE = r"[A-Za-z0-9_-]+"
 
 
 _ESCAPES = {"b": "\b", "t": "\t", "n": "\n", "f": "\f", "r": "\r", "e": "\x1b", '"': '"', "\\": "\\"}
@@ -335,7 +337,7 @@ def _toml_key(text: str, i: int) -> tuple[list[str], int] | None:
                 return None
             key, i = text[i + 1 : end], end + 1
         else:
-            bare = _BARE.match(text, i)
+            bare = re.compile(_BARE).match(text, i)
             if bare is None:
                 return None
             key, i = bare.group(), bare.end()
