@@ -46,6 +46,20 @@ def test_second_run_hits_and_gives_the_same_findings(here):
     assert (folder / "CACHEDIR.TAG").read_text().startswith("Signature: 8a477f597d28d172789f06886806bc55")
 
 
+def test_the_cache_is_written_without_syncing_the_disk(here, monkeypatch):
+    """A cache that a crash leaves old or empty is ignored: its writing skips the syncs, most
+    of a small lint's writing time (docs/lint.md#cache); what the user named is still synced."""
+    synced = []
+    real = os.fsync
+    monkeypatch.setattr(os, "fsync", lambda fd: (synced.append(fd), real(fd))[1])
+    run()
+    assert (here / ".targetcurves_cache" / "lint-v2.json").is_file() and synced == []
+    from targetcurves.core.fileio import write_atomic
+
+    write_atomic(here / "a.curve", GOOD)
+    assert synced
+
+
 def test_content_change_misses(here):
     run()
     write(here, {"a.curve": GOOD})

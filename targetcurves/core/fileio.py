@@ -153,14 +153,16 @@ def user_cache_folder() -> Path:
     return ensure_folder(ensure_folder(base, follow=True) / "targetcurves")
 
 
-def write_unnamed(path: str | Path, data: str | bytes, *, encoding: str = "utf-8") -> None:
+def write_unnamed(path: str | Path, data: str | bytes, *, encoding: str = "utf-8", durable: bool = True) -> None:
     """Write a file the user did not name, in a folder `ensure_folder` accepted: a new regular
     file (mode 0o666 less the umask) renamed over the name, so whatever is at the name (a link,
-    even a broken one, a FIFO, a device) is replaced, never followed. WriteError on failure."""
+    even a broken one, a FIFO, a device) is replaced, never followed. WriteError on failure.
+    `durable=False`: not synced to the disk (a cache, which a crash may leave old or empty and
+    which is ignored then): the two syncs are most of a small lint's writing time."""
     payload = data.encode(encoding) if isinstance(data, str) else data
     path = Path(path)
     with _temporaries_removed_on_sigterm():
-        _replace(path, payload, None)
+        _replace(path, payload, None, durable=durable)
 
 
 def final_target(path: Path) -> Path:
@@ -214,7 +216,7 @@ def _new_temporary(folder: Path, name: str) -> tuple[int, str]:
     raise FileExistsError(errno.EEXIST, "no unused name for a temporary file", str(folder))
 
 
-def _replace(target: Path, payload: bytes, status: os.stat_result | None) -> bool:
+def _replace(target: Path, payload: bytes, status: os.stat_result | None, *, durable: bool = True) -> bool:
     """Write through a temporary file renamed over `target`; False (nothing done) when the
     new file cannot be given the old one's owner and group."""
     folder = target.parent if str(target.parent) else Path(".")
@@ -244,7 +246,8 @@ def _replace(target: Path, payload: bytes, status: os.stat_result | None) -> boo
             fd = -1
             handle.write(payload)
             handle.flush()
-            os.fsync(handle.fileno())
+            if durable:
+                os.fsync(handle.fileno())
             if hasattr(os, "fchmod"):
                 os.fchmod(handle.fileno(), mode)  # after fchown, which clears set-user-ID bits
         if not hasattr(os, "fchmod"):
@@ -258,7 +261,8 @@ def _replace(target: Path, payload: bytes, status: os.stat_result | None) -> boo
         if isinstance(error, OSError) and not isinstance(error, WriteError):
             raise _write_error(error, target) from None
         raise
-    _sync_folder(folder)
+    if durable:
+        _sync_folder(folder)
     return True
 
 

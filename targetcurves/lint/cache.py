@@ -312,14 +312,13 @@ class LintCache:
             ensure_folder(self.folder, follow=True)  # checked by _refusal when it was there
             for name, text in ((".gitignore", _IGNORE_TEXT), (_TAG, _TAG_TEXT)):
                 if not _is_regular(self.folder / name):
-                    write_unnamed(self.folder / name, text)  # a link planted there is replaced
+                    write_unnamed(self.folder / name, text, durable=False)  # a link planted there is replaced
             merged = self._read()
             merged.update(self.changed)
             for path in [p for p in merged if p not in self.changed and not os.path.exists(p)]:
                 del merged[path]
-            write_unnamed(
-                self.folder / _FILE, json.dumps({"format": _FORMAT, "entries": merged}, separators=(",", ":"))
-            )
+            text = json.dumps({"format": _FORMAT, "entries": merged}, separators=(",", ":"))
+            write_unnamed(self.folder / _FILE, text, durable=False)  # a cache: not synced
         except (OSError, ValueError, RecursionError):
             pass
 
