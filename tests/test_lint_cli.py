@@ -333,7 +333,8 @@ def test_a_cached_lint_loads_neither_lark_nor_what_only_writing_or_a_bug_needs(t
     """Start-up time (docs/lint.md#start-up-time): no class on lint's path is a dataclass (each
     costs a compile at every import; core/records.py instead), and a file found in the cache is
     not parsed: no Lark, no dataclasses or inspect, no OpenSSL (the digests are BLAKE2b from
-    core/digest.py), no tempfile or shutil (core/fileio.py, cli's help formatter), no traceback."""
+    core/digest.py), no tempfile or shutil (core/fileio.py, cli's help formatter), no traceback.
+    A file parsed loads none of Lark's optional imports (regex...) nor OpenSSL."""
     write(tmp_path, {"clean.curve": GOOD})
     runs = []
     for _ in range(2):  # the first fills the cache, the second finds the file there
@@ -348,10 +349,12 @@ def test_a_cached_lint_loads_neither_lark_nor_what_only_writing_or_a_bug_needs(t
     assert "lark" in runs[0] and "targetcurves.rules" in runs[1]
     # what the interpreter loads before any code of ours (a site-packages .pth may load some)
     bare = subprocess.run([sys.executable, "-c", "import sys; print(*sys.modules)"], capture_output=True, text=True)
-    for unused in {"lark", "dataclasses", "inspect", "_hashlib", "tempfile", "shutil", "traceback"} - set(
-        bare.stdout.split()
-    ):
+    before = set(bare.stdout.split())
+    for unused in {"lark", "dataclasses", "inspect", "_hashlib", "tempfile", "shutil", "traceback"} - before:
         assert unused not in runs[1], unused
+    # parsed: what Lark imports when it can and our parse never uses stays out (text/parser.py)
+    for unused in {"regex", "interegular", "atomicwrites", "_hashlib"} - before:
+        assert unused not in runs[0], unused
 
 
 def test_the_top_help_lists_every_command_even_before_a_command(capsys):

@@ -363,19 +363,32 @@ def _cache_path(lexer_class: type) -> str | None:
     return os.path.join(folder, f"grammar-{lexer_class.__name__}-{version}.cache")
 
 
+#: What Lark imports when it can but a parse of ours never uses, hidden while Lark is imported
+#: (it then does as where they are absent; start-up time, docs/lint.md#start-up-time):
+#: `regex` (only for Lark(regex=True), 11 ms), `interegular` (terminal collision checks while
+#: a lexer is built), `atomicwrites` (writing its cache file, which it writes once), and
+#: OpenSSL's `_hashlib`: Lark's grammar digest is SHA-256, which CPython also has built in, and
+#: loading OpenSSL is 2-4 ms. A later `import hashlib` gets the whole module.
+_HIDDEN_FROM_LARK = ("regex", "interegular", "atomicwrites", "_hashlib")
+
+
 def _import_lark() -> Any:
-    # Lark imports the third-party `regex` module when it is installed (11 ms) but uses it
-    # only with Lark(regex=True), which we never pass: hide it while Lark is imported.
     import sys
 
-    if "lark" in sys.modules or "regex" in sys.modules:
+    if "lark" in sys.modules:
         import lark
     else:
-        sys.modules["regex"] = None  # type: ignore[assignment]
+        hidden = [name for name in _HIDDEN_FROM_LARK if name not in sys.modules]
+        had_hashlib = "hashlib" in sys.modules
+        for name in hidden:
+            sys.modules[name] = None  # type: ignore[assignment]
         try:
             import lark
         finally:
-            del sys.modules["regex"]
+            for name in hidden:
+                del sys.modules[name]
+            if "_hashlib" in hidden and not had_hashlib:
+                sys.modules.pop("hashlib", None)  # Lark keeps the one it imported
     import lark.lexer
 
     # Our lexer implements Lark's interface (lex(data)) without importing lark at import time.
