@@ -15,6 +15,7 @@ from .records import FrozenRecord
 from .records import set_field as _set
 
 _NEWLINE = re.compile(r"\r\n|\r|\n")
+_LF = re.compile(r"\n")
 
 #: How much of a source line a rendered diagnostic shows at most (a 100 MB line is not printed).
 MAX_SHOWN_LINE = 160
@@ -34,7 +35,11 @@ class SourceFile:
     @property
     def line_starts(self) -> list[int]:
         if self._line_starts is None:
-            self._line_starts = [0] + [m.end() for m in _NEWLINE.finditer(self.text)]
+            # Without a CR every line ends at an LF, and looking for LF alone is many times faster
+            # than the three-way alternative over long lines (lint finds them for each file it
+            # reports on: for the findings' positions, and again for the full view's lines).
+            ends = _LF if "\r" not in self.text else _NEWLINE
+            self._line_starts = [0] + [m.end() for m in ends.finditer(self.text)]
         return self._line_starts
 
     def line_col(self, offset: int) -> tuple[int, int]:
