@@ -3,11 +3,15 @@
     python bench/startup.py                  # build the wheel, install it, 21 runs of each
     python bench/startup.py --runs 41        # more runs
     python bench/startup.py --venv /tmp/v    # reuse a virtual environment made by an earlier run
+    python bench/startup.py --venv /tmp/v --against /tmp/old   # beside another version's install
 
 The checkout is built into a wheel (`pip wheel --no-deps --no-build-isolation`) and installed
 with its dependencies into a fresh virtual environment, whose site-packages is then compiled
 (`compileall`: an installer writes the bytecode, but PYTHONDONTWRITEBYTECODE, set on this
 machine, would make every run compile instead). The Lark grammar cache is warmed by one run.
+`--against DIR` runs the commands of another environment (an older version installed the same
+way) in the same loop: each version in a folder of its own, with its own lint cache and user
+cache folder (Lark's grammar cache), so neither spoils the other's.
 
 Then `targetcurves lint small.graphics` on the file just edited (the pre-commit case: parsed and
 checked), the same again (found in the lint cache) and `python -c pass` run alternately (the machine is
@@ -52,8 +56,10 @@ def site_packages(venv: Path) -> list[str]:
 
 
 def cpu(argv: list[str], cwd: Path) -> float:
-    """User + system CPU seconds of one process (os.wait4 of that process alone)."""
-    process = subprocess.Popen(argv, cwd=cwd, env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    """User + system CPU seconds of one process (os.wait4 of that process alone), in `cwd`
+    with its own user cache folder (Lark's grammar cache: one per version measured)."""
+    env = {**ENV, "XDG_CACHE_HOME": str(cwd / "user-cache")}
+    process = subprocess.Popen(argv, cwd=cwd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     _, status, usage = os.wait4(process.pid, 0)
     assert process.stderr is not None
     error = process.stderr.read()
@@ -98,7 +104,7 @@ def _importtime_once(python: Path, lint: list[str], cwd: Path) -> dict[str, floa
             *lint,
         ],
         cwd=cwd,
-        env=ENV,
+        env={**ENV, "XDG_CACHE_HOME": str(cwd / "user-cache")},
         capture_output=True,
         text=True,
     )
@@ -111,10 +117,38 @@ def _importtime_once(python: Path, lint: list[str], cwd: Path) -> dict[str, floa
     return modules
 
 
+def lint_commands(venv: Path, name: str, work: Path) -> dict[str, tuple[list[str], Path]]:
+    """The two lint commands of an environment, each version in a folder of its own (its lint
+    cache, its Lark grammar cache)."""
+    command = str(venv / "bin" / "targetcurves")
+    (work / "user-cache").mkdir(parents=True, exist_ok=True)
+    (work / "small.graphics").write_text(SMALL, encoding="utf-8")
+    return {
+        f"{name}`targetcurves lint small.graphics`, the file just edited": ([command, "lint", "small.graphics"], work),
+        f"{name}`targetcurves lint small.graphics`, cached": ([command, "lint", "small.graphics"], work),
+    }
+
+
+def breakdown(python: Path, work: Path, runs: int, top: int, title: str) -> None:
+    small = work / "small.graphics"
+
+    def edit(run: int) -> None:
+        small.write_text(f"-- edit for importtime {run}\n{SMALL}", encoding="utf-8")
+
+    by_owner, modules = importtime(python, ["lint", "small.graphics"], work, runs, edit)
+    print(f"\n{title}`-X importtime` of lint on the file just edited, least self time of {runs} runs (ms):")
+    for who, ms in sorted(by_owner.items(), key=lambda item: -item[1]):
+        print(f"  {who:<13} {ms:6.1f}")
+    print(f"largest self times ({len(modules)} modules):")
+    for ms, module in modules[:top]:
+        print(f"  {ms:6.1f}  {module}")
+
+
 def main() -> None:
     cli = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     cli.add_argument("--runs", type=int, default=21, help="runs of each command (median)")
     cli.add_argument("--venv", type=Path, default=None, help="use this environment as it is (made when absent)")
+    cli.add_argument("--against", type=Path, default=None, help="an environment of another version, run alongside")
     cli.add_argument("--top", type=int, default=15, help="modules of largest self time listed")
     cli.add_argument("--import-runs", type=int, default=7, help="-X importtime runs (the least of each module)")
     args = cli.parse_args()
@@ -123,41 +157,30 @@ def main() -> None:
         venv = args.venv or work / "venv"
         if not (venv / "bin" / "targetcurves").exists():
             install(venv)
-        (work / "small.graphics").write_text(SMALL, encoding="utf-8")
-        python, command = venv / "bin" / "python", venv / "bin" / "targetcurves"
-        small = work / "small.graphics"
-        commands = {
-            "`targetcurves lint small.graphics`, the file just edited": [str(command), "lint", "small.graphics"],
-            "`targetcurves lint small.graphics`, cached": [str(command), "lint", "small.graphics"],
-            "`python -c pass`": [str(python), "-c", "pass"],
-        }
-        for argv in commands.values():
-            cpu(argv, work)  # warms the Lark grammar cache and fills the lint cache
+        python = venv / "bin" / "python"
+        commands = {}
+        if args.against is not None:
+            commands.update(lint_commands(args.against, "against: ", work / "against"))
+        commands.update(lint_commands(venv, "", work / "this"))
+        commands["`python -c pass`"] = ([str(python), "-c", "pass"], work)
+        for argv, cwd in commands.values():
+            cpu(argv, cwd)  # warms the Lark grammar cache and fills the lint cache
         runs: dict[str, list[float]] = {label: [] for label in commands}
         for run in range(args.runs):
-            for label, argv in commands.items():
+            for label, (argv, cwd) in commands.items():
                 if label.endswith("just edited"):  # not in the lint cache: parsed and checked
-                    small.write_text(f"-- edit {run}\n{SMALL}", encoding="utf-8")
-                runs[label].append(cpu(argv, work))
+                    (cwd / "small.graphics").write_text(f"-- edit {run}\n{SMALL}", encoding="utf-8")
+                runs[label].append(cpu(argv, cwd))
         medians = {label: statistics.median(times) * 1000 for label, times in runs.items()}
-        bare = medians["`python -c pass`"]
         least = {label: min(times) * 1000 for label, times in runs.items()}
+        bare, bare_least = medians["`python -c pass`"], least["`python -c pass`"]
         print(f"| CPU (user + sys) of {args.runs} alternating runs | median ms | x python -c pass | least ms | x |")
         print("|---|---|---|---|---|")
         for label, ms in medians.items():
-            ratio = least[label] / least["`python -c pass`"]
-            print(f"| {label} | {ms:.0f} | {ms / bare:.1f} | {least[label]:.0f} | {ratio:.1f} |")
-
-        def edit(run: int) -> None:
-            small.write_text(f"-- edit {args.runs + run}\n{SMALL}", encoding="utf-8")
-
-        by_owner, modules = importtime(python, ["lint", "small.graphics"], work, args.import_runs, edit)
-        print(f"\n`-X importtime` of lint on the file just edited, least self time of {args.import_runs} runs (ms):")
-        for who, ms in sorted(by_owner.items(), key=lambda item: -item[1]):
-            print(f"  {who:<13} {ms:6.1f}")
-        print(f"\nlargest self times ({len(modules)} modules):")
-        for ms, module in modules[: args.top]:
-            print(f"  {ms:6.1f}  {module}")
+            print(f"| {label} | {ms:.0f} | {ms / bare:.1f} | {least[label]:.0f} | {least[label] / bare_least:.1f} |")
+        if args.against is not None:
+            breakdown(args.against / "bin" / "python", work / "against", args.import_runs, args.top, "against: ")
+        breakdown(python, work / "this", args.import_runs, args.top, "")
 
 
 if __name__ == "__main__":

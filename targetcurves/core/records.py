@@ -8,7 +8,7 @@ like any code; what `@dataclass` would add comes from here, computed over those 
 
 - `==` between two instances of the same class compares the fields (others: NotImplemented);
 - `repr` is `Name(field=value, ...)`, as a dataclass shows itself; `replaced(**changes)` is
-  `dataclasses.replace`;
+  `dataclasses.replace`; the fields are the class's `__match_args__`;
 - a `FrozenRecord` refuses assignment after `__init__` (which sets its fields with
   `object.__setattr__`), hashes its fields, and pickles and copies through its fields.
 
@@ -37,6 +37,7 @@ class Record:
     #: the fields compared, in order, and their values of an instance (set for each class)
     _compared: ClassVar[tuple[str, ...]] = ()
     _key: ClassVar[Any] = _no_fields
+    __match_args__: ClassVar[tuple[str, ...]] = ()
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
@@ -47,6 +48,8 @@ class Record:
                 if name not in fields and name not in ("__dict__", "__weakref__"):
                     fields.append(name)
         cls._fields = tuple(fields)
+        if "__match_args__" not in cls.__dict__:  # `case Span(source, start, end)`, as a dataclass
+            cls.__match_args__ = cls._fields  # type: ignore[misc]  # set once, as a dataclass does
         cls._compared = tuple(name for name in fields if name not in cls._uncompared)
         # attrgetter of one name gives the value itself, of several a tuple: either compares
         cls._key = attrgetter(*cls._compared) if cls._compared else _no_fields
