@@ -2,6 +2,7 @@
 
     python bench/parse.py            # 1 MB and 10 MB files
     python bench/parse.py --quick    # 1 MB only, fewer repeats
+    python bench/parse.py --speed    # only the speed table (1 MB and 10 MB)
 
 The same generated content is written three ways: Targetware as real files are laid out (keys on
 their own lines, one-line arrays with commas, rows on separate lines), its Lua-compatible form
@@ -419,6 +420,7 @@ def main() -> None:
     cli.add_argument("--sizes", default=None, help="comma-separated sizes in MB (default 1,10)")
     cli.add_argument("--memory", type=float, default=None, metavar="MB", help="only the memory table, MB per kind")
     cli.add_argument("--recovery", action="store_true", help="only the error-recovery table")
+    cli.add_argument("--speed", action="store_true", help="only the speed table (of --sizes)")
     args = cli.parse_args()
     if args.memory is not None:
         memory_table(int(args.memory * 1_000_000))
@@ -466,6 +468,8 @@ def main() -> None:
                     f"{tool:<26} {form:>10} {nbytes / 1e6 / seconds:8.1f} {seconds * 1e3:7.0f}ms"
                     f" {'1/%.2f' % (seconds / json_seconds):>13} {peak_mb:8.1f} {peak_mb * 1e6 / nbytes:10.1f}x"
                 )
+    if args.speed:
+        return
     memory_table(1_000_000 if args.quick else 2_000_000)
     recovery_table(400_000)
     print("\n## start-up (median of 15 runs, wall)")

@@ -17,8 +17,9 @@ from hypothesis import strategies as st
 
 #: What must never show in a message: the grammar's and Lark's own names for things.
 GRAMMAR_NAMES = re.compile(
-    r"__ANON|\$END|_SEP|\b(?:LBRACE|RBRACE|LSQB|RSQB|NUMBER_TABLE|NUMBER_MATRIX|NUMBER_HEAD|EQUAL|NAME|STRING|"
-    r"NUMBER|TRUE|FALSE|NIL|INCLUDE|COMMENT)\b|Token\(|Tree\(|__start|_fields"
+    r"__ANON|\$END|_SEP|\b(?:LBRACE|RBRACE|LSQB|RSQB|NUMBER_TABLE|NUMBER_MATRIX|NUMBER_HEAD|STRING_TABLE|NAME_EQUAL|"
+    r"EQUAL|NAME|STRING|NUMBER|TRUE|FALSE|NIL|INCLUDE|COMMENT|SEP|first_field|more_fields|first_entry|"
+    r"more_entries)\b|Token\(|Tree\(|__start|_fields"
 )
 
 _QUOTED = re.compile(r"`[^`]*`")

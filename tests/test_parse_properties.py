@@ -213,7 +213,7 @@ def _read(text: str, shortcuts: bool) -> object:
     try:
         document = parse(text, shortcuts=shortcuts)
     except ParseError as error:
-        return ("refused", error.diagnostics[0].line)
+        return ("refused", [(d.line, d.column, d.span.end if d.span else None, d.message) for d in error.diagnostics])
     return [_shape(entry) for entry in document.entries], [c.text for c in document.comments]
 
 
@@ -233,6 +233,8 @@ def _both_paths_agree(text: str) -> None:
 @given(documents_with_text())
 @example(([], "t = { 1, 2.5, -3, 1e400 }, m = { {0, 1}; {2, 3}, }, h = { 1, 2, 3, x = 1 }"))
 @example(([], "t = { .5, 0x10, 1 }, m = { {0, 1}, {} }, e = {}, c = { 1 --[[x]], 2 }"))
+@example(([], 's = { "a", "b"; "c" "d", }, e = { "a\\n", "b" }, c = { "a" --c\n "b" }, m = { "a", 1 }'))
+@example(([], "n = { 1, 9223372036854775808, -9223372036854775808 }, r = { {1e400, 2}, {3, 18446744073709551616} }"))
 def test_the_fast_path_reads_what_the_grammar_alone_reads(case):
     """The speed-only tokens (tables of numbers read by the JSON reader) give the very tree,
     spans included, that the grammar's own tokens give; the plain path makes none of them."""
@@ -244,7 +246,8 @@ def test_the_fast_path_reads_what_the_grammar_alone_reads(case):
 @example("t = { 1, 2 3 }")
 @example("t = { {1, 2}, {3 4} }")
 @example("t = { 1, 2, }, u = { 1,, 2 }")
+@example('s = { "a",, "b" }, t = { , "a" }, u = { "a" "b }')
 def test_on_broken_text_the_fast_path_and_the_grammar_alone_agree(text):
-    """On broken text too: both refuse, with the first error on the same line, or both read
-    the same tree."""
+    """On broken text too: both refuse with the same errors (places and messages), or both
+    read the same tree."""
     _both_paths_agree(text)

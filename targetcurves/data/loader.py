@@ -354,7 +354,10 @@ class _Job:
         table = Table()
         table.node = node
         head = node.head
-        if head is None:
+        if node.strings is not None and not shared:  # a table of strings read as one token
+            table._seq = list(node.strings)  # keys 1..n, as `fill` would set them one by one
+            table._origins = dict(enumerate(node.entries, 1))
+        elif head is None:
             self.fill(table, node.entries, folder, [0], depth + 1)
         else:  # leading numbers read as one token: keys 1..k at once
             table._seq = list(head.values)

@@ -20,7 +20,7 @@ import re
 from collections.abc import Iterator
 from typing import Any
 
-from .numerals import may_hold_long_integers, read_number_table
+from .numerals import long_digit_runs, read_number_table
 from .syntax import Comment
 
 #: Tables nested deeper than this are an error (docs/format.md#limits): found here, never by recursion.
@@ -209,7 +209,7 @@ class Lexer:
         open_braces = state.open_braces
         head_match = self.head.match if self.head is not None else None
         find_suspect = state.find_suspect
-        long_integers = may_hold_long_integers(text)  # one search of the file, not one per table
+        long_integers, state.long_decimals = long_digit_runs(text)  # one pass over the file, not one per table
         pos = 0
         while True:
             found = match(text, pos)
@@ -241,6 +241,13 @@ class Lexer:
                     raise TooDeep(start, pos)
             if kind == "NAME":
                 kind = name_keywords.get(value, kind)
+            elif kind == "NAME_EQUAL":
+                # the token's value is the name; a reserved word (not `include`, a key like any
+                # name) is its keyword, and the `=` is read next as the general rules read it
+                value = value[:-1].rstrip(" \t")
+                keyword = name_keywords.get(value)
+                if keyword is not None and keyword != "INCLUDE":
+                    kind, pos = keyword, start + len(value)
             elif kind == "LBRACE":
                 if len(open_braces) >= MAX_DEPTH:
                     raise TooDeep(start, pos)
@@ -273,10 +280,13 @@ class Lexer:
             state.prev = state.last
             state.last = token
             yield token
-            if state.resume_at >= 0:  # the recovery skipped ahead (skip_line)
+            if state.resume_at >= 0:  # the recovery skipped ahead (skip_line), or split a token
                 pos = state.resume_at
                 state.resume_at = -1
-                state.last = None
+                if state.resume_after_split:
+                    state.resume_after_split = False
+                else:
+                    state.last = None
 
 
 class PlainLexer(Lexer):

@@ -55,20 +55,23 @@ _scan: Any = json.scanner.make_scanner(json.JSONDecoder())  # type: ignore[arg-t
 _scan_lua_ints: Any = json.scanner.make_scanner(json.JSONDecoder(parse_int=numeral_value))  # type: ignore[arg-type]
 
 
-def may_hold_long_integers(text: str) -> bool:
-    """Whether some integer of `text` (a whole file) may not fit 64 bits: a run of 19 digits.
-    Asked once per file; only then is each integer of a table read by `numeral_value`."""
+def long_digit_runs(text: str) -> tuple[bool, bool]:
+    """Asked once per file (`text`), from one pass over it: whether some integer may not fit 64
+    bits (a run of 19 digits: only then is each integer of a table read by `numeral_value`), and
+    whether some decimal without an exponent may overflow a float (a run of 309 digits: only
+    then does `may_overflow` look into the digits of a table)."""
     # (digits made `0`, then each run of 19 found at C speed: a regular expression would try
     # every digit; a run after `.` is a fraction, one before `.` or an exponent a float's, so
     # only a run that stands alone may be an integer; most long runs in real files are fractions)
     zeros = text.translate(_DIGITS_AS_ZERO)
+    long_decimals = _OVERFLOWING_DIGITS in zeros
     start = zeros.find(_NINETEEN_DIGITS)
     while start >= 0:
         end = _DIGIT_RUN.match(text, start).end()  # type: ignore[union-attr]  # matches "" anywhere
         if (start == 0 or text[start - 1] != ".") and text[end : end + 1] not in (".", "e", "E"):
-            return True
+            return True, long_decimals
         start = zeros.find(_NINETEEN_DIGITS, end)
-    return False
+    return False, long_decimals
 
 
 def _decode(json_text: str, long_integers: bool) -> list | None:
@@ -84,7 +87,7 @@ def read_number_table(text: str, nested: bool, long_integers: bool = True) -> li
     them; None when JSON does not read the text (`.5`, `0x1F`, numbers without separators...):
     then the table is not a table of JSON numerals, and the grammar's general rules read it.
     `long_integers=False` says that the text holds no integer too long for 64 bits
-    (may_hold_long_integers of the whole file)."""
+    (long_digit_runs of the whole file)."""
     if nested:
         json_text = text.replace("{", "[").replace("}", "]")
         # rows may stand apart with no separator: JSON needs a comma there
@@ -99,6 +102,11 @@ def read_number_table(text: str, nested: bool, long_integers: bool = True) -> li
     return values if values else None
 
 
-def may_overflow(text: str) -> bool:
-    """Whether some numeral of a table's text may be too large for a float (cheap to ask)."""
-    return "e" in text or "E" in text or (len(text) > 309 and _OVERFLOWING_DIGITS in text.translate(_DIGITS_AS_ZERO))
+def may_overflow(text: str, long_decimals: bool = True) -> bool:
+    """Whether some numeral of a table's text may be too large for a float (cheap to ask);
+    `long_decimals=False` says that the file holds no run of 309 digits (long_digit_runs)."""
+    return (
+        "e" in text
+        or "E" in text
+        or (long_decimals and len(text) > 309 and _OVERFLOWING_DIGITS in text.translate(_DIGITS_AS_ZERO))
+    )

@@ -111,13 +111,17 @@ _DESCRIPTIONS = {
     "NAME": "a name",
     "NUMBER": "a number",
     "STRING": "a string",
-    "_SEP": "a separator",
+    "SEP": "a separator",
     "NUMBER_TABLE": "a table",
     "NUMBER_MATRIX": "a table",
     "NUMBER_HEAD": "a table",
+    "STRING_TABLE": "a table",
+    "NAME_EQUAL": "a name",
     "$END": "end of file",
 }
 _LONG_BRACKET = re.compile(r"\[=*\[")
+# A string of a STRING_TABLE token (no escapes, by the terminal's definition).
+_PLAIN_STRING = re.compile(r'"([^"]*)"')
 
 
 class _Starts:
@@ -183,6 +187,11 @@ class ParseState:
         self.tokens = None
         #: where the token generator goes on after panic mode skipped ahead (-1: no skip)
         self.resume_at = -1
+        #: the skip ahead is to the `=` of a NAME_EQUAL token split at an error: the token
+        #: before the `=` is that name (not, as after panic mode, nothing)
+        self.resume_after_split = False
+        #: whether the text has a run of 309 digits (numerals.long_digit_runs, set by the lexer)
+        self.long_decimals = True
         self.last = None
         self.prev = None
         self.error_lines: set[int] = set()
@@ -232,7 +241,7 @@ class _Builder:
     def _number_table(self, token: Any, nested: bool) -> NumberTable:
         st = self.state
         node = NumberTable(st.source, token.start_pos, token.end_pos, token.values, nested)
-        if may_overflow(token.value):
+        if may_overflow(token.value, st.long_decimals):
             self._check_overflow(node)
         return node
 
@@ -267,6 +276,21 @@ class _Builder:
         value = st.strings.setdefault(value, value)
         return String(st.source, token.start_pos, token.end_pos, value)
 
+    def string_table(self, children: list[Any]) -> TableNode:
+        # Each string is the STRING the general rules would read: no escapes to resolve.
+        token = children[0]
+        st = self.state
+        source = st.source
+        intern = st.strings.setdefault
+        entries: list[Any] = []
+        values: list[str] = []
+        for found in _PLAIN_STRING.finditer(source.text, token.start_pos, token.end_pos):
+            start, end = found.span()
+            value = intern(found.group(1), found.group(1))
+            values.append(value)
+            entries.append(Positional(source, start, end, String(source, start, end, value)))
+        return TableNode(source, token.start_pos, token.end_pos, entries, strings=values)
+
     def true(self, children: list[Any]) -> Boolean:
         t = children[0]
         return Boolean(self.state.source, t.start_pos, t.end_pos, True)
@@ -282,7 +306,7 @@ class _Builder:
     def table(self, children: list[Any]) -> TableNode:
         open_brace, close_brace = children[0], children[-1]
         head = self._head(open_brace) if open_brace.type == "NUMBER_HEAD" else None
-        return TableNode(self.state.source, open_brace.start_pos, close_brace.end_pos, children[1:-1], head)
+        return TableNode(self.state.source, open_brace.start_pos, close_brace.end_pos, children[-2], head)
 
     def _head(self, token: Any) -> NumberTable:
         """The numbers of a NUMBER_HEAD token (`{ 1, 2, 3`) as a flat NumberTable."""
@@ -294,9 +318,18 @@ class _Builder:
         return node
 
     # -- keys
-    def name_key(self, children: list[Any]) -> Key:
-        t = children[0]
-        return Key(self.state.source, t.start_pos, t.end_pos, t.value, "name")
+    def name_keyed(self, children: list[Any]) -> Keyed:
+        name, _equal, value = children
+        source = self.state.source
+        key = Key(source, name.start_pos, name.end_pos, name.value, "name")
+        return Keyed(source, key.start, value.end, key, value)
+
+    def name_equal_keyed(self, children: list[Any]) -> Keyed:
+        name_equal, value = children  # a NAME_EQUAL token: its value is the name
+        source = self.state.source
+        start = name_equal.start_pos
+        key = Key(source, start, start + len(name_equal.value), name_equal.value, "name")
+        return Keyed(source, start, value.end, key, value)
 
     def string_key(self, children: list[Any]) -> Key:
         t = children[0]
@@ -334,8 +367,17 @@ class _Builder:
         node = self._string_node(path)
         return Include(self.state.source, keyword.start_pos, path.end_pos, node)
 
-    def start(self, children: list[Any]) -> list[Any]:
-        return children
+    # -- lists of entries (left-recursive: the list is made by the first step, then grown)
+    def first_entry(self, children: list[Any]) -> list[Any]:
+        return []
+
+    def more_entries(self, children: list[Any]) -> list[Any]:
+        entries: list[Any] = children[0]
+        entries.append(children[1])
+        return entries
+
+    first_field = first_entry
+    more_fields = more_entries
 
 
 # ---- Lark, built once per process and reused --------------------------------------------
@@ -344,7 +386,7 @@ _lock = threading.Lock()
 _idle: dict[type, list[tuple[Any, _Builder]]] = {Lexer: [], PlainLexer: []}
 
 
-def _cache_path(lexer_class: type) -> str | None:
+def _cache_path(lexer_class: type, grammar: str) -> str | None:
     """Where Lark keeps its analysis of the grammar: the user's cache folder, not the shared
     temporary folder (a cache file is a pickle: nobody else must be able to write it)."""
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
@@ -355,12 +397,16 @@ def _cache_path(lexer_class: type) -> str | None:
         return None
     if not os.access(folder, os.W_OK | os.R_OK):
         return None
+    import hashlib  # (Lark has imported it already)
     import sys
 
     from lark import __version__ as lark_version
 
+    # (the grammar's digest in the name: two versions of targetcurves, in two pre-commit
+    # environments say, would otherwise overwrite each other's file at every run)
+    digest = hashlib.sha256(grammar.encode("utf-8")).hexdigest()[:16]
     version = f"lark{lark_version}-py{sys.version_info[0]}.{sys.version_info[1]}"
-    return os.path.join(folder, f"grammar-{lexer_class.__name__}-{version}.cache")
+    return os.path.join(folder, f"grammar-{lexer_class.__name__}-{version}-{digest}.cache")
 
 
 def _import_lark() -> Any:
@@ -392,7 +438,7 @@ def _new_parser(lexer_class: type) -> tuple[Any, _Builder]:
     except OSError as error:
         raise RuntimeError(f"targetcurves is installed without its grammar file ({path}): {error.strerror}") from None
     options = dict(parser="lalr", lexer=lexer_class, transformer=builder, maybe_placeholders=False)
-    cache = _cache_path(lexer_class)  # after _import_lark: it reads Lark's version
+    cache = _cache_path(lexer_class, grammar)  # after _import_lark: it reads Lark's version
     parser = None
     if cache is not None:
         try:
@@ -447,11 +493,11 @@ def _describe_expected(state: ParseState, expected: Iterable[str]) -> str:
     elif names >= starts.value:
         parts.append("a value")
         names -= starts.value
-    for name in ("EQUAL", "RBRACE", "RSQB", "STRING", "NUMBER", "NAME", "_SEP", "$END"):
+    for name in ("EQUAL", "RBRACE", "RSQB", "STRING", "NUMBER", "NAME", "SEP", "$END"):
         if name in names:
             parts.append(starts.names[name])
             names.discard(name)
-    parts.extend(sorted(starts.names.get(n, n) for n in names))
+    parts.extend(sorted({starts.names.get(n, n) for n in names} - set(parts)))
     if not parts:
         return "something else"
     if len(parts) == 1:
@@ -464,6 +510,10 @@ def _token_message(state: ParseState, token: Any, expected: Iterable[str]) -> tu
     when that one is the mistake: a reserved word or a number used as a key)."""
     # The lexer never sees the end of the file: there, the token before is the last one lexed.
     prev = state.last if token.type == "$END" else state.prev
+    if prev is not None and prev.type == "NAME_EQUAL" and state.lexer is not None:
+        # the token before, as the general rules read it: the `=` that ends `name =`
+        at = state.source.text.index("=", prev.start_pos + len(prev.value))
+        prev = state.lexer.token("EQUAL", "=", at, at + 1)
     found = _describe_token(token)
     if token.type == "EQUAL" and prev is not None and prev.type in ("TRUE", "FALSE", "NIL"):
         word = prev.value
@@ -477,7 +527,7 @@ def _token_message(state: ParseState, token: Any, expected: Iterable[str]) -> tu
     if (
         token.type == "LSQB"
         and prev is not None
-        and prev.type in ("EQUAL", "LBRACE", "_SEP")
+        and prev.type in ("EQUAL", "LBRACE", "SEP")
         and _LONG_BRACKET.match(state.source.text, token.start_pos)
     ):
         return "long strings `[[...]]` are not part of the format: write a double-quoted string", token
@@ -486,8 +536,8 @@ def _token_message(state: ParseState, token: Any, expected: Iterable[str]) -> tu
         return f'expected a value after `=`, found name `{name}`: a string is written in quotes (`"{name}"`)', token
     if token.type == "LSQB" and prev is not None and prev.type == "EQUAL":
         return "expected a value after `=`, found `[`: tables are written with braces, `{ 1, 2 }`", token
-    if token.type == "_SEP":
-        if prev is not None and prev.type == "_SEP":
+    if token.type == "SEP":
+        if prev is not None and prev.type == "SEP":
             return "two separators in a row: write one `,` or `;` between entries", token
         return f"unexpected `{token.value}`: a separator must follow an entry", token
     if token.type == "RBRACE" and state.closed_unopened and "RBRACE" not in expected:
@@ -610,6 +660,15 @@ def _report(state: ParseState, interactive: Any, token: Any) -> None:
     state.error(marked.start_pos, marked.end_pos, message)
 
 
+def _split_name_equal(state: ParseState, token: Any) -> None:
+    """An error at `name =` (a NAME_EQUAL token) is one at the name, as the general rules read
+    it: the token becomes that NAME, and the lexer goes on at its `=`."""
+    token.type = "NAME"
+    token.end_pos = token.start_pos + len(token.value)
+    state.resume_at = state.source.text.index("=", token.end_pos)
+    state.resume_after_split = True
+
+
 def _recover(state: ParseState, error: Any) -> bool:
     """Called by Lark at a syntax error: record it, then put the parser back on its feet.
     (Text that is no token at all never gets here: the lexer reports and skips it.)"""
@@ -618,6 +677,8 @@ def _recover(state: ParseState, error: Any) -> bool:
     if len(state.errors) >= MAX_ERRORS or not isinstance(error, lark.exceptions.UnexpectedToken):
         return False
     token = error.token
+    if token.type == "NAME_EQUAL":
+        _split_name_equal(state, token)
     interactive: Any = error.interactive_parser
     text = state.source.text
     line_of = state.source.line_col

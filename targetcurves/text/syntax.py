@@ -14,6 +14,8 @@ from ..core.source import SourceFile, Span
 
 
 class Node:
+    # (subclasses set the three slots themselves, without a call to this __init__: a node is
+    # made for nearly every token, and the call was a fifth of making one)
     __slots__ = ("source", "start", "end")
 
     def __init__(self, source: SourceFile, start: int, end: int):
@@ -43,7 +45,7 @@ class Number(Node):
     __slots__ = ("value",)
 
     def __init__(self, source, start, end, value: int | float):
-        super().__init__(source, start, end)
+        self.source, self.start, self.end = source, start, end
         self.value = value
 
 
@@ -53,7 +55,7 @@ class String(Node):
     __slots__ = ("value",)
 
     def __init__(self, source, start, end, value: str):
-        super().__init__(source, start, end)
+        self.source, self.start, self.end = source, start, end
         self.value = value
 
 
@@ -61,7 +63,7 @@ class Boolean(Node):
     __slots__ = ("value",)
 
     def __init__(self, source, start, end, value: bool):
-        super().__init__(source, start, end)
+        self.source, self.start, self.end = source, start, end
         self.value = value
 
 
@@ -76,15 +78,25 @@ class TableNode(Node):
     A long run of numbers at its start may have been read as one token: then `head` is that
     NumberTable (`{ 1, 2, ...` up to the first other entry) and `entries_after_head` the rest;
     `entries` still lists every entry (one Positional per number, made when first asked for).
+    A table of strings read as one token has their values in `strings` too (else None).
     """
 
-    __slots__ = ("head", "entries_after_head", "_entries")
+    __slots__ = ("head", "entries_after_head", "_entries", "strings")
 
-    def __init__(self, source, start, end, entries: list[Entry], head: NumberTable | None = None):
-        super().__init__(source, start, end)
+    def __init__(
+        self,
+        source,
+        start,
+        end,
+        entries: list[Entry],
+        head: NumberTable | None = None,
+        strings: list[str] | None = None,
+    ):
+        self.source, self.start, self.end = source, start, end
         self.head = head
         self.entries_after_head = entries
         self._entries = entries if head is None else None
+        self.strings = strings
 
     @property
     def entries(self) -> list[Entry]:
@@ -114,7 +126,7 @@ class NumberTable(Node):
     __slots__ = ("values", "nested", "_offsets", "_row_spans", "_row_offsets")
 
     def __init__(self, source, start, end, values: list, nested: bool):
-        super().__init__(source, start, end)
+        self.source, self.start, self.end = source, start, end
         self.values = values
         self.nested = nested
         self._offsets: list[list[tuple[int, int]]] | list[tuple[int, int]] | None = None
@@ -172,7 +184,7 @@ class Key(Node):
     __slots__ = ("value", "form")
 
     def __init__(self, source, start, end, value: str | int, form: str):
-        super().__init__(source, start, end)
+        self.source, self.start, self.end = source, start, end
         self.value = value
         #: "name", "string", "bracket-string" or "bracket-number"
         self.form = form
@@ -184,7 +196,7 @@ class Keyed(Node):
     __slots__ = ("key", "value")
 
     def __init__(self, source, start, end, key: Key, value: Value):
-        super().__init__(source, start, end)
+        self.source, self.start, self.end = source, start, end
         self.key = key
         self.value = value
 
@@ -195,7 +207,7 @@ class Positional(Node):
     __slots__ = ("value",)
 
     def __init__(self, source, start, end, value: Value):
-        super().__init__(source, start, end)
+        self.source, self.start, self.end = source, start, end
         self.value = value
 
 
@@ -205,7 +217,7 @@ class Include(Node):
     __slots__ = ("path",)
 
     def __init__(self, source, start, end, path: String):
-        super().__init__(source, start, end)
+        self.source, self.start, self.end = source, start, end
         self.path = path
 
 
