@@ -46,6 +46,20 @@ def test_second_run_hits_and_gives_the_same_findings(here):
     assert (folder / "CACHEDIR.TAG").read_text().startswith("Signature: 8a477f597d28d172789f06886806bc55")
 
 
+def test_the_cache_is_written_without_syncing_the_disk(here, monkeypatch):
+    """A cache that a crash leaves old or empty is ignored: its writing skips the syncs, most
+    of a small lint's writing time (docs/lint.md#cache); what the user named is still synced."""
+    synced = []
+    real = os.fsync
+    monkeypatch.setattr(os, "fsync", lambda fd: (synced.append(fd), real(fd))[1])
+    run()
+    assert (here / ".targetcurves_cache" / "lint-v2.json").is_file() and synced == []
+    from targetcurves.core.fileio import write_atomic
+
+    write_atomic(here / "a.curve", GOOD)
+    assert synced
+
+
 def test_content_change_misses(here):
     run()
     write(here, {"a.curve": GOOD})
@@ -92,6 +106,32 @@ def test_a_new_linter_misses(here, monkeypatch):
     monkeypatch.setattr("targetcurves.__version__", "999.0")
     try:
         assert not any(run()[1].values())
+    finally:
+        monkeypatch.undo()
+        cache.linter_fingerprint.cache_clear()
+
+
+def test_an_installed_linter_is_known_by_its_record(tmp_path, monkeypatch):
+    """An installed copy (its dist-info beside it) is fingerprinted by its RECORD alone, which
+    every install writes anew: no walk over its source files (docs/lint.md#cache)."""
+    import targetcurves
+
+    package = tmp_path / "site-packages" / "targetcurves"
+    package.mkdir(parents=True)
+    (package / "__init__.py").write_text("")
+    record = tmp_path / "site-packages" / f"targetcurves-{targetcurves.__version__}.dist-info" / "RECORD"
+    record.parent.mkdir()
+    record.write_text("targetcurves/__init__.py,sha256=one,0\n")
+    monkeypatch.setattr(targetcurves, "__file__", str(package / "__init__.py"))
+    monkeypatch.setattr(cache.os, "walk", lambda *a, **k: pytest.fail("walked the installed package"))
+    try:
+        cache.linter_fingerprint.cache_clear()
+        first = cache.linter_fingerprint()
+        cache.linter_fingerprint.cache_clear()
+        assert cache.linter_fingerprint() == first
+        record.write_text("targetcurves/__init__.py,sha256=another,0\n")  # installed again
+        cache.linter_fingerprint.cache_clear()
+        assert cache.linter_fingerprint() != first
     finally:
         monkeypatch.undo()
         cache.linter_fingerprint.cache_clear()

@@ -31,7 +31,7 @@ into place (`fileio.write_unnamed`), never through a link planted in the folder.
 
 from __future__ import annotations
 
-import hashlib
+import contextlib
 import json
 import os
 import stat
@@ -39,6 +39,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
+from ..core.digest import digest
 from ..core.reading import read_bytes
 from ..rules import plugins
 from .engine import content_hash
@@ -63,6 +64,15 @@ def linter_fingerprint() -> str:
 
     package = Path(targetcurves.__file__).resolve().parent
     parts = [targetcurves.__version__]
+    # An installed copy changes only when it is installed again, which writes its RECORD (the
+    # list of its files with their hashes) anew: one stat instead of one for each of the ~180
+    # source files (start-up time, docs/lint.md#start-up-time). A checkout: each file.
+    record = package.parent / f"targetcurves-{targetcurves.__version__}.dist-info" / "RECORD"
+    with contextlib.suppress(OSError):
+        stat = record.stat()
+        parts.append(f"{record}:{stat.st_size}:{stat.st_mtime_ns}")
+        parts.append(plugins.fingerprint())
+        return digest("\n".join(parts).encode())
     # every folder of the package, at any depth (the rules live in rules/<topic>/)
     folders = [package] + sorted(
         Path(root) / name for root, names, _ in os.walk(package) for name in names if not name.startswith((".", "_"))
@@ -80,7 +90,7 @@ def linter_fingerprint() -> str:
         except OSError:
             continue
     parts.append(plugins.fingerprint())  # the rule plugins installed, and their versions
-    return hashlib.blake2b("\n".join(parts).encode(), digest_size=16).hexdigest()
+    return digest("\n".join(parts).encode())
 
 
 def _unnamed(record: list[Any], top: str) -> list[Any]:
@@ -302,14 +312,13 @@ class LintCache:
             ensure_folder(self.folder, follow=True)  # checked by _refusal when it was there
             for name, text in ((".gitignore", _IGNORE_TEXT), (_TAG, _TAG_TEXT)):
                 if not _is_regular(self.folder / name):
-                    write_unnamed(self.folder / name, text)  # a link planted there is replaced
+                    write_unnamed(self.folder / name, text, durable=False)  # a link planted there is replaced
             merged = self._read()
             merged.update(self.changed)
             for path in [p for p in merged if p not in self.changed and not os.path.exists(p)]:
                 del merged[path]
-            write_unnamed(
-                self.folder / _FILE, json.dumps({"format": _FORMAT, "entries": merged}, separators=(",", ":"))
-            )
+            text = json.dumps({"format": _FORMAT, "entries": merged}, separators=(",", ":"))
+            write_unnamed(self.folder / _FILE, text, durable=False)  # a cache: not synced
         except (OSError, ValueError, RecursionError):
             pass
 

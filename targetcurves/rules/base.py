@@ -13,12 +13,13 @@ from __future__ import annotations
 import re
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from contextlib import AbstractContextManager
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from ..core.codes import Code, DeclarationError, registries, restored
 from ..core.diagnostics import Diagnostic, Edit, Fix
 from ..core.didyoumean import did_you_mean, suggest_code
+from ..core.records import FrozenRecord
+from ..core.records import set_field as _set
 from ..core.source import Span
 from ..facts.methods import segment_methods
 
@@ -84,9 +85,10 @@ class Rule(Code):
         notes: Sequence[str] = (),
         fix: Fix | None = None,
         path: str | None = None,
-        fix_later: Callable[[], Fix | None] | None = None,
+        fix_later: Callable[[bool], Fix | None] | None = None,
     ) -> Diagnostic:
-        """A Diagnostic of this rule at `span`; `fix_later` builds its fix when asked for."""
+        """A Diagnostic of this rule at `span`; `fix_later(edits)` builds its fix when asked for
+        (`Diagnostic.fix_later`: without `edits`, its title and applicability are enough)."""
         return Diagnostic(
             self.code, message, span, self.severity, tuple(notes), fix, path=path, name=self.name, fix_later=fix_later
         )
@@ -109,7 +111,7 @@ class CurveRule(Rule):
         span: Span | None,
         fix: Fix | None = None,
         *,
-        fix_later: Callable[[], Fix | None] | None = None,
+        fix_later: Callable[[bool], Fix | None] | None = None,
     ) -> Diagnostic:
         """A finding in a curve: at `span`, or at the curve when the value has no position."""
         return self.finding(message, span or facts.curve_span, notes=facts.notes, fix=fix, fix_later=fix_later)
@@ -175,12 +177,13 @@ def replace_string_fix(span: Span | None, text: str, message: str) -> Fix | None
 
 # ---- documentation from docstrings -----------------------------------------------------------
 
-_SECTION = re.compile(r"^\*\*(Failing|Passing) example\*\*\s*$", re.MULTILINE)
-_FENCE = re.compile(r"```[a-z]*\n(.*?)\n```", re.DOTALL)
+# compiled where it is used, on the first run that needs it (re keeps it): docs/lint.md#start-up-time
+_SECTION = r"^\*\*(Failing|Passing) example\*\*\s*$"
+_FENCE = r"```[a-z]*\n(.*?)\n```"
 
 
-@dataclass(frozen=True)
-class RuleDoc:
+class RuleDoc(FrozenRecord):
+    __slots__ = ("code", "name", "severity", "fixable", "summary", "explanation", "failing_example", "passing_example")
     code: str
     name: str
     severity: str
@@ -192,16 +195,36 @@ class RuleDoc:
     failing_example: str
     passing_example: str
 
+    def __init__(
+        self,
+        code: str,
+        name: str,
+        severity: str,
+        fixable: bool,
+        summary: str,
+        explanation: str,
+        failing_example: str,
+        passing_example: str,
+    ) -> None:
+        _set(self, "code", code)
+        _set(self, "name", name)
+        _set(self, "severity", severity)
+        _set(self, "fixable", fixable)
+        _set(self, "summary", summary)
+        _set(self, "explanation", explanation)
+        _set(self, "failing_example", failing_example)
+        _set(self, "passing_example", passing_example)
+
     @classmethod
     def of(cls, rule: type[Rule]) -> RuleDoc:
         import inspect
 
         doc = inspect.cleandoc(rule.__doc__ or "")
         summary, _, rest = doc.partition("\n")
-        parts = _SECTION.split(rest)
+        parts = re.compile(_SECTION, re.MULTILINE).split(rest)
         examples = {}
         for heading, body in zip(parts[1::2], parts[2::2], strict=True):
-            fence = _FENCE.search(body)
+            fence = re.compile(_FENCE, re.DOTALL).search(body)
             examples[heading.lower()] = fence.group(1) if fence else ""
         if set(examples) != {"failing", "passing"}:
             raise ValueError(f"{rule.code}: the docstring needs a failing and a passing example")

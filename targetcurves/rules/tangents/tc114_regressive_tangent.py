@@ -139,11 +139,10 @@ class RegressiveTangent(CurveRule):
                 of_dimension=of_dimension,
                 and_shortens=" and shortens the other handle" if c.overreach else "",
             )
-        # the handle's two numbers, looked up together: the finding is at the first, and its
-        # fix edits both (facts.item_spans; a finding costs little more than finding it)
+        # the finding is at the handle's input; its fix edits the handle's two numbers (and
+        # finds the second only when its edits are asked for: `_fix`)
         key = "out_tangent" if at_out else "in_tangent"
-        spans = {key: facts.item_spans(key, first if at_out else second, (2 * d + 1, 2 * d + 2))}
-        span = spans[key][0]
+        span = facts.item_span(key, first if at_out else second, 2 * d + 1)
         ys = {i: outputs[0], i + 1: outputs[1]}
         settled = settled_handles((xs[i], ys[i]), (xs[i + 1], ys[i + 1]), c)
         if settled is None:
@@ -154,7 +153,10 @@ class RegressiveTangent(CurveRule):
         exact = settled == (tuple(c.out_handle), tuple(c.in_handle))
         applicability = "safe" if exact else "unsafe"
         return self.at(
-            facts, message, span, fix_later=lambda: self._fix(facts, i, d, settled, xs, ys, applicability, spans)
+            facts,
+            message,
+            span,
+            fix_later=lambda edits: self._fix(facts, i, d, settled, xs, ys, applicability, (key, span), edits=edits),
         )
 
     def _fix(
@@ -166,32 +168,47 @@ class RegressiveTangent(CurveRule):
         xs: list,
         ys: dict,
         applicability: str = "safe",
-        spans: dict[str, list[Span | None]] | None = None,
+        found: tuple[str, Span | None] | None = None,
+        *,
+        edits: bool = True,
     ) -> Fix | None:
         """Edits that write the settled handles (see `settled_handles`) over the handles;
-        `spans`: the spans of a handle's two numbers already looked up, by key."""
-        edits = []
+        `found`: a handle's table and where its input is, already looked up. Without `edits`,
+        the fix comes without them: whether there is one is decided the same way, from whether
+        the numbers have places (not where)."""
+        made: list[Edit] = []
+        changed = False
         for key, point, handle in (("out_tangent", i + 1, settled[0]), ("in_tangent", i + 2, settled[1])):
             row: Any = facts.tangent(key).rows[point - 1]
             if handle == (row[2 * d], row[2 * d + 1]):
                 continue
+            # a number of the handle differs (a handle's numbers are finite: `geometry_ok`)
+            changed = True
+            inners = (2 * d + 1, 2 * d + 2)
+            if not edits:  # only whether the fix could be written is asked, not where
+                if not facts.items_placed(key, point, inners):
+                    return None
+                continue
+            if found is not None and found[0] == key:
+                first, second = found[1], facts.item_span(key, point, inners[1])
+            else:
+                first, second = facts.item_spans(key, point, inners)
+            if first is None or second is None:
+                return None
             if handle == (xs[point - 1], ys[point - 1]):  # onto its point: the point's own numerals
                 texts = (facts.item_text("input", point), _point_output_text(facts, point, d))
             else:
                 texts = (_numeral(handle[0]), _numeral(handle[1]))
-            found = spans.get(key) if spans is not None else None
-            if found is None:
-                found = facts.item_spans(key, point, (2 * d + 1, 2 * d + 2))
-            for inner, text, value, span in zip((2 * d + 1, 2 * d + 2), texts, handle, found, strict=True):
-                if span is None:
-                    return None
-                if row[inner - 1] != value and span.text != text:
-                    edits.append(Edit(span.path, span.start, span.end, text))
-        if not edits:
+            for n, (value, span) in enumerate(((handle[0], first), (handle[1], second))):
+                # A number that differs is written with a numeral that differs (each numeral
+                # reads as one number): where the number is the same, nothing is written.
+                if row[2 * d + n] != value:
+                    made.append(Edit(span.path, span.start, span.end, texts[n]))
+        if not changed:
             return None
         if applicability == "safe":
-            return Fix(self.fix_title("exact"), tuple(edits))
-        return Fix(self.fix_title("inside"), tuple(edits), applicability)
+            return Fix(self.fix_title("exact"), tuple(made))
+        return Fix(self.fix_title("inside"), tuple(made), applicability)
 
 
 def _numeral(value: float) -> str:
