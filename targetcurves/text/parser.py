@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any, cast
 
 from ..core.diagnostics import Diagnostic, ParseError
+from ..core.digest import digest
 from ..core.gcpause import gc_paused
 from ..core.source import DecodeError, SourceFile, decode, decode_replacing
 from .codes import InvalidNumberCode, SyntaxErrorCode
@@ -397,16 +398,16 @@ def _cache_path(lexer_class: type, grammar: str) -> str | None:
         return None
     if not os.access(folder, os.W_OK | os.R_OK):
         return None
-    import hashlib  # (Lark has imported it already)
     import sys
 
     from lark import __version__ as lark_version
 
     # (the grammar's digest in the name: two versions of targetcurves, in two pre-commit
     # environments say, would otherwise overwrite each other's file at every run)
-    digest = hashlib.sha256(grammar.encode("utf-8")).hexdigest()[:16]
+    # (BLAKE2b, CPython's own: no OpenSSL loaded for it, docs/lint.md#start-up-time)
+    grammar_digest = digest(grammar.encode("utf-8"))[:16]
     version = f"lark{lark_version}-py{sys.version_info[0]}.{sys.version_info[1]}"
-    return os.path.join(folder, f"grammar-{lexer_class.__name__}-{version}-{digest}.cache")
+    return os.path.join(folder, f"grammar-{lexer_class.__name__}-{version}-{grammar_digest}.cache")
 
 
 #: What Lark imports when it can but a parse of ours never uses, hidden while Lark is imported
