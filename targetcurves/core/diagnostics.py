@@ -12,7 +12,7 @@ from collections.abc import Callable
 from .codes import code_of
 from .records import FrozenRecord, Record
 from .records import set_field as _set
-from .source import MAX_SHOWN_LINE, Span
+from .source import MAX_SHOWN_LINE, SourceFile, Span
 
 
 class Edit(FrozenRecord):
@@ -156,22 +156,27 @@ _VISIBLE: dict[int, int | str] = {**{code: 0x2400 + code for code in range(32)},
 
 def render_excerpt(span: Span) -> list[str]:
     """The source line of a span with `^^^` under it, cut to a window around the caret."""
-    source = span.source
-    line, column = source.line_col(span.start)
+    return excerpt_of(span.source, span.start, span.end)
+
+
+def excerpt_of(source: SourceFile, start: int, end: int) -> list[str]:
+    """`render_excerpt` of [start, end) of `source`, without making the Span (the full view
+    shows one for each of a legacy file's findings)."""
+    line, column = source.line_col(start)
     text = source.line_text(line)
-    end_line, end_column = source.line_col(span.end)
+    end_line, end_column = source.line_col(end)
     width = (end_column - column) if end_line == line else len(text) - column + 1
     width = max(1, width)
-    start = 0
+    left = 0
     if len(text) > MAX_SHOWN_LINE:
         # Show a window around the caret, marked with ellipses, instead of the whole line.
-        start = max(0, column - 1 - MAX_SHOWN_LINE // 3)
-        shown = text[start : start + MAX_SHOWN_LINE]
-        prefix = "…" if start > 0 else ""
-        suffix = "…" if start + MAX_SHOWN_LINE < len(text) else ""
+        left = max(0, column - 1 - MAX_SHOWN_LINE // 3)
+        shown = text[left : left + MAX_SHOWN_LINE]
+        prefix = "…" if left > 0 else ""
+        suffix = "…" if left + MAX_SHOWN_LINE < len(text) else ""
         text = prefix + shown + suffix
-        start -= len(prefix)
-    caret_column = column - 1 - start
+        left -= len(prefix)
+    caret_column = column - 1 - left
     width = min(width, max(1, len(text) - caret_column))
     # One character for one: a tab as a space, other control characters as their visible
     # symbols (a NUL byte must not reach the terminal), so the caret stays in its column.

@@ -27,9 +27,9 @@ from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import Any, TextIO
 
-from ..core.diagnostics import render_excerpt
+from ..core.diagnostics import excerpt_of
 from ..core.reading import read_bytes
-from ..core.source import DecodeError, SourceFile, Span, decode, decode_replacing
+from ..core.source import DecodeError, SourceFile, decode, decode_replacing
 from . import registry
 from .findings import EditRecord, Finding
 
@@ -133,36 +133,38 @@ def stream_full(
     """The full view, one finding's block at a time."""
     paint = _Paint(color) if color else _unpainted  # a few calls a finding: a plain function
     texts = SourceCache(sources)
+    heads: dict[str, str] = {}  # a path as the head of its findings shows it, found once a file
     for finding in findings:
+        path = finding.path
+        shown = heads.get(path)
+        if shown is None:
+            shown = heads[path] = paint(_shown_path(path), "bold")
         tone = "red" if finding.severity == "error" else "yellow"
-        fixable = _fixable(finding, unsafe)
+        fix = finding.fix
+        fixable = fix is not None and fix.applies(unsafe)
         marker = paint("[*] ", "cyan") if fixable else ""
-        head = (
-            f"{paint(_shown_path(finding.path), 'bold')}:{finding.line}:{finding.column}: "
-            f"{paint(finding.code, 'bold', tone)} {marker}{finding.message}"
-        )
-        lines = [head]
+        head = f"{shown}:{finding.line}:{finding.column}: {paint(finding.code, 'bold', tone)} {marker}{finding.message}"
         label = f"{finding.severity}: {finding.name}" if finding.name else finding.severity
-        source = texts.get(finding.path) if finding.start >= 0 else None
+        start = finding.start
+        source = texts.get(path) if start >= 0 else None
         # the span as Finding.to_diagnostic finds it, without making the Diagnostic
-        span = None
-        if source is not None and 0 <= finding.start <= finding.end <= len(source.text):
-            span = Span(source, finding.start, finding.end)
-        if span is not None:
-            excerpt = render_excerpt(span)
-            excerpt[-1] += " " + paint(label, tone)
-            lines += [paint(excerpt[0], "blue"), excerpt[1], excerpt[2]]
-            pad = excerpt[0].rstrip("|")
+        if source is not None and start <= finding.end <= len(source.text):
+            above, line, caret = excerpt_of(source, start, finding.end)
+            rule = paint(above, "blue")
+            lines = [head, rule, line, f"{caret} {paint(label, tone)}"]
+            pad = above.rstrip("|")
         else:
+            rule = ""
             pad = "  "
-            lines.append(f"{pad}= {label}")
+            lines = [head, f"{pad}= {label}"]
         extra = [f"{pad}= {note}" for note in finding.notes]
-        if finding.fix is not None:
-            kind = "" if fixable else f" ({finding.fix.applicability} fix: `--unsafe-fixes`)"
-            extra.append(f"{pad}= help: {finding.fix.message}{kind}")
-        if extra and span is not None:
-            lines.append(paint(excerpt[0], "blue"))
-        lines += extra
+        if fix is not None:
+            kind = "" if fixable else f" ({fix.applicability} fix: `--unsafe-fixes`)"
+            extra.append(f"{pad}= help: {fix.message}{kind}")
+        if extra:
+            if rule:
+                lines.append(rule)
+            lines += extra
         yield "\n".join(lines) + "\n\n"
 
 
