@@ -350,7 +350,16 @@ def test_a_cached_lint_loads_neither_lark_nor_what_only_writing_or_a_bug_needs(t
     # what the interpreter loads before any code of ours (a site-packages .pth may load some)
     bare = subprocess.run([sys.executable, "-c", "import sys; print(*sys.modules)"], capture_output=True, text=True)
     before = set(bare.stdout.split())
-    for unused in {"lark", "dataclasses", "inspect", "_hashlib", "tempfile", "shutil", "traceback"} - before:
+    for unused in {
+        "lark",
+        "dataclasses",
+        "inspect",
+        "_hashlib",
+        "tempfile",
+        "shutil",
+        "traceback",
+        "threading",
+    } - before:
         assert unused not in runs[1], unused
     # parsed: what Lark imports when it can and our parse never uses stays out (text/parser.py)
     for unused in {"regex", "interegular", "atomicwrites", "_hashlib"} - before:

@@ -401,13 +401,15 @@ def _temporaries_removed_on_sigterm() -> Iterator[None]:
     """While a file is written, SIGTERM unwinds like Ctrl-C does, so the temporary file is
     removed; where the signal is already handled (or outside the main thread), as it is."""
     import signal  # only while writing (docs/lint.md#start-up-time)
-    import threading
 
-    main = threading.current_thread() is threading.main_thread()
-    if not main or signal.getsignal(signal.SIGTERM) is not signal.SIG_DFL:
+    if signal.getsignal(signal.SIGTERM) is not signal.SIG_DFL:
         yield
         return
-    signal.signal(signal.SIGTERM, _terminate)
+    try:
+        signal.signal(signal.SIGTERM, _terminate)
+    except ValueError:  # not the main thread, where only a handler can be set: as it is
+        yield
+        return
     try:
         yield
     finally:

@@ -8,11 +8,11 @@ so one run reports several mistakes of one file.
 
 from __future__ import annotations
 
+import _thread
 import json
 import math
 import os
 import re
-import threading
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any, cast
@@ -383,7 +383,7 @@ class _Builder:
 
 # ---- Lark, built once per process and reused --------------------------------------------
 
-_lock = threading.Lock()
+_lock = _thread.allocate_lock()  # threading.Lock, without importing threading (start-up)
 _idle: dict[type, list[tuple[Any, _Builder]]] = {Lexer: [], PlainLexer: []}
 
 
