@@ -68,6 +68,21 @@ class FixRecord(FrozenRecord):
         return self.applicability == "safe" or (unsafe and self.applicability == "unsafe")
 
 
+#: the records of fixes without edits, by title and applicability: every finding of a rule
+#: shares its few (a legacy repository's run of the full view has 90,000 such findings)
+_TITLED: dict[tuple[str, str], FixRecord] = {}
+
+
+def _titled(message: str, applicability: str) -> FixRecord:
+    key = (message, applicability)
+    found = _TITLED.get(key)
+    if found is None:
+        found = FixRecord(message, applicability, ())
+        if len(_TITLED) < 4096:  # titles with fields in them are many: keep a bounded few
+            _TITLED[key] = found
+    return found
+
+
 class Finding(Record):
     __slots__ = (
         "code",
@@ -132,9 +147,12 @@ class Finding(Record):
     def from_diagnostic(cls, diagnostic: Diagnostic, name: str, severity: str) -> Finding:
         span = diagnostic.span
         fix = None
-        if diagnostic.fix is not None:
-            edits = tuple([EditRecord(e.path, e.start, e.end, e.text) for e in diagnostic.fix.edits])
-            fix = FixRecord(diagnostic.fix.message, diagnostic.fix.applicability, edits)
+        made = diagnostic.fix
+        if made is not None and made.edits:
+            edits = tuple([EditRecord(e.path, e.start, e.end, e.text) for e in made.edits])
+            fix = FixRecord(made.message, made.applicability, edits)
+        elif made is not None:  # built without its edits (the full view): one record a title
+            fix = _titled(made.message, made.applicability)
         if span is not None:
             # one bisection per end, not one per property as Span's line/column would
             line, column = span.source.line_col(span.start)

@@ -206,9 +206,22 @@ class RegressiveTangent(CurveRule):
                     made.append(Edit(span.path, span.start, span.end, texts[n]))
         if not changed:
             return None
+        if not edits:  # the same for every finding: made once
+            titled = _TITLED.get((type(self), applicability))
+            if titled is None:
+                titled = _TITLED[type(self), applicability] = self._titled_fix(applicability, ())
+            return titled
+        return self._titled_fix(applicability, tuple(made))
+
+    def _titled_fix(self, applicability: str, edits: tuple[Edit, ...]) -> Fix:
         if applicability == "safe":
-            return Fix(self.fix_title("exact"), tuple(made))
-        return Fix(self.fix_title("inside"), tuple(made), applicability)
+            return Fix(self.fix_title("exact"), edits)
+        return Fix(self.fix_title("inside"), edits, applicability)
+
+
+#: a fix without its edits, by rule class and applicability (a Fix does not change once made:
+#: every finding shares it)
+_TITLED: dict[tuple[type, str], Fix] = {}
 
 
 def _numeral(value: float) -> str:
