@@ -885,3 +885,42 @@ def test_recovery_does_no_work_per_skipped_token(text, monkeypatch):
     errors = len(raised.value.diagnostics)
     assert 1 <= errors <= 50
     assert len(copies) <= 100 * errors, (len(copies), errors)
+
+
+# ---- what a process keeps for the next one --------------------------------------------------
+
+_FIRST_PARSE = """
+import sys
+from targetcurves.text import lexer
+
+if sys.argv[1] == "known":
+    def refuse(conf):
+        raise AssertionError("the order kept beside Lark's cache was not used")
+    lexer.lark_order = refuse
+from targetcurves import loads
+
+assert loads('a = { "x", "y" }, b = true, c = { 1, 2 }').to_python() == {"a": ["x", "y"], "b": True, "c": [1, 2]}
+"""
+
+
+def test_the_lexers_order_is_kept_beside_larks_cache_and_a_damaged_one_is_learnt_again(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    environment = {**os.environ, "XDG_CACHE_HOME": str(tmp_path)}
+
+    def first_parse(mode: str) -> None:
+        done = subprocess.run(
+            [sys.executable, "-c", _FIRST_PARSE, mode], env=environment, capture_output=True, text=True, check=False
+        )
+        assert done.returncode == 0, done.stderr
+
+    first_parse("learn")
+    (kept,) = (tmp_path / "targetcurves").glob("grammar-Lexer-*.order")
+    learnt = kept.read_text()
+    first_parse("known")  # read, not learnt again
+    for damage in ("", "[1, 2]", '[["NO_SUCH_TERMINAL"], {}]', '[["NAME"], {}]', "not json", learnt[:-9]):
+        kept.write_text(damage)
+        first_parse("learn")
+        assert kept.read_text() == learnt  # learnt again, and kept again

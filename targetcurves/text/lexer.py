@@ -92,6 +92,14 @@ def lark_order(conf: Any) -> tuple[list[Any], dict[str, dict[str, str]]]:
     return [t for t in terminals if t.name not in embedded], keywords
 
 
+#: `lark_order`'s answer (terminal names in order, keywords) per lexer class: what parser.py
+#: read from beside Lark's cache before Lark makes the lexer, and what a lexer had to learn
+#: itself, for parser.py to keep there.
+Order = tuple[list[str], dict[str, dict[str, str]]]
+KNOWN_ORDERS: dict[type, Order] = {}
+LEARNT_ORDERS: dict[type, Order] = {}
+
+
 class Lexer:
     """Lark's lexer interface, as in Lark's examples/advanced/custom_lexer.py: built once per
     parser from its terminals; `lex(data)` gets what `Lark.parse` was given, the `ParseState`
@@ -105,7 +113,7 @@ class Lexer:
     shortcuts = True
 
     def __init__(self, conf: Any) -> None:
-        ordered, self.keywords = lark_order(conf)
+        ordered, self.keywords = self._order(conf)
         ignore = set(conf.ignore)
         scanned = []
         self.head: re.Pattern[str] | None = None
@@ -124,6 +132,20 @@ class Lexer:
         self.token_class = _token_class()
         self.terminals = {t.name: t for t in conf.terminals}
         self.comment: re.Pattern[str] | None = None  # compiled on the first skip_line
+
+    def _order(self, conf: Any) -> tuple[list[Any], dict[str, dict[str, str]]]:
+        # lark_order costs a few milliseconds of every start-up (it builds Lark's own lexers):
+        # its answer is kept beside Lark's cache of the grammar (parser.py), under the same key
+        known = KNOWN_ORDERS.get(type(self))
+        if known is not None:
+            names, keywords = known
+            by_name = {t.name: t for t in conf.terminals}
+            embedded = {terminal for words in keywords.values() for terminal in words.values()}
+            if len(set(names)) == len(names) and set(names) | embedded == set(by_name):  # every terminal once
+                return [by_name[name] for name in names], keywords
+        ordered, keywords = lark_order(conf)
+        LEARNT_ORDERS[type(self)] = ([t.name for t in ordered], keywords)
+        return ordered, keywords
 
     def lex(self, data: Any) -> Iterator[Any]:
         # Lark calls this again to resume after a syntax error: go on from the same generator,

@@ -8,6 +8,7 @@ so one run reports several mistakes of one file.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
@@ -18,10 +19,24 @@ from pathlib import Path
 from typing import Any, cast
 
 from ..core.diagnostics import Diagnostic, ParseError
+from ..core.digest import digest
+from ..core.fileio import write_unnamed
 from ..core.gcpause import gc_paused
+from ..core.reading import read_bytes
 from ..core.source import DecodeError, SourceFile, decode, decode_replacing
 from .codes import InvalidNumberCode, SyntaxErrorCode
-from .lexer import MAX_DEPTH, MAX_ERRORS, SHORTCUTS, Lexer, PlainLexer, TooDeep, TooManyErrors
+from .lexer import (
+    KNOWN_ORDERS,
+    LEARNT_ORDERS,
+    MAX_DEPTH,
+    MAX_ERRORS,
+    SHORTCUTS,
+    Lexer,
+    Order,
+    PlainLexer,
+    TooDeep,
+    TooManyErrors,
+)
 from .numerals import may_overflow, numeral_value
 from .syntax import (
     Boolean,
@@ -397,16 +412,14 @@ def _cache_path(lexer_class: type, grammar: str) -> str | None:
         return None
     if not os.access(folder, os.W_OK | os.R_OK):
         return None
-    import hashlib  # (Lark has imported it already)
     import sys
 
     from lark import __version__ as lark_version
 
     # (the grammar's digest in the name: two versions of targetcurves, in two pre-commit
     # environments say, would otherwise overwrite each other's file at every run)
-    digest = hashlib.sha256(grammar.encode("utf-8")).hexdigest()[:16]
     version = f"lark{lark_version}-py{sys.version_info[0]}.{sys.version_info[1]}"
-    return os.path.join(folder, f"grammar-{lexer_class.__name__}-{version}-{digest}.cache")
+    return os.path.join(folder, f"grammar-{lexer_class.__name__}-{version}-{digest(grammar.encode())[:16]}.cache")
 
 
 #: What Lark imports when it can but a parse of ours never uses, hidden while Lark is imported
@@ -454,13 +467,40 @@ def _new_parser(lexer_class: type) -> tuple[Any, _Builder]:
     cache = _cache_path(lexer_class, grammar)  # after _import_lark: it reads Lark's version
     parser = None
     if cache is not None:
+        order = _read_order(cache + ".order")
+        if order is not None:
+            KNOWN_ORDERS[lexer_class] = order
         try:
             parser = lark.Lark(grammar, cache=cache, **options)
         except Exception:  # an unreadable or foreign cache file must not stop the parse
             parser = None
     if parser is None:
         parser = lark.Lark(grammar, **options)
+    learnt = LEARNT_ORDERS.pop(lexer_class, None)
+    if learnt is not None and cache is not None:
+        with contextlib.suppress(OSError):  # (else learnt again by the next process)
+            write_unnamed(cache + ".order", json.dumps(learnt), durable=False)
     return parser, builder
+
+
+def _read_order(path: str) -> Order | None:
+    """The lexer's terminal order kept beside Lark's cache (Lexer._order), or None when there is
+    none that reads as one."""
+    try:
+        names, keywords = json.loads(read_bytes(path))
+    except (OSError, ValueError, TypeError):
+        return None
+    if not (isinstance(names, list) and all(isinstance(name, str) for name in names)):
+        return None
+    if not (
+        isinstance(keywords, dict)
+        and all(
+            isinstance(words, dict) and all(isinstance(w, str) and isinstance(t, str) for w, t in words.items())
+            for words in keywords.values()
+        )
+    ):
+        return None
+    return names, keywords
 
 
 def _acquire(lexer_class: type) -> tuple[Any, _Builder]:
