@@ -333,18 +333,19 @@ class _Builder:
         return node
 
     # -- keys
+    # (a name is kept once however often it is a key, as strings are: see ParseState.strings)
     def name_keyed(self, children: list[Any]) -> Keyed:
         name, _equal, value = children
-        source = self.state.source
-        key = Key(source, name.start_pos, name.end_pos, name.value, "name")
-        return Keyed(source, key.start, value.end, key, value)
+        st = self.state
+        key = Key(st.source, name.start_pos, name.end_pos, st.strings.setdefault(name.value, name.value), "name")
+        return Keyed(st.source, key.start, value.end, key, value)
 
     def name_equal_keyed(self, children: list[Any]) -> Keyed:
         name_equal, value = children  # a NAME_EQUAL token: its value is the name
-        source = self.state.source
-        start = name_equal.start_pos
-        key = Key(source, start, start + len(name_equal.value), name_equal.value, "name")
-        return Keyed(source, start, value.end, key, value)
+        st = self.state
+        start, name = name_equal.start_pos, name_equal.value
+        key = Key(st.source, start, start + len(name), st.strings.setdefault(name, name), "name")
+        return Keyed(st.source, start, value.end, key, value)
 
     def string_key(self, children: list[Any]) -> Key:
         t = children[0]
