@@ -785,7 +785,7 @@ def _fresh_parse(env_changes: dict) -> str:
 
 def test_grammar_cache_is_written_and_used(tmp_path):
     assert _fresh_parse({"XDG_CACHE_HOME": str(tmp_path)}) == "{'a': [1, 2]}"
-    (cache,) = (tmp_path / "targetcurves").iterdir()
+    (cache,) = (tmp_path / "targetcurves").glob("*.cache")
     assert cache.stat().st_size > 0
     before = cache.stat().st_mtime_ns
     assert _fresh_parse({"XDG_CACHE_HOME": str(tmp_path)}) == "{'a': [1, 2]}"
@@ -794,7 +794,7 @@ def test_grammar_cache_is_written_and_used(tmp_path):
 
 def test_a_corrupt_grammar_cache_is_rebuilt(tmp_path):
     _fresh_parse({"XDG_CACHE_HOME": str(tmp_path)})
-    (cache,) = (tmp_path / "targetcurves").iterdir()
+    (cache,) = (tmp_path / "targetcurves").glob("*.cache")
     cache.write_bytes(b"not a pickle at all")
     assert _fresh_parse({"XDG_CACHE_HOME": str(tmp_path)}) == "{'a': [1, 2]}"
     cache.write_bytes(cache.read_bytes()[:40])  # truncated by a concurrent writer
