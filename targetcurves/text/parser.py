@@ -8,12 +8,12 @@ so one run reports several mistakes of one file.
 
 from __future__ import annotations
 
+import _thread
 import contextlib
 import json
 import math
 import os
 import re
-import threading
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any, cast
@@ -398,7 +398,7 @@ class _Builder:
 
 # ---- Lark, built once per process and reused --------------------------------------------
 
-_lock = threading.Lock()
+_lock = _thread.allocate_lock()  # threading.Lock, without importing threading (start-up)
 _idle: dict[type, list[tuple[Any, _Builder]]] = {Lexer: [], PlainLexer: []}
 
 
@@ -419,8 +419,10 @@ def _cache_path(lexer_class: type, grammar: str) -> str | None:
 
     # (the grammar's digest in the name: two versions of targetcurves, in two pre-commit
     # environments say, would otherwise overwrite each other's file at every run)
+    # (BLAKE2b, CPython's own: no OpenSSL loaded for it, docs/lint.md#start-up-time)
+    grammar_digest = digest(grammar.encode("utf-8"))[:16]
     version = f"lark{lark_version}-py{sys.version_info[0]}.{sys.version_info[1]}"
-    return os.path.join(folder, f"grammar-{lexer_class.__name__}-{version}-{digest(grammar.encode())[:16]}.cache")
+    return os.path.join(folder, f"grammar-{lexer_class.__name__}-{version}-{grammar_digest}.cache")
 
 
 #: What Lark imports when it can but a parse of ours never uses, hidden while Lark is imported
