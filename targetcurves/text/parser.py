@@ -9,6 +9,7 @@ so one run reports several mistakes of one file.
 from __future__ import annotations
 
 import _thread
+import contextlib
 import json
 import math
 import os
@@ -19,10 +20,23 @@ from typing import Any, cast
 
 from ..core.diagnostics import Diagnostic, ParseError
 from ..core.digest import digest
+from ..core.fileio import write_unnamed
 from ..core.gcpause import gc_paused
+from ..core.reading import read_bytes
 from ..core.source import DecodeError, SourceFile, decode, decode_replacing
 from .codes import InvalidNumberCode, SyntaxErrorCode
-from .lexer import MAX_DEPTH, MAX_ERRORS, SHORTCUTS, Lexer, PlainLexer, TooDeep, TooManyErrors
+from .lexer import (
+    KNOWN_ORDERS,
+    LEARNT_ORDERS,
+    MAX_DEPTH,
+    MAX_ERRORS,
+    SHORTCUTS,
+    Lexer,
+    Order,
+    PlainLexer,
+    TooDeep,
+    TooManyErrors,
+)
 from .numerals import may_overflow, numeral_value
 from .syntax import (
     Boolean,
@@ -319,18 +333,19 @@ class _Builder:
         return node
 
     # -- keys
+    # (a name is kept once however often it is a key, as strings are: see ParseState.strings)
     def name_keyed(self, children: list[Any]) -> Keyed:
         name, _equal, value = children
-        source = self.state.source
-        key = Key(source, name.start_pos, name.end_pos, name.value, "name")
-        return Keyed(source, key.start, value.end, key, value)
+        st = self.state
+        key = Key(st.source, name.start_pos, name.end_pos, st.strings.setdefault(name.value, name.value), "name")
+        return Keyed(st.source, key.start, value.end, key, value)
 
     def name_equal_keyed(self, children: list[Any]) -> Keyed:
         name_equal, value = children  # a NAME_EQUAL token: its value is the name
-        source = self.state.source
-        start = name_equal.start_pos
-        key = Key(source, start, start + len(name_equal.value), name_equal.value, "name")
-        return Keyed(source, start, value.end, key, value)
+        st = self.state
+        start, name = name_equal.start_pos, name_equal.value
+        key = Key(st.source, start, start + len(name), st.strings.setdefault(name, name), "name")
+        return Keyed(st.source, start, value.end, key, value)
 
     def string_key(self, children: list[Any]) -> Key:
         t = children[0]
@@ -455,13 +470,40 @@ def _new_parser(lexer_class: type) -> tuple[Any, _Builder]:
     cache = _cache_path(lexer_class, grammar)  # after _import_lark: it reads Lark's version
     parser = None
     if cache is not None:
+        order = _read_order(cache + ".order")
+        if order is not None:
+            KNOWN_ORDERS[lexer_class] = order
         try:
             parser = lark.Lark(grammar, cache=cache, **options)
         except Exception:  # an unreadable or foreign cache file must not stop the parse
             parser = None
     if parser is None:
         parser = lark.Lark(grammar, **options)
+    learnt = LEARNT_ORDERS.pop(lexer_class, None)
+    if learnt is not None and cache is not None:
+        with contextlib.suppress(OSError):  # (else learnt again by the next process)
+            write_unnamed(cache + ".order", json.dumps(learnt), durable=False)
     return parser, builder
+
+
+def _read_order(path: str) -> Order | None:
+    """The lexer's terminal order kept beside Lark's cache (Lexer._order), or None when there is
+    none that reads as one."""
+    try:
+        names, keywords = json.loads(read_bytes(path))
+    except (OSError, ValueError, TypeError):
+        return None
+    if not (isinstance(names, list) and all(isinstance(name, str) for name in names)):
+        return None
+    if not (
+        isinstance(keywords, dict)
+        and all(
+            isinstance(words, dict) and all(isinstance(w, str) and isinstance(t, str) for w, t in words.items())
+            for words in keywords.values()
+        )
+    ):
+        return None
+    return names, keywords
 
 
 def _acquire(lexer_class: type) -> tuple[Any, _Builder]:
