@@ -113,7 +113,9 @@ class TableNode(Node):
 
 # One numeral of the JSON-compatible form the NUMBER_TABLE terminal accepts.
 _NUMERAL = re.compile(r"-?(?:0|[1-9][0-9]*)(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?")
-_ROW = re.compile(r"\{[^{}]*\}")
+#: where a row of a NUMBER_MATRIX token opens: the token holds no other braces
+#: (grammar/targetware.lark), so each `{` inside it opens a row and the next `}` closes it
+_ROW_OPENS = re.compile(r"\{")
 
 
 class NumberTable(Node):
@@ -123,14 +125,14 @@ class NumberTable(Node):
     found again from the text by `element_span`, only when something asks.
     """
 
-    __slots__ = ("values", "nested", "_offsets", "_row_spans", "_row_offsets")
+    __slots__ = ("values", "nested", "_offsets", "_row_starts", "_row_offsets")
 
     def __init__(self, source, start, end, values: list, nested: bool):
         self.source, self.start, self.end = source, start, end
         self.values = values
         self.nested = nested
         self._offsets: list[list[tuple[int, int]]] | list[tuple[int, int]] | None = None
-        self._row_spans: list[tuple[int, int]] | None = None
+        self._row_starts: list[int] | None = None
         self._row_offsets: dict[int, list[tuple[int, int]]] | None = None
 
     def _numeral_offsets(self, start: int, end: int) -> list[tuple[int, int]]:
@@ -139,9 +141,19 @@ class NumberTable(Node):
 
     def row_offsets(self) -> list[tuple[int, int]]:
         """[start, end) of each inner `{...}` of a nested table."""
-        if self._row_spans is None:
-            self._row_spans = [m.span() for m in _ROW.finditer(self.source.text, self.start + 1, self.end - 1)]
-        return self._row_spans
+        return [self._row_range(row) for row in range(len(self._opens()))]
+
+    def _opens(self) -> list[int]:
+        # only where each row opens, found once: a search for `{` alone is several times faster
+        # than matching whole rows, and findings ask for the ends of a few rows only
+        if self._row_starts is None:
+            text = self.source.text
+            self._row_starts = [m.start() for m in _ROW_OPENS.finditer(text, self.start + 1, self.end - 1)]
+        return self._row_starts
+
+    def _row_range(self, row: int) -> tuple[int, int]:
+        start = self._opens()[row]
+        return start, self.source.text.index("}", start) + 1
 
     def element_offsets(self, row: int | None = None) -> list[tuple[int, int]]:
         """[start, end) of each numeral: of the table, or of one row (0-based) when nested."""
@@ -155,7 +167,7 @@ class NumberTable(Node):
             self._row_offsets = {}
         found = self._row_offsets.get(row)
         if found is None:
-            start, end = self.row_offsets()[row]
+            start, end = self._row_range(row)
             found = self._row_offsets[row] = self._numeral_offsets(start, end)
         return found
 
@@ -164,7 +176,7 @@ class NumberTable(Node):
         return Span(self.source, start, end)
 
     def row_span(self, row: int) -> Span:
-        start, end = self.row_offsets()[row]
+        start, end = self._row_range(row)
         return Span(self.source, start, end)
 
     def element_text(self, index: int, row: int | None = None) -> str:
