@@ -247,6 +247,8 @@ def test_the_fast_path_reads_what_the_grammar_alone_reads(case):
 @example("t = { {1, 2}, {3 4} }")
 @example("t = { 1, 2, }, u = { 1,, 2 }")
 @example('s = { "a",, "b" }, t = { , "a" }, u = { "a" "b }')
+@example('a = 1\nb u{15} c = {1} d = {{1}} e {"s"} f = { "x" "y" ]include= 1')
+@example('["k"] include="v" ["b"] = { {1, 2} {3, 4} } g')
 def test_on_broken_text_the_fast_path_and_the_grammar_alone_agree(text):
     """On broken text too: both refuse with the same errors (places and messages), or both
     read the same tree."""

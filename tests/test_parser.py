@@ -924,3 +924,27 @@ def test_the_lexers_order_is_kept_beside_larks_cache_and_a_damaged_one_is_learnt
         kept.write_text(damage)
         first_parse("learn")
         assert kept.read_text() == learnt  # learnt again, and kept again
+
+
+def test_the_fast_path_makes_every_shortcut_and_the_plain_path_none():
+    """What the property tests compare: the speed-only tokens are made on the fast path only."""
+    from targetcurves.core.source import SourceFile
+    from targetcurves.text import lexer
+    from targetcurves.text.parser import ParseState, _acquire, _release
+
+    text = 'a = { "x", "y" }, b = { 1, 2 }, c = { {1, 2}, {3, 4} }, d = { ' + "1, " * 600 + '"s" }'
+    saved = lexer.HEAD_MIN
+    lexer.HEAD_MIN = 100
+    try:
+        kinds = {}
+        for lexer_class in (lexer.Lexer, lexer.PlainLexer):
+            parser, builder = _acquire(lexer_class)
+            try:
+                made = parser.parser.lexer.lexer  # (Lark's wrapper around ours)
+                kinds[lexer_class] = {token.type for token in made._tokens(ParseState(SourceFile(text)))}
+            finally:
+                _release(lexer_class, (parser, builder))
+    finally:
+        lexer.HEAD_MIN = saved
+    assert kinds[lexer.PlainLexer] == {"NAME", "EQUAL", "LBRACE", "RBRACE", "STRING", "NUMBER", "SEP"}
+    assert kinds[lexer.Lexer] - kinds[lexer.PlainLexer] == lexer.SHORTCUTS

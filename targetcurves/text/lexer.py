@@ -32,8 +32,9 @@ MAX_ERRORS = 50
 #: mistake, at its end is read in seconds, not minutes.
 HEAD_MIN = 1024
 #: The grammar's terminals that exist only for speed: each is a run of tokens of the general
-#: rules read at once (a table of numbers by the JSON reader). The plain path leaves them out.
-SHORTCUTS = frozenset({"NUMBER_TABLE", "NUMBER_MATRIX", "NUMBER_HEAD"})
+#: rules read at once (a table of numbers by the JSON reader, a table of plain strings, a name
+#: and its `=`). The plain path leaves them out.
+SHORTCUTS = frozenset({"NUMBER_TABLE", "NUMBER_MATRIX", "NUMBER_HEAD", "STRING_TABLE", "NAME_EQUAL"})
 
 # What the grammar ignores between tokens, besides comments (which are kept).
 _SPACE = "[ \t\n\r\f\v]*+"
@@ -261,6 +262,8 @@ class Lexer:
                     kind, pos, value, values = "LBRACE", start + 1, "{", None
                 elif len(open_braces) + (2 if nested else 1) > MAX_DEPTH:
                     raise TooDeep(start, pos)
+            elif kind == "STRING_TABLE" and len(open_braces) >= MAX_DEPTH:
+                raise TooDeep(start, pos)
             if kind == "NAME":
                 kind = name_keywords.get(value, kind)
             elif kind == "NAME_EQUAL":

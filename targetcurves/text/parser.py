@@ -202,8 +202,8 @@ class ParseState:
         self.tokens = None
         #: where the token generator goes on after panic mode skipped ahead (-1: no skip)
         self.resume_at = -1
-        #: the skip ahead is to the `=` of a NAME_EQUAL token split at an error: the token
-        #: before the `=` is that name (not, as after panic mode, nothing)
+        #: the skip ahead is to the rest of a speed-only token split at an error (_split_shortcut):
+        #: the token before is its first part (not, as after panic mode, nothing)
         self.resume_after_split = False
         #: whether the text has a run of 309 digits (numerals.long_digit_runs, set by the lexer)
         self.long_decimals = True
@@ -528,8 +528,6 @@ def _describe_token(token: Any) -> str:
     if len(text) > 30:
         text = text[:27] + "..."
     kind = token.type
-    if kind in SHORTCUTS:  # a table read at once
-        return "a table"
     if kind == "NAME":
         return f"name `{text}`"
     if kind == "NUMBER":
@@ -716,12 +714,21 @@ def _report(state: ParseState, interactive: Any, token: Any) -> None:
     state.error(marked.start_pos, marked.end_pos, message)
 
 
-def _split_name_equal(state: ParseState, token: Any) -> None:
-    """An error at `name =` (a NAME_EQUAL token) is one at the name, as the general rules read
-    it: the token becomes that NAME, and the lexer goes on at its `=`."""
-    token.type = "NAME"
-    token.end_pos = token.start_pos + len(token.value)
-    state.resume_at = state.source.text.index("=", token.end_pos)
+def _split_shortcut(state: ParseState, token: Any) -> None:
+    """An error at a speed-only token (SHORTCUTS) is one at its first token as the general rules
+    read it, `{` or the name of `name =`: the token becomes that one (its `{` counted open, as the
+    lexer counts a `{`), and the lexer goes on right after it. The message, the place marked and
+    the recovery are then the plain path's."""
+    if token.type == "NAME_EQUAL":
+        assert state.lexer is not None  # it made the token
+        token.type = state.lexer.keywords.get("NAME", {}).get(token.value, "NAME")  # `include`
+        token.end_pos = token.start_pos + len(token.value)
+    else:
+        if token.type != "NUMBER_HEAD":  # (NUMBER_HEAD's `{` is counted open already)
+            state.open_braces.append(token.start_pos)
+        token.type, token.value, token.values = "LBRACE", "{", None
+        token.end_pos = token.start_pos + 1
+    state.resume_at = token.end_pos
     state.resume_after_split = True
 
 
@@ -733,8 +740,8 @@ def _recover(state: ParseState, error: Any) -> bool:
     if len(state.errors) >= MAX_ERRORS or not isinstance(error, lark.exceptions.UnexpectedToken):
         return False
     token = error.token
-    if token.type == "NAME_EQUAL":
-        _split_name_equal(state, token)
+    if token.type in SHORTCUTS:
+        _split_shortcut(state, token)
     interactive: Any = error.interactive_parser
     text = state.source.text
     line_of = state.source.line_col
