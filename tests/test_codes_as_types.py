@@ -120,3 +120,21 @@ def test_tc001_is_only_a_syntax_error(monkeypatch, tmp_path):
     assert "TC810" in err.getvalue() and "TC001" not in err.getvalue(), err.getvalue()
     assert status == 1
     assert not (tmp_path / "a.usda").exists()
+
+
+def test_the_projects_codes_declared_inside_a_scratch_registry_stay_declared():
+    """A module of ours first imported inside `temporary_codes` (a test's scratch registry, as
+    the plugin tests use) declares its codes once: they stay declared afterwards."""
+    import subprocess
+    import sys
+
+    script = (
+        "import sys\n"
+        "from targetcurves.core.codes import code_of, temporary_codes\n"
+        "assert 'targetcurves.converters.codes' not in sys.modules\n"
+        "with temporary_codes():\n"
+        "    import targetcurves.converters.codes\n"
+        "assert code_of('TC810').name == 'write-failed'\n"
+    )
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=False)
+    assert done.returncode == 0, done.stderr

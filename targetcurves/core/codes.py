@@ -117,12 +117,24 @@ def restored(*registries: dict[Any, Any]) -> Iterator[None]:
     """Put each dict back as it was at the start of the `with` block (the registries of codes
     and rules, for a test that declares some for a while)."""
     saved = [dict(registry) for registry in registries]
+    declared_before = set(_DECLARED)
     try:
         yield
     finally:
+        # What the project's own modules declared meanwhile stays: such a module declares its
+        # codes once, when first imported (the USD converter's, on first use), and stays imported.
+        ours = [
+            cls
+            for code, cls in _DECLARED.items()
+            if code not in declared_before and cls.__module__.partition(".")[0] == "targetcurves"
+        ]
         for registry, before in zip(registries, saved, strict=True):
             registry.clear()
             registry.update(before)
+        for cls in ours:
+            _DECLARED[cls.code] = cls
+            for name in (cls.name, *(alias.lower() for alias in cls.aliases)):
+                _NAMES[name] = cls.code
         _GENERATION[0] += 1
 
 
