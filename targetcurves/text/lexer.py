@@ -36,6 +36,9 @@ HEAD_MIN = 1024
 #: and its `=`). The plain path leaves them out.
 SHORTCUTS = frozenset({"NUMBER_TABLE", "NUMBER_MATRIX", "NUMBER_HEAD", "STRING_TABLE", "NAME_EQUAL"})
 
+#: How many levels of tables each whole table read as one token opens (the nesting limit).
+_TABLE_LEVELS = {"NUMBER_TABLE": 1, "NUMBER_MATRIX": 2, "STRING_TABLE": 1}
+
 # What the grammar ignores between tokens, besides comments (which are kept).
 _SPACE = "[ \t\n\r\f\v]*+"
 _KEPT_IGNORED = "COMMENT"
@@ -178,6 +181,22 @@ class Lexer:
         token.values = None
         return token
 
+    def split(self, state: Any, token: Any) -> None:
+        """At a syntax error at a speed-only token (SHORTCUTS): make it its first token as the
+        general rules read it, `{` or the name of `name =` (its `{` counted open, as `_tokens`
+        counts a `{`), and go on right after it. The message, the place marked and the recovery
+        are then the plain path's."""
+        if token.type == "NAME_EQUAL":
+            token.type = self.keywords.get("NAME", {}).get(token.value, "NAME")  # `include`
+            token.end_pos = token.start_pos + len(token.value)
+        else:
+            if token.type != "NUMBER_HEAD":  # (NUMBER_HEAD's `{` is counted open already)
+                state.open_braces.append(token.start_pos)
+            token.type, token.value, token.values = "LBRACE", "{", None
+            token.end_pos = token.start_pos + 1
+        state.resume_at = token.end_pos
+        state.resume_after_split = True
+
     def skip_line(self, state: Any, pos: int) -> int:
         """Panic mode after a syntax error: where the parse goes on, the start of the next line
         after `pos` (a line break inside a long comment or a string does not count), with the
@@ -260,9 +279,8 @@ class Lexer:
                 if values is None or (nested and not all(values)):
                     # not all JSON numerals: just `{`, and the general rules read the rest
                     kind, pos, value, values = "LBRACE", start + 1, "{", None
-                elif len(open_braces) + (2 if nested else 1) > MAX_DEPTH:
-                    raise TooDeep(start, pos)
-            elif kind == "STRING_TABLE" and len(open_braces) >= MAX_DEPTH:
+            levels = _TABLE_LEVELS.get(kind)
+            if levels is not None and len(open_braces) + levels > MAX_DEPTH:
                 raise TooDeep(start, pos)
             if kind == "NAME":
                 kind = name_keywords.get(value, kind)

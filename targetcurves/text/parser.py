@@ -202,7 +202,7 @@ class ParseState:
         self.tokens = None
         #: where the token generator goes on after panic mode skipped ahead (-1: no skip)
         self.resume_at = -1
-        #: the skip ahead is to the rest of a speed-only token split at an error (_split_shortcut):
+        #: the skip ahead is to the rest of a speed-only token split at an error (Lexer.split):
         #: the token before is its first part (not, as after panic mode, nothing)
         self.resume_after_split = False
         #: whether the text has a run of 309 digits (numerals.long_digit_runs, set by the lexer)
@@ -714,24 +714,6 @@ def _report(state: ParseState, interactive: Any, token: Any) -> None:
     state.error(marked.start_pos, marked.end_pos, message)
 
 
-def _split_shortcut(state: ParseState, token: Any) -> None:
-    """An error at a speed-only token (SHORTCUTS) is one at its first token as the general rules
-    read it, `{` or the name of `name =`: the token becomes that one (its `{` counted open, as the
-    lexer counts a `{`), and the lexer goes on right after it. The message, the place marked and
-    the recovery are then the plain path's."""
-    if token.type == "NAME_EQUAL":
-        assert state.lexer is not None  # it made the token
-        token.type = state.lexer.keywords.get("NAME", {}).get(token.value, "NAME")  # `include`
-        token.end_pos = token.start_pos + len(token.value)
-    else:
-        if token.type != "NUMBER_HEAD":  # (NUMBER_HEAD's `{` is counted open already)
-            state.open_braces.append(token.start_pos)
-        token.type, token.value, token.values = "LBRACE", "{", None
-        token.end_pos = token.start_pos + 1
-    state.resume_at = token.end_pos
-    state.resume_after_split = True
-
-
 def _recover(state: ParseState, error: Any) -> bool:
     """Called by Lark at a syntax error: record it, then put the parser back on its feet.
     (Text that is no token at all never gets here: the lexer reports and skips it.)"""
@@ -741,7 +723,8 @@ def _recover(state: ParseState, error: Any) -> bool:
         return False
     token = error.token
     if token.type in SHORTCUTS:
-        _split_shortcut(state, token)
+        assert state.lexer is not None  # it made the token
+        state.lexer.split(state, token)
     interactive: Any = error.interactive_parser
     text = state.source.text
     line_of = state.source.line_col
