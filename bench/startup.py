@@ -14,8 +14,9 @@ way) in the same loop: each version in a folder of its own, with its own lint ca
 cache folder (Lark's grammar cache), so neither spoils the other's.
 
 Then `targetcurves lint small.graphics` on the file just edited (the pre-commit case: parsed and
-checked), the same again (found in the lint cache) and `python -c pass` run alternately (the machine is
-shared: neighbours slow both alike), and the table gives the median user + system CPU time of
+checked), the same again (found in the lint cache), `python -c pass` and `python -c "import lark"`
+(what Lark's import alone costs: the floor under any parse, as Lark stays the parser) run
+alternately (the machine is shared: neighbours slow all alike), and the table gives the median user + system CPU time of
 each (os.wait4 of that one process: steadier than wall time) and its least, with their ratios. Target (issue 19):
 lint at most 100 ms. Last, `-X importtime` of lint
 on the file just edited: each module's least self time over several runs, summed by who owns
@@ -99,8 +100,8 @@ def _importtime_once(python: Path, lint: list[str], cwd: Path) -> dict[str, floa
             str(python),
             "-X",
             "importtime",
-            "-c",
-            "import sys; from targetcurves.cli import main; sys.exit(main())",
+            "-m",
+            "targetcurves",
             *lint,
         ],
         cwd=cwd,
@@ -163,6 +164,8 @@ def main() -> None:
             commands.update(lint_commands(args.against, "against: ", work / "against"))
         commands.update(lint_commands(venv, "", work / "this"))
         commands["`python -c pass`"] = ([str(python), "-c", "pass"], work)
+        # what Lark's import alone costs (Lark stays the parser): the floor under a parse
+        commands["`python -c 'import lark'`"] = ([str(python), "-c", "import lark"], work)
         for argv, cwd in commands.values():
             cpu(argv, cwd)  # warms the Lark grammar cache and fills the lint cache
         runs: dict[str, list[float]] = {label: [] for label in commands}

@@ -3,6 +3,8 @@
 import subprocess
 import sys
 
+from bare_python import bare_env, bare_python
+
 from targetcurves.cli import main
 
 
@@ -19,28 +21,56 @@ def test_the_installed_entry_point_exits_2_without_a_subcommand():
 
 
 def test_the_command_runs_with_the_collector_on_and_start_up_frozen(tmp_path):
-    """Run as the command, start-up is frozen (docs/lint.md#start-up-time) and the command's
-    work runs with the collector on, as it was."""
+    """Run as the command (the console script's entry, targetcurves/__main__.py), start-up is
+    frozen (docs/lint.md#start-up-time) and the command's work runs with the collector on, its
+    first generation collected every COMMAND_THRESHOLD allocations; what Lark and the parser
+    made once loaded is frozen too."""
     (tmp_path / "x.curve").write_text("input = { 0, 1 }\noutput = { 0, 1 }\n")
     script = (
         "import gc, sys\n"
         "import targetcurves.cli.lint as command\n"
         "real = command.run\n"
         "def run(args):\n"
-        "    print('RUN', gc.isenabled(), gc.get_freeze_count() > 1000)\n"
-        "    return real(args)\n"
+        "    print('RUN', gc.isenabled(), gc.get_freeze_count() > 1000, gc.get_threshold()[0])\n"
+        "    frozen = gc.get_freeze_count()\n"
+        "    status = real(args)\n"
+        "    print('LARK', 'lark' in sys.modules, gc.get_freeze_count() - frozen > 5000)\n"
+        "    return status\n"
         "command.run = run\n"
         "sys.argv = ['targetcurves', 'lint', '--no-cache', 'x.curve']\n"
         "import atexit\n"
         "atexit.register(lambda: print('END', gc.isenabled()))\n"
-        "from targetcurves.cli import main\n"
+        "from targetcurves.__main__ import main\n"
         "main()\n"
         "print('main() returned')\n"
     )
     done = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, capture_output=True, text=True, timeout=60)
-    assert "RUN True True" in done.stdout and "END True" in done.stdout, done.stdout + done.stderr
+    from targetcurves.core.gcpause import COMMAND_THRESHOLD
+
+    assert f"RUN True True {COMMAND_THRESHOLD}" in done.stdout, done.stdout + done.stderr
+    assert "LARK True True" in done.stdout and "END True" in done.stdout, done.stdout + done.stderr
     # the command's process ends in main() (docs/lint.md#start-up-time), its exit functions run
     assert done.returncode == 0 and "main() returned" not in done.stdout
+
+
+def test_the_command_imports_pathlib_without_ipaddress(tmp_path):
+    """The command's process imports pathlib with urllib.parse's `ipaddress` left for its first
+    use (targetcurves/__main__.py), which still works."""
+    (tmp_path / "x.curve").write_text("input = { 0, 1 }\noutput = { 0, 1 }\n")
+    script = (
+        "import atexit, sys\n"
+        "def report():\n"
+        "    print('BEFORE', 'ipaddress' in sys.modules)\n"
+        "    import urllib.parse\n"
+        "    print('SPLIT', urllib.parse.urlsplit('http://[::1]:80/').hostname)\n"
+        "atexit.register(report)\n"
+        "sys.argv = ['targetcurves', 'lint', '--no-cache', 'x.curve']\n"
+        "from targetcurves.__main__ import main\n"
+        "main()\n"
+    )
+    done = subprocess.run(bare_python(script), cwd=tmp_path, capture_output=True, text=True, timeout=60, env=bare_env())
+    assert done.returncode == 0, done.stderr
+    assert "BEFORE False" in done.stdout and "SPLIT ::1" in done.stdout, done.stdout + done.stderr
 
 
 def test_the_command_ends_its_process_with_its_output_and_status(tmp_path):

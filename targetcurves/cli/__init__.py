@@ -190,12 +190,16 @@ def _module_of(path: Path, roots: dict[Path, str]) -> str | None:
     return None
 
 
-def main(argv: list[str] | None = None) -> int:
-    # Run as the command (the console script, `python -m targetcurves`): start-up pauses the
-    # collector (core/gcpause.StartUp), and the process ends here (`_exit_now`). Called with
-    # arguments (tests, other programs), the process is not ours: its collector is left alone
-    # and the status is returned.
-    start_up = StartUp() if argv is None else None
+def main(argv: list[str] | None = None, *, start_up: StartUp | None = None) -> int:
+    # Run as the command (argv None: the console script, `python -m targetcurves`, through
+    # targetcurves/__main__.py, which made `start_up` before importing this): start-up pauses
+    # the collector (core/gcpause.StartUp), and the process ends here (`_exit_now`). Called
+    # with arguments (tests, other programs), the process is not ours: its collector is left
+    # alone and the status is returned.
+    if argv is None and start_up is None:
+        start_up = StartUp()
+    elif argv is not None:
+        start_up = None
     try:
         status = _main(sys.argv[1:] if argv is None else list(argv), start_up)
     finally:

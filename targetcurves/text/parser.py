@@ -18,10 +18,11 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any, cast
 
+from ..core.deferred import deferred
 from ..core.diagnostics import Diagnostic, ParseError
 from ..core.digest import digest
 from ..core.fileio import write_unnamed
-from ..core.gcpause import gc_paused
+from ..core.gcpause import gc_paused, loaded
 from ..core.reading import read_bytes
 from ..core.source import DecodeError, SourceFile, decode, decode_replacing
 from .codes import InvalidNumberCode, SyntaxErrorCode
@@ -433,6 +434,13 @@ def _cache_path(lexer_class: type, grammar: str) -> str | None:
 #: loading OpenSSL is 2-4 ms. A later `import hashlib` gets the whole module.
 _HIDDEN_FROM_LARK = ("regex", "interegular", "atomicwrites", "_hashlib")
 
+#: What Lark's import binds and calls only in what our parse never runs, imported on first use
+#: (core/deferred.py): `tempfile` and `getpass` (its default cache file's place and name; ours
+#: is named, _cache_path), `pkgutil` (grammars imported from packages; ours imports none), and
+#: `traceback`, which logging (imported by Lark) binds for reporting a failed log handler.
+#: Together about a tenth of a just-edited file's lint.
+_DEFERRED_FOR_LARK = ("tempfile", "getpass", "pkgutil", "traceback", "unicodedata", "tokenize", "token", "linecache")
+
 
 def _import_lark() -> Any:
     import sys
@@ -445,7 +453,8 @@ def _import_lark() -> Any:
         for name in hidden:
             sys.modules[name] = None  # type: ignore[assignment]
         try:
-            import lark
+            with deferred(_DEFERRED_FOR_LARK):
+                import lark
         finally:
             for name in hidden:
                 del sys.modules[name]
@@ -483,6 +492,7 @@ def _new_parser(lexer_class: type) -> tuple[Any, _Builder]:
     if learnt is not None and cache is not None:
         with contextlib.suppress(OSError):  # (else learnt again by the next process)
             write_unnamed(cache + ".order", json.dumps(learnt), durable=False)
+    loaded()  # Lark and the parser live as long as the process (core/gcpause.py)
     return parser, builder
 
 
