@@ -436,9 +436,10 @@ _HIDDEN_FROM_LARK = ("regex", "interegular", "atomicwrites", "_hashlib")
 
 #: What Lark's import binds and calls only in what our parse never runs, imported on first use
 #: (core/deferred.py): `tempfile` and `getpass` (its default cache file's place and name; ours
-#: is named, _cache_path), `pkgutil` (grammars imported from packages; ours imports none), and
-#: `traceback`, which logging (imported by Lark) binds for reporting a failed log handler.
-#: Together about a tenth of a just-edited file's lint.
+#: is named, _cache_path), `pkgutil` (grammars imported from packages; ours imports none),
+#: `unicodedata` (checks while a grammar is compiled), `traceback`, which logging binds for
+#: reporting a failed log handler, and `tokenize`, `token` and `linecache`, which inspect binds
+#: for reading source code. Together about a twelfth of a just-edited file's lint.
 _DEFERRED_FOR_LARK = ("tempfile", "getpass", "pkgutil", "traceback", "unicodedata", "tokenize", "token", "linecache")
 
 
