@@ -439,7 +439,7 @@ _HIDDEN_FROM_LARK = ("regex", "interegular", "atomicwrites", "_hashlib")
 #: is named, _cache_path), `pkgutil` (grammars imported from packages; ours imports none),
 #: `unicodedata` (checks while a grammar is compiled), `traceback`, which logging binds for
 #: reporting a failed log handler, and `tokenize`, `token` and `linecache`, which inspect binds
-#: for reading source code. Together about a twelfth of a just-edited file's lint.
+#: for reading source code. Together about 6% of the instructions of a just-edited file's lint.
 _DEFERRED_FOR_LARK = ("tempfile", "getpass", "pkgutil", "traceback", "unicodedata", "tokenize", "token", "linecache")
 
 
