@@ -33,7 +33,8 @@ def test_numbers_and_arrays_agree_bit_for_bit(many: list[tuple[float, ...]]) -> 
         arrays = correct_handles(*columns, np)
     for i, segment in enumerate(many):
         numbers = correct_handles(*segment)
-        for field, one, vector in zip(numbers._fields, numbers, arrays, strict=True):
+        for field in numbers._fields:
+            one, vector = getattr(numbers, field), getattr(arrays, field)
             assert repr(one) == repr(vector[i].item()), field
 
 

@@ -400,17 +400,20 @@ def _terminate(signum: int, frame: object) -> None:
 def _temporaries_removed_on_sigterm() -> Iterator[None]:
     """While a file is written, SIGTERM unwinds like Ctrl-C does, so the temporary file is
     removed; where the signal is already handled (or outside the main thread), as it is."""
-    import signal  # only while writing (docs/lint.md#start-up-time)
+    # `_signal`, the C module under `signal`: the same calls, without the enums `signal` makes
+    # when imported (half a millisecond of every lint that writes its cache; start-up time,
+    # docs/lint.md#start-up-time)
+    import _signal
 
-    if signal.getsignal(signal.SIGTERM) is not signal.SIG_DFL:
+    if _signal.getsignal(_signal.SIGTERM) != _signal.SIG_DFL:
         yield
         return
     try:
-        signal.signal(signal.SIGTERM, _terminate)
+        _signal.signal(_signal.SIGTERM, _terminate)
     except ValueError:  # not the main thread, where only a handler can be set: as it is
         yield
         return
     try:
         yield
     finally:
-        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        _signal.signal(_signal.SIGTERM, _signal.SIG_DFL)

@@ -11,11 +11,12 @@ and output dimension at once, as `targetcurves.curves.curve.Curve` does. Both ar
 the rule and evaluation cannot drift apart. Pure Python: numpy is passed in, never imported.
 """
 
-# no `from __future__ import annotations`: a NamedTuple's string annotations are compiled one
-# by one when the class is made (start-up time, docs/lint.md#start-up-time)
-import math
-from typing import Any, NamedTuple
+from __future__ import annotations
 
+import math
+from typing import Any
+
+from ..core.records import FrozenRecord, set_field
 from .constants import TS_CONTAINED_MAX, TS_READ_PADDING, TS_WRITE_PADDING
 
 
@@ -37,22 +38,58 @@ class _Scalars:
 SCALARS: Any = _Scalars()
 
 
-class Corrected(NamedTuple):
-    """The handles as evaluation uses them, and what was done to them (element-wise)."""
+class Corrected(FrozenRecord):
+    """The handles as evaluation uses them, and what was done to them (element-wise).
 
+    `out_backwards`: the out handle of the segment's start point lay before its point
+    (collapsed onto it); `in_backwards`: the in handle of its end point lay after its point;
+    `regressive`: the handles overreached and Keep Ratio shortened them; `out_moved` /
+    `in_moved`: Keep Ratio moved the out handle / the in handle. (A record, not a NamedTuple:
+    making a NamedTuple class compiles its methods at every import; start-up time,
+    docs/lint.md#start-up-time.)"""
+
+    __slots__ = (
+        "out_x",
+        "out_y",
+        "in_x",
+        "in_y",
+        "out_backwards",
+        "in_backwards",
+        "regressive",
+        "out_moved",
+        "in_moved",
+    )
     out_x: Any
     out_y: Any
     in_x: Any
     in_y: Any
-    #: the out handle of the segment's start point lay before its point (collapsed onto it)
     out_backwards: Any
-    #: the in handle of the segment's end point lay after its point (collapsed onto it)
     in_backwards: Any
-    #: the handles overreached and Keep Ratio shortened them
     regressive: Any
-    #: Keep Ratio moved the out handle / the in handle
     out_moved: Any
     in_moved: Any
+
+    def __init__(
+        self,
+        out_x: Any,
+        out_y: Any,
+        in_x: Any,
+        in_y: Any,
+        out_backwards: Any,
+        in_backwards: Any,
+        regressive: Any,
+        out_moved: Any,
+        in_moved: Any,
+    ) -> None:
+        set_field(self, "out_x", out_x)
+        set_field(self, "out_y", out_y)
+        set_field(self, "in_x", in_x)
+        set_field(self, "in_y", in_y)
+        set_field(self, "out_backwards", out_backwards)
+        set_field(self, "in_backwards", in_backwards)
+        set_field(self, "regressive", regressive)
+        set_field(self, "out_moved", out_moved)
+        set_field(self, "in_moved", in_moved)
 
 
 def widths_regressive(width_out: Any, width_in: Any, xp: Any = SCALARS) -> Any:

@@ -8,22 +8,34 @@ anti-regression "Keep Ratio". Here: what was corrected, and handles a fix can wr
 evaluation uses them as written.
 """
 
-# no `from __future__ import annotations`: a NamedTuple's string annotations are compiled one
-# by one when the class is made (start-up time, docs/lint.md#start-up-time)
-from typing import NamedTuple
+from __future__ import annotations
 
+from ..core.records import FrozenRecord, set_field
 from ..facts.keepratio import correct_handles, widths_regressive
 
 
-class SegmentCorrection(NamedTuple):
+class SegmentCorrection(FrozenRecord):
     """How evaluation corrects the handles of one Bezier segment (one output dimension).
 
     Handles are absolute (input, output) positions. `out_backwards`: the start point's out
     handle lay before its point; `in_backwards`: the end point's in handle lay after its point;
     `overreach`: the handles were shortened by Keep Ratio. `width_out` / `width_in`: the handle
-    widths as given, as fractions of the segment's width.
+    widths as given, as fractions of the segment's width. `out_moved` / `in_moved`: whether
+    Keep Ratio moved each handle. (A record, not a NamedTuple: start-up time,
+    docs/lint.md#start-up-time.)
     """
 
+    __slots__ = (
+        "out_handle",
+        "in_handle",
+        "out_backwards",
+        "in_backwards",
+        "overreach",
+        "width_out",
+        "width_in",
+        "out_moved",
+        "in_moved",
+    )
     out_handle: tuple[float, float]
     in_handle: tuple[float, float]
     out_backwards: bool
@@ -31,9 +43,30 @@ class SegmentCorrection(NamedTuple):
     overreach: bool
     width_out: float
     width_in: float
-    #: whether Keep Ratio moved each handle
-    out_moved: bool = False
-    in_moved: bool = False
+    out_moved: bool
+    in_moved: bool
+
+    def __init__(
+        self,
+        out_handle: tuple[float, float],
+        in_handle: tuple[float, float],
+        out_backwards: bool,
+        in_backwards: bool,
+        overreach: bool,
+        width_out: float,
+        width_in: float,
+        out_moved: bool = False,
+        in_moved: bool = False,
+    ) -> None:
+        set_field(self, "out_handle", out_handle)
+        set_field(self, "in_handle", in_handle)
+        set_field(self, "out_backwards", out_backwards)
+        set_field(self, "in_backwards", in_backwards)
+        set_field(self, "overreach", overreach)
+        set_field(self, "width_out", width_out)
+        set_field(self, "width_in", width_in)
+        set_field(self, "out_moved", out_moved)
+        set_field(self, "in_moved", in_moved)
 
     @property
     def out_changed(self) -> bool:
