@@ -196,10 +196,10 @@ def main(argv: list[str] | None = None, *, start_up: StartUp | None = None) -> i
     # the collector (core/gcpause.StartUp), and the process ends here (`_exit_now`). Called
     # with arguments (tests, other programs), the process is not ours: its collector is left
     # alone and the status is returned.
-    if argv is None and start_up is None:
+    if argv is not None:
+        start_up = None  # not the command's process
+    elif start_up is None:  # called as `main()` by another entry than targetcurves/__main__.py
         start_up = StartUp()
-    elif argv is not None:
-        start_up = None
     try:
         status = _main(sys.argv[1:] if argv is None else list(argv), start_up)
     finally:
